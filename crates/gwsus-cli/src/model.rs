@@ -235,42 +235,13 @@ impl Model {
                 toml::from_str(text).with_context(|| format!("model file {source}"))?;
             return file.resolve(source);
         }
-        let mut table: toml::Table =
-            toml::from_str(text).with_context(|| format!("model file {source}"))?;
-        for set in sets {
-            apply_set(&mut table, set).with_context(|| format!("--set {set}"))?;
-        }
-        let source = format!("{source} with --set {}", sets.join(" "));
-        let file: ModelFile = table
-            .try_into()
+        let text = crate::commands::apply_sets(text, sets)
             .with_context(|| format!("model file {source}"))?;
+        let source = format!("{source} with --set {}", sets.join(" "));
+        let file: ModelFile =
+            toml::from_str(&text).with_context(|| format!("model file {source}"))?;
         file.resolve(&source)
     }
-}
-
-/// Apply one `key=value` override to a TOML table.
-fn apply_set(table: &mut toml::Table, set: &str) -> Result<()> {
-    let (key, value) = set
-        .split_once('=')
-        .ok_or_else(|| anyhow::anyhow!("expected key=value, e.g. suspension.length=\"250 mm\""))?;
-    let value = value.trim();
-    // A TOML value if it parses as one, else a bare string ("250 mm").
-    let parsed: toml::Value = toml::from_str::<toml::Table>(&format!("v = {value}"))
-        .ok()
-        .and_then(|mut t| t.remove("v"))
-        .unwrap_or_else(|| toml::Value::String(value.to_string()));
-    let parts: Vec<&str> = key.trim().split('.').collect();
-    let (last, path) = parts.split_last().expect("split yields one part");
-    let mut cur = table;
-    for p in path {
-        cur = cur
-            .entry(p.to_string())
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()))
-            .as_table_mut()
-            .ok_or_else(|| anyhow::anyhow!("{p} is not a table in the model"))?;
-    }
-    cur.insert(last.to_string(), parsed);
-    Ok(())
 }
 
 /// Strictly positive (false for NaN).

@@ -99,8 +99,18 @@ fn modes_of_an_assembly_model_file_with_exact_elements() {
     assert_eq!(g["count"], 4);
     let f0 = g["frequency_min_hz"].as_f64().unwrap();
     assert!(f0 > 200.0 && f0 < 215.0, "{f0}");
-    // massless (the default): the 6 body modes only; text output
+    // exact is the default; massless gives the 6 body modes only; text output
     let (ok, out, err) = gwsus(&["modes", file, "--fmax", "215"]);
+    assert!(ok, "{err}");
+    assert!(out.contains("10 modes below 215 Hz"), "{out}");
+    let (ok, out, err) = gwsus(&[
+        "modes",
+        file,
+        "--fmax",
+        "215",
+        "--set",
+        "model.elements=massless",
+    ]);
     assert!(ok, "{err}");
     assert!(out.contains("6 modes below 215 Hz"), "{out}");
     assert!(out.contains("tm.V"), "{out}");

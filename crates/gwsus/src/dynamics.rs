@@ -129,4 +129,27 @@ pub trait EndStiffness {
     ) -> Result<[usize; 4], DynamicsError> {
         Ok([self.clamped_modes_below(omega, tension_n)?, 0, 0, 0])
     }
+
+    /// The bulk loss angle of the member's material, if every section has
+    /// the same one (`None` otherwise, or for a member without losses). The
+    /// assembly divides a mode's bulk dissipation in the member by it to
+    /// get the member's elastic-energy fraction, i.e. the dilution factor.
+    fn bulk_loss_angle(&self) -> Option<f64> {
+        None
+    }
+
+    /// Loss angle and dilution factor (thesis eq. 3.6) of the member's own
+    /// clamped-clamped mode of `motion` (index as in
+    /// [`clamped_modes_below_by_motion`](EndStiffness::clamped_modes_below_by_motion))
+    /// at its natural frequency `omega` (rad/s) under `tension_n`. These are
+    /// the modes of an assembly that the bodies do not see. `None` if the
+    /// member cannot tell (the default, and members without mass).
+    fn clamped_mode_loss(
+        &self,
+        _omega: f64,
+        _tension_n: f64,
+        _motion: usize,
+    ) -> Option<(f64, f64)> {
+        None
+    }
 }

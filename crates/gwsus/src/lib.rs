@@ -27,5 +27,6 @@ pub mod isolation;
 pub mod material;
 pub mod modes;
 pub mod noise;
+pub mod overrides;
 pub mod section;
 pub mod units;

@@ -482,6 +482,15 @@ impl ElementProblem {
         })
     }
 
+    /// The mode of `group` at a known natural frequency `omega` (rad/s),
+    /// with its energies, dilution and loss (no sampled shape).
+    pub fn mode_at_frequency(&self, group: Group, omega: f64) -> Result<Mode, ElementError> {
+        let pieces = self.pieces(group, omega * (1.0 + 1e-6));
+        let mut m = self.mode_at(group, omega, 1, &pieces, omega, 0)?;
+        m.index = 1;
+        Ok(m)
+    }
+
     /// Null vector of the chain at a natural frequency by inverse iteration.
     fn null_vector(
         &self,

@@ -1,5 +1,6 @@
 //! `gwsus tf`, `gwsus noise`, `gwsus statespace`: views of an assembly
-//! model's dynamic stiffness (lumped model: massless wires).
+//! model's dynamic stiffness (exact elements unless the model says
+//! `elements = "massless"`; `statespace` is always the lumped model).
 //!
 //! JSON schemas (stable):
 //! - `tf --json`: `{ "model", "from", "to", "frequency_hz": [..], "re": [..],
@@ -28,18 +29,8 @@ pub fn load(model: &Option<PathBuf>, sets: &[String]) -> Result<Assembly> {
         ),
         None => (AIGO_TOML.to_string(), "embedded AIGO model".to_string()),
     };
-    let mut pairs = Vec::new();
-    for s in sets {
-        let (k, v) = s
-            .split_once('=')
-            .with_context(|| format!("--set {s:?}: expected PATH=VALUE"))?;
-        pairs.push((k.trim().to_string(), v.trim().to_string()));
-    }
-    let text = if pairs.is_empty() {
-        text
-    } else {
-        apply_overrides(&text, &pairs).with_context(|| name.clone())?
-    };
+    let pairs = gwsus::overrides::parse_sets(sets)?;
+    let text = apply_overrides(&text, &pairs).with_context(|| name.clone())?;
     Ok(load_model(&text).with_context(|| name.clone())?.assembly)
 }
 
@@ -210,6 +201,7 @@ struct ModeRow<'a> {
     group: Option<usize>,
     loss_angle: Option<f64>,
     q: Option<f64>,
+    dilution: Option<f64>,
     readout_effective_mass_kg: Option<f64>,
 }
 
@@ -226,6 +218,7 @@ fn rows(modes: &[Mode]) -> Vec<ModeRow<'_>> {
             group: m.group,
             loss_angle: m.loss_angle,
             q: m.q,
+            dilution: m.dilution,
             readout_effective_mass_kg: m.readout_effective_mass_kg,
         })
         .collect()

@@ -32,6 +32,10 @@ pub struct Args {
     /// Print machine-readable JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Override a value of the file: `--set PATH=VALUE` (repeatable; see
+    /// docs/model.md).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// Marker for F/m.
@@ -205,8 +209,7 @@ struct Report {
 
 /// Run `gwsus esd`.
 pub fn run(args: Args) -> Result<()> {
-    let text = std::fs::read_to_string(&args.file)
-        .with_context(|| format!("reading {}", args.file.display()))?;
+    let text = super::read_with_sets(&args.file, &args.set)?;
     let f: EsdFile =
         toml::from_str(&text).with_context(|| format!("in {}", args.file.display()))?;
     let ctx = || format!("in {}", args.file.display());
@@ -235,7 +238,7 @@ pub fn run(args: Args) -> Result<()> {
                 .parent()
                 .map(|p| p.join(file))
                 .unwrap_or_else(|| file.clone());
-            let ff = super::field::read(&path)?;
+            let ff = super::field::read(&path, &[])?;
             let mesh = ff.mesh.unwrap_or_else(super::field::default_mesh);
             let p = ff.problem();
             let mut cs = vec![];

@@ -30,6 +30,10 @@ pub struct Args {
     /// Write plots (potential map, studies) into this folder.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Override a value of the file: `--set PATH=VALUE` (repeatable; see
+    /// docs/model.md).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// Optional studies in a field file.
@@ -143,16 +147,16 @@ struct Report {
 
 const DEFINITION: &str = "C = 2W/V^2 between the two alternating electrode sets held at +-V/2, test mass floating (conductor) or dielectric, Neumann box; 2-D: per unit length times electrode length; rings: per quadrant";
 
-/// Read and parse a field file, with the file name in errors.
-pub fn read(path: &Path) -> Result<FieldFile> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+/// Read and parse a field file, with `--set` overrides and the file name in
+/// errors.
+pub fn read(path: &Path, sets: &[String]) -> Result<FieldFile> {
+    let text = super::read_with_sets(path, sets)?;
     toml::from_str(&text).with_context(|| format!("in {}", path.display()))
 }
 
 /// Run `gwsus field`.
 pub fn run(args: Args) -> Result<()> {
-    let file = read(&args.file)?;
+    let file = read(&args.file, &args.set)?;
     let ctx = || format!("in {}", args.file.display());
     let problem = file.problem();
     let mesh = file.mesh.unwrap_or_else(default_mesh);

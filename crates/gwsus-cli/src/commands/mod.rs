@@ -17,6 +17,21 @@ pub mod report;
 pub mod study;
 pub mod violin_noise;
 
+/// Read a model file and apply `--set PATH=VALUE` overrides to its text
+/// (see [`gwsus::overrides`]); errors name the file.
+pub fn read_with_sets(path: &std::path::Path, sets: &[String]) -> anyhow::Result<String> {
+    use anyhow::Context;
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    apply_sets(&text, sets).with_context(|| format!("{}", path.display()))
+}
+
+/// Apply `--set PATH=VALUE` overrides to model text.
+pub fn apply_sets(text: &str, sets: &[String]) -> anyhow::Result<String> {
+    let pairs = gwsus::overrides::parse_sets(sets)?;
+    Ok(gwsus::overrides::apply(text, &pairs)?)
+}
+
 /// Print a warning on stderr (results stay on stdout, so `--json` output
 /// remains parseable).
 pub fn warn(msg: &str) {

@@ -95,10 +95,9 @@ pub fn parse_freq(s: &str) -> Result<f64> {
         .with_context(|| format!("frequency {s:?}"))
 }
 
-/// Read an element-problem file.
-pub fn load(file: &Path) -> Result<ElementProblem> {
-    let text =
-        std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
+/// Read an element-problem file, with `--set` overrides.
+pub fn load(file: &Path, sets: &[String]) -> Result<ElementProblem> {
+    let text = super::read_with_sets(file, sets)?;
     let f = ElementFile::parse(&text).with_context(|| format!("{}", file.display()))?;
     f.problem(&MaterialDb::embedded())
         .with_context(|| format!("{}", file.display()))
@@ -156,6 +155,7 @@ struct AssemblyModeJson<'a> {
     energy_fraction: f64,
     loss_angle: Option<f64>,
     q: Option<f64>,
+    dilution: Option<f64>,
     readout_effective_mass_kg: Option<f64>,
 }
 
@@ -221,6 +221,7 @@ fn run_assembly(a: &Args) -> Result<()> {
                     energy_fraction: m.energy_fraction,
                     loss_angle: m.loss_angle,
                     q: m.q,
+                    dilution: m.dilution,
                     readout_effective_mass_kg: m.readout_effective_mass_kg,
                 })
                 .collect(),
@@ -238,8 +239,16 @@ fn run_assembly(a: &Args) -> Result<()> {
         fmax
     );
     println!(
-        "{:>5} {:>12} {:>8} {:>4} {:>12} {:>5} {:>11} {:>11}",
-        "index", "freq (Hz)", "motion", "dir", "body/element", "group", "loss angle", "Q"
+        "{:>5} {:>12} {:>8} {:>4} {:>12} {:>5} {:>11} {:>11} {:>10}",
+        "index",
+        "freq (Hz)",
+        "motion",
+        "dir",
+        "body/element",
+        "group",
+        "loss angle",
+        "Q",
+        "dilution"
     );
     for m in &modes {
         let who = match &m.element {
@@ -247,7 +256,7 @@ fn run_assembly(a: &Args) -> Result<()> {
             None => format!("{}.{}", m.body, m.dof),
         };
         println!(
-            "{:>5} {:>12.6} {:>8} {:>4} {:>12} {:>5} {:>11} {:>11}",
+            "{:>5} {:>12.6} {:>8} {:>4} {:>12} {:>5} {:>11} {:>11} {:>10}",
             m.index,
             m.frequency_hz,
             m.motion,
@@ -256,6 +265,7 @@ fn run_assembly(a: &Args) -> Result<()> {
             m.group.map_or("-".to_string(), |g| g.to_string()),
             m.loss_angle.map_or("-".to_string(), |v| format!("{v:.4e}")),
             m.q.map_or("-".to_string(), |q| format!("{q:.4e}")),
+            m.dilution.map_or("-".to_string(), |d| format!("{d:.3e}")),
         );
     }
     for g in &groups {
@@ -274,10 +284,7 @@ pub fn run(a: Args) -> Result<()> {
     if is_assembly(&text) {
         return run_assembly(&a);
     }
-    if !a.set.is_empty() {
-        anyhow::bail!("--set applies to assembly model files only");
-    }
-    let p = load(&a.file)?;
+    let p = load(&a.file, &a.set)?;
     let fmax = parse_freq(&a.fmax)?;
     let motions = a.motion.map(|m| {
         vec![match m {

@@ -35,6 +35,10 @@ pub struct Args {
     /// Write an SVG plot of both spectra.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Override a value of the file: `--set element.section.1.ribbon.thickness="50 um"`
+    /// (repeatable; see docs/model.md).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
 }
 
 /// End on the command line.
@@ -96,7 +100,7 @@ fn freqs(s: &str) -> Result<Vec<f64>> {
 
 /// Run `gwsus violin-noise`.
 pub fn run(a: Args) -> Result<()> {
-    let p = load(&a.file)?;
+    let p = load(&a.file, &a.set)?;
     let f = freqs(&a.freq)?;
     let (end, end_s) = match a.end {
         EndArg::Top => (End::Top, "top"),

@@ -236,3 +236,62 @@ fn sections_are_top_first_in_both_member_models() {
         .fold(0.0, f64::max);
     assert!(worst > 10.0 * ratio, "{worst}");
 }
+
+/// Dilution factors and losses in the assembly's mode table against the
+/// closed forms of a tensioned ribbon clamped at both ends (thesis eq. 3.6;
+/// Gonzalez and Saulson 1994; Cagnoli et al. 2000): with lambda =
+/// sqrt(E I / T), the pendulum mode D = lambda / L (bending at both ends,
+/// the mirror does not turn), violin mode n D_n = (2 lambda / L)(1 +
+/// (n pi)^2 lambda / (2 L)), the bounce mode D = 1 (stretch is all elastic).
+/// lambda / L = 3.3e-4, so the neglected terms are O(lambda / L): 0.2 %.
+#[test]
+fn mode_dilution_matches_the_ribbon_closed_forms() {
+    let a = aigo("exact");
+    let modes = a.modes(700.0).unwrap();
+    let nb = crate::material::MaterialDb::embedded()
+        .get("niobium")
+        .unwrap()
+        .clone();
+    let (t_rib, w_rib, l): (f64, f64, f64) = (25e-6, 3e-3, 0.3);
+    let ei = nb.youngs_modulus_pa * w_rib * t_rib.powi(3) / 12.0;
+    let tension = a.tensions()[0];
+    let lam = (ei / tension).sqrt();
+    let pend = modes
+        .iter()
+        .find(|m| m.dof == "L" && m.motion == "body")
+        .unwrap();
+    let d = pend.dilution.unwrap();
+    assert!(
+        (d / (lam / l) - 1.0).abs() < 3e-3,
+        "pendulum {d} vs {}",
+        lam / l
+    );
+    let bounce = modes
+        .iter()
+        .find(|m| m.dof == "V" && m.motion == "body")
+        .unwrap();
+    assert!((bounce.dilution.unwrap() - 1.0).abs() < 1e-3, "{bounce:?}");
+    // violin groups in x (thin direction): every mode of a group has the
+    // same dilution and loss, whether the mirror sees it or not
+    let violins: Vec<&Mode> = modes
+        .iter()
+        .filter(|m| m.motion == "bending" && m.direction == "x")
+        .collect();
+    assert_eq!(violins.len() % 4, 0);
+    for (n, group) in violins.chunks(4).enumerate() {
+        let n = (n + 1) as f64;
+        let want = 2.0 * lam / l * (1.0 + (n * std::f64::consts::PI).powi(2) * lam / (2.0 * l));
+        for m in group {
+            let d = m.dilution.unwrap();
+            assert!((d / want - 1.0).abs() < 3e-3, "violin {n}: {d} vs {want}");
+            let q = m.q.unwrap();
+            assert!((q / group[0].q.unwrap() - 1.0).abs() < 1e-3, "{m:?}");
+        }
+    }
+    // the loss is the diluted bending loss of niobium: phi = D phi_bend
+    let phi_bend = bounce.loss_angle.unwrap(); // stretch loss, D = 1
+    for m in &violins {
+        let r = m.loss_angle.unwrap() / (m.dilution.unwrap() * phi_bend);
+        assert!(r > 0.5 && r < 2.0, "{m:?}: ratio {r}");
+    }
+}

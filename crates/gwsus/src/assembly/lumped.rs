@@ -74,6 +74,14 @@ pub struct Mode {
     pub loss_angle: Option<f64>,
     /// Quality factor 1 / loss angle.
     pub q: Option<f64>,
+    /// Dilution factor: the fraction of the mode's potential energy that is
+    /// elastic energy of the members, E_el / (E_el + E_grav) (thesis eq. 3.6
+    /// generalised to the assembly), from each member's bulk dissipation
+    /// divided by its bulk loss angle. A member mode's loss is that of its
+    /// material times this factor plus the surface and thermoelastic terms.
+    /// `None` from [`LumpedModel::modes`], or when a member's sections have
+    /// different bulk losses.
+    pub dilution: Option<f64>,
     /// Effective mass at the readout, 1 / (n . x)^2 for the mass-normalised
     /// shape, kg (`None` without a readout or for a mode the readout does
     /// not see).
@@ -150,6 +158,7 @@ impl LumpedModel {
             group: None,
             loss_angle: None,
             q: None,
+            dilution: None,
             readout_effective_mass_kg: self.readout.as_ref().and_then(|n| {
                 let g: f64 = n.iter().zip(&x).map(|(a, b)| a * b).sum();
                 (g.abs() > 1e-12 * n.iter().map(|v| v.abs()).sum::<f64>()).then(|| 1.0 / (g * g))
@@ -495,10 +504,12 @@ impl Assembly {
             let mut mode = lumped.describe(i + 1, w / (2.0 * PI), x);
             let mut m_gen = 1.0;
             let mut pure = false;
+            let mut info_member = None;
             if exact && w > 0.0 {
                 let info = self.member_mode(w, &mode.shape, rank)?;
                 m_gen = info.m_gen;
                 pure = info.pure;
+                info_member = info.member;
                 if let Some((e, k)) = info.member {
                     mode.motion = MEMBER_MOTIONS[k].0.into();
                     mode.direction = MEMBER_MOTIONS[k].1.into();
@@ -523,6 +534,48 @@ impl Assembly {
             if phi.is_finite() && w > 0.0 && !pure {
                 mode.loss_angle = Some(phi);
                 mode.q = (phi > 0.0).then(|| 1.0 / phi);
+                mode.dilution = self.mode_dilution(w, &u, m_gen)?;
+            }
+            // A member's own mode, or a mode within 1e-4 of a member's
+            // clamped-clamped frequency: there the member's end stiffness is
+            // near its pole, |w_c^2 - w^2| is comparable to the loss angle
+            // times w^2, and Im D(w_n) is no longer first order in the loss
+            // (it saturates like 1/phi). The member's own clamped mode then
+            // carries the loss and dilution.
+            let near_pole = match info_member {
+                Some((e, k)) if !pure => {
+                    let t = self.tensions[e];
+                    let el = &self.members[e].element;
+                    el.clamped_modes_below_by_motion(w * (1.0 - 1e-4), t)?[k]
+                        != el.clamped_modes_below_by_motion(w * (1.0 + 1e-4), t)?[k]
+                }
+                _ => false,
+            };
+            if pure || near_pole {
+                if let Some((e, k)) = info_member {
+                    let t = self.tensions[e];
+                    let el = &self.members[e].element;
+                    // the clamped frequency itself, by bisection on the count
+                    let (mut lo, mut hi) = (w * (1.0 - 1e-4), w * (1.0 + 1e-4));
+                    if pure {
+                        (lo, hi) = (w, w);
+                    }
+                    let n_lo = el.clamped_modes_below_by_motion(lo, t)?[k];
+                    while hi - lo > 1e-14 * hi {
+                        let mid = 0.5 * (lo + hi);
+                        if el.clamped_modes_below_by_motion(mid, t)?[k] > n_lo {
+                            hi = mid;
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                    let wc = 0.5 * (lo + hi);
+                    if let Some((phi, dil)) = el.clamped_mode_loss(wc, t, k) {
+                        mode.loss_angle = Some(phi);
+                        mode.q = (phi > 0.0).then(|| 1.0 / phi);
+                        mode.dilution = Some(dil);
+                    }
+                }
             }
             modes.push(mode);
         }
@@ -555,6 +608,27 @@ struct MemberModeInfo {
 }
 
 impl Assembly {
+    /// The dilution factor of the mode with body shape `u` at `w`:
+    /// sum over members of u_e^H Im D_e,bulk u_e / phi_bulk,e over
+    /// w^2 m_gen (the members' elastic energy over the mode's potential
+    /// energy, which equals its kinetic energy w^2 m_gen at resonance).
+    fn mode_dilution(&self, w: f64, u: &[C], m_gen: f64) -> Result<Option<f64>, AssemblyError> {
+        let bulk = LossSelect {
+            surface: false,
+            thermoelastic: false,
+            ..LossSelect::ALL
+        };
+        let parts = self.parts_global(w, bulk)?;
+        let mut el = 0.0;
+        for (e, m) in self.members.iter().enumerate() {
+            match m.element.bulk_loss_angle() {
+                Some(phi) if phi > 0.0 => el += self.dissipation(e, &parts[e], u) / phi,
+                _ => return Ok(None),
+            }
+        }
+        Ok(Some(el / (w * w * m_gen)))
+    }
+
     /// Classify the mode at `w` with body shape `x` (x^T M x = 1): a
     /// member's own mode if it sits at a member's clamped-clamped frequency
     /// (the J0 count jumps there), or if the members hold more than half of

@@ -120,6 +120,11 @@ pub struct Member {
     pub temperature_k: Option<f64>,
     /// Strength of each section, for stresses (may be empty).
     pub ratings: Vec<SectionRating>,
+    /// Index of an earlier member whose element is identical to this one
+    /// (a mirrored copy with the same sections). Its end stiffness is then
+    /// reused whenever the two tensions agree, which makes a symmetric
+    /// N-wire stage cost one element evaluation per frequency.
+    pub same_as: Option<usize>,
 }
 
 impl std::fmt::Debug for Member {
@@ -308,6 +313,7 @@ pub struct Assembly {
     frames: Vec<Option<[[f64; 3]; 3]>>,
     axes: Vec<[f64; 3]>,
     equilibrium: Equilibrium,
+    tensions: Vec<f64>,
     k_geo: Vec<[[f64; 3]; 3]>,
 }
 
@@ -546,6 +552,7 @@ impl Assembly {
                 sag: vec![],
                 warnings: vec![],
             },
+            tensions: vec![],
             k_geo: vec![],
         };
         a.solve_equilibrium()?;
@@ -702,11 +709,31 @@ impl Assembly {
     }
 
     /// The member and spring end stiffnesses in global axes at `omega`.
+    ///
+    /// A member marked [`Member::same_as`] an earlier one reuses that
+    /// member's element-frame end stiffness when the tensions agree to
+    /// 1e-12 (the matrices are then identical to rounding); only the
+    /// rotation to global axes is redone.
     fn parts_global(&self, omega: f64, loss: LossSelect) -> Result<Vec<M12>, AssemblyError> {
-        let tensions = self.tensions();
-        let mut v = Vec::with_capacity(self.members.len() + self.springs.len());
-        for e in 0..self.members.len() {
-            v.push(self.member_global(e, omega, tensions[e], loss)?);
+        let tensions = &self.tensions;
+        let ne = self.members.len();
+        let mut local: Vec<Option<M12>> = vec![None; ne];
+        let mut v = Vec::with_capacity(ne + self.springs.len());
+        for e in 0..ne {
+            let shared = self.members[e].same_as.filter(|&i| {
+                i < e && (tensions[i] - tensions[e]).abs() <= 1e-12 * tensions[i].abs()
+            });
+            let d = match shared.and_then(|i| local[i].as_ref()) {
+                Some(d) => *d,
+                None => self.members[e]
+                    .element
+                    .end_dynamic_stiffness(omega, tensions[e], loss)?,
+            };
+            v.push(match &self.frames[e] {
+                None => d,
+                Some(r) => wire::rotate12(&d, r),
+            });
+            local[e] = Some(d);
         }
         for s in 0..self.springs.len() {
             v.push(self.spring_global(s, loss));
@@ -971,6 +998,7 @@ impl Assembly {
             add(&s.from, [-fs[0], -fs[1], -fs[2]]);
         }
         self.k_geo = kg;
+        self.tensions = tensions;
         self.equilibrium = Equilibrium {
             members: loads,
             springs: spring_loads,

@@ -82,9 +82,9 @@ pub struct ModelSection {
     /// Gravity (default 9.80665 m/s^2).
     #[serde(default)]
     pub gravity: Option<Acceleration>,
-    /// How `[[element]]` members are modelled: `"massless"` (the lumped
-    /// model's massless wire, the default) or `"exact"` (the distributed-mass
-    /// element of `crate::element`, with violin, bounce and torsion modes).
+    /// How `[[element]]` members are modelled: `"exact"` (the default: the
+    /// distributed-mass element of `crate::element`, with violin, bounce and
+    /// torsion modes) or `"massless"` (the lumped model's massless wire).
     #[serde(default)]
     pub elements: Option<String>,
 }
@@ -317,8 +317,8 @@ impl ModelFile {
     pub fn build(&self, db: &MaterialDb) -> Result<LoadedModel, AssemblyError> {
         let db = db.clone().with_overrides(&self.material)?;
         let kind = match self.model.elements.as_deref().map(str::trim) {
-            None | Some("massless") => ElementKind::Massless,
-            Some("exact") => ElementKind::Exact,
+            Some("massless") => ElementKind::Massless,
+            None | Some("exact") => ElementKind::Exact,
             Some(other) => {
                 return Err(invalid(
                     "model.elements",
@@ -505,6 +505,8 @@ impl ModelFile {
                 flips.extend(extra);
             }
             let temp = el.temperature.map(|t| t.si);
+            let first = members.len();
+            let mut first_secs: Option<Vec<WireSection>> = None;
             for (c, fl) in flips.iter().enumerate() {
                 let name = if flips.len() > 1 {
                     format!("{}-{}", el.name, c + 1)
@@ -528,11 +530,19 @@ impl ModelFile {
                     ..LossOptions::default()
                 };
                 let element: Box<dyn EndStiffness + Send + Sync> = match kind {
-                    ElementKind::Massless => {
-                        Box::new(MasslessWire::new(name.clone(), secs)?.with_loss_options(opts))
-                    }
+                    ElementKind::Massless => Box::new(
+                        MasslessWire::new(name.clone(), secs.clone())?.with_loss_options(opts),
+                    ),
                     ElementKind::Exact => Box::new(exact_element(&name, &secs, opts, &base)?),
                 };
+                // a copy with the same sections is the same element
+                let same_as = match &first_secs {
+                    Some(f) if *f == secs => Some(first),
+                    _ => None,
+                };
+                if c == 0 {
+                    first_secs = Some(secs);
+                }
                 members.push(Member {
                     name,
                     top: flip(&top),
@@ -540,6 +550,7 @@ impl ModelFile {
                     element,
                     temperature_k: temp,
                     ratings: ratings.clone(),
+                    same_as,
                 });
             }
         }
@@ -686,108 +697,18 @@ fn shape_inertia(s: &ShapeSpec, mass: f64, field: &str) -> Result<[[f64; 3]; 3],
     Ok(i)
 }
 
-/// Apply `--set PATH=VALUE` overrides to model text.
-///
-/// PATH walks tables by key; in an array of tables (`element`, `body`,
-/// `spring`, `material`, `section`) a segment selects the entry whose `name`
-/// matches, or the entry at a 1-based index. If a key is not found where the
-/// path says, the remaining path is searched for uniquely below it, so
-/// `element.ribbon.thickness` finds `element[ribbon].section[1].ribbon.thickness`.
-/// VALUE is a TOML value (`4.2`, `"50 um"`, `[1, 0, 0]`); anything that does
-/// not parse as one is taken as a string (`50 um`).
+/// Apply `--set PATH=VALUE` overrides to model text (the rules are those of
+/// [`crate::overrides`]: by name or 1-based index in arrays of tables, a
+/// unique search below a missing key, `model.elements` and other defaults
+/// added where the file leaves them out).
 pub fn apply_overrides(text: &str, sets: &[(String, String)]) -> Result<String, AssemblyError> {
-    let mut doc: toml::Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| AssemblyError::Parse(e.to_string()))?;
-    for (path, value) in sets {
-        let v: toml::Value = format!("v = {value}")
-            .parse::<toml::Table>()
-            .ok()
-            .and_then(|mut t| t.remove("v"))
-            .unwrap_or_else(|| toml::Value::String(value.trim().trim_matches('"').to_string()));
-        let segs: Vec<&str> = path.split('.').collect();
-        let mut root = toml::Value::Table(std::mem::take(&mut doc));
-        let mut found = set_path(&mut root, &segs, &v)?;
-        // `[model]` keys with defaults may be absent from the file
-        if !found && segs.len() == 2 && segs[0] == "model" {
-            if let Some(toml::Value::Table(m)) = root.get_mut("model") {
-                if ["elements", "temperature", "gravity"].contains(&segs[1]) {
-                    m.insert(segs[1].to_string(), v.clone());
-                    found = true;
-                }
-            }
+    crate::overrides::apply(text, sets).map_err(|e| {
+        if e.path.is_empty() {
+            AssemblyError::Parse(e.reason)
+        } else {
+            invalid(format!("--set {}", e.path), e.reason)
         }
-        doc = match root {
-            toml::Value::Table(t) => t,
-            _ => unreachable!("the root stays a table"),
-        };
-        if !found {
-            return Err(invalid(
-                format!("--set {path}"),
-                "no such field in the model",
-            ));
-        }
-    }
-    toml::to_string(&doc).map_err(|e| AssemblyError::Parse(e.to_string()))
-}
-
-fn set_path(node: &mut toml::Value, segs: &[&str], v: &toml::Value) -> Result<bool, AssemblyError> {
-    let Some((first, rest)) = segs.split_first() else {
-        *node = v.clone();
-        return Ok(true);
-    };
-    match node {
-        toml::Value::Table(t) => {
-            if t.contains_key(*first) {
-                if rest.is_empty() {
-                    t.insert(first.to_string(), v.clone());
-                    return Ok(true);
-                }
-                return set_path(t.get_mut(*first).expect("present"), rest, v);
-            }
-            // search below for the path, uniquely
-            let mut hits = 0;
-            let keys: Vec<String> = t.keys().cloned().collect();
-            for k in keys {
-                let child = t.get_mut(&k).expect("present");
-                if matches!(child, toml::Value::Table(_) | toml::Value::Array(_)) {
-                    let mut trial = child.clone();
-                    if set_path(&mut trial, segs, v)? {
-                        hits += 1;
-                        *child = trial;
-                    }
-                }
-            }
-            if hits > 1 {
-                return Err(invalid(segs.join("."), "ambiguous: give the full path"));
-            }
-            Ok(hits == 1)
-        }
-        toml::Value::Array(a) => {
-            let idx = a
-                .iter()
-                .position(|e| e.get("name").and_then(|n| n.as_str()) == Some(*first));
-            let idx = idx.or_else(|| {
-                first
-                    .parse::<usize>()
-                    .ok()
-                    .filter(|i| *i >= 1 && *i <= a.len())
-                    .map(|i| i - 1)
-            });
-            match idx {
-                Some(i) => set_path(&mut a[i], rest, v),
-                None => {
-                    // an array with one entry (a single section) is searched through
-                    if a.len() == 1 {
-                        set_path(&mut a[0], segs, v)
-                    } else {
-                        Ok(false)
-                    }
-                }
-            }
-        }
-        _ => Ok(false),
-    }
+    })
 }
 
 /// Load a model from TOML text with the embedded material database.
@@ -831,7 +752,11 @@ mod override_tests {
             (v / v0 - (2.0 * 4.2 / 5.0_f64).sqrt()).abs() < 1e-9,
             "{v} vs {v0}"
         );
-        let e = apply_overrides(AIGO_TOML, &[("body.tm.colour".into(), "1".into())]).unwrap_err();
+        let e = apply_overrides(AIGO_TOML, &[("bodies.tm.mass".into(), "1".into())]).unwrap_err();
         assert!(e.to_string().contains("no such field"), "{e}");
+        // a misspelt key where the table exists is rejected by the schema
+        let t = apply_overrides(AIGO_TOML, &[("body.tm.colour".into(), "1".into())]).unwrap();
+        let e = load_model(&t).unwrap_err().to_string();
+        assert!(e.contains("colour"), "{e}");
     }
 }

@@ -251,7 +251,7 @@ impl Assembly {
     }
 
     /// u_e^H Im(D_e) u_e for part `p` with end stiffness `d` (global axes).
-    fn dissipation(&self, p: usize, d: &M12, u: &[C]) -> f64 {
+    pub(super) fn dissipation(&self, p: usize, d: &M12, u: &[C]) -> f64 {
         let ends = self.part_ends(p);
         let mut ue = [C::new(0.0, 0.0); 12];
         ue[..6].copy_from_slice(&self.end_motion(ends[0], u));

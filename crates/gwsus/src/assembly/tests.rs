@@ -1,6 +1,10 @@
-//! Checks of the assembly against closed forms (tests that can fail).
+//! Checks of the lumped model (massless wires) against closed forms (tests
+//! that can fail). The closed forms are those of massless wires, so every
+//! model here is built with `[model] elements = "massless"` (see
+//! [`load_model`] below); `exact_tests.rs` checks the exact elements against
+//! this model to wire-mass order.
 
-use super::model::{load_model, AIGO_TOML};
+use super::model::AIGO_TOML;
 use super::*;
 use crate::constants::{G_N, K_B};
 use crate::material::MaterialDb;
@@ -32,6 +36,14 @@ body = "tm"
 
 fn load(text: &str) -> Assembly {
     load_model(text).unwrap().assembly
+}
+
+/// `model::load_model` with massless members (unless the text chooses).
+fn load_model(text: &str) -> Result<model::LoadedModel, AssemblyError> {
+    if text.contains("elements =") {
+        return model::load_model(text);
+    }
+    model::load_model(&text.replacen("[model]", "[model]\nelements = \"massless\"", 1))
 }
 
 /// Textbook stability functions (k11, k12, k22) of a tensioned beam, in

@@ -364,6 +364,14 @@ impl EndStiffness for MasslessWire {
         0.0
     }
 
+    fn bulk_loss_angle(&self) -> Option<f64> {
+        let phi = crate::material::loss::bulk_loss(&self.sections.first()?.material);
+        self.sections
+            .iter()
+            .all(|s| crate::material::loss::bulk_loss(&s.material) == phi)
+            .then_some(phi)
+    }
+
     fn end_dynamic_stiffness(
         &self,
         omega: f64,

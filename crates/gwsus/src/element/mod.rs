@@ -803,6 +803,34 @@ impl EndStiffness for Element {
         Ok(out)
     }
 
+    fn bulk_loss_angle(&self) -> Option<f64> {
+        let phi = crate::material::loss::bulk_loss(&self.sections.first()?.material);
+        self.sections
+            .iter()
+            .all(|s| crate::material::loss::bulk_loss(&s.material) == phi)
+            .then_some(phi)
+    }
+
+    fn clamped_mode_loss(&self, omega: f64, tension_n: f64, motion: usize) -> Option<(f64, f64)> {
+        let g = match (motion, self.aligned()) {
+            (0, true) => Group::BendX,
+            (1, true) => Group::BendY,
+            (0 | 1, false) => Group::Coupled,
+            (2, _) => Group::Axial,
+            (3, _) => Group::Torsion,
+            _ => return None,
+        };
+        let p = ElementProblem::new(
+            self.clone(),
+            tension_n,
+            EndCondition::clamped(),
+            EndCondition::clamped(),
+        )
+        .ok()?;
+        let m = p.mode_at_frequency(g, omega).ok()?;
+        Some((m.loss_angle, m.dilution))
+    }
+
     fn clamped_modes_below(&self, omega: f64, tension_n: f64) -> Result<usize, DynamicsError> {
         if !(omega.is_finite() && omega >= 0.0) {
             return Err(self.invalid_dyn(format!("omega = {omega} rad/s must be finite and >= 0")));
