@@ -225,8 +225,12 @@ section = [ { length = "1 m", fibre = { radius = "200 um" } }, { length = "2 m",
 
     #[test]
     fn bad_sets_are_errors_naming_the_path() {
-        let e = apply(TEXT, &[("element.fibre.radius".into(), "1".into())]).unwrap_err();
+        let two = "[plant]\ngain = 1\n[controller]\ngain = 2\n";
+        let e = apply(two, &[("gain".into(), "3".into())]).unwrap_err();
         assert!(e.to_string().contains("ambiguous"), "{e}");
+        assert!(apply(two, &[("controller.gain".into(), "3".into())])
+            .unwrap()
+            .contains("gain = 3"));
         let e = apply(TEXT, &[("nowhere.x".into(), "1".into())]).unwrap_err();
         assert_eq!(e.path, "nowhere.x");
         assert!(parse_set("novalue").is_err());
