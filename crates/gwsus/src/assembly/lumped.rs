@@ -618,6 +618,9 @@ impl Assembly {
             thermoelastic: false,
             ..LossSelect::ALL
         };
+        if self.members.is_empty() {
+            return Ok(None);
+        }
         let parts = self.parts_global(w, bulk)?;
         let mut el = 0.0;
         for (e, m) in self.members.iter().enumerate() {

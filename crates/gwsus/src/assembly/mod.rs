@@ -40,6 +40,7 @@ pub mod linalg;
 pub mod lumped;
 pub mod model;
 pub mod response;
+pub mod spring_loss;
 pub mod wire;
 
 use crate::dynamics::{DynamicsError, EndStiffness, LossSelect};
@@ -153,8 +154,9 @@ pub struct Spring {
     /// Force and moment the spring exerts on the `to` body at zero
     /// deflection (its preload), N and N m; the opposite acts on `from`.
     pub preload: [f64; 6],
-    /// Structural loss angle (frequency independent), counted as bulk loss.
-    pub loss_angle: f64,
+    /// Loss angle as a function of frequency (structural, viscous, Debye
+    /// or a table), counted as bulk loss.
+    pub loss: spring_loss::SpringLoss,
     /// Temperature for thermal noise, K (`None`: the model's).
     pub temperature_k: Option<f64>,
 }
@@ -513,12 +515,9 @@ impl Assembly {
                     }
                 }
             }
-            if !(s.loss_angle.is_finite() && s.loss_angle >= 0.0) {
-                return Err(invalid(
-                    format!("spring.{}.loss", s.name),
-                    "must be zero or positive",
-                ));
-            }
+            s.loss
+                .validate()
+                .map_err(|r| invalid(format!("spring.{}.loss", s.name), r))?;
         }
         if let Some(r) = &readout {
             if r.body >= nb {
@@ -616,10 +615,10 @@ impl Assembly {
         })
     }
 
-    fn spring_global(&self, s: usize, loss: LossSelect) -> M12 {
+    fn spring_global(&self, s: usize, omega: f64, loss: LossSelect) -> M12 {
         let sp = &self.springs[s];
         let phi = if loss.bulk && (loss.bending || loss.stretch || loss.torsion) {
-            sp.loss_angle
+            sp.loss.angle(omega / (2.0 * std::f64::consts::PI))
         } else {
             0.0
         };
@@ -736,7 +735,7 @@ impl Assembly {
             local[e] = Some(d);
         }
         for s in 0..self.springs.len() {
-            v.push(self.spring_global(s, loss));
+            v.push(self.spring_global(s, omega, loss));
         }
         Ok(v)
     }
@@ -880,7 +879,7 @@ impl Assembly {
                 parts.push(self.member_global(e, 0.0, t.max(0.0), LossSelect::NONE)?);
             }
             for s in 0..self.springs.len() {
-                parts.push(self.spring_global(s, LossSelect::NONE));
+                parts.push(self.spring_global(s, 0.0, LossSelect::NONE));
             }
             let d = self.assemble(&parts, 0.0, true);
             let lu = Lu::new(d).map_err(|s| AssemblyError::Unstable {

@@ -38,7 +38,8 @@ use crate::element::{Element, Section};
 use crate::material::loss::LossOptions;
 use crate::material::{Material, MaterialDb, MaterialSpec};
 use crate::units::{
-    Acceleration, Energy, Force, Inertia, Length, Mass, RotationalStiffness, Stiffness, Temperature,
+    Acceleration, Energy, Force, Frequency, Inertia, Length, Mass, RotationalStiffness, Stiffness,
+    Temperature,
 };
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -272,12 +273,79 @@ pub struct SpringSpec {
     /// Preload.
     #[serde(default)]
     pub preload: Option<PreloadSpec>,
-    /// Structural loss angle.
+    /// Loss: a number (structural loss angle) or a law, `{ viscous = {
+    /// angle = 1e-3, at = "1 Hz" } }`, `{ debye = { peak = 1e-3, at =
+    /// "10 Hz" } }`, `{ table = { frequency = ["1 Hz", "10 Hz"], angle =
+    /// [1e-4, 2e-4] } }` (see `assembly::spring_loss`).
     #[serde(default)]
-    pub loss: Option<f64>,
+    pub loss: Option<SpringLossSpec>,
     /// Temperature for noise.
     #[serde(default)]
     pub temperature: Option<Temperature>,
+}
+
+/// A spring's loss in a model file: a number or a law.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(untagged)]
+pub enum SpringLossSpec {
+    /// Structural loss angle.
+    Angle(f64),
+    /// A frequency-dependent law.
+    Law(SpringLossLaw),
+}
+
+/// The laws of [`SpringLossSpec`].
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields, rename_all = "lowercase")]
+pub enum SpringLossLaw {
+    /// `{ structural = 1e-4 }`
+    Structural(f64),
+    /// `{ viscous = { angle = 1e-3, at = "1 Hz" } }`: phi = angle f / at.
+    Viscous {
+        /// loss angle at `at`
+        angle: f64,
+        /// reference frequency
+        at: Frequency,
+    },
+    /// `{ debye = { peak = 1e-3, at = "10 Hz" } }`: a relaxation peak.
+    Debye {
+        /// the peak loss angle
+        peak: f64,
+        /// the peak frequency
+        at: Frequency,
+    },
+    /// `{ table = { frequency = [...], angle = [...] } }`: log-log
+    /// interpolation, constant outside.
+    Table {
+        /// frequencies
+        frequency: Vec<Frequency>,
+        /// loss angles
+        angle: Vec<f64>,
+    },
+}
+
+impl SpringLossSpec {
+    /// The library's loss law.
+    pub fn law(self) -> super::spring_loss::SpringLoss {
+        use super::spring_loss::SpringLoss as L;
+        match self {
+            SpringLossSpec::Angle(a) | SpringLossSpec::Law(SpringLossLaw::Structural(a)) => {
+                L::Structural(a)
+            }
+            SpringLossSpec::Law(SpringLossLaw::Viscous { angle, at }) => L::Viscous {
+                angle,
+                at_hz: at.si,
+            },
+            SpringLossSpec::Law(SpringLossLaw::Debye { peak, at }) => L::Debye {
+                peak_angle: peak,
+                peak_hz: at.si,
+            },
+            SpringLossSpec::Law(SpringLossLaw::Table { frequency, angle }) => L::Table {
+                frequency_hz: frequency.iter().map(|f| f.si).collect(),
+                angle,
+            },
+        }
+    }
 }
 
 /// `[readout]`
@@ -587,7 +655,7 @@ impl ModelFile {
                 to: end(&s.to, format!("{base}.to"))?,
                 stiffness: k,
                 preload,
-                loss_angle: s.loss.unwrap_or(0.0),
+                loss: s.loss.clone().map(SpringLossSpec::law).unwrap_or_default(),
                 temperature_k: s.temperature.map(|t| t.si),
             });
         }

@@ -918,3 +918,62 @@ fn fdt_equals_the_modal_sum_away_from_overlaps() {
         assert!((y / x - 1.0).abs() < tol, "{f} Hz: modal {y} vs FDT {x}");
     }
 }
+
+/// A frequency-dependent spring loss: a viscous law is a dashpot c = K phi_0
+/// / w_0, and the FDT noise is the damped oscillator's 4 k_B T c / ((k - m
+/// w^2)^2 + (c w)^2) (Saulson 1990 eq. 11) to rounding; a Debye law gives
+/// the mode the loss angle of the law at the mode frequency; a bad law is
+/// an error naming the field.
+#[test]
+fn spring_loss_laws_enter_the_noise_and_the_mode_q() {
+    let (m, k, t) = (2.0, 800.0, 290.0);
+    let model = |loss: &str| {
+        format!(
+            r#"
+[model]
+name = "oscillator"
+temperature = "{t} K"
+[[body]]
+name = "b"
+mass = "{m} kg"
+inertia = [0.01, 0.01, 0.01]
+[[spring]]
+name = "s"
+from = {{ body = "ground" }}
+to = {{ body = "b" }}
+stiffness = {{ x = {k}, y = 500, z = 3000, rx = 10, ry = 11, rz = 12 }}
+preload = {{ z = "{w} N" }}
+loss = {loss}
+[readout]
+body = "b"
+"#,
+            w = m * G_N
+        )
+    };
+    let a = load(&model(r#"{ viscous = { angle = 1e-3, at = "1 Hz" } }"#));
+    let c = k * 1e-3 / (2.0 * PI);
+    let freqs = [0.3, 3.0, 3.18, 10.0, 100.0];
+    for (f, asd) in freqs.iter().zip(a.thermal_noise_total(&freqs).unwrap()) {
+        let w = 2.0 * PI * f;
+        let want = 4.0 * K_B * t * c / ((k - m * w * w).powi(2) + (c * w).powi(2));
+        assert!((asd * asd / want - 1.0).abs() < 1e-9, "{f} Hz");
+    }
+    let a = load(&model(r#"{ debye = { peak = 1e-3, at = "10 Hz" } }"#));
+    let x = a.modes(5.0).unwrap();
+    let mode = x.iter().find(|md| md.dof == "L").unwrap();
+    let f0 = mode.frequency_hz;
+    let law = 2e-3 * (f0 / 10.0) / (1.0 + (f0 / 10.0).powi(2));
+    assert!(
+        (mode.loss_angle.unwrap() / law - 1.0).abs() < 1e-6,
+        "{mode:?}"
+    );
+    let e = load_model(&model(
+        r#"{ table = { frequency = ["10 Hz", "1 Hz"], angle = [1e-4, 1e-3] } }"#,
+    ))
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("spring.s.loss") && e.contains("increasing"),
+        "{e}"
+    );
+}
