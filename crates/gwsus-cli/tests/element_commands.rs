@@ -108,3 +108,62 @@ fn violin_noise_and_bad_files() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["modes"].as_array().unwrap().len(), 0);
 }
+
+/// `--set` works on element files and loop files (as on every command that
+/// reads a file), not
+/// only on assembly models: four times the load doubles a string's violin
+/// frequency (the 236 um fibre is string-like to 0.5 % at the fundamental);
+/// a bad path is an error naming it.
+#[test]
+fn set_overrides_on_element_and_loop_files() {
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_gwsus"))
+            .args(args)
+            .output()
+            .unwrap();
+        (
+            out.status.success(),
+            String::from_utf8_lossy(&out.stdout).to_string(),
+            String::from_utf8_lossy(&out.stderr).to_string(),
+        )
+    };
+    let file = example("table-3.2-fused-silica-fibre.toml");
+    let first = |extra: &[&str]| -> f64 {
+        let mut args = vec![
+            "modes", &file, "--fmax", "2 kHz", "--motion", "bending", "--json",
+        ];
+        args.extend_from_slice(extra);
+        let (ok, out, err) = run(&args);
+        assert!(ok, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        v["modes"][0]["frequency_hz"].as_f64().unwrap()
+    };
+    let f1 = first(&[]);
+    let f4 = first(&["--set", "element.load=\"29.6 kg\""]);
+    assert!((f4 / f1 / 2.0 - 1.0).abs() < 5e-3, "{f1} -> {f4}");
+    let (ok, _, err) = run(&[
+        "modes",
+        &file,
+        "--fmax",
+        "1 kHz",
+        "--set",
+        "element.colour=1",
+    ]);
+    assert!(!ok && err.contains("colour"), "{err}");
+    // a loop file: ten times the loop gain moves the crossing up
+    let lp = format!(
+        "{}/../../examples/control/local_horizontal.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let ugf = |extra: &[&str]| -> f64 {
+        let mut args = vec!["loop", &lp, "--json"];
+        args.extend_from_slice(extra);
+        let (ok, out, err) = run(&args);
+        assert!(ok, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+        v["crossings"][0]["ugf_hz"].as_f64().unwrap()
+    };
+    assert!(ugf(&["--set", "plant.dc_gain=10"]) > ugf(&[]));
+    let (ok, _, err) = run(&["loop", &lp, "--set", "nowhere.x=1"]);
+    assert!(!ok && err.contains("nowhere.x"), "{err}");
+}
