@@ -295,3 +295,37 @@ fn mode_dilution_matches_the_ribbon_closed_forms() {
         assert!(r > 0.5 && r < 2.0, "{m:?}: ratio {r}");
     }
 }
+
+/// Round fibres: the x and y violin modes of four identical fibres are one
+/// near-degenerate group of 8, at the clamped fibre's violin frequency
+/// f_1 = (1 / 2L) sqrt(T / rho_l) (1 + 2 lambda / L) to O((lambda/L)^2).
+#[test]
+fn round_fibre_violin_modes_form_one_group_of_eight() {
+    let t = AIGO_TOML.replace(
+        r#"{ length = "300 mm", material = "niobium", ribbon = { thickness = "25 um", width = "3 mm", thin_along = "x" } },"#,
+        r#"{ length = "300 mm", material = "fused-silica", fibre = { radius = "100 um" } },"#,
+    );
+    assert!(t.contains("fused-silica"));
+    let a = load_model(&t).unwrap().assembly;
+    let modes = a.modes(800.0).unwrap();
+    let v: Vec<&Mode> = modes.iter().filter(|m| m.motion == "bending").collect();
+    assert_eq!(v.len(), 8);
+    assert!(v.iter().all(|m| m.group.is_some() && m.group == v[0].group));
+    let fs = crate::material::MaterialDb::embedded()
+        .get("fused-silica")
+        .unwrap()
+        .clone();
+    let (r, l): (f64, f64) = (100e-6, 0.3);
+    let area = std::f64::consts::PI * r * r;
+    let tension = a.tensions()[0];
+    let ei = fs.youngs_modulus_pa * std::f64::consts::PI * r.powi(4) / 4.0;
+    let lam = (ei / tension).sqrt();
+    let f1 = (tension / (fs.density_kg_m3 * area)).sqrt() / (2.0 * l) * (1.0 + 2.0 * lam / l);
+    for m in &v {
+        assert!(
+            (m.frequency_hz / f1 - 1.0).abs() < 1e-4,
+            "{} vs {f1}",
+            m.frequency_hz
+        );
+    }
+}

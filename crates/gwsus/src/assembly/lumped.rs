@@ -64,8 +64,9 @@ pub struct Mode {
     /// Fraction of the kinetic energy in the dominant coordinate.
     pub energy_fraction: f64,
     /// Group number shared by near-degenerate modes (relative spacing
-    /// below 1e-6; for members' own modes of the same motion and direction,
-    /// within 1e-3 of the group's lowest), or `None`.
+    /// below 1e-6; for members' own modes of the same motion, within 1e-3
+    /// of the group's lowest: the x and y violin modes of round fibres are
+    /// one group), or `None`.
     pub group: Option<usize>,
     /// Loss angle of the mode, x^T Im D(w_n) x / (w_n^2 x^T M x): the
     /// energy-weighted sum of every loss in the model at the mode frequency
@@ -270,7 +271,6 @@ fn group(mut modes: Vec<Mode>) -> Vec<Mode> {
                 || (member(&modes[i])
                     && member(&modes[j])
                     && modes[j].motion == modes[i].motion
-                    && modes[j].direction == modes[i].direction
                     && (modes[j].frequency_hz - modes[i].frequency_hz).abs()
                         <= MEMBER_GROUP_TOL * modes[i].frequency_hz.abs()))
         {
