@@ -9,6 +9,10 @@ use proptest::prelude::*;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 
+/// The chapter-2 (`[suspension]`) AIGO model file: `gwsus report` on it gives
+/// the chapter-2 report (without a MODEL, the report is the assembly one).
+const CH2_AIGO: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/aigo.toml");
+
 /// Parse, serialise and parse again: the two typed values must agree, and
 /// the re-serialised JSON must carry every documented field.
 fn round_trip<T: DeserializeOwned + Serialize + PartialEq + std::fmt::Debug>(text: &str) -> T {
@@ -355,7 +359,7 @@ fn cryo_json_thesis_inputs() {
 fn report_default_model_json_and_files() {
     let out = temp_dir("report");
     let o = out.to_str().unwrap();
-    let r: ReportJson = round_trip(&ok(&["report", "--out", o, "--json"]));
+    let r: ReportJson = round_trip(&ok(&["report", CH2_AIGO, "--out", o, "--json"]));
     // AIGO: 10.3 N and 137 MPa per ribbon, safety factor 2.9.
     assert!((r.load.tension_n - 10.30).abs() < 0.01);
     assert!((r.load.safety_factor - 2.913).abs() < 0.001);
@@ -381,7 +385,7 @@ fn report_default_model_json_and_files() {
     }
     let file: ReportJson = round_trip(&std::fs::read_to_string(out.join("report.json")).unwrap());
     assert_eq!(file, r);
-    let table = ok(&["report", "--out", o]);
+    let table = ok(&["report", CH2_AIGO, "--out", o]);
     assert!(table.contains("safety factor") && table.contains("Thermal noise"));
     let _ = std::fs::remove_dir_all(&out);
 }
@@ -427,19 +431,8 @@ fn report_model_file_errors() {
             "case {i} names the file: {e}"
         );
     }
-    // The example file gives the same result as the embedded model.
-    let a: ReportJson = round_trip(&ok(&["report", "--out", dir.to_str().unwrap(), "--json"]));
-    let p = dir.join("aigo.toml");
-    std::fs::write(&p, &example).unwrap();
-    let b: ReportJson = round_trip(&ok(&[
-        "report",
-        p.to_str().unwrap(),
-        "--out",
-        dir.to_str().unwrap(),
-        "--json",
-    ]));
-    assert_eq!(a.load, b.load);
-    assert_eq!(a.noise, b.noise);
+    // (The example file is the chapter-2 embedded model: unit test
+    // `example_file_is_the_embedded_model` in src/model.rs.)
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -447,9 +440,10 @@ fn report_model_file_errors() {
 fn report_set_and_study_json() {
     let dir = temp_dir("set");
     let d = dir.to_str().unwrap();
-    let base: ReportJson = round_trip(&ok(&["report", "--out", d, "--json"]));
+    let base: ReportJson = round_trip(&ok(&["report", CH2_AIGO, "--out", d, "--json"]));
     let thick: ReportJson = round_trip(&ok(&[
         "report",
+        CH2_AIGO,
         "--out",
         d,
         "--json",
@@ -459,7 +453,7 @@ fn report_set_and_study_json() {
     // Twice the thickness: half the stress, dilution up by 2^1.5.
     assert!((thick.load.stress_pa / base.load.stress_pa - 0.5).abs() < 1e-12);
     assert!((thick.dilution.x / base.dilution.x - 2f64.powf(1.5)).abs() < 1e-9);
-    let e = fails(&["report", "--out", d, "--set", "suspension.mass=4 m"]);
+    let e = fails(&["report", CH2_AIGO, "--out", d, "--set", "suspension.mass=4 m"]);
     assert!(
         e.contains("suspension.mass") && e.contains("expected a mass"),
         "{e}"

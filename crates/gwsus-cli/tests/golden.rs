@@ -1,5 +1,5 @@
 //! Golden-trace regression tests, in the spirit of pygwinc's: every CSV that
-//! `gwsus study materials` (and `gwsus report` on the embedded AIGO model)
+//! `gwsus study materials` (and `gwsus report` on the chapter-2 AIGO model file)
 //! writes is compared, cell by cell, with a stored reference at 1e-6
 //! fractional tolerance.
 //!
@@ -15,6 +15,9 @@ mod common;
 use std::path::{Path, PathBuf};
 
 const TOLERANCE: f64 = 1e-6;
+
+/// The chapter-2 (`[suspension]`) AIGO model file.
+const CH2_AIGO: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/aigo.toml");
 
 fn golden_dir(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -173,7 +176,8 @@ fn study_materials_as_printed_matches_golden_traces() {
 #[test]
 fn report_aigo_matches_golden_traces() {
     let out = common::temp_dir("golden-report");
-    common::ok(&["report", "--out", out.to_str().unwrap()]);
+    // the chapter-2 report of the `[suspension]` AIGO file
+    common::ok(&["report", CH2_AIGO, "--out", out.to_str().unwrap()]);
     check_against_golden("report-aigo", &out, &|_| true);
     let _ = std::fs::remove_dir_all(&out);
 }

@@ -14,6 +14,7 @@ pub mod loss;
 pub mod materials;
 pub mod modes;
 pub mod report;
+pub mod report_assembly;
 pub mod study;
 pub mod violin_noise;
 

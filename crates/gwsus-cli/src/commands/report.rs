@@ -1,7 +1,9 @@
 //! `gwsus report [MODEL] [--out DIR] [--json]`: the main job.
 //!
-//! For now the chapter-2 report of a mass on N identical elements (the
-//! embedded AIGO test mass without a MODEL): element stresses and safety
+//! A 6-DOF assembly model (and the embedded AIGO assembly model without
+//! MODEL) gets the assembly report of [`super::report_assembly`]. A model
+//! file in the chapter-2 `[suspension]` format (`examples/aigo.toml`) gets
+//! the chapter-2 report of this module, a mass on N identical elements: element stresses and safety
 //! factors, loss angles by mechanism and direction, pendulum, bounce and
 //! violin frequencies, dilution factors, and thermal-noise estimates with the
 //! coupled y and z noise. Writes to the output folder `loss.csv`,
@@ -497,8 +499,32 @@ pub fn write_files(r: &Report, model: &Model, dir: &Path) -> Result<Vec<PathBuf>
     Ok(files)
 }
 
-/// Run `gwsus report`.
+/// Whether model text is in the chapter-2 `[suspension]` format (else an
+/// assembly model, docs/model.md). Text that is not valid TOML counts as
+/// chapter-2 if it mentions a `[suspension` table, so its parse error comes
+/// from the chapter-2 reader.
+pub fn is_chapter2(text: &str) -> bool {
+    match text.parse::<toml::Table>() {
+        Ok(t) => t.contains_key("suspension"),
+        Err(_) => text.lines().any(|l| l.trim_start().starts_with("[suspension")),
+    }
+}
+
+/// Run `gwsus report`: the assembly report (the embedded AIGO assembly
+/// model without MODEL), or the chapter-2 report for a `[suspension]` file.
 pub fn run(args: Args) -> Result<()> {
+    let text = match &args.model {
+        Some(p) => std::fs::read_to_string(p)
+            .with_context(|| format!("cannot read model file {}", p.display()))?,
+        None => super::report_assembly::embedded().to_string(),
+    };
+    if !is_chapter2(&text) {
+        let source = match &args.model {
+            Some(p) => p.display().to_string(),
+            None => "embedded AIGO model".to_string(),
+        };
+        return super::report_assembly::run(&text, &source, &args.sets, &args.out, args.json);
+    }
     let model = match &args.model {
         Some(p) => Model::from_path(p, &args.sets)?,
         None => Model::embedded(&args.sets)?,
