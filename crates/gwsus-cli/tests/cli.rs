@@ -453,7 +453,14 @@ fn report_set_and_study_json() {
     // Twice the thickness: half the stress, dilution up by 2^1.5.
     assert!((thick.load.stress_pa / base.load.stress_pa - 0.5).abs() < 1e-12);
     assert!((thick.dilution.x / base.dilution.x - 2f64.powf(1.5)).abs() < 1e-9);
-    let e = fails(&["report", CH2_AIGO, "--out", d, "--set", "suspension.mass=4 m"]);
+    let e = fails(&[
+        "report",
+        CH2_AIGO,
+        "--out",
+        d,
+        "--set",
+        "suspension.mass=4 m",
+    ]);
     assert!(
         e.contains("suspension.mass") && e.contains("expected a mass"),
         "{e}"

@@ -9,7 +9,10 @@ use serde_json::Value;
 use std::f64::consts::PI;
 
 const CH2_AIGO: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/aigo.toml");
-const AIGO: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/assembly/aigo.toml");
+const AIGO: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../examples/assembly/aigo.toml"
+);
 
 // The AIGO model (examples/assembly/aigo.toml, thesis sec. 6.2) and standard
 // constants, restated independently of the code.
@@ -95,7 +98,14 @@ fn default_report_writes_every_file_and_the_schema() {
     assert_eq!(file, v, "report.json is what --json prints");
     // schema (docs/report.md)
     assert_eq!(v["kind"], "assembly");
-    for k in ["name", "source", "elements", "temperature_k", "bodies", "readout"] {
+    for k in [
+        "name",
+        "source",
+        "elements",
+        "temperature_k",
+        "bodies",
+        "readout",
+    ] {
         assert!(!v["model"][k].is_null(), "model.{k}");
     }
     assert_eq!(v["model"]["elements"], "exact");
@@ -173,7 +183,13 @@ fn default_report_writes_every_file_and_the_schema() {
     assert_eq!(csv.lines().count(), 2001);
     // the terminal table
     let table = ok(&["report", "--out", out.to_str().unwrap()]);
-    for s in ["Equilibrium", "Modes", "Thermal noise", "Spot offset", "first violin"] {
+    for s in [
+        "Equilibrium",
+        "Modes",
+        "Thermal noise",
+        "Spot offset",
+        "first violin",
+    ] {
         assert!(table.contains(s), "{s} in the table:\n{table}");
     }
     let md = std::fs::read_to_string(out.join("summary.md")).unwrap();
@@ -314,7 +330,11 @@ fn default_report_physics_against_closed_forms() {
     for (a, b) in vert.iter().zip(&hor) {
         if a.0.abs() > 1e-4 {
             let (ev, eh) = (a.1 * a.1 - centred * centred, b.1 * b.1 - centred * centred);
-            assert!(ev > 100.0 * eh, "vertical dominates at {} m: {ev:e} {eh:e}", a.0);
+            assert!(
+                ev > 100.0 * eh,
+                "vertical dominates at {} m: {ev:e} {eh:e}",
+                a.0
+            );
         }
     }
     // "larger by about an order of magnitude if misaligned vertically by
@@ -349,7 +369,10 @@ fn default_report_physics_against_closed_forms() {
     let tf = v["transfer"].as_array().unwrap();
     let h10 = tf[0]["force_x_m_per_n"].as_f64().unwrap();
     let w10 = 2.0 * PI * tf[0]["frequency_hz"].as_f64().unwrap();
-    assert!((h10 * M * w10 * w10 - 1.0).abs() < 0.02, "free mass at 10 Hz");
+    assert!(
+        (h10 * M * w10 * w10 - 1.0).abs() < 0.02,
+        "free mass at 10 Hz"
+    );
     let _ = std::fs::remove_dir_all(&out);
 }
 
@@ -412,14 +435,23 @@ fn bad_input_is_a_clear_error() {
     let missing = dir.join("missing.toml");
     let e = no_panic(&["report", missing.to_str().unwrap(), "--out", d]);
     assert!(e.contains("missing.toml"), "{e}");
-    let e = no_panic(&["report", "--out", d, "--set", "element.ribbon.thicknes=50 um"]);
-    assert!(
-        e.contains("thicknes") && e.contains("no such field"),
-        "{e}"
-    );
+    let e = no_panic(&[
+        "report",
+        "--out",
+        d,
+        "--set",
+        "element.ribbon.thicknes=50 um",
+    ]);
+    assert!(e.contains("thicknes") && e.contains("no such field"), "{e}");
     let e = no_panic(&["report", "--out", d, "--set", "element.ribbon.thickness"]);
     assert!(e.contains("PATH=VALUE"), "{e}");
-    let e = no_panic(&["report", "--out", d, "--set", "element.ribbon.thickness=50 m/s"]);
+    let e = no_panic(&[
+        "report",
+        "--out",
+        d,
+        "--set",
+        "element.ribbon.thickness=50 m/s",
+    ]);
     assert!(e.contains("thickness"), "{e}");
     // an element hung from an unknown body
     let text = std::fs::read_to_string(AIGO).unwrap();

@@ -506,7 +506,9 @@ pub fn write_files(r: &Report, model: &Model, dir: &Path) -> Result<Vec<PathBuf>
 pub fn is_chapter2(text: &str) -> bool {
     match text.parse::<toml::Table>() {
         Ok(t) => t.contains_key("suspension"),
-        Err(_) => text.lines().any(|l| l.trim_start().starts_with("[suspension")),
+        Err(_) => text
+            .lines()
+            .any(|l| l.trim_start().starts_with("[suspension")),
     }
 }
 

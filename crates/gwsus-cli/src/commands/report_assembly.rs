@@ -315,11 +315,7 @@ pub struct AssemblyReport {
 fn chooses_elements(text: &str) -> bool {
     text.parse::<toml::Table>()
         .ok()
-        .and_then(|t| {
-            t.get("model")
-                .and_then(|m| m.get("elements"))
-                .map(|_| true)
-        })
+        .and_then(|t| t.get("model").and_then(|m| m.get("elements")).map(|_| true))
         .unwrap_or(false)
 }
 
@@ -340,7 +336,7 @@ pub fn load(text: &str, source: &str, sets: &[String]) -> Result<(Assembly, Stri
     }
     let text = apply_overrides(text, &pairs).with_context(|| source.to_string())?;
     let asm = load_model(&text)
-        .with_context(|| format!("model {source}"))?
+        .with_context(|| source.to_string())?
         .assembly;
     let source = if sets.is_empty() {
         source.to_string()
@@ -734,8 +730,7 @@ pub fn compute(
         });
     } else {
         warnings.push(
-            "the model has no [readout]: no thermal noise, transfer functions or spot study"
-                .into(),
+            "the model has no [readout]: no thermal noise, transfer functions or spot study".into(),
         );
     }
     for s in &equilibrium {
@@ -776,8 +771,7 @@ fn opt(v: Option<f64>) -> String {
 }
 
 fn opt_e(v: Option<f64>) -> String {
-    v.map(|x| format!("{x:.3e}"))
-        .unwrap_or_else(|| "-".into())
+    v.map(|x| format!("{x:.3e}")).unwrap_or_else(|| "-".into())
 }
 
 /// Rows of the named-mode table: (name, exact, closed form).
@@ -816,10 +810,7 @@ pub fn print_table(r: &AssemblyReport) {
     println!(
         "  {}; {} elements ({}), {} K",
         bodies.join(", "),
-        r.equilibrium
-            .iter()
-            .filter(|s| s.section == 1)
-            .count(),
+        r.equilibrium.iter().filter(|s| s.section == 1).count(),
         r.model.elements,
         r.model.temperature_k
     );
@@ -873,6 +864,9 @@ pub fn print_table(r: &AssemblyReport) {
                 opt_e(n.eq_2_18_with_wire_mass)
             );
         }
+        if r.closed_form.is_some() {
+            println!("  eq. 2.18 with both ends of each element bending; +wire mass: times the string factor (docs/report.md)");
+        }
     }
     if let Some(s) = &r.spot_study {
         println!(
@@ -885,7 +879,7 @@ pub fn print_table(r: &AssemblyReport) {
         );
         for (v, h) in s.vertical.iter().zip(&s.horizontal) {
             let mm = v.offset_m * 1e3;
-            if (mm.round() as i64) % 5 == 0 {
+            if ((mm / 5.0) - (mm / 5.0).round()).abs() < 1e-6 {
                 println!("  {:>12} {:>14.3e} {:>14.3e}", num(mm), v.asd, h.asd);
             }
         }
@@ -989,15 +983,15 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
             for t in &terms {
                 write!(csv, ",{:.9e}", t.asd[i])?;
             }
-            writeln!(
-                csv,
-                ",{}",
-                csv_opt(c.closed_form.as_ref().map(|v| v[i]))
-            )?;
+            writeln!(csv, ",{}", csv_opt(c.closed_form.as_ref().map(|v| v[i])))?;
         }
         write("noise.csv", &csv, &mut files)?;
         let pts = |v: &[f64]| -> Vec<(f64, f64)> {
-            s.frequency_hz.iter().copied().zip(v.iter().copied()).collect()
+            s.frequency_hz
+                .iter()
+                .copied()
+                .zip(v.iter().copied())
+                .collect()
         };
         let mut plot = LogLogPlot::new(
             format!("Suspension thermal noise at the readout: {}", r.model.name),
@@ -1107,7 +1101,7 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
             )
             .write_all(dir, "spot_offset")?,
         );
-        let mm = num(SPOT_SPECTRA_OFFSET_M * 1e3);
+        let mm = format!("{}", SPOT_SPECTRA_OFFSET_M * 1e3);
         let mut csv = format!(
             "frequency_hz,centred_m_per_rthz,vertical_{mm}mm_m_per_rthz,horizontal_{mm}mm_m_per_rthz\n"
         );
@@ -1120,7 +1114,11 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
         }
         write("spot_spectra.csv", &csv, &mut files)?;
         let pts = |v: &[f64]| -> Vec<(f64, f64)> {
-            c.spot_freqs.iter().copied().zip(v.iter().copied()).collect()
+            c.spot_freqs
+                .iter()
+                .copied()
+                .zip(v.iter().copied())
+                .collect()
         };
         files.extend(
             LogLogPlot::new(
@@ -1279,7 +1277,10 @@ fn summary(r: &AssemblyReport) -> Result<String> {
         }
     }
     if let Some(t) = &r.transfer {
-        writeln!(md, "\n## Transfer functions (`transfer.csv`, `transfer.svg`)\n")?;
+        writeln!(
+            md,
+            "\n## Transfer functions (`transfer.csv`, `transfer.svg`)\n"
+        )?;
         writeln!(
             md,
             "| f (Hz) | force x -> readout (m/N) | ground x -> readout (m/m) |\n| --- | --- | --- |"
@@ -1326,13 +1327,7 @@ fn summary(r: &AssemblyReport) -> Result<String> {
 }
 
 /// Run the assembly report on model text.
-pub fn run(
-    text: &str,
-    source: &str,
-    sets: &[String],
-    out: &Path,
-    json: bool,
-) -> Result<()> {
+pub fn run(text: &str, source: &str, sets: &[String], out: &Path, json: bool) -> Result<()> {
     let (mut asm, final_text, source) = load(text, source, sets)?;
     let elements = if asm.members.iter().any(|m| m.element.mass() > 0.0) {
         "exact"
