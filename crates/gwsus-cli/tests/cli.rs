@@ -356,7 +356,7 @@ fn cryo_json_thesis_inputs() {
 }
 
 #[test]
-fn report_default_model_json_and_files() {
+fn report_chapter2_file_json_and_files() {
     let out = temp_dir("report");
     let o = out.to_str().unwrap();
     let r: ReportJson = round_trip(&ok(&["report", CH2_AIGO, "--out", o, "--json"]));

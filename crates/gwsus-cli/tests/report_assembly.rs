@@ -422,6 +422,37 @@ fn a_model_file_and_set_overrides() {
 }
 
 #[test]
+fn stress_above_working_stress_is_flagged() {
+    // 15 um ribbons: T / A = 10.3 N / (3 mm x 15 um) = 229 MPa, above
+    // niobium's working stress (half of 400 MPa) but below breaking.
+    let (v, out) = report(
+        &["--set", "element.ribbon.thickness=15 um"],
+        "asm-report-stress",
+    );
+    let t = M * G / N;
+    for row in v["equilibrium"].as_array().unwrap() {
+        let s = row["stress_pa"].as_f64().unwrap();
+        assert!((s / (t / (WIDTH * 15e-6)) - 1.0).abs() < 2e-3, "{s}");
+        assert_eq!(row["above_working_stress"], true);
+        assert!(row["safety_factor"].as_f64().unwrap() > 1.0);
+    }
+    assert!(!v["warnings"].as_array().unwrap().is_empty());
+    let md = std::fs::read_to_string(out.join("summary.md")).unwrap();
+    assert!(md.contains("above working stress"));
+    let o = gwsus(&[
+        "report",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "element.ribbon.thickness=15 um",
+    ]);
+    assert!(o.status.success());
+    let e = String::from_utf8(o.stderr).unwrap();
+    assert!(e.contains("working stress"), "{e}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
 fn bad_input_is_a_clear_error() {
     let dir = temp_dir("asm-report-bad");
     let d = dir.to_str().unwrap();

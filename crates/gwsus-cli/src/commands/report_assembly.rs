@@ -734,7 +734,16 @@ pub fn compute(
         );
     }
     for s in &equilibrium {
-        if s.above_working_stress
+        if s.safety_factor < 1.0 {
+            warnings.push(format!(
+                "{} section {}: stress {} MPa is above the breaking strength {} MPa of {}: the element would break",
+                s.element,
+                s.section,
+                num(s.stress_pa / 1e6),
+                num(s.breaking_strength_pa / 1e6),
+                s.material
+            ));
+        } else if s.above_working_stress
             && !warnings
                 .iter()
                 .any(|w| w.contains(&s.element) && w.contains("working"))
@@ -828,7 +837,9 @@ pub fn print_table(r: &AssemblyReport) {
             num(s.stress_pa / 1e6),
             num(s.working_stress_pa / 1e6),
             num(s.safety_factor),
-            if s.above_working_stress {
+            if s.safety_factor < 1.0 {
+                "  ABOVE BREAKING STRENGTH"
+            } else if s.above_working_stress {
                 "  ABOVE WORKING STRESS"
             } else {
                 ""
@@ -889,8 +900,11 @@ pub fn print_table(r: &AssemblyReport) {
             num(s.ratio_horizontal_5mm)
         );
     }
-    for w in &r.warnings {
-        println!("\nwarning: {w}");
+    if !r.warnings.is_empty() {
+        println!(
+            "\n{} warnings (on stderr and in summary.md)",
+            r.warnings.len()
+        );
     }
     if !r.files.is_empty() {
         println!("\nwrote {} files to {}", r.files.len(), {
@@ -1173,7 +1187,9 @@ fn summary(r: &AssemblyReport) -> Result<String> {
             num(s.stress_pa / 1e6),
             num(s.working_stress_pa / 1e6),
             num(s.safety_factor),
-            if s.above_working_stress {
+            if s.safety_factor < 1.0 {
+                " (above breaking strength)"
+            } else if s.above_working_stress {
                 " (above working stress)"
             } else {
                 ""
