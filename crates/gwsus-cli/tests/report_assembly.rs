@@ -155,6 +155,31 @@ fn default_report_writes_every_file_and_the_schema() {
     ] {
         assert!(v["noise"][0].get(k).is_some(), "noise[].{k}");
     }
+    // breakdown terms are {name, asd}: four ribbons, bulk/surface/thermoelastic,
+    // bending/stretch/torsion; the parts of each add up to the total in power
+    // (to first order in the loss angles)
+    let row = &v["noise"][1];
+    let total = row["total"].as_f64().unwrap();
+    for (k, names) in [
+        (
+            "by_element",
+            vec!["ribbon-1", "ribbon-2", "ribbon-3", "ribbon-4"],
+        ),
+        ("by_mechanism", vec!["bulk", "surface", "thermoelastic"]),
+        ("by_motion", vec!["bending", "stretch", "torsion"]),
+    ] {
+        let terms = row[k].as_array().unwrap();
+        let got: Vec<&str> = terms.iter().map(|t| t["name"].as_str().unwrap()).collect();
+        assert_eq!(got, names, "{k}");
+        let power: f64 = terms
+            .iter()
+            .map(|t| t["asd"].as_f64().unwrap().powi(2))
+            .sum();
+        assert!(
+            (power / (total * total) - 1.0).abs() < 1e-3,
+            "{k} sums to the total"
+        );
+    }
     for k in ["frequency_hz", "force_x_m_per_n", "ground_x"] {
         assert!(!v["transfer"][0][k].is_null(), "transfer[].{k}");
     }
@@ -373,6 +398,14 @@ fn default_report_physics_against_closed_forms() {
         (h10 * M * w10 * w10 - 1.0).abs() < 0.02,
         "free mass at 10 Hz"
     );
+    // ground along x: the pendulum's w0^2 / (w^2 - w0^2), w0 = sqrt(g / L)
+    let g10 = tf[0]["ground_x"].as_f64().unwrap();
+    let w0 = (G / L).sqrt();
+    let pend = w0 * w0 / (w10 * w10 - w0 * w0);
+    assert!(
+        (g10 / pend - 1.0).abs() < 0.02,
+        "ground at 10 Hz: {g10} vs {pend}"
+    );
     let _ = std::fs::remove_dir_all(&out);
 }
 
@@ -419,6 +452,29 @@ fn a_model_file_and_set_overrides() {
     for o in [out, out2, out3, out4] {
         let _ = std::fs::remove_dir_all(&o);
     }
+}
+
+#[test]
+fn a_model_without_readout_still_reports_equilibrium_and_modes() {
+    let dir = temp_dir("asm-report-noreadout");
+    let text = std::fs::read_to_string(AIGO).unwrap();
+    let cut = text.find("[readout]").unwrap();
+    let p = dir.join("no-readout.toml");
+    std::fs::write(&p, &text[..cut]).unwrap();
+    let o = gwsus(&[
+        "report",
+        p.to_str().unwrap(),
+        "--out",
+        dir.join("out").to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(v["noise"].is_null() && v["spot_study"].is_null() && v["transfer"].is_null());
+    assert!(f(&v, "modes.count") > 200.0);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("readout"));
+    assert!(dir.join("out/modes.csv").exists() && dir.join("out/summary.md").exists());
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

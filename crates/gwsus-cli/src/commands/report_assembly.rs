@@ -222,6 +222,15 @@ pub struct ClosedForms {
     pub bending_length_over_l: f64,
 }
 
+/// One term of a noise breakdown at one frequency.
+#[derive(Serialize, Debug, Clone)]
+pub struct Term {
+    /// Element, mechanism or motion.
+    pub name: String,
+    /// ASD, m/sqrt(Hz).
+    pub asd: f64,
+}
+
 /// Thermal noise at the readout at one frequency, ASD in m/sqrt(Hz).
 #[derive(Serialize, Debug, Clone)]
 pub struct NoiseRow {
@@ -230,11 +239,11 @@ pub struct NoiseRow {
     /// Total (FDT on D(w)).
     pub total: f64,
     /// By element and spring: (name, ASD).
-    pub by_element: Vec<(String, f64)>,
+    pub by_element: Vec<Term>,
     /// By mechanism: bulk, surface, thermoelastic.
-    pub by_mechanism: Vec<(String, f64)>,
+    pub by_mechanism: Vec<Term>,
     /// By motion: bending, stretch, torsion (and spring).
-    pub by_motion: Vec<(String, f64)>,
+    pub by_motion: Vec<Term>,
     /// Chapter-2 eq. 2.18 as in the simple report (eq. 2.13 dilution).
     pub eq_2_18: Option<f64>,
     /// Eq. 2.18 with both ends of each element bending: the elements are
@@ -520,8 +529,13 @@ fn noise_at(
     violin_hz: Option<f64>,
 ) -> NoiseRow {
     let f = spec.frequency_hz[i];
-    let pick = |v: &[gwsus::assembly::NoiseTerm]| -> Vec<(String, f64)> {
-        v.iter().map(|t| (t.name.clone(), t.asd[i])).collect()
+    let pick = |v: &[gwsus::assembly::NoiseTerm]| -> Vec<Term> {
+        v.iter()
+            .map(|t| Term {
+                name: t.name.clone(),
+                asd: t.asd[i],
+            })
+            .collect()
     };
     // the pendulum regime: below the first violin mode
     let pendulum_regime = violin_hz.is_some_and(|fv| f < 0.9 * fv);
@@ -548,11 +562,16 @@ fn noise_at(
 
 /// Noise at one frequency with the readout spot moved by `delta` (m).
 fn noise_with_spot(asm: &mut Assembly, delta: [f64; 3], freqs: &[f64]) -> Result<Vec<f64>> {
-    let r = asm.readout.as_mut().expect("checked by the caller");
+    let r = asm
+        .readout
+        .as_mut()
+        .context("the spot study needs a [readout]")?;
     let base = r.spot_m;
     r.spot_m = [base[0] + delta[0], base[1] + delta[1], base[2] + delta[2]];
     let out = asm.thermal_noise_total(freqs);
-    asm.readout.as_mut().expect("still there").spot_m = base;
+    if let Some(r) = asm.readout.as_mut() {
+        r.spot_m = base;
+    }
     Ok(out?)
 }
 
@@ -863,7 +882,7 @@ pub fn print_table(r: &AssemblyReport) {
             "f (Hz)", "total", "bulk", "surface", "thermoel.", "eq. 2.18", "+wire mass"
         );
         for n in noise {
-            let m = |k: usize| n.by_mechanism.get(k).map(|x| x.1);
+            let m = |k: usize| n.by_mechanism.get(k).map(|x| x.asd);
             println!(
                 "  {:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>12}",
                 num(n.frequency_hz),
@@ -1265,7 +1284,7 @@ fn summary(r: &AssemblyReport) -> Result<String> {
             .by_mechanism
             .iter()
             .chain(&noise[0].by_motion)
-            .map(|t| t.0.clone())
+            .map(|t| t.name.clone())
             .collect();
         writeln!(
             md,
@@ -1278,7 +1297,7 @@ fn summary(r: &AssemblyReport) -> Result<String> {
                 .by_mechanism
                 .iter()
                 .chain(&n.by_motion)
-                .map(|t| format!("{:.3e}", t.1))
+                .map(|t| format!("{:.3e}", t.asd))
                 .collect();
             writeln!(
                 md,
