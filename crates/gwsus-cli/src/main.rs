@@ -25,7 +25,8 @@ struct Cli {
 #[derive(Subcommand, Debug)]
 enum Command {
     /// The main job: a full report on a suspension model (the embedded AIGO
-    /// test mass when no model is given).
+    /// test mass, as a 6-DOF assembly with exact ribbons, when no model is
+    /// given).
     Report(commands::report::Args),
     /// The material database (thesis Tables 2.1-2.3 plus standard values).
     Materials(commands::materials::Args),

@@ -3,16 +3,15 @@
 //! A 6-DOF assembly model (and the embedded AIGO assembly model without
 //! MODEL) gets the assembly report of [`super::report_assembly`]. A model
 //! file in the chapter-2 `[suspension]` format (`examples/aigo.toml`) gets
-//! the chapter-2 report of this module, a mass on N identical elements: element stresses and safety
-//! factors, loss angles by mechanism and direction, pendulum, bounce and
+//! the chapter-2 report of this module, a mass on N identical elements:
+//! element stresses and safety factors, loss angles by mechanism and direction, pendulum, bounce and
 //! violin frequencies, dilution factors, and thermal-noise estimates with the
 //! coupled y and z noise. Writes to the output folder `loss.csv`,
 //! `noise.csv`, `loss.svg/png`, `noise.svg/png`, `summary.md` and
 //! `report.json`.
 //!
-//! The work is split in three steps so the assembly report of later issues
-//! can replace the physics without touching the output: [`compute`] builds a
-//! [`Report`], [`print_table`] and [`write_files`] present it.
+//! The work is split in three steps: [`compute`] builds a [`Report`],
+//! [`print_table`] and [`write_files`] present it.
 //!
 //! JSON schema (`--json`, and `report.json`): the [`Report`] struct, i.e.
 //! `{model: {name, description, source}, suspension: {material, n_elements,
@@ -40,7 +39,8 @@ use std::path::{Path, PathBuf};
 /// Arguments of `gwsus report`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Model file (TOML). Without it, the embedded AIGO test-mass model.
+    /// Model file (TOML): an assembly model (docs/model.md), or a chapter-2
+    /// `[suspension]` file. Without it, the embedded AIGO assembly model.
     pub model: Option<PathBuf>,
     /// Output folder for tables and plots.
     #[arg(long, default_value = "gwsus-report")]
@@ -49,7 +49,10 @@ pub struct Args {
     #[arg(long)]
     pub json: bool,
     /// Override a model value without editing the file, e.g.
-    /// `--set suspension.profile.ribbon.thickness="50 um"` (repeatable).
+    /// `--set element.ribbon.thickness="50 um"` (assembly models; the report
+    /// uses exact elements unless `model.elements` is set) or
+    /// `--set suspension.profile.ribbon.thickness="50 um"` (chapter-2 files)
+    /// (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
 }
