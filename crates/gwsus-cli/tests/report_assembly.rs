@@ -149,6 +149,7 @@ fn default_report_writes_every_file_and_the_schema() {
         "by_element",
         "by_mechanism",
         "by_motion",
+        "total_beam_tilt_1mrad",
         "eq_2_18",
         "eq_2_18_both_ends",
         "eq_2_18_with_wire_mass",
@@ -325,6 +326,27 @@ fn default_report_physics_against_closed_forms() {
         .as_f64()
         .unwrap();
     assert!((total / col - 1.0).abs() < 0.01);
+
+    // Fig. 6.3's 0.1 % vertical coupling: the beam tilted by 1 mrad adds
+    // 1e-6 of the bounce oscillator's noise power (eq. 2.1 with the bounce
+    // mode's frequency and loss angle from the mode table).
+    let bounce_mode = list
+        .iter()
+        .find(|m| m["motion"] == "body" && m["direction"] == "z")
+        .unwrap();
+    let w0 = 2.0 * PI * bounce_mode["frequency_hz"].as_f64().unwrap();
+    let phiz = bounce_mode["loss_angle"].as_f64().unwrap();
+    let w = 2.0 * PI * 100.0;
+    let s_z = 4.0 * KB * TEMP * w0 * w0 * phiz
+        / (M * w * ((w0 * w0 - w * w).powi(2) + w0.powi(4) * phiz * phiz));
+    let tilted = noise_at(&v, 100.0)["total_beam_tilt_1mrad"]
+        .as_f64()
+        .unwrap();
+    let expect = (total * total + 1e-6 * s_z).sqrt();
+    assert!(
+        (tilted / expect - 1.0).abs() < 0.01,
+        "tilted beam {tilted} vs {expect}"
+    );
 
     // Spot offset (thesis figs. 6.4-6.5): the noise rises with |offset| both
     // ways; a vertical offset couples the pitch mode and dominates.

@@ -49,6 +49,11 @@ pub const SPOT_FREQUENCY_HZ: f64 = 100.0;
 pub const SPOT_RANGE_M: f64 = 0.010;
 /// Offset of the fig. 6.5 spectra, m.
 pub const SPOT_SPECTRA_OFFSET_M: f64 = 0.005;
+/// Tilt of the beam towards +z for the vertical-coupling trace, rad: a
+/// 0.1 % coupling of vertical motion into the readout, as in thesis
+/// fig. 6.3 ("0.1% coupling from suspension thermal noise in the vertical
+/// direction"; sec. 2.5).
+pub const BEAM_TILT_RAD: f64 = 1e-3;
 /// Frequencies of the noise table, Hz.
 pub const NOISE_TABLE_HZ: [f64; 3] = [10.0, 100.0, 1000.0];
 
@@ -244,6 +249,9 @@ pub struct NoiseRow {
     pub by_mechanism: Vec<Term>,
     /// By motion: bending, stretch, torsion (and spring).
     pub by_motion: Vec<Term>,
+    /// Total with the beam tilted by [`BEAM_TILT_RAD`] towards +z (0.1 %
+    /// vertical coupling, thesis fig. 6.3).
+    pub total_beam_tilt_1mrad: Option<f64>,
     /// Chapter-2 eq. 2.18 as in the simple report (eq. 2.13 dilution).
     pub eq_2_18: Option<f64>,
     /// Eq. 2.18 with both ends of each element bending: the elements are
@@ -554,6 +562,7 @@ fn noise_at(
         by_element: pick(&spec.by_element),
         by_mechanism: pick(&spec.by_mechanism),
         by_motion: pick(&spec.by_motion),
+        total_beam_tilt_1mrad: None,
         eq_2_18: eq,
         eq_2_18_both_ends: both,
         eq_2_18_with_wire_mass: with_mass,
@@ -575,6 +584,23 @@ fn noise_with_spot(asm: &mut Assembly, delta: [f64; 3], freqs: &[f64]) -> Result
     Ok(out?)
 }
 
+/// Noise with the readout beam tilted by `tilt` rad towards +z.
+fn noise_with_tilt(asm: &mut Assembly, tilt: f64, freqs: &[f64]) -> Result<Vec<f64>> {
+    let r = asm
+        .readout
+        .as_mut()
+        .context("the beam tilt needs a [readout]")?;
+    let base = r.beam;
+    let b = [base[0], base[1], base[2] + tilt * base[0].hypot(base[1])];
+    let norm = (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]).sqrt();
+    r.beam = [b[0] / norm, b[1] / norm, b[2] / norm];
+    let out = asm.thermal_noise_total(freqs);
+    if let Some(r) = asm.readout.as_mut() {
+        r.beam = base;
+    }
+    Ok(out?)
+}
+
 /// Spectra and tables that go to files but not into report.json.
 pub struct Curves {
     /// Noise spectrum on the plot grid.
@@ -585,6 +611,8 @@ pub struct Curves {
     pub tf_force: Vec<num_complex::Complex64>,
     /// Ground along x -> readout.
     pub tf_ground: Option<Vec<num_complex::Complex64>>,
+    /// Total with the beam tilted by [`BEAM_TILT_RAD`], on the noise grid.
+    pub tilted: Option<Vec<f64>>,
     /// Closed-form eq. 2.18 (both ends) on the noise grid.
     pub closed_form: Option<Vec<f64>>,
     /// Frequencies of the fig. 6.5 spectra.
@@ -653,6 +681,7 @@ pub fn compute(
         tf_freqs: Vec::new(),
         tf_force: Vec::new(),
         tf_ground: None,
+        tilted: None,
         closed_form: None,
         spot_freqs: Vec::new(),
         spot_spectra: None,
@@ -663,9 +692,13 @@ pub fn compute(
         let table = asm
             .thermal_noise(&NOISE_TABLE_HZ)
             .with_context(|| ctx("thermal noise"))?;
+        let tilted = noise_with_tilt(asm, BEAM_TILT_RAD, &NOISE_TABLE_HZ)?;
         noise = Some(
             (0..NOISE_TABLE_HZ.len())
-                .map(|i| noise_at(&table, i, simple.as_ref(), violin))
+                .map(|i| NoiseRow {
+                    total_beam_tilt_1mrad: Some(tilted[i]),
+                    ..noise_at(&table, i, simple.as_ref(), violin)
+                })
                 .collect(),
         );
         let grid = log_space(1.0, FMAX_HZ, 2000);
@@ -677,6 +710,7 @@ pub fn compute(
                 .map(|&f| (2.0 * s.x_psd_high_frequency(f)).sqrt())
                 .collect()
         });
+        curves.tilted = Some(noise_with_tilt(asm, BEAM_TILT_RAD, &grid)?);
         curves.noise = Some(spec);
         // transfer functions
         let body = asm.bodies[r.body].name.clone();
@@ -1010,13 +1044,18 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
             };
             write!(csv, ",{kind}_{}", t.name)?;
         }
-        csv.push_str(",eq_2_18_both_ends\n");
+        csv.push_str(",total_beam_tilt_1mrad,eq_2_18_both_ends\n");
         for i in 0..s.frequency_hz.len() {
             write!(csv, "{:.9e},{:.9e}", s.frequency_hz[i], s.total[i])?;
             for t in &terms {
                 write!(csv, ",{:.9e}", t.asd[i])?;
             }
-            writeln!(csv, ",{}", csv_opt(c.closed_form.as_ref().map(|v| v[i])))?;
+            writeln!(
+                csv,
+                ",{},{}",
+                csv_opt(c.tilted.as_ref().map(|v| v[i])),
+                csv_opt(c.closed_form.as_ref().map(|v| v[i]))
+            )?;
         }
         write("noise.csv", &csv, &mut files)?;
         let pts = |v: &[f64]| -> Vec<(f64, f64)> {
@@ -1039,6 +1078,12 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
         }
         if let Some(cf) = &c.closed_form {
             plot = plot.series("eq. 2.18, both ends bending (ch. 2)", pts(cf));
+        }
+        if let Some(t) = &c.tilted {
+            plot = plot.series(
+                "total, beam tilted 1 mrad (0.1 % vertical, fig. 6.3)",
+                pts(t),
+            );
         }
         files.extend(plot.write_all(dir, "noise")?);
         let mut plot = LogLogPlot::new(
@@ -1288,10 +1333,10 @@ fn summary(r: &AssemblyReport) -> Result<String> {
             .collect();
         writeln!(
             md,
-            "| f (Hz) | total | {} | eq. 2.18 (ch. 2 report) | eq. 2.18 both ends | + wire mass |",
+            "| f (Hz) | total | {} | beam tilted 1 mrad | eq. 2.18 (ch. 2 report) | eq. 2.18 both ends | + wire mass |",
             head.join(" | ")
         )?;
-        writeln!(md, "|{}", " --- |".repeat(head.len() + 5))?;
+        writeln!(md, "|{}", " --- |".repeat(head.len() + 6))?;
         for n in noise {
             let terms: Vec<String> = n
                 .by_mechanism
@@ -1301,10 +1346,11 @@ fn summary(r: &AssemblyReport) -> Result<String> {
                 .collect();
             writeln!(
                 md,
-                "| {} | {:.3e} | {} | {} | {} | {} |",
+                "| {} | {:.3e} | {} | {} | {} | {} | {} |",
                 num(n.frequency_hz),
                 n.total,
                 terms.join(" | "),
+                opt_e(n.total_beam_tilt_1mrad),
                 opt_e(n.eq_2_18),
                 opt_e(n.eq_2_18_both_ends),
                 opt_e(n.eq_2_18_with_wire_mass)
