@@ -468,6 +468,25 @@ fn a_model_file_and_set_overrides() {
     let s = |v: &Value| v["equilibrium"][0]["stress_pa"].as_f64().unwrap();
     assert!((s(&c) / s(&a) - 0.5).abs() < 1e-3);
     assert!(c["model"]["source"].as_str().unwrap().contains("--set"));
+    // 50 um ribbons: the first violin mode drops to ~150 Hz, so at 100 Hz
+    // the wire-mass string factor is large (~3.8 in power); the exact noise
+    // follows it, not the massless eq. 2.18
+    let row = noise_at(&c, 100.0);
+    let total = row["total"].as_f64().unwrap();
+    let both = row["eq_2_18_both_ends"].as_f64().unwrap();
+    let corrected = row["eq_2_18_with_wire_mass"].as_f64().unwrap();
+    assert!(total / both > 1.5, "{total} vs {both}");
+    assert!(
+        (total / corrected - 1.0).abs() < 0.02,
+        "{total} vs {corrected}"
+    );
+    // an off-axis spot: eq. 2.18 (x alone) does not apply
+    let (e, out5) = report(
+        &["--set", "readout.spot=[\"-30 mm\", \"0 mm\", \"2 mm\"]"],
+        "asm-report-offaxis",
+    );
+    assert!(noise_at(&e, 100.0)["eq_2_18_both_ends"].is_null());
+    let _ = std::fs::remove_dir_all(&out5);
     // a chapter-2 file still gives the chapter-2 report
     let (d, out4) = report(&[CH2_AIGO], "asm-report-ch2");
     assert!(d.get("kind").is_none() && d.get("suspension").is_some());

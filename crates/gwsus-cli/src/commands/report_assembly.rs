@@ -692,12 +692,19 @@ pub fn compute(
         let table = asm
             .thermal_noise(&NOISE_TABLE_HZ)
             .with_context(|| ctx("thermal noise"))?;
+        // eq. 2.18 is the noise of x alone: a spot at the centre-of-mass
+        // height and on the axis, the beam along x
+        let on_axis = r.spot_m[1].abs() < 1e-9
+            && r.spot_m[2].abs() < 1e-9
+            && r.beam[1].abs() < 1e-9
+            && r.beam[2].abs() < 1e-9;
+        let simple = simple.as_ref().filter(|_| on_axis);
         let tilted = noise_with_tilt(asm, BEAM_TILT_RAD, &NOISE_TABLE_HZ)?;
         noise = Some(
             (0..NOISE_TABLE_HZ.len())
                 .map(|i| NoiseRow {
                     total_beam_tilt_1mrad: Some(tilted[i]),
-                    ..noise_at(&table, i, simple.as_ref(), violin)
+                    ..noise_at(&table, i, simple, violin)
                 })
                 .collect(),
         );
@@ -705,7 +712,7 @@ pub fn compute(
         let spec = asm
             .thermal_noise(&grid)
             .with_context(|| ctx("thermal noise"))?;
-        curves.closed_form = simple.as_ref().map(|s| {
+        curves.closed_form = simple.map(|s| {
             grid.iter()
                 .map(|&f| (2.0 * s.x_psd_high_frequency(f)).sqrt())
                 .collect()
