@@ -570,7 +570,13 @@ fn bad_input_is_a_clear_error() {
         "--set",
         "element.ribbon.thicknes=50 um",
     ]);
-    assert!(e.contains("thicknes") && e.contains("no such field"), "{e}");
+    // added where the path's parent exists, then refused by the schema
+    assert!(e.contains("thicknes") && e.contains("unknown field"), "{e}");
+    let e = no_panic(&["report", "--out", d, "--set", "elements.ribbon.x=1"]);
+    assert!(
+        e.contains("elements.ribbon.x") && e.contains("no such field"),
+        "{e}"
+    );
     let e = no_panic(&["report", "--out", d, "--set", "element.ribbon.thickness"]);
     assert!(e.contains("PATH=VALUE"), "{e}");
     let e = no_panic(&[
