@@ -140,10 +140,14 @@ pub struct ModeRow {
     pub group: Option<usize>,
     /// Kinetic-energy share of the dominant coordinate or member motion.
     pub energy_fraction: f64,
-    /// Loss angle (None for a member mode the bodies do not see).
+    /// Loss angle (a member mode the bodies do not see has the loss of the
+    /// member's own clamped-clamped mode).
     pub loss_angle: Option<f64>,
     /// Quality factor.
     pub q: Option<f64>,
+    /// Dilution factor: the members' elastic energy over the mode's
+    /// potential energy (thesis eq. 3.6).
+    pub dilution: Option<f64>,
     /// Effective mass at the readout, kg.
     pub readout_effective_mass_kg: Option<f64>,
 }
@@ -376,6 +380,7 @@ fn mode_row(m: &Mode) -> ModeRow {
         energy_fraction: m.energy_fraction,
         loss_angle: m.loss_angle,
         q: m.q,
+        dilution: m.dilution,
         readout_effective_mass_kg: m.readout_effective_mass_kg,
     }
 }
@@ -1012,11 +1017,11 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
     }
     write("equilibrium.csv", &csv, &mut files)?;
     // modes
-    let mut csv = String::from("index,frequency_hz,motion,direction,body,element,dof,group,energy_fraction,loss_angle,q,readout_effective_mass_kg\n");
+    let mut csv = String::from("index,frequency_hz,motion,direction,body,element,dof,group,energy_fraction,loss_angle,q,dilution,readout_effective_mass_kg\n");
     for m in &r.modes.list {
         writeln!(
             csv,
-            "{},{:.12e},{},{},{},{},{},{},{:.6e},{},{},{}",
+            "{},{:.12e},{},{},{},{},{},{},{:.6e},{},{},{},{}",
             m.index,
             m.frequency_hz,
             m.motion,
@@ -1028,6 +1033,7 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
             m.energy_fraction,
             csv_opt(m.loss_angle),
             csv_opt(m.q),
+            csv_opt(m.dilution),
             csv_opt(m.readout_effective_mass_kg)
         )?;
     }
@@ -1306,12 +1312,12 @@ fn summary(r: &AssemblyReport) -> Result<String> {
     }
     writeln!(
         md,
-        "\n| # | f (Hz) | motion | direction | body/element | group | Q |\n| --- | --- | --- | --- | --- | --- | --- |"
+        "\n| # | f (Hz) | motion | direction | body/element | group | Q | dilution |\n| --- | --- | --- | --- | --- | --- | --- | --- |"
     )?;
     for m in r.modes.list.iter().take(30) {
         writeln!(
             md,
-            "| {} | {:.6} | {} | {} | {} | {} | {} |",
+            "| {} | {:.6} | {} | {} | {} | {} | {} | {} |",
             m.index,
             m.frequency_hz,
             m.motion,
@@ -1320,7 +1326,8 @@ fn summary(r: &AssemblyReport) -> Result<String> {
                 .clone()
                 .unwrap_or_else(|| format!("{}.{}", m.body, m.dof)),
             m.group.map(|g| g.to_string()).unwrap_or_default(),
-            opt_e(m.q)
+            opt_e(m.q),
+            opt_e(m.dilution)
         )?;
     }
     if r.modes.list.len() > 30 {
