@@ -303,6 +303,16 @@ impl Axis {
                 } else {
                     (lo, hi)
                 };
+                // Under two decades, plotters labels only part of the
+                // range; whole decades keep every label and grid line tidy.
+                let (lo, hi) = if hi / lo < 100.0 {
+                    (
+                        10f64.powf(lo.log10().floor()),
+                        10f64.powf(hi.log10().ceil()),
+                    )
+                } else {
+                    (lo, hi)
+                };
                 Axis { scale, lo, hi, s }
             }
             Scale::Linear => {
