@@ -204,6 +204,11 @@ pub struct ElementSpec {
     /// (`["x"]`: 2 elements, `["x", "y"]`: 4).
     #[serde(default)]
     pub mirror: Vec<String>,
+    /// Accept sections thinner than the material's surface-loss depth (a
+    /// 25 um tube wall of fused silica), extrapolating the surface-loss
+    /// model as the thesis does (sec. 4.4.9); refused otherwise.
+    #[serde(default)]
+    pub allow_thin_sections: bool,
 }
 
 /// Diagonal spring stiffness.
@@ -601,7 +606,13 @@ impl ModelFile {
                     ElementKind::Massless => Box::new(
                         MasslessWire::new(name.clone(), secs.clone())?.with_loss_options(opts),
                     ),
-                    ElementKind::Exact => Box::new(exact_element(&name, &secs, opts, &base)?),
+                    ElementKind::Exact => Box::new(exact_element(
+                        &name,
+                        &secs,
+                        opts,
+                        el.allow_thin_sections,
+                        &base,
+                    )?),
                 };
                 // a copy with the same sections is the same element
                 let same_as = match &first_secs {
@@ -697,6 +708,7 @@ fn exact_element(
     name: &str,
     secs: &[WireSection],
     opts: LossOptions,
+    allow_thin: bool,
     field: &str,
 ) -> Result<Element, AssemblyError> {
     let sections = secs
@@ -708,7 +720,8 @@ fn exact_element(
             angle: s.orientation_rad,
         })
         .collect();
-    Element::new(name, sections, opts).map_err(|e| invalid(field, e.to_string()))
+    Element::with_thin_sections(name, sections, opts, allow_thin)
+        .map_err(|e| invalid(field, e.to_string()))
 }
 
 fn shape_volume(s: &ShapeSpec) -> f64 {
