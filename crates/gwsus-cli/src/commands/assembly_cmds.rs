@@ -43,11 +43,14 @@ pub struct TfArgs {
     /// (repeatable; see docs/model.md).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub set: Vec<String>,
-    /// Excitation: BODY.DOF (force or torque; DOF in L T V R P Y) or
-    /// ground.DOF (ground displacement or rotation).
+    /// Excitation: BODY.DOF (force or torque; DOF in L T V R P Y),
+    /// BODY@X,Y,Z.DIR (a force along x, y or z at a point offset from the
+    /// centre of mass, e.g. tm@0,0,30mm.x) or ground.DOF (ground
+    /// displacement or rotation).
     #[arg(long)]
     pub from: String,
-    /// Response: BODY.DOF (displacement or angle) or `readout`.
+    /// Response: BODY.DOF (displacement or angle), BODY@X,Y,Z.DIR (the
+    /// displacement of a point along x, y or z) or `readout`.
     #[arg(long)]
     pub to: String,
     /// Frequencies START:POINTS:STOP in Hz, log-spaced.

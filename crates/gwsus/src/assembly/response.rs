@@ -138,8 +138,50 @@ impl Assembly {
         })
     }
 
-    /// Parse `BODY.DOF` (a force or torque) or `ground.DOF` (ground motion).
+    /// A point target `BODY@X,Y,Z.DIR`: offset from the body's centre of
+    /// mass (SI numbers or lengths with units, `tm@0,0,30mm.x`) and a
+    /// direction x, y or z (or L, T, V).
+    fn split_point(&self, what: &str) -> Result<(usize, [f64; 3], [f64; 3]), AssemblyError> {
+        let bad = |r: &str| {
+            invalid(
+                what,
+                format!("{r}; a point is BODY@X,Y,Z.DIR, e.g. tm@0,0,30mm.x"),
+            )
+        };
+        let (b, rest) = what.split_once('@').ok_or_else(|| bad("no @"))?;
+        let (xyz, d) = rest.rsplit_once('.').ok_or_else(|| bad("no .DIR"))?;
+        let dof = parse_dof(d)
+            .filter(|k| *k < 3)
+            .ok_or_else(|| bad(&format!("direction {d:?} is not x, y or z")))?;
+        let parts: Vec<&str> = xyz.split(',').collect();
+        if parts.len() != 3 {
+            return Err(bad("the offset needs three coordinates"));
+        }
+        let mut at = [0.0; 3];
+        for (a, p) in at.iter_mut().zip(&parts) {
+            let p = p.trim();
+            *a = match p.parse::<f64>() {
+                Ok(v) if v.is_finite() => v,
+                _ => crate::units::parse_as(p, crate::units::Dim::LENGTH)
+                    .map_err(|e| bad(&format!("offset {p:?}: {e}")))?,
+            };
+        }
+        let mut dir = [0.0; 3];
+        dir[dof] = 1.0;
+        Ok((self.body_named(b, what)?, at, dir))
+    }
+
+    /// Parse `BODY.DOF` (a force or torque), `BODY@X,Y,Z.DIR` (a force at a
+    /// point of a body along x, y or z) or `ground.DOF` (ground motion).
     pub fn parse_drive(&self, what: &str) -> Result<Drive, AssemblyError> {
+        if what.contains('@') {
+            let (body, at, direction) = self.split_point(what)?;
+            return Ok(Drive::PointForce {
+                body,
+                at,
+                direction,
+            });
+        }
         let (b, dof) = self.split_target(what)?;
         if b == "ground" {
             return Ok(Drive::Ground { dof });
@@ -150,11 +192,20 @@ impl Assembly {
         })
     }
 
-    /// Parse `BODY.DOF` (a displacement or angle) or `readout`.
+    /// Parse `BODY.DOF` (a displacement or angle), `BODY@X,Y,Z.DIR` (the
+    /// displacement of a point of a body along x, y or z) or `readout`.
     pub fn parse_probe(&self, what: &str) -> Result<Probe, AssemblyError> {
         if what == "readout" {
             self.readout_vector()?;
             return Ok(Probe::Readout);
+        }
+        if what.contains('@') {
+            let (body, at, direction) = self.split_point(what)?;
+            return Ok(Probe::Point {
+                body,
+                at,
+                direction,
+            });
         }
         let (b, dof) = self.split_target(what)?;
         Ok(Probe::Dof {

@@ -977,3 +977,38 @@ body = "b"
         "{e}"
     );
 }
+
+/// Forces at points and displacements of points (`BODY@X,Y,Z.DIR`): a
+/// force along +x at a height h above the centre of mass is the force plus
+/// a torque +h F about +y (r x F), so by linearity its response is
+/// H(L) + h H(P) for any probe; a point's displacement along x is x + h
+/// pitch. Both to 1e-12; bad point syntax is an error naming the target.
+#[test]
+fn point_drives_and_probes_are_rigid_body_combinations() {
+    let a = load(AIGO_TOML);
+    let h = 0.03;
+    let f = [0.5, 3.0, 20.0, 150.0];
+    let tf = |d: &str, p: &str| {
+        a.transfer(&a.parse_drive(d).unwrap(), &a.parse_probe(p).unwrap(), &f)
+            .unwrap()
+    };
+    let pt = tf("tm@0,0,30mm.x", "tm.Y");
+    let (l, p) = (tf("tm.L", "tm.Y"), tf("tm.P", "tm.Y"));
+    for i in 0..f.len() {
+        let want = l[i] + p[i] * h;
+        assert!(
+            (pt[i] - want).norm() <= 1e-12 * want.norm().max(l[i].norm()),
+            "{i}"
+        );
+    }
+    let probe = tf("tm.L", "tm@0,0,0.03.x");
+    let (xl, xp) = (tf("tm.L", "tm.L"), tf("tm.L", "tm.P"));
+    for i in 0..f.len() {
+        let want = xl[i] + xp[i] * h;
+        assert!((probe[i] - want).norm() <= 1e-12 * want.norm(), "{i}");
+    }
+    for bad in ["tm@0,0.x", "tm@0,0,0.q", "tm@0,0,4kg.x", "nobody@0,0,0.x"] {
+        let e = a.parse_drive(bad).unwrap_err().to_string();
+        assert!(e.contains(bad), "{e}");
+    }
+}
