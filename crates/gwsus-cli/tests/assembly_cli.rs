@@ -115,3 +115,32 @@ fn modes_of_an_assembly_model_file_with_exact_elements() {
     assert!(out.contains("6 modes below 215 Hz"), "{out}");
     assert!(out.contains("tm.V"), "{out}");
 }
+
+/// `gwsus noise --modal FMAX`: the modal estimate next to the FDT result;
+/// for the single AIGO stage with massless wires they agree to 0.3 % (the
+/// modes are well separated and the loss nearly proportional, see
+/// docs/model.md).
+#[test]
+fn noise_with_the_modal_cross_check() {
+    let (ok, out, err) = gwsus(&[
+        "noise",
+        "--freq",
+        "10:3:1000",
+        "--modal",
+        "5 kHz",
+        "--set",
+        "model.elements=massless",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let total = v["total"].as_array().unwrap();
+    let modal = v["modal"].as_array().unwrap();
+    assert_eq!(total.len(), 3);
+    for (t, m) in total.iter().zip(modal) {
+        let r = m.as_f64().unwrap() / t.as_f64().unwrap();
+        assert!((r - 1.0).abs() < 3e-3, "modal / FDT = {r}");
+    }
+    let (ok, out, _) = gwsus(&["noise", "--freq", "10:3:1000"]);
+    assert!(ok && !out.contains("modal"));
+}

@@ -7,7 +7,8 @@
 //!   "im": [..], "magnitude": [..], "phase_deg": [..] }`
 //! - `noise --json`: `{ "model", "frequency_hz": [..], "total": [..],
 //!   "by_element": [{ "name", "asd": [..] }], "by_mechanism": [..],
-//!   "by_motion": [..] }`, ASD in m/sqrt(Hz)
+//!   "by_motion": [..], "modal": [..] (with `--modal FMAX` only) }`, ASD in
+//!   m/sqrt(Hz)
 //! - `statespace --json`: `{ "model", "states", "inputs", "outputs", "a",
 //!   "b", "c", "d", "modes": [{ "index", "frequency_hz", "body", "dof",
 //!   "direction", "energy_fraction", "group", "loss_angle", "q",
@@ -126,6 +127,12 @@ pub struct NoiseArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Add the modal estimate (thesis eqs. 2.1 and 3.9: a sum of damped
+    /// oscillators over the modes below this frequency, e.g. "5 kHz") as a
+    /// cross-check column (`modal` in JSON); see docs/model.md for where it
+    /// fails.
+    #[arg(long, value_name = "FMAX")]
+    pub modal: Option<String>,
 }
 
 /// Run `gwsus noise`.
@@ -133,6 +140,13 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
     let asm = load(&a.model, &a.set)?;
     let freqs = parse_freq_spec(&a.freq)?;
     let s = asm.thermal_noise(&freqs)?;
+    let modal = match &a.modal {
+        Some(f) => {
+            let fmax = super::modes::parse_freq(f)?;
+            Some(asm.thermal_noise_modal(&freqs, fmax)?)
+        }
+        None => None,
+    };
     if let Some(p) = &a.plot {
         super::assembly_plot::noise_plot(p, &asm.name, &s)?;
     }
@@ -142,12 +156,15 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
             model: &'a str,
             #[serde(flatten)]
             spectrum: &'a gwsus::assembly::NoiseSpectrum,
+            #[serde(skip_serializing_if = "Option::is_none")]
+            modal: Option<&'a Vec<f64>>,
         }
         println!(
             "{}",
             serde_json::to_string_pretty(&Out {
                 model: &asm.name,
-                spectrum: &s
+                spectrum: &s,
+                modal: modal.as_ref(),
             })?
         );
     } else {
@@ -159,12 +176,18 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
         for t in s.by_mechanism.iter().chain(&s.by_motion) {
             print!(" {:>13}", t.name);
         }
+        if modal.is_some() {
+            print!(" {:>13}", "modal");
+        }
         println!();
         let step = (freqs.len() / 40).max(1);
         for i in (0..freqs.len()).step_by(step) {
             print!("{:>12.4e} {:>11.4e}", freqs[i], s.total[i]);
             for t in s.by_mechanism.iter().chain(&s.by_motion) {
                 print!(" {:>13.4e}", t.asd[i]);
+            }
+            if let Some(m) = &modal {
+                print!(" {:>13.4e}", m[i]);
             }
             println!();
         }
