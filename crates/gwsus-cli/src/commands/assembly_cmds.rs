@@ -14,10 +14,11 @@
 //!   "direction", "energy_fraction", "group", "loss_angle", "q",
 //!   "readout_effective_mass_kg" }], "equilibrium": {..} }`
 
+use super::mode_rows::{mode_row, ModeRow};
 use anyhow::{Context, Result};
 use gwsus::assembly::model::{apply_overrides, load_model, AIGO_TOML};
 use gwsus::assembly::response::parse_freq_spec;
-use gwsus::assembly::{Assembly, Mode};
+use gwsus::assembly::Assembly;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -216,40 +217,6 @@ pub struct StateSpaceArgs {
     pub csv: Option<PathBuf>,
 }
 
-#[derive(Serialize)]
-struct ModeRow<'a> {
-    index: usize,
-    frequency_hz: f64,
-    body: &'a str,
-    dof: &'a str,
-    direction: &'a str,
-    energy_fraction: f64,
-    group: Option<usize>,
-    loss_angle: Option<f64>,
-    q: Option<f64>,
-    dilution: Option<f64>,
-    readout_effective_mass_kg: Option<f64>,
-}
-
-fn rows(modes: &[Mode]) -> Vec<ModeRow<'_>> {
-    modes
-        .iter()
-        .map(|m| ModeRow {
-            index: m.index,
-            frequency_hz: m.frequency_hz,
-            body: &m.body,
-            dof: &m.dof,
-            direction: &m.direction,
-            energy_fraction: m.energy_fraction,
-            group: m.group,
-            loss_angle: m.loss_angle,
-            q: m.q,
-            dilution: m.dilution,
-            readout_effective_mass_kg: m.readout_effective_mass_kg,
-        })
-        .collect()
-}
-
 fn write_csv(path: &Path, rows: &[String], cols: &[String], m: &[Vec<f64>]) -> Result<()> {
     let mut s = String::from("name");
     for c in cols {
@@ -293,7 +260,7 @@ pub fn run_statespace(a: StateSpaceArgs) -> Result<()> {
             model: &'a str,
             #[serde(flatten)]
             ss: &'a gwsus::assembly::StateSpace,
-            modes: Vec<ModeRow<'a>>,
+            modes: Vec<ModeRow>,
             equilibrium: &'a gwsus::assembly::Equilibrium,
         }
         println!(
@@ -301,7 +268,7 @@ pub fn run_statespace(a: StateSpaceArgs) -> Result<()> {
             serde_json::to_string_pretty(&Out {
                 model: &asm.name,
                 ss: &ss,
-                modes: rows(&modes),
+                modes: modes.iter().map(mode_row).collect(),
                 equilibrium: asm.equilibrium(),
             })?
         );

@@ -12,6 +12,7 @@ pub mod filter;
 pub mod loop_cmd;
 pub mod loss;
 pub mod materials;
+pub mod mode_rows;
 pub mod modes;
 pub mod report;
 pub mod report_assembly;

@@ -13,6 +13,7 @@
 //! "direction", "count", "frequency_min_hz", "frequency_max_hz" }] }`.
 
 use super::element_plot::{shapes_svg, Curve};
+use super::mode_rows::{mode_groups, mode_row, ModeGroup, ModeRow};
 use anyhow::{Context, Result};
 use gwsus::element::file::ElementFile;
 use gwsus::element::ElementProblem;
@@ -130,35 +131,6 @@ pub fn is_assembly(text: &str) -> bool {
         .unwrap_or(false)
 }
 
-/// One assembly group in the JSON output.
-#[derive(Serialize)]
-struct GroupJson {
-    group: usize,
-    motion: String,
-    direction: String,
-    count: usize,
-    frequency_min_hz: f64,
-    frequency_max_hz: f64,
-}
-
-#[derive(Serialize)]
-struct AssemblyModeJson<'a> {
-    index: usize,
-    frequency_hz: f64,
-    motion: &'a str,
-    direction: &'a str,
-    body: &'a str,
-    dof: &'a str,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    element: Option<&'a str>,
-    group: Option<usize>,
-    energy_fraction: f64,
-    loss_angle: Option<f64>,
-    q: Option<f64>,
-    dilution: Option<f64>,
-    readout_effective_mass_kg: Option<f64>,
-}
-
 fn run_assembly(a: &Args) -> Result<()> {
     if a.shapes.is_some() {
         anyhow::bail!("--shapes applies to element problems only");
@@ -177,54 +149,20 @@ fn run_assembly(a: &Args) -> Result<()> {
             Some(MotionArg::Torsion) => m.motion == "torsion",
         })
         .collect();
-    let mut groups: Vec<GroupJson> = Vec::new();
-    for m in &modes {
-        if let Some(g) = m.group {
-            match groups.iter_mut().find(|x| x.group == g) {
-                Some(x) => {
-                    x.count += 1;
-                    x.frequency_max_hz = x.frequency_max_hz.max(m.frequency_hz);
-                }
-                None => groups.push(GroupJson {
-                    group: g,
-                    motion: m.motion.clone(),
-                    direction: m.direction.clone(),
-                    count: 1,
-                    frequency_min_hz: m.frequency_hz,
-                    frequency_max_hz: m.frequency_hz,
-                }),
-            }
-        }
-    }
+    let rows: Vec<ModeRow> = modes.iter().map(mode_row).collect();
+    let groups = mode_groups(&rows);
     if a.json {
         #[derive(Serialize)]
         struct Doc<'a> {
             model: &'a str,
             fmax_hz: f64,
-            modes: Vec<AssemblyModeJson<'a>>,
-            groups: &'a [GroupJson],
+            modes: &'a [ModeRow],
+            groups: &'a [ModeGroup],
         }
         let doc = Doc {
             model: &asm.name,
             fmax_hz: fmax,
-            modes: modes
-                .iter()
-                .map(|m| AssemblyModeJson {
-                    index: m.index,
-                    frequency_hz: m.frequency_hz,
-                    motion: &m.motion,
-                    direction: &m.direction,
-                    body: &m.body,
-                    dof: &m.dof,
-                    element: m.element.as_deref(),
-                    group: m.group,
-                    energy_fraction: m.energy_fraction,
-                    loss_angle: m.loss_angle,
-                    q: m.q,
-                    dilution: m.dilution,
-                    readout_effective_mass_kg: m.readout_effective_mass_kg,
-                })
-                .collect(),
+            modes: &rows,
             groups: &groups,
         };
         println!("{}", serde_json::to_string_pretty(&doc)?);

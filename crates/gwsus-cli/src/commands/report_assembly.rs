@@ -27,6 +27,8 @@
 //! Frame: x along the beam (L), y horizontal transverse (T), z vertical up
 //! (V); roll about x (R), pitch about y (P), yaw about z (Y).
 
+use super::mode_rows::{mode_groups, mode_row};
+pub use super::mode_rows::{ModeGroup, ModeRow};
 use super::{num, warn};
 use crate::plot::{LogLogPlot, Scale};
 use anyhow::{Context, Result};
@@ -117,56 +119,6 @@ pub struct SectionLoad {
     pub safety_factor: f64,
     /// Stress above the working stress.
     pub above_working_stress: bool,
-}
-
-/// One row of the mode table.
-#[derive(Serialize, Debug, Clone)]
-pub struct ModeRow {
-    /// Index from 1.
-    pub index: usize,
-    /// Frequency, Hz.
-    pub frequency_hz: f64,
-    /// `body`, `bending`, `axial` or `torsion`.
-    pub motion: String,
-    /// `x`, `y`, `z`, `rx`, `ry` or `rz`.
-    pub direction: String,
-    /// Dominant body.
-    pub body: String,
-    /// Member whose own mode this is (nominal inside a group).
-    pub element: Option<String>,
-    /// Dominant body coordinate (L T V R P Y).
-    pub dof: String,
-    /// Near-degenerate group, if any.
-    pub group: Option<usize>,
-    /// Kinetic-energy share of the dominant coordinate or member motion.
-    pub energy_fraction: f64,
-    /// Loss angle (a member mode the bodies do not see has the loss of the
-    /// member's own clamped-clamped mode).
-    pub loss_angle: Option<f64>,
-    /// Quality factor.
-    pub q: Option<f64>,
-    /// Dilution factor: the members' elastic energy over the mode's
-    /// potential energy (thesis eq. 3.6).
-    pub dilution: Option<f64>,
-    /// Effective mass at the readout, kg.
-    pub readout_effective_mass_kg: Option<f64>,
-}
-
-/// A near-degenerate set of modes.
-#[derive(Serialize, Debug, Clone)]
-pub struct ModeGroup {
-    /// Group number (as in [`ModeRow::group`]).
-    pub group: usize,
-    /// Number of modes.
-    pub count: usize,
-    /// Lowest frequency, Hz.
-    pub frequency_min_hz: f64,
-    /// Highest frequency, Hz.
-    pub frequency_max_hz: f64,
-    /// Motion of the first mode.
-    pub motion: String,
-    /// Direction of the first mode.
-    pub direction: String,
 }
 
 /// The named low modes: the first body mode along each coordinate, the
@@ -367,45 +319,9 @@ pub fn load(text: &str, source: &str, sets: &[String]) -> Result<(Assembly, Stri
     Ok((asm, text, source))
 }
 
-fn mode_row(m: &Mode) -> ModeRow {
-    ModeRow {
-        index: m.index,
-        frequency_hz: m.frequency_hz,
-        motion: m.motion.clone(),
-        direction: m.direction.clone(),
-        body: m.body.clone(),
-        element: m.element.clone(),
-        dof: m.dof.clone(),
-        group: m.group,
-        energy_fraction: m.energy_fraction,
-        loss_angle: m.loss_angle,
-        q: m.q,
-        dilution: m.dilution,
-        readout_effective_mass_kg: m.readout_effective_mass_kg,
-    }
-}
-
 fn modes_section(modes: &[Mode]) -> ModesSection {
     let list: Vec<ModeRow> = modes.iter().map(mode_row).collect();
-    let mut groups: Vec<ModeGroup> = Vec::new();
-    for m in &list {
-        let Some(g) = m.group else { continue };
-        match groups.iter_mut().find(|x| x.group == g) {
-            Some(x) => {
-                x.count += 1;
-                x.frequency_min_hz = x.frequency_min_hz.min(m.frequency_hz);
-                x.frequency_max_hz = x.frequency_max_hz.max(m.frequency_hz);
-            }
-            None => groups.push(ModeGroup {
-                group: g,
-                count: 1,
-                frequency_min_hz: m.frequency_hz,
-                frequency_max_hz: m.frequency_hz,
-                motion: m.motion.clone(),
-                direction: m.direction.clone(),
-            }),
-        }
-    }
+    let groups = mode_groups(&list);
     let body_mode = |dir: &str| {
         list.iter()
             .find(|m| m.motion == "body" && m.direction == dir)
