@@ -31,6 +31,7 @@
 
 pub mod actuator;
 pub mod closed_form;
+pub mod damping;
 pub mod fem;
 pub mod geometry;
 pub mod mesh;

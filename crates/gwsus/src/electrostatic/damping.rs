@@ -1,0 +1,1205 @@
+//! Local damping of the suspended test mass with the four-quadrant
+//! capacitive sensors and electrostatic actuators (thesis sec. 6.4,
+//! figs. 6.16-6.24).
+//!
+//! Frame: x along the laser beam (longitudinal, L), y horizontal
+//! transverse, z vertical up; pitch (P) is rotation about y, yaw (Y)
+//! rotation about z. The quadrants sit on the actuator plate facing the
+//! test-mass face, at `(y_i, z_i)` about the test-mass axis; the plate is
+//! fixed to the cage, here the ground of the suspension model (the AIGO
+//! control-mass cage, which this plant takes as rigid and infinitely heavy,
+//! so the reaction of sec. 6.3.2 is not modelled).
+//!
+//! The loop, per DOF j in (L, P, Y):
+//!
+//! - gap change of quadrant i: `u_i = (q_L + z_i q_P - y_i q_Y)` of the body
+//!   minus the same combination of the cage (ground) motion at the quadrant;
+//! - sensor output `v_i = S g_i u_i + n_i` (S the nominal LRC sensitivity of
+//!   sec. 6.3.1 in V/m, g_i the relative gain of quadrant i, n_i the output
+//!   voltage noise);
+//! - estimate `e = E v / S`, `E = (G^T G)^-1 G^T` the sensing matrix (the
+//!   pseudo-inverse of the 4 x 3 quadrant geometry `G = [1, z_i, -y_i]`);
+//! - PID `c_j = -H_j(s) e_j`, `H = k_p + k_i / s + k_d s / (1 + s / w_d)`
+//!   times an optional Butterworth low-pass;
+//! - quadrant force commands `f_cmd = D c`, `D` the drive matrix of
+//!   [`Quadrants::drive_matrix`] (`G^T D = I`);
+//! - actuator lag (the HV amplifier bandwidth): `df_i/dt = w_a (a_i f_cmd,i
+//!   - f_i)`, a_i the relative actuator gain;
+//! - generalised force on the body `F = G^T f` (force along x and the pitch
+//!   and yaw torques, [`Quadrants::actuation_matrix`]).
+//!
+//! The plant is the lumped model of an assembly ([`LumpedModel`]: K, M and
+//! the ground coupling), with viscous modal damping of an assumed quality
+//! factor (the thesis measured in air and quotes no Q). Everything is one
+//! real state space, so the closed-loop modes are its eigenvalues (followed
+//! from the open loop by raising the loop gain in small steps, so each
+//! mode keeps its name), spectra are exact complex solves, and time
+//! responses use the exact zero-order-hold discretisation of
+//! [`crate::control::sim`].
+
+use super::actuator::Quadrants;
+use super::{invalid, positive, ElectrostaticError, Result};
+use crate::assembly::linalg::{CMat, Lu};
+use crate::assembly::{Assembly, LumpedModel};
+use crate::control::filters::butterworth_lowpass;
+use crate::control::linalg::Matrix;
+use crate::control::margins::{analyse_sampled, nyquist};
+use crate::control::rms::{cumulative_rms, urban_seismic_asd};
+use crate::control::sim::discretise;
+use crate::control::{Response, StateSpace as SisoStateSpace, Zpk, C64};
+use crate::units::{Dim, Dimension, Frequency, Length, Quantity, Time};
+use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+const TWO_PI: f64 = 2.0 * PI;
+
+/// Marker for a sensor sensitivity in V/m.
+#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
+pub struct VoltPerMetreDim;
+impl Dimension for VoltPerMetreDim {
+    const DIM: Dim = Dim {
+        m: 1,
+        kg: 1,
+        s: -3,
+        k: 0,
+        a: -1,
+        rad: 0,
+    };
+}
+/// A sensitivity in V/m.
+pub type VoltPerMetre = Quantity<VoltPerMetreDim>;
+
+/// The three controlled degrees of freedom.
+pub const DOFS: [&str; 3] = ["L", "P", "Y"];
+/// Their body-coordinate index (L, T, V, R, P, Y).
+const DOF_INDEX: [usize; 3] = [0, 4, 5];
+
+/// A PID filter with a derivative roll-off and an optional low-pass.
+///
+/// Units: for L, `kp` N/m, `kd` N s/m, `ki` N/(m s); for P and Y, N m/rad,
+/// N m s/rad, N m/(rad s).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pid {
+    /// Proportional gain.
+    #[serde(default)]
+    pub kp: f64,
+    /// Integral gain (0: none; the thesis used none, sec. 6.4.3).
+    #[serde(default)]
+    pub ki: f64,
+    /// Derivative gain.
+    #[serde(default)]
+    pub kd: f64,
+    /// Corner of the derivative roll-off `1 / (1 + s / w_d)`.
+    pub derivative_pole: Frequency,
+    /// Corner of an optional Butterworth low-pass.
+    #[serde(default)]
+    pub lowpass: Option<Frequency>,
+    /// Order of the low-pass (default 2).
+    #[serde(default = "two")]
+    pub lowpass_order: usize,
+}
+
+fn two() -> usize {
+    2
+}
+
+impl Pid {
+    /// The filter as zeros, poles and gain (rad/s). `field` names the loop
+    /// in errors (`loop.L`).
+    pub fn zpk(&self, field: &str) -> Result<Zpk> {
+        for (name, v) in [("kp", self.kp), ("ki", self.ki), ("kd", self.kd)] {
+            if !v.is_finite() || v < 0.0 {
+                return Err(invalid(
+                    &format!("{field}.{name}"),
+                    v,
+                    "must be finite and >= 0 (the loop sign is fixed: negative feedback)",
+                ));
+            }
+        }
+        if self.kp == 0.0 && self.ki == 0.0 && self.kd == 0.0 {
+            return Err(invalid(
+                &format!("{field}"),
+                "kp = ki = kd = 0",
+                "give at least one non-zero gain, or remove the loop",
+            ));
+        }
+        let wd = TWO_PI * positive(&format!("{field}.derivative_pole"), self.derivative_pole.si)?;
+        let ctl = |e: crate::control::ControlError| invalid(field, "filter", &e.to_string());
+        // H = [kp s (1 + s/wd) + ki (1 + s/wd) + kd s^2] / [s (1 + s/wd)]
+        //   = wd N(s) / (s (s + wd)),  N = a s^2 + b s + c.
+        let (a, b, c) = (self.kp / wd + self.kd, self.kp + self.ki / wd, self.ki);
+        let mut poles = vec![C64::new(-wd, 0.0)];
+        if self.ki != 0.0 {
+            poles.push(C64::new(0.0, 0.0));
+        }
+        let (zeros, lead) = if self.ki != 0.0 {
+            (quadratic_roots(a, b, c), a)
+        } else {
+            // N / s = a s + b
+            if a != 0.0 {
+                (vec![C64::new(-b / a, 0.0)], a)
+            } else {
+                (vec![], b)
+            }
+        };
+        let mut h = Zpk::new(zeros, poles, wd * lead).map_err(ctl)?;
+        if let Some(f) = self.lowpass {
+            let lp = butterworth_lowpass(self.lowpass_order, f.si)
+                .map_err(|e| invalid(&format!("{field}.lowpass"), f.si, &e.to_string()))?;
+            h = h.series(&lp);
+        }
+        Ok(h)
+    }
+}
+
+/// Roots of `a s^2 + b s + c` (a != 0).
+fn quadratic_roots(a: f64, b: f64, c: f64) -> Vec<C64> {
+    let disc = b * b - 4.0 * a * c;
+    if disc >= 0.0 {
+        // Stable form: q = -(b + sign(b) sqrt(disc)) / 2.
+        let q = -0.5 * (b + b.signum() * disc.sqrt());
+        let r1 = q / a;
+        let r2 = if q != 0.0 { c / q } else { 0.0 };
+        vec![C64::new(r1, 0.0), C64::new(r2, 0.0)]
+    } else {
+        let re = -b / (2.0 * a);
+        let im = (-disc).sqrt() / (2.0 * a);
+        vec![C64::new(re, im), C64::new(re, -im)]
+    }
+}
+
+/// The mechanical plant around the loops.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlantSpec {
+    /// Quality factor of every mode without control (viscous modal
+    /// damping). An assumption: the thesis tested in air and gives no Q.
+    pub q: f64,
+}
+
+/// Quadrant layout and per-quadrant gain errors.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QuadrantSpec {
+    /// Radius of the quadrant force and sensing centres, on the diagonals
+    /// ([`Quadrants::diagonal`]).
+    pub radius: Length,
+    /// Relative sensitivity of each quadrant sensor (1 = nominal); order
+    /// (+y +z), (-y +z), (-y -z), (+y -z).
+    #[serde(default = "ones")]
+    pub sensor_gain: [f64; 4],
+    /// Relative force per command of each quadrant actuator.
+    #[serde(default = "ones")]
+    pub actuator_gain: [f64; 4],
+}
+
+fn ones() -> [f64; 4] {
+    [1.0; 4]
+}
+
+/// The capacitive sensor (sec. 6.3.1, 6.3.3).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorSpec {
+    /// Nominal sensitivity, V/m (the thesis calibrates 8000-20000 V/m).
+    pub sensitivity: VoltPerMetre,
+    /// Output voltage noise of each quadrant, V/sqrt(Hz), white.
+    pub voltage_noise: f64,
+}
+
+/// The electrostatic actuator chain.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorSpec {
+    /// Bandwidth of the high-voltage drive (first-order lag): 50 Hz for
+    /// the EMCO G25 converters of sec. 6.4.1, 3 kHz for the PA85 amplifier.
+    pub bandwidth: Frequency,
+}
+
+/// The disturbance driving the spectra.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NoiseSpec {
+    /// Cage (ground) translation in x, y and z as a multiple of the urban
+    /// seismic spectrum of thesis sec. 5.2
+    /// ([`urban_seismic_asd`]).
+    pub seismic_scale: f64,
+    /// Cage rotation in rad/sqrt(Hz) taken as translation / lever.
+    pub rotation_lever: Length,
+}
+
+/// Frequency grid of the spectra.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridSpec {
+    /// Lowest frequency.
+    pub fmin: Frequency,
+    /// Highest frequency.
+    pub fmax: Frequency,
+    /// Number of log-spaced points (the open-loop mode peaks are added).
+    pub points: usize,
+}
+
+/// Initial-offset decays.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TimeSpec {
+    /// Time step (exact zero-order-hold discretisation).
+    pub step: Time,
+    /// Duration.
+    pub duration: Time,
+    /// Initial x offset of the body (L decay).
+    pub offset_l: Length,
+    /// Initial pitch, rad (P decay).
+    pub offset_p: f64,
+    /// Initial yaw, rad (Y decay).
+    pub offset_y: f64,
+}
+
+/// The PID loops; an absent loop stays open.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Loops {
+    /// x (longitudinal).
+    #[serde(rename = "L", default)]
+    pub l: Option<Pid>,
+    /// Pitch.
+    #[serde(rename = "P", default)]
+    pub p: Option<Pid>,
+    /// Yaw.
+    #[serde(rename = "Y", default)]
+    pub y: Option<Pid>,
+}
+
+/// A local-damping description (`examples/electrostatic/aigo_damping.toml`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DampingSpec {
+    /// Name.
+    pub name: String,
+    /// Assembly model file, relative to this file (read by the caller).
+    pub model: String,
+    /// The damped body.
+    pub body: String,
+    /// Plant damping.
+    pub plant: PlantSpec,
+    /// Quadrants.
+    pub quadrants: QuadrantSpec,
+    /// Sensor.
+    pub sensor: SensorSpec,
+    /// Actuator.
+    pub actuator: ActuatorSpec,
+    /// PID loops.
+    #[serde(rename = "loop", default)]
+    pub loops: Loops,
+    /// Disturbances.
+    pub noise: NoiseSpec,
+    /// Spectrum grid.
+    pub spectrum: GridSpec,
+    /// Time responses.
+    pub time: TimeSpec,
+}
+
+impl DampingSpec {
+    /// Parse the TOML text of a damping file.
+    pub fn parse(text: &str) -> Result<DampingSpec> {
+        toml::from_str(text).map_err(|e| invalid("damping file", "TOML", &e.to_string()))
+    }
+
+    fn validate(&self) -> Result<()> {
+        positive("plant.q", self.plant.q)?;
+        positive("quadrants.radius", self.quadrants.radius.si)?;
+        for (i, g) in self.quadrants.sensor_gain.iter().enumerate() {
+            positive(&format!("quadrants.sensor_gain[{i}]"), *g)?;
+        }
+        for (i, g) in self.quadrants.actuator_gain.iter().enumerate() {
+            positive(&format!("quadrants.actuator_gain[{i}]"), *g)?;
+        }
+        positive("sensor.sensitivity", self.sensor.sensitivity.si)?;
+        if !(self.sensor.voltage_noise.is_finite() && self.sensor.voltage_noise >= 0.0) {
+            return Err(invalid(
+                "sensor.voltage_noise",
+                self.sensor.voltage_noise,
+                "must be >= 0 (V/sqrt(Hz))",
+            ));
+        }
+        positive("actuator.bandwidth", self.actuator.bandwidth.si)?;
+        if !(self.noise.seismic_scale.is_finite() && self.noise.seismic_scale >= 0.0) {
+            return Err(invalid(
+                "noise.seismic_scale",
+                self.noise.seismic_scale,
+                "must be >= 0",
+            ));
+        }
+        positive("noise.rotation_lever", self.noise.rotation_lever.si)?;
+        let f0 = positive("spectrum.fmin", self.spectrum.fmin.si)?;
+        let f1 = positive("spectrum.fmax", self.spectrum.fmax.si)?;
+        if f1 <= f0 {
+            return Err(invalid("spectrum.fmax", f1, "must exceed spectrum.fmin"));
+        }
+        if !(2..=100_000).contains(&self.spectrum.points) {
+            return Err(invalid(
+                "spectrum.points",
+                self.spectrum.points,
+                "must be 2..=100000",
+            ));
+        }
+        let dt = positive("time.step", self.time.step.si)?;
+        let t = positive("time.duration", self.time.duration.si)?;
+        if t / dt > 2e6 || t < dt {
+            return Err(invalid("time.duration", t, "must be 1 to 2e6 time steps"));
+        }
+        for (n, v) in [
+            ("time.offset_l", self.time.offset_l.si),
+            ("time.offset_p", self.time.offset_p),
+            ("time.offset_y", self.time.offset_y),
+        ] {
+            if !v.is_finite() {
+                return Err(invalid(n, v, "must be finite"));
+            }
+        }
+        if self.loops.l.is_none() && self.loops.p.is_none() && self.loops.y.is_none() {
+            return Err(invalid(
+                "loop",
+                "none",
+                "give at least one of [loop.L], [loop.P], [loop.Y]",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// A real MIMO state space `dx/dt = A x + B u`, `y = C x + D u`.
+#[derive(Clone, Debug)]
+pub struct Lti {
+    /// State matrix.
+    pub a: Matrix,
+    /// Input matrix; inputs are the 6 cage (ground) coordinates
+    /// `[x, y, z, rx, ry, rz]` (m, rad), then the 4 sensor voltage noises (V).
+    pub b: Matrix,
+    /// Output matrix; outputs are the body's L, P, Y relative to the cage.
+    pub c: Matrix,
+    /// Feedthrough (from the ground inputs to the relative outputs).
+    pub d: Matrix,
+}
+
+impl Lti {
+    /// Frequency response `C (i w - A)^-1 B + D` at `f_hz`: outputs x inputs.
+    pub fn response(&self, f_hz: f64) -> Result<Vec<Vec<Complex64>>> {
+        let n = self.a.rows;
+        let w = TWO_PI * f_hz;
+        let mut m = CMat::zeros(n);
+        for i in 0..n {
+            for j in 0..n {
+                m.add(i, j, Complex64::new(-self.a[(i, j)], 0.0));
+            }
+            m.add(i, i, Complex64::new(0.0, w));
+        }
+        let lu = Lu::new(m).map_err(|_| {
+            ElectrostaticError::Solver(format!(
+                "i w - A singular at {f_hz} Hz (a pole on the axis)"
+            ))
+        })?;
+        let (no, ni) = (self.c.rows, self.b.cols);
+        let mut out = vec![vec![Complex64::new(0.0, 0.0); ni]; no];
+        for k in 0..ni {
+            let rhs: Vec<Complex64> = (0..n)
+                .map(|i| Complex64::new(self.b[(i, k)], 0.0))
+                .collect();
+            let x = lu.solve(&rhs);
+            for (o, row) in out.iter_mut().enumerate() {
+                let mut s = Complex64::new(self.d[(o, k)], 0.0);
+                for i in 0..n {
+                    s += self.c[(o, i)] * x[i];
+                }
+                row[k] = s;
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// The assembled damping problem: plant, quadrants, loops.
+#[derive(Clone, Debug)]
+pub struct DampingSystem {
+    /// The lumped plant.
+    pub lumped: LumpedModel,
+    /// First body coordinate of the damped body.
+    pub offset: usize,
+    /// Centre of mass of the body, m (the cage rotation is about the origin).
+    pub body_position_m: [f64; 3],
+    /// Quadrant layout.
+    pub quadrants: Quadrants,
+    /// Nominal sensitivity, V/m.
+    pub sensitivity: f64,
+    /// Sensor voltage noise, V/sqrt(Hz).
+    pub voltage_noise: f64,
+    /// Actuator lag corner, rad/s.
+    pub actuator_omega: f64,
+    /// Filters of L, P, Y (None: loop open).
+    pub filters: [Option<Zpk>; 3],
+    /// Modal quality factor of the plant.
+    pub plant_q: f64,
+    damping: Vec<f64>,
+    modes: Vec<(f64, String)>,
+}
+
+/// One open-loop mode followed into the closed loop.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ModeQ {
+    /// Dominant body coordinate of the open-loop mode (L, T, V, R, P, Y).
+    pub dof: String,
+    /// Open-loop frequency, Hz.
+    pub frequency_open_hz: f64,
+    /// Open-loop Q.
+    pub q_open: f64,
+    /// Closed-loop natural frequency sqrt(p1 p2) / 2 pi, Hz.
+    pub frequency_closed_hz: f64,
+    /// Closed-loop Q, sqrt(p1 p2) / |p1 + p2| (also for an overdamped pair).
+    pub q_closed: f64,
+    /// Amplitude e-folding time open loop, 1 / |Re p|, s.
+    pub decay_time_open_s: f64,
+    /// Closed loop (the slower pole of an overdamped pair), s.
+    pub decay_time_closed_s: f64,
+}
+
+/// Margins of one loop (others open, nominal gains).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LoopMargins {
+    /// DOF.
+    pub dof: String,
+    /// Unity-gain frequencies, Hz.
+    pub unity_gain_hz: Vec<f64>,
+    /// Smallest phase margin over the crossings, as the angular distance
+    /// of L from -1 (so a crossing with L at +66 degrees, below a
+    /// resonance, counts 114 degrees), degrees.
+    pub phase_margin_deg: Option<f64>,
+    /// Smallest gain margin, dB (None: no phase crossing).
+    pub gain_margin_db: Option<f64>,
+    /// Nyquist verdict of the single loop.
+    pub stable: Option<bool>,
+}
+
+/// Cross-couplings from unequal quadrant gains.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Coupling {
+    /// Sensor gains used.
+    pub sensor_gain: [f64; 4],
+    /// Actuator gains used.
+    pub actuator_gain: [f64; 4],
+    /// Sensed (L, P, Y) per true (L, P, Y): `E diag(g) G`, rows L, P, Y.
+    pub sensing_matrix: [[f64; 3]; 3],
+    /// Pitch read per x, rad/m, first-order closed form
+    /// `sum eps_i z_i / sum z_i^2`.
+    pub pitch_per_x_first_order_rad_per_m: f64,
+    /// Yaw read per x, rad/m, `-sum eps_i y_i / sum y_i^2`.
+    pub yaw_per_x_first_order_rad_per_m: f64,
+    /// Generalised force per command, `G^T diag(a) D`, rows F_x, tau_P,
+    /// tau_Y.
+    pub actuation_matrix: [[f64; 3]; 3],
+    /// RMS of the relative L, P, Y motion over the spectrum band, ideal
+    /// gains (m, rad, rad).
+    pub rms_ideal: [f64; 3],
+    /// The same with the given gains.
+    pub rms_mismatched: [f64; 3],
+}
+
+/// Spectra of the body motion relative to the cage.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Spectra {
+    /// Frequencies, Hz.
+    pub freq_hz: Vec<f64>,
+    /// Open loop (seismic only), per DOF L, P, Y (m or rad per sqrt(Hz)).
+    pub open: [Vec<f64>; 3],
+    /// Closed loop, ideal gains, seismic part.
+    pub closed_seismic: [Vec<f64>; 3],
+    /// Closed loop, ideal gains, sensor-noise part.
+    pub closed_sensor_noise: [Vec<f64>; 3],
+    /// Closed loop, ideal gains, total.
+    pub closed: [Vec<f64>; 3],
+    /// Closed loop with the configured (mismatched) gains, total.
+    pub closed_mismatched: [Vec<f64>; 3],
+}
+
+/// One decay from an initial offset.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Decay {
+    /// The offset DOF.
+    pub dof: String,
+    /// Times, s.
+    pub t_s: Vec<f64>,
+    /// Open-loop L, P, Y.
+    pub open: [Vec<f64>; 3],
+    /// Closed-loop L, P, Y (configured gains).
+    pub closed: [Vec<f64>; 3],
+    /// Last time the offset DOF exceeds 1/e of its start, open loop, s.
+    pub t_1e_open_s: f64,
+    /// Closed loop, s.
+    pub t_1e_closed_s: f64,
+}
+
+/// Everything `gwsus damping` reports.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DampingReport {
+    /// Name.
+    pub name: String,
+    /// Modes, open and closed loop (configured gains).
+    pub modes: Vec<ModeQ>,
+    /// All closed-loop poles have negative real parts (configured gains).
+    pub stable: bool,
+    /// Largest closed-loop real part, 1/s.
+    pub max_real_part: f64,
+    /// Single-loop margins.
+    pub margins: Vec<LoopMargins>,
+    /// Cross-couplings.
+    pub coupling: Coupling,
+    /// Sensor displacement noise, m/sqrt(Hz) (noise / sensitivity).
+    pub sensor_noise_m_per_rthz: f64,
+    /// Spectra.
+    pub spectra: Spectra,
+    /// Time responses.
+    pub decays: Vec<Decay>,
+}
+
+fn plant_err(e: impl std::fmt::Display) -> ElectrostaticError {
+    ElectrostaticError::Invalid {
+        field: "model".into(),
+        value: "plant".into(),
+        reason: e.to_string(),
+    }
+}
+
+impl DampingSystem {
+    /// Build from an assembly and the damping description.
+    pub fn from_assembly(asm: &Assembly, spec: &DampingSpec) -> Result<DampingSystem> {
+        let b = asm.body_index(&spec.body).ok_or_else(|| {
+            invalid(
+                "body",
+                &spec.body,
+                &format!(
+                    "no such body in the model (bodies: {})",
+                    asm.bodies
+                        .iter()
+                        .map(|b| b.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )
+        })?;
+        let lumped = asm.lumped().map_err(plant_err)?;
+        DampingSystem::new(lumped, b, asm.bodies[b].position_m, spec)
+    }
+
+    /// Build from a lumped plant, the index of the damped body and its
+    /// centre of mass.
+    pub fn new(
+        lumped: LumpedModel,
+        body: usize,
+        body_position_m: [f64; 3],
+        spec: &DampingSpec,
+    ) -> Result<DampingSystem> {
+        spec.validate()?;
+        if 6 * body + 6 > lumped.n {
+            return Err(invalid("body", body, "body index outside the model"));
+        }
+        let mut filters: [Option<Zpk>; 3] = [None, None, None];
+        for (j, (name, pid)) in [
+            ("L", &spec.loops.l),
+            ("P", &spec.loops.p),
+            ("Y", &spec.loops.y),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            if let Some(p) = pid {
+                filters[j] = Some(p.zpk(&format!("loop.{name}"))?);
+            }
+        }
+        let modes = lumped.modes().map_err(plant_err)?;
+        let n = lumped.n;
+        // Viscous modal damping C = M Phi diag(w_k / Q) Phi^T M (mass-normalised Phi).
+        let mut damping = vec![0.0; n * n];
+        let mphi: Vec<Vec<f64>> = modes
+            .iter()
+            .map(|m| {
+                (0..n)
+                    .map(|i| (0..n).map(|j| lumped.m[i * n + j] * m.shape[j]).sum())
+                    .collect()
+            })
+            .collect();
+        for (m, v) in modes.iter().zip(&mphi) {
+            let c = TWO_PI * m.frequency_hz / spec.plant.q;
+            for i in 0..n {
+                for j in 0..n {
+                    damping[i * n + j] += c * v[i] * v[j];
+                }
+            }
+        }
+        Ok(DampingSystem {
+            lumped,
+            offset: 6 * body,
+            body_position_m,
+            quadrants: Quadrants::diagonal(spec.quadrants.radius.si),
+            sensitivity: spec.sensor.sensitivity.si,
+            voltage_noise: spec.sensor.voltage_noise,
+            actuator_omega: TWO_PI * spec.actuator.bandwidth.si,
+            filters,
+            plant_q: spec.plant.q,
+            damping,
+            modes: modes
+                .iter()
+                .map(|m| (m.frequency_hz, m.dof.clone()))
+                .collect(),
+        })
+    }
+
+    /// Quadrant geometry `G` (4 x 3): gap change of quadrant i per body
+    /// (L, P, Y): `[1, z_i, -y_i]` (thesis fig. 6.6 layout).
+    pub fn geometry(&self) -> [[f64; 3]; 4] {
+        let mut g = [[0.0; 3]; 4];
+        for (i, p) in self.quadrants.positions.iter().enumerate() {
+            g[i] = [1.0, p[1], -p[0]];
+        }
+        g
+    }
+
+    /// Sensing matrix `E = (G^T G)^-1 G^T` (3 x 4): quadrant gaps to
+    /// (x, pitch, yaw). With the drive matrix `D` of the same quadrants
+    /// (`D = E^T`), `E G = I`.
+    pub fn sensing_matrix(&self) -> Result<[[f64; 4]; 3]> {
+        let d = self.quadrants.drive_matrix()?;
+        let mut e = [[0.0; 4]; 3];
+        for i in 0..4 {
+            for j in 0..3 {
+                e[j][i] = d[i][j];
+            }
+        }
+        Ok(e)
+    }
+
+    /// The closed loop with every filter scaled by `scale` (0: open loop),
+    /// relative sensor gains `gs` and actuator gains `ga`.
+    pub fn closed_loop(&self, scale: f64, gs: &[f64; 4], ga: &[f64; 4]) -> Result<Lti> {
+        let n = self.lumped.n;
+        let o = self.offset;
+        let g = self.geometry();
+        let e = self.sensing_matrix()?;
+        let dmat = self.quadrants.drive_matrix()?;
+        let ctrls: Vec<Option<SisoStateSpace>> = self
+            .filters
+            .iter()
+            .enumerate()
+            .map(|(j, f)| {
+                f.as_ref()
+                    .map(|z| {
+                        SisoStateSpace::from_zpk(z).map_err(|e| {
+                            invalid(&format!("loop.{}", DOFS[j]), "filter", &e.to_string())
+                        })
+                    })
+                    .transpose()
+            })
+            .collect::<Result<_>>()?;
+        let nc: usize = ctrls
+            .iter()
+            .map(|c| c.as_ref().map_or(0, |c| c.order()))
+            .sum();
+        let ns = 2 * n + nc + 4;
+        let lag0 = 2 * n + nc;
+        let mut a = Matrix::zeros(ns, ns);
+        let mut b = Matrix::zeros(ns, 10);
+        let minv = Matrix {
+            rows: n,
+            cols: n,
+            data: self.lumped.m.clone(),
+        }
+        .solve(&Matrix::identity(n))
+        .ok_or_else(|| plant_err("singular mass matrix"))?;
+        // Plant.
+        for i in 0..n {
+            a[(i, n + i)] = 1.0;
+            for j in 0..n {
+                let mut kk = 0.0;
+                let mut cc = 0.0;
+                for k in 0..n {
+                    kk += minv[(i, k)] * self.lumped.k[k * n + j];
+                    cc += minv[(i, k)] * self.damping[k * n + j];
+                }
+                a[(n + i, j)] = -kk;
+                a[(n + i, n + j)] = -cc;
+            }
+            for j in 0..6 {
+                let s: f64 = (0..n)
+                    .map(|k| minv[(i, k)] * self.lumped.k_ground[k * 6 + j])
+                    .sum();
+                b[(n + i, j)] = -s;
+            }
+            // Quadrant forces: F = G^T f on the body coordinates L, P, Y.
+            for q in 0..4 {
+                let s: f64 = (0..3).map(|d| minv[(i, o + DOF_INDEX[d])] * g[q][d]).sum();
+                a[(n + i, lag0 + q)] = s;
+            }
+        }
+        // Gap of quadrant q: body part row over states, cage part over the
+        // ground inputs (the cage point at the quadrant, rotations about the
+        // origin).
+        let p = self.body_position_m;
+        let gap_ground = |q: usize| -> [f64; 6] {
+            let (y, z) = (
+                p[1] + self.quadrants.positions[q][0],
+                p[2] + self.quadrants.positions[q][1],
+            );
+            [1.0, 0.0, 0.0, 0.0, z, -y]
+        };
+        // Estimate e_j = sum_q E[j][q] gs_q (gap_q) + E[j][q] n_q / S.
+        let mut est_x = vec![[0.0; 3]; n]; // per body coordinate, per DOF
+        let mut est_g = [[0.0; 3]; 6];
+        let mut est_n = [[0.0; 3]; 4];
+        for j in 0..3 {
+            for q in 0..4 {
+                let w = e[j][q] * gs[q];
+                for d in 0..3 {
+                    est_x[o + DOF_INDEX[d]][j] += w * g[q][d];
+                }
+                let gg = gap_ground(q);
+                for k in 0..6 {
+                    est_g[k][j] -= w * gg[k];
+                }
+                est_n[q][j] += e[j][q] / self.sensitivity;
+            }
+        }
+        // Controllers: xc' = Ac xc + bc e; u = -scale (cc xc + dc e).
+        let mut off = 2 * n;
+        // u_j as a linear form over states and inputs.
+        let mut u_state = vec![vec![0.0; ns]; 3];
+        let mut u_input = vec![[0.0; 10]; 3];
+        for (j, c) in ctrls.iter().enumerate() {
+            let Some(c) = c else { continue };
+            let k = c.order();
+            // e_j form over states / inputs
+            let mut e_state = vec![0.0; ns];
+            for (i, row) in est_x.iter().enumerate() {
+                e_state[i] = row[j];
+            }
+            let mut e_input = [0.0; 10];
+            for kk in 0..6 {
+                e_input[kk] = est_g[kk][j];
+            }
+            for q in 0..4 {
+                e_input[6 + q] = est_n[q][j];
+            }
+            for r in 0..k {
+                for s in 0..k {
+                    a[(off + r, off + s)] = c.a[(r, s)];
+                }
+                for (col, v) in e_state.iter().enumerate() {
+                    a[(off + r, col)] += c.b[r] * v;
+                }
+                for (col, v) in e_input.iter().enumerate() {
+                    b[(off + r, col)] += c.b[r] * v;
+                }
+            }
+            for s in 0..k {
+                u_state[j][off + s] = -scale * c.c[s];
+            }
+            for (col, v) in e_state.iter().enumerate() {
+                u_state[j][col] += -scale * c.d * v;
+            }
+            for (col, v) in e_input.iter().enumerate() {
+                u_input[j][col] += -scale * c.d * v;
+            }
+            off += k;
+        }
+        // Actuator lags: f_q' = w_a (ga_q sum_j D[q][j] u_j - f_q).
+        let wa = self.actuator_omega;
+        for q in 0..4 {
+            a[(lag0 + q, lag0 + q)] -= wa;
+            for j in 0..3 {
+                let w = wa * ga[q] * dmat[q][j];
+                if w == 0.0 {
+                    continue;
+                }
+                for col in 0..ns {
+                    a[(lag0 + q, col)] += w * u_state[j][col];
+                }
+                for col in 0..10 {
+                    b[(lag0 + q, col)] += w * u_input[j][col];
+                }
+            }
+        }
+        // Outputs: body L, P, Y relative to the cage at the body centre.
+        let mut c = Matrix::zeros(3, ns);
+        let mut d = Matrix::zeros(3, 10);
+        for j in 0..3 {
+            c[(j, o + DOF_INDEX[j])] = 1.0;
+        }
+        // Cage motion at the body centre: translation x + ry z - rz y.
+        d[(0, 0)] = -1.0;
+        d[(0, 4)] = -p[2];
+        d[(0, 5)] = p[1];
+        d[(1, 4)] = -1.0;
+        d[(2, 5)] = -1.0;
+        Ok(Lti { a, b, c, d })
+    }
+
+    /// Open-loop modes followed into the closed loop (gains `gs`, `ga`) by
+    /// raising the filter scale from 0 to 1 in `steps` steps and matching
+    /// each pole to the nearest one of the next step.
+    pub fn mode_q(&self, gs: &[f64; 4], ga: &[f64; 4], steps: usize) -> Result<Vec<ModeQ>> {
+        let eig = |s: f64| -> Result<Vec<C64>> {
+            self.closed_loop(s, gs, ga)?
+                .a
+                .eigenvalues()
+                .map_err(|e| ElectrostaticError::Solver(e.to_string()))
+        };
+        let start = eig(0.0)?;
+        let mut track = start.clone();
+        for k in 1..=steps {
+            let next = eig(k as f64 / steps as f64)?;
+            track = match_nearest(&track, &next);
+        }
+        let mut out = Vec::new();
+        for (f, dof) in &self.modes {
+            let w = TWO_PI * f;
+            // The open-loop pair of this mode: nearest to -w/2Q +- i w'.
+            let q = self.plant_q;
+            let p0 = C64::new(-w / (2.0 * q), w * (1.0 - 0.25 / (q * q)).max(0.0).sqrt());
+            let nearest = |target: C64, skip: Option<usize>| -> usize {
+                (0..start.len())
+                    .filter(|i| Some(*i) != skip)
+                    .min_by(|&i, &j| {
+                        (start[i] - target)
+                            .norm()
+                            .total_cmp(&(start[j] - target).norm())
+                    })
+                    .unwrap_or(0)
+            };
+            let i1 = nearest(p0, None);
+            let i2 = nearest(p0.conj(), Some(i1));
+            let (p1, p2) = (track[i1], track[i2]);
+            let prod = (p1 * p2).re.abs();
+            let sum = (p1 + p2).re.abs();
+            let wc = prod.sqrt();
+            let slow = if p1.im.abs() > 1e-12 * wc {
+                p1.re.abs()
+            } else {
+                p1.re.abs().min(p2.re.abs())
+            };
+            out.push(ModeQ {
+                dof: dof.clone(),
+                frequency_open_hz: *f,
+                q_open: start[i1].norm() / (2.0 * start[i1].re.abs()),
+                frequency_closed_hz: wc / TWO_PI,
+                q_closed: wc / sum,
+                decay_time_open_s: 1.0 / start[i1].re.abs(),
+                decay_time_closed_s: 1.0 / slow,
+            });
+        }
+        Ok(out)
+    }
+
+    /// Single-loop margins (other loops open, nominal gains) on `freq_hz`.
+    pub fn margins(&self, freq_hz: &[f64]) -> Result<Vec<LoopMargins>> {
+        let mut out = Vec::new();
+        for j in 0..3 {
+            let Some(h) = &self.filters[j] else { continue };
+            let lval = |w: f64| -> C64 {
+                let pjj = self
+                    .plant_dof_response(j, w / TWO_PI)
+                    .unwrap_or(C64::new(f64::NAN, 0.0));
+                let lag = 1.0 / (Complex64::new(1.0, w / self.actuator_omega));
+                h.eval(Complex64::new(0.0, w)) * lag * pjj
+            };
+            let omega: Vec<f64> = freq_hz.iter().map(|f| TWO_PI * f).collect();
+            let vals: Vec<C64> = omega.iter().map(|&w| lval(w)).collect();
+            if vals.iter().any(|v| !v.is_finite()) {
+                return Err(ElectrostaticError::Solver(format!(
+                    "loop.{}: plant singular on the frequency grid",
+                    DOFS[j]
+                )));
+            }
+            let r = Response::new(freq_hz.to_vec(), vals.clone())
+                .map_err(|e| ElectrostaticError::Solver(e.to_string()))?;
+            let an = analyse_sampled(&r, Some(0), 0)
+                .map_err(|e| ElectrostaticError::Solver(e.to_string()))?;
+            // Stability of the single loop: the plant is stable (P = 0), so
+            // the closed loop is stable when L does not encircle -1.
+            let nyq = nyquist(&omega, &vals, 0, 0, Some(&lval)).ok();
+            out.push(LoopMargins {
+                dof: DOFS[j].into(),
+                unity_gain_hz: an.crossings.iter().map(|c| c.ugf_hz).collect(),
+                // Angular distance of L from -1 at each crossing.
+                phase_margin_deg: an
+                    .crossings
+                    .iter()
+                    .map(|c| c.phase_margin_deg.abs())
+                    .reduce(f64::min),
+                gain_margin_db: an.min_gain_margin_db(),
+                stable: nyq.map(|n| n.closed_loop_rhp_poles == 0 && n.min_return_difference > 1e-9),
+            });
+        }
+        Ok(out)
+    }
+
+    /// Plant response of body DOF j to a generalised force (or torque) on
+    /// DOF j, with damping, at `f` Hz.
+    fn plant_dof_response(&self, j: usize, f: f64) -> Result<Complex64> {
+        let n = self.lumped.n;
+        let w = TWO_PI * f;
+        // Plant block only: (i w)^2 M + i w C + K.
+        let mut m = CMat::zeros(n);
+        for r in 0..n {
+            for c in 0..n {
+                m.add(
+                    r,
+                    c,
+                    Complex64::new(
+                        self.lumped.k[r * n + c] - w * w * self.lumped.m[r * n + c],
+                        w * self.damping[r * n + c],
+                    ),
+                );
+            }
+        }
+        let lu = Lu::new(m)
+            .map_err(|_| ElectrostaticError::Solver(format!("plant singular at {f} Hz")))?;
+        let mut rhs = vec![Complex64::new(0.0, 0.0); n];
+        rhs[self.offset + DOF_INDEX[j]] = Complex64::new(1.0, 0.0);
+        Ok(lu.solve(&rhs)[self.offset + DOF_INDEX[j]])
+    }
+
+    /// Cage (ground) motion ASD of coordinate k (x, y, z, rx, ry, rz).
+    fn ground_asd(&self, noise: &NoiseSpec, k: usize, f: f64) -> f64 {
+        let s = noise.seismic_scale * urban_seismic_asd(f);
+        if k < 3 {
+            s
+        } else {
+            s / noise.rotation_lever.si
+        }
+    }
+
+    /// Spectra of L, P, Y relative to the cage.
+    pub fn spectra(&self, spec: &DampingSpec, freq_hz: &[f64]) -> Result<Spectra> {
+        let ones = [1.0; 4];
+        let open = self.closed_loop(0.0, &ones, &ones)?;
+        let ideal = self.closed_loop(1.0, &ones, &ones)?;
+        let mism = self.closed_loop(
+            1.0,
+            &spec.quadrants.sensor_gain,
+            &spec.quadrants.actuator_gain,
+        )?;
+        let mut s = Spectra {
+            freq_hz: freq_hz.to_vec(),
+            open: Default::default(),
+            closed_seismic: Default::default(),
+            closed_sensor_noise: Default::default(),
+            closed: Default::default(),
+            closed_mismatched: Default::default(),
+        };
+        for &f in freq_hz {
+            let ro = open.response(f)?;
+            let ri = ideal.response(f)?;
+            let rm = mism.response(f)?;
+            let g: Vec<f64> = (0..6).map(|k| self.ground_asd(&spec.noise, k, f)).collect();
+            for j in 0..3 {
+                let seis = |r: &Vec<Vec<Complex64>>| -> f64 {
+                    (0..6).map(|k| (r[j][k].norm() * g[k]).powi(2)).sum::<f64>()
+                };
+                let sens = |r: &Vec<Vec<Complex64>>| -> f64 {
+                    (0..4)
+                        .map(|q| (r[j][6 + q].norm() * self.voltage_noise).powi(2))
+                        .sum::<f64>()
+                };
+                s.open[j].push(seis(&ro).sqrt());
+                let (a, b) = (seis(&ri), sens(&ri));
+                s.closed_seismic[j].push(a.sqrt());
+                s.closed_sensor_noise[j].push(b.sqrt());
+                s.closed[j].push((a + b).sqrt());
+                s.closed_mismatched[j].push((seis(&rm) + sens(&rm)).sqrt());
+            }
+        }
+        Ok(s)
+    }
+
+    /// Decays of L, P, Y from an initial offset `x0` of body DOF `j`.
+    pub fn decay(&self, spec: &DampingSpec, j: usize, x0: f64) -> Result<Decay> {
+        let dt = spec.time.step.si;
+        let steps = (spec.time.duration.si / dt).round() as usize;
+        let run = |lti: &Lti| -> Result<[Vec<f64>; 3]> {
+            let nb = Matrix::zeros(lti.a.rows, 1);
+            let disc = discretise(&lti.a, &nb, dt)
+                .map_err(|e| ElectrostaticError::Solver(e.to_string()))?;
+            let mut x = vec![0.0; lti.a.rows];
+            x[self.offset + DOF_INDEX[j]] = x0;
+            let mut out: [Vec<f64>; 3] = Default::default();
+            for _ in 0..=steps {
+                for (o, v) in out.iter_mut().enumerate() {
+                    v.push((0..x.len()).map(|i| lti.c[(o, i)] * x[i]).sum());
+                }
+                x = disc.step(&x, &[0.0]);
+            }
+            Ok(out)
+        };
+        let ones = [1.0; 4];
+        let open = run(&self.closed_loop(0.0, &ones, &ones)?)?;
+        let closed = run(&self.closed_loop(
+            1.0,
+            &spec.quadrants.sensor_gain,
+            &spec.quadrants.actuator_gain,
+        )?)?;
+        let t: Vec<f64> = (0..=steps).map(|k| k as f64 * dt).collect();
+        let t1e = |y: &[f64]| -> f64 {
+            let lim = x0.abs() / std::f64::consts::E;
+            y.iter().rposition(|v| v.abs() > lim).map_or(0.0, |k| t[k])
+        };
+        Ok(Decay {
+            dof: DOFS[j].into(),
+            t_1e_open_s: t1e(&open[j]),
+            t_1e_closed_s: t1e(&closed[j]),
+            t_s: t,
+            open,
+            closed,
+        })
+    }
+
+    /// Cross-coupling numbers and RMS motions.
+    pub fn coupling(&self, spec: &DampingSpec, spectra: &Spectra) -> Result<Coupling> {
+        let gs = spec.quadrants.sensor_gain;
+        let ga = spec.quadrants.actuator_gain;
+        let g = self.geometry();
+        let e = self.sensing_matrix()?;
+        let d = self.quadrants.drive_matrix()?;
+        let mut sm = [[0.0; 3]; 3];
+        let mut am = [[0.0; 3]; 3];
+        for r in 0..3 {
+            for c in 0..3 {
+                sm[r][c] = (0..4).map(|q| e[r][q] * gs[q] * g[q][c]).sum();
+                am[r][c] = (0..4).map(|q| g[q][r] * ga[q] * d[q][c]).sum();
+            }
+        }
+        let z2: f64 = g.iter().map(|r| r[1] * r[1]).sum();
+        let y2: f64 = g.iter().map(|r| r[2] * r[2]).sum();
+        let rms = |s: &[Vec<f64>; 3]| -> Result<[f64; 3]> {
+            let mut o = [0.0; 3];
+            for j in 0..3 {
+                let c = cumulative_rms(&spectra.freq_hz, &s[j])
+                    .map_err(|e| ElectrostaticError::Solver(e.to_string()))?;
+                o[j] = c
+                    .first()
+                    .copied()
+                    .unwrap_or(0.0)
+                    .max(c.last().copied().unwrap_or(0.0));
+            }
+            Ok(o)
+        };
+        Ok(Coupling {
+            sensor_gain: gs,
+            actuator_gain: ga,
+            sensing_matrix: sm,
+            pitch_per_x_first_order_rad_per_m: g
+                .iter()
+                .zip(gs)
+                .map(|(r, s)| (s - 1.0) * r[1])
+                .sum::<f64>()
+                / z2,
+            yaw_per_x_first_order_rad_per_m: g
+                .iter()
+                .zip(gs)
+                .map(|(r, s)| (s - 1.0) * r[2])
+                .sum::<f64>()
+                / y2,
+            actuation_matrix: am,
+            rms_ideal: rms(&spectra.closed)?,
+            rms_mismatched: rms(&spectra.closed_mismatched)?,
+        })
+    }
+
+    /// The spectrum grid: log-spaced points plus a fine cluster around each
+    /// open-loop mode (so lightly damped peaks are resolved).
+    pub fn grid(&self, spec: &GridSpec) -> Vec<f64> {
+        let (f0, f1) = (spec.fmin.si, spec.fmax.si);
+        let n = spec.points;
+        let mut f: Vec<f64> = (0..n)
+            .map(|k| f0 * (f1 / f0).powf(k as f64 / (n - 1) as f64))
+            .collect();
+        for (fm, _) in &self.modes {
+            let bw = fm / self.plant_q;
+            for k in -20..=20 {
+                let v = fm + 0.25 * bw * k as f64;
+                if v > f0 && v < f1 {
+                    f.push(v);
+                }
+            }
+        }
+        f.sort_by(f64::total_cmp);
+        f.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs());
+        f
+    }
+
+    /// The full analysis of a damping description.
+    pub fn analyse(&self, spec: &DampingSpec) -> Result<DampingReport> {
+        let gs = spec.quadrants.sensor_gain;
+        let ga = spec.quadrants.actuator_gain;
+        let modes = self.mode_q(&gs, &ga, 200)?;
+        let eigs = self
+            .closed_loop(1.0, &gs, &ga)?
+            .a
+            .eigenvalues()
+            .map_err(|e| ElectrostaticError::Solver(e.to_string()))?;
+        let max_re = eigs.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+        let freq = self.grid(&spec.spectrum);
+        let margins = self.margins(&freq)?;
+        let spectra = self.spectra(spec, &freq)?;
+        let coupling = self.coupling(spec, &spectra)?;
+        let mut decays = Vec::new();
+        for (j, x0) in [
+            spec.time.offset_l.si,
+            spec.time.offset_p,
+            spec.time.offset_y,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            if x0 != 0.0 {
+                decays.push(self.decay(spec, j, x0)?);
+            }
+        }
+        Ok(DampingReport {
+            name: spec.name.clone(),
+            modes,
+            stable: max_re < 0.0,
+            max_real_part: max_re,
+            margins,
+            coupling,
+            sensor_noise_m_per_rthz: self.voltage_noise / self.sensitivity,
+            spectra,
+            decays,
+        })
+    }
+}
+
+/// Match each previous pole to the nearest unused next pole (greedy, in
+/// order of distance).
+fn match_nearest(prev: &[C64], next: &[C64]) -> Vec<C64> {
+    let n = prev.len();
+    let mut pairs: Vec<(f64, usize, usize)> = Vec::with_capacity(n * n);
+    for (i, p) in prev.iter().enumerate() {
+        for (j, q) in next.iter().enumerate() {
+            pairs.push(((p - q).norm(), i, j));
+        }
+    }
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut out = vec![C64::new(f64::NAN, 0.0); n];
+    let (mut used_i, mut used_j) = (vec![false; n], vec![false; next.len()]);
+    for (_, i, j) in pairs {
+        if !used_i[i] && !used_j[j] {
+            used_i[i] = true;
+            used_j[j] = true;
+            out[i] = next[j];
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests;
