@@ -43,6 +43,10 @@ enum Command {
     /// Electrostatic actuator and capacitive sensor: forces, bias range,
     /// quadrant matrices, stiffness, damping, pitch coupling (thesis ch. 6).
     Esd(commands::esd::Args),
+    /// Local damping of the test mass: PID loops from the quadrant
+    /// capacitive sensors to the electrostatic actuators in x, pitch and
+    /// yaw around an assembly model (thesis sec. 6.4).
+    Damping(commands::damping::Args),
     /// Natural modes (violin, bounce, torsion, pendulum) of an element
     /// problem below a frequency, with dilution factors, Q and end
     /// amplitudes.
@@ -87,6 +91,7 @@ fn main() {
         Command::Study(a) => commands::study::run(a),
         Command::Field(a) => commands::field::run(a),
         Command::Esd(a) => commands::esd::run(a),
+        Command::Damping(a) => commands::damping::run(a),
         Command::Modes(a) => commands::modes::run(a),
         Command::ViolinNoise(a) => commands::violin_noise::run(a),
         Command::Loop(a) => commands::loop_cmd::run(a),

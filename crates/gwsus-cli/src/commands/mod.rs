@@ -4,6 +4,7 @@ pub mod assembly_cmds;
 pub mod assembly_plot;
 pub mod control_plot;
 pub mod cryo;
+pub mod damping;
 pub mod element_plot;
 pub mod esd;
 pub mod esd_plot;

@@ -120,7 +120,7 @@ impl Pid {
         }
         if self.kp == 0.0 && self.ki == 0.0 && self.kd == 0.0 {
             return Err(invalid(
-                &format!("{field}"),
+                field,
                 "kp = ki = kd = 0",
                 "give at least one non-zero gain, or remove the loop",
             ));
@@ -504,6 +504,15 @@ pub struct Coupling {
     pub rms_ideal: [f64; 3],
     /// The same with the given gains.
     pub rms_mismatched: [f64; 3],
+    /// RMS pitch and yaw (rad) driven by cage x motion alone, closed loop,
+    /// ideal gains: the leak of x into pitch and yaw through the plant.
+    pub leak_from_x_ideal: [f64; 2],
+    /// The same with the given gains: the sensing and drive mismatch adds
+    /// the leak through the loops.
+    pub leak_from_x_mismatched: [f64; 2],
+    /// |pitch / x| and |yaw / x| of the closed loop (given gains, cage x
+    /// drive) at the open-loop x mode frequency, rad/m.
+    pub leak_ratio_at_x_mode_rad_per_m: [f64; 2],
 }
 
 /// Spectra of the body motion relative to the cage.
@@ -1077,6 +1086,29 @@ impl DampingSystem {
                 am[r][c] = (0..4).map(|q| g[q][r] * ga[q] * d[q][c]).sum();
             }
         }
+        let ideal = self.closed_loop(1.0, &[1.0; 4], &[1.0; 4])?;
+        let mism = self.closed_loop(1.0, &gs, &ga)?;
+        let f_x = self.modes.iter().find(|m| m.1 == "L").map_or(1.0, |m| m.0);
+        let leak = |lti: &Lti| -> Result<[f64; 2]> {
+            let mut asd = [Vec::new(), Vec::new()];
+            for &f in &spectra.freq_hz {
+                let r = lti.response(f)?;
+                let g = self.ground_asd(&spec.noise, 0, f);
+                asd[0].push(r[1][0].norm() * g);
+                asd[1].push(r[2][0].norm() * g);
+            }
+            let mut o = [0.0; 2];
+            for k in 0..2 {
+                let c = cumulative_rms(&spectra.freq_hz, &asd[k])
+                    .map_err(|e| ElectrostaticError::Solver(e.to_string()))?;
+                o[k] = c
+                    .first()
+                    .copied()
+                    .unwrap_or(0.0)
+                    .max(c.last().copied().unwrap_or(0.0));
+            }
+            Ok(o)
+        };
         let z2: f64 = g.iter().map(|r| r[1] * r[1]).sum();
         let y2: f64 = g.iter().map(|r| r[2] * r[2]).sum();
         let rms = |s: &[Vec<f64>; 3]| -> Result<[f64; 3]> {
@@ -1111,6 +1143,12 @@ impl DampingSystem {
             actuation_matrix: am,
             rms_ideal: rms(&spectra.closed)?,
             rms_mismatched: rms(&spectra.closed_mismatched)?,
+            leak_from_x_ideal: leak(&ideal)?,
+            leak_from_x_mismatched: leak(&mism)?,
+            leak_ratio_at_x_mode_rad_per_m: {
+                let r = mism.response(f_x)?;
+                [(r[1][0] / r[0][0]).norm(), (r[2][0] / r[0][0]).norm()]
+            },
         })
     }
 
