@@ -815,4 +815,22 @@ mod skfem_tests {
             .capacitance;
         assert_relative_eq!(c, 1.267614385884173e-11, max_relative = 1e-3);
     }
+
+    /// Thesis app. A: the measured 25.9 pF of "8 electrodes" at 1 mm. The
+    /// thesis's 2-D model was within about 6 % of it (and within 10 % over
+    /// fig. A.5); read as 8 strips per polarity (16 in all) the between-set
+    /// capacitance is within that, read as 8 strips it is half.
+    #[test]
+    fn measured_comb_capacitance_needs_8_per_polarity() {
+        let m = MeshControls::new(1e-4, 0.1, 2.0, 0);
+        let mut p = thesis_comb(1e-3);
+        let c8 = p.solve(&m).unwrap().capacitance;
+        if let Electrodes::Comb(c) = &mut p.electrodes {
+            c.count = 16;
+        }
+        let c16 = p.solve(&m).unwrap().capacitance;
+        let measured = 25.9e-12;
+        assert!((c16 - measured).abs() < 0.06 * measured, "{c16}");
+        assert!((c8 - measured).abs() > 0.4 * measured, "{c8}");
+    }
 }
