@@ -34,7 +34,10 @@ use super::{invalid, ElectrostaticError, Result};
 use crate::constants::EPSILON_0;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::perm::PermRef;
-use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, SymmetricOrdering};
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, CholeskySymbolicParams, SymmetricOrdering,
+};
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Conj, Mat, Par, Side};
 
@@ -866,8 +869,7 @@ fn solve_spd(
             "{e:?} (is every region connected to a fixed potential?)"
         ))
     };
-    let mat =
-        SparseColMat::<usize, f64>::try_new_from_triplets(n, n, trips).map_err(|e| err(&e))?;
+    let mat = csc_from_triplets(n, trips);
     let mut inv = vec![0usize; n];
     for (k, &r) in order.iter().enumerate() {
         inv[r] = k;
@@ -877,7 +879,14 @@ fn solve_spd(
         mat.symbolic(),
         Side::Lower,
         SymmetricOrdering::Custom(perm),
-        Default::default(),
+        // Supernodal: the nested-dissection separators of a 2-D grid fill
+        // into dense blocks, which the supernodal kernels factor with
+        // dense (BLAS-3 style) updates; faer's automatic choice picks the
+        // simplicial (column by column) path here, about 3 times slower.
+        CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
+            ..Default::default()
+        },
     )
     .map_err(|e| err(&e))?;
     let mut l_values = vec![0.0f64; sym.len_val()];
@@ -900,6 +909,69 @@ fn solve_spd(
     let mut b = Mat::<f64>::from_fn(n, 1, |i, _| rhs[i]);
     llt.solve_in_place_with_conj(Conj::No, b.as_mut(), par, MemStack::new(&mut mem));
     Ok((0..n).map(|i| b[(i, 0)]).collect())
+}
+
+/// Compressed sparse columns from (row, column, value) triplets with
+/// duplicates summed, in O(nnz): two stable counting sorts (by row, then by
+/// column) leave each column's rows sorted, and adjacent duplicates are
+/// merged. (faer's general `try_new_from_triplets` sorts, which was about
+/// a sixth of a comb solve.)
+fn csc_from_triplets(n: usize, trips: &[Triplet<usize, usize, f64>]) -> SparseColMat<usize, f64> {
+    let m = trips.len();
+    // Pass 1: by row.
+    let mut start = vec![0usize; n + 1];
+    for t in trips {
+        start[t.row + 1] += 1;
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut by_row = vec![0u32; m];
+    {
+        let mut next = start.clone();
+        for (k, t) in trips.iter().enumerate() {
+            by_row[next[t.row]] = k as u32;
+            next[t.row] += 1;
+        }
+    }
+    // Pass 2: stable by column.
+    start.iter_mut().for_each(|v| *v = 0);
+    for t in trips {
+        start[t.col + 1] += 1;
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut sorted = vec![0u32; m];
+    {
+        let mut next = start.clone();
+        for &k in &by_row {
+            let c = trips[k as usize].col;
+            sorted[next[c]] = k;
+            next[c] += 1;
+        }
+    }
+    // Merge duplicates.
+    let mut col_ptr = Vec::with_capacity(n + 1);
+    let mut row_idx = Vec::with_capacity(m / 3);
+    let mut vals: Vec<f64> = Vec::with_capacity(m / 3);
+    col_ptr.push(0usize);
+    for c in 0..n {
+        let mut last = usize::MAX;
+        for &k in &sorted[start[c]..start[c + 1]] {
+            let t = &trips[k as usize];
+            if t.row == last {
+                *vals.last_mut().unwrap_or(&mut 0.0) += t.val;
+            } else {
+                row_idx.push(t.row);
+                vals.push(t.val);
+                last = t.row;
+            }
+        }
+        col_ptr.push(row_idx.len());
+    }
+    let sym = faer::sparse::SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+    SparseColMat::new(sym, vals)
 }
 
 fn grad_at(p: &[[f64; 2]; 3], vals: &[f64; 6], l: [f64; 3]) -> [f64; 2] {
