@@ -24,12 +24,14 @@ fn comb_default_mesh() -> f64 {
 }
 
 /// The cheapest mesh found within 0.1 % for the capacitance alone: 10 um
-/// at the edges, growth 2, no extra refinement of the gap layer (which
-/// only the force needs).
+/// at the edges, growth 2, cells up to 0.3 m in the far field of the
+/// 0.9 m box (the error does not change from 0.1 m), no extra refinement
+/// of the gap layer (which only the force needs): 16 646 unknowns, 0.087 %
+/// (test `lean_benchmark_mesh_is_within_a_tenth_of_a_percent`).
 #[divan::bench(sample_count = 30)]
 fn comb_lean_mesh_0p09_percent() -> f64 {
     let p = thesis_comb(1e-3);
-    let m = MeshControls::new(1e-5, 0.1, 2.0, 0).with_gap_elements(0);
+    let m = MeshControls::new(1e-5, 0.3, 2.0, 0).with_gap_elements(0);
     p.solve(divan::black_box(&m)).unwrap().capacitance
 }
 

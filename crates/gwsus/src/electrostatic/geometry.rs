@@ -816,6 +816,19 @@ mod skfem_tests {
         assert_relative_eq!(c, 1.267614385884173e-11, max_relative = 1e-3);
     }
 
+    /// The mesh of the `comb_lean_mesh_0p09_percent` benchmark is within
+    /// 0.1 % of scikit-fem's finest solution (and of gwsus's own
+    /// 2-million-unknown 12.67589 pF).
+    #[test]
+    fn lean_benchmark_mesh_is_within_a_tenth_of_a_percent() {
+        let r = thesis_comb(1e-3)
+            .solve(&MeshControls::new(1e-5, 0.3, 2.0, 0).with_gap_elements(0))
+            .unwrap();
+        assert_relative_eq!(r.capacitance, 1.267614385884173e-11, max_relative = 1e-3);
+        assert_relative_eq!(r.capacitance, 1.267589e-11, max_relative = 1e-3);
+        assert!(r.solution.dofs < 17_000, "{}", r.solution.dofs);
+    }
+
     /// Thesis app. A: the measured 25.9 pF of "8 electrodes" at 1 mm. The
     /// thesis's 2-D model was within about 6 % of it (and within 10 % over
     /// fig. A.5); read as 8 strips per polarity (16 in all) the between-set
