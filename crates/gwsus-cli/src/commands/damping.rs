@@ -9,9 +9,10 @@
 //! unity_gain_hz, phase_margin_deg, gain_margin_db, stable}]`, `coupling`
 //! `{sensor_gain, actuator_gain, sensing_matrix, pitch_per_x_first_order_rad_per_m,
 //! yaw_per_x_first_order_rad_per_m, actuation_matrix, rms_ideal,
-//! rms_mismatched}`, `sensor_noise_m_per_rthz`, `decays` `[{dof,
-//! t_1e_open_s, t_1e_closed_s}]`. The spectra and time traces go to CSV
-//! files with `--plot DIR`.
+//! rms_mismatched, quadrant_force_rms_n, leak_from_x_ideal,
+//! leak_from_x_mismatched, leak_ratio_at_x_mode_rad_per_m}`, `sensor_noise_m_per_rthz`, `decays` `[{dof,
+//! t_1e_open_s, t_1e_closed_s}]`. The spectra, quadrant-force ASDs and
+//! time traces go to CSV files with `--plot DIR`.
 
 use crate::plot::{LogLogPlot, Scale};
 use anyhow::{Context, Result};
@@ -209,6 +210,15 @@ fn table(r: &DampingReport) -> String {
     );
     let _ = writeln!(
         s,
+        "RMS quadrant forces (configured gains): {} N",
+        c.quadrant_force_rms_n
+            .iter()
+            .map(|f| num(*f))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = writeln!(
+        s,
         "sensor displacement noise {} m/sqrt(Hz)",
         num(r.sensor_noise_m_per_rthz)
     );
@@ -263,6 +273,16 @@ fn write_outputs(dir: &Path, r: &DampingReport) -> Result<()> {
         .write_all(dir, &format!("damping_spectrum_{}", DOFS[j]))?;
     }
     std::fs::write(dir.join("damping_spectra.csv"), csv)?;
+    let mut csv = String::from("freq_hz,f1_n,f2_n,f3_n,f4_n\n");
+    for (k, f) in sp.freq_hz.iter().enumerate() {
+        let q = &sp.quadrant_force;
+        let _ = writeln!(
+            csv,
+            "{f:e},{:e},{:e},{:e},{:e}",
+            q[0][k], q[1][k], q[2][k], q[3][k]
+        );
+    }
+    std::fs::write(dir.join("damping_quadrant_force.csv"), csv)?;
     for d in &r.decays {
         let j = DOFS.iter().position(|x| *x == d.dof).unwrap_or(0);
         let mut csv = String::from("t_s,open_L,open_P,open_Y,closed_L,closed_P,closed_Y\n");

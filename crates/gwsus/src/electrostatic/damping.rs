@@ -379,7 +379,8 @@ pub struct Lti {
     /// Input matrix; inputs are the 6 cage (ground) coordinates
     /// `[x, y, z, rx, ry, rz]` (m, rad), then the 4 sensor voltage noises (V).
     pub b: Matrix,
-    /// Output matrix; outputs are the body's L, P, Y relative to the cage.
+    /// Output matrix; outputs are the body's L, P, Y relative to the cage,
+    /// then the four quadrant forces (N).
     pub c: Matrix,
     /// Feedthrough (from the ground inputs to the relative outputs).
     pub d: Matrix,
@@ -510,6 +511,10 @@ pub struct Coupling {
     /// The same with the given gains: the sensing and drive mismatch adds
     /// the leak through the loops.
     pub leak_from_x_mismatched: [f64; 2],
+    /// RMS force of each quadrant actuator over the spectrum band, N
+    /// (compare with the actuator range: about 250 uN per quadrant for
+    /// 280-720 V at 3 mm, sec. 6.3.4).
+    pub quadrant_force_rms_n: [f64; 4],
     /// |pitch / x| and |yaw / x| of the closed loop (given gains, cage x
     /// drive) at the open-loop x mode frequency, rad/m.
     pub leak_ratio_at_x_mode_rad_per_m: [f64; 2],
@@ -530,6 +535,9 @@ pub struct Spectra {
     pub closed: [Vec<f64>; 3],
     /// Closed loop with the configured (mismatched) gains, total.
     pub closed_mismatched: [Vec<f64>; 3],
+    /// Force ASD of each quadrant actuator, closed loop with the configured
+    /// gains (seismic and sensor noise), N/sqrt(Hz).
+    pub quadrant_force: [Vec<f64>; 4],
 }
 
 /// One decay from an initial offset.
@@ -838,10 +846,13 @@ impl DampingSystem {
             }
         }
         // Outputs: body L, P, Y relative to the cage at the body centre.
-        let mut c = Matrix::zeros(3, ns);
-        let mut d = Matrix::zeros(3, 10);
+        let mut c = Matrix::zeros(7, ns);
+        let mut d = Matrix::zeros(7, 10);
         for j in 0..3 {
             c[(j, o + DOF_INDEX[j])] = 1.0;
+        }
+        for q in 0..4 {
+            c[(3 + q, lag0 + q)] = 1.0;
         }
         // Cage motion at the body centre: translation x + ry z - rz y.
         d[(0, 0)] = -1.0;
@@ -1004,6 +1015,7 @@ impl DampingSystem {
             closed_sensor_noise: Default::default(),
             closed: Default::default(),
             closed_mismatched: Default::default(),
+            quadrant_force: Default::default(),
         };
         for &f in freq_hz {
             let ro = open.response(f)?;
@@ -1025,6 +1037,16 @@ impl DampingSystem {
                 s.closed_sensor_noise[j].push(b.sqrt());
                 s.closed[j].push((a + b).sqrt());
                 s.closed_mismatched[j].push((seis(&rm) + sens(&rm)).sqrt());
+            }
+            for q in 0..4 {
+                let o = 3 + q;
+                let p: f64 = (0..6)
+                    .map(|k| (rm[o][k].norm() * g[k]).powi(2))
+                    .sum::<f64>()
+                    + (0..4)
+                        .map(|n| (rm[o][6 + n].norm() * self.voltage_noise).powi(2))
+                        .sum::<f64>();
+                s.quadrant_force[q].push(p.sqrt());
             }
         }
         Ok(s)
@@ -1143,6 +1165,19 @@ impl DampingSystem {
             actuation_matrix: am,
             rms_ideal: rms(&spectra.closed)?,
             rms_mismatched: rms(&spectra.closed_mismatched)?,
+            quadrant_force_rms_n: {
+                let mut o = [0.0; 4];
+                for q in 0..4 {
+                    let c = cumulative_rms(&spectra.freq_hz, &spectra.quadrant_force[q])
+                        .map_err(|e| ElectrostaticError::Solver(e.to_string()))?;
+                    o[q] = c
+                        .first()
+                        .copied()
+                        .unwrap_or(0.0)
+                        .max(c.last().copied().unwrap_or(0.0));
+                }
+                o
+            },
             leak_from_x_ideal: leak(&ideal)?,
             leak_from_x_mismatched: leak(&mism)?,
             leak_ratio_at_x_mode_rad_per_m: {
