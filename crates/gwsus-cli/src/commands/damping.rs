@@ -9,7 +9,7 @@
 //! unity_gain_hz, phase_margin_deg, gain_margin_db, stable}]`, `coupling`
 //! `{sensor_gain, actuator_gain, sensing_matrix, pitch_per_x_first_order_rad_per_m,
 //! yaw_per_x_first_order_rad_per_m, actuation_matrix, rms_ideal,
-//! rms_mismatched, quadrant_force_rms_n, leak_from_x_ideal,
+//! rms_open, rms_mismatched, quadrant_force_rms_n, leak_from_x_ideal,
 //! leak_from_x_mismatched, leak_ratio_at_x_mode_rad_per_m}`, `sensor_noise_m_per_rthz`, `decays` `[{dof,
 //! t_1e_open_s, t_1e_closed_s}]`. The spectra, quadrant-force ASDs and
 //! time traces go to CSV files with `--plot DIR`.
@@ -200,7 +200,10 @@ fn table(r: &DampingReport) -> String {
     );
     let _ = writeln!(
         s,
-        "  RMS relative motion (L m, P rad, Y rad): ideal gains {}, {}, {}; configured {}, {}, {}",
+        "  RMS relative motion (L m, P rad, Y rad): open {}, {}, {}; ideal gains {}, {}, {}; configured {}, {}, {}",
+        num(c.rms_open[0]),
+        num(c.rms_open[1]),
+        num(c.rms_open[2]),
         num(c.rms_ideal[0]),
         num(c.rms_ideal[1]),
         num(c.rms_ideal[2]),

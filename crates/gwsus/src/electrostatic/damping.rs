@@ -500,8 +500,10 @@ pub struct Coupling {
     /// Generalised force per command, `G^T diag(a) D`, rows F_x, tau_P,
     /// tau_Y.
     pub actuation_matrix: [[f64; 3]; 3],
-    /// RMS of the relative L, P, Y motion over the spectrum band, ideal
-    /// gains (m, rad, rad).
+    /// RMS of the relative L, P, Y motion over the spectrum band, open
+    /// loop (m, rad, rad).
+    pub rms_open: [f64; 3],
+    /// The same closed loop, ideal gains.
     pub rms_ideal: [f64; 3],
     /// The same with the given gains.
     pub rms_mismatched: [f64; 3],
@@ -1163,6 +1165,7 @@ impl DampingSystem {
                 .sum::<f64>()
                 / y2,
             actuation_matrix: am,
+            rms_open: rms(&spectra.open)?,
             rms_ideal: rms(&spectra.closed)?,
             rms_mismatched: rms(&spectra.closed_mismatched)?,
             quadrant_force_rms_n: {
