@@ -34,6 +34,10 @@ pub struct Args {
     /// into this folder.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Override a value of the damping file: `--set loop.L.kd=2` (repeatable;
+    /// see docs/model.md).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
 }
 
 #[derive(Serialize)]
@@ -58,8 +62,7 @@ struct Json<'a> {
 /// Run the command.
 pub fn run(args: Args) -> Result<()> {
     let path = &args.file;
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let text = super::read_with_sets(path, &args.set)?;
     let spec = DampingSpec::parse(&text).with_context(|| format!("{}", path.display()))?;
     let model_path = path
         .parent()
