@@ -36,6 +36,7 @@
 // Dense small-matrix code reads best with explicit indices.
 #![allow(clippy::needless_range_loop)]
 
+pub mod blade;
 pub mod linalg;
 pub mod lumped;
 pub mod model;

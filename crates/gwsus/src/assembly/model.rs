@@ -28,6 +28,7 @@
 //! (for ground, from the global origin), in global axes. Every error names
 //! the field (`element.ribbon.bottom.body`, `body.tm.inertia`).
 
+use super::blade::{Blade, BladeSpec, BladedMember};
 use super::wire::{MasslessWire, WireSection};
 use super::{
     invalid, Anchor, Assembly, AssemblyError, AssemblyParts, Attachment, Body, Member, Readout,
@@ -203,6 +204,10 @@ pub struct ElementSpec {
     /// (`["x"]`: 2 elements, `["x", "y"]`: 4).
     #[serde(default)]
     pub mirror: Vec<String>,
+    /// A blade spring between the top attachment point and the element's
+    /// top end (vertical, massless, with loss; one per copy).
+    #[serde(default)]
+    pub blade: Option<BladeSpec>,
 }
 
 /// Diagonal spring stiffness.
@@ -505,6 +510,15 @@ impl ModelFile {
                 flips.extend(extra);
             }
             let temp = el.temperature.map(|t| t.si);
+            let blade = match &el.blade {
+                None => None,
+                Some(b) => Some(
+                    Blade::from_spec(b, temp.unwrap_or(temperature_k), |m| {
+                        material(m, &format!("{base}.blade.material")).map_err(|e| e.to_string())
+                    })
+                    .map_err(|(sub, msg)| invalid(format!("{base}.blade.{sub}"), msg))?,
+                ),
+            };
             for (c, fl) in flips.iter().enumerate() {
                 let name = if flips.len() > 1 {
                     format!("{}-{}", el.name, c + 1)
@@ -532,6 +546,10 @@ impl ModelFile {
                         Box::new(MasslessWire::new(name.clone(), secs)?.with_loss_options(opts))
                     }
                     ElementKind::Exact => Box::new(exact_element(&name, &secs, opts, &base)?),
+                };
+                let element: Box<dyn EndStiffness + Send + Sync> = match &blade {
+                    Some(b) => Box::new(BladedMember::new(element, b.clone())),
+                    None => element,
                 };
                 members.push(Member {
                     name,
