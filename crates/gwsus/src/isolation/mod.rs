@@ -20,6 +20,8 @@
 // `!(k > 0.0)` is deliberate: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod chain1d;
+
 use crate::constants::G_N;
 use crate::control::{ControlError, Response, C64, TWO_PI};
 use serde::Deserialize;

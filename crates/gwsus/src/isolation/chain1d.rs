@@ -1,0 +1,532 @@
+//! A 1-D cascaded-stage suspension (a quad pendulum reduced to its
+//! longitudinal and vertical motions), with the complex wire stiffnesses of
+//! pygwinc's `suspQuad` (gwinc/suspension.py, after Cagnoli, Casey and
+//! Gonzalez), for the test-mass force-to-displacement transfer functions and
+//! the suspension thermal noise.
+//!
+//! Stage `j` (0 at the top) is a mass `m_j` hanging from the stage above (or
+//! ground) by `N_j` wires of length `L_j` under the weight `M_j g` of
+//! everything below. Its longitudinal (x, L) spring is
+//!
+//! - lumped: `k_h = (M_j g / L_j) (1 + i phi_h / n_dil)` (pendulum
+//!   stiffness, thesis eq. 2.14; the loss diluted by `n_dil = L / d_bend`,
+//!   `d_bend = sqrt(E I / T)`, or a given dilution factor, thesis eq. 2.15);
+//! - continuum (violin modes): Gonzalez's end stiffness of a tensioned
+//!   beam with complex modulus, `k_h = N T k (cos kL + k d sin kL) /
+//!   (sin kL - 2 k d cos kL)`, `k = w sqrt(rho A / T)`, `d = sqrt(E(1+i phi) I
+//!   / T)` (G. Gonzalez, Class. Quantum Grav. 17, 4409 (2000), eq. 9 with
+//!   k_e = 1/d, as pygwinc's `continuumWireKh`).
+//!
+//! The wire loss `phi_h` is bulk + surface (Gretarsson's dissipation depth,
+//! mu = 2 for bending, thesis eqs. 2.5-2.7) + thermoelastic (thesis eq. 2.8
+//! with the stress-dependent strength of Cagnoli and Willems 2002), all at
+//! the wire end (the tapered fibre's end radius, which sets bending).
+//!
+//! The vertical (z, V) spring is the blade `k_b (1 + i phi_b)` in series
+//! with the wires' axial stiffness `N E (1 + i phi_v) A / L` (lumped; pygwinc
+//! neglects the wire for the upper stages: `wire_vertical = false`) or the
+//! continuum axial stiffness `N E A k / tan(kL)`, `k = w sqrt(rho / E)`
+//! (bounce modes; a tapered fibre is three such pieces in series).
+//!
+//! Loads are applied at the test mass (the last stage). Per frequency the
+//! chain is solved from the top down in O(stages): the stiffness seen
+//! upward from stage j is `S_j = k_j Z_{j-1} / (k_j + Z_{j-1})` with
+//! `Z_j = S_j - m_j w^2` (`Z_{-1}` infinite: ground), so `x/F = 1 / Z_last`.
+//! The elongation of each spring under a unit force is then recovered from
+//! the bottom up, and the thermal noise is the fluctuation-dissipation
+//! sum over springs (thesis eq. 2.11 generalised to per-stage temperature):
+//!
+//! `S_x = (4 k_B / w) sum_j T_j [Im k_hj |u_hj|^2 + theta^2 Im k_vj |u_vj|^2]`
+//!
+//! with `theta` the vertical-to-beam coupling angle (thesis sec. 2.5; with
+//! uniform temperature the horizontal sum is exactly `4 k_B T |Im(x/F)| / w`).
+//!
+//! Where this differs from pygwinc: pygwinc computes each joint's noise with
+//! only that joint's loss on; here all losses are on at once (the two agree
+//! to first order in the loss angles). The continuum stage's end stiffness
+//! is its driving-point stiffness used as a two-terminal spring (as in
+//! pygwinc); the 6-DOF model uses the full two-port.
+
+// `!(x > 0.0)` is deliberate: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use crate::assembly::blade::{Blade, BladeSpec};
+use crate::constants::{G_N, K_B};
+use crate::dynamics::LossSelect;
+use crate::material::loss::{surface_loss, thermoelastic_loss, LossOptions};
+use crate::material::{Material, MaterialDb, MaterialSpec};
+use crate::section::{BendDir, Motion, Profile};
+use crate::units::{Acceleration, Length, Mass, Temperature};
+use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+type C = Complex64;
+
+/// Error building or evaluating a chain; `field` names the file field.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ChainError {
+    /// A value is invalid.
+    #[error("{field}: {reason}")]
+    Invalid {
+        /// the field (`stage.tm.radius`)
+        field: String,
+        /// what is wrong
+        reason: String,
+    },
+    /// The file does not parse.
+    #[error("chain file: {0}")]
+    Parse(String),
+}
+
+fn invalid(field: impl Into<String>, reason: impl Into<String>) -> ChainError {
+    ChainError::Invalid {
+        field: field.into(),
+        reason: reason.into(),
+    }
+}
+
+/// A chain file (`examples/assembly/quad-1d.toml`).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChainFile {
+    /// `[chain]`
+    pub chain: ChainSection,
+    /// `[[material]]` additions and overrides.
+    #[serde(default)]
+    pub material: Vec<MaterialSpec>,
+    /// `[[stage]]`, top first.
+    pub stage: Vec<StageSpec>,
+}
+
+/// `[chain]`
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChainSection {
+    /// Name.
+    pub name: String,
+    /// Temperature of every stage without its own (default 300 K).
+    #[serde(default)]
+    pub temperature: Option<Temperature>,
+    /// Gravity (default 9.80665 m/s^2).
+    #[serde(default)]
+    pub gravity: Option<Acceleration>,
+    /// Vertical-to-beam coupling angle theta, rad (default 0).
+    #[serde(default)]
+    pub vh_coupling: Option<f64>,
+}
+
+/// A tapered fibre's thick ends.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaperSpec {
+    /// End radius.
+    pub radius: Length,
+    /// Length of each end.
+    pub length: Length,
+}
+
+/// `[[stage]]`
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StageSpec {
+    /// Name.
+    pub name: String,
+    /// Mass of the stage's body.
+    pub mass: Mass,
+    /// Wire length (the pendulum length).
+    pub length: Length,
+    /// Number of wires.
+    pub wires: usize,
+    /// Wire material.
+    pub material: String,
+    /// Wire radius (a tapered fibre's middle radius).
+    pub radius: Length,
+    /// Tapered fibre ends.
+    #[serde(default)]
+    pub taper: Option<TaperSpec>,
+    /// Dilution factor of the horizontal loss (default `L / d_bend`).
+    #[serde(default)]
+    pub dilution: Option<f64>,
+    /// Blade spring at the top of the wires (vertical, in series).
+    #[serde(default)]
+    pub blade: Option<BladeSpec>,
+    /// Temperature (default: the chain's).
+    #[serde(default)]
+    pub temperature: Option<Temperature>,
+    /// `"lumped"` (default) or `"continuum"` (violin and bounce modes).
+    #[serde(default)]
+    pub model: Option<String>,
+    /// Include the wires' axial compliance in the vertical spring of a
+    /// lumped stage (default true; pygwinc's upper stages use the blade
+    /// alone).
+    #[serde(default)]
+    pub wire_vertical: Option<bool>,
+}
+
+/// One resolved stage.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stage {
+    /// Name.
+    pub name: String,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Wire length, m.
+    pub length_m: f64,
+    /// Number of wires.
+    pub n_wires: usize,
+    /// Wire material.
+    pub material: Material,
+    /// Wire radius (middle), m.
+    pub radius_m: f64,
+    /// Taper: (end radius, end length), m.
+    pub taper: Option<(f64, f64)>,
+    /// Dilution factor override.
+    pub dilution: Option<f64>,
+    /// Blade.
+    pub blade: Option<Blade>,
+    /// Temperature, K.
+    pub temperature_k: f64,
+    /// Continuum (distributed-mass) wire model.
+    pub continuum: bool,
+    /// Wire axial compliance in the lumped vertical spring.
+    pub wire_vertical: bool,
+    /// Tension per wire, N (from the load below).
+    pub tension_n: f64,
+}
+
+/// A resolved 1-D chain.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chain1d {
+    /// Name.
+    pub name: String,
+    /// Vertical-to-beam coupling angle, rad.
+    pub theta: f64,
+    /// Stages, top first.
+    pub stages: Vec<Stage>,
+}
+
+/// The chain's outputs on a frequency vector.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ChainResponse {
+    /// Frequencies, Hz.
+    pub freq_hz: Vec<f64>,
+    /// Longitudinal force on the test mass -> its longitudinal displacement, m/N.
+    pub h_tf: Vec<C>,
+    /// Vertical force on the test mass -> its vertical displacement, m/N.
+    pub v_tf: Vec<C>,
+    /// Thermal noise PSD at the test mass along the beam, m^2/Hz.
+    pub noise: Vec<f64>,
+    /// Its horizontal part per stage (`[stage][freq]`), m^2/Hz.
+    pub noise_h: Vec<Vec<f64>>,
+    /// Its vertical part per stage (theta^2 included), m^2/Hz.
+    pub noise_v: Vec<Vec<f64>>,
+}
+
+impl ChainFile {
+    /// Parse chain text.
+    pub fn parse(text: &str) -> Result<ChainFile, ChainError> {
+        toml::from_str(text).map_err(|e| ChainError::Parse(e.to_string()))
+    }
+
+    /// Resolve materials (embedded database plus the file's) and loads.
+    pub fn build(&self) -> Result<Chain1d, ChainError> {
+        let db = MaterialDb::embedded()
+            .with_overrides(&self.material)
+            .map_err(|e| invalid("material", e.to_string()))?;
+        let t0 = self.chain.temperature.map(|t| t.si).unwrap_or(300.0);
+        let g = self.chain.gravity.map(|g| g.si).unwrap_or(G_N);
+        let theta = self.chain.vh_coupling.unwrap_or(0.0);
+        if !theta.is_finite() {
+            return Err(invalid("chain.vh_coupling", "must be finite"));
+        }
+        if self.stage.is_empty() {
+            return Err(invalid("stage", "a chain needs at least one stage"));
+        }
+        let lookup = |name: &str, t: f64| -> Result<Material, String> {
+            db.get_at(name, t).cloned().map_err(|e| e.to_string())
+        };
+        let mut stages = Vec::new();
+        for (i, s) in self.stage.iter().enumerate() {
+            let f = |x: &str| format!("stage.{}.{x}", s.name);
+            let temperature_k = s.temperature.map(|t| t.si).unwrap_or(t0);
+            let positive = [
+                ("mass", s.mass.si),
+                ("length", s.length.si),
+                ("radius", s.radius.si),
+                ("temperature", temperature_k),
+            ];
+            for (k, v) in positive {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(invalid(f(k), format!("{v}: must be positive")));
+                }
+            }
+            if s.wires == 0 {
+                return Err(invalid(f("wires"), "must be at least 1"));
+            }
+            let material = lookup(&s.material, temperature_k).map_err(|e| invalid(f("material"), e))?;
+            let taper = match &s.taper {
+                None => None,
+                Some(t) => {
+                    if !(t.radius.si > 0.0) {
+                        return Err(invalid(f("taper.radius"), "must be positive"));
+                    }
+                    if !(t.length.si > 0.0 && 2.0 * t.length.si < s.length.si) {
+                        return Err(invalid(
+                            f("taper.length"),
+                            "must be positive and less than half the fibre length",
+                        ));
+                    }
+                    Some((t.radius.si, t.length.si))
+                }
+            };
+            if let Some(d) = s.dilution {
+                if !(d.is_finite() && d > 0.0) {
+                    return Err(invalid(f("dilution"), format!("{d}: must be positive")));
+                }
+            }
+            let blade = match &s.blade {
+                None => None,
+                Some(b) => Some(
+                    Blade::from_spec(b, temperature_k, |m| lookup(m, temperature_k))
+                        .map_err(|(sub, msg)| invalid(f(&format!("blade.{sub}")), msg))?,
+                ),
+            };
+            let continuum = match s.model.as_deref() {
+                None | Some("lumped") => false,
+                Some("continuum") => true,
+                Some(o) => {
+                    return Err(invalid(
+                        f("model"),
+                        format!("{o:?}: use \"lumped\" or \"continuum\""),
+                    ))
+                }
+            };
+            let wire_vertical = s.wire_vertical.unwrap_or(true);
+            if !continuum && !wire_vertical && blade.is_none() {
+                return Err(invalid(
+                    f("wire_vertical"),
+                    "without the wire and without a blade the stage has no vertical spring",
+                ));
+            }
+            let load: f64 = self.stage[i..].iter().map(|t| t.mass.si).sum();
+            stages.push(Stage {
+                name: s.name.clone(),
+                mass_kg: s.mass.si,
+                length_m: s.length.si,
+                n_wires: s.wires,
+                material,
+                radius_m: s.radius.si,
+                taper,
+                dilution: s.dilution,
+                blade,
+                temperature_k,
+                continuum,
+                wire_vertical,
+                tension_n: load * g / s.wires as f64,
+            });
+        }
+        Ok(Chain1d {
+            name: self.chain.name.clone(),
+            theta,
+            stages,
+        })
+    }
+}
+
+/// Load a chain from TOML text.
+pub fn load_chain(text: &str) -> Result<Chain1d, ChainError> {
+    ChainFile::parse(text)?.build()
+}
+
+impl Stage {
+    /// Radius at the wire ends (bending and its loss happen there), m.
+    fn end_radius(&self) -> f64 {
+        self.taper.map(|t| t.0).unwrap_or(self.radius_m)
+    }
+
+    /// Horizontal (bending) loss angle at `omega`: bulk + surface +
+    /// thermoelastic at the end radius.
+    pub fn bending_loss(&self, omega: f64, sel: LossSelect) -> f64 {
+        if !sel.bending {
+            return 0.0;
+        }
+        let end = Profile::Round {
+            radius: self.end_radius(),
+        };
+        let motion = Motion::Bending(BendDir::AcrossThickness);
+        let mut phi = 0.0;
+        if sel.bulk {
+            phi += self.material.loss_bulk;
+        }
+        if sel.surface {
+            phi += surface_loss(&self.material, &end, motion, 1);
+        }
+        if sel.thermoelastic {
+            let opts = LossOptions {
+                temperature_k: Some(self.temperature_k),
+                nonlinear_stress_pa: Some(self.tension_n / end.area()),
+                ..LossOptions::default()
+            };
+            phi += thermoelastic_loss(&self.material, &end, motion, omega / (2.0 * PI), &opts);
+        }
+        phi
+    }
+
+    /// Axial (stretch) loss angle: bulk + surface of the middle section.
+    pub fn stretch_loss(&self, sel: LossSelect) -> f64 {
+        if !sel.stretch {
+            return 0.0;
+        }
+        let mid = Profile::Round {
+            radius: self.radius_m,
+        };
+        let mut phi = 0.0;
+        if sel.bulk {
+            phi += self.material.loss_bulk;
+        }
+        if sel.surface {
+            phi += surface_loss(&self.material, &mid, Motion::Stretch, 1);
+        }
+        phi
+    }
+
+    /// Bending length `d = sqrt(E I / T)` at the wire end, m.
+    pub fn bending_length(&self) -> f64 {
+        let r = self.end_radius();
+        let i = PI * r.powi(4) / 4.0;
+        (self.material.youngs_modulus_pa * i / self.tension_n).sqrt()
+    }
+
+    /// Dilution factor of the horizontal loss.
+    pub fn dilution_factor(&self) -> f64 {
+        self.dilution
+            .unwrap_or_else(|| self.length_m / self.bending_length())
+    }
+
+    /// Horizontal complex stiffness of the stage's wires, N/m.
+    pub fn horizontal_stiffness(&self, omega: f64, sel: LossSelect) -> C {
+        let n = self.n_wires as f64;
+        let t = self.tension_n;
+        let phi = self.bending_loss(omega, sel);
+        if !self.continuum {
+            let k0 = n * t / self.length_m;
+            return C::new(k0, k0 * phi / self.dilution_factor());
+        }
+        // Gonzalez 2000 eq. 9 (pygwinc continuumWireKh)
+        let m = &self.material;
+        let area = PI * self.radius_m.powi(2);
+        let r_end = self.end_radius();
+        let i2 = PI * r_end.powi(4) / 4.0;
+        let y = C::new(m.youngs_modulus_pa, m.youngs_modulus_pa * phi);
+        let k = (m.density_kg_m3 * area / t).sqrt() * omega;
+        let d = (y * i2 / t).sqrt();
+        let dk = d * k;
+        let (c, s) = ((k * self.length_m).cos(), (k * self.length_m).sin());
+        n * t * k * (c + dk * s) / (s - 2.0 * dk * c)
+    }
+
+    /// Vertical complex stiffness: blade in series with the wires, N/m.
+    pub fn vertical_stiffness(&self, omega: f64, sel: LossSelect) -> C {
+        let m = &self.material;
+        let n = self.n_wires as f64;
+        let phi = self.stretch_loss(sel);
+        let y = C::new(m.youngs_modulus_pa, m.youngs_modulus_pa * phi);
+        let piece = |radius: f64, len: f64| -> C {
+            let a = PI * radius * radius;
+            if self.continuum && omega > 0.0 {
+                // pygwinc continuumWireKv: N A E k / tan(k L)
+                let k = (m.density_kg_m3 / y).sqrt() * omega;
+                n * a * y * k / (k * len).tan()
+            } else {
+                n * a * y / len
+            }
+        };
+        let wire = if self.continuum || self.wire_vertical || self.blade.is_none() {
+            Some(match self.taper {
+                None => piece(self.radius_m, self.length_m),
+                Some((re, le)) => {
+                    let mid = piece(self.radius_m, self.length_m - 2.0 * le);
+                    let end = piece(re, le);
+                    1.0 / (2.0 / end + 1.0 / mid)
+                }
+            })
+        } else {
+            None
+        };
+        let blade = self.blade.as_ref().map(|b| b.stiffness(omega, sel));
+        match (wire, blade) {
+            (Some(w), Some(b)) => w * b / (w + b),
+            (Some(w), None) => w,
+            (None, Some(b)) => b,
+            (None, None) => unreachable!("the wire is used when there is no blade"),
+        }
+    }
+}
+
+/// Solve one direction: springs `k` (top first), masses `m`, unit force at
+/// the last mass. Returns `x_last / F`; `u` receives each spring's
+/// elongation, `s` is scratch (the stiffness seen upward through each spring).
+fn solve_chain(k: &[C], m: &[f64], omega: f64, s: &mut [C], u: &mut [C]) -> C {
+    let n = k.len();
+    let w2 = omega * omega;
+    let mut z = C::new(0.0, 0.0);
+    for j in 0..n {
+        s[j] = if j == 0 { k[0] } else { k[j] * z / (k[j] + z) };
+        z = s[j] - m[j] * w2;
+    }
+    let h = 1.0 / z;
+    // bottom up: the force through spring j is S_j x_j
+    let mut x = h;
+    for j in (0..n).rev() {
+        u[j] = s[j] * x / k[j];
+        x -= u[j];
+    }
+    h
+}
+
+impl Chain1d {
+    /// Transfer functions and thermal noise on `freq_hz` (all losses on).
+    pub fn response(&self, freq_hz: &[f64]) -> Result<ChainResponse, ChainError> {
+        if let Some(f) = freq_hz.iter().find(|f| !(f.is_finite() && **f > 0.0)) {
+            return Err(invalid("freq", format!("{f} Hz: frequencies must be positive")));
+        }
+        let n = self.stages.len();
+        let m: Vec<f64> = self.stages.iter().map(|s| s.mass_kg).collect();
+        let mut out = ChainResponse {
+            freq_hz: freq_hz.to_vec(),
+            h_tf: Vec::with_capacity(freq_hz.len()),
+            v_tf: Vec::with_capacity(freq_hz.len()),
+            noise: Vec::with_capacity(freq_hz.len()),
+            noise_h: vec![Vec::with_capacity(freq_hz.len()); n],
+            noise_v: vec![Vec::with_capacity(freq_hz.len()); n],
+        };
+        let z = C::new(0.0, 0.0);
+        let (mut kh, mut kv) = (vec![z; n], vec![z; n]);
+        let (mut uh, mut uv, mut scratch) = (vec![z; n], vec![z; n], vec![z; n]);
+        let th2 = self.theta * self.theta;
+        for &f in freq_hz {
+            let w = 2.0 * PI * f;
+            for (j, s) in self.stages.iter().enumerate() {
+                kh[j] = s.horizontal_stiffness(w, LossSelect::ALL);
+                kv[j] = s.vertical_stiffness(w, LossSelect::ALL);
+            }
+            out.h_tf.push(solve_chain(&kh, &m, w, &mut scratch, &mut uh));
+            out.v_tf.push(solve_chain(&kv, &m, w, &mut scratch, &mut uv));
+            let mut total = 0.0;
+            for (j, s) in self.stages.iter().enumerate() {
+                let c = 4.0 * K_B * s.temperature_k / w;
+                let ph = c * kh[j].im * uh[j].norm_sqr();
+                let pv = c * th2 * kv[j].im * uv[j].norm_sqr();
+                out.noise_h[j].push(ph);
+                out.noise_v[j].push(pv);
+                total += ph + pv;
+            }
+            out.noise.push(total);
+        }
+        Ok(out)
+    }
+}
+
+#[cfg(test)]
+mod tests;

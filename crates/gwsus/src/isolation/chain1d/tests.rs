@@ -1,0 +1,124 @@
+use super::*;
+
+const QUAD: &str = include_str!("../../../../../examples/assembly/quad-1d.toml");
+
+fn one_stage(extra: &str) -> String {
+    format!(
+        r#"
+[chain]
+name = "one"
+temperature = "290 K"
+[[stage]]
+name = "tm"
+mass = "4 kg"
+length = "0.3 m"
+wires = 4
+material = "steel-c85"
+radius = "100 um"
+temperature = "300 K"
+{extra}
+"#
+    )
+}
+
+#[test]
+fn single_lumped_stage_closed_form() {
+    // x/F = 1 / (k - m w^2), k = (m g / L)(1 + i phi / n_dil) (thesis eqs.
+    // 2.14-2.15), phi = bulk (steel-c85 has no surface model) + TE.
+    let c = load_chain(&one_stage("dilution = 50")).unwrap();
+    let s = &c.stages[0];
+    let k0 = 4.0 * G_N / 0.3;
+    for f in [0.5, 3.0, 40.0, 700.0] {
+        let w = 2.0 * PI * f;
+        let phi = s.bending_loss(w, LossSelect::ALL);
+        assert!(phi > 2e-4, "bulk at least");
+        let k = C::new(k0, k0 * phi / 50.0);
+        let want = 1.0 / (k - 4.0 * w * w);
+        let got = c.response(&[f]).unwrap().h_tf[0];
+        assert!((got - want).norm() < 1e-12 * want.norm(), "{f}: {got} {want}");
+    }
+    // dilution from the bending length when not given: L / sqrt(E I / T)
+    let c = load_chain(&one_stage("")).unwrap();
+    let t = 4.0 * G_N / 4.0;
+    let d = (212e9 * PI * 1e-4f64.powi(4) / 4.0 / t).sqrt();
+    assert!((c.stages[0].dilution_factor() - 0.3 / d).abs() < 1e-9 * 0.3 / d);
+}
+
+#[test]
+fn noise_equals_fdt_of_the_driving_point_response() {
+    // With one temperature the spring-by-spring dissipation sum is exactly
+    // 4 kB T |Im(x/F)| / w (each direction): checks the elongations.
+    let c = load_chain(QUAD).unwrap();
+    let f: Vec<f64> = [7.0, 13.0, 55.0, 210.0, 1234.0].to_vec();
+    let r = c.response(&f).unwrap();
+    for i in 0..f.len() {
+        let w = 2.0 * PI * f[i];
+        let h: f64 = r.noise_h.iter().map(|v| v[i]).sum();
+        let want = 4.0 * K_B * 290.0 * r.h_tf[i].im.abs() / w;
+        assert!((h / want - 1.0).abs() < 1e-9, "{}: {h} vs {want}", f[i]);
+        let v: f64 = r.noise_v.iter().map(|v| v[i]).sum();
+        let want = 4.0 * K_B * 290.0 * c.theta.powi(2) * r.v_tf[i].im.abs() / w;
+        assert!((v / want - 1.0).abs() < 1e-9, "{}: {v} vs {want}", f[i]);
+    }
+}
+
+#[test]
+fn blade_and_wire_in_series_give_the_bounce() {
+    // x_v/F_v = 1/(k_s - m w^2), 1/k_s = 1/k_b + L/(N E A): resonance at
+    // sqrt(k_s/m) (loss-free stiffness; the response below has the wire's
+    // small loss).
+    let c = load_chain(&one_stage(
+        "blade = { stiffness = \"2000 N/m\", loss = 0.0 }\n",
+    ))
+    .unwrap();
+    let kw = 4.0 * 212e9 * PI * 1e-8 / 0.3;
+    let ks = 2000.0 * kw / (2000.0 + kw);
+    let s = &c.stages[0];
+    let k = s.vertical_stiffness(0.0, LossSelect::NONE);
+    assert!((k.re / ks - 1.0).abs() < 1e-12, "{k} vs {ks}");
+    let f0 = (ks / 4.0).sqrt() / (2.0 * PI);
+    // just below and above the resonance the response changes sign
+    let r = c.response(&[f0 * 0.999, f0 * 1.001]).unwrap();
+    assert!(r.v_tf[0].re > 0.0 && r.v_tf[1].re < 0.0, "{:?}", r.v_tf);
+}
+
+#[test]
+fn continuum_stage_static_limit_and_violin_mode() {
+    // Gonzalez 2000: k_h -> N T / (L - 2 d) as w -> 0; the first violin mode
+    // (loss-free pole of k_h, sin kL = 2 k d cos kL) is near
+    // (1/2L) sqrt(T / rho A) (1 + 2 d / L).
+    let c = load_chain(&one_stage("model = \"continuum\"\n")).unwrap();
+    let s = &c.stages[0];
+    let t = s.tension_n;
+    let d = s.bending_length();
+    let k = s.horizontal_stiffness(2.0 * PI * 1e-3, LossSelect::NONE);
+    let want = 4.0 * t / (0.3 - 2.0 * d);
+    assert!((k.re / want - 1.0).abs() < 1e-6, "{k} vs {want}");
+    let mu = 7800.0 * PI * 1e-8;
+    let fv = (t / mu).sqrt() / 0.6 * (1.0 + 2.0 * d / 0.3);
+    let below = s.horizontal_stiffness(2.0 * PI * fv * 0.99, LossSelect::NONE).re;
+    let above = s.horizontal_stiffness(2.0 * PI * fv * 1.01, LossSelect::NONE).re;
+    assert!(below < 0.0 && above > 0.0, "{below} {above} around {fv} Hz");
+    // and the static vertical spring is the axial stiffness N E A / L
+    let kv = s.vertical_stiffness(2.0 * PI * 1e-3, LossSelect::NONE).re;
+    let want = 4.0 * 212e9 * PI * 1e-8 / 0.3;
+    assert!((kv / want - 1.0).abs() < 1e-6, "{kv} vs {want}");
+}
+
+#[test]
+fn bad_chain_input_names_the_field() {
+    let e = load_chain(&one_stage("model = \"exact\"\n")).unwrap_err();
+    assert!(e.to_string().contains("stage.tm.model"), "{e}");
+    let e = load_chain(&one_stage("wire_vertical = false\n")).unwrap_err();
+    assert!(e.to_string().contains("stage.tm.wire_vertical"), "{e}");
+    let e = load_chain(&one_stage("taper = { radius = \"1 mm\", length = \"0.2 m\" }\n"))
+        .unwrap_err();
+    assert!(e.to_string().contains("stage.tm.taper.length"), "{e}");
+    let e = load_chain(&one_stage("blade = { stiffness = \"0 N/m\" }\n")).unwrap_err();
+    assert!(e.to_string().contains("stage.tm.blade.stiffness"), "{e}");
+    let e = load_chain(&QUAD.replace("pygwinc-silica\"\nradius", "unobtainium\"\nradius"))
+        .unwrap_err();
+    assert!(e.to_string().contains("stage.tm.material"), "{e}");
+    let e = load_chain(&one_stage("")).unwrap().response(&[0.0]).unwrap_err();
+    assert!(e.to_string().contains("freq"), "{e}");
+}
