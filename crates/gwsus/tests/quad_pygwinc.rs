@@ -3,7 +3,7 @@
 //! `validation/quad/pygwinc_quad.json` is pygwinc's output on its own aLIGO
 //! ifo (validation/quad/pygwinc_quad.py); `examples/assembly/quad-1d.toml`
 //! holds the same parameters, cited to ifo.yaml. Agreement is asserted to
-//! 1 % away from resonances. Exclusion rule: a point is skipped if it lies
+//! 0.1 % away from resonances (the issue asks for 1 %). Exclusion rule: a point is skipped if it lies
 //! within 2 % in frequency of a resonance, a local maximum of the reference
 //! quantity's magnitude (|x/F| for the transfer functions, the PSD for the
 //! noise) found in pygwinc's own output; the violin modes of the fibres

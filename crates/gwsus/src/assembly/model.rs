@@ -208,6 +208,10 @@ pub struct ElementSpec {
     /// top end (vertical, massless, with loss; one per copy).
     #[serde(default)]
     pub blade: Option<BladeSpec>,
+    /// Allow sections thinner than the material's surface-loss dissipation
+    /// depth with `elements = "exact"` (as in element files).
+    #[serde(default)]
+    pub allow_thin_sections: bool,
 }
 
 /// Diagonal spring stiffness.
@@ -545,7 +549,7 @@ impl ModelFile {
                     ElementKind::Massless => {
                         Box::new(MasslessWire::new(name.clone(), secs)?.with_loss_options(opts))
                     }
-                    ElementKind::Exact => Box::new(exact_element(&name, &secs, opts, &base)?),
+                    ElementKind::Exact => Box::new(exact_element(&name, &secs, opts, el.allow_thin_sections, &base)?),
                 };
                 let element: Box<dyn EndStiffness + Send + Sync> = match &blade {
                     Some(b) => Box::new(BladedMember::new(element, b.clone())),
@@ -636,6 +640,7 @@ fn exact_element(
     name: &str,
     secs: &[WireSection],
     opts: LossOptions,
+    allow_thin: bool,
     field: &str,
 ) -> Result<Element, AssemblyError> {
     let sections = secs
@@ -647,7 +652,8 @@ fn exact_element(
             angle: s.orientation_rad,
         })
         .collect();
-    Element::new(name, sections, opts).map_err(|e| invalid(field, e.to_string()))
+    Element::with_thin_sections(name, sections, opts, allow_thin)
+        .map_err(|e| invalid(field, e.to_string()))
 }
 
 fn shape_volume(s: &ShapeSpec) -> f64 {

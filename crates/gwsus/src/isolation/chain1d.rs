@@ -114,6 +114,11 @@ pub struct ChainSection {
     /// Vertical-to-beam coupling angle theta, rad (default 0).
     #[serde(default)]
     pub vh_coupling: Option<f64>,
+    /// Thermoelastic strength of the wires: `"stress"` (default, Cagnoli
+    /// and Willems 2002 with the static stress, as pygwinc) or `"linear"`
+    /// (E alpha^2 T / (rho C), thesis eq. 2.9, as the 6-DOF assembly).
+    #[serde(default)]
+    pub thermoelastic: Option<String>,
 }
 
 /// A tapered fibre's thick ends.
@@ -191,6 +196,8 @@ pub struct Stage {
     pub continuum: bool,
     /// Wire axial compliance in the lumped vertical spring.
     pub wire_vertical: bool,
+    /// Stress-dependent thermoelastic strength.
+    pub te_stress: bool,
     /// Tension per wire, N (from the load below).
     pub tension_n: f64,
 }
@@ -240,6 +247,16 @@ impl ChainFile {
         if !theta.is_finite() {
             return Err(invalid("chain.vh_coupling", "must be finite"));
         }
+        let te_stress = match self.chain.thermoelastic.as_deref() {
+            None | Some("stress") => true,
+            Some("linear") => false,
+            Some(o) => {
+                return Err(invalid(
+                    "chain.thermoelastic",
+                    format!("{o:?}: use \"stress\" or \"linear\""),
+                ))
+            }
+        };
         if self.stage.is_empty() {
             return Err(invalid("stage", "a chain needs at least one stage"));
         }
@@ -323,6 +340,7 @@ impl ChainFile {
                 temperature_k,
                 continuum,
                 wire_vertical,
+                te_stress,
                 tension_n: load * g / s.wires as f64,
             });
         }
@@ -365,7 +383,7 @@ impl Stage {
         if sel.thermoelastic {
             let opts = LossOptions {
                 temperature_k: Some(self.temperature_k),
-                nonlinear_stress_pa: Some(self.tension_n / end.area()),
+                nonlinear_stress_pa: self.te_stress.then(|| self.tension_n / end.area()),
                 ..LossOptions::default()
             };
             phi += thermoelastic_loss(&self.material, &end, motion, omega / (2.0 * PI), &opts);
