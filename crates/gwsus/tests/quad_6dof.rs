@@ -78,6 +78,10 @@ fn worst(f: &[f64], a: &[f64], b: &[f64], res: &[f64]) -> (f64, f64) {
     w
 }
 
+/// Longitudinal force on the test mass to its longitudinal displacement,
+/// |x/F|, 300 points 5 Hz - 3 kHz, skipping 2 % around every mode of the
+/// 6-DOF model below 3 kHz (pitch couples into L in 6 DOF, but only near
+/// the pitch modes, all below 5 Hz).
 #[test]
 fn quad_6dof_longitudinal_response_agrees_with_chain_and_pygwinc() {
     let r: Reference = serde_json::from_str(JSON).unwrap();
@@ -111,6 +115,9 @@ fn quad_6dof_longitudinal_response_agrees_with_chain_and_pygwinc() {
         let (dc, fc) = worst(&f, &h, &ch, &res);
         let (dp, fp) = worst(&f, &h, &py, &res);
         eprintln!("{kind}: vs chain {dc:.3e} at {fc:.1} Hz, vs pygwinc {dp:.3e} at {fp:.1} Hz");
+        // measured 3.4e-4 (massless) and 3.6e-4 (exact); held to 0.1 %
+        assert!(dc < 1e-3, "{kind} vs chain: {:.3} % at {fc} Hz", dc * 100.0);
+        assert!(dp < 1e-3, "{kind} vs pygwinc: {:.3} % at {fp} Hz", dp * 100.0);
     }
 }
 
@@ -170,4 +177,49 @@ fn quad_6dof_noise_agrees_with_chain_of_the_same_physics() {
         eprintln!("{kind}: noise PSD vs chain {d:.3e} at {at:.1} Hz");
         assert!(d < tol, "{kind}: {:.2} % at {at} Hz", d * 100.0);
     }
+}
+
+#[test]
+fn blade_wire_internal_mode_is_counted() {
+    // With exact elements, each wire between its blade (top) and the heavy
+    // body (effectively clamped at kHz) has an axial mode where
+    // k_b + E A k cot(k L) = 0, k = w sqrt(rho / E): a quarter-wave mode
+    // stiffened by the blade. It exists only through the condensed blade
+    // node, so Wittrick-Williams finds it only with the pivot's sign count
+    // in J0. Four wires: a group of four.
+    let (e, rho, a, l, kb): (f64, f64, f64, f64, f64) =
+        (212e9, 7800.0, PI * 150e-6f64.powi(2), 0.4, 800.0);
+    let g = |w: f64| {
+        let k = w * (rho / e).sqrt();
+        kb + e * a * k / (k * l).tan()
+    };
+    // bracket just above the quarter wave, where cot changes sign
+    let c = (e / rho).sqrt();
+    let (mut lo, mut hi) = (
+        2.0 * PI * c / (4.0 * l) * 1.0001,
+        2.0 * PI * c / (2.0 * l) * 0.9999,
+    );
+    assert!(g(lo) > 0.0 && g(hi) < 0.0);
+    for _ in 0..100 {
+        let mid = 0.5 * (lo + hi);
+        if g(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let want = lo / (2.0 * PI);
+    let a = load_model(&one_stage("exact")).unwrap().assembly;
+    let modes = a.modes(want * 1.05).unwrap();
+    let near: Vec<&gwsus::assembly::Mode> = modes
+        .iter()
+        .filter(|m| (m.frequency_hz / want - 1.0).abs() < 2e-3)
+        .collect();
+    assert_eq!(near.len(), 4, "{want} Hz: {:?}", near.iter().map(|m| m.frequency_hz).collect::<Vec<_>>());
+    for m in near {
+        assert_eq!(m.motion, "axial", "{m:?}");
+    }
+    // and the count agrees with the list
+    let n = a.count_modes_below(2.0 * PI * want * 1.05).unwrap();
+    assert_eq!(n, modes.len());
 }

@@ -53,7 +53,7 @@
 use crate::assembly::blade::{Blade, BladeSpec};
 use crate::constants::{G_N, K_B};
 use crate::dynamics::LossSelect;
-use crate::material::loss::{surface_loss, thermoelastic_loss, LossOptions};
+use crate::material::loss::{surface_loss, thermoelastic_strength, thermoelastic_tau};
 use crate::material::{Material, MaterialDb, MaterialSpec};
 use crate::section::{BendDir, Motion, Profile};
 use crate::units::{Acceleration, Length, Mass, Temperature};
@@ -357,38 +357,70 @@ pub fn load_chain(text: &str) -> Result<Chain1d, ChainError> {
     ChainFile::parse(text)?.build()
 }
 
+/// A loss angle `constant + Delta w tau / (1 + (w tau)^2)`: frequency-
+/// independent mechanisms plus one thermoelastic Debye peak (thesis eq. 2.8).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct LossCurve {
+    /// Bulk (+ surface) part.
+    pub constant: f64,
+    /// Thermoelastic strength Delta.
+    pub delta: f64,
+    /// Thermoelastic relaxation time tau, s.
+    pub tau: f64,
+}
+
+impl LossCurve {
+    /// The loss angle at angular frequency `omega`.
+    #[inline]
+    pub fn at(&self, omega: f64) -> f64 {
+        let wt = omega * self.tau;
+        self.constant + self.delta * wt / (1.0 + wt * wt)
+    }
+}
+
+/// Everything frequency-independent about one stage, for the fast loop.
+#[derive(Clone, Debug)]
+struct Prepared {
+    h_loss: LossCurve,
+    v_wire_loss: f64,
+    blade: Option<(f64, LossCurve)>,
+}
+
 impl Stage {
     /// Radius at the wire ends (bending and its loss happen there), m.
     fn end_radius(&self) -> f64 {
         self.taper.map(|t| t.0).unwrap_or(self.radius_m)
     }
 
-    /// Horizontal (bending) loss angle at `omega`: bulk + surface +
-    /// thermoelastic at the end radius.
-    pub fn bending_loss(&self, omega: f64, sel: LossSelect) -> f64 {
+    /// Horizontal (bending) loss of the wires with the selected mechanisms:
+    /// bulk + surface + thermoelastic at the end radius.
+    pub fn bending_loss_curve(&self, sel: LossSelect) -> LossCurve {
         if !sel.bending {
-            return 0.0;
+            return LossCurve::default();
         }
         let end = Profile::Round {
             radius: self.end_radius(),
         };
         let motion = Motion::Bending(BendDir::AcrossThickness);
-        let mut phi = 0.0;
+        let mut c = LossCurve::default();
         if sel.bulk {
-            phi += self.material.loss_bulk;
+            c.constant += self.material.loss_bulk;
         }
         if sel.surface {
-            phi += surface_loss(&self.material, &end, motion, 1);
+            c.constant += surface_loss(&self.material, &end, motion, 1);
         }
         if sel.thermoelastic {
-            let opts = LossOptions {
-                temperature_k: Some(self.temperature_k),
-                nonlinear_stress_pa: self.te_stress.then(|| self.tension_n / end.area()),
-                ..LossOptions::default()
-            };
-            phi += thermoelastic_loss(&self.material, &end, motion, omega / (2.0 * PI), &opts);
+            let stress = self.te_stress.then(|| self.tension_n / end.area());
+            c.delta = thermoelastic_strength(&self.material, self.temperature_k, stress);
+            c.tau = thermoelastic_tau(&self.material, &end, motion).unwrap_or(0.0);
         }
-        phi
+        c
+    }
+
+    /// Horizontal (bending) loss angle at `omega` (all of
+    /// [`bending_loss_curve`](Stage::bending_loss_curve)).
+    pub fn bending_loss(&self, omega: f64, sel: LossSelect) -> f64 {
+        self.bending_loss_curve(sel).at(omega)
     }
 
     /// Axial (stretch) loss angle: bulk + surface of the middle section.
@@ -422,11 +454,26 @@ impl Stage {
             .unwrap_or_else(|| self.length_m / self.bending_length())
     }
 
+    fn prepare(&self, sel: LossSelect) -> Prepared {
+        Prepared {
+            h_loss: self.bending_loss_curve(sel),
+            v_wire_loss: self.stretch_loss(sel),
+            blade: self
+                .blade
+                .as_ref()
+                .map(|b| (b.stiffness_n_per_m, blade_curve(b, sel))),
+        }
+    }
+
     /// Horizontal complex stiffness of the stage's wires, N/m.
     pub fn horizontal_stiffness(&self, omega: f64, sel: LossSelect) -> C {
+        self.kh_with(omega, self.bending_loss(omega, sel))
+    }
+
+    /// Horizontal stiffness with the bending loss angle `phi`.
+    fn kh_with(&self, omega: f64, phi: f64) -> C {
         let n = self.n_wires as f64;
         let t = self.tension_n;
-        let phi = self.bending_loss(omega, sel);
         if !self.continuum {
             let k0 = n * t / self.length_m;
             return C::new(k0, k0 * phi / self.dilution_factor());
@@ -440,27 +487,37 @@ impl Stage {
         let k = (m.density_kg_m3 * area / t).sqrt() * omega;
         let d = (y * i2 / t).sqrt();
         let dk = d * k;
-        let (c, s) = ((k * self.length_m).cos(), (k * self.length_m).sin());
+        let (s, c) = (k * self.length_m).sin_cos();
         n * t * k * (c + dk * s) / (s - 2.0 * dk * c)
     }
 
     /// Vertical complex stiffness: blade in series with the wires, N/m.
     pub fn vertical_stiffness(&self, omega: f64, sel: LossSelect) -> C {
+        let p = self.prepare(sel);
+        self.kv_with(omega, &p)
+    }
+
+    fn kv_with(&self, omega: f64, p: &Prepared) -> C {
         let m = &self.material;
         let n = self.n_wires as f64;
-        let phi = self.stretch_loss(sel);
-        let y = C::new(m.youngs_modulus_pa, m.youngs_modulus_pa * phi);
+        let y = C::new(m.youngs_modulus_pa, m.youngs_modulus_pa * p.v_wire_loss);
+        let kwave = if self.continuum && omega > 0.0 {
+            Some((m.density_kg_m3 / y).sqrt() * omega)
+        } else {
+            None
+        };
         let piece = |radius: f64, len: f64| -> C {
             let a = PI * radius * radius;
-            if self.continuum && omega > 0.0 {
+            match kwave {
                 // pygwinc continuumWireKv: N A E k / tan(k L)
-                let k = (m.density_kg_m3 / y).sqrt() * omega;
-                n * a * y * k / (k * len).tan()
-            } else {
-                n * a * y / len
+                Some(k) => n * a * y * k / (k * len).tan(),
+                None => n * a * y / len,
             }
         };
-        let wire = if self.continuum || self.wire_vertical || self.blade.is_none() {
+        let blade = p
+            .blade
+            .map(|(k, curve)| C::new(k, k * curve.at(omega)));
+        let wire = if self.continuum || self.wire_vertical || blade.is_none() {
             Some(match self.taper {
                 None => piece(self.radius_m, self.length_m),
                 Some((re, le)) => {
@@ -472,12 +529,52 @@ impl Stage {
         } else {
             None
         };
-        let blade = self.blade.as_ref().map(|b| b.stiffness(omega, sel));
         match (wire, blade) {
             (Some(w), Some(b)) => w * b / (w + b),
             (Some(w), None) => w,
             (None, Some(b)) => b,
             (None, None) => unreachable!("the wire is used when there is no blade"),
+        }
+    }
+}
+
+/// A blade's loss as a [`LossCurve`] (checked against
+/// [`Blade::loss_angle`] in the tests).
+fn blade_curve(b: &Blade, sel: LossSelect) -> LossCurve {
+    let c = |w: f64| b.loss_angle(w, sel);
+    match &b.loss {
+        crate::assembly::blade::BladeLoss::Constant(_) => LossCurve {
+            constant: c(1.0),
+            ..LossCurve::default()
+        },
+        crate::assembly::blade::BladeLoss::Material {
+            material,
+            thickness_m,
+            temperature_k,
+        } => {
+            let plate = Profile::Rectangle {
+                thickness: *thickness_m,
+                width: 1.0,
+            };
+            let te = sel.stretch && sel.thermoelastic;
+            LossCurve {
+                constant: if sel.stretch && sel.bulk {
+                    material.loss_bulk
+                } else {
+                    0.0
+                },
+                delta: if te {
+                    thermoelastic_strength(material, *temperature_k, None)
+                } else {
+                    0.0
+                },
+                tau: thermoelastic_tau(
+                    material,
+                    &plate,
+                    Motion::Bending(BendDir::AcrossThickness),
+                )
+                .unwrap_or(0.0),
+            }
         }
     }
 }
@@ -523,11 +620,16 @@ impl Chain1d {
         let (mut kh, mut kv) = (vec![z; n], vec![z; n]);
         let (mut uh, mut uv, mut scratch) = (vec![z; n], vec![z; n], vec![z; n]);
         let th2 = self.theta * self.theta;
+        let prep: Vec<Prepared> = self
+            .stages
+            .iter()
+            .map(|s| s.prepare(LossSelect::ALL))
+            .collect();
         for &f in freq_hz {
             let w = 2.0 * PI * f;
-            for (j, s) in self.stages.iter().enumerate() {
-                kh[j] = s.horizontal_stiffness(w, LossSelect::ALL);
-                kv[j] = s.vertical_stiffness(w, LossSelect::ALL);
+            for (j, (s, p)) in self.stages.iter().zip(&prep).enumerate() {
+                kh[j] = s.kh_with(w, p.h_loss.at(w));
+                kv[j] = s.kv_with(w, p);
             }
             out.h_tf.push(solve_chain(&kh, &m, w, &mut scratch, &mut uh));
             out.v_tf.push(solve_chain(&kv, &m, w, &mut scratch, &mut uv));

@@ -122,3 +122,38 @@ fn bad_chain_input_names_the_field() {
     let e = load_chain(&one_stage("")).unwrap().response(&[0.0]).unwrap_err();
     assert!(e.to_string().contains("freq"), "{e}");
 }
+
+#[test]
+fn prepared_loss_curves_match_the_loss_functions() {
+    // The fast loop's Debye-peak curves against the material loss functions
+    // (crate::material::loss) and the blade's own loss angle.
+    use crate::material::loss::{thermoelastic_loss, LossOptions};
+    let c = load_chain(QUAD).unwrap();
+    for s in &c.stages {
+        let end = Profile::Round {
+            radius: s.taper.map(|t| t.0).unwrap_or(s.radius_m),
+        };
+        let motion = Motion::Bending(BendDir::AcrossThickness);
+        let opts = LossOptions {
+            temperature_k: Some(s.temperature_k),
+            nonlinear_stress_pa: Some(s.tension_n / end.area()),
+            ..LossOptions::default()
+        };
+        for f in [5.0, 50.0, 500.0, 3000.0] {
+            let w = 2.0 * PI * f;
+            let want = s.material.loss_bulk
+                + surface_loss(&s.material, &end, motion, 1)
+                + thermoelastic_loss(&s.material, &end, motion, f, &opts);
+            let got = s.bending_loss(w, LossSelect::ALL);
+            assert!((got / want - 1.0).abs() < 1e-12, "{} {f}: {got} {want}", s.name);
+            if let Some(b) = &s.blade {
+                let want = b.loss_angle(w, LossSelect::ALL);
+                let got = blade_curve(b, LossSelect::ALL).at(w);
+                assert!((got / want - 1.0).abs() < 1e-12, "{} blade {f}", s.name);
+                let kv = s.vertical_stiffness(w, LossSelect::ALL);
+                let kb = b.stiffness(w, LossSelect::ALL);
+                assert!((kv - kb).norm() < 1e-12 * kb.norm(), "pygwinc: blade alone");
+            }
+        }
+    }
+}

@@ -1,0 +1,57 @@
+//! aLIGO quad benchmarks (divan): the pygwinc job (test-mass force transfer
+//! functions + suspension thermal noise, 3000 log points 5 Hz - 3 kHz) on the
+//! 1-D chain (examples/assembly/quad-1d.toml) and on the 6-DOF model with
+//! blades (examples/assembly/aligo-quad.toml), massless and exact elements.
+//!
+//! `cargo bench -p gwsus --bench quad`
+
+use gwsus::assembly::model::{apply_overrides, load_model};
+use gwsus::assembly::response::log_space;
+use gwsus::isolation::chain1d::load_chain;
+
+const QUAD1: &str = include_str!("../../../examples/assembly/quad-1d.toml");
+const QUAD6: &str = include_str!("../../../examples/assembly/aligo-quad.toml");
+
+fn main() {
+    divan::main();
+}
+
+fn freqs() -> Vec<f64> {
+    log_space(5.0, 3000.0, 3000)
+}
+
+/// 1-D chain: longitudinal and vertical force TFs + thermal noise with the
+/// per-stage breakdown.
+#[divan::bench]
+fn chain1d_tf_noise_3000(b: divan::Bencher) {
+    let c = load_chain(QUAD1).unwrap();
+    let f = freqs();
+    b.bench(|| c.response(&f).unwrap());
+}
+
+fn six_dof(b: divan::Bencher, elements: &str) {
+    let text = apply_overrides(QUAD6, &[("model.elements".into(), elements.into())]).unwrap();
+    let a = load_model(&text).unwrap().assembly;
+    let f = freqs();
+    let d = a.parse_drive("tm.L").unwrap();
+    let p = a.parse_probe("readout").unwrap();
+    b.bench(|| {
+        (
+            a.transfer(&d, &p, &f).unwrap(),
+            a.thermal_noise_total(&f).unwrap(),
+        )
+    });
+}
+
+/// 6-DOF, massless wires with blades: force tm.L -> readout TF + total
+/// thermal noise at the readout.
+#[divan::bench(sample_count = 20)]
+fn six_dof_massless_tf_noise_3000(b: divan::Bencher) {
+    six_dof(b, "massless");
+}
+
+/// 6-DOF, exact elements (violin, bounce, torsion modes) with blades.
+#[divan::bench(sample_count = 5)]
+fn six_dof_exact_tf_noise_3000(b: divan::Bencher) {
+    six_dof(b, "exact");
+}
