@@ -30,7 +30,11 @@ fn chain1d_tf_noise_3000(b: divan::Bencher) {
 }
 
 fn six_dof(b: divan::Bencher, elements: &str) {
-    let text = apply_overrides(QUAD6, &[("model.elements".into(), elements.into())]).unwrap();
+    six_dof_text(b, QUAD6, elements);
+}
+
+fn six_dof_text(b: divan::Bencher, model: &str, elements: &str) {
+    let text = apply_overrides(model, &[("model.elements".into(), elements.into())]).unwrap();
     let a = load_model(&text).unwrap().assembly;
     let f = freqs();
     let d = a.parse_drive("tm.L").unwrap();
@@ -54,4 +58,15 @@ fn six_dof_massless_tf_noise_3000(b: divan::Bencher) {
 #[divan::bench(sample_count = 5)]
 fn six_dof_exact_tf_noise_3000(b: divan::Bencher) {
     six_dof(b, "exact");
+}
+
+/// The same massless model with the blades removed (what the blades cost).
+#[divan::bench(sample_count = 20)]
+fn six_dof_massless_no_blades_tf_noise_3000(b: divan::Bencher) {
+    let text: String = QUAD6
+        .lines()
+        .filter(|l| !l.starts_with("blade = "))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    six_dof_text(b, &text, "massless");
 }

@@ -382,7 +382,10 @@ impl LossCurve {
 #[derive(Clone, Debug)]
 struct Prepared {
     h_loss: LossCurve,
-    v_wire_loss: f64,
+    /// complex modulus of the axial motion and sqrt(rho / E), for the
+    /// continuum's axial wave number
+    v_modulus: C,
+    v_slowness: C,
     blade: Option<(f64, LossCurve)>,
 }
 
@@ -455,9 +458,14 @@ impl Stage {
     }
 
     fn prepare(&self, sel: LossSelect) -> Prepared {
+        let phi_v = self.stretch_loss(sel);
+        let e = self.material.youngs_modulus_pa;
+        let y = C::new(e, e * phi_v);
         Prepared {
             h_loss: self.bending_loss_curve(sel),
-            v_wire_loss: self.stretch_loss(sel),
+
+            v_modulus: y,
+            v_slowness: (self.material.density_kg_m3 / y).sqrt(),
             blade: self
                 .blade
                 .as_ref()
@@ -498,11 +506,10 @@ impl Stage {
     }
 
     fn kv_with(&self, omega: f64, p: &Prepared) -> C {
-        let m = &self.material;
         let n = self.n_wires as f64;
-        let y = C::new(m.youngs_modulus_pa, m.youngs_modulus_pa * p.v_wire_loss);
+        let y = p.v_modulus;
         let kwave = if self.continuum && omega > 0.0 {
-            Some((m.density_kg_m3 / y).sqrt() * omega)
+            Some(p.v_slowness * omega)
         } else {
             None
         };
@@ -510,7 +517,7 @@ impl Stage {
             let a = PI * radius * radius;
             match kwave {
                 // pygwinc continuumWireKv: N A E k / tan(k L)
-                Some(k) => n * a * y * k / (k * len).tan(),
+                Some(k) => n * a * y * k / tan_c(k * len),
                 None => n * a * y / len,
             }
         };
@@ -536,6 +543,14 @@ impl Stage {
             (None, None) => unreachable!("the wire is used when there is no blade"),
         }
     }
+}
+
+/// tan(a + i b) = (tan a + i tanh b) / (1 - i tan a tanh b), exact, with
+/// two real functions instead of the four of the generic complex tangent.
+#[inline]
+fn tan_c(z: C) -> C {
+    let (t, h) = (z.re.tan(), z.im.tanh());
+    C::new(t, h) / C::new(1.0, -t * h)
 }
 
 /// A blade's loss as a [`LossCurve`] (checked against
@@ -602,10 +617,50 @@ fn solve_chain(k: &[C], m: &[f64], omega: f64, s: &mut [C], u: &mut [C]) -> C {
 
 impl Chain1d {
     /// Transfer functions and thermal noise on `freq_hz` (all losses on).
+    /// Long frequency vectors are split into chunks evaluated in parallel
+    /// (rayon).
     pub fn response(&self, freq_hz: &[f64]) -> Result<ChainResponse, ChainError> {
+        use rayon::prelude::*;
         if let Some(f) = freq_hz.iter().find(|f| !(f.is_finite() && **f > 0.0)) {
             return Err(invalid("freq", format!("{f} Hz: frequencies must be positive")));
         }
+        let prep: Vec<Prepared> = self
+            .stages
+            .iter()
+            .map(|s| s.prepare(LossSelect::ALL))
+            .collect();
+        const CHUNK: usize = 750;
+        if freq_hz.len() <= CHUNK {
+            return Ok(self.response_serial(freq_hz, &prep));
+        }
+        let parts: Vec<ChainResponse> = freq_hz
+            .par_chunks(CHUNK)
+            .map(|c| self.response_serial(c, &prep))
+            .collect();
+        let n = self.stages.len();
+        let mut out = ChainResponse {
+            freq_hz: freq_hz.to_vec(),
+            h_tf: Vec::with_capacity(freq_hz.len()),
+            v_tf: Vec::with_capacity(freq_hz.len()),
+            noise: Vec::with_capacity(freq_hz.len()),
+            noise_h: vec![Vec::with_capacity(freq_hz.len()); n],
+            noise_v: vec![Vec::with_capacity(freq_hz.len()); n],
+        };
+        for p in parts {
+            out.h_tf.extend(p.h_tf);
+            out.v_tf.extend(p.v_tf);
+            out.noise.extend(p.noise);
+            for (o, q) in out.noise_h.iter_mut().zip(p.noise_h) {
+                o.extend(q);
+            }
+            for (o, q) in out.noise_v.iter_mut().zip(p.noise_v) {
+                o.extend(q);
+            }
+        }
+        Ok(out)
+    }
+
+    fn response_serial(&self, freq_hz: &[f64], prep: &[Prepared]) -> ChainResponse {
         let n = self.stages.len();
         let m: Vec<f64> = self.stages.iter().map(|s| s.mass_kg).collect();
         let mut out = ChainResponse {
@@ -620,14 +675,9 @@ impl Chain1d {
         let (mut kh, mut kv) = (vec![z; n], vec![z; n]);
         let (mut uh, mut uv, mut scratch) = (vec![z; n], vec![z; n], vec![z; n]);
         let th2 = self.theta * self.theta;
-        let prep: Vec<Prepared> = self
-            .stages
-            .iter()
-            .map(|s| s.prepare(LossSelect::ALL))
-            .collect();
         for &f in freq_hz {
             let w = 2.0 * PI * f;
-            for (j, (s, p)) in self.stages.iter().zip(&prep).enumerate() {
+            for (j, (s, p)) in self.stages.iter().zip(prep).enumerate() {
                 kh[j] = s.kh_with(w, p.h_loss.at(w));
                 kv[j] = s.kv_with(w, p);
             }
@@ -644,7 +694,7 @@ impl Chain1d {
             }
             out.noise.push(total);
         }
-        Ok(out)
+        out
     }
 }
 

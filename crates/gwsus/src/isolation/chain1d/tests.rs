@@ -157,3 +157,18 @@ fn prepared_loss_curves_match_the_loss_functions() {
         }
     }
 }
+
+#[test]
+fn fast_complex_tangent_is_the_tangent() {
+    for z in [
+        C::new(0.3, 1e-8),
+        C::new(1.5707, 2e-9),
+        C::new(-2.0, 0.5),
+        C::new(4.0, -1e-3),
+    ] {
+        // sin/cos has no cancellation near the pole (num-complex's tan,
+        // (sin 2a + i sinh 2b) / (cos 2a + cosh 2b), has)
+        let want = z.sin() / z.cos();
+        assert!((tan_c(z) - want).norm() < 1e-12 * want.norm(), "{z}");
+    }
+}
