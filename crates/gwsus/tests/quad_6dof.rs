@@ -111,13 +111,22 @@ fn quad_6dof_longitudinal_response_agrees_with_chain_and_pygwinc() {
             .iter()
             .map(|c| c.norm())
             .collect();
-        let res: Vec<f64> = a.modes(3000.0).unwrap().iter().map(|m| m.frequency_hz).collect();
+        let res: Vec<f64> = a
+            .modes(3000.0)
+            .unwrap()
+            .iter()
+            .map(|m| m.frequency_hz)
+            .collect();
         let (dc, fc) = worst(&f, &h, &ch, &res);
         let (dp, fp) = worst(&f, &h, &py, &res);
         eprintln!("{kind}: vs chain {dc:.3e} at {fc:.1} Hz, vs pygwinc {dp:.3e} at {fp:.1} Hz");
         // measured 3.4e-4 (massless) and 3.6e-4 (exact); held to 0.1 %
         assert!(dc < 1e-3, "{kind} vs chain: {:.3} % at {fc} Hz", dc * 100.0);
-        assert!(dp < 1e-3, "{kind} vs pygwinc: {:.3} % at {fp} Hz", dp * 100.0);
+        assert!(
+            dp < 1e-3,
+            "{kind} vs pygwinc: {:.3} % at {fp} Hz",
+            dp * 100.0
+        );
     }
 }
 
@@ -215,7 +224,12 @@ fn blade_wire_internal_mode_is_counted() {
         .iter()
         .filter(|m| (m.frequency_hz / want - 1.0).abs() < 2e-3)
         .collect();
-    assert_eq!(near.len(), 4, "{want} Hz: {:?}", near.iter().map(|m| m.frequency_hz).collect::<Vec<_>>());
+    assert_eq!(
+        near.len(),
+        4,
+        "{want} Hz: {:?}",
+        near.iter().map(|m| m.frequency_hz).collect::<Vec<_>>()
+    );
     for m in near {
         assert_eq!(m.motion, "axial", "{m:?}");
     }

@@ -96,7 +96,10 @@ fn aligo_quad_chain_agrees_with_pygwinc() {
         ("noise vertical", worst(f, &v_noise, &r.noise_v, &res_n)),
     ];
     for (what, (dev, at, n)) in cases {
-        eprintln!("{what}: max deviation {:.3e} at {at:.2} Hz over {n} points", dev);
+        eprintln!(
+            "{what}: max deviation {:.3e} at {at:.2} Hz over {n} points",
+            dev
+        );
         assert!(n > 2000, "{what}: too few points compared ({n})");
         // the issue asks for 1 %; the physics is the same, so hold it to 0.1 %
         assert!(dev < 1e-3, "{what}: {:.3} % at {at} Hz", dev * 100.0);

@@ -322,7 +322,9 @@ mod tests {
             loss: BladeLoss::Constant(1e-4),
         };
         let bm = BladedMember::new(Box::new(wire()), blade);
-        let d2 = bm.end_dynamic_stiffness(0.0, 50.0, LossSelect::ALL).unwrap();
+        let d2 = bm
+            .end_dynamic_stiffness(0.0, 50.0, LossSelect::ALL)
+            .unwrap();
         let want = C::new(kb, kb * 1e-4) * kw / (C::new(kb, kb * 1e-4) + kw);
         for (i, j, s) in [(2, 2, 1.0), (8, 8, 1.0), (2, 8, -1.0), (8, 2, -1.0)] {
             let got = d2[i][j];

@@ -549,7 +549,13 @@ impl ModelFile {
                     ElementKind::Massless => {
                         Box::new(MasslessWire::new(name.clone(), secs)?.with_loss_options(opts))
                     }
-                    ElementKind::Exact => Box::new(exact_element(&name, &secs, opts, el.allow_thin_sections, &base)?),
+                    ElementKind::Exact => Box::new(exact_element(
+                        &name,
+                        &secs,
+                        opts,
+                        el.allow_thin_sections,
+                        &base,
+                    )?),
                 };
                 let element: Box<dyn EndStiffness + Send + Sync> = match &blade {
                     Some(b) => Box::new(BladedMember::new(element, b.clone())),

@@ -281,7 +281,8 @@ impl ChainFile {
             if s.wires == 0 {
                 return Err(invalid(f("wires"), "must be at least 1"));
             }
-            let material = lookup(&s.material, temperature_k).map_err(|e| invalid(f("material"), e))?;
+            let material =
+                lookup(&s.material, temperature_k).map_err(|e| invalid(f("material"), e))?;
             let taper = match &s.taper {
                 None => None,
                 Some(t) => {
@@ -491,9 +492,9 @@ impl Stage {
         let area = PI * self.radius_m.powi(2);
         let r_end = self.end_radius();
         let i2 = PI * r_end.powi(4) / 4.0;
-        let y = C::new(m.youngs_modulus_pa, m.youngs_modulus_pa * phi);
         let k = (m.density_kg_m3 * area / t).sqrt() * omega;
-        let d = (y * i2 / t).sqrt();
+        // d = sqrt(E (1 + i phi) I / T)
+        let d = (m.youngs_modulus_pa * i2 / t).sqrt() * sqrt_1_i(phi);
         let dk = d * k;
         let (s, c) = (k * self.length_m).sin_cos();
         n * t * k * (c + dk * s) / (s - 2.0 * dk * c)
@@ -521,9 +522,7 @@ impl Stage {
                 None => n * a * y / len,
             }
         };
-        let blade = p
-            .blade
-            .map(|(k, curve)| C::new(k, k * curve.at(omega)));
+        let blade = p.blade.map(|(k, curve)| C::new(k, k * curve.at(omega)));
         let wire = if self.continuum || self.wire_vertical || blade.is_none() {
             Some(match self.taper {
                 None => piece(self.radius_m, self.length_m),
@@ -583,34 +582,64 @@ fn blade_curve(b: &Blade, sel: LossSelect) -> LossCurve {
                 } else {
                     0.0
                 },
-                tau: thermoelastic_tau(
-                    material,
-                    &plate,
-                    Motion::Bending(BendDir::AcrossThickness),
-                )
-                .unwrap_or(0.0),
+                tau: thermoelastic_tau(material, &plate, Motion::Bending(BendDir::AcrossThickness))
+                    .unwrap_or(0.0),
             }
         }
     }
 }
 
-/// Solve one direction: springs `k` (top first), masses `m`, unit force at
-/// the last mass. Returns `x_last / F`; `u` receives each spring's
-/// elongation, `s` is scratch (the stiffness seen upward through each spring).
-fn solve_chain(k: &[C], m: &[f64], omega: f64, s: &mut [C], u: &mut [C]) -> C {
+/// `1 / z` with one real division.
+#[inline]
+fn recip(z: C) -> C {
+    let s = 1.0 / z.norm_sqr();
+    C::new(z.re * s, -z.im * s)
+}
+
+/// `sqrt(1 + i phi)` for real `phi`, principal branch, without the polar
+/// form: re = sqrt((|z| + 1) / 2), im = phi / (2 re).
+#[inline]
+fn sqrt_1_i(phi: f64) -> C {
+    let re = ((1.0f64.hypot(phi) + 1.0) / 2.0).sqrt();
+    C::new(re, phi / (2.0 * re))
+}
+
+/// Solve one direction: springs `k` (top first), masses `m`, a force at the
+/// last mass. Returns `x_last / F`; `u` receives each spring's elongation
+/// per unit force; `g` (length 2 n) is scratch.
+///
+/// From the top down, the dynamic stiffness of node j-1 seen from below is
+/// `Z` (its mass and everything above; infinite for ground), the stiffness
+/// seen upward through spring j is `S_j = k_j Z / (k_j + Z)`, and the next
+/// node's is `S_j - m_j w^2`; `x_last / F` is the inverse of the last. From
+/// the bottom up, the force through spring j is `S_j x_j`, so the spring
+/// stretches by `u_j = Z / (k_j + Z) x_j` and node j-1 moves by
+/// `x_{j-1} = k_j / (k_j + Z) x_j`: products only, no differences of
+/// nearly equal motions far above the modes, and one real division per
+/// spring.
+fn solve_chain(k: &[C], m: &[f64], omega: f64, g: &mut [C], u: &mut [C]) -> C {
     let n = k.len();
     let w2 = omega * omega;
+    let (gu, gx) = g.split_at_mut(n);
     let mut z = C::new(0.0, 0.0);
     for j in 0..n {
-        s[j] = if j == 0 { k[0] } else { k[j] * z / (k[j] + z) };
-        z = s[j] - m[j] * w2;
+        let s = if j == 0 {
+            gu[0] = C::new(1.0, 0.0);
+            gx[0] = C::new(0.0, 0.0);
+            k[0]
+        } else {
+            let r = recip(k[j] + z);
+            gu[j] = z * r;
+            gx[j] = k[j] * r;
+            k[j] * gu[j]
+        };
+        z = s - m[j] * w2;
     }
-    let h = 1.0 / z;
-    // bottom up: the force through spring j is S_j x_j
+    let h = recip(z);
     let mut x = h;
     for j in (0..n).rev() {
-        u[j] = s[j] * x / k[j];
-        x -= u[j];
+        u[j] = gu[j] * x;
+        x *= gx[j];
     }
     h
 }
@@ -622,7 +651,10 @@ impl Chain1d {
     pub fn response(&self, freq_hz: &[f64]) -> Result<ChainResponse, ChainError> {
         use rayon::prelude::*;
         if let Some(f) = freq_hz.iter().find(|f| !(f.is_finite() && **f > 0.0)) {
-            return Err(invalid("freq", format!("{f} Hz: frequencies must be positive")));
+            return Err(invalid(
+                "freq",
+                format!("{f} Hz: frequencies must be positive"),
+            ));
         }
         let prep: Vec<Prepared> = self
             .stages
@@ -673,19 +705,22 @@ impl Chain1d {
         };
         let z = C::new(0.0, 0.0);
         let (mut kh, mut kv) = (vec![z; n], vec![z; n]);
-        let (mut uh, mut uv, mut scratch) = (vec![z; n], vec![z; n], vec![z; n]);
+        let (mut uh, mut uv, mut scratch) = (vec![z; n], vec![z; n], vec![z; 2 * n]);
         let th2 = self.theta * self.theta;
         for &f in freq_hz {
             let w = 2.0 * PI * f;
+            let fdt = 4.0 * K_B / w;
             for (j, (s, p)) in self.stages.iter().zip(prep).enumerate() {
                 kh[j] = s.kh_with(w, p.h_loss.at(w));
                 kv[j] = s.kv_with(w, p);
             }
-            out.h_tf.push(solve_chain(&kh, &m, w, &mut scratch, &mut uh));
-            out.v_tf.push(solve_chain(&kv, &m, w, &mut scratch, &mut uv));
+            out.h_tf
+                .push(solve_chain(&kh, &m, w, &mut scratch, &mut uh));
+            out.v_tf
+                .push(solve_chain(&kv, &m, w, &mut scratch, &mut uv));
             let mut total = 0.0;
             for (j, s) in self.stages.iter().enumerate() {
-                let c = 4.0 * K_B * s.temperature_k / w;
+                let c = fdt * s.temperature_k;
                 let ph = c * kh[j].im * uh[j].norm_sqr();
                 let pv = c * th2 * kv[j].im * uv[j].norm_sqr();
                 out.noise_h[j].push(ph);

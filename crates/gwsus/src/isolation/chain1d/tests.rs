@@ -35,7 +35,10 @@ fn single_lumped_stage_closed_form() {
         let k = C::new(k0, k0 * phi / 50.0);
         let want = 1.0 / (k - 4.0 * w * w);
         let got = c.response(&[f]).unwrap().h_tf[0];
-        assert!((got - want).norm() < 1e-12 * want.norm(), "{f}: {got} {want}");
+        assert!(
+            (got - want).norm() < 1e-12 * want.norm(),
+            "{f}: {got} {want}"
+        );
     }
     // dilution from the bending length when not given: L / sqrt(E I / T)
     let c = load_chain(&one_stage("")).unwrap();
@@ -96,8 +99,12 @@ fn continuum_stage_static_limit_and_violin_mode() {
     assert!((k.re / want - 1.0).abs() < 1e-6, "{k} vs {want}");
     let mu = 7800.0 * PI * 1e-8;
     let fv = (t / mu).sqrt() / 0.6 * (1.0 + 2.0 * d / 0.3);
-    let below = s.horizontal_stiffness(2.0 * PI * fv * 0.99, LossSelect::NONE).re;
-    let above = s.horizontal_stiffness(2.0 * PI * fv * 1.01, LossSelect::NONE).re;
+    let below = s
+        .horizontal_stiffness(2.0 * PI * fv * 0.99, LossSelect::NONE)
+        .re;
+    let above = s
+        .horizontal_stiffness(2.0 * PI * fv * 1.01, LossSelect::NONE)
+        .re;
     assert!(below < 0.0 && above > 0.0, "{below} {above} around {fv} Hz");
     // and the static vertical spring is the axial stiffness N E A / L
     let kv = s.vertical_stiffness(2.0 * PI * 1e-3, LossSelect::NONE).re;
@@ -111,15 +118,20 @@ fn bad_chain_input_names_the_field() {
     assert!(e.to_string().contains("stage.tm.model"), "{e}");
     let e = load_chain(&one_stage("wire_vertical = false\n")).unwrap_err();
     assert!(e.to_string().contains("stage.tm.wire_vertical"), "{e}");
-    let e = load_chain(&one_stage("taper = { radius = \"1 mm\", length = \"0.2 m\" }\n"))
-        .unwrap_err();
+    let e = load_chain(&one_stage(
+        "taper = { radius = \"1 mm\", length = \"0.2 m\" }\n",
+    ))
+    .unwrap_err();
     assert!(e.to_string().contains("stage.tm.taper.length"), "{e}");
     let e = load_chain(&one_stage("blade = { stiffness = \"0 N/m\" }\n")).unwrap_err();
     assert!(e.to_string().contains("stage.tm.blade.stiffness"), "{e}");
-    let e = load_chain(&QUAD.replace("pygwinc-silica\"\nradius", "unobtainium\"\nradius"))
-        .unwrap_err();
+    let e =
+        load_chain(&QUAD.replace("pygwinc-silica\"\nradius", "unobtainium\"\nradius")).unwrap_err();
     assert!(e.to_string().contains("stage.tm.material"), "{e}");
-    let e = load_chain(&one_stage("")).unwrap().response(&[0.0]).unwrap_err();
+    let e = load_chain(&one_stage(""))
+        .unwrap()
+        .response(&[0.0])
+        .unwrap_err();
     assert!(e.to_string().contains("freq"), "{e}");
 }
 
@@ -145,7 +157,11 @@ fn prepared_loss_curves_match_the_loss_functions() {
                 + surface_loss(&s.material, &end, motion, 1)
                 + thermoelastic_loss(&s.material, &end, motion, f, &opts);
             let got = s.bending_loss(w, LossSelect::ALL);
-            assert!((got / want - 1.0).abs() < 1e-12, "{} {f}: {got} {want}", s.name);
+            assert!(
+                (got / want - 1.0).abs() < 1e-12,
+                "{} {f}: {got} {want}",
+                s.name
+            );
             if let Some(b) = &s.blade {
                 let want = b.loss_angle(w, LossSelect::ALL);
                 let got = blade_curve(b, LossSelect::ALL).at(w);
@@ -170,5 +186,37 @@ fn fast_complex_tangent_is_the_tangent() {
         // (sin 2a + i sinh 2b) / (cos 2a + cosh 2b), has)
         let want = z.sin() / z.cos();
         assert!((tan_c(z) - want).norm() < 1e-12 * want.norm(), "{z}");
+    }
+}
+
+#[test]
+fn fast_helpers_match_num_complex() {
+    for phi in [0.0, 1e-9, 3e-4, 0.2, -0.1] {
+        let want = C::new(1.0, phi).sqrt();
+        assert!((sqrt_1_i(phi) - want).norm() < 1e-15, "{phi}");
+    }
+    let z = C::new(3.0, -4e-7);
+    assert!((recip(z) - 1.0 / z).norm() < 1e-16);
+}
+
+#[test]
+fn two_stage_chain_against_dense_solve() {
+    // [k1 + k2 - m1 w^2, -k2; -k2, k2 - m2 w^2] x = [0, 1]: x2 and the
+    // elongations x1, x2 - x1, by Cramer's rule.
+    let k = [C::new(700.0, 0.3), C::new(150.0, 0.02)];
+    let m = [10.0, 4.0];
+    for f in [0.5, 1.1, 3.0, 80.0] {
+        let w: f64 = 2.0 * PI * f;
+        let a11 = k[0] + k[1] - m[0] * w * w;
+        let a22 = k[1] - m[1] * w * w;
+        let det = a11 * a22 - k[1] * k[1];
+        let x2 = a11 / det;
+        let x1 = k[1] / det;
+        let mut u = [C::new(0.0, 0.0); 2];
+        let mut g = [C::new(0.0, 0.0); 4];
+        let h = solve_chain(&k, &m, w, &mut g, &mut u);
+        assert!((h - x2).norm() < 1e-12 * x2.norm(), "{f}");
+        assert!((u[0] - x1).norm() < 1e-12 * x1.norm(), "{f}");
+        assert!((u[1] - (x2 - x1)).norm() < 1e-12 * (x2 - x1).norm(), "{f}");
     }
 }
