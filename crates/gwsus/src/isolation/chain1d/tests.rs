@@ -178,7 +178,7 @@ fn prepared_loss_curves_match_the_loss_functions() {
 fn fast_complex_tangent_is_the_tangent() {
     for z in [
         C::new(0.3, 1e-8),
-        C::new(1.5707, 2e-9),
+        C::new(std::f64::consts::FRAC_PI_2 - 1e-4, 2e-9),
         C::new(-2.0, 0.5),
         C::new(4.0, -1e-3),
     ] {
