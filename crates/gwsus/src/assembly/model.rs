@@ -28,6 +28,7 @@
 //! (for ground, from the global origin), in global axes. Every error names
 //! the field (`element.ribbon.bottom.body`, `body.tm.inertia`).
 
+use super::blade::{Blade, BladeSpec, BladedMember};
 use super::wire::{MasslessWire, WireSection};
 use super::{
     invalid, Anchor, Assembly, AssemblyError, AssemblyParts, Attachment, Body, Member, Readout,
@@ -204,6 +205,10 @@ pub struct ElementSpec {
     /// (`["x"]`: 2 elements, `["x", "y"]`: 4).
     #[serde(default)]
     pub mirror: Vec<String>,
+    /// A blade spring between the top attachment point and the element's
+    /// top end (vertical, massless, with loss; one per copy).
+    #[serde(default)]
+    pub blade: Option<BladeSpec>,
     /// Accept sections thinner than the material's surface-loss depth (a
     /// 25 um tube wall of fused silica), extrapolating the surface-loss
     /// model as the thesis does (sec. 4.4.9); refused otherwise.
@@ -580,6 +585,15 @@ impl ModelFile {
             let temp = el.temperature.map(|t| t.si);
             let first = members.len();
             let mut first_secs: Option<Vec<WireSection>> = None;
+            let blade = match &el.blade {
+                None => None,
+                Some(b) => Some(
+                    Blade::from_spec(b, temp.unwrap_or(temperature_k), |m| {
+                        material(m, &format!("{base}.blade.material")).map_err(|e| e.to_string())
+                    })
+                    .map_err(|(sub, msg)| invalid(format!("{base}.blade.{sub}"), msg))?,
+                ),
+            };
             for (c, fl) in flips.iter().enumerate() {
                 let name = if flips.len() > 1 {
                     format!("{}-{}", el.name, c + 1)
@@ -613,6 +627,10 @@ impl ModelFile {
                         el.allow_thin_sections,
                         &base,
                     )?),
+                };
+                let element: Box<dyn EndStiffness + Send + Sync> = match &blade {
+                    Some(b) => Box::new(BladedMember::new(element, b.clone())),
+                    None => element,
                 };
                 // a copy with the same sections is the same element
                 let same_as = match &first_secs {

@@ -1,0 +1,737 @@
+//! A 1-D cascaded-stage suspension (a quad pendulum reduced to its
+//! longitudinal and vertical motions), with the complex wire stiffnesses of
+//! pygwinc's `suspQuad` (gwinc/suspension.py, after Cagnoli, Casey and
+//! Gonzalez), for the test-mass force-to-displacement transfer functions and
+//! the suspension thermal noise.
+//!
+//! Stage `j` (0 at the top) is a mass `m_j` hanging from the stage above (or
+//! ground) by `N_j` wires of length `L_j` under the weight `M_j g` of
+//! everything below. Its longitudinal (x, L) spring is
+//!
+//! - lumped: `k_h = (M_j g / L_j) (1 + i phi_h / n_dil)` (pendulum
+//!   stiffness, thesis eq. 2.14; the loss diluted by `n_dil = L / d_bend`,
+//!   `d_bend = sqrt(E I / T)`, or a given dilution factor, thesis eq. 2.15);
+//! - continuum (violin modes): Gonzalez's end stiffness of a tensioned
+//!   beam with complex modulus, `k_h = N T k (cos kL + k d sin kL) /
+//!   (sin kL - 2 k d cos kL)`, `k = w sqrt(rho A / T)`, `d = sqrt(E(1+i phi) I
+//!   / T)` (G. Gonzalez, Class. Quantum Grav. 17, 4409 (2000), eq. 9 with
+//!   k_e = 1/d, as pygwinc's `continuumWireKh`).
+//!
+//! The wire loss `phi_h` is bulk + surface (Gretarsson's dissipation depth,
+//! mu = 2 for bending, thesis eqs. 2.5-2.7) + thermoelastic (thesis eq. 2.8
+//! with the stress-dependent strength of Cagnoli and Willems 2002), all at
+//! the wire end (the tapered fibre's end radius, which sets bending).
+//!
+//! The vertical (z, V) spring is the blade `k_b (1 + i phi_b)` in series
+//! with the wires' axial stiffness `N E (1 + i phi_v) A / L` (lumped; pygwinc
+//! neglects the wire for the upper stages: `wire_vertical = false`) or the
+//! continuum axial stiffness `N E A k / tan(kL)`, `k = w sqrt(rho / E)`
+//! (bounce modes; a tapered fibre is three such pieces in series).
+//!
+//! Loads are applied at the test mass (the last stage). Per frequency the
+//! chain is solved from the top down in O(stages): the stiffness seen
+//! upward from stage j is `S_j = k_j Z_{j-1} / (k_j + Z_{j-1})` with
+//! `Z_j = S_j - m_j w^2` (`Z_{-1}` infinite: ground), so `x/F = 1 / Z_last`.
+//! The elongation of each spring under a unit force is then recovered from
+//! the bottom up, and the thermal noise is the fluctuation-dissipation
+//! sum over springs (thesis eq. 2.11 generalised to per-stage temperature):
+//!
+//! `S_x = (4 k_B / w) sum_j T_j [Im k_hj |u_hj|^2 + theta^2 Im k_vj |u_vj|^2]`
+//!
+//! with `theta` the vertical-to-beam coupling angle (thesis sec. 2.5; with
+//! uniform temperature the horizontal sum is exactly `4 k_B T |Im(x/F)| / w`).
+//!
+//! Where this differs from pygwinc: pygwinc computes each joint's noise with
+//! only that joint's loss on; here all losses are on at once (the two agree
+//! to first order in the loss angles). The continuum stage's end stiffness
+//! is its driving-point stiffness used as a two-terminal spring (as in
+//! pygwinc); the 6-DOF model uses the full two-port.
+
+// `!(x > 0.0)` is deliberate: it also rejects NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+use crate::assembly::blade::{Blade, BladeSpec};
+use crate::constants::{G_N, K_B};
+use crate::dynamics::LossSelect;
+use crate::material::loss::{surface_loss, thermoelastic_strength, thermoelastic_tau};
+use crate::material::{Material, MaterialDb, MaterialSpec};
+use crate::section::{BendDir, Motion, Profile};
+use crate::units::{Acceleration, Length, Mass, Temperature};
+use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+type C = Complex64;
+
+/// Error building or evaluating a chain; `field` names the file field.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ChainError {
+    /// A value is invalid.
+    #[error("{field}: {reason}")]
+    Invalid {
+        /// the field (`stage.tm.radius`)
+        field: String,
+        /// what is wrong
+        reason: String,
+    },
+    /// The file does not parse.
+    #[error("chain file: {0}")]
+    Parse(String),
+}
+
+fn invalid(field: impl Into<String>, reason: impl Into<String>) -> ChainError {
+    ChainError::Invalid {
+        field: field.into(),
+        reason: reason.into(),
+    }
+}
+
+/// A chain file (`examples/assembly/quad-1d.toml`).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChainFile {
+    /// `[chain]`
+    pub chain: ChainSection,
+    /// `[[material]]` additions and overrides.
+    #[serde(default)]
+    pub material: Vec<MaterialSpec>,
+    /// `[[stage]]`, top first.
+    pub stage: Vec<StageSpec>,
+}
+
+/// `[chain]`
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ChainSection {
+    /// Name.
+    pub name: String,
+    /// Temperature of every stage without its own (default 300 K).
+    #[serde(default)]
+    pub temperature: Option<Temperature>,
+    /// Gravity (default 9.80665 m/s^2).
+    #[serde(default)]
+    pub gravity: Option<Acceleration>,
+    /// Vertical-to-beam coupling angle theta, rad (default 0).
+    #[serde(default)]
+    pub vh_coupling: Option<f64>,
+    /// Thermoelastic strength of the wires: `"stress"` (default, Cagnoli
+    /// and Willems 2002 with the static stress, as pygwinc) or `"linear"`
+    /// (E alpha^2 T / (rho C), thesis eq. 2.9, as the 6-DOF assembly).
+    #[serde(default)]
+    pub thermoelastic: Option<String>,
+}
+
+/// A tapered fibre's thick ends.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaperSpec {
+    /// End radius.
+    pub radius: Length,
+    /// Length of each end.
+    pub length: Length,
+}
+
+/// `[[stage]]`
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StageSpec {
+    /// Name.
+    pub name: String,
+    /// Mass of the stage's body.
+    pub mass: Mass,
+    /// Wire length (the pendulum length).
+    pub length: Length,
+    /// Number of wires.
+    pub wires: usize,
+    /// Wire material.
+    pub material: String,
+    /// Wire radius (a tapered fibre's middle radius).
+    pub radius: Length,
+    /// Tapered fibre ends.
+    #[serde(default)]
+    pub taper: Option<TaperSpec>,
+    /// Dilution factor of the horizontal loss (default `L / d_bend`).
+    #[serde(default)]
+    pub dilution: Option<f64>,
+    /// Blade spring at the top of the wires (vertical, in series).
+    #[serde(default)]
+    pub blade: Option<BladeSpec>,
+    /// Temperature (default: the chain's).
+    #[serde(default)]
+    pub temperature: Option<Temperature>,
+    /// `"lumped"` (default) or `"continuum"` (violin and bounce modes).
+    #[serde(default)]
+    pub model: Option<String>,
+    /// Include the wires' axial compliance in the vertical spring of a
+    /// lumped stage (default true; pygwinc's upper stages use the blade
+    /// alone).
+    #[serde(default)]
+    pub wire_vertical: Option<bool>,
+}
+
+/// One resolved stage.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Stage {
+    /// Name.
+    pub name: String,
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Wire length, m.
+    pub length_m: f64,
+    /// Number of wires.
+    pub n_wires: usize,
+    /// Wire material.
+    pub material: Material,
+    /// Wire radius (middle), m.
+    pub radius_m: f64,
+    /// Taper: (end radius, end length), m.
+    pub taper: Option<(f64, f64)>,
+    /// Dilution factor override.
+    pub dilution: Option<f64>,
+    /// Blade.
+    pub blade: Option<Blade>,
+    /// Temperature, K.
+    pub temperature_k: f64,
+    /// Continuum (distributed-mass) wire model.
+    pub continuum: bool,
+    /// Wire axial compliance in the lumped vertical spring.
+    pub wire_vertical: bool,
+    /// Stress-dependent thermoelastic strength.
+    pub te_stress: bool,
+    /// Tension per wire, N (from the load below).
+    pub tension_n: f64,
+}
+
+/// A resolved 1-D chain.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chain1d {
+    /// Name.
+    pub name: String,
+    /// Vertical-to-beam coupling angle, rad.
+    pub theta: f64,
+    /// Stages, top first.
+    pub stages: Vec<Stage>,
+}
+
+/// The chain's outputs on a frequency vector.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ChainResponse {
+    /// Frequencies, Hz.
+    pub freq_hz: Vec<f64>,
+    /// Longitudinal force on the test mass -> its longitudinal displacement, m/N.
+    pub h_tf: Vec<C>,
+    /// Vertical force on the test mass -> its vertical displacement, m/N.
+    pub v_tf: Vec<C>,
+    /// Thermal noise PSD at the test mass along the beam, m^2/Hz.
+    pub noise: Vec<f64>,
+    /// Its horizontal part per stage (`[stage][freq]`), m^2/Hz.
+    pub noise_h: Vec<Vec<f64>>,
+    /// Its vertical part per stage (theta^2 included), m^2/Hz.
+    pub noise_v: Vec<Vec<f64>>,
+}
+
+impl ChainFile {
+    /// Parse chain text.
+    pub fn parse(text: &str) -> Result<ChainFile, ChainError> {
+        toml::from_str(text).map_err(|e| ChainError::Parse(e.to_string()))
+    }
+
+    /// Resolve materials (embedded database plus the file's) and loads.
+    pub fn build(&self) -> Result<Chain1d, ChainError> {
+        let db = MaterialDb::embedded()
+            .with_overrides(&self.material)
+            .map_err(|e| invalid("material", e.to_string()))?;
+        let t0 = self.chain.temperature.map(|t| t.si).unwrap_or(300.0);
+        let g = self.chain.gravity.map(|g| g.si).unwrap_or(G_N);
+        let theta = self.chain.vh_coupling.unwrap_or(0.0);
+        if !theta.is_finite() {
+            return Err(invalid("chain.vh_coupling", "must be finite"));
+        }
+        let te_stress = match self.chain.thermoelastic.as_deref() {
+            None | Some("stress") => true,
+            Some("linear") => false,
+            Some(o) => {
+                return Err(invalid(
+                    "chain.thermoelastic",
+                    format!("{o:?}: use \"stress\" or \"linear\""),
+                ))
+            }
+        };
+        if self.stage.is_empty() {
+            return Err(invalid("stage", "a chain needs at least one stage"));
+        }
+        let lookup = |name: &str, t: f64| -> Result<Material, String> {
+            db.get_at(name, t).cloned().map_err(|e| e.to_string())
+        };
+        let mut stages = Vec::new();
+        for (i, s) in self.stage.iter().enumerate() {
+            let f = |x: &str| format!("stage.{}.{x}", s.name);
+            let temperature_k = s.temperature.map(|t| t.si).unwrap_or(t0);
+            let positive = [
+                ("mass", s.mass.si),
+                ("length", s.length.si),
+                ("radius", s.radius.si),
+                ("temperature", temperature_k),
+            ];
+            for (k, v) in positive {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(invalid(f(k), format!("{v}: must be positive")));
+                }
+            }
+            if s.wires == 0 {
+                return Err(invalid(f("wires"), "must be at least 1"));
+            }
+            let material =
+                lookup(&s.material, temperature_k).map_err(|e| invalid(f("material"), e))?;
+            let taper = match &s.taper {
+                None => None,
+                Some(t) => {
+                    if !(t.radius.si > 0.0) {
+                        return Err(invalid(f("taper.radius"), "must be positive"));
+                    }
+                    if !(t.length.si > 0.0 && 2.0 * t.length.si < s.length.si) {
+                        return Err(invalid(
+                            f("taper.length"),
+                            "must be positive and less than half the fibre length",
+                        ));
+                    }
+                    Some((t.radius.si, t.length.si))
+                }
+            };
+            if let Some(d) = s.dilution {
+                if !(d.is_finite() && d > 0.0) {
+                    return Err(invalid(f("dilution"), format!("{d}: must be positive")));
+                }
+            }
+            let blade = match &s.blade {
+                None => None,
+                Some(b) => Some(
+                    Blade::from_spec(b, temperature_k, |m| lookup(m, temperature_k))
+                        .map_err(|(sub, msg)| invalid(f(&format!("blade.{sub}")), msg))?,
+                ),
+            };
+            let continuum = match s.model.as_deref() {
+                None | Some("lumped") => false,
+                Some("continuum") => true,
+                Some(o) => {
+                    return Err(invalid(
+                        f("model"),
+                        format!("{o:?}: use \"lumped\" or \"continuum\""),
+                    ))
+                }
+            };
+            let wire_vertical = s.wire_vertical.unwrap_or(true);
+            if !continuum && !wire_vertical && blade.is_none() {
+                return Err(invalid(
+                    f("wire_vertical"),
+                    "without the wire and without a blade the stage has no vertical spring",
+                ));
+            }
+            let load: f64 = self.stage[i..].iter().map(|t| t.mass.si).sum();
+            stages.push(Stage {
+                name: s.name.clone(),
+                mass_kg: s.mass.si,
+                length_m: s.length.si,
+                n_wires: s.wires,
+                material,
+                radius_m: s.radius.si,
+                taper,
+                dilution: s.dilution,
+                blade,
+                temperature_k,
+                continuum,
+                wire_vertical,
+                te_stress,
+                tension_n: load * g / s.wires as f64,
+            });
+        }
+        Ok(Chain1d {
+            name: self.chain.name.clone(),
+            theta,
+            stages,
+        })
+    }
+}
+
+/// Load a chain from TOML text.
+pub fn load_chain(text: &str) -> Result<Chain1d, ChainError> {
+    ChainFile::parse(text)?.build()
+}
+
+/// A loss angle `constant + Delta w tau / (1 + (w tau)^2)`: frequency-
+/// independent mechanisms plus one thermoelastic Debye peak (thesis eq. 2.8).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct LossCurve {
+    /// Bulk (+ surface) part.
+    pub constant: f64,
+    /// Thermoelastic strength Delta.
+    pub delta: f64,
+    /// Thermoelastic relaxation time tau, s.
+    pub tau: f64,
+}
+
+impl LossCurve {
+    /// The loss angle at angular frequency `omega`.
+    #[inline]
+    pub fn at(&self, omega: f64) -> f64 {
+        let wt = omega * self.tau;
+        self.constant + self.delta * wt / (1.0 + wt * wt)
+    }
+}
+
+/// Everything frequency-independent about one stage, for the fast loop.
+#[derive(Clone, Debug)]
+struct Prepared {
+    h_loss: LossCurve,
+    /// complex modulus of the axial motion and sqrt(rho / E), for the
+    /// continuum's axial wave number
+    v_modulus: C,
+    v_slowness: C,
+    blade: Option<(f64, LossCurve)>,
+}
+
+impl Stage {
+    /// Radius at the wire ends (bending and its loss happen there), m.
+    fn end_radius(&self) -> f64 {
+        self.taper.map(|t| t.0).unwrap_or(self.radius_m)
+    }
+
+    /// Horizontal (bending) loss of the wires with the selected mechanisms:
+    /// bulk + surface + thermoelastic at the end radius.
+    pub fn bending_loss_curve(&self, sel: LossSelect) -> LossCurve {
+        if !sel.bending {
+            return LossCurve::default();
+        }
+        let end = Profile::Round {
+            radius: self.end_radius(),
+        };
+        let motion = Motion::Bending(BendDir::AcrossThickness);
+        let mut c = LossCurve::default();
+        if sel.bulk {
+            c.constant += self.material.loss_bulk;
+        }
+        if sel.surface {
+            c.constant += surface_loss(&self.material, &end, motion, 1);
+        }
+        if sel.thermoelastic {
+            let stress = self.te_stress.then(|| self.tension_n / end.area());
+            c.delta = thermoelastic_strength(&self.material, self.temperature_k, stress);
+            c.tau = thermoelastic_tau(&self.material, &end, motion).unwrap_or(0.0);
+        }
+        c
+    }
+
+    /// Horizontal (bending) loss angle at `omega` (all of
+    /// [`bending_loss_curve`](Stage::bending_loss_curve)).
+    pub fn bending_loss(&self, omega: f64, sel: LossSelect) -> f64 {
+        self.bending_loss_curve(sel).at(omega)
+    }
+
+    /// Axial (stretch) loss angle: bulk + surface of the middle section.
+    pub fn stretch_loss(&self, sel: LossSelect) -> f64 {
+        if !sel.stretch {
+            return 0.0;
+        }
+        let mid = Profile::Round {
+            radius: self.radius_m,
+        };
+        let mut phi = 0.0;
+        if sel.bulk {
+            phi += self.material.loss_bulk;
+        }
+        if sel.surface {
+            phi += surface_loss(&self.material, &mid, Motion::Stretch, 1);
+        }
+        phi
+    }
+
+    /// Bending length `d = sqrt(E I / T)` at the wire end, m.
+    pub fn bending_length(&self) -> f64 {
+        let r = self.end_radius();
+        let i = PI * r.powi(4) / 4.0;
+        (self.material.youngs_modulus_pa * i / self.tension_n).sqrt()
+    }
+
+    /// Dilution factor of the horizontal loss.
+    pub fn dilution_factor(&self) -> f64 {
+        self.dilution
+            .unwrap_or_else(|| self.length_m / self.bending_length())
+    }
+
+    fn prepare(&self, sel: LossSelect) -> Prepared {
+        let phi_v = self.stretch_loss(sel);
+        let e = self.material.youngs_modulus_pa;
+        let y = C::new(e, e * phi_v);
+        Prepared {
+            h_loss: self.bending_loss_curve(sel),
+
+            v_modulus: y,
+            v_slowness: (self.material.density_kg_m3 / y).sqrt(),
+            blade: self
+                .blade
+                .as_ref()
+                .map(|b| (b.stiffness_n_per_m, blade_curve(b, sel))),
+        }
+    }
+
+    /// Horizontal complex stiffness of the stage's wires, N/m.
+    pub fn horizontal_stiffness(&self, omega: f64, sel: LossSelect) -> C {
+        self.kh_with(omega, self.bending_loss(omega, sel))
+    }
+
+    /// Horizontal stiffness with the bending loss angle `phi`.
+    fn kh_with(&self, omega: f64, phi: f64) -> C {
+        let n = self.n_wires as f64;
+        let t = self.tension_n;
+        if !self.continuum {
+            let k0 = n * t / self.length_m;
+            return C::new(k0, k0 * phi / self.dilution_factor());
+        }
+        // Gonzalez 2000 eq. 9 (pygwinc continuumWireKh)
+        let m = &self.material;
+        let area = PI * self.radius_m.powi(2);
+        let r_end = self.end_radius();
+        let i2 = PI * r_end.powi(4) / 4.0;
+        let k = (m.density_kg_m3 * area / t).sqrt() * omega;
+        // d = sqrt(E (1 + i phi) I / T)
+        let d = (m.youngs_modulus_pa * i2 / t).sqrt() * sqrt_1_i(phi);
+        let dk = d * k;
+        let (s, c) = (k * self.length_m).sin_cos();
+        n * t * k * (c + dk * s) / (s - 2.0 * dk * c)
+    }
+
+    /// Vertical complex stiffness: blade in series with the wires, N/m.
+    pub fn vertical_stiffness(&self, omega: f64, sel: LossSelect) -> C {
+        let p = self.prepare(sel);
+        self.kv_with(omega, &p)
+    }
+
+    fn kv_with(&self, omega: f64, p: &Prepared) -> C {
+        let n = self.n_wires as f64;
+        let y = p.v_modulus;
+        let kwave = if self.continuum && omega > 0.0 {
+            Some(p.v_slowness * omega)
+        } else {
+            None
+        };
+        let piece = |radius: f64, len: f64| -> C {
+            let a = PI * radius * radius;
+            match kwave {
+                // pygwinc continuumWireKv: N A E k / tan(k L)
+                Some(k) => n * a * y * k / tan_c(k * len),
+                None => n * a * y / len,
+            }
+        };
+        let blade = p.blade.map(|(k, curve)| C::new(k, k * curve.at(omega)));
+        let wire = if self.continuum || self.wire_vertical || blade.is_none() {
+            Some(match self.taper {
+                None => piece(self.radius_m, self.length_m),
+                Some((re, le)) => {
+                    let mid = piece(self.radius_m, self.length_m - 2.0 * le);
+                    let end = piece(re, le);
+                    1.0 / (2.0 / end + 1.0 / mid)
+                }
+            })
+        } else {
+            None
+        };
+        match (wire, blade) {
+            (Some(w), Some(b)) => w * b / (w + b),
+            (Some(w), None) => w,
+            (None, Some(b)) => b,
+            (None, None) => unreachable!("the wire is used when there is no blade"),
+        }
+    }
+}
+
+/// tan(a + i b) = (tan a + i tanh b) / (1 - i tan a tanh b), exact, with
+/// two real functions instead of the four of the generic complex tangent.
+#[inline]
+fn tan_c(z: C) -> C {
+    let (t, h) = (z.re.tan(), z.im.tanh());
+    C::new(t, h) / C::new(1.0, -t * h)
+}
+
+/// A blade's loss as a [`LossCurve`] (checked against
+/// [`Blade::loss_angle`] in the tests).
+fn blade_curve(b: &Blade, sel: LossSelect) -> LossCurve {
+    let c = |w: f64| b.loss_angle(w, sel);
+    match &b.loss {
+        crate::assembly::blade::BladeLoss::Constant(_) => LossCurve {
+            constant: c(1.0),
+            ..LossCurve::default()
+        },
+        crate::assembly::blade::BladeLoss::Material {
+            material,
+            thickness_m,
+            temperature_k,
+        } => {
+            let plate = Profile::Rectangle {
+                thickness: *thickness_m,
+                width: 1.0,
+            };
+            let te = sel.stretch && sel.thermoelastic;
+            LossCurve {
+                constant: if sel.stretch && sel.bulk {
+                    material.loss_bulk
+                } else {
+                    0.0
+                },
+                delta: if te {
+                    thermoelastic_strength(material, *temperature_k, None)
+                } else {
+                    0.0
+                },
+                tau: thermoelastic_tau(material, &plate, Motion::Bending(BendDir::AcrossThickness))
+                    .unwrap_or(0.0),
+            }
+        }
+    }
+}
+
+/// `1 / z` with one real division.
+#[inline]
+fn recip(z: C) -> C {
+    let s = 1.0 / z.norm_sqr();
+    C::new(z.re * s, -z.im * s)
+}
+
+/// `sqrt(1 + i phi)` for real `phi`, principal branch, without the polar
+/// form: re = sqrt((|z| + 1) / 2), im = phi / (2 re).
+#[inline]
+fn sqrt_1_i(phi: f64) -> C {
+    let re = ((1.0f64.hypot(phi) + 1.0) / 2.0).sqrt();
+    C::new(re, phi / (2.0 * re))
+}
+
+/// Solve one direction: springs `k` (top first), masses `m`, a force at the
+/// last mass. Returns `x_last / F`; `u` receives each spring's elongation
+/// per unit force; `g` (length 2 n) is scratch.
+///
+/// From the top down, the dynamic stiffness of node j-1 seen from below is
+/// `Z` (its mass and everything above; infinite for ground), the stiffness
+/// seen upward through spring j is `S_j = k_j Z / (k_j + Z)`, and the next
+/// node's is `S_j - m_j w^2`; `x_last / F` is the inverse of the last. From
+/// the bottom up, the force through spring j is `S_j x_j`, so the spring
+/// stretches by `u_j = Z / (k_j + Z) x_j` and node j-1 moves by
+/// `x_{j-1} = k_j / (k_j + Z) x_j`: products only, no differences of
+/// nearly equal motions far above the modes, and one real division per
+/// spring.
+fn solve_chain(k: &[C], m: &[f64], omega: f64, g: &mut [C], u: &mut [C]) -> C {
+    let n = k.len();
+    let w2 = omega * omega;
+    let (gu, gx) = g.split_at_mut(n);
+    let mut z = C::new(0.0, 0.0);
+    for j in 0..n {
+        let s = if j == 0 {
+            gu[0] = C::new(1.0, 0.0);
+            gx[0] = C::new(0.0, 0.0);
+            k[0]
+        } else {
+            let r = recip(k[j] + z);
+            gu[j] = z * r;
+            gx[j] = k[j] * r;
+            k[j] * gu[j]
+        };
+        z = s - m[j] * w2;
+    }
+    let h = recip(z);
+    let mut x = h;
+    for j in (0..n).rev() {
+        u[j] = gu[j] * x;
+        x *= gx[j];
+    }
+    h
+}
+
+impl Chain1d {
+    /// Transfer functions and thermal noise on `freq_hz` (all losses on).
+    /// Long frequency vectors are split into chunks evaluated in parallel
+    /// (rayon).
+    pub fn response(&self, freq_hz: &[f64]) -> Result<ChainResponse, ChainError> {
+        use rayon::prelude::*;
+        if let Some(f) = freq_hz.iter().find(|f| !(f.is_finite() && **f > 0.0)) {
+            return Err(invalid(
+                "freq",
+                format!("{f} Hz: frequencies must be positive"),
+            ));
+        }
+        let prep: Vec<Prepared> = self
+            .stages
+            .iter()
+            .map(|s| s.prepare(LossSelect::ALL))
+            .collect();
+        const CHUNK: usize = 750;
+        if freq_hz.len() <= CHUNK {
+            return Ok(self.response_serial(freq_hz, &prep));
+        }
+        let parts: Vec<ChainResponse> = freq_hz
+            .par_chunks(CHUNK)
+            .map(|c| self.response_serial(c, &prep))
+            .collect();
+        let n = self.stages.len();
+        let mut out = ChainResponse {
+            freq_hz: freq_hz.to_vec(),
+            h_tf: Vec::with_capacity(freq_hz.len()),
+            v_tf: Vec::with_capacity(freq_hz.len()),
+            noise: Vec::with_capacity(freq_hz.len()),
+            noise_h: vec![Vec::with_capacity(freq_hz.len()); n],
+            noise_v: vec![Vec::with_capacity(freq_hz.len()); n],
+        };
+        for p in parts {
+            out.h_tf.extend(p.h_tf);
+            out.v_tf.extend(p.v_tf);
+            out.noise.extend(p.noise);
+            for (o, q) in out.noise_h.iter_mut().zip(p.noise_h) {
+                o.extend(q);
+            }
+            for (o, q) in out.noise_v.iter_mut().zip(p.noise_v) {
+                o.extend(q);
+            }
+        }
+        Ok(out)
+    }
+
+    fn response_serial(&self, freq_hz: &[f64], prep: &[Prepared]) -> ChainResponse {
+        let n = self.stages.len();
+        let m: Vec<f64> = self.stages.iter().map(|s| s.mass_kg).collect();
+        let mut out = ChainResponse {
+            freq_hz: freq_hz.to_vec(),
+            h_tf: Vec::with_capacity(freq_hz.len()),
+            v_tf: Vec::with_capacity(freq_hz.len()),
+            noise: Vec::with_capacity(freq_hz.len()),
+            noise_h: vec![Vec::with_capacity(freq_hz.len()); n],
+            noise_v: vec![Vec::with_capacity(freq_hz.len()); n],
+        };
+        let z = C::new(0.0, 0.0);
+        let (mut kh, mut kv) = (vec![z; n], vec![z; n]);
+        let (mut uh, mut uv, mut scratch) = (vec![z; n], vec![z; n], vec![z; 2 * n]);
+        let th2 = self.theta * self.theta;
+        for &f in freq_hz {
+            let w = 2.0 * PI * f;
+            let fdt = 4.0 * K_B / w;
+            for (j, (s, p)) in self.stages.iter().zip(prep).enumerate() {
+                kh[j] = s.kh_with(w, p.h_loss.at(w));
+                kv[j] = s.kv_with(w, p);
+            }
+            out.h_tf
+                .push(solve_chain(&kh, &m, w, &mut scratch, &mut uh));
+            out.v_tf
+                .push(solve_chain(&kv, &m, w, &mut scratch, &mut uv));
+            let mut total = 0.0;
+            for (j, s) in self.stages.iter().enumerate() {
+                let c = fdt * s.temperature_k;
+                let ph = c * kh[j].im * uh[j].norm_sqr();
+                let pv = c * th2 * kv[j].im * uv[j].norm_sqr();
+                out.noise_h[j].push(ph);
+                out.noise_v[j].push(pv);
+                total += ph + pv;
+            }
+            out.noise.push(total);
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests;
