@@ -29,7 +29,7 @@ fn stage(name: &str, mass_kg: f64, restoring: Restoring, q: f64) -> Stage {
         name: name.into(),
         mass_kg,
         restoring,
-        q,
+        q: Some(q),
         damping: Damping::Viscous,
     }
 }
@@ -38,8 +38,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let chain = Chain {
         stages: vec![
             stage("IP", 100.0, Restoring::Resonance { f0_hz: 0.03 }, 10.0),
-            stage("CM", 40.0, Restoring::Pendulum { length_m: 0.5 }, 100.0),
-            stage("TM", 4.2, Restoring::Pendulum { length_m: 0.3 }, 100.0),
+            stage(
+                "CM",
+                40.0,
+                Restoring::Pendulum {
+                    length_m: 0.5,
+                    wires: None,
+                },
+                100.0,
+            ),
+            stage(
+                "TM",
+                4.2,
+                Restoring::Pendulum {
+                    length_m: 0.3,
+                    wires: None,
+                },
+                100.0,
+            ),
         ],
     };
     // Relative model error, first argument (default 0.01).
@@ -62,6 +78,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 40.0,
                 Restoring::Pendulum {
                     length_m: 0.5 * (1.0 + e),
+                    wires: None,
                 },
                 100.0,
             ),
@@ -70,6 +87,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 4.2,
                 Restoring::Pendulum {
                     length_m: 0.3 * (1.0 + e),
+                    wires: None,
                 },
                 100.0,
             ),

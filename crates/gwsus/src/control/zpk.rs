@@ -132,35 +132,114 @@ fn factored(s: C64, zeros: &[C64], poles: &[C64]) -> C64 {
     r
 }
 
-/// Real factors of a root list: conjugate pairs as quadratics
-/// `s^2 + c1 s + c0` (stored `(c0, c1)`), real roots r as `s - r` (stored
-/// `-r`).
+/// Real factors of a root list, grouped into chunks for [`Zpk::response_omega`].
+///
+/// Conjugate pairs `z, conj(z)` become quadratics `s^2 + c1 s + c0`
+/// (`c0 = |z|^2`, `c1 = -2 Re z`); at `s = i w` a quadratic is
+/// `(c0 - w^2) + i c1 w`. Two quadratics whose `c0` differ by at least
+/// [`QUARTIC_MIN_RATIO`] are merged into one real quartic
+/// `(s^2 + c1 s + c0)(s^2 + d1 s + d0)`, evaluated at `s = i w` as
+/// `(w^2 (w^2 - A) + B) + i w (C - D w^2)` with `A = c0 + d0 + c1 d1`,
+/// `B = c0 d0`, `C = c1 d0 + d1 c0`, `D = c1 + d1`: three multiplies
+/// instead of a complex product. The rounding error of the quartic near the
+/// resonance of either factor is at most `2 (c0 + d0)/|c0 - d0|` (5/3 x 2
+/// for the minimum ratio 4) times that of the lone quadratic, because the
+/// partner is far from its own resonance there. Real roots r become
+/// `-r + i w`.
 struct Factors {
+    /// Chunks, each a product of degree <= [`MAX_CHUNK_DEGREE`], so no
+    /// partial product overflows below |s| ~ 1e17 rad/s.
+    chunks: Vec<Chunk>,
+}
+
+#[derive(Default)]
+struct Chunk {
+    /// `(A, B, C, D)` of merged quartics.
+    quarts: Vec<[f64; 4]>,
+    /// `(c0, c1)` of quadratics.
     quads: Vec<(f64, f64)>,
+    /// `-r` of real roots.
     lins: Vec<f64>,
 }
 
+/// Two quadratic factors are merged into a quartic only if their `c0`
+/// (squared natural frequencies) differ by this factor (a factor 2 in
+/// frequency), which bounds the extra rounding error (see [`Factors`]).
+const QUARTIC_MIN_RATIO: f64 = 4.0;
+/// Highest degree of one chunk's product.
+const MAX_CHUNK_DEGREE: usize = 18;
+
 fn factors(roots: &[C64]) -> Option<Factors> {
     let (reals, upper) = pair_roots(roots, "root").ok()?;
-    Some(Factors {
-        quads: upper.iter().map(|u| (u.norm_sqr(), -2.0 * u.re)).collect(),
-        lins: reals.iter().map(|&r| -r).collect(),
-    })
+    let mut quads: Vec<(f64, f64)> = upper.iter().map(|u| (u.norm_sqr(), -2.0 * u.re)).collect();
+    quads.sort_by(|a, b| a.0.total_cmp(&b.0));
+    // Pair the i-th lowest with the (i + n/2)-th: the widest uniform spread.
+    let n = quads.len();
+    let half = n.div_ceil(2);
+    let mut quarts = Vec::new();
+    let mut lone = Vec::new();
+    for i in 0..half {
+        let lo = quads[i];
+        match quads.get(i + half) {
+            Some(&hi) if hi.0 >= QUARTIC_MIN_RATIO * lo.0 => {
+                let ((c0, c1), (d0, d1)) = (lo, hi);
+                quarts.push([c0 + d0 + c1 * d1, c0 * d0, c1 * d0 + d1 * c0, c1 + d1]);
+            }
+            Some(&hi) => {
+                lone.push(lo);
+                lone.push(hi);
+            }
+            None => lone.push(lo),
+        }
+    }
+    let mut chunks = Vec::new();
+    let mut cur = Chunk::default();
+    let mut deg = 0;
+    let push = |cur: &mut Chunk, deg: &mut usize, d: usize, chunks: &mut Vec<Chunk>| {
+        if *deg + d > MAX_CHUNK_DEGREE {
+            chunks.push(std::mem::take(cur));
+            *deg = 0;
+        }
+        *deg += d;
+    };
+    for q in quarts {
+        push(&mut cur, &mut deg, 4, &mut chunks);
+        cur.quarts.push(q);
+    }
+    for q in lone {
+        push(&mut cur, &mut deg, 2, &mut chunks);
+        cur.quads.push(q);
+    }
+    for r in reals {
+        push(&mut cur, &mut deg, 1, &mut chunks);
+        cur.lins.push(-r);
+    }
+    if deg > 0 {
+        chunks.push(cur);
+    }
+    Some(Factors { chunks })
 }
-
-const QCHUNK: usize = 6;
-const LCHUNK: usize = 6;
 
 #[inline(always)]
 fn chunk_product<const B: usize>(
-    f: &Factors,
-    c: usize,
+    f: Option<&Chunk>,
     w: &[f64; B],
     w2: &[f64; B],
 ) -> ([f64; B], [f64; B]) {
     let mut xr = [1.0; B];
     let mut xi = [0.0; B];
-    for &(c0, c1) in f.quads.iter().skip(c * QCHUNK).take(QCHUNK) {
+    let Some(f) = f else {
+        return (xr, xi);
+    };
+    for &[qa, qb, qc, qd] in &f.quarts {
+        for j in 0..B {
+            let (a, b) = (w2[j] * (w2[j] - qa) + qb, w[j] * (qc - qd * w2[j]));
+            let (x, y) = (xr[j], xi[j]);
+            xr[j] = x * a - y * b;
+            xi[j] = x * b + y * a;
+        }
+    }
+    for &(c0, c1) in &f.quads {
         for j in 0..B {
             // (i w)^2 + c1 (i w) + c0 = (c0 - w^2) + i c1 w
             let (a, b) = (c0 - w2[j], c1 * w[j]);
@@ -169,7 +248,7 @@ fn chunk_product<const B: usize>(
             xi[j] = x * b + y * a;
         }
     }
-    for &a in f.lins.iter().skip(c * LCHUNK).take(LCHUNK) {
+    for &a in &f.lins {
         for j in 0..B {
             let b = w[j];
             let (x, y) = (xr[j], xi[j]);
@@ -219,28 +298,23 @@ impl Zpk {
     ///
     /// Same factored evaluation as [`Zpk::eval`], organised for speed:
     /// conjugate pairs are evaluated as their real quadratic
-    /// `(|z|^2 - w^2) + i (-2 Re z) w` at `s = i w`, real roots as
-    /// `-r + i w`; four frequencies are processed together (independent
-    /// product chains the CPU can pipeline and vectorise), and each chunk of
-    /// up to 6 pairs and 6 real roots (degree <= 18) of numerator and
-    /// denominator is folded in as `num conj(den) / |den|^2`, so no partial
-    /// product can overflow below |s| ~ 1e17 rad/s.
+    /// `(|z|^2 - w^2) + i (-2 Re z) w` at `s = i w`, and pairs a factor 2
+    /// or more apart in frequency as one real quartic (see `Factors`:
+    /// three multiplies per pair of pairs instead of a complex product),
+    /// real roots as `-r + i w`; the coefficients are precomputed once,
+    /// eight frequencies are processed together (independent product chains
+    /// the CPU can pipeline and vectorise), and each chunk of degree <= 18
+    /// of numerator and denominator is folded in as
+    /// `num conj(den) / |den|^2`, so no partial product can overflow below
+    /// |s| ~ 1e17 rad/s.
     pub fn response_omega(&self, omega: &[f64]) -> Vec<C64> {
-        const B: usize = 4;
+        const B: usize = 8;
         let (zf, pf) = match (factors(&self.zeros), factors(&self.poles)) {
             (Some(z), Some(p)) => (z, p),
             // Unpaired complex roots (built without `Zpk::new`): plain path.
             _ => return omega.iter().map(|&w| self.eval(C64::new(0.0, w))).collect(),
         };
-        let nchunks = [
-            zf.quads.len().div_ceil(QCHUNK),
-            zf.lins.len().div_ceil(LCHUNK),
-            pf.quads.len().div_ceil(QCHUNK),
-            pf.lins.len().div_ceil(LCHUNK),
-        ]
-        .into_iter()
-        .max()
-        .unwrap_or(0);
+        let nchunks = zf.chunks.len().max(pf.chunks.len());
         let mut out = Vec::with_capacity(omega.len());
         for blk in omega.chunks(B) {
             let mut w = [blk[0]; B];
@@ -252,8 +326,8 @@ impl Zpk {
             let mut rr = [self.gain; B];
             let mut ri = [0.0; B];
             for c in 0..nchunks {
-                let (nr, ni) = chunk_product(&zf, c, &w, &w2);
-                let (dr, di) = chunk_product(&pf, c, &w, &w2);
+                let (nr, ni) = chunk_product(zf.chunks.get(c), &w, &w2);
+                let (dr, di) = chunk_product(pf.chunks.get(c), &w, &w2);
                 for j in 0..B {
                     let inv = 1.0 / (dr[j] * dr[j] + di[j] * di[j]);
                     let qr = (nr[j] * dr[j] + ni[j] * di[j]) * inv;

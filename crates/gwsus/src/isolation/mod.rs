@@ -20,11 +20,45 @@
 // `!(k > 0.0)` is deliberate: it also rejects NaN.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod stages;
+
 use crate::constants::G_N;
 use crate::control::{ControlError, Response, C64, TWO_PI};
 use serde::Deserialize;
+pub use stages::{ColumnEnds, TwoPort};
 
-/// How a stage dissipates.
+/// Deserialisers that accept an SI number or a string with a unit and give
+/// the SI value.
+mod si {
+    use crate::units::{
+        Frequency, Inertia, Length, Mass, Pressure, RotationalStiffness, Stiffness, Time,
+    };
+    use serde::{Deserialize, Deserializer};
+    macro_rules! si_fns {
+        ($($name:ident, $opt:ident, $ty:ty;)*) => {$(
+            #[allow(dead_code)]
+            pub fn $name<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+                <$ty>::deserialize(d).map(|q| q.si)
+            }
+            #[allow(dead_code)]
+            pub fn $opt<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+                Option::<$ty>::deserialize(d).map(|q| q.map(|q| q.si))
+            }
+        )*};
+    }
+    si_fns! {
+        length, opt_length, Length;
+        mass, opt_mass, Mass;
+        pressure, opt_pressure, Pressure;
+        stiffness, opt_stiffness, Stiffness;
+        rot_stiffness, opt_rot_stiffness, RotationalStiffness;
+        time, opt_time, Time;
+        frequency, opt_frequency, Frequency;
+        inertia, opt_inertia, Inertia;
+    }
+}
+
+/// How a stage dissipates (the extra loss given by the stage's `q`).
 #[derive(Clone, Copy, Debug, PartialEq, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Damping {
@@ -35,50 +69,185 @@ pub enum Damping {
     Viscous,
 }
 
-/// The restoring element of one stage.
+/// The wires of a simple pendulum, for its elastic stiffness and diluted
+/// loss (thesis eqs. 2.12-2.14).
 #[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(deny_unknown_fields)]
+pub struct Wires {
+    /// Number of wires sharing the load.
+    pub count: usize,
+    /// Wire diameter, m (round wire).
+    #[serde(deserialize_with = "si::length")]
+    pub diameter: f64,
+    /// Young's modulus, Pa.
+    #[serde(deserialize_with = "si::pressure")]
+    pub youngs_modulus: f64,
+    /// Loss angle of the wire material.
+    #[serde(default)]
+    pub loss_angle: f64,
+}
+
+/// The restoring element of one stage, from the node above (ground side) to
+/// the stage mass. Every length and stiffness takes an SI number or a unit
+/// string (`"0.5 m"`, `"120 N/m"`). "Load" below is the mass the element
+/// carries: its stage mass and every stage below.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Restoring {
-    /// A pendulum of length `length_m` (stiffness `M g / L`).
+    /// A simple pendulum: `k = M g / L`, plus with `wires` the bending
+    /// stiffness `k_el = N sqrt(T E I)/(2 L^2)` carrying the wire loss,
+    /// `k = M g / L + k_el (1 + i phi)` (thesis eqs. 2.12-2.14): the
+    /// pendulum Q is `1/(phi k_el / k)`, the diluted wire loss.
     Pendulum {
         /// Length, m.
+        #[serde(alias = "length", deserialize_with = "si::length")]
         length_m: f64,
+        /// Wires (elastic stiffness and loss); none: an ideal string.
+        #[serde(default)]
+        wires: Option<Wires>,
     },
-    /// An inverted pendulum: flexure stiffness minus the gravitational
-    /// anti-spring `M g / L`.
+    /// An inverted pendulum (Saulson; Losurdo et al. 1999; see
+    /// [`stages::inverted_pendulum_port`]): flexure stiffness minus the
+    /// gravitational anti-spring of the load and the leg, with the leg's
+    /// inertia giving the high-frequency plateau.
     InvertedPendulum {
-        /// Length, m.
+        /// Leg length, m.
+        #[serde(alias = "length", deserialize_with = "si::length")]
         length_m: f64,
-        /// Flexure (elastic) stiffness referred to the top, N/m.
-        flexure_n_per_m: f64,
+        /// Flexure stiffness referred to the top, N/m (or give
+        /// `flexure_angular`).
+        #[serde(default, alias = "flexure", deserialize_with = "si::opt_stiffness")]
+        flexure_n_per_m: Option<f64>,
+        /// Total angular flexure stiffness, N m/rad: `k = kappa / L^2`.
+        #[serde(default, deserialize_with = "si::opt_rot_stiffness")]
+        flexure_angular: Option<f64>,
+        /// Loss angle of the flexure.
+        #[serde(default)]
+        flexure_loss_angle: f64,
+        /// Mass of the legs, kg (0: massless legs, no plateau).
+        #[serde(default, deserialize_with = "si::opt_mass")]
+        leg_mass: Option<f64>,
+        /// Height of the legs' centre of mass above the flexure, m (default
+        /// half the length: a uniform leg).
+        #[serde(default, deserialize_with = "si::opt_length")]
+        leg_cm: Option<f64>,
+        /// Moment of inertia of the legs about the flexure, kg m^2 (default
+        /// a uniform rod, `m L^2 / 3`). A counterweight below the flexure
+        /// moves the centre of percussion `J / (m h_c)` to the top.
+        #[serde(default, deserialize_with = "si::opt_inertia")]
+        leg_inertia: Option<f64>,
     },
-    /// A spring of given stiffness (Euler spring, LaCoste stage, blade).
+    /// A spring of given stiffness (a blade, or any measured stage).
     Spring {
         /// Stiffness, N/m.
+        #[serde(alias = "stiffness", deserialize_with = "si::stiffness")]
         stiffness_n_per_m: f64,
     },
-    /// A stage given by its resonance frequency with the load it carries
-    /// (Roberts linkage, self-damped pendulum, any measured stage).
+    /// A stage given by its resonance frequency with the load it carries.
     Resonance {
         /// Resonance, Hz.
+        #[serde(alias = "f0", deserialize_with = "si::frequency")]
         f0_hz: f64,
+    },
+    /// A Roberts linkage (horizontal pre-isolator, thesis sec. 5.3):
+    /// `k = M g / L_eff` with `L_eff` from the geometry
+    /// ([`stages::roberts_effective_length`]).
+    RobertsLinkage {
+        /// Arm length, m.
+        #[serde(deserialize_with = "si::length")]
+        arm_length: f64,
+        /// Distance between the frame pivots of the arms, m.
+        #[serde(deserialize_with = "si::length")]
+        top_separation: f64,
+        /// Distance between the arm joints on the bar, m.
+        #[serde(deserialize_with = "si::length")]
+        bottom_separation: f64,
+        /// Load point below the bar centre, m (negative: above).
+        #[serde(default, deserialize_with = "si::opt_length")]
+        drop: Option<f64>,
+    },
+    /// A LaCoste (zero-length-spring) vertical stage
+    /// ([`stages::lacoste_stiffness`]), spring tuned for a horizontal boom.
+    Lacoste {
+        /// Boom length, pivot to load, m.
+        #[serde(deserialize_with = "si::length")]
+        boom_length: f64,
+        /// Spring attachment along the boom from the pivot, m.
+        #[serde(deserialize_with = "si::length")]
+        spring_attach: f64,
+        /// Spring anchor height above the pivot, m.
+        #[serde(deserialize_with = "si::length")]
+        spring_anchor_height: f64,
+        /// Residual natural length of the (nearly zero-length) spring, m.
+        #[serde(deserialize_with = "si::length")]
+        spring_natural_length: f64,
+        /// Loss angle of the spring.
+        #[serde(default)]
+        spring_loss_angle: f64,
+    },
+    /// Euler springs: `count` buckled columns (rectangular strips) sharing
+    /// the load ([`stages::euler_column_stiffness`]).
+    EulerSpring {
+        /// Number of columns.
+        count: usize,
+        /// Column length, m.
+        #[serde(deserialize_with = "si::length")]
+        length: f64,
+        /// Strip width, m.
+        #[serde(deserialize_with = "si::length")]
+        width: f64,
+        /// Strip thickness (bending direction), m.
+        #[serde(deserialize_with = "si::length")]
+        thickness: f64,
+        /// Young's modulus, Pa.
+        #[serde(deserialize_with = "si::pressure")]
+        youngs_modulus: f64,
+        /// End conditions (default clamped).
+        #[serde(default)]
+        ends: ColumnEnds,
+        /// Loss angle of the strip.
+        #[serde(default)]
+        loss_angle: f64,
+    },
+    /// A self-damped pendulum (thesis sec. 5.3, ref. [117]): the pendulum
+    /// swing is coupled through the rocking of the mass to a viscous
+    /// (magnetic) damper, modelled as a Maxwell element (coupling spring
+    /// `k_c` in series with a dashpot `c = k_c tau`) in parallel with the
+    /// pendulum: `k(w) = M g / L + k_c i w tau / (1 + i w tau)`. The loss
+    /// is largest at `w tau = 1`; far above it the element is a spring, so
+    /// the isolation keeps its `f^-2` slope (a dashpot to the frame would
+    /// give `f^-1`).
+    SelfDamped {
+        /// Pendulum length, m.
+        #[serde(alias = "length", deserialize_with = "si::length")]
+        length_m: f64,
+        /// Coupling stiffness of the lossy path, N/m.
+        #[serde(deserialize_with = "si::stiffness")]
+        coupling_stiffness: f64,
+        /// Relaxation time `c / k_c` of the lossy path, s.
+        #[serde(deserialize_with = "si::time")]
+        relaxation_time: f64,
     },
 }
 
 /// One stage: a restoring element from the stage above (or ground) to a
 /// mass.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Stage {
     /// Name.
     #[serde(default)]
     pub name: String,
     /// Mass of this stage, kg.
+    #[serde(alias = "mass", deserialize_with = "si::mass")]
     pub mass_kg: f64,
     /// The restoring element above the mass.
     pub restoring: Restoring,
-    /// Quality factor.
-    pub q: f64,
-    /// Damping model.
+    /// Extra loss as a quality factor of the net stiffness (optional when
+    /// the element has its own loss).
+    #[serde(default)]
+    pub q: Option<f64>,
+    /// How the `q` loss acts.
     #[serde(default)]
     pub damping: Damping,
 }
@@ -95,35 +264,230 @@ pub use crate::control::loopfile::interpolate_asd_csv as seismic_asd_from_csv;
 /// The worst-case (urban) seismic spectrum of thesis sec. 5.2.
 pub use crate::control::rms::urban_seismic_asd;
 
+fn stage_err(i: usize, s: &Stage, e: ControlError) -> ControlError {
+    match e {
+        ControlError::Parameter {
+            name,
+            value,
+            expected,
+        } => ControlError::Parameter {
+            name: format!("stage {} ({}) {name}", i + 1, s.name),
+            value,
+            expected,
+        },
+        e => e,
+    }
+}
+
+impl Stage {
+    /// Leg mass, first moment and inertia of an inverted pendulum (zeros
+    /// otherwise).
+    fn leg(&self) -> (f64, f64, f64) {
+        match self.restoring {
+            Restoring::InvertedPendulum {
+                length_m,
+                leg_mass,
+                leg_cm,
+                leg_inertia,
+                ..
+            } => {
+                let m = leg_mass.unwrap_or(0.0);
+                let hc = leg_cm.unwrap_or(length_m / 2.0);
+                let j = leg_inertia.unwrap_or(m * length_m * length_m / 3.0);
+                (m, m * hc, j)
+            }
+            _ => (0.0, 0.0, 0.0),
+        }
+    }
+
+    /// The element's two-port at angular frequency `omega` for `load_kg`
+    /// carried, without the `q` loss.
+    fn element(&self, load_kg: f64, omega: f64) -> Result<TwoPort, ControlError> {
+        use stages::positive;
+        let r = |k: f64| C64::new(k, 0.0);
+        Ok(match &self.restoring {
+            Restoring::Pendulum { length_m, wires } => {
+                let l = positive("pendulum length", *length_m)?;
+                let mut k = r(load_kg * G_N / l);
+                if let Some(w) = wires {
+                    if w.count == 0 {
+                        return Err(ControlError::Parameter {
+                            name: "pendulum wires.count".into(),
+                            value: 0.0,
+                            expected: "at least one wire".into(),
+                        });
+                    }
+                    let kel = stages::wire_elastic_stiffness(
+                        w.count,
+                        positive("pendulum wires.diameter", w.diameter)?,
+                        positive("pendulum wires.youngs_modulus", w.youngs_modulus)?,
+                        load_kg * G_N / w.count as f64,
+                        l,
+                    );
+                    k += C64::new(kel, kel * w.loss_angle);
+                }
+                TwoPort::spring(k)
+            }
+            Restoring::InvertedPendulum {
+                length_m,
+                flexure_n_per_m,
+                flexure_angular,
+                flexure_loss_angle,
+                ..
+            } => {
+                let l = positive("inverted_pendulum length", *length_m)?;
+                let kf = match (flexure_n_per_m, flexure_angular) {
+                    (Some(k), None) => *k,
+                    (None, Some(kappa)) => kappa / (l * l),
+                    _ => {
+                        return Err(ControlError::Parameter {
+                            name: "inverted_pendulum flexure_n_per_m / flexure_angular".into(),
+                            value: f64::NAN,
+                            expected: "exactly one of the two".into(),
+                        })
+                    }
+                };
+                let (m, s, j) = self.leg();
+                stages::inverted_pendulum_port(
+                    C64::new(kf, kf * flexure_loss_angle),
+                    load_kg,
+                    l,
+                    m,
+                    s,
+                    j,
+                    omega,
+                )
+            }
+            Restoring::Spring { stiffness_n_per_m } => TwoPort::spring(r(*stiffness_n_per_m)),
+            Restoring::Resonance { f0_hz } => TwoPort::spring(r(
+                load_kg * (TWO_PI * positive("resonance f0", *f0_hz)?).powi(2)
+            )),
+            Restoring::RobertsLinkage {
+                arm_length,
+                top_separation,
+                bottom_separation,
+                drop,
+            } => {
+                let leff = stages::roberts_effective_length(
+                    *arm_length,
+                    *top_separation,
+                    *bottom_separation,
+                    drop.unwrap_or(0.0),
+                )?;
+                TwoPort::spring(r(load_kg * G_N / leff))
+            }
+            Restoring::Lacoste {
+                boom_length,
+                spring_attach,
+                spring_anchor_height,
+                spring_natural_length,
+                spring_loss_angle,
+            } => {
+                let (re, im) = stages::lacoste_stiffness(
+                    load_kg,
+                    *boom_length,
+                    *spring_attach,
+                    *spring_anchor_height,
+                    *spring_natural_length,
+                    *spring_loss_angle,
+                )?;
+                TwoPort::spring(C64::new(re, im))
+            }
+            Restoring::EulerSpring {
+                count,
+                length,
+                width,
+                thickness,
+                youngs_modulus,
+                ends,
+                loss_angle,
+            } => {
+                if *count == 0 {
+                    return Err(ControlError::Parameter {
+                        name: "euler_spring count".into(),
+                        value: 0.0,
+                        expected: "at least one column".into(),
+                    });
+                }
+                let l = positive("euler_spring length", *length)?;
+                let w = positive("euler_spring width", *width)?;
+                let t = positive("euler_spring thickness", *thickness)?;
+                let e = positive("euler_spring youngs_modulus", *youngs_modulus)?;
+                let n = *count as f64;
+                let k = n * stages::euler_column_stiffness(
+                    load_kg * G_N / n,
+                    l,
+                    e,
+                    w * t.powi(3) / 12.0,
+                    w * t,
+                    *ends,
+                );
+                TwoPort::spring(C64::new(k, k * loss_angle))
+            }
+            Restoring::SelfDamped {
+                length_m,
+                coupling_stiffness,
+                relaxation_time,
+            } => {
+                let l = positive("self_damped length", *length_m)?;
+                let kc = positive("self_damped coupling_stiffness", *coupling_stiffness)?;
+                let tau = positive("self_damped relaxation_time", *relaxation_time)?;
+                let iwt = C64::new(0.0, omega * tau);
+                TwoPort::spring(load_kg * G_N / l + kc * iwt / (1.0 + iwt))
+            }
+        })
+    }
+}
+
 impl Chain {
-    /// Static stiffness of each stage (N/m, real part), from the loads.
+    /// Mass carried by stage `i`'s element: its stage and all below, plus
+    /// the legs of inverted pendulums below.
+    fn load(&self, i: usize) -> f64 {
+        self.stages[i..]
+            .iter()
+            .enumerate()
+            .map(|(j, t)| t.mass_kg + if j > 0 { t.leg().0 } else { 0.0 })
+            .sum()
+    }
+
+    /// Static stiffness of each stage (N/m, real part of the element at
+    /// zero frequency, with the loads).
     pub fn stiffnesses(&self) -> Result<Vec<f64>, ControlError> {
-        let n = self.stages.len();
-        let mut out = Vec::with_capacity(n);
+        let mut out = Vec::with_capacity(self.stages.len());
         for (i, s) in self.stages.iter().enumerate() {
-            if !(s.mass_kg > 0.0 && s.q > 0.0) {
+            if !(s.mass_kg > 0.0 && s.mass_kg.is_finite()) {
                 return Err(ControlError::Parameter {
-                    name: format!("stage {} mass_kg/q", i + 1),
-                    value: s.mass_kg.min(s.q),
-                    expected: "positive mass and Q".into(),
+                    name: format!("stage {} ({}) mass_kg", i + 1, s.name),
+                    value: s.mass_kg,
+                    expected: "a positive mass".into(),
                 });
             }
-            let load: f64 = self.stages[i..].iter().map(|t| t.mass_kg).sum();
-            let k = match s.restoring {
-                Restoring::Pendulum { length_m } => load * G_N / length_m,
-                Restoring::InvertedPendulum {
-                    length_m,
-                    flexure_n_per_m,
-                } => flexure_n_per_m - load * G_N / length_m,
-                Restoring::Spring { stiffness_n_per_m } => stiffness_n_per_m,
-                Restoring::Resonance { f0_hz } => load * (TWO_PI * f0_hz).powi(2),
-            };
+            if let Some(q) = s.q {
+                if !(q > 0.0) {
+                    return Err(ControlError::Parameter {
+                        name: format!("stage {} ({}) q", i + 1, s.name),
+                        value: q,
+                        expected: "a positive Q".into(),
+                    });
+                }
+            }
+            if s.damping == Damping::Viscous && s.q.is_none() {
+                return Err(ControlError::Parameter {
+                    name: format!("stage {} ({}) q", i + 1, s.name),
+                    value: f64::NAN,
+                    expected: "a Q for viscous damping".into(),
+                });
+            }
+            let z = s
+                .element(self.load(i), 0.0)
+                .map_err(|e| stage_err(i, s, e))?;
+            let k = z.zbb.re;
             if !(k > 0.0) {
                 return Err(ControlError::Parameter {
                     name: format!("stage {} ({}) stiffness", i + 1, s.name),
                     value: k,
                     expected:
-                        "a positive net stiffness (an inverted pendulum needs flexure > M g / L)"
+                        "a positive net stiffness (an inverted pendulum needs flexure > (M + S/L) g / L)"
                             .into(),
                 });
             }
@@ -132,41 +496,65 @@ impl Chain {
         Ok(out)
     }
 
+    /// The element of stage `i` at `omega` with its `q` loss.
+    fn port(&self, i: usize, omega: f64, k_static: f64) -> Result<TwoPort, ControlError> {
+        let s = &self.stages[i];
+        let load = self.load(i);
+        let z = s.element(load, omega).map_err(|e| stage_err(i, s, e))?;
+        Ok(match s.q {
+            None => z,
+            Some(q) => z.plus_spring(match s.damping {
+                Damping::Structural => C64::new(0.0, k_static / q),
+                // c = M w0 / Q with w0 = sqrt(k / M), M the load carried.
+                Damping::Viscous => C64::new(0.0, omega * (k_static * load).sqrt() / q),
+            }),
+        })
+    }
+
     /// Transmission from ground displacement to the displacement of every
     /// stage mass at `freq_hz`: element `j` is `x_j / x_ground`.
     pub fn transmissions_at(&self, freq_hz: f64, k: &[f64]) -> Vec<C64> {
+        self.try_transmissions_at(freq_hz, k)
+            .unwrap_or_else(|_| vec![C64::new(f64::NAN, f64::NAN); self.stages.len()])
+    }
+
+    fn try_transmissions_at(&self, freq_hz: f64, k: &[f64]) -> Result<Vec<C64>, ControlError> {
         let w = TWO_PI * freq_hz;
-        // Propagate from the free end (x = 1, F = 0) up to the ground with
-        // the inverse matrices (mass^-1 = [[1, 0], [-m w^2, 1]], spring^-1 =
-        // [[1, 1/k], [0, 1]]): above the modes the magnitudes grow
-        // monotonically upward, so no cancellation occurs; then normalise by
-        // the ground displacement.
+        // Propagate from the free end (x = 1, F = 0) up to the ground: F is
+        // the force the element above pushes into the node below. At node
+        // i, F_above = F_below - m w^2 x (Newton); through the element,
+        // f_b = -F_above = zab x_a + zbb x_b gives x_a, and the force into
+        // the element from the node above is f_a = zaa x_a + zab x_b. For
+        // a massless spring this is the inverse transfer matrix
+        // [[1, 1/k], [0, 1]]; above the modes the magnitudes grow
+        // monotonically upward, so no cancellation occurs. Then normalise
+        // by the ground displacement.
         let mut x = C64::new(1.0, 0.0);
         let mut f = C64::new(0.0, 0.0);
         let mut xs = vec![C64::new(0.0, 0.0); self.stages.len()];
-        for (i, (s, &kk)) in self.stages.iter().zip(k).enumerate().rev() {
+        for i in (0..self.stages.len()).rev() {
             xs[i] = x;
-            let kc = match s.damping {
-                Damping::Structural => C64::new(kk, kk / s.q),
-                Damping::Viscous => {
-                    // c = M w0 / Q with w0 = sqrt(k / M), M the load carried.
-                    let m_load: f64 = self.stages[i..].iter().map(|t| t.mass_kg).sum();
-                    C64::new(kk, w * (kk * m_load).sqrt() / s.q)
-                }
-            };
-            f -= s.mass_kg * w * w * x;
-            x += f / kc;
+            let z = self.port(i, w, k[i])?;
+            // legs of the next stage down hang on this node: their upper-node
+            // inertia is inside that stage's zaa, already in f.
+            f -= self.stages[i].mass_kg * w * w * x;
+            let xa = -(f + z.zbb * x) / z.zab;
+            let fa = z.zaa * xa + z.zab * x;
+            x = xa;
+            f = fa;
         }
-        xs.iter().map(|xi| xi / x).collect()
+        Ok(xs.iter().map(|xi| xi / x).collect())
     }
 
     /// Force-to-displacement state space of the lumped chain with viscous
-    /// damping (each stage's dashpot `c = sqrt(k M)/Q`, M the load it
-    /// carries, acting like its spring between neighbouring nodes): force on
-    /// stage `input`, displacement of stage `output` (0-based, ground side
-    /// first). States `[x_1..x_n, v_1..v_n]`, `M x'' = -K x - C x' + F`.
-    /// Structural damping has no finite state space; here every stage is
-    /// treated as viscous at its own Q.
+    /// damping: force on stage `input`, displacement of stage `output`
+    /// (0-based, ground side first). States `[x_1..x_n, v_1..v_n]`,
+    /// `M x'' = -K x - C x' + F`, with the inverted-pendulum legs' inertia
+    /// in `M`. Each stage's loss is represented by the dashpot that
+    /// dissipates the same at the stage's own resonance, `c = Im k(w_i) /
+    /// w_i` (`c = sqrt(k M)/Q` for a viscous `q`); structural damping has
+    /// no finite state space. Self-damped stages (a Maxwell element, one
+    /// more state each) are not supported here: use the sampled response.
     pub fn force_state_space(
         &self,
         input: usize,
@@ -181,19 +569,42 @@ impl Chain {
                 expected: format!("a stage index below {n}"),
             });
         }
+        if let Some((i, s)) = self
+            .stages
+            .iter()
+            .enumerate()
+            .find(|(_, s)| matches!(s.restoring, Restoring::SelfDamped { .. }))
+        {
+            return Err(ControlError::Parameter {
+                name: format!("stage {} ({}) restoring", i + 1, s.name),
+                value: f64::NAN,
+                expected: "no self_damped stage in a lumped state space (it needs an internal state); use the sampled transmission".into(),
+            });
+        }
         let k = self.stiffnesses()?;
-        let c: Vec<f64> = (0..n)
-            .map(|i| {
-                let m_load: f64 = self.stages[i..].iter().map(|t| t.mass_kg).sum();
-                (k[i] * m_load).sqrt() / self.stages[i].q
-            })
-            .collect();
+        let f0 = self.stage_frequencies_hz()?;
+        let mut c = Vec::with_capacity(n);
+        for i in 0..n {
+            let w0 = TWO_PI * f0[i];
+            c.push(self.port(i, w0, k[i])?.zbb.im / w0);
+        }
         // Element i connects node i-1 (ground for i = 0) and node i.
         let mut kk = Matrix::zeros(n, n);
         let mut cc = Matrix::zeros(n, n);
+        let mut mm = Matrix::zeros(n, n);
         for i in 0..n {
             kk[(i, i)] += k[i];
             cc[(i, i)] += c[i];
+            mm[(i, i)] += self.stages[i].mass_kg;
+            let (lm, ls, lj) = self.stages[i].leg();
+            if let Restoring::InvertedPendulum { length_m: l, .. } = self.stages[i].restoring {
+                mm[(i, i)] += lj / (l * l);
+                if i > 0 {
+                    mm[(i - 1, i - 1)] += lm - 2.0 * ls / l + lj / (l * l);
+                    mm[(i - 1, i)] += ls / l - lj / (l * l);
+                    mm[(i, i - 1)] += ls / l - lj / (l * l);
+                }
+            }
             if i > 0 {
                 kk[(i - 1, i - 1)] += k[i];
                 kk[(i - 1, i)] -= k[i];
@@ -203,17 +614,27 @@ impl Chain {
                 cc[(i, i - 1)] -= c[i];
             }
         }
+        let minv = mm
+            .solve(&Matrix::identity(n))
+            .ok_or_else(|| ControlError::Parameter {
+                name: "stage masses".into(),
+                value: f64::NAN,
+                expected: "a non-singular mass matrix".into(),
+            })?;
+        let mk = minv.mul(&kk);
+        let mc = minv.mul(&cc);
         let mut a = Matrix::zeros(2 * n, 2 * n);
         for i in 0..n {
             a[(i, n + i)] = 1.0;
-            let m = self.stages[i].mass_kg;
             for j in 0..n {
-                a[(n + i, j)] = -kk[(i, j)] / m;
-                a[(n + i, n + j)] = -cc[(i, j)] / m;
+                a[(n + i, j)] = -mk[(i, j)];
+                a[(n + i, n + j)] = -mc[(i, j)];
             }
         }
         let mut b = vec![0.0; 2 * n];
-        b[n + input] = 1.0 / self.stages[input].mass_kg;
+        for i in 0..n {
+            b[n + i] = minv[(i, input)];
+        }
         let mut cvec = vec![0.0; 2 * n];
         cvec[output] = 1.0;
         Ok(crate::control::StateSpace {
@@ -232,11 +653,27 @@ impl Chain {
             });
         }
         let k = self.stiffnesses()?;
-        let v = freq_hz
-            .iter()
-            .map(|&f| *self.transmissions_at(f, &k).last().expect("non-empty"))
-            .collect();
+        let mut v = Vec::with_capacity(freq_hz.len());
+        for &f in freq_hz {
+            v.push(*self.try_transmissions_at(f, &k)?.last().expect("non-empty"));
+        }
         Response::new(freq_hz.to_vec(), v)
+    }
+
+    /// Resonance estimate of each stage alone, Hz: `sqrt(k / M_eff) / 2 pi`
+    /// with `k` the static stiffness and `M_eff` the load carried (plus the
+    /// leg inertia `J/L^2` of an inverted pendulum).
+    pub fn stage_frequencies_hz(&self) -> Result<Vec<f64>, ControlError> {
+        let k = self.stiffnesses()?;
+        Ok((0..self.stages.len())
+            .map(|i| {
+                let mut m = self.load(i);
+                if let Restoring::InvertedPendulum { length_m: l, .. } = self.stages[i].restoring {
+                    m += self.stages[i].leg().2 / (l * l);
+                }
+                (k[i] / m).sqrt() / TWO_PI
+            })
+            .collect())
     }
 }
 
@@ -248,8 +685,11 @@ mod tests {
         Stage {
             name: "p".into(),
             mass_kg: m,
-            restoring: Restoring::Pendulum { length_m: l },
-            q,
+            restoring: Restoring::Pendulum {
+                length_m: l,
+                wires: None,
+            },
+            q: Some(q),
             damping: Damping::Structural,
         }
     }
@@ -350,12 +790,201 @@ mod tests {
                 mass_kg: 100.0,
                 restoring: Restoring::InvertedPendulum {
                     length_m: 0.5,
-                    flexure_n_per_m: 100.0,
+                    flexure_n_per_m: Some(100.0),
+                    flexure_angular: None,
+                    flexure_loss_angle: 0.0,
+                    leg_mass: None,
+                    leg_cm: None,
+                    leg_inertia: None,
                 },
-                q: 10.0,
+                q: Some(10.0),
                 damping: Damping::Structural,
             }],
         };
         assert!(c.transmission(&[1.0, 2.0]).is_err());
+    }
+
+    fn one(text: &str) -> Chain {
+        let stage: Stage = toml::from_str(text).unwrap();
+        Chain {
+            stages: vec![stage],
+        }
+    }
+
+    fn slope(c: &Chain, f1: f64, f2: f64) -> f64 {
+        let t = c.transmission(&[f1, f2]).unwrap();
+        (t.value[1].norm() / t.value[0].norm()).ln() / (f2 / f1).ln()
+    }
+
+    #[test]
+    fn pendulum_with_wires_resonance_and_diluted_q() {
+        // 4 steel wires 0.2 mm, 4.2 kg, 0.3 m, wire loss 1e-3 (thesis eqs. 2.12-2.13).
+        let c = one(r#"mass = "4.2 kg"
+               restoring = { kind = "pendulum", length = "0.3 m", wires = { count = 4, diameter = "0.2 mm", youngs_modulus = "200 GPa", loss_angle = 1e-3 } }"#);
+        let (m, l) = (4.2, 0.3);
+        let t = m * G_N / 4.0;
+        let i = std::f64::consts::PI * (0.2e-3f64).powi(4) / 64.0;
+        let kel = 4.0 * (t * 200e9 * i).sqrt() / (2.0 * l * l);
+        let kg = m * G_N / l;
+        let f0 = ((kg + kel) / m).sqrt() / TWO_PI;
+        let got = c.stage_frequencies_hz().unwrap()[0];
+        assert!((got - f0).abs() < 1e-12 * f0);
+        // Q = (k_grav + k_el)/(phi k_el): height of the resonance peak.
+        let q = (kg + kel) / (1e-3 * kel);
+        let peak = c.transmission(&[f0, 1.1 * f0]).unwrap().value[0].norm();
+        assert!(
+            (peak - (1.0 + q * q).sqrt()).abs() < 1e-6 * peak,
+            "{peak} vs {q}"
+        );
+        // f^-2 above the resonance.
+        assert!((slope(&c, 100.0, 200.0) + 2.0).abs() < 1e-3);
+    }
+
+    #[test]
+    fn inverted_pendulum_resonance_and_percussion_plateau() {
+        // 100 kg on 0.5 m legs of 3 kg (uniform), flexure 2200 N/m.
+        let c = one(r#"mass = 100
+               restoring = { kind = "inverted_pendulum", length = "0.5 m", flexure = "2200 N/m", leg_mass = "3 kg" }"#);
+        let (mm, l, m, kf) = (100.0, 0.5, 3.0, 2200.0);
+        let k = kf - (mm + m / 2.0) * G_N / l;
+        let f0 = (k / (mm + m / 3.0)).sqrt() / TWO_PI;
+        assert!((c.stage_frequencies_hz().unwrap()[0] - f0).abs() < 1e-12 * f0);
+        // closed form x/x0 = (K + w^2 B')/(K - w^2 (M + J/L^2)), B' = m/6
+        for f in [0.01, 0.3, 2.0, 50.0] {
+            let w = TWO_PI * f;
+            let want = (k + w * w * m / 6.0) / (k - w * w * (mm + m / 3.0));
+            let got = c.transmission(&[f, 2.0 * f]).unwrap().value[0];
+            assert!(
+                (got.re - want).abs() < 1e-10 * want.abs() && got.im.abs() < 1e-12,
+                "{f}"
+            );
+        }
+        // plateau (m/6)/(M + m/3) at high frequency
+        let plateau = (m / 6.0) / (mm + m / 3.0);
+        let hi = c.transmission(&[1e4, 2e4]).unwrap().value[0].norm();
+        assert!((hi - plateau).abs() < 1e-3 * plateau, "{hi} vs {plateau}");
+        // Counterweighted leg with its centre of percussion at the top
+        // (J = S L): no plateau, f^-2.
+        let cw = one(r#"mass = 100
+               restoring = { kind = "inverted_pendulum", length = 0.5, flexure = 2200, leg_mass = 3, leg_cm = 0.1, leg_inertia = 0.15 }"#);
+        assert!((slope(&cw, 100.0, 1000.0) + 2.0).abs() < 1e-3);
+        // flexure given as angular stiffness kappa = k L^2
+        let ang = one(r#"mass = 100
+               restoring = { kind = "inverted_pendulum", length = 0.5, flexure_angular = "550 N m/rad", leg_mass = 3 }"#);
+        assert!((ang.stage_frequencies_hz().unwrap()[0] - f0).abs() < 1e-12);
+        // too soft a flexure: error naming the stage
+        let soft = one(r#"name = "ip"
+            mass = 100
+            restoring = { kind = "inverted_pendulum", length = 0.5, flexure = 1000 }"#);
+        let e = soft.transmission(&[1.0, 2.0]).unwrap_err().to_string();
+        assert!(e.contains("stage 1 (ip)"), "{e}");
+    }
+
+    #[test]
+    fn roberts_lacoste_euler_self_damped_resonances() {
+        let rl = one(r#"mass = 200
+               restoring = { kind = "roberts_linkage", arm_length = "0.5 m", top_separation = "0.6 m", bottom_separation = "0.2 m", drop = "-0.17 m" }"#);
+        let leff = stages::roberts_effective_length(0.5, 0.6, 0.2, -0.17).unwrap();
+        let want = (G_N / leff).sqrt() / TWO_PI;
+        assert!((rl.stage_frequencies_hz().unwrap()[0] - want).abs() < 1e-12 * want);
+        assert!(
+            leff > 2.0,
+            "a Roberts linkage is longer than its arms: {leff}"
+        );
+
+        let lc = one(r#"mass = 60
+               restoring = { kind = "lacoste", boom_length = "0.5 m", spring_attach = "0.3 m", spring_anchor_height = "0.4 m", spring_natural_length = "5 mm" }"#);
+        let s0: f64 = 0.5;
+        let w2 = G_N * 0.005 * 0.4 * 0.3 / (0.5 * s0 * s0 * (s0 - 0.005));
+        assert!((lc.stage_frequencies_hz().unwrap()[0] - w2.sqrt() / TWO_PI).abs() < 1e-12);
+
+        // 3 clamped steel strips just above critical: f0 -> sqrt(g/2L)/2pi
+        let (l, e, w, t) = (0.25, 200e9, 20e-3, 0.4e-3);
+        let pc: f64 =
+            4.0 * std::f64::consts::PI.powi(2) * e * (w * f64::powi(t, 3) / 12.0) / (l * l);
+        let mass = 3.0 * pc * 1.0001 / G_N;
+        let eu = one(&format!(
+            r#"mass = {mass}
+               restoring = {{ kind = "euler_spring", count = 3, length = "{l} m", width = "20 mm", thickness = "0.4 mm", youngs_modulus = "200 GPa" }}"#
+        ));
+        let f = eu.stage_frequencies_hz().unwrap()[0];
+        let want = (G_N / (2.0 * l)).sqrt() / TWO_PI;
+        assert!((f - want).abs() < 1e-3 * want, "{f} vs {want}");
+
+        // Self-damped pendulum: closed-form transmission, f^-2 roll-off
+        // (a viscous dashpot to the frame gives f^-1).
+        let sd = one(r#"mass = 10
+               restoring = { kind = "self_damped", length = "0.4 m", coupling_stiffness = "60 N/m", relaxation_time = "0.2 s" }"#);
+        for f in [0.3, 0.79, 3.0] {
+            let wv = TWO_PI * f;
+            let iwt = C64::new(0.0, wv * 0.2);
+            let k = 10.0 * G_N / 0.4 + 60.0 * iwt / (1.0 + iwt);
+            let want = k / (k - 10.0 * wv * wv);
+            let got = sd.transmission(&[f, 2.0 * f]).unwrap().value[0];
+            assert!((got - want).norm() < 1e-12 * want.norm(), "{f}");
+        }
+        assert!((slope(&sd, 100.0, 1000.0) + 2.0).abs() < 1e-3);
+        let visc = one(r#"mass = 10
+               q = 5
+               damping = "viscous"
+               restoring = { kind = "pendulum", length = 0.4 }"#);
+        assert!((slope(&visc, 100.0, 1000.0) + 1.0).abs() < 1e-2);
+        assert!(sd.force_state_space(0, 0).is_err());
+    }
+
+    #[test]
+    fn ip_leg_inertia_in_force_state_space() {
+        // IP with legs under a pendulum: the state space (with the leg
+        // inertia in the mass matrix) matches the transfer-matrix response
+        // to a force on the last mass, computed as the free-end response of
+        // a dense 2x2 solve.
+        let c = Chain {
+            stages: vec![
+                toml::from_str(
+                    r#"mass = 100
+                       q = 20
+                       damping = "viscous"
+                       restoring = { kind = "inverted_pendulum", length = 0.5, flexure = 2500, leg_mass = 3 }"#,
+                )
+                .unwrap(),
+                pend(4.2, 0.3, 50.0),
+            ],
+        };
+        let mut c = c;
+        c.stages[1].damping = Damping::Viscous;
+        let k = c.stiffnesses().unwrap();
+        // K = k_flex - (M + m/2) g / L with M = 104.2 kg carried
+        assert!((k[0] - (2500.0 - (104.2 + 1.5) * G_N / 0.5)).abs() < 1e-9);
+        let jl = 3.0 / 3.0; // J / L^2 of a uniform 3 kg leg
+        let cdamp = [(k[0] * 104.2).sqrt() / 20.0, (k[1] * 4.2).sqrt() / 50.0];
+        for f in [0.05, 0.4, 3.0] {
+            let s = C64::new(0.0, TWO_PI * f);
+            let z1 = k[0] + cdamp[0] * s;
+            let z2 = k[1] + cdamp[1] * s;
+            let a11 = z1 + z2 + (100.0 + jl) * s * s;
+            let a22 = z2 + 4.2 * s * s;
+            let det = a11 * a22 - z2 * z2;
+            let x2 = a11 / det; // force on mass 2, displacement of mass 2
+            let got = c.force_state_space(1, 1).unwrap().eval(s);
+            assert!((got - x2).norm() < 1e-9 * x2.norm(), "{f}: {got} {x2}");
+        }
+    }
+
+    #[test]
+    fn unknown_stage_field_is_an_error() {
+        let e = toml::from_str::<Stage>(
+            r#"mass = 1
+               restoring = { kind = "pendulum", lenght = 0.3 }"#,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("lenght") || e.contains("length"), "{e}");
+        let e = toml::from_str::<Stage>(
+            r#"mass = "1 m"
+               restoring = { kind = "pendulum", length = 0.3 }"#,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("mass"), "{e}");
     }
 }
