@@ -110,6 +110,165 @@ pub struct PlantSpec {
     /// Isolation chain (transfer-matrix method), ground to last mass,
     /// sampled on the `[analysis] freq` grid.
     pub chain: Option<Vec<crate::isolation::Stage>>,
+    /// A suspension model (assembly file) with a named drive and response.
+    pub suspension: Option<SuspensionSpec>,
+}
+
+/// How a suspension-model plant is formed.
+#[derive(Clone, Copy, Debug, Deserialize, Default, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum SuspensionForm {
+    /// The exact complex response of the model (`Assembly::transfer`,
+    /// violin modes included with exact elements), sampled on the
+    /// `[analysis] freq` grid and judged by the Nyquist criterion.
+    #[default]
+    Exact,
+    /// A rational plant from the loss-free lumped model
+    /// (`lumped().state_space()`), every mode given the quality factor `q`.
+    Lumped,
+}
+
+/// A plant from a suspension model: `suspension = { model =
+/// "../assembly/aigo.toml", from = "tm.L", to = "readout" }`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SuspensionSpec {
+    /// The assembly model file (TOML), relative to the loop file.
+    pub model: String,
+    /// The drive: `BODY.DOF` (a force in N or torque in N m on L T V R P
+    /// Y, that is along x the beam, y, z up, and about x, y, z) or
+    /// `ground.DOF` (ground displacement).
+    pub from: String,
+    /// The response: `BODY.DOF` or `readout` (the laser spot along the
+    /// beam).
+    pub to: String,
+    /// Exact (sampled, default) or lumped (rational).
+    #[serde(default)]
+    pub form: SuspensionForm,
+    /// Quality factor of every lumped mode (required for `form =
+    /// "lumped"`; the lumped model has no loss).
+    pub q: Option<f64>,
+}
+
+fn suspension_plant(
+    sp: &SuspensionSpec,
+    read: &dyn Fn(&str) -> Result<String, ControlError>,
+    grid_hz: Option<&[f64]>,
+) -> Result<Plant, ControlError> {
+    use crate::assembly::{Drive, Probe};
+    let field = |f: &str, e: String| ControlError::Data {
+        what: format!("plant.suspension.{f}: {e}"),
+    };
+    let text = read(&sp.model).map_err(|e| field("model", format!("{}: {e}", sp.model)))?;
+    let model = crate::assembly::model::load_model(&text)
+        .map_err(|e| field("model", format!("{}: {e}", sp.model)))?;
+    let a = &model.assembly;
+    let drive = a
+        .parse_drive(&sp.from)
+        .map_err(|e| field("from", e.to_string()))?;
+    let probe = a
+        .parse_probe(&sp.to)
+        .map_err(|e| field("to", e.to_string()))?;
+    match sp.form {
+        SuspensionForm::Exact => {
+            if sp.q.is_some() {
+                return Err(field(
+                    "q",
+                    "only for form = \"lumped\" (the exact response has the model's own losses)"
+                        .into(),
+                ));
+            }
+            let grid = grid_hz.ok_or_else(|| ControlError::Data {
+                what: "a suspension plant (exact form) is sampled: give [analysis] freq = { start, stop, points }".into(),
+            })?;
+            // The suspension's modes are lightly damped (diluted ribbon loss,
+            // Q ~ 1e4 and more): add points clustered geometrically around
+            // every lumped-model mode inside the grid (relative offsets 1e-9
+            // to 3e-2, ratio 1.15) so that the Nyquist winding is resolved.
+            let (lo, hi) = (grid[0], grid[grid.len() - 1]);
+            let mut f: Vec<f64> = grid.to_vec();
+            let modes = a
+                .lumped()
+                .and_then(|l| l.modes())
+                .map_err(|e| field("model", e.to_string()))?;
+            for m in modes {
+                let f0 = m.frequency_hz;
+                if !(f0 > lo && f0 < hi) {
+                    continue;
+                }
+                f.push(f0);
+                let mut d = 1e-9;
+                while d < 3e-2 {
+                    f.push(f0 * (1.0 + d));
+                    f.push(f0 * (1.0 - d));
+                    d *= 1.15;
+                }
+            }
+            f.sort_by(|x, y| x.total_cmp(y));
+            f.dedup_by(|x, y| (*x - *y).abs() <= 1e-13 * y.abs());
+            let v = a
+                .transfer(&drive, &probe, &f)
+                .map_err(|e| field("model", format!("transfer {} -> {}: {e}", sp.from, sp.to)))?;
+            Ok(Plant::Sampled(Response::new(f, v)?))
+        }
+        SuspensionForm::Lumped => {
+            let q = sp.q.ok_or_else(|| {
+                field(
+                    "q",
+                    "form = \"lumped\" needs a modal Q (the lumped model is loss-free)".into(),
+                )
+            })?;
+            if !(q > 0.5 && q.is_finite()) {
+                return Err(field("q", format!("{q}: needs a finite Q above 1/2")));
+            }
+            let n = a.n_dof();
+            let input = match drive {
+                Drive::Force { body, dof } => 6 * body + dof,
+                Drive::Ground { dof } => n + dof,
+                Drive::PointForce { .. } => {
+                    return Err(field("from", "point forces are not lumped inputs".into()))
+                }
+            };
+            let output = match probe {
+                Probe::Dof { body, dof } => 6 * body + dof,
+                Probe::Readout => n,
+                Probe::Point { .. } => {
+                    return Err(field("to", "points are not lumped outputs".into()))
+                }
+            };
+            let ss = a
+                .lumped()
+                .and_then(|l| l.state_space())
+                .map_err(|e| field("model", e.to_string()))?;
+            let ns = ss.a.len();
+            let mut am = super::linalg::Matrix::zeros(ns, ns);
+            for i in 0..ns {
+                for j in 0..ns {
+                    am[(i, j)] = ss.a[i][j];
+                }
+            }
+            let siso = super::StateSpace {
+                a: am,
+                b: (0..ns).map(|i| ss.b[i][input]).collect(),
+                c: ss.c[output].clone(),
+                d: ss.d[output][input],
+            };
+            let mut z = siso.to_zpk()?;
+            // Undamped pole pairs +-i w -> w (-1/(2Q) +- i sqrt(1 - 1/(4Q^2))),
+            // and the same for undamped zeros (anti-resonances, and the
+            // zeros cancelling modes the drive does not excite or the
+            // response does not see, which must stay cancelled); leading
+            // gain (and so the DC gain) unchanged.
+            let zeta = 1.0 / (2.0 * q);
+            for p in z.poles.iter_mut().chain(z.zeros.iter_mut()) {
+                if p.norm() > 0.0 && p.re.abs() <= 1e-6 * p.norm() {
+                    let w = p.norm();
+                    *p = C64::new(-zeta * w, p.im.signum() * w * (1.0 - zeta * zeta).sqrt());
+                }
+            }
+            Ok(Plant::Rational(Zpk::new(z.zeros, z.poles, z.gain)?))
+        }
+    }
 }
 
 /// One controller filter in series.
@@ -423,6 +582,7 @@ pub fn build_plant(
     grid_hz: Option<&[f64]>,
 ) -> Result<Plant, ControlError> {
     let count = [
+        p.suspension.is_some(),
         p.chain.is_some(),
         p.zpk.is_some(),
         p.foton.is_some(),
@@ -436,7 +596,7 @@ pub fn build_plant(
     if count != 1 {
         return Err(ControlError::Data {
             what: format!(
-                "[plant] needs exactly one of zpk, foton, modes, poles_rad_s, csv, chain; found {count}"
+                "[plant] needs exactly one of zpk, foton, modes, poles_rad_s, csv, chain, suspension; found {count}"
             ),
         });
     }
@@ -460,6 +620,12 @@ pub fn build_plant(
     }
     if let Some(pl) = &p.poles_rad_s {
         return all_pole(expand(pl));
+    }
+    if let Some(sp) = &p.suspension {
+        return match suspension_plant(sp, read, grid_hz)? {
+            Plant::Sampled(r) => Ok(Plant::Sampled(r.map(|v| v * dc))),
+            Plant::Rational(z) => Ok(Plant::Rational(z.scaled(dc))),
+        };
     }
     if let Some(stages) = &p.chain {
         let grid = grid_hz.ok_or_else(|| ControlError::Data {
@@ -515,7 +681,9 @@ impl LoopSpec {
                 (freq_hz, analysis, Some(l), gv)
             }
             Plant::Sampled(r) => {
-                if let Some(gs) = &self.analysis.freq {
+                // A CSV plant brings its own grid; chain and suspension
+                // plants are sampled on (a refinement of) the analysis grid.
+                if let (Some(gs), Some(_)) = (&self.analysis.freq, &self.plant.csv) {
                     let want = logspace_hz(gs.start.si, gs.stop.si, gs.points)?;
                     r.check_grid(&Response { freq_hz: want, value: vec![] }).map_err(|e| ControlError::GridMismatch {
                         what: format!("the [analysis] freq grid differs from the plant CSV grid ({e}); omit [analysis] freq for sampled plants"),
@@ -751,5 +919,136 @@ mod tests {
             "name='x'\n[plant]\nfoton='zpk([],[1],1,\"n\")'\n[[filter]]\ntype='wobble'\n",
         );
         assert!(unknown.is_err());
+    }
+
+    fn aigo_file(path: &str) -> Result<String, ControlError> {
+        if path == "aigo.toml" {
+            Ok(crate::assembly::model::AIGO_TOML.to_string())
+        } else {
+            Err(ControlError::Data {
+                what: format!("no such file {path}"),
+            })
+        }
+    }
+
+    const SUSP_LOOP: &str = r#"
+        name = "AIGO test mass hold"
+        [plant]
+        suspension = { model = "aigo.toml", from = "tm.L", to = "tm.L" }
+        [[filter]]
+        type = "gain"
+        value = 1e12
+        [[filter]]
+        type = "lowpass"
+        f = "0.2 Hz"
+        order = 9
+        [[filter]]
+        type = "zeros_term"
+        f = "1.5 Hz"
+        order = 10
+        [[filter]]
+        type = "lowpass"
+        f = "500 Hz"
+        order = 5
+        [analysis]
+        freq = { start = "10 mHz", stop = "1 kHz", points = 1500 }
+        open_loop_unstable_poles = 0
+    "#;
+
+    #[test]
+    fn suspension_plant_matches_the_pendulum_and_its_margins() {
+        let r = LoopSpec::from_toml(SUSP_LOOP)
+            .unwrap()
+            .run(&aigo_file)
+            .unwrap();
+        // Closed-form pendulum 1/(m (w0^2 - w^2)), w0^2 = g/L, near and
+        // around the pendulum frequency (0.91 Hz); the ribbons' bending
+        // stiffness (dilution ~1e-3) is the difference.
+        let (m, l) = (4.2, 0.3);
+        let w0sq = crate::constants::G_N / l;
+        for (k, &f) in r.freq_hz.iter().enumerate() {
+            if !(0.3..3.0).contains(&f) || (f - 0.91).abs() < 0.15 {
+                continue;
+            }
+            let w = TWO_PI * f;
+            let want = 1.0 / (m * (w0sq - w * w));
+            let got = r.plant[k];
+            assert!(
+                (got.re - want).abs() < 0.01 * want.abs(),
+                "{f}: {got} vs {want}"
+            );
+        }
+        // The same loop on the closed-form pendulum (Q 1e4, like the
+        // ribbons' diluted loss order): the same crossing and margin.
+        let pend = SUSP_LOOP.replace(
+            r#"suspension = { model = "aigo.toml", from = "tm.L", to = "tm.L" }"#,
+            &format!(
+                "modes = [ {{ freq = {}, q = 1e4 }} ]\ndc_gain = {}",
+                w0sq.sqrt() / TWO_PI,
+                1.0 / (m * w0sq)
+            ),
+        );
+        let p = LoopSpec::from_toml(&pend).unwrap().run(&no_files).unwrap();
+        assert!(
+            r.analysis.stability.is_stable() == Some(true),
+            "{:?}",
+            r.analysis.stability
+        );
+        let (a, b) = (&r.analysis.crossings, &p.analysis.crossings);
+        assert!(!a.is_empty() && !b.is_empty());
+        let (ca, cb) = (a.last().unwrap(), b.last().unwrap());
+        assert!(
+            (ca.ugf_hz - cb.ugf_hz).abs() < 1e-3 * cb.ugf_hz,
+            "{ca:?} {cb:?}"
+        );
+        assert!(
+            (ca.phase_margin_deg - cb.phase_margin_deg).abs() < 0.2,
+            "{ca:?} {cb:?}"
+        );
+    }
+
+    #[test]
+    fn suspension_plant_lumped_form_is_rational() {
+        let text = SUSP_LOOP.replace(
+            r#"to = "tm.L" }"#,
+            r#"to = "tm.L", form = "lumped", q = 1e4 }"#,
+        );
+        let r = LoopSpec::from_toml(&text).unwrap().run(&aigo_file).unwrap();
+        assert!(r.open_loop_zpk.is_some());
+        let w0sq = crate::constants::G_N / 0.3;
+        let k = r.freq_hz.iter().position(|&f| f > 0.5).unwrap();
+        let w = TWO_PI * r.freq_hz[k];
+        let want = 1.0 / (4.2 * (w0sq - w * w));
+        assert!((r.plant[k].re - want).abs() < 0.01 * want.abs());
+        assert_eq!(r.analysis.stability.is_stable(), Some(true));
+    }
+
+    #[test]
+    fn suspension_plant_bad_input_names_the_field() {
+        let run = |t: &str| {
+            LoopSpec::from_toml(t)
+                .unwrap()
+                .run(&aigo_file)
+                .unwrap_err()
+                .to_string()
+        };
+        let e = run(&SUSP_LOOP.replace(r#"from = "tm.L""#, r#"from = "tm.Q""#));
+        assert!(
+            e.contains("plant.suspension.from") && e.contains("Q"),
+            "{e}"
+        );
+        let e = run(&SUSP_LOOP.replace(r#"to = "tm.L""#, r#"to = "mirror.L""#));
+        assert!(
+            e.contains("plant.suspension.to") && e.contains("mirror"),
+            "{e}"
+        );
+        let e = run(&SUSP_LOOP.replace("aigo.toml", "missing.toml"));
+        assert!(
+            e.contains("plant.suspension.model") && e.contains("missing.toml"),
+            "{e}"
+        );
+        let e = run(&SUSP_LOOP.replace(r#"to = "tm.L" }"#, r#"to = "tm.L", form = "lumped" }"#));
+        assert!(e.contains("plant.suspension.q"), "{e}");
+        assert!(LoopSpec::from_toml(&SUSP_LOOP.replace("from =", "form_ =")).is_err());
     }
 }
