@@ -553,8 +553,9 @@ impl Chain {
     /// in `M`. Each stage's loss is represented by the dashpot that
     /// dissipates the same at the stage's own resonance, `c = Im k(w_i) /
     /// w_i` (`c = sqrt(k M)/Q` for a viscous `q`); structural damping has
-    /// no finite state space. Self-damped stages (a Maxwell element, one
-    /// more state each) are not supported here: use the sampled response.
+    /// no finite state space. A self-damped stage's Maxwell branch is exact,
+    /// with one more state (the dashpot extension) appended after the
+    /// velocities.
     pub fn force_state_space(
         &self,
         input: usize,
@@ -569,24 +570,28 @@ impl Chain {
                 expected: format!("a stage index below {n}"),
             });
         }
-        if let Some((i, s)) = self
-            .stages
-            .iter()
-            .enumerate()
-            .find(|(_, s)| matches!(s.restoring, Restoring::SelfDamped { .. }))
-        {
-            return Err(ControlError::Parameter {
-                name: format!("stage {} ({}) restoring", i + 1, s.name),
-                value: f64::NAN,
-                expected: "no self_damped stage in a lumped state space (it needs an internal state); use the sampled transmission".into(),
-            });
-        }
         let k = self.stiffnesses()?;
         let f0 = self.stage_frequencies_hz()?;
         let mut c = Vec::with_capacity(n);
+        // Self-damped stages: (stage index, k_c, tau) of their Maxwell
+        // branch, one internal state each (the dashpot extension u:
+        // tau u' = dx - u, branch force k_c (dx - u)).
+        let mut maxwell = Vec::new();
         for i in 0..n {
             let w0 = TWO_PI * f0[i];
-            c.push(self.port(i, w0, k[i])?.zbb.im / w0);
+            let port = self.port(i, w0, k[i])?.zbb.im;
+            if let Restoring::SelfDamped {
+                coupling_stiffness,
+                relaxation_time,
+                ..
+            } = self.stages[i].restoring
+            {
+                let own = self.stages[i].element(self.load(i), w0)?.zbb.im;
+                c.push((port - own) / w0);
+                maxwell.push((i, coupling_stiffness, relaxation_time));
+            } else {
+                c.push(port / w0);
+            }
         }
         // Element i connects node i-1 (ground for i = 0) and node i.
         let mut kk = Matrix::zeros(n, n);
@@ -621,21 +626,46 @@ impl Chain {
                 value: f64::NAN,
                 expected: "a non-singular mass matrix".into(),
             })?;
+        let nm = maxwell.len();
+        // Maxwell springs act like springs on x, and push back through u.
+        let mut bu = Matrix::zeros(n, nm);
+        for (j, &(i, kc, _)) in maxwell.iter().enumerate() {
+            kk[(i, i)] += kc;
+            bu[(i, j)] += kc;
+            if i > 0 {
+                kk[(i - 1, i - 1)] += kc;
+                kk[(i - 1, i)] -= kc;
+                kk[(i, i - 1)] -= kc;
+                bu[(i - 1, j)] -= kc;
+            }
+        }
         let mk = minv.mul(&kk);
         let mc = minv.mul(&cc);
-        let mut a = Matrix::zeros(2 * n, 2 * n);
+        let mbu = minv.mul(&bu);
+        let ns = 2 * n + nm;
+        let mut a = Matrix::zeros(ns, ns);
         for i in 0..n {
             a[(i, n + i)] = 1.0;
             for j in 0..n {
                 a[(n + i, j)] = -mk[(i, j)];
                 a[(n + i, n + j)] = -mc[(i, j)];
             }
+            for j in 0..nm {
+                a[(n + i, 2 * n + j)] = mbu[(i, j)];
+            }
         }
-        let mut b = vec![0.0; 2 * n];
+        for (j, &(i, _, tau)) in maxwell.iter().enumerate() {
+            a[(2 * n + j, i)] = 1.0 / tau;
+            if i > 0 {
+                a[(2 * n + j, i - 1)] = -1.0 / tau;
+            }
+            a[(2 * n + j, 2 * n + j)] = -1.0 / tau;
+        }
+        let mut b = vec![0.0; ns];
         for i in 0..n {
             b[n + i] = minv[(i, input)];
         }
-        let mut cvec = vec![0.0; 2 * n];
+        let mut cvec = vec![0.0; ns];
         cvec[output] = 1.0;
         Ok(crate::control::StateSpace {
             a,
@@ -929,7 +959,20 @@ mod tests {
                damping = "viscous"
                restoring = { kind = "pendulum", length = 0.4 }"#);
         assert!((slope(&visc, 100.0, 1000.0) + 1.0).abs() < 1e-2);
-        assert!(sd.force_state_space(0, 0).is_err());
+        // Its state space (one Maxwell state) is exact: x/F = 1/(k(w) - m w^2).
+        let ss = sd.force_state_space(0, 0).unwrap();
+        assert_eq!(ss.a.rows, 3);
+        for f in [0.1, 0.79, 5.0] {
+            let wv = TWO_PI * f;
+            let iwt = C64::new(0.0, wv * 0.2);
+            let k = 10.0 * G_N / 0.4 + 60.0 * iwt / (1.0 + iwt);
+            let want = 1.0 / (k - 10.0 * wv * wv);
+            let got = ss.eval(C64::new(0.0, wv));
+            assert!(
+                (got - want).norm() < 1e-10 * want.norm(),
+                "{f}: {got} {want}"
+            );
+        }
     }
 
     #[test]
