@@ -164,3 +164,44 @@ fn bad_input_gives_clear_errors() {
     assert_eq!(v["crossings"].as_array().unwrap().len(), 0);
     assert_eq!(v["stable"], true);
 }
+
+#[test]
+fn suspension_model_loop_matches_the_pendulum_loop() {
+    // The eq. 5.6 hold on the 6-DOF AIGO suspension model (exact response,
+    // Nyquist) against the same loop on the closed-form pendulum plant.
+    let run = |name: &str| {
+        json_of(
+            &gwsus()
+                .args(["loop", "--json"])
+                .arg(root().join("examples/control").join(name))
+                .output()
+                .unwrap(),
+        )
+    };
+    let s = run("aigo-suspension-loop.toml");
+    let p = run("initial_lock.toml");
+    assert_eq!(s["stable"], true);
+    assert_eq!(s["method"], "nyquist");
+    let (cs, cp) = (&s["crossings"][0], &p["crossings"][0]);
+    let f = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap();
+    assert!((f(cs, "ugf_hz") - f(cp, "ugf_hz")).abs() < 2e-3 * f(cp, "ugf_hz"));
+    assert!((f(cs, "phase_margin_deg") - f(cp, "phase_margin_deg")).abs() < 0.2);
+}
+
+#[test]
+fn suspension_model_loop_bad_dof_names_the_field() {
+    let text = std::fs::read_to_string(root().join("examples/control/aigo-suspension-loop.toml"))
+        .unwrap()
+        .replace(
+            "model = \"../assembly/aigo.toml\", from = \"tm.L\"",
+            &format!(
+                "model = \"{}\", from = \"tm.W\"",
+                root().join("examples/assembly/aigo.toml").display()
+            ),
+        );
+    let p = tmp("bad-suspension.toml", &text);
+    let out = gwsus().args(["loop"]).arg(&p).output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("plant.suspension.from"), "{err}");
+}
