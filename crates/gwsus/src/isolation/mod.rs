@@ -639,9 +639,25 @@ impl Chain {
                 bu[(i - 1, j)] -= kc;
             }
         }
-        let mk = minv.mul(&kk);
-        let mc = minv.mul(&cc);
-        let mbu = minv.mul(&bu);
+        // A diagonal mass matrix (no inverted-pendulum legs) is divided
+        // through exactly, entry by entry.
+        let diagonal = (0..n).all(|i| (0..n).all(|j| i == j || mm[(i, j)] == 0.0));
+        let apply = |x: &Matrix| -> Matrix {
+            if diagonal {
+                let mut o = x.clone();
+                for i in 0..n {
+                    for j in 0..x.cols {
+                        o[(i, j)] = x[(i, j)] / mm[(i, i)];
+                    }
+                }
+                o
+            } else {
+                minv.mul(x)
+            }
+        };
+        let mk = apply(&kk);
+        let mc = apply(&cc);
+        let mbu = apply(&bu);
         let ns = 2 * n + nm;
         let mut a = Matrix::zeros(ns, ns);
         for i in 0..n {
@@ -663,7 +679,15 @@ impl Chain {
         }
         let mut b = vec![0.0; ns];
         for i in 0..n {
-            b[n + i] = minv[(i, input)];
+            b[n + i] = if diagonal {
+                if i == input {
+                    1.0 / mm[(i, i)]
+                } else {
+                    0.0
+                }
+            } else {
+                minv[(i, input)]
+            };
         }
         let mut cvec = vec![0.0; ns];
         cvec[output] = 1.0;
