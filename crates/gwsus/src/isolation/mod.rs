@@ -1054,4 +1054,32 @@ mod tests {
         .to_string();
         assert!(e.contains("mass"), "{e}");
     }
+
+    #[test]
+    fn documented_chain_parses_and_matches_its_stage_closed_forms() {
+        // The chain shown in docs/control.md.
+        #[derive(Deserialize)]
+        struct F {
+            chain: Vec<Stage>,
+        }
+        let f: F = toml::from_str(
+            r#"chain = [
+  { name = "IP", mass = "820 kg", restoring = { kind = "inverted_pendulum", length = "0.5 m", flexure = "24117 N/m", leg_mass = "6 kg", flexure_loss_angle = 1.8e-4 } },
+  { name = "RL", mass = "250 kg", q = 10, damping = "viscous", restoring = { kind = "roberts_linkage", arm_length = "0.5 m", top_separation = "0.6 m", bottom_separation = "0.2 m", drop = "-0.1735 m" } },
+  { name = "TM", mass = "4.2 kg", restoring = { kind = "pendulum", length = "0.3 m", wires = { count = 4, diameter = "0.2 mm", youngs_modulus = "200 GPa", loss_angle = 1e-3 } } },
+]"#,
+        )
+        .unwrap();
+        let c = Chain { stages: f.chain };
+        let fr = c.stage_frequencies_hz().unwrap();
+        // IP: K = k_flex - (M + m/2) g / L with M = 1074.2 kg carried.
+        let k = 24117.0 - (1074.2 + 3.0) * G_N / 0.5;
+        let want = (k / (1074.2 + 2.0)).sqrt() / TWO_PI;
+        assert!((fr[0] - want).abs() < 1e-12 * want, "{} vs {want}", fr[0]);
+        // RL: 0.100 Hz from its 24.84 m effective length.
+        assert!((fr[1] - 0.1).abs() < 1e-4, "{}", fr[1]);
+        let t = c.transmission(&[0.01, 10.0, 100.0]).unwrap();
+        assert!((t.value[0].norm() - 1.0).abs() < 0.5);
+        assert!(t.value[2].norm() < t.value[1].norm());
+    }
 }
