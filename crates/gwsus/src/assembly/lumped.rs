@@ -334,26 +334,38 @@ impl Assembly {
     /// Wittrick-Williams: J0 of the members plus the negative eigenvalues of
     /// the loss-free D(w).
     pub fn count_modes_below(&self, omega: f64) -> Result<usize, AssemblyError> {
-        let tensions = self.tensions();
-        let mut j0 = 0;
-        for (m, t) in self.members.iter().zip(&tensions) {
-            j0 += m.element.clamped_modes_below(omega, *t)?;
-        }
-        let d = self.dynamic_stiffness(omega, LossSelect::NONE)?;
-        let vals = sym_eigenvalues(d.n, &d.re()).ok_or(AssemblyError::Singular {
-            frequency_hz: omega / (2.0 * PI),
-        })?;
+        let (j0, vals) = self.count_parts(omega)?;
         Ok(j0 + vals.iter().filter(|v| **v < 0.0).count())
+    }
+
+    /// Sum over members of their clamped-clamped counts J0 strictly below
+    /// `omega`. A member marked [`super::Member::same_as`] an earlier one at
+    /// the same tension has the same J0 and is not recounted.
+    fn members_j0(&self, omega: f64) -> Result<usize, AssemblyError> {
+        let tensions = &self.tensions;
+        let mut per: Vec<Option<usize>> = vec![None; self.members.len()];
+        let mut j0 = 0;
+        for (e, m) in self.members.iter().enumerate() {
+            let shared = m
+                .same_as
+                .filter(|&i| {
+                    i < e && (tensions[i] - tensions[e]).abs() <= 1e-12 * tensions[i].abs()
+                })
+                .and_then(|i| per[i]);
+            let n = match shared {
+                Some(n) => n,
+                None => m.element.clamped_modes_below(omega, tensions[e])?,
+            };
+            per[e] = Some(n);
+            j0 += n;
+        }
+        Ok(j0)
     }
 
     /// Negative-eigenvalue count of the loss-free D(w) and the sorted
     /// eigenvalues, plus the members' J0.
     fn count_parts(&self, omega: f64) -> Result<(usize, Vec<f64>), AssemblyError> {
-        let tensions = self.tensions();
-        let mut j0 = 0;
-        for (m, t) in self.members.iter().zip(&tensions) {
-            j0 += m.element.clamped_modes_below(omega, *t)?;
-        }
+        let j0 = self.members_j0(omega)?;
         let d = self.dynamic_stiffness(omega, LossSelect::NONE)?;
         let vals = sym_eigenvalues(d.n, &d.re()).ok_or(AssemblyError::Singular {
             frequency_hz: omega / (2.0 * PI),
@@ -366,6 +378,14 @@ impl Assembly {
     /// each root is then refined by the Illinois method on the eigenvalue of
     /// D(w) that crosses zero (where no member's clamped frequency lies in
     /// the interval), else by bisection on J. Relative precision 1e-13.
+    ///
+    /// An interval holding several roots and a jump of the members' J0 (a
+    /// member's clamped-clamped frequency w_c, where the modes of identical
+    /// members that the bodies do not see sit) is first split at w_c: w_c
+    /// is located by bisection on the cheap closed-form J0 alone, and J at
+    /// w_c (1 -+ 4e-14) gives the multiplicity there directly, instead of
+    /// bisecting the whole group down to 1e-13 on the full count. J stays
+    /// the arbiter: every interval's root count is a difference of J.
     fn isolate_and_refine(&self, wmax: f64, total: usize) -> Result<Vec<f64>, AssemblyError> {
         let j = |w: f64| -> Result<usize, AssemblyError> {
             let (j0, v) = self.count_parts(w)?;
@@ -374,7 +394,7 @@ impl Assembly {
         let mut roots = Vec::with_capacity(total);
         let mut stack = vec![(0.0, 0usize, wmax, total)];
         while let Some((lo, jlo, hi, jhi)) = stack.pop() {
-            let n = jhi - jlo;
+            let n = jhi.saturating_sub(jlo);
             if n == 0 {
                 continue;
             }
@@ -384,6 +404,12 @@ impl Assembly {
             }
             if n == 1 {
                 roots.push(self.refine(lo, hi, jlo)?);
+                continue;
+            }
+            if let Some((a, ja, b, jb)) = self.split_at_clamped(lo, jlo, hi, jhi)? {
+                stack.push((b, jb, hi, jhi));
+                stack.push((a, ja, b, jb));
+                stack.push((lo, jlo, a, ja));
                 continue;
             }
             let mid = 0.5 * (lo + hi);
@@ -396,9 +422,54 @@ impl Assembly {
         Ok(roots)
     }
 
+    /// The lowest member clamped-clamped frequency w_c in (lo, hi), located
+    /// by bisection on the members' J0 to 1e-14, as the interval
+    /// `(a, J(a), b, J(b))` with a, b = w_c (1 -+ 4e-14), or `None` if the
+    /// members' J0 does not change in (lo, hi) or the counts are not
+    /// monotonic (then plain bisection on J goes on).
+    #[allow(clippy::type_complexity)]
+    fn split_at_clamped(
+        &self,
+        lo: f64,
+        jlo: usize,
+        hi: f64,
+        jhi: usize,
+    ) -> Result<Option<(f64, usize, f64, usize)>, AssemblyError> {
+        if lo <= 0.0 {
+            return Ok(None);
+        }
+        let j0lo = self.members_j0(lo)?;
+        if self.members_j0(hi)? <= j0lo {
+            return Ok(None);
+        }
+        let (mut l, mut h) = (lo, hi);
+        while h - l > 1e-14 * h {
+            let mid = 0.5 * (l + h);
+            if self.members_j0(mid)? > j0lo {
+                h = mid;
+            } else {
+                l = mid;
+            }
+        }
+        let wc = 0.5 * (l + h);
+        let (a, b) = (wc * (1.0 - 4e-14), wc * (1.0 + 4e-14));
+        if !(a > lo && b < hi) {
+            return Ok(None);
+        }
+        let count = |w: f64| -> Result<usize, AssemblyError> {
+            let (j0, v) = self.count_parts(w)?;
+            Ok(j0 + v.iter().filter(|x| **x < 0.0).count())
+        };
+        let (ja, jb) = (count(a)?, count(b)?);
+        if !(jlo <= ja && ja <= jb && jb <= jhi) {
+            return Ok(None);
+        }
+        Ok(Some((a, ja, b, jb)))
+    }
+
     fn refine(&self, mut lo: f64, mut hi: f64, jlo: usize) -> Result<f64, AssemblyError> {
         let (j0lo, vlo) = self.count_parts(lo)?;
-        let (j0hi, _) = self.count_parts(hi)?;
+        let (j0hi, vhi) = self.count_parts(hi)?;
         let q = vlo.iter().filter(|x| **x < 0.0).count();
         let count = |w: f64| -> Result<usize, AssemblyError> {
             let (j0, v) = self.count_parts(w)?;
@@ -407,7 +478,7 @@ impl Assembly {
         if j0lo == j0hi && q < vlo.len() {
             // Illinois on lambda_q(w), which goes from >= 0 to < 0
             let lam = |w: f64| -> Result<f64, AssemblyError> { Ok(self.count_parts(w)?.1[q]) };
-            let (mut flo, mut fhi) = (lam(lo)?, lam(hi)?);
+            let (mut flo, mut fhi) = (vlo[q], vhi[q]);
             if flo >= 0.0 && fhi < 0.0 {
                 let mut side = 0i8;
                 for _ in 0..100 {
@@ -481,6 +552,8 @@ impl Assembly {
         let mut modes = Vec::with_capacity(total);
         let roots = self.isolate_and_refine(wmax, total)?;
         let exact = self.members.iter().any(|m| m.element.mass() > 0.0);
+        type LossKey = (usize, usize, u64);
+        let mut clamped_loss: Vec<(LossKey, Option<(f64, f64)>)> = Vec::new();
         for (i, w) in roots.into_iter().enumerate() {
             let d = self.dynamic_stiffness(w, LossSelect::NONE)?;
             let n = d.n;
@@ -523,14 +596,19 @@ impl Assembly {
                 }
             }
             // loss from the imaginary part at the mode frequency, over the
-            // mode's whole kinetic energy (bodies and members)
-            let dl = self.dynamic_stiffness(w, LossSelect::ALL)?;
+            // mode's whole kinetic energy (bodies and members); a pure
+            // member mode takes its member's clamped mode's loss below
             let u: Vec<num_complex::Complex64> = mode
                 .shape
                 .iter()
                 .map(|v| num_complex::Complex64::new(*v, 0.0))
                 .collect();
-            let phi = dl.im_form(&u) / (w * w * m_gen);
+            let phi = if pure {
+                f64::NAN
+            } else {
+                let dl = self.dynamic_stiffness(w, LossSelect::ALL)?;
+                dl.im_form(&u) / (w * w * m_gen)
+            };
             if phi.is_finite() && w > 0.0 && !pure {
                 mode.loss_angle = Some(phi);
                 mode.q = (phi > 0.0).then(|| 1.0 / phi);
@@ -570,7 +648,18 @@ impl Assembly {
                         }
                     }
                     let wc = 0.5 * (lo + hi);
-                    if let Some((phi, dil)) = el.clamped_mode_loss(wc, t, k) {
+                    // identical members' modes at one clamped frequency share
+                    // the clamped mode's loss
+                    let key = (self.canonical_member(e), k, wc.to_bits());
+                    let got = match clamped_loss.iter().find(|(c, _)| *c == key) {
+                        Some((_, v)) => *v,
+                        None => {
+                            let v = el.clamped_mode_loss(wc, t, k);
+                            clamped_loss.push((key, v));
+                            v
+                        }
+                    };
+                    if let Some((phi, dil)) = got {
                         mode.loss_angle = Some(phi);
                         mode.q = (phi > 0.0).then(|| 1.0 / phi);
                         mode.dilution = Some(dil);
@@ -608,6 +697,20 @@ struct MemberModeInfo {
 }
 
 impl Assembly {
+    /// The earliest member whose element is identical to member `e`'s at the
+    /// same tension (following [`super::Member::same_as`]), or `e`.
+    fn canonical_member(&self, mut e: usize) -> usize {
+        let t = &self.tensions;
+        while let Some(i) = self.members[e].same_as {
+            if i < e && (t[i] - t[e]).abs() <= 1e-12 * t[i].abs() {
+                e = i;
+            } else {
+                break;
+            }
+        }
+        e
+    }
+
     /// The dilution factor of the mode with body shape `u` at `w`:
     /// sum over members of u_e^H Im D_e,bulk u_e / phi_bulk,e over
     /// w^2 m_gen (the members' elastic energy over the mode's potential
@@ -678,12 +781,30 @@ impl Assembly {
         let q: Vec<C> = x.iter().map(|v| C::new(*v, 0.0)).collect();
         let mut m_gen = 1.0;
         let mut best = (0, 0, 0.0);
+        // element-frame end stiffnesses at wl and wh, shared by identical
+        // members (Member::same_as)
+        let mut local: Vec<Option<(usize, [[C; 12]; 12], [[C; 12]; 12])>> = Vec::new();
         for (e, m) in self.members.iter().enumerate() {
             if m.element.mass() <= 0.0 {
                 continue;
             }
-            let dl = self.member_global(e, wl, tensions[e], LossSelect::NONE)?;
-            let dh = self.member_global(e, wh, tensions[e], LossSelect::NONE)?;
+            let ce = self.canonical_member(e);
+            let pos = local.iter().position(|x| matches!(x, Some((c, _, _)) if *c == ce));
+            let pos = match pos {
+                Some(p) => p,
+                None => {
+                    let el = &self.members[ce].element;
+                    let dl = el.end_dynamic_stiffness(wl, tensions[ce], LossSelect::NONE)?;
+                    let dh = el.end_dynamic_stiffness(wh, tensions[ce], LossSelect::NONE)?;
+                    local.push(Some((ce, dl, dh)));
+                    local.len() - 1
+                }
+            };
+            let (_, dl, dh) = local[pos].as_ref().expect("just stored");
+            let (dl, dh) = match &self.frames[e] {
+                None => (*dl, *dh),
+                Some(r) => (super::wire::rotate12(dl, r), super::wire::rotate12(dh, r)),
+            };
             let ut = self.end_motion(&m.top, &q);
             let ub = self.end_motion(&m.bottom, &q);
             let mut u = [0.0; 12];

@@ -701,6 +701,26 @@ impl Element {
         Some(k)
     }
 
+    /// Clamped-clamped count of `group` strictly below `omega` for the
+    /// clamped problem `prob`. A single unsplit section between clamped ends
+    /// has no free degree of freedom, so its Wittrick-Williams count is its
+    /// closed-form J0 alone and the (empty) chain is not evaluated.
+    fn clamped_group_count(
+        &self,
+        prob: &ProblemRef<'_>,
+        group: Group,
+        omega: f64,
+    ) -> Result<usize, DynamicsError> {
+        let pieces = prob.count_pieces(group, omega);
+        if pieces.iter().sum::<usize>() == 1 {
+            return Ok(prob.j0(group, omega, &pieces));
+        }
+        Ok(prob
+            .count(group, omega, &pieces)
+            .map_err(|e| self.invalid_dyn(e.to_string()))?
+            .0)
+    }
+
     fn invalid_dyn(&self, reason: String) -> DynamicsError {
         DynamicsError::Invalid {
             member: self.name.clone(),
@@ -846,11 +866,7 @@ impl EndStiffness for Element {
         };
         let mut n = 0;
         for g in self.groups() {
-            let pieces = prob.count_pieces(g, omega);
-            n += prob
-                .count(g, omega, &pieces)
-                .map_err(|e| self.invalid_dyn(e.to_string()))?
-                .0;
+            n += self.clamped_group_count(&prob, g, omega)?;
         }
         Ok(n)
     }
@@ -880,11 +896,7 @@ impl EndStiffness for Element {
                 Group::Axial => 2,
                 Group::Torsion => 3,
             };
-            let pieces = prob.count_pieces(g, omega);
-            n[k] += prob
-                .count(g, omega, &pieces)
-                .map_err(|e| self.invalid_dyn(e.to_string()))?
-                .0;
+            n[k] += self.clamped_group_count(&prob, g, omega)?;
         }
         Ok(n)
     }
