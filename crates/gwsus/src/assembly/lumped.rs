@@ -552,8 +552,8 @@ impl Assembly {
         let mut modes = Vec::with_capacity(total);
         let roots = self.isolate_and_refine(wmax, total)?;
         let exact = self.members.iter().any(|m| m.element.mass() > 0.0);
-        type LossKey = (usize, usize, u64);
-        let mut clamped_loss: Vec<(LossKey, Option<(f64, f64)>)> = Vec::new();
+        type ClampedLoss = ((usize, usize), f64, Option<(f64, f64)>);
+        let mut clamped_loss: Vec<ClampedLoss> = Vec::new();
         for (i, w) in roots.into_iter().enumerate() {
             let d = self.dynamic_stiffness(w, LossSelect::NONE)?;
             let n = d.n;
@@ -650,12 +650,16 @@ impl Assembly {
                     let wc = 0.5 * (lo + hi);
                     // identical members' modes at one clamped frequency share
                     // the clamped mode's loss
-                    let key = (self.canonical_member(e), k, wc.to_bits());
-                    let got = match clamped_loss.iter().find(|(c, _)| *c == key) {
-                        Some((_, v)) => *v,
+                    // (within 1e-12: the clamped frequency's precision)
+                    let key = (self.canonical_member(e), k);
+                    let hit = clamped_loss
+                        .iter()
+                        .find(|(c, w0, _)| *c == key && (w0 - wc).abs() <= 1e-12 * wc);
+                    let got = match hit {
+                        Some((_, _, v)) => *v,
                         None => {
                             let v = el.clamped_mode_loss(wc, t, k);
-                            clamped_loss.push((key, v));
+                            clamped_loss.push((key, wc, v));
                             v
                         }
                     };

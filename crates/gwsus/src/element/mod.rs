@@ -704,13 +704,20 @@ impl Element {
     /// Clamped-clamped count of `group` strictly below `omega` for the
     /// clamped problem `prob`. A single unsplit section between clamped ends
     /// has no free degree of freedom, so its Wittrick-Williams count is its
-    /// closed-form J0 alone and the (empty) chain is not evaluated.
+    /// closed-form J0 alone (rods and shafts: [`rod_clamped_count`] of the
+    /// whole section, bending: [`beam::beam_clamped_count`] where it
+    /// applies) and no chain is evaluated.
     fn clamped_group_count(
         &self,
         prob: &ProblemRef<'_>,
         group: Group,
         omega: f64,
     ) -> Result<usize, DynamicsError> {
+        if self.props.len() == 1
+            && (!group.is_bending() || self.closed_form_j0(0, group, prob.tension))
+        {
+            return Ok(prob.j0(group, omega, &[1]));
+        }
         let pieces = prob.count_pieces(group, omega);
         if pieces.iter().sum::<usize>() == 1 {
             return Ok(prob.j0(group, omega, &pieces));
