@@ -716,23 +716,31 @@ impl Assembly {
     fn parts_global(&self, omega: f64, loss: LossSelect) -> Result<Vec<M12>, AssemblyError> {
         let tensions = &self.tensions;
         let ne = self.members.len();
-        let mut local: Vec<Option<M12>> = vec![None; ne];
+        // element-frame matrices, each evaluated once; `which[e]` indexes
+        // member e's (no copies of the 12 x 12 arrays beyond the output)
+        let mut local: Vec<M12> = Vec::new();
+        let mut which: Vec<usize> = Vec::with_capacity(ne);
         let mut v = Vec::with_capacity(ne + self.springs.len());
         for e in 0..ne {
             let shared = self.members[e].same_as.filter(|&i| {
                 i < e && (tensions[i] - tensions[e]).abs() <= 1e-12 * tensions[i].abs()
             });
-            let d = match shared.and_then(|i| local[i].as_ref()) {
-                Some(d) => *d,
-                None => self.members[e]
-                    .element
-                    .end_dynamic_stiffness(omega, tensions[e], loss)?,
+            let k = match shared {
+                Some(i) => which[i],
+                None => {
+                    local.push(
+                        self.members[e]
+                            .element
+                            .end_dynamic_stiffness(omega, tensions[e], loss)?,
+                    );
+                    local.len() - 1
+                }
             };
+            which.push(k);
             v.push(match &self.frames[e] {
-                None => d,
-                Some(r) => wire::rotate12(&d, r),
+                None => local[k],
+                Some(r) => wire::rotate12(&local[k], r),
             });
-            local[e] = Some(d);
         }
         for s in 0..self.springs.len() {
             v.push(self.spring_global(s, omega, loss));
@@ -787,9 +795,9 @@ impl Assembly {
     /// The dynamic stiffness D(w) on body coordinates, with the selected
     /// losses (`LossSelect::NONE`: real, loss-free).
     pub fn dynamic_stiffness(&self, omega: f64, loss: LossSelect) -> Result<CMat, AssemblyError> {
-        Ok(self
-            .dynamic_stiffness_full(omega, loss)?
-            .leading(self.n_dof()))
+        // the body block of the full matrix, assembled without the ground
+        let parts = self.parts_global(omega, loss)?;
+        Ok(self.assemble(&parts, omega, true))
     }
 
     /// The mass matrix on body coordinates, row-major.

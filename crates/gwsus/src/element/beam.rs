@@ -124,7 +124,7 @@ impl Field for Complex64 {
         Complex64::new(x, 0.0)
     }
     fn sqrt(self) -> Self {
-        Complex64::sqrt(self)
+        complex_sqrt(self)
     }
     fn exp(self) -> Self {
         Complex64::exp(self)
@@ -136,7 +136,7 @@ impl Field for Complex64 {
         Complex64::sin(self)
     }
     fn modulus(self) -> f64 {
-        self.norm()
+        complex_abs(self)
     }
     fn real(self) -> f64 {
         self.re
@@ -152,6 +152,50 @@ impl Field for Complex64 {
     }
     fn finite(self) -> bool {
         self.re.is_finite() && self.im.is_finite()
+    }
+}
+
+/// |z| as sqrt(re^2 + im^2) where the square of the larger component can
+/// neither overflow nor become subnormal (1e-150 < max < 1e150; a smaller
+/// component that underflows does not change the sum), else by `hypot`.
+/// Cheaper than `hypot` and within an ulp or two of it; NaN propagates.
+#[inline]
+fn complex_abs(z: Complex64) -> f64 {
+    let (a, b) = (z.re.abs(), z.im.abs());
+    let m = a.max(b);
+    if m > 1e-150 && m < 1e150 {
+        (a * a + b * b).sqrt()
+    } else {
+        z.re.hypot(z.im)
+    }
+}
+
+/// Principal square root by the algebraic formula
+/// sqrt(z) = sqrt((|z| + a) / 2) + i b / (2 sqrt((|z| + a) / 2)) (a >= 0;
+/// the mirrored form for a < 0, so that nothing cancels), instead of the
+/// polar form (atan2, hypot, sin, cos). Same branch cut as
+/// [`Complex64::sqrt`] (the negative real axis, sign of the imaginary part
+/// from the sign of `im`); non-finite input goes to [`Complex64::sqrt`].
+#[inline]
+pub(crate) fn complex_sqrt(z: Complex64) -> Complex64 {
+    let (a, b) = (z.re, z.im);
+    if !(a.is_finite() && b.is_finite()) {
+        return z.sqrt();
+    }
+    if b == 0.0 {
+        return if a >= 0.0 {
+            Complex64::new(a.sqrt(), b)
+        } else {
+            Complex64::new(0.0, (-a).sqrt().copysign(b))
+        };
+    }
+    let r = complex_abs(z);
+    if a >= 0.0 {
+        let t = (0.5 * (r + a)).sqrt();
+        Complex64::new(t, b / (2.0 * t))
+    } else {
+        let t = (0.5 * (r - a)).sqrt();
+        Complex64::new(b.abs() / (2.0 * t), t.copysign(b))
     }
 }
 
@@ -806,6 +850,27 @@ mod tests {
         }
         assert_eq!(beam_clamped_count(1.0, -1.0, 1.0, 1.0, 10.0), None);
         assert_eq!(beam_clamped_count(1.0, 1.0, 1.0, 1.0, 0.0), Some(0));
+    }
+
+    #[test]
+    fn algebraic_complex_sqrt_and_abs_match_num_complex() {
+        let vals = [0.0, 1e-300, 1e-160, 1e-20, 0.3, 1.0, 7.5, 1e20, 1e160, 1e300];
+        for &x in &vals {
+            for &y in &vals {
+                for (sx, sy) in [(1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)] {
+                    let z = Complex64::new(sx * x, sy * y);
+                    let (got, want) = (complex_sqrt(z), z.sqrt());
+                    let scale = want.norm().max(f64::MIN_POSITIVE);
+                    assert!((got - want).norm() <= 4.0 * f64::EPSILON * scale, "{z}: {got} {want}");
+                    let (ga, wa) = (complex_abs(z), z.norm());
+                    assert!((ga - wa).abs() <= 2.0 * f64::EPSILON * wa, "{z}: {ga} {wa}");
+                }
+            }
+        }
+        // branch cut: the sign of a zero imaginary part picks the side
+        let s = complex_sqrt(Complex64::new(-4.0, -0.0));
+        assert_eq!((s.re, s.im), (0.0, -2.0));
+        assert!(complex_sqrt(Complex64::new(f64::NAN, 1.0)).re.is_nan());
     }
 
     #[test]

@@ -800,25 +800,24 @@ impl EndStiffness for Element {
                 self.invalid_dyn(format!("tension = {tension_n} N must be finite and >= 0"))
             );
         }
-        let mut acc: Option<[[Complex64; 12]; 12]> = None;
-        for i in 0..self.props.len() {
-            let k = self
-                .section_12::<Complex64>(i, omega, tension_n, loss)
+        let section = |i: usize| {
+            self.section_12::<Complex64>(i, omega, tension_n, loss)
                 .ok_or_else(|| {
                     self.invalid_dyn(format!(
                         "section[{i}] is at a clamped-clamped resonance at omega = {omega} rad/s"
                     ))
-                })?;
-            acc = Some(match acc {
-                None => k,
-                Some(a) => condense_series(&a, &k).ok_or_else(|| {
-                    self.invalid_dyn(format!(
-                        "the element is at a clamped-clamped resonance at omega = {omega} rad/s"
-                    ))
-                })?,
-            });
+                })
+        };
+        // at least one section (validated in Element::new)
+        let mut out = section(0)?;
+        for i in 1..self.props.len() {
+            let k = section(i)?;
+            out = condense_series(&out, &k).ok_or_else(|| {
+                self.invalid_dyn(format!(
+                    "the element is at a clamped-clamped resonance at omega = {omega} rad/s"
+                ))
+            })?;
         }
-        let mut out = acc.expect("at least one section");
         // symmetrise rounding
         for r in 0..12 {
             for c in r + 1..12 {
