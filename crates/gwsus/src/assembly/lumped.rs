@@ -334,8 +334,17 @@ impl Assembly {
     /// Wittrick-Williams: J0 of the members plus the negative eigenvalues of
     /// the loss-free D(w).
     pub fn count_modes_below(&self, omega: f64) -> Result<usize, AssemblyError> {
-        let (j0, vals) = self.count_parts(omega)?;
-        Ok(j0 + vals.iter().filter(|v| **v < 0.0).count())
+        let j0 = self.members_j0(omega)?;
+        let d = self.dynamic_stiffness(omega, LossSelect::NONE)?;
+        // s(D): Sylvester's law of inertia on the symmetric-indefinite LDL^T
+        // (Bunch-Kaufman), cheaper than the eigenvalues
+        let mut a = d.re();
+        if !a.iter().all(|x| x.is_finite()) {
+            return Err(AssemblyError::Singular {
+                frequency_hz: omega / (2.0 * PI),
+            });
+        }
+        Ok(j0 + crate::element::chain::sym_inertia(&mut a, d.n).neg)
     }
 
     /// Sum over members of their clamped-clamped counts J0 strictly below
@@ -387,10 +396,7 @@ impl Assembly {
     /// bisecting the whole group down to 1e-13 on the full count. J stays
     /// the arbiter: every interval's root count is a difference of J.
     fn isolate_and_refine(&self, wmax: f64, total: usize) -> Result<Vec<f64>, AssemblyError> {
-        let j = |w: f64| -> Result<usize, AssemblyError> {
-            let (j0, v) = self.count_parts(w)?;
-            Ok(j0 + v.iter().filter(|x| **x < 0.0).count())
-        };
+        let j = |w: f64| self.count_modes_below(w);
         let mut roots = Vec::with_capacity(total);
         let mut stack = vec![(0.0, 0usize, wmax, total)];
         while let Some((lo, jlo, hi, jhi)) = stack.pop() {
@@ -456,11 +462,7 @@ impl Assembly {
         if !(a > lo && b < hi) {
             return Ok(None);
         }
-        let count = |w: f64| -> Result<usize, AssemblyError> {
-            let (j0, v) = self.count_parts(w)?;
-            Ok(j0 + v.iter().filter(|x| **x < 0.0).count())
-        };
-        let (ja, jb) = (count(a)?, count(b)?);
+        let (ja, jb) = (self.count_modes_below(a)?, self.count_modes_below(b)?);
         if !(jlo <= ja && ja <= jb && jb <= jhi) {
             return Ok(None);
         }
@@ -471,10 +473,7 @@ impl Assembly {
         let (j0lo, vlo) = self.count_parts(lo)?;
         let (j0hi, vhi) = self.count_parts(hi)?;
         let q = vlo.iter().filter(|x| **x < 0.0).count();
-        let count = |w: f64| -> Result<usize, AssemblyError> {
-            let (j0, v) = self.count_parts(w)?;
-            Ok(j0 + v.iter().filter(|x| **x < 0.0).count())
-        };
+        let count = |w: f64| self.count_modes_below(w);
         if j0lo == j0hi && q < vlo.len() {
             // Illinois on lambda_q(w), which goes from >= 0 to < 0
             let lam = |w: f64| -> Result<f64, AssemblyError> { Ok(self.count_parts(w)?.1[q]) };

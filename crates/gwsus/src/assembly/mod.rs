@@ -319,6 +319,40 @@ pub struct Assembly {
     k_geo: Vec<[[f64; 3]; 3]>,
 }
 
+/// The end stiffnesses of the members then the springs, in global axes,
+/// at one frequency: part `p` is `parts[p]`. Identical vertical members
+/// share one stored matrix.
+pub(crate) struct Parts {
+    mats: Vec<M12>,
+    which: Vec<usize>,
+}
+
+impl Parts {
+    /// Number of parts.
+    pub(crate) fn len(&self) -> usize {
+        self.which.len()
+    }
+
+    /// The parts in order.
+    pub(crate) fn iter(&self) -> impl Iterator<Item = &M12> {
+        self.which.iter().map(|&k| &self.mats[k])
+    }
+}
+
+impl From<Vec<M12>> for Parts {
+    fn from(mats: Vec<M12>) -> Self {
+        let which = (0..mats.len()).collect();
+        Parts { mats, which }
+    }
+}
+
+impl std::ops::Index<usize> for Parts {
+    type Output = M12;
+    fn index(&self, p: usize) -> &M12 {
+        &self.mats[self.which[p]]
+    }
+}
+
 fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
     [
         a[1] * b[2] - a[2] * b[1],
@@ -713,39 +747,43 @@ impl Assembly {
     /// member's element-frame end stiffness when the tensions agree to
     /// 1e-12 (the matrices are then identical to rounding); only the
     /// rotation to global axes is redone.
-    fn parts_global(&self, omega: f64, loss: LossSelect) -> Result<Vec<M12>, AssemblyError> {
+    fn parts_global(&self, omega: f64, loss: LossSelect) -> Result<Parts, AssemblyError> {
         let tensions = &self.tensions;
         let ne = self.members.len();
-        // element-frame matrices, each evaluated once; `which[e]` indexes
-        // member e's (no copies of the 12 x 12 arrays beyond the output)
-        let mut local: Vec<M12> = Vec::new();
-        let mut which: Vec<usize> = Vec::with_capacity(ne);
-        let mut v = Vec::with_capacity(ne + self.springs.len());
+        // each distinct matrix is stored once: `which[p]` indexes part p's
+        // (a shared vertical member's is its twin's, not a copy)
+        let mut mats: Vec<M12> = Vec::with_capacity(ne + self.springs.len());
+        let mut local: Vec<usize> = Vec::with_capacity(ne);
+        let mut which: Vec<usize> = Vec::with_capacity(ne + self.springs.len());
         for e in 0..ne {
             let shared = self.members[e].same_as.filter(|&i| {
                 i < e && (tensions[i] - tensions[e]).abs() <= 1e-12 * tensions[i].abs()
             });
             let k = match shared {
-                Some(i) => which[i],
+                Some(i) => local[i],
                 None => {
-                    local.push(
+                    mats.push(
                         self.members[e]
                             .element
                             .end_dynamic_stiffness(omega, tensions[e], loss)?,
                     );
-                    local.len() - 1
+                    mats.len() - 1
                 }
             };
-            which.push(k);
-            v.push(match &self.frames[e] {
-                None => local[k],
-                Some(r) => wire::rotate12(&local[k], r),
-            });
+            local.push(k);
+            match &self.frames[e] {
+                None => which.push(k),
+                Some(r) => {
+                    mats.push(wire::rotate12(&mats[k], r));
+                    which.push(mats.len() - 1);
+                }
+            }
         }
         for s in 0..self.springs.len() {
-            v.push(self.spring_global(s, omega, loss));
+            mats.push(self.spring_global(s, omega, loss));
+            which.push(mats.len() - 1);
         }
-        Ok(v)
+        Ok(Parts { mats, which })
     }
 
     fn part_ends(&self, p: usize) -> [&Attachment; 2] {
@@ -757,7 +795,7 @@ impl Assembly {
         }
     }
 
-    fn assemble(&self, parts: &[M12], omega: f64, bodies_only: bool) -> CMat {
+    fn assemble(&self, parts: &Parts, omega: f64, bodies_only: bool) -> CMat {
         let nb = self.bodies.len();
         let mut d = CMat::zeros(6 * (nb + usize::from(!bodies_only)));
         for (p, m) in parts.iter().enumerate() {
@@ -877,7 +915,7 @@ impl Assembly {
             }
         }
         let mut q = vec![C::new(0.0, 0.0); n];
-        let mut member_global = Vec::new();
+        let mut member_global = Parts::from(Vec::new());
         // Fixed point on the tensions: they change only the string stiffness,
         // which does not carry the vertical load, so this converges at once.
         for _ in 0..3 {
@@ -889,6 +927,7 @@ impl Assembly {
             for s in 0..self.springs.len() {
                 parts.push(self.spring_global(s, 0.0, LossSelect::NONE));
             }
+            let parts = Parts::from(parts);
             let d = self.assemble(&parts, 0.0, true);
             let lu = Lu::new(d).map_err(|s| AssemblyError::Unstable {
                 dof: self.dof_names()[s.step.min(n - 1)].clone(),
