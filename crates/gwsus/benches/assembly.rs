@@ -1,10 +1,11 @@
-//! Assembly benchmarks (divan): the AIGO lumped model.
+//! Assembly benchmarks (divan): the AIGO model with exact ribbons.
 //!
 //! `cargo bench -p gwsus --bench assembly`
 
 use gwsus::assembly::model::{load_model, AIGO_TOML};
 use gwsus::assembly::response::log_space;
 use gwsus::assembly::Assembly;
+use gwsus::dynamics::LossSelect;
 
 fn main() {
     divan::main();
@@ -52,4 +53,25 @@ fn aigo_tf_1e4(b: divan::Bencher) {
     let d = a.parse_drive("tm.L").unwrap();
     let p = a.parse_probe("readout").unwrap();
     b.bench(|| a.transfer(&d, &p, &f).unwrap());
+}
+
+/// End dynamic stiffness (12 x 12, all losses) of one exact AIGO ribbon at
+/// 300 Hz: the unit cost inside every spectrum point and mode count.
+#[divan::bench]
+fn aigo_ribbon_end_stiffness(b: divan::Bencher) {
+    let a = aigo();
+    let t = a.tensions()[0];
+    let el = &a.members[0].element;
+    let w = 2.0 * std::f64::consts::PI * 300.0;
+    b.bench(|| el.end_dynamic_stiffness(divan::black_box(w), t, LossSelect::ALL).unwrap());
+}
+
+/// The same, loss-free (the mode counts' evaluation).
+#[divan::bench]
+fn aigo_ribbon_end_stiffness_lossless(b: divan::Bencher) {
+    let a = aigo();
+    let t = a.tensions()[0];
+    let el = &a.members[0].element;
+    let w = 2.0 * std::f64::consts::PI * 300.0;
+    b.bench(|| el.end_dynamic_stiffness(divan::black_box(w), t, LossSelect::NONE).unwrap());
 }

@@ -172,6 +172,75 @@ pub fn sym_eigenvalues(n: usize, a: &[f64]) -> Option<Vec<f64>> {
     m.self_adjoint_eigenvalues(Side::Lower).ok()
 }
 
+/// Eigenvalues (ascending) of a small real symmetric matrix (row-major,
+/// symmetrised) by the cyclic Jacobi method (Golub & Van Loan, Matrix
+/// Computations, sec. 8.5): no allocation beyond the result, which makes it
+/// several times cheaper than the general solver for the 6 x 6 body
+/// matrices of the mode search. Sweeps until the off-diagonal part is below
+/// 1e-16 of the Frobenius norm (Weyl: each eigenvalue then carries an
+/// absolute error of about eps times the norm, as with QR); should that take
+/// more than 30 sweeps, the general solver answers. `None` for a non-finite
+/// matrix.
+pub fn small_sym_eigenvalues(n: usize, a: &[f64]) -> Option<Vec<f64>> {
+    let mut m = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..n {
+            m[i * n + j] = 0.5 * (a[i * n + j] + a[j * n + i]);
+        }
+    }
+    if !m.iter().all(|x| x.is_finite()) {
+        return None;
+    }
+    let norm2: f64 = m.iter().map(|x| x * x).sum();
+    let mut converged = false;
+    for _ in 0..30 {
+        let off: f64 = (0..n)
+            .flat_map(|i| (0..n).filter(move |&j| j != i).map(move |j| (i, j)))
+            .map(|(i, j)| m[i * n + j] * m[i * n + j])
+            .sum();
+        if off <= 1e-32 * norm2 {
+            converged = true;
+            break;
+        }
+        for p in 0..n {
+            for q in p + 1..n {
+                let apq = m[p * n + q];
+                if apq == 0.0 {
+                    continue;
+                }
+                let (app, aqq) = (m[p * n + p], m[q * n + q]);
+                // the rotation that zeroes (p, q): t = tan(theta), smaller root
+                let tau = (aqq - app) / (2.0 * apq);
+                let t = if tau >= 0.0 {
+                    1.0 / (tau + (1.0 + tau * tau).sqrt())
+                } else {
+                    -1.0 / (-tau + (1.0 + tau * tau).sqrt())
+                };
+                let c = 1.0 / (1.0 + t * t).sqrt();
+                let sn = t * c;
+                for k in 0..n {
+                    let (akp, akq) = (m[k * n + p], m[k * n + q]);
+                    m[k * n + p] = c * akp - sn * akq;
+                    m[k * n + q] = sn * akp + c * akq;
+                }
+                for k in 0..n {
+                    let (apk, aqk) = (m[p * n + k], m[q * n + k]);
+                    m[p * n + k] = c * apk - sn * aqk;
+                    m[q * n + k] = sn * apk + c * aqk;
+                }
+                m[p * n + q] = 0.0;
+                m[q * n + p] = 0.0;
+            }
+        }
+    }
+    if !converged {
+        return sym_eigenvalues(n, a);
+    }
+    let mut vals: Vec<f64> = (0..n).map(|i| m[i * n + i]).collect();
+    vals.sort_by(f64::total_cmp);
+    Some(vals)
+}
+
 /// Lower Cholesky factor (row-major) of a symmetric positive-definite matrix,
 /// `None` if it is not positive definite.
 pub fn cholesky(n: usize, a: &[f64]) -> Option<Vec<f64>> {
@@ -266,6 +335,49 @@ mod tests {
             }
             assert!((s - b[i]).norm() < 1e-13);
         }
+    }
+
+    #[test]
+    fn jacobi_eigenvalues_match_the_general_solver() {
+        // an indefinite 6 x 6 with entries over six decades, and a matrix
+        // with a known spectrum: Q diag(d) Q^T for a Householder Q
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut u = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let n = 6;
+        let mut a = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..=i {
+                let v = u() * 10f64.powi((i + j) as i32);
+                a[i * n + j] = v;
+                a[j * n + i] = v;
+            }
+        }
+        let want = sym_eigenvalues(n, &a).unwrap();
+        let got = small_sym_eigenvalues(n, &a).unwrap();
+        let scale = want.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (g, w) in got.iter().zip(&want) {
+            assert!((g - w).abs() <= 1e-13 * scale, "{got:?} {want:?}");
+        }
+        let d = [-3.0, -1e-6, 0.0, 2e-9, 1.0, 5e3];
+        let v: Vec<f64> = (0..n).map(|_| u()).collect();
+        let vv: f64 = v.iter().map(|x| x * x).sum();
+        let q = |i: usize, j: usize| f64::from(u8::from(i == j)) - 2.0 * v[i] * v[j] / vv;
+        let mut b = vec![0.0; n * n];
+        for i in 0..n {
+            for j in 0..n {
+                b[i * n + j] = (0..n).map(|k| q(i, k) * d[k] * q(j, k)).sum();
+            }
+        }
+        let got = small_sym_eigenvalues(n, &b).unwrap();
+        for (g, w) in got.iter().zip(&d) {
+            assert!((g - w).abs() <= 1e-12, "{got:?}");
+        }
+        assert!(small_sym_eigenvalues(2, &[f64::NAN, 0.0, 0.0, 1.0]).is_none());
     }
 
     #[test]

@@ -376,7 +376,13 @@ impl Assembly {
     fn count_parts(&self, omega: f64) -> Result<(usize, Vec<f64>), AssemblyError> {
         let j0 = self.members_j0(omega)?;
         let d = self.dynamic_stiffness(omega, LossSelect::NONE)?;
-        let vals = sym_eigenvalues(d.n, &d.re()).ok_or(AssemblyError::Singular {
+        let re = d.re();
+        let vals = if d.n <= 12 {
+            super::linalg::small_sym_eigenvalues(d.n, &re)
+        } else {
+            sym_eigenvalues(d.n, &re)
+        };
+        let vals = vals.ok_or(AssemblyError::Singular {
             frequency_hz: omega / (2.0 * PI),
         })?;
         Ok((j0, vals))
