@@ -692,8 +692,18 @@ impl Element {
                 }
             }
         };
-        let bend = self.member::<F>(i, Group::Coupled, l, omega, tension, loss, 1)?;
-        place(&mut k, &bend, &[0, 4, 1, 3]);
+        if self.props[i].aligned {
+            // principal axes along x and y: the two planes decouple, and the
+            // coupled form's frame change is a signed permutation (the same
+            // values, without its products)
+            let bx = self.member::<F>(i, Group::BendX, l, omega, tension, loss, 1)?;
+            place(&mut k, &bx, &[0, 4]);
+            let by = self.member::<F>(i, Group::BendY, l, omega, tension, loss, 1)?;
+            place(&mut k, &by, &[1, 3]);
+        } else {
+            let bend = self.member::<F>(i, Group::Coupled, l, omega, tension, loss, 1)?;
+            place(&mut k, &bend, &[0, 4, 1, 3]);
+        }
         let ax = self.member::<F>(i, Group::Axial, l, omega, tension, loss, 1)?;
         place(&mut k, &ax, &[2]);
         let to = self.member::<F>(i, Group::Torsion, l, omega, tension, loss, 1)?;
