@@ -63,7 +63,10 @@ fn aigo_ribbon_end_stiffness(b: divan::Bencher) {
     let t = a.tensions()[0];
     let el = &a.members[0].element;
     let w = 2.0 * std::f64::consts::PI * 300.0;
-    b.bench(|| el.end_dynamic_stiffness(divan::black_box(w), t, LossSelect::ALL).unwrap());
+    b.bench(|| {
+        el.end_dynamic_stiffness(divan::black_box(w), t, LossSelect::ALL)
+            .unwrap()
+    });
 }
 
 /// The same, loss-free (the mode counts' evaluation).
@@ -73,5 +76,8 @@ fn aigo_ribbon_end_stiffness_lossless(b: divan::Bencher) {
     let t = a.tensions()[0];
     let el = &a.members[0].element;
     let w = 2.0 * std::f64::consts::PI * 300.0;
-    b.bench(|| el.end_dynamic_stiffness(divan::black_box(w), t, LossSelect::NONE).unwrap());
+    b.bench(|| {
+        el.end_dynamic_stiffness(divan::black_box(w), t, LossSelect::NONE)
+            .unwrap()
+    });
 }

@@ -15,6 +15,7 @@
 //! number of lumped eigenvalues below w^2 (Sylvester's law of inertia).
 
 use super::linalg::{generalized_sym_eigen, sym_eigen, sym_eigenvalues};
+use super::wire::M12;
 use super::{Assembly, AssemblyError, C, DOF_AXES, DOF_NAMES};
 use crate::dynamics::LossSelect;
 use serde::Serialize;
@@ -792,27 +793,32 @@ impl Assembly {
         let mut best = (0, 0, 0.0);
         // element-frame end stiffnesses at wl and wh, shared by identical
         // members (Member::same_as)
-        let mut local: Vec<Option<(usize, [[C; 12]; 12], [[C; 12]; 12])>> = Vec::new();
+        let mut local: Vec<(usize, M12, M12)> = Vec::new();
         for (e, m) in self.members.iter().enumerate() {
             if m.element.mass() <= 0.0 {
                 continue;
             }
             let ce = self.canonical_member(e);
-            let pos = local.iter().position(|x| matches!(x, Some((c, _, _)) if *c == ce));
-            let pos = match pos {
+            let pos = match local.iter().position(|x| x.0 == ce) {
                 Some(p) => p,
                 None => {
                     let el = &self.members[ce].element;
                     let dl = el.end_dynamic_stiffness(wl, tensions[ce], LossSelect::NONE)?;
                     let dh = el.end_dynamic_stiffness(wh, tensions[ce], LossSelect::NONE)?;
-                    local.push(Some((ce, dl, dh)));
+                    local.push((ce, dl, dh));
                     local.len() - 1
                 }
             };
-            let (_, dl, dh) = local[pos].as_ref().expect("just stored");
+            let rotated;
             let (dl, dh) = match &self.frames[e] {
-                None => (*dl, *dh),
-                Some(r) => (super::wire::rotate12(dl, r), super::wire::rotate12(dh, r)),
+                None => (&local[pos].1, &local[pos].2),
+                Some(r) => {
+                    rotated = (
+                        super::wire::rotate12(&local[pos].1, r),
+                        super::wire::rotate12(&local[pos].2, r),
+                    );
+                    (&rotated.0, &rotated.1)
+                }
             };
             let ut = self.end_motion(&m.top, &q);
             let ub = self.end_motion(&m.bottom, &q);

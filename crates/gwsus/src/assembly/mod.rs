@@ -762,11 +762,11 @@ impl Assembly {
             let k = match shared {
                 Some(i) => local[i],
                 None => {
-                    mats.push(
-                        self.members[e]
-                            .element
-                            .end_dynamic_stiffness(omega, tensions[e], loss)?,
-                    );
+                    mats.push(self.members[e].element.end_dynamic_stiffness(
+                        omega,
+                        tensions[e],
+                        loss,
+                    )?);
                     mats.len() - 1
                 }
             };

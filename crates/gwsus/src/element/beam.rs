@@ -854,14 +854,19 @@ mod tests {
 
     #[test]
     fn algebraic_complex_sqrt_and_abs_match_num_complex() {
-        let vals = [0.0, 1e-300, 1e-160, 1e-20, 0.3, 1.0, 7.5, 1e20, 1e160, 1e300];
+        let vals = [
+            0.0, 1e-300, 1e-160, 1e-20, 0.3, 1.0, 7.5, 1e20, 1e160, 1e300,
+        ];
         for &x in &vals {
             for &y in &vals {
                 for (sx, sy) in [(1.0, 1.0), (-1.0, 1.0), (1.0, -1.0), (-1.0, -1.0)] {
                     let z = Complex64::new(sx * x, sy * y);
                     let (got, want) = (complex_sqrt(z), z.sqrt());
                     let scale = want.norm().max(f64::MIN_POSITIVE);
-                    assert!((got - want).norm() <= 4.0 * f64::EPSILON * scale, "{z}: {got} {want}");
+                    assert!(
+                        (got - want).norm() <= 4.0 * f64::EPSILON * scale,
+                        "{z}: {got} {want}"
+                    );
                     let (ga, wa) = (complex_abs(z), z.norm());
                     assert!((ga - wa).abs() <= 2.0 * f64::EPSILON * wa, "{z}: {ga} {wa}");
                 }
