@@ -692,13 +692,50 @@ impl Element {
                 }
             }
         };
-        let bend = self.member::<F>(i, Group::Coupled, l, omega, tension, loss, 1)?;
-        place(&mut k, &bend, &[0, 4, 1, 3]);
+        if self.props[i].aligned {
+            // principal axes along x and y: the two planes decouple, and the
+            // coupled form's frame change is a signed permutation (the same
+            // values, without its products)
+            let bx = self.member::<F>(i, Group::BendX, l, omega, tension, loss, 1)?;
+            place(&mut k, &bx, &[0, 4]);
+            let by = self.member::<F>(i, Group::BendY, l, omega, tension, loss, 1)?;
+            place(&mut k, &by, &[1, 3]);
+        } else {
+            let bend = self.member::<F>(i, Group::Coupled, l, omega, tension, loss, 1)?;
+            place(&mut k, &bend, &[0, 4, 1, 3]);
+        }
         let ax = self.member::<F>(i, Group::Axial, l, omega, tension, loss, 1)?;
         place(&mut k, &ax, &[2]);
         let to = self.member::<F>(i, Group::Torsion, l, omega, tension, loss, 1)?;
         place(&mut k, &to, &[5]);
         Some(k)
+    }
+
+    /// Clamped-clamped count of `group` strictly below `omega` for the
+    /// clamped problem `prob`. A single unsplit section between clamped ends
+    /// has no free degree of freedom, so its Wittrick-Williams count is its
+    /// closed-form J0 alone (rods and shafts: [`rod_clamped_count`] of the
+    /// whole section, bending: [`beam::beam_clamped_count`] where it
+    /// applies) and no chain is evaluated.
+    fn clamped_group_count(
+        &self,
+        prob: &ProblemRef<'_>,
+        group: Group,
+        omega: f64,
+    ) -> Result<usize, DynamicsError> {
+        if self.props.len() == 1
+            && (!group.is_bending() || self.closed_form_j0(0, group, prob.tension))
+        {
+            return Ok(prob.j0(group, omega, &[1]));
+        }
+        let pieces = prob.count_pieces(group, omega);
+        if pieces.iter().sum::<usize>() == 1 {
+            return Ok(prob.j0(group, omega, &pieces));
+        }
+        Ok(prob
+            .count(group, omega, &pieces)
+            .map_err(|e| self.invalid_dyn(e.to_string()))?
+            .0)
     }
 
     fn invalid_dyn(&self, reason: String) -> DynamicsError {
@@ -773,25 +810,24 @@ impl EndStiffness for Element {
                 self.invalid_dyn(format!("tension = {tension_n} N must be finite and >= 0"))
             );
         }
-        let mut acc: Option<[[Complex64; 12]; 12]> = None;
-        for i in 0..self.props.len() {
-            let k = self
-                .section_12::<Complex64>(i, omega, tension_n, loss)
+        let section = |i: usize| {
+            self.section_12::<Complex64>(i, omega, tension_n, loss)
                 .ok_or_else(|| {
                     self.invalid_dyn(format!(
                         "section[{i}] is at a clamped-clamped resonance at omega = {omega} rad/s"
                     ))
-                })?;
-            acc = Some(match acc {
-                None => k,
-                Some(a) => condense_series(&a, &k).ok_or_else(|| {
-                    self.invalid_dyn(format!(
-                        "the element is at a clamped-clamped resonance at omega = {omega} rad/s"
-                    ))
-                })?,
-            });
+                })
+        };
+        // at least one section (validated in Element::new)
+        let mut out = section(0)?;
+        for i in 1..self.props.len() {
+            let k = section(i)?;
+            out = condense_series(&out, &k).ok_or_else(|| {
+                self.invalid_dyn(format!(
+                    "the element is at a clamped-clamped resonance at omega = {omega} rad/s"
+                ))
+            })?;
         }
-        let mut out = acc.expect("at least one section");
         // symmetrise rounding
         for r in 0..12 {
             for c in r + 1..12 {
@@ -846,11 +882,7 @@ impl EndStiffness for Element {
         };
         let mut n = 0;
         for g in self.groups() {
-            let pieces = prob.count_pieces(g, omega);
-            n += prob
-                .count(g, omega, &pieces)
-                .map_err(|e| self.invalid_dyn(e.to_string()))?
-                .0;
+            n += self.clamped_group_count(&prob, g, omega)?;
         }
         Ok(n)
     }
@@ -880,11 +912,7 @@ impl EndStiffness for Element {
                 Group::Axial => 2,
                 Group::Torsion => 3,
             };
-            let pieces = prob.count_pieces(g, omega);
-            n[k] += prob
-                .count(g, omega, &pieces)
-                .map_err(|e| self.invalid_dyn(e.to_string()))?
-                .0;
+            n[k] += self.clamped_group_count(&prob, g, omega)?;
         }
         Ok(n)
     }
