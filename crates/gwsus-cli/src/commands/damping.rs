@@ -11,8 +11,10 @@
 //! yaw_per_x_first_order_rad_per_m, actuation_matrix, rms_ideal,
 //! rms_open, rms_mismatched, quadrant_force_rms_n, leak_from_x_ideal,
 //! leak_from_x_mismatched, leak_ratio_at_x_mode_rad_per_m}`, `sensor_noise_m_per_rthz`, `decays` `[{dof,
-//! t_1e_open_s, t_1e_closed_s}]`. The spectra, quadrant-force ASDs and
-//! time traces go to CSV files with `--plot DIR`.
+//! t_1e_open_s, t_1e_closed_s}]`, `steps` `[{dof, setpoint, final_value,
+//! final_force_n}]` (position control, figs. 6.18, 6.21, 6.24). The
+//! spectra, quadrant-force ASDs and time traces go to CSV files with
+//! `--plot DIR`.
 
 use crate::plot::{LogLogPlot, Scale};
 use anyhow::{Context, Result};
@@ -57,6 +59,15 @@ struct Json<'a> {
     coupling: &'a gwsus::electrostatic::damping::Coupling,
     sensor_noise_m_per_rthz: f64,
     decays: Vec<DecaySummary<'a>>,
+    steps: Vec<StepSummary<'a>>,
+}
+
+#[derive(Serialize)]
+struct StepSummary<'a> {
+    dof: &'a str,
+    setpoint: f64,
+    final_value: f64,
+    final_force_n: [f64; 4],
 }
 
 /// Run the command.
@@ -102,6 +113,16 @@ pub fn run(args: Args) -> Result<()> {
                     dof: &d.dof,
                     t_1e_open_s: d.t_1e_open_s,
                     t_1e_closed_s: d.t_1e_closed_s,
+                })
+                .collect(),
+            steps: report
+                .steps
+                .iter()
+                .map(|d| StepSummary {
+                    dof: &d.dof,
+                    setpoint: d.setpoint,
+                    final_value: d.final_value,
+                    final_force_n: d.final_force_n,
                 })
                 .collect(),
         };
@@ -237,6 +258,20 @@ fn table(r: &DampingReport) -> String {
             num(d.t_1e_closed_s)
         );
     }
+    for d in &r.steps {
+        let _ = writeln!(
+            s,
+            "set-point step of {} by {}: settles at {} ({:.1} %), DC quadrant forces {} {} {} {} N",
+            d.dof,
+            num(d.setpoint),
+            num(d.final_value),
+            100.0 * d.final_value / d.setpoint,
+            num(d.final_force_n[0]),
+            num(d.final_force_n[1]),
+            num(d.final_force_n[2]),
+            num(d.final_force_n[3])
+        );
+    }
     s
 }
 
@@ -326,6 +361,41 @@ fn write_outputs(dir: &Path, r: &DampingReport) -> Result<()> {
             }
         }
         p.write_all(dir, &format!("damping_decay_{}", d.dof))?;
+    }
+    for d in &r.steps {
+        let j = DOFS.iter().position(|x| *x == d.dof).unwrap_or(0);
+        let mut csv = String::from("t_s,L,P,Y\n");
+        for (k, t) in d.t_s.iter().enumerate() {
+            let _ = writeln!(
+                csv,
+                "{t:e},{:e},{:e},{:e}",
+                d.response[0][k], d.response[1][k], d.response[2][k]
+            );
+        }
+        std::fs::write(dir.join(format!("damping_step_{}.csv", d.dof)), csv)?;
+        let pts = |v: &[f64]| -> Vec<(f64, f64)> {
+            d.t_s.iter().copied().zip(v.iter().copied()).collect()
+        };
+        LogLogPlot::new(
+            format!(
+                "position control: {} set point stepped by {}",
+                name[j],
+                super::num(d.setpoint)
+            ),
+            "time (s)",
+            unit[j].to_string(),
+        )
+        .x_scale(Scale::Linear)
+        .y_scale(Scale::Linear)
+        .series(
+            "set point",
+            vec![
+                (0.0, d.setpoint),
+                (*d.t_s.last().unwrap_or(&0.0), d.setpoint),
+            ],
+        )
+        .series("mirror", pts(&d.response[j]))
+        .write_all(dir, &format!("damping_step_{}", d.dof))?;
     }
     Ok(())
 }

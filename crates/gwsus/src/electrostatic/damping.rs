@@ -256,6 +256,16 @@ pub struct TimeSpec {
     pub offset_p: f64,
     /// Initial yaw, rad (Y decay).
     pub offset_y: f64,
+    /// Set-point step of x for the position-control run (fig. 6.18; 0 or
+    /// absent: none).
+    #[serde(default)]
+    pub setpoint_l: Option<Length>,
+    /// Set-point step of pitch, rad (fig. 6.24).
+    #[serde(default)]
+    pub setpoint_p: Option<f64>,
+    /// Set-point step of yaw, rad (fig. 6.21).
+    #[serde(default)]
+    pub setpoint_y: Option<f64>,
 }
 
 /// The PID loops; an absent loop stays open.
@@ -559,6 +569,25 @@ pub struct Decay {
     pub t_1e_closed_s: f64,
 }
 
+/// A step of the position set point (thesis figs. 6.18, 6.21, 6.24: the
+/// actuator moves the mirror to a new DC position, yaw or pitch angle).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PositionStep {
+    /// The stepped DOF (L, P or Y).
+    pub dof: String,
+    /// The set-point step, m or rad.
+    pub setpoint: f64,
+    /// Times, s.
+    pub t_s: Vec<f64>,
+    /// Closed-loop L, P, Y relative to the cage (configured gains).
+    pub response: [Vec<f64>; 3],
+    /// The stepped DOF at the end of the run, m or rad.
+    pub final_value: f64,
+    /// Quadrant forces at the end of the run, N (the DC force the new
+    /// position costs: compare with the actuator range).
+    pub final_force_n: [f64; 4],
+}
+
 /// Everything `gwsus damping` reports.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct DampingReport {
@@ -580,6 +609,8 @@ pub struct DampingReport {
     pub spectra: Spectra,
     /// Time responses.
     pub decays: Vec<Decay>,
+    /// Position-control steps (`[time] setpoint_l/p/y`).
+    pub steps: Vec<PositionStep>,
 }
 
 fn plant_err(e: impl std::fmt::Display) -> ElectrostaticError {
@@ -1095,6 +1126,63 @@ impl DampingSystem {
         })
     }
 
+    /// The closed-loop response to a step `r` of the set point of DOF `j`
+    /// (0 L, 1 P, 2 Y), configured gains, exact discretisation. The set
+    /// point is subtracted from the sensed estimate (e_j = est_j - r), which
+    /// is the same as a quadrant sensor offset of -S (G r)_q since the
+    /// sensing matrix E is the left inverse of the quadrant geometry G. With
+    /// a PD loop the mirror settles at k_p r / (K + k_p), K the mechanical
+    /// stiffness of the DOF; an integrator takes it all the way.
+    pub fn position_step(&self, spec: &DampingSpec, j: usize, r: f64) -> Result<PositionStep> {
+        if j > 2 || !r.is_finite() {
+            return Err(invalid("setpoint", r, "a finite step of L, P or Y"));
+        }
+        let dt = spec.time.step.si;
+        let steps = (spec.time.duration.si / dt).round() as usize;
+        let lti = self.closed_loop(
+            1.0,
+            &spec.quadrants.sensor_gain,
+            &spec.quadrants.actuator_gain,
+        )?;
+        let g = self.geometry();
+        let mut u = [0.0; 4];
+        for (q, uq) in u.iter_mut().enumerate() {
+            *uq = -self.sensitivity * g[q][j] * r;
+        }
+        let mut bs = Matrix::zeros(lti.a.rows, 4);
+        for i in 0..lti.a.rows {
+            for q in 0..4 {
+                bs[(i, q)] = lti.b[(i, 6 + q)];
+            }
+        }
+        let disc =
+            discretise(&lti.a, &bs, dt).map_err(|e| ElectrostaticError::Solver(e.to_string()))?;
+        let mut x = vec![0.0; lti.a.rows];
+        let mut out: [Vec<f64>; 3] = Default::default();
+        let output = |x: &[f64], o: usize| -> f64 {
+            (0..x.len()).map(|i| lti.c[(o, i)] * x[i]).sum::<f64>()
+                + (0..4).map(|q| lti.d[(o, 6 + q)] * u[q]).sum::<f64>()
+        };
+        for _ in 0..=steps {
+            for (o, v) in out.iter_mut().enumerate() {
+                v.push(output(&x, o));
+            }
+            x = disc.step(&x, &u);
+        }
+        let mut force = [0.0; 4];
+        for (q, f) in force.iter_mut().enumerate() {
+            *f = output(&x, 3 + q);
+        }
+        Ok(PositionStep {
+            dof: DOFS[j].into(),
+            setpoint: r,
+            t_s: (0..=steps).map(|k| k as f64 * dt).collect(),
+            final_value: out[j][steps],
+            response: out,
+            final_force_n: force,
+        })
+    }
+
     /// Cross-coupling numbers and RMS motions.
     pub fn coupling(&self, spec: &DampingSpec, spectra: &Spectra) -> Result<Coupling> {
         let gs = spec.quadrants.sensor_gain;
@@ -1240,6 +1328,19 @@ impl DampingSystem {
                 decays.push(self.decay(spec, j, x0)?);
             }
         }
+        let mut steps = Vec::new();
+        for (j, r) in [
+            spec.time.setpoint_l.map(|v| v.si),
+            spec.time.setpoint_p,
+            spec.time.setpoint_y,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            if let Some(r) = r.filter(|r| *r != 0.0) {
+                steps.push(self.position_step(spec, j, r)?);
+            }
+        }
         Ok(DampingReport {
             name: spec.name.clone(),
             modes,
@@ -1250,6 +1351,7 @@ impl DampingSystem {
             sensor_noise_m_per_rthz: self.voltage_noise / self.sensitivity,
             spectra,
             decays,
+            steps,
         })
     }
 }

@@ -343,3 +343,48 @@ fn bad_input_is_an_error_naming_the_field() {
         .to_string();
     assert!(e.contains("nope") && e.contains("tm"), "{e}");
 }
+
+/// Position control (thesis figs. 6.18, 6.21, 6.24): a set-point step r
+/// with a PD loop settles at k_p r / (K + k_p), K = m w0^2 (L) or I w0^2
+/// (P, Y) of the uncoupled toy plant, to 1 %; the other DOFs stay put; the
+/// DC quadrant forces add up to the spring force K q (L) of the new
+/// position.
+#[test]
+fn position_step_settles_at_the_pd_static_gain() {
+    let cases = [
+        (0, M, F_L, 30e-6, 50.0),
+        (1, I, F_P, 20e-6, 5.0),
+        (2, I, F_Y, 20e-6, 1.0),
+    ];
+    for (j, inertia, f0, r, kp) in cases {
+        let w0 = TWO_PI * f0;
+        let kd = inertia * w0 / 2.0;
+        let name = ["L", "P", "Y"][j];
+        let s = spec(
+            &format!("[loop.{name}]\nkp = {kp}\nkd = {kd}\nderivative_pole = \"1 kHz\""),
+            "",
+            100.0,
+            "2 kHz",
+        );
+        let step = system(&s).position_step(&s, j, r).unwrap();
+        let k = inertia * w0 * w0;
+        let want = kp * r / (k + kp);
+        assert_relative_eq!(step.final_value, want, max_relative = 0.01);
+        for o in 0..3 {
+            if o != j {
+                assert!(step.response[o].iter().all(|v| v.abs() < 1e-6 * want.abs()));
+            }
+        }
+        if j == 0 {
+            let total: f64 = step.final_force_n.iter().sum();
+            assert_relative_eq!(total.abs(), k * want, max_relative = 0.01);
+        }
+    }
+    let s = spec(
+        "[loop.L]\nkp = 1\nderivative_pole = \"1 kHz\"",
+        "",
+        100.0,
+        "2 kHz",
+    );
+    assert!(system(&s).position_step(&s, 3, 1e-6).is_err());
+}
