@@ -408,11 +408,10 @@ fn transfer_functions_are_reciprocal() {
     assert!(a.modes(100.0).unwrap().len() == 12);
 }
 
-#[test]
-fn fdt_equals_the_single_oscillator_formula() {
-    // One body on a lossy 6-DOF spring: eq. 2.1 exactly along x.
-    let (m, k, phi, t) = (2.0, 800.0, 1e-3, 290.0);
-    let a = load(&format!(
+/// One body of mass `m` (kg) on a 6-DOF spring to ground, stiffness `k`
+/// (N/m) along x, with the `loss` given (a TOML value), at `t` K.
+fn oscillator(m: f64, k: f64, t: f64, loss: &str) -> String {
+    format!(
         r#"
 [model]
 name = "oscillator"
@@ -427,12 +426,19 @@ from = {{ body = "ground" }}
 to = {{ body = "b" }}
 stiffness = {{ x = {k}, y = 500, z = 3000, rx = 10, ry = 11, rz = 12 }}
 preload = {{ z = "{w} N" }}
-loss = {phi}
+loss = {loss}
 [readout]
 body = "b"
 "#,
         w = m * G_N
-    ));
+    )
+}
+
+#[test]
+fn fdt_equals_the_single_oscillator_formula() {
+    // One body on a lossy 6-DOF spring: eq. 2.1 exactly along x.
+    let (m, k, phi, t) = (2.0, 800.0, 1e-3, 290.0);
+    let a = load(&oscillator(m, k, t, &phi.to_string()));
     let freqs = [0.5, 3.0, 3.18, 3.2, 10.0, 100.0];
     let s = a.thermal_noise(&freqs).unwrap();
     // the spring is all bulk loss and its own motion
@@ -927,29 +933,7 @@ fn fdt_equals_the_modal_sum_away_from_overlaps() {
 #[test]
 fn spring_loss_laws_enter_the_noise_and_the_mode_q() {
     let (m, k, t) = (2.0, 800.0, 290.0);
-    let model = |loss: &str| {
-        format!(
-            r#"
-[model]
-name = "oscillator"
-temperature = "{t} K"
-[[body]]
-name = "b"
-mass = "{m} kg"
-inertia = [0.01, 0.01, 0.01]
-[[spring]]
-name = "s"
-from = {{ body = "ground" }}
-to = {{ body = "b" }}
-stiffness = {{ x = {k}, y = 500, z = 3000, rx = 10, ry = 11, rz = 12 }}
-preload = {{ z = "{w} N" }}
-loss = {loss}
-[readout]
-body = "b"
-"#,
-            w = m * G_N
-        )
-    };
+    let model = |loss: &str| oscillator(m, k, t, loss);
     let a = load(&model(r#"{ viscous = { angle = 1e-3, at = "1 Hz" } }"#));
     let c = k * 1e-3 / (2.0 * PI);
     let freqs = [0.3, 3.0, 3.18, 10.0, 100.0];

@@ -840,11 +840,7 @@ impl EndStiffness for Element {
     }
 
     fn bulk_loss_angle(&self) -> Option<f64> {
-        let phi = crate::material::loss::bulk_loss(&self.sections.first()?.material);
-        self.sections
-            .iter()
-            .all(|s| crate::material::loss::bulk_loss(&s.material) == phi)
-            .then_some(phi)
+        crate::material::loss::common_bulk_loss(self.sections.iter().map(|s| &s.material))
     }
 
     fn clamped_mode_loss(&self, omega: f64, tension_n: f64, motion: usize) -> Option<(f64, f64)> {

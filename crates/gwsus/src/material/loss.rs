@@ -62,6 +62,13 @@ pub fn bulk_loss(m: &Material) -> f64 {
     m.loss_bulk
 }
 
+/// The bulk loss angle shared by every material of a member's sections, or
+/// `None` if they differ (or there are none).
+pub fn common_bulk_loss<'a>(mut materials: impl Iterator<Item = &'a Material>) -> Option<f64> {
+    let phi = bulk_loss(materials.next()?);
+    materials.all(|m| bulk_loss(m) == phi).then_some(phi)
+}
+
 /// Gretarsson's geometry factor mu of thesis eq. 2.6 for the motion.
 ///
 /// mu = (V/S) (integral of strain^2 over the surface) / (integral over the
