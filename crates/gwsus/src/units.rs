@@ -87,6 +87,11 @@ impl Dim {
     pub const VOLTAGE: Dim = d(2, 1, -3, 0, -1);
     /// Capacitance, F.
     pub const CAPACITANCE: Dim = d(-2, -1, 4, 0, 2);
+    /// Voltage per length, V/m (an electric field; a capacitive sensor's
+    /// sensitivity).
+    pub const VOLTAGE_PER_LENGTH: Dim = d(1, 1, -3, 0, -1);
+    /// Capacitance per length, F/m (dC/dx; a 2-D capacitance).
+    pub const CAPACITANCE_PER_LENGTH: Dim = d(-3, -1, 4, 0, 2);
     /// Inductance, H.
     pub const INDUCTANCE: Dim = d(2, 1, -2, 0, -2);
     /// Resistance, ohm.
@@ -182,6 +187,11 @@ impl Dim {
             (Dim::ACCELERATION, "an acceleration"),
             (Dim::VOLTAGE, "a voltage"),
             (Dim::CAPACITANCE, "a capacitance"),
+            (Dim::VOLTAGE_PER_LENGTH, "a voltage per length (V/m)"),
+            (
+                Dim::CAPACITANCE_PER_LENGTH,
+                "a capacitance per length (F/m)",
+            ),
             (Dim::INDUCTANCE, "an inductance"),
             (Dim::RESISTANCE, "a resistance"),
             (Dim::CURRENT, "a current"),
@@ -731,6 +741,13 @@ mod tests {
     fn wrong_dimension_names_both() {
         let e = parse_as("4 kg", Dim::LENGTH).unwrap_err();
         assert_eq!(e.to_string(), "expected a length, got \"4 kg\" (a mass)");
+        let e = parse_as("4 kg", Dim::VOLTAGE_PER_LENGTH).unwrap_err();
+        assert!(e.to_string().contains("a voltage per length (V/m)"), "{e}");
+        assert_eq!(
+            parse_as("8000 V/m", Dim::VOLTAGE_PER_LENGTH).unwrap(),
+            8000.0
+        );
+        assert!((parse_as("1 pF/mm", Dim::CAPACITANCE_PER_LENGTH).unwrap() - 1e-9).abs() < 1e-24);
     }
 
     #[test]
