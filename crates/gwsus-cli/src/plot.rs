@@ -232,14 +232,17 @@ impl LogLogPlot {
             .build_cartesian_2d(xspec, yspec)
             .map_err(err)?;
         let (sx, sy) = (xa.s, ya.s);
+        // a tick within rounding of zero on a linear axis is zero
+        let (zx, zy) = (1e-9 * (xa.hi - xa.lo).abs(), 1e-9 * (ya.hi - ya.lo).abs());
+        let snap = |v: f64, z: f64| if v.abs() <= z { 0.0 } else { v };
         chart
             .configure_mesh()
             .x_desc(self.x_label.as_str())
             .y_desc(self.y_label.as_str())
             .label_style((FONT, 16))
             .axis_desc_style((FONT, 19))
-            .x_label_formatter(&|v| tick(*v * sx))
-            .y_label_formatter(&|v| tick(*v * sy))
+            .x_label_formatter(&|v| tick(snap(*v, zx) * sx))
+            .y_label_formatter(&|v| tick(snap(*v, zy) * sy))
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(err)?;
