@@ -1,9 +1,9 @@
 //! `gwsus report` on a 6-DOF assembly model (docs/model.md): the main job.
 //!
-//! The report builds the assembly with exact distributed-mass elements
-//! (violin, bounce and torsion modes of the members included) unless the
-//! file or a `--set` chooses `[model] elements`, and writes into the output
-//! folder:
+//! The report builds the assembly as the model says: exact
+//! distributed-mass elements by default (violin, bounce and torsion modes
+//! of the members included), or `[model] elements = "massless"`. It writes
+//! into the output folder:
 //!
 //! - `equilibrium.csv`: tension, stress and safety factor of every section
 //!   of every element (thesis sec. 2.3.1), with a warning above the working
@@ -283,30 +283,10 @@ pub struct AssemblyReport {
     pub files: Vec<String>,
 }
 
-/// Whether model text is an assembly model that does not choose
-/// `[model] elements` itself.
-fn chooses_elements(text: &str) -> bool {
-    text.parse::<toml::Table>()
-        .ok()
-        .and_then(|t| t.get("model").and_then(|m| m.get("elements")).map(|_| true))
-        .unwrap_or(false)
-}
-
-/// Load an assembly model for the report: `--set` overrides, and
-/// `model.elements = "exact"` unless the file or a `--set` says otherwise.
+/// Load an assembly model for the report with its `--set` overrides.
 /// Returns the assembly, the final model text and its source name.
 pub fn load(text: &str, source: &str, sets: &[String]) -> Result<(Assembly, String, String)> {
-    let mut pairs = Vec::new();
-    for s in sets {
-        let (k, v) = s
-            .split_once('=')
-            .with_context(|| format!("{source}: --set {s:?}: expected PATH=VALUE"))?;
-        pairs.push((k.trim().to_string(), v.trim().to_string()));
-    }
-    let set_elements = pairs.iter().any(|(k, _)| k == "model.elements");
-    if !set_elements && !chooses_elements(text) {
-        pairs.push(("model.elements".into(), "exact".into()));
-    }
+    let pairs = gwsus::overrides::parse_sets(sets).with_context(|| source.to_string())?;
     let text = apply_overrides(text, &pairs).with_context(|| source.to_string())?;
     let asm = load_model(&text)
         .with_context(|| source.to_string())?

@@ -352,19 +352,12 @@ impl Assembly {
     /// `omega`. A member marked [`super::Member::same_as`] an earlier one at
     /// the same tension has the same J0 and is not recounted.
     fn members_j0(&self, omega: f64) -> Result<usize, AssemblyError> {
-        let tensions = &self.tensions;
         let mut per: Vec<Option<usize>> = vec![None; self.members.len()];
         let mut j0 = 0;
         for (e, m) in self.members.iter().enumerate() {
-            let shared = m
-                .same_as
-                .filter(|&i| {
-                    i < e && (tensions[i] - tensions[e]).abs() <= 1e-12 * tensions[i].abs()
-                })
-                .and_then(|i| per[i]);
-            let n = match shared {
+            let n = match self.twin(e).and_then(|i| per[i]) {
                 Some(n) => n,
-                None => m.element.clamped_modes_below(omega, tensions[e])?,
+                None => m.element.clamped_modes_below(omega, self.tensions[e])?,
             };
             per[e] = Some(n);
             j0 += n;
@@ -455,16 +448,7 @@ impl Assembly {
         if self.members_j0(hi)? <= j0lo {
             return Ok(None);
         }
-        let (mut l, mut h) = (lo, hi);
-        while h - l > 1e-14 * h {
-            let mid = 0.5 * (l + h);
-            if self.members_j0(mid)? > j0lo {
-                h = mid;
-            } else {
-                l = mid;
-            }
-        }
-        let wc = 0.5 * (l + h);
+        let wc = first_jump(lo, hi, j0lo, |w| self.members_j0(w))?;
         let (a, b) = (wc * (1.0 - 4e-14), wc * (1.0 + 4e-14));
         if !(a > lo && b < hi) {
             return Ok(None);
@@ -601,85 +585,99 @@ impl Assembly {
                     mode.readout_effective_mass_kg = None;
                 }
             }
-            // loss from the imaginary part at the mode frequency, over the
-            // mode's whole kinetic energy (bodies and members); a pure
-            // member mode takes its member's clamped mode's loss below
-            let u: Vec<num_complex::Complex64> = mode
-                .shape
-                .iter()
-                .map(|v| num_complex::Complex64::new(*v, 0.0))
-                .collect();
-            let phi = if pure {
-                f64::NAN
-            } else {
-                let dl = self.dynamic_stiffness(w, LossSelect::ALL)?;
-                dl.im_form(&u) / (w * w * m_gen)
-            };
-            if phi.is_finite() && w > 0.0 && !pure {
-                mode.loss_angle = Some(phi);
-                mode.q = (phi > 0.0).then(|| 1.0 / phi);
-                mode.dilution = self.mode_dilution(w, &u, m_gen)?;
-            }
             // A member's own mode, or a mode within 1e-4 of a member's
             // clamped-clamped frequency: there the member's end stiffness is
             // near its pole, |w_c^2 - w^2| is comparable to the loss angle
             // times w^2, and Im D(w_n) is no longer first order in the loss
             // (it saturates like 1/phi). The member's own clamped mode then
             // carries the loss and dilution.
-            let near_pole = match info_member {
-                Some((e, k)) if !pure => {
-                    let t = self.tensions[e];
-                    let el = &self.members[e].element;
-                    el.clamped_modes_below_by_motion(w * (1.0 - 1e-4), t)?[k]
-                        != el.clamped_modes_below_by_motion(w * (1.0 + 1e-4), t)?[k]
-                }
-                _ => false,
-            };
-            if pure || near_pole {
-                if let Some((e, k)) = info_member {
-                    let t = self.tensions[e];
-                    let el = &self.members[e].element;
-                    // the clamped frequency itself, by bisection on the count
-                    let (mut lo, mut hi) = (w * (1.0 - 1e-4), w * (1.0 + 1e-4));
-                    if pure {
-                        (lo, hi) = (w, w);
+            let mut clamped = None;
+            if let Some((e, k)) = info_member {
+                let t = self.tensions[e];
+                let el = &self.members[e].element;
+                let count = |w: f64| -> Result<usize, AssemblyError> {
+                    Ok(el.clamped_modes_below_by_motion(w, t)?[k])
+                };
+                // the member's clamped frequency: w itself for a pure mode,
+                // else the one within 1e-4 of w, if any
+                let wc = if pure {
+                    Some(w)
+                } else {
+                    let (lo, hi) = (w * (1.0 - 1e-4), w * (1.0 + 1e-4));
+                    let n_lo = count(lo)?;
+                    if count(hi)? > n_lo {
+                        Some(first_jump(lo, hi, n_lo, count)?)
+                    } else {
+                        None
                     }
-                    let n_lo = el.clamped_modes_below_by_motion(lo, t)?[k];
-                    while hi - lo > 1e-14 * hi {
-                        let mid = 0.5 * (lo + hi);
-                        if el.clamped_modes_below_by_motion(mid, t)?[k] > n_lo {
-                            hi = mid;
-                        } else {
-                            lo = mid;
-                        }
-                    }
-                    let wc = 0.5 * (lo + hi);
+                };
+                if let Some(wc) = wc {
                     // identical members' modes at one clamped frequency share
-                    // the clamped mode's loss
-                    // (within 1e-12: the clamped frequency's precision)
+                    // the clamped mode's loss (within 1e-12: the clamped
+                    // frequency's precision)
                     let key = (self.canonical_member(e), k);
                     let hit = clamped_loss
                         .iter()
                         .find(|(c, w0, _)| *c == key && (w0 - wc).abs() <= 1e-12 * wc);
-                    let got = match hit {
+                    clamped = Some(match hit {
                         Some((_, _, v)) => *v,
                         None => {
                             let v = el.clamped_mode_loss(wc, t, k);
                             clamped_loss.push((key, wc, v));
                             v
                         }
-                    };
-                    if let Some((phi, dil)) = got {
+                    });
+                }
+            }
+            match clamped {
+                Some(Some((phi, dil))) => {
+                    mode.loss_angle = Some(phi);
+                    mode.q = (phi > 0.0).then(|| 1.0 / phi);
+                    mode.dilution = Some(dil);
+                }
+                // the member cannot tell: Im D at the mode, unless no body sees it
+                Some(None) if pure => {}
+                _ if w > 0.0 => {
+                    // loss from the imaginary part at the mode frequency, over
+                    // the mode's whole kinetic energy (bodies and members)
+                    let u: Vec<num_complex::Complex64> = mode
+                        .shape
+                        .iter()
+                        .map(|v| num_complex::Complex64::new(*v, 0.0))
+                        .collect();
+                    let dl = self.dynamic_stiffness(w, LossSelect::ALL)?;
+                    let phi = dl.im_form(&u) / (w * w * m_gen);
+                    if phi.is_finite() {
                         mode.loss_angle = Some(phi);
                         mode.q = (phi > 0.0).then(|| 1.0 / phi);
-                        mode.dilution = Some(dil);
+                        mode.dilution = self.mode_dilution(w, &u, m_gen)?;
                     }
                 }
+                _ => {}
             }
             modes.push(mode);
         }
         Ok(group(modes))
     }
+}
+
+/// The frequency in (lo, hi) where a non-decreasing count first exceeds
+/// `n_lo` (its value at `lo`), by bisection to a relative 1e-14.
+fn first_jump(
+    mut lo: f64,
+    mut hi: f64,
+    n_lo: usize,
+    count: impl Fn(f64) -> Result<usize, AssemblyError>,
+) -> Result<f64, AssemblyError> {
+    while hi - lo > 1e-14 * hi {
+        let mid = 0.5 * (lo + hi);
+        if count(mid)? > n_lo {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    Ok(0.5 * (lo + hi))
 }
 
 /// Motion and direction of a member's own mode, by the index of
@@ -708,15 +706,10 @@ struct MemberModeInfo {
 
 impl Assembly {
     /// The earliest member whose element is identical to member `e`'s at the
-    /// same tension (following [`super::Member::same_as`]), or `e`.
+    /// same tension (following [`Assembly::twin`]), or `e`.
     fn canonical_member(&self, mut e: usize) -> usize {
-        let t = &self.tensions;
-        while let Some(i) = self.members[e].same_as {
-            if i < e && (t[i] - t[e]).abs() <= 1e-12 * t[i].abs() {
-                e = i;
-            } else {
-                break;
-            }
+        while let Some(i) = self.twin(e) {
+            e = i;
         }
         e
     }

@@ -316,6 +316,7 @@ pub struct Assembly {
     frames: Vec<Option<[[f64; 3]; 3]>>,
     axes: Vec<[f64; 3]>,
     equilibrium: Equilibrium,
+    /// Member tensions, N (those of `equilibrium`, flat for the per-frequency loops).
     tensions: Vec<f64>,
     k_geo: Vec<[[f64; 3]; 3]>,
 }
@@ -600,12 +601,8 @@ impl Assembly {
     }
 
     /// Member tensions at equilibrium, N, in member order.
-    pub fn tensions(&self) -> Vec<f64> {
-        self.equilibrium
-            .members
-            .iter()
-            .map(|m| m.tension_n)
-            .collect()
+    pub fn tensions(&self) -> &[f64] {
+        &self.tensions
     }
 
     /// Number of body coordinates (6 per body).
@@ -742,6 +739,16 @@ impl Assembly {
         }
     }
 
+    /// The earlier member whose end stiffness member `e` can reuse: its
+    /// [`Member::same_as`] twin when their tensions agree to 1e-12 (the
+    /// matrices are then identical to rounding).
+    pub(crate) fn twin(&self, e: usize) -> Option<usize> {
+        let t = &self.tensions;
+        self.members[e]
+            .same_as
+            .filter(|&i| i < e && (t[i] - t[e]).abs() <= 1e-12 * t[i].abs())
+    }
+
     /// The member and spring end stiffnesses in global axes at `omega`.
     ///
     /// A member marked [`Member::same_as`] an earlier one reuses that
@@ -757,10 +764,7 @@ impl Assembly {
         let mut local: Vec<usize> = Vec::with_capacity(ne);
         let mut which: Vec<usize> = Vec::with_capacity(ne + self.springs.len());
         for e in 0..ne {
-            let shared = self.members[e].same_as.filter(|&i| {
-                i < e && (tensions[i] - tensions[e]).abs() <= 1e-12 * tensions[i].abs()
-            });
-            let k = match shared {
+            let k = match self.twin(e) {
                 Some(i) => local[i],
                 None => {
                     mats.push(self.members[e].element.end_dynamic_stiffness(

@@ -366,7 +366,7 @@ impl Element {
             Motion::Stretch => sel.stretch,
             Motion::Torsion => sel.torsion,
         };
-        if !on {
+        if !on || !sel.any() {
             return 0.0;
         }
         let s = &self.sections[i];
@@ -405,17 +405,13 @@ impl Element {
                 BendDir::AcrossThickness => p.i_a,
                 BendDir::AcrossWidth => p.i_b,
             };
-        let phi = if loss.any() {
-            self.section_loss(
-                i,
-                Motion::Bending(dir),
-                omega / (2.0 * std::f64::consts::PI),
-                tension,
-                loss,
-            )
-        } else {
-            0.0
-        };
+        let phi = self.section_loss(
+            i,
+            Motion::Bending(dir),
+            omega / (2.0 * std::f64::consts::PI),
+            tension,
+            loss,
+        );
         BeamBasis::new(cplx::<F>(ei, ei * phi), tension, p.rho_l, l, omega).stiffness()
     }
 
@@ -430,17 +426,13 @@ impl Element {
     ) -> (F, f64) {
         let p = &self.props[i];
         let gj = p.g * p.j_t;
-        let phi = if loss.any() {
-            self.section_loss(
-                i,
-                Motion::Torsion,
-                omega / (2.0 * std::f64::consts::PI),
-                tension,
-                loss,
-            )
-        } else {
-            0.0
-        };
+        let phi = self.section_loss(
+            i,
+            Motion::Torsion,
+            omega / (2.0 * std::f64::consts::PI),
+            tension,
+            loss,
+        );
         // The tension term is lossless: it is gravity's.
         (
             cplx::<F>(gj + tension * p.i_p / p.area, gj * phi),
@@ -458,17 +450,13 @@ impl Element {
     ) -> (F, f64) {
         let p = &self.props[i];
         let ea = p.e * p.area;
-        let phi = if loss.any() {
-            self.section_loss(
-                i,
-                Motion::Stretch,
-                omega / (2.0 * std::f64::consts::PI),
-                tension,
-                loss,
-            )
-        } else {
-            0.0
-        };
+        let phi = self.section_loss(
+            i,
+            Motion::Stretch,
+            omega / (2.0 * std::f64::consts::PI),
+            tension,
+            loss,
+        );
         (cplx::<F>(ea, ea * phi), p.rho_l)
     }
 
