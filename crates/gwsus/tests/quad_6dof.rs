@@ -16,6 +16,8 @@ const JSON: &str = include_str!("../../../validation/quad/pygwinc_quad.json");
 #[derive(Deserialize)]
 struct Reference {
     freq_hz: Vec<f64>,
+    /// pygwinc's vertical-to-horizontal coupling angle, rad
+    theta: f64,
     h_tf_re: Vec<f64>,
     h_tf_im: Vec<f64>,
 }
@@ -150,7 +152,7 @@ fn quad_6dof_noise_agrees_with_chain_of_the_same_physics() {
         .copied()
         .filter(|f| *f < 100.0)
         .collect();
-    let th = 6.263620827519167e-4f64;
+    let th = r.theta;
     let beam = format!("[{}, 0, {}]", th.cos(), th.sin());
     let mut t = QUAD1.to_string();
     for d in ["dilution = 87\n", "dilution = 80\n", "dilution = 106\n"] {
