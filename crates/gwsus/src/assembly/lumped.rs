@@ -14,10 +14,11 @@
 //! With massless members J0 = 0 and D(w) = K - w^2 M, and the count is the
 //! number of lumped eigenvalues below w^2 (Sylvester's law of inertia).
 
-use super::linalg::{generalized_sym_eigen, sym_eigen, sym_eigenvalues};
+use super::linalg::{generalized_sym_eigen, sym_eigen};
 use super::wire::M12;
 use super::{Assembly, AssemblyError, C, DOF_AXES, DOF_NAMES};
 use crate::dynamics::LossSelect;
+use rayon::prelude::*;
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -335,17 +336,35 @@ impl Assembly {
     /// Wittrick-Williams: J0 of the members plus the negative eigenvalues of
     /// the loss-free D(w).
     pub fn count_modes_below(&self, omega: f64) -> Result<usize, AssemblyError> {
+        Ok(self.count_at(omega)?.j)
+    }
+
+    /// The Wittrick-Williams count at `omega` with its parts: the members'
+    /// J0 and the inertia and determinant of the loss-free D(w).
+    fn count_at(&self, omega: f64) -> Result<Count, AssemblyError> {
         let j0 = self.members_j0(omega)?;
+        let inr = self.inertia_at(omega)?;
+        Ok(Count {
+            w: omega,
+            j: j0 + inr.neg,
+            j0,
+            sign: inr.sign,
+            log_det: inr.log_abs_det,
+        })
+    }
+
+    /// s(D) and det D of the loss-free D(w) on body coordinates: Sylvester's
+    /// law of inertia on the symmetric-indefinite LDL^T (Bunch-Kaufman),
+    /// cheaper than the eigenvalues, and the product of its pivots.
+    fn inertia_at(&self, omega: f64) -> Result<crate::element::chain::Inertia, AssemblyError> {
         let d = self.dynamic_stiffness(omega, LossSelect::NONE)?;
-        // s(D): Sylvester's law of inertia on the symmetric-indefinite LDL^T
-        // (Bunch-Kaufman), cheaper than the eigenvalues
         let mut a = d.re();
         if !a.iter().all(|x| x.is_finite()) {
             return Err(AssemblyError::Singular {
                 frequency_hz: omega / (2.0 * PI),
             });
         }
-        Ok(j0 + crate::element::chain::sym_inertia(&mut a, d.n).neg)
+        Ok(crate::element::chain::sym_inertia(&mut a, d.n))
     }
 
     /// Sum over members of their clamped-clamped counts J0 strictly below
@@ -365,152 +384,221 @@ impl Assembly {
         Ok(j0)
     }
 
-    /// Negative-eigenvalue count of the loss-free D(w) and the sorted
-    /// eigenvalues, plus the members' J0.
-    fn count_parts(&self, omega: f64) -> Result<(usize, Vec<f64>), AssemblyError> {
-        let j0 = self.members_j0(omega)?;
-        let d = self.dynamic_stiffness(omega, LossSelect::NONE)?;
-        let re = d.re();
-        let vals = if d.n <= 12 {
-            super::linalg::small_sym_eigenvalues(d.n, &re)
-        } else {
-            sym_eigenvalues(d.n, &re)
-        };
-        let vals = vals.ok_or(AssemblyError::Singular {
-            frequency_hz: omega / (2.0 * PI),
-        })?;
-        Ok((j0, vals))
-    }
-
-    /// The natural frequencies (rad/s) below `wmax`: intervals holding one
+    /// The natural frequencies (rad/s) below `top.w`: intervals holding one
     /// root each are isolated by bisection on the Wittrick-Williams count J;
-    /// each root is then refined by the Illinois method on the eigenvalue of
-    /// D(w) that crosses zero (where no member's clamped frequency lies in
-    /// the interval), else by bisection on J. Relative precision 1e-13.
+    /// each root is then refined by the Illinois method on det D(w) (where
+    /// no member's clamped frequency lies in the interval), else by
+    /// bisection on J. Relative precision 1e-13 or better.
     ///
-    /// An interval holding several roots and a jump of the members' J0 (a
-    /// member's clamped-clamped frequency w_c, where the modes of identical
-    /// members that the bodies do not see sit) is first split at w_c: w_c
-    /// is located by bisection on the cheap closed-form J0 alone, and J at
-    /// w_c (1 -+ 4e-14) gives the multiplicity there directly, instead of
-    /// bisecting the whole group down to 1e-13 on the full count. J stays
-    /// the arbiter: every interval's root count is a difference of J.
-    fn isolate_and_refine(&self, wmax: f64, total: usize) -> Result<Vec<f64>, AssemblyError> {
-        let j = |w: f64| self.count_modes_below(w);
-        let mut roots = Vec::with_capacity(total);
-        let mut stack = vec![(0.0, 0usize, wmax, total)];
-        while let Some((lo, jlo, hi, jhi)) = stack.pop() {
-            let n = jhi.saturating_sub(jlo);
-            if n == 0 {
-                continue;
-            }
-            if hi - lo <= 1e-13 * hi {
-                roots.extend(std::iter::repeat_n(0.5 * (lo + hi), n));
-                continue;
-            }
-            if n == 1 {
-                roots.push(self.refine(lo, hi, jlo)?);
-                continue;
-            }
-            if let Some((a, ja, b, jb)) = self.split_at_clamped(lo, jlo, hi, jhi)? {
-                stack.push((b, jb, hi, jhi));
-                stack.push((a, ja, b, jb));
-                stack.push((lo, jlo, a, ja));
-                continue;
-            }
-            let mid = 0.5 * (lo + hi);
-            let jm = j(mid)?;
-            // upper half first so that roots come out in ascending order
-            stack.push((mid, jm, hi, jhi));
-            stack.push((lo, jlo, mid, jm));
-        }
+    /// An interval holding a jump of the members' J0 (a member's
+    /// clamped-clamped frequency w_c, where the modes of identical members
+    /// that the bodies do not see sit) is first split at w_c: w_c is located
+    /// by bisection on the cheap closed-form J0 alone, and J at w_c (1 -+
+    /// 4e-14) gives the multiplicity there directly, instead of bisecting
+    /// the whole group down to 1e-13 on the full count. J stays the
+    /// arbiter: every interval's root count is a difference of J.
+    ///
+    /// The halves of every split are searched in parallel (rayon); each
+    /// interval's result depends only on the interval, so the roots are the
+    /// same for any number of threads.
+    fn isolate_and_refine(&self, top: Count) -> Result<Vec<f64>, AssemblyError> {
+        // J(0) = 0 by definition of the search; D(0) = K gives det D there
+        let zero = Count {
+            j: 0,
+            j0: 0,
+            ..self.count_at(0.0).unwrap_or(Count {
+                w: 0.0,
+                j: 0,
+                j0: 0,
+                sign: 0.0,
+                log_det: f64::NEG_INFINITY,
+            })
+        };
+        let mut roots = self.isolate(Interval {
+            lo: zero,
+            hi: top,
+            pole_lo: None,
+            pole_hi: None,
+        })?;
         roots.sort_by(f64::total_cmp);
         Ok(roots)
     }
 
-    /// The lowest member clamped-clamped frequency w_c in (lo, hi), located
-    /// by bisection on the members' J0 to 1e-14, as the interval
-    /// `(a, J(a), b, J(b))` with a, b = w_c (1 -+ 4e-14), or `None` if the
-    /// members' J0 does not change in (lo, hi) or the counts are not
-    /// monotonic (then plain bisection on J goes on).
-    #[allow(clippy::type_complexity)]
+    /// The roots in one interval (see [`Assembly::isolate_and_refine`]).
+    fn isolate(&self, iv: Interval) -> Result<Vec<f64>, AssemblyError> {
+        let (lo, hi) = (iv.lo.w, iv.hi.w);
+        let n = iv.hi.j.saturating_sub(iv.lo.j);
+        if n == 0 {
+            return Ok(Vec::new());
+        }
+        if hi - lo <= 1e-13 * hi {
+            return Ok(vec![0.5 * (lo + hi); n]);
+        }
+        if n == 1 && iv.lo.j0 == iv.hi.j0 {
+            return Ok(vec![self.refine(&iv)?]);
+        }
+        if let Some((a, b, pole)) = self.split_at_clamped(&iv)? {
+            let left = Interval {
+                hi: a,
+                pole_hi: Some(pole),
+                ..iv
+            };
+            let middle = Interval {
+                lo: a,
+                hi: b,
+                pole_lo: None,
+                pole_hi: None,
+            };
+            let right = Interval {
+                lo: b,
+                pole_lo: Some(pole),
+                ..iv
+            };
+            let (l, (m, r)) = rayon::join(
+                || self.isolate(left),
+                || rayon::join(|| self.isolate(middle), || self.isolate(right)),
+            );
+            let mut out = l?;
+            out.extend(m?);
+            out.extend(r?);
+            return Ok(out);
+        }
+        if n == 1 {
+            return Ok(vec![self.refine(&iv)?]);
+        }
+        let mid = self.count_at(0.5 * (lo + hi))?;
+        let left = Interval {
+            hi: mid,
+            pole_hi: None,
+            ..iv
+        };
+        let right = Interval {
+            lo: mid,
+            pole_lo: None,
+            ..iv
+        };
+        let (l, r) = rayon::join(|| self.isolate(left), || self.isolate(right));
+        let mut out = l?;
+        out.extend(r?);
+        Ok(out)
+    }
+
+    /// The lowest member clamped-clamped frequency w_c in the interval,
+    /// located by bisection on the members' J0 to 1e-14, as the counts at
+    /// a, b = w_c (1 -+ 4e-14) and the pole of det D at w_c, or `None` if
+    /// the members' J0 does not change in the interval or the counts are
+    /// not monotonic (then plain bisection on J goes on).
+    ///
+    /// The order of the pole: det D times the members' clamped-clamped
+    /// determinants is analytic (Wittrick & Williams 1971), with a zero of
+    /// the order of the natural frequencies at w_c (J(b) - J(a)), while the
+    /// clamped determinants vanish to the order of the clamped modes there
+    /// (J0(b) - J0(a)); so det D has a pole of order the difference.
     fn split_at_clamped(
         &self,
-        lo: f64,
-        jlo: usize,
-        hi: f64,
-        jhi: usize,
-    ) -> Result<Option<(f64, usize, f64, usize)>, AssemblyError> {
-        if lo <= 0.0 {
+        iv: &Interval,
+    ) -> Result<Option<(Count, Count, Pole)>, AssemblyError> {
+        let (lo, hi) = (iv.lo.w, iv.hi.w);
+        if lo <= 0.0 || iv.hi.j0 <= iv.lo.j0 {
             return Ok(None);
         }
-        let j0lo = self.members_j0(lo)?;
-        if self.members_j0(hi)? <= j0lo {
-            return Ok(None);
-        }
-        let wc = first_jump(lo, hi, j0lo, |w| self.members_j0(w))?;
+        let wc = first_jump(lo, hi, iv.lo.j0, |w| self.members_j0(w))?;
         let (a, b) = (wc * (1.0 - 4e-14), wc * (1.0 + 4e-14));
         if !(a > lo && b < hi) {
             return Ok(None);
         }
-        let (ja, jb) = (self.count_modes_below(a)?, self.count_modes_below(b)?);
-        if !(jlo <= ja && ja <= jb && jb <= jhi) {
+        let (ca, cb) = (self.count_at(a)?, self.count_at(b)?);
+        if !(iv.lo.j <= ca.j && ca.j <= cb.j && cb.j <= iv.hi.j) {
             return Ok(None);
         }
-        Ok(Some((a, ja, b, jb)))
+        let order = cb.j0 as i64 - ca.j0 as i64 - (cb.j as i64 - ca.j as i64);
+        Ok(Some((
+            ca,
+            cb,
+            Pole {
+                w: wc,
+                order: order as f64,
+            },
+        )))
     }
 
-    fn refine(&self, mut lo: f64, mut hi: f64, jlo: usize) -> Result<f64, AssemblyError> {
-        let (j0lo, vlo) = self.count_parts(lo)?;
-        let (j0hi, vhi) = self.count_parts(hi)?;
-        let q = vlo.iter().filter(|x| **x < 0.0).count();
-        let count = |w: f64| self.count_modes_below(w);
-        if j0lo == j0hi && q < vlo.len() {
-            // Illinois on lambda_q(w), which goes from >= 0 to < 0
-            let lam = |w: f64| -> Result<f64, AssemblyError> { Ok(self.count_parts(w)?.1[q]) };
-            let (mut flo, mut fhi) = (vlo[q], vhi[q]);
-            if flo >= 0.0 && fhi < 0.0 {
+    /// The single root in `iv`. Without a member clamped frequency inside,
+    /// J = J0 + s(D) with J0 constant, so each evaluation of D(w) gives the
+    /// count, which keeps the bracket, and det D, whose sign changes at the
+    /// root only; the Illinois method steps on det D times |w - w_c|^k for
+    /// the clamped frequencies just outside the interval (the pole of order
+    /// k there removed: analytic, where the sorted eigenvalues have kinks
+    /// and det D alone a pole that stalls the secant). Every third step
+    /// must halve the bracket, else it bisects. With a clamped frequency
+    /// inside, bisection on J.
+    fn refine(&self, iv: &Interval) -> Result<f64, AssemblyError> {
+        let (mut lo, mut hi) = (iv.lo.w, iv.hi.w);
+        let jlo = iv.lo.j;
+        let j0 = iv.lo.j0;
+        if j0 == iv.hi.j0 {
+            let poles = [iv.pole_lo, iv.pole_hi];
+            let log_g = |w: f64, log_det: f64| -> f64 {
+                poles
+                    .iter()
+                    .flatten()
+                    .fold(log_det, |l, p| l + p.order * (w - p.w).abs().ln())
+            };
+            let (llo, lhi) = (log_g(lo, iv.lo.log_det), log_g(hi, iv.hi.log_det));
+            if llo.is_finite() && lhi.is_finite() && iv.lo.sign * iv.hi.sign < 0.0 {
+                let r = llo.max(lhi);
+                let mut flo = iv.lo.sign * (llo - r).exp();
+                let mut fhi = iv.hi.sign * (lhi - r).exp();
                 let mut side = 0i8;
-                for _ in 0..100 {
-                    if hi - lo <= 1e-13 * hi {
+                let mut width = hi - lo;
+                let mut consistent = true;
+                for it in 0..200 {
+                    if hi - lo <= 1e-14 * hi {
                         break;
                     }
                     let mut w = hi - fhi * (hi - lo) / (fhi - flo);
+                    if it % 3 == 2 {
+                        if hi - lo > 0.5 * width {
+                            w = f64::NAN;
+                        }
+                        width = hi - lo;
+                    }
                     if !(w > lo && w < hi) {
                         w = 0.5 * (lo + hi);
                     }
-                    let fw = lam(w)?;
-                    if fw == 0.0 {
-                        return Ok(w);
-                    }
-                    if fw > 0.0 {
+                    let inr = self.inertia_at(w)?;
+                    let l = log_g(w, inr.log_abs_det);
+                    let fw = if l.is_finite() {
+                        inr.sign * (l - r).exp()
+                    } else {
+                        0.0
+                    };
+                    let jw = j0 + inr.neg;
+                    if jw == jlo {
                         lo = w;
                         flo = fw;
                         if side == -1 {
                             fhi *= 0.5;
                         }
                         side = -1;
-                    } else {
+                    } else if jw == jlo + 1 {
                         hi = w;
                         fhi = fw;
                         if side == 1 {
                             flo *= 0.5;
                         }
                         side = 1;
-                    }
-                    // converged in value: the secant step is below resolution
-                    if (hi - lo) <= 1e-13 * hi || fw.abs() <= 1e-15 * flo.abs().max(fhi.abs()) {
+                    } else {
+                        consistent = false;
                         break;
                     }
                 }
-                // the count must agree; if not, fall through to bisection
-                let w = if flo.abs() < fhi.abs() { lo } else { hi };
-                let tol = 1e-12 * w;
-                if count(w - tol)? <= jlo && count(w + tol)? > jlo {
-                    return Ok(w);
+                if consistent {
+                    // J(lo) = jlo and J(hi) = jlo + 1: the root is in (lo, hi]
+                    return Ok(if flo.abs() < fhi.abs() { lo } else { hi });
                 }
             }
         }
+        let count = |w: f64| self.count_modes_below(w);
         for _ in 0..200 {
             if hi - lo <= 1e-13 * hi {
                 break;
@@ -526,9 +614,13 @@ impl Assembly {
     }
 
     /// All modes below `fmax_hz`, found by bisection on the Wittrick-Williams
-    /// count (no mode can be missed) and refined to a relative 1e-12
-    /// (Illinois on the crossing eigenvalue of D(w), checked against J); shapes
-    /// are the null vectors of D(w_n) on body coordinates.
+    /// count (no mode can be missed) and refined to a relative 1e-13
+    /// (Illinois on det D(w), bracketed by J); shapes are the null vectors
+    /// of D(w_n) on body coordinates.
+    ///
+    /// The modes are independent once found: their shapes, classification
+    /// and losses are computed in parallel (rayon) and collected in order,
+    /// so the result does not depend on the number of threads.
     pub fn modes(&self, fmax_hz: f64) -> Result<Vec<Mode>, AssemblyError> {
         if !(fmax_hz.is_finite() && fmax_hz > 0.0) {
             return Err(super::invalid(
@@ -537,128 +629,231 @@ impl Assembly {
             ));
         }
         let wmax = 2.0 * PI * fmax_hz;
-        let total = self.count_modes_below(wmax)?;
+        let top = self.count_at(wmax)?;
         let lumped = self.lumped()?;
-        let mut modes = Vec::with_capacity(total);
-        let roots = self.isolate_and_refine(wmax, total)?;
-        let exact = self.members.iter().any(|m| m.element.mass() > 0.0);
-        type ClampedLoss = ((usize, usize), f64, Option<(f64, f64)>);
-        let mut clamped_loss: Vec<ClampedLoss> = Vec::new();
-        for (i, w) in roots.into_iter().enumerate() {
-            let d = self.dynamic_stiffness(w, LossSelect::NONE)?;
-            let n = d.n;
-            let (vals, vecs) = sym_eigen(n, &d.re()).ok_or(AssemblyError::Singular {
-                frequency_hz: w / (2.0 * PI),
-            })?;
-            // rank of this mode within its degenerate group
-            let rank = modes
-                .iter()
-                .rev()
-                .take_while(|m: &&Mode| (m.frequency_hz * 2.0 * PI - w).abs() <= 1e-9 * w)
-                .count();
-            let mut order: Vec<usize> = (0..n).collect();
-            order.sort_by(|a, b| vals[*a].abs().total_cmp(&vals[*b].abs()));
-            let c = order[rank.min(n - 1)];
-            let mut x: Vec<f64> = (0..n).map(|r| vecs[r * n + c]).collect();
-            let xmx: f64 = (0..n)
-                .map(|r| x[r] * (0..n).map(|s| lumped.m[r * n + s] * x[s]).sum::<f64>())
-                .sum();
-            x.iter_mut().for_each(|v| *v /= xmx.sqrt());
-            let mut mode = lumped.describe(i + 1, w / (2.0 * PI), x);
-            let mut m_gen = 1.0;
-            let mut pure = false;
-            let mut info_member = None;
-            if exact && w > 0.0 {
-                let info = self.member_mode(w, &mode.shape, rank)?;
-                m_gen = info.m_gen;
-                pure = info.pure;
-                info_member = info.member;
-                if let Some((e, k)) = info.member {
-                    mode.motion = MEMBER_MOTIONS[k].0.into();
-                    mode.direction = MEMBER_MOTIONS[k].1.into();
-                    mode.element = Some(self.members[e].name.clone());
-                    mode.energy_fraction = info.fraction;
-                }
-                if pure {
-                    // a member mode the bodies do not see: no body shape
-                    mode.shape.iter_mut().for_each(|v| *v = 0.0);
-                    mode.readout_effective_mass_kg = None;
-                }
-            }
-            // A member's own mode, or a mode within 1e-4 of a member's
-            // clamped-clamped frequency: there the member's end stiffness is
-            // near its pole, |w_c^2 - w^2| is comparable to the loss angle
-            // times w^2, and Im D(w_n) is no longer first order in the loss
-            // (it saturates like 1/phi). The member's own clamped mode then
-            // carries the loss and dilution.
-            let mut clamped = None;
-            if let Some((e, k)) = info_member {
-                let t = self.tensions[e];
-                let el = &self.members[e].element;
-                let count = |w: f64| -> Result<usize, AssemblyError> {
-                    Ok(el.clamped_modes_below_by_motion(w, t)?[k])
-                };
-                // the member's clamped frequency: w itself for a pure mode,
-                // else the one within 1e-4 of w, if any
-                let wc = if pure {
-                    Some(w)
-                } else {
-                    let (lo, hi) = (w * (1.0 - 1e-4), w * (1.0 + 1e-4));
-                    let n_lo = count(lo)?;
-                    if count(hi)? > n_lo {
-                        Some(first_jump(lo, hi, n_lo, count)?)
-                    } else {
-                        None
-                    }
-                };
-                if let Some(wc) = wc {
-                    // identical members' modes at one clamped frequency share
-                    // the clamped mode's loss (within 1e-12: the clamped
-                    // frequency's precision)
+        let roots = self.isolate_and_refine(top)?;
+        // rank of each mode within its degenerate group: the modes just
+        // below it within 1e-9
+        let ranks: Vec<usize> = (0..roots.len())
+            .map(|i| {
+                let w = roots[i];
+                roots[..i]
+                    .iter()
+                    .rev()
+                    .take_while(|&&v| ((v / (2.0 * PI)) * 2.0 * PI - w).abs() <= 1e-9 * w)
+                    .count()
+            })
+            .collect();
+        let staged: Vec<Result<Staged, AssemblyError>> = roots
+            .par_iter()
+            .zip(ranks.par_iter())
+            .enumerate()
+            .map(|(i, (&w, &rank))| self.stage_mode(&lumped, i, w, rank))
+            .collect();
+        let staged = staged.into_iter().collect::<Result<Vec<_>, _>>()?;
+        // identical members' modes at one clamped frequency share the clamped
+        // mode's loss (within 1e-12: the clamped frequency's precision): the
+        // first mode in order of frequency asks for it
+        type ClampedAt = ((usize, usize), usize, f64);
+        let mut wanted: Vec<ClampedAt> = Vec::new();
+        let which: Vec<Option<usize>> = staged
+            .iter()
+            .map(|s| {
+                s.clamped_at.map(|(e, k, wc)| {
                     let key = (self.canonical_member(e), k);
-                    let hit = clamped_loss
+                    match wanted
                         .iter()
-                        .find(|(c, w0, _)| *c == key && (w0 - wc).abs() <= 1e-12 * wc);
-                    clamped = Some(match hit {
-                        Some((_, _, v)) => *v,
+                        .position(|(c, _, w0)| *c == key && (w0 - wc).abs() <= 1e-12 * wc)
+                    {
+                        Some(p) => p,
                         None => {
-                            let v = el.clamped_mode_loss(wc, t, k);
-                            clamped_loss.push((key, wc, v));
-                            v
+                            wanted.push((key, e, wc));
+                            wanted.len() - 1
                         }
-                    });
-                }
+                    }
+                })
+            })
+            .collect();
+        let clamped_loss: Vec<Option<(f64, f64)>> = wanted
+            .par_iter()
+            .map(|&((_, k), e, wc)| {
+                self.members[e]
+                    .element
+                    .clamped_mode_loss(wc, self.tensions[e], k)
+            })
+            .collect();
+        let modes: Vec<Result<Mode, AssemblyError>> = staged
+            .into_par_iter()
+            .zip(which.into_par_iter())
+            .map(|(s, c)| self.finish_mode(s, c.map(|p| clamped_loss[p])))
+            .collect();
+        Ok(group(modes.into_iter().collect::<Result<Vec<_>, _>>()?))
+    }
+
+    /// Shape and classification of the mode at the root `w` (index `i`,
+    /// `rank` within a degenerate group), and the member clamped frequency
+    /// whose clamped mode carries its loss, if any.
+    fn stage_mode(
+        &self,
+        lumped: &LumpedModel,
+        i: usize,
+        w: f64,
+        rank: usize,
+    ) -> Result<Staged, AssemblyError> {
+        let exact = self.members.iter().any(|m| m.element.mass() > 0.0);
+        let d = self.dynamic_stiffness(w, LossSelect::NONE)?;
+        let n = d.n;
+        let (vals, vecs) = sym_eigen(n, &d.re()).ok_or(AssemblyError::Singular {
+            frequency_hz: w / (2.0 * PI),
+        })?;
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|a, b| vals[*a].abs().total_cmp(&vals[*b].abs()));
+        let c = order[rank.min(n - 1)];
+        let mut x: Vec<f64> = (0..n).map(|r| vecs[r * n + c]).collect();
+        let xmx: f64 = (0..n)
+            .map(|r| x[r] * (0..n).map(|s| lumped.m[r * n + s] * x[s]).sum::<f64>())
+            .sum();
+        x.iter_mut().for_each(|v| *v /= xmx.sqrt());
+        let mut mode = lumped.describe(i + 1, w / (2.0 * PI), x);
+        let mut m_gen = 1.0;
+        let mut pure = false;
+        let mut info_member = None;
+        if exact && w > 0.0 {
+            let info = self.member_mode(w, &mode.shape, rank)?;
+            m_gen = info.m_gen;
+            pure = info.pure;
+            info_member = info.member;
+            if let Some((e, k)) = info.member {
+                mode.motion = MEMBER_MOTIONS[k].0.into();
+                mode.direction = MEMBER_MOTIONS[k].1.into();
+                mode.element = Some(self.members[e].name.clone());
+                mode.energy_fraction = info.fraction;
             }
-            match clamped {
-                Some(Some((phi, dil))) => {
+            if pure {
+                // a member mode the bodies do not see: no body shape
+                mode.shape.iter_mut().for_each(|v| *v = 0.0);
+                mode.readout_effective_mass_kg = None;
+            }
+        }
+        // A member's own mode, or a mode within 1e-4 of a member's
+        // clamped-clamped frequency: there the member's end stiffness is
+        // near its pole, |w_c^2 - w^2| is comparable to the loss angle
+        // times w^2, and Im D(w_n) is no longer first order in the loss
+        // (it saturates like 1/phi). The member's own clamped mode then
+        // carries the loss and dilution.
+        let mut clamped_at = None;
+        if let Some((e, k)) = info_member {
+            let t = self.tensions[e];
+            let el = &self.members[e].element;
+            let count = |w: f64| -> Result<usize, AssemblyError> {
+                Ok(el.clamped_modes_below_by_motion(w, t)?[k])
+            };
+            // the member's clamped frequency: w itself for a pure mode,
+            // else the one within 1e-4 of w, if any
+            let wc = if pure {
+                Some(w)
+            } else {
+                let (lo, hi) = (w * (1.0 - 1e-4), w * (1.0 + 1e-4));
+                let n_lo = count(lo)?;
+                if count(hi)? > n_lo {
+                    Some(first_jump(lo, hi, n_lo, count)?)
+                } else {
+                    None
+                }
+            };
+            clamped_at = wc.map(|wc| (e, k, wc));
+        }
+        Ok(Staged {
+            mode,
+            w,
+            m_gen,
+            pure,
+            clamped_at,
+        })
+    }
+
+    /// The loss angle and dilution of a staged mode: its member's clamped
+    /// mode's (`clamped`, where it has one), else from Im D(w_n).
+    fn finish_mode(
+        &self,
+        s: Staged,
+        clamped: Option<Option<(f64, f64)>>,
+    ) -> Result<Mode, AssemblyError> {
+        let Staged {
+            mut mode,
+            w,
+            m_gen,
+            pure,
+            ..
+        } = s;
+        match clamped {
+            Some(Some((phi, dil))) => {
+                mode.loss_angle = Some(phi);
+                mode.q = (phi > 0.0).then(|| 1.0 / phi);
+                mode.dilution = Some(dil);
+            }
+            // the member cannot tell: Im D at the mode, unless no body sees it
+            Some(None) if pure => {}
+            _ if w > 0.0 => {
+                // loss from the imaginary part at the mode frequency, over
+                // the mode's whole kinetic energy (bodies and members)
+                let u: Vec<num_complex::Complex64> = mode
+                    .shape
+                    .iter()
+                    .map(|v| num_complex::Complex64::new(*v, 0.0))
+                    .collect();
+                let dl = self.dynamic_stiffness(w, LossSelect::ALL)?;
+                let phi = dl.im_form(&u) / (w * w * m_gen);
+                if phi.is_finite() {
                     mode.loss_angle = Some(phi);
                     mode.q = (phi > 0.0).then(|| 1.0 / phi);
-                    mode.dilution = Some(dil);
+                    mode.dilution = self.mode_dilution(w, &u, m_gen)?;
                 }
-                // the member cannot tell: Im D at the mode, unless no body sees it
-                Some(None) if pure => {}
-                _ if w > 0.0 => {
-                    // loss from the imaginary part at the mode frequency, over
-                    // the mode's whole kinetic energy (bodies and members)
-                    let u: Vec<num_complex::Complex64> = mode
-                        .shape
-                        .iter()
-                        .map(|v| num_complex::Complex64::new(*v, 0.0))
-                        .collect();
-                    let dl = self.dynamic_stiffness(w, LossSelect::ALL)?;
-                    let phi = dl.im_form(&u) / (w * w * m_gen);
-                    if phi.is_finite() {
-                        mode.loss_angle = Some(phi);
-                        mode.q = (phi > 0.0).then(|| 1.0 / phi);
-                        mode.dilution = self.mode_dilution(w, &u, m_gen)?;
-                    }
-                }
-                _ => {}
             }
-            modes.push(mode);
+            _ => {}
         }
-        Ok(group(modes))
+        Ok(mode)
     }
+}
+
+/// One evaluation of the Wittrick-Williams count at `w`: J(w), its J0 part,
+/// and the sign and log |det| of the loss-free D(w) from the same LDL^T.
+#[derive(Clone, Copy, Debug)]
+struct Count {
+    w: f64,
+    j: usize,
+    j0: usize,
+    sign: f64,
+    log_det: f64,
+}
+
+/// A members' clamped-clamped frequency just outside a search interval and
+/// the order of the pole of det D(w) there.
+#[derive(Clone, Copy, Debug)]
+struct Pole {
+    w: f64,
+    order: f64,
+}
+
+/// A search interval (lo, hi) with the counts at its ends and the poles of
+/// det D next to them.
+#[derive(Clone, Copy, Debug)]
+struct Interval {
+    lo: Count,
+    hi: Count,
+    pole_lo: Option<Pole>,
+    pole_hi: Option<Pole>,
+}
+
+/// A mode between the search and its loss (see [`Assembly::modes`]).
+struct Staged {
+    mode: Mode,
+    w: f64,
+    m_gen: f64,
+    pure: bool,
+    /// (member, motion, clamped frequency) whose clamped mode's loss the
+    /// mode takes
+    clamped_at: Option<(usize, usize, f64)>,
 }
 
 /// The frequency in (lo, hi) where a non-decreasing count first exceeds
@@ -746,13 +941,20 @@ impl Assembly {
     fn member_mode(&self, w: f64, x: &[f64], rank: usize) -> Result<MemberModeInfo, AssemblyError> {
         let tensions = self.tensions();
         let mut jumps = Vec::new();
+        // identical members at the same tension (Member::same_as) share
+        // their counts
+        let mut per: Vec<Option<([usize; 4], [usize; 4])>> = vec![None; self.members.len()];
         for (e, m) in self.members.iter().enumerate() {
-            let a = m
-                .element
-                .clamped_modes_below_by_motion(w * (1.0 - 1e-9), tensions[e])?;
-            let b = m
-                .element
-                .clamped_modes_below_by_motion(w * (1.0 + 1e-9), tensions[e])?;
+            let (a, b) = match self.twin(e).and_then(|i| per[i]) {
+                Some(ab) => ab,
+                None => (
+                    m.element
+                        .clamped_modes_below_by_motion(w * (1.0 - 1e-9), tensions[e])?,
+                    m.element
+                        .clamped_modes_below_by_motion(w * (1.0 + 1e-9), tensions[e])?,
+                ),
+            };
+            per[e] = Some((a, b));
             for k in 0..4 {
                 if b[k] > a[k] {
                     jumps.push((e, k));
@@ -767,15 +969,21 @@ impl Assembly {
                 m_gen: f64::INFINITY,
             });
         }
-        // a step that does not straddle a member's clamped frequency
-        let total = |w: f64| -> Result<usize, AssemblyError> {
-            let mut n = 0;
-            for (e, m) in self.members.iter().enumerate() {
-                n += m.element.clamped_modes_below(w, tensions[e])?;
+        // The relative step: the difference quotient carries the rounding of
+        // D (eps |D| / (h w^2 m), large at low frequency where the static
+        // stiffness dominates D) and a truncation error (h / delta)^2 from
+        // the members' clamped frequencies (the poles of D) at a relative
+        // distance delta. So h = 1e-5 delta, from 1e-4 for no clamped
+        // frequency within a factor 11 down to 1e-7 within 1 %, and never a
+        // step that straddles a clamped frequency.
+        let total = |w: f64| self.members_j0(w);
+        let mut h = 1e-4;
+        for delta in [10.0, 1.0, 0.1] {
+            if total(w / (1.0 + delta))? == total(w * (1.0 + delta))? {
+                break;
             }
-            Ok(n)
-        };
-        let mut h = 1e-7;
+            h *= 0.1;
+        }
         while h > 1e-12 && total(w * (1.0 - h))? != total(w * (1.0 + h))? {
             h *= 0.1;
         }

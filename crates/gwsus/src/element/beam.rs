@@ -675,6 +675,55 @@ pub fn beam_clamped_char(ei: f64, tension: f64, rho_l: f64, l: f64, omega: f64) 
     Some(sech - a.cos() + d2 / (2.0 * b) * sinc_a * b.tanh())
 }
 
+/// Dilution factor E_el / (E_el + E_T) (thesis eq. 3.6: the bending
+/// elastic energy over the elastic plus tension energy) of the
+/// clamped-clamped mode of a loss-free tensioned beam whose natural
+/// frequency is `omega`, in closed form from the characteristic function
+/// of [`beam_clamped_char`] instead of quadrature over the mode shape.
+/// `None` outside E I > 0, T >= 0, or where the characteristic function
+/// is stationary (not a simple clamped-clamped frequency).
+///
+/// ## Derivation
+/// By Rayleigh's principle (Hellmann-Feynman) d(w^2)/d(E I) at fixed T
+/// is int X''^2 / int rho X^2 for the mass-normalised mode, so the
+/// dilution E I int X''^2 / (w^2 int rho X^2) = (E I / w^2) d(w^2)/d(E I).
+/// The characteristic function c(a, b) = sech b - cos a + r sin a tanh b,
+/// r = (b^2 - a^2) / (2 a b) (a = k_t l, b = k_e l) depends on E I and w
+/// only through P = a^2 b^2 = rho w^2 l^4 / E I and Q = b^2 - a^2 =
+/// T l^2 / E I, so along the root c = 0 (implicit function theorem)
+/// dilution = 1 + Q c_Q / (P c_P). With da/dP = 1 / (2 a S),
+/// db/dP = 1 / (2 b S), da/dQ = -a / (2 S), db/dQ = b / (2 S),
+/// S = a^2 + b^2, this is
+///
+/// dilution = (a^3 c_a + b^3 c_b) / (a b (b c_a + a c_b)),
+///
+/// c_a = sin a (1 + r_a tanh b) + r cos a tanh b, r_a = -b / (2 a^2) - 1 / (2 b),
+/// c_b = -sech b tanh b + r_b sin a tanh b + r sin a sech^2 b,
+/// r_b = 1 / (2 a) + a / (2 b^2),
+///
+/// free of cancellation (1 at T = 0, where b = a; 2 / (k_e l) for a
+/// string-like ribbon, the familiar 2 sqrt(E I / T) / l). Scaling c by the
+/// 1 / cosh b of [`beam_clamped_char`] does not change the ratio at a root.
+pub fn beam_clamped_dilution(ei: f64, tension: f64, rho_l: f64, l: f64, omega: f64) -> Option<f64> {
+    if !(l > 0.0 && l.is_finite()) {
+        return None;
+    }
+    let (kt, ke) = beam_wavenumbers(ei, tension, rho_l, omega)?;
+    let (a, b) = (kt * l, ke * l);
+    let (sa, ca) = a.sin_cos();
+    let th = b.tanh();
+    let sech = if b > 700.0 { 0.0 } else { 1.0 / b.cosh() };
+    // r = (b^2 - a^2) / (2 a b) with b^2 - a^2 = T l^2 / E I (no cancellation)
+    let r = tension * l * l / ei / (2.0 * a * b);
+    let r_a = -b / (2.0 * a * a) - 1.0 / (2.0 * b);
+    let r_b = 1.0 / (2.0 * a) + a / (2.0 * b * b);
+    let c_a = sa * (1.0 + r_a * th) + r * ca * th;
+    let c_b = -sech * th + r_b * sa * th + r * sa * sech * sech;
+    let den = a * b * (b * c_a + a * c_b);
+    let d = (a * a * a * c_a + b * b * b * c_b) / den;
+    (d.is_finite() && den != 0.0).then_some(d)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -338,10 +338,16 @@ impl Element {
 
     /// The groups of decoupled motions of this element.
     pub fn groups(&self) -> Vec<Group> {
+        self.group_list().to_vec()
+    }
+
+    /// [`Element::groups`] without allocating (the clamped counts run it
+    /// thousands of times per mode search).
+    fn group_list(&self) -> &'static [Group] {
         if self.aligned() {
-            vec![Group::BendX, Group::BendY, Group::Axial, Group::Torsion]
+            &[Group::BendX, Group::BendY, Group::Axial, Group::Torsion]
         } else {
-            vec![Group::Coupled, Group::Axial, Group::Torsion]
+            &[Group::Coupled, Group::Axial, Group::Torsion]
         }
     }
 
@@ -726,11 +732,116 @@ impl Element {
             .0)
     }
 
+    /// Loss angle and dilution of the clamped-clamped mode of `group` at
+    /// its natural frequency `omega` for a single uniform section, in closed
+    /// form (`None` for other elements, or outside the closed form's
+    /// domain): the same energy-weighted sum as the quadrature of
+    /// [`ElementProblem::mode_at_frequency`], with every elastic energy in
+    /// the one section and motion. The dilution (thesis eq. 3.6) is
+    /// [`beam::beam_clamped_dilution`] for bending, G J / (G J + F_T I_p / A)
+    /// for torsion (elastic and tension energies share the twist profile)
+    /// and 1 for axial stretch (no tension energy); the loss angle is the
+    /// dilution times the section's loss angle of that motion at the mode
+    /// frequency.
+    fn uniform_clamped_mode_loss(
+        &self,
+        group: Group,
+        omega: f64,
+        tension: f64,
+    ) -> Option<(f64, f64)> {
+        if self.props.len() != 1 || !(omega.is_finite() && omega > 0.0) {
+            return None;
+        }
+        if !(tension.is_finite() && tension >= 0.0) {
+            return None;
+        }
+        let p = &self.props[0];
+        let (motion, dilution) = match group {
+            Group::BendX | Group::BendY => {
+                if !self.closed_form_j0(0, group, tension) {
+                    return None;
+                }
+                let (eis, _) = self.bending_eis(0, group);
+                // the principal plane in the group's global plane, as in
+                // Element::member (BendX: along a iff cos != 0)
+                let along_a = (group == Group::BendX) == (p.c != 0.0);
+                let dir = if along_a {
+                    BendDir::AcrossThickness
+                } else {
+                    BendDir::AcrossWidth
+                };
+                let d = beam::beam_clamped_dilution(eis[0], tension, p.rho_l, p.length, omega)?;
+                (Motion::Bending(dir), d)
+            }
+            Group::Torsion => {
+                let gj = p.g * p.j_t;
+                let d = gj / (gj + tension * p.i_p / p.area);
+                if !(d.is_finite() && d > 0.0) {
+                    return None;
+                }
+                (Motion::Torsion, d)
+            }
+            Group::Axial => (Motion::Stretch, 1.0),
+            Group::Coupled => return None,
+        };
+        let f = omega / (2.0 * std::f64::consts::PI);
+        let phi = dilution * self.section_loss(0, motion, f, tension, LossSelect::ALL);
+        Some((phi, dilution))
+    }
+
     fn invalid_dyn(&self, reason: String) -> DynamicsError {
         DynamicsError::Invalid {
             member: self.name.clone(),
             reason,
         }
+    }
+}
+
+impl Element {
+    /// The 12 x 12 end dynamic stiffness in field `F` (real for the
+    /// loss-free case): the sections' member matrices condensed in series
+    /// onto the two outer ends, symmetrised.
+    fn end_stiffness_in<F: Field>(
+        &self,
+        omega: f64,
+        tension_n: f64,
+        loss: LossSelect,
+    ) -> Result<[[F; 12]; 12], DynamicsError> {
+        if !(omega.is_finite() && omega >= 0.0) {
+            return Err(self.invalid_dyn(format!("omega = {omega} rad/s must be finite and >= 0")));
+        }
+        if !(tension_n.is_finite() && tension_n >= 0.0) {
+            return Err(
+                self.invalid_dyn(format!("tension = {tension_n} N must be finite and >= 0"))
+            );
+        }
+        let section = |i: usize| {
+            self.section_12::<F>(i, omega, tension_n, loss)
+                .ok_or_else(|| {
+                    self.invalid_dyn(format!(
+                        "section[{i}] is at a clamped-clamped resonance at omega = {omega} rad/s"
+                    ))
+                })
+        };
+        // at least one section (validated in Element::new)
+        let mut out = section(0)?;
+        for i in 1..self.props.len() {
+            let k = section(i)?;
+            out = condense_series(&out, &k).ok_or_else(|| {
+                self.invalid_dyn(format!(
+                    "the element is at a clamped-clamped resonance at omega = {omega} rad/s"
+                ))
+            })?;
+        }
+        // symmetrise rounding
+        for r in 0..12 {
+            for c in r + 1..12 {
+                let v = (out[r][c] + out[c][r]).scale(0.5);
+                out[r][c] = v;
+                out[c][r] = v;
+            }
+        }
+        Ok(out)
     }
 }
 
@@ -790,41 +901,14 @@ impl EndStiffness for Element {
         tension_n: f64,
         loss: LossSelect,
     ) -> Result<[[Complex64; 12]; 12], DynamicsError> {
-        if !(omega.is_finite() && omega >= 0.0) {
-            return Err(self.invalid_dyn(format!("omega = {omega} rad/s must be finite and >= 0")));
+        if loss.any() {
+            return self.end_stiffness_in::<Complex64>(omega, tension_n, loss);
         }
-        if !(tension_n.is_finite() && tension_n >= 0.0) {
-            return Err(
-                self.invalid_dyn(format!("tension = {tension_n} N must be finite and >= 0"))
-            );
-        }
-        let section = |i: usize| {
-            self.section_12::<Complex64>(i, omega, tension_n, loss)
-                .ok_or_else(|| {
-                    self.invalid_dyn(format!(
-                        "section[{i}] is at a clamped-clamped resonance at omega = {omega} rad/s"
-                    ))
-                })
-        };
-        // at least one section (validated in Element::new)
-        let mut out = section(0)?;
-        for i in 1..self.props.len() {
-            let k = section(i)?;
-            out = condense_series(&out, &k).ok_or_else(|| {
-                self.invalid_dyn(format!(
-                    "the element is at a clamped-clamped resonance at omega = {omega} rad/s"
-                ))
-            })?;
-        }
-        // symmetrise rounding
-        for r in 0..12 {
-            for c in r + 1..12 {
-                let v = (out[r][c] + out[c][r]) * 0.5;
-                out[r][c] = v;
-                out[c][r] = v;
-            }
-        }
-        Ok(out)
+        // loss-free: the same evaluation in real arithmetic (the mode counts'
+        // case), about half the cost of complex numbers with zero imaginary
+        // parts
+        let re = self.end_stiffness_in::<f64>(omega, tension_n, loss)?;
+        Ok(re.map(|row| row.map(|v| Complex64::new(v, 0.0))))
     }
 
     fn bulk_loss_angle(&self) -> Option<f64> {
@@ -840,6 +924,9 @@ impl EndStiffness for Element {
             (3, _) => Group::Torsion,
             _ => return None,
         };
+        if let Some(v) = self.uniform_clamped_mode_loss(g, omega, tension_n) {
+            return Some(v);
+        }
         let p = ElementProblem::new(
             self.clone(),
             tension_n,
@@ -865,7 +952,7 @@ impl EndStiffness for Element {
             bottom: EndCondition::clamped(),
         };
         let mut n = 0;
-        for g in self.groups() {
+        for &g in self.group_list() {
             n += self.clamped_group_count(&prob, g, omega)?;
         }
         Ok(n)
@@ -889,7 +976,7 @@ impl EndStiffness for Element {
             top: EndCondition::clamped(),
             bottom: EndCondition::clamped(),
         };
-        for g in self.groups() {
+        for &g in self.group_list() {
             let k = match g {
                 Group::BendX | Group::Coupled => 0,
                 Group::BendY => 1,
