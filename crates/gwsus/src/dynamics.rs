@@ -152,4 +152,41 @@ pub trait EndStiffness {
     ) -> Option<(f64, f64)> {
         None
     }
+
+    /// For a member whose end stiffness depends on frequency only through
+    /// its loss angles (a massless wire, a blade on one): the number of
+    /// *loss channels*, the independent loss angles phi_c(w) that enter it
+    /// (one per section and motion, one per blade). Then
+    ///
+    /// `D(w) = K_0 + i sum_c phi_c(w) G_c + O(phi^2)`
+    ///
+    /// with real, frequency-independent K_0 and G_c (the first-order form
+    /// of structural damping, see `assembly::sweep`). `None` (the default):
+    /// the stiffness depends on frequency otherwise (distributed mass).
+    fn loss_channels(&self) -> Option<usize> {
+        None
+    }
+
+    /// The loss angle of each channel at `omega` (rad/s) with the
+    /// selection (0 for a channel switched off), written to `out` (length
+    /// [`loss_channels`](EndStiffness::loss_channels)).
+    fn channel_loss_angles(&self, _omega: f64, _loss: LossSelect, out: &mut [f64]) {
+        out.fill(0.0);
+    }
+
+    /// The end stiffness with channel `c`'s modulus complex, E (1 + i
+    /// `phi[c]`), for a member with loss channels. With one `phi[c] = h` and
+    /// the rest zero, `Im(D) / h` is G_c to relative order h^2 (the
+    /// complex-step derivative: no subtraction, so any tiny h works).
+    fn stiffness_with_losses(
+        &self,
+        _tension_n: f64,
+        _phi: &[f64],
+    ) -> Result<[[Complex64; 12]; 12], DynamicsError> {
+        Err(DynamicsError::Invalid {
+            member: self.name().to_string(),
+            reason: "the member's stiffness depends on frequency (it has mass): no loss channels"
+                .into(),
+        })
+    }
 }

@@ -208,6 +208,43 @@ impl BladedMember {
         &self.blade
     }
 
+    /// The blade (complex stiffness `kb`) in series with the member's top
+    /// end (end stiffness `dw`): the internal node condensed. `None` if
+    /// the condensed pivot vanishes.
+    fn condense(dw: [[C; 12]; 12], kb: C) -> Option<[[C; 12]; 12]> {
+        let dqq = kb + dw[TOP_Z][TOP_Z];
+        if dqq.norm() == 0.0 {
+            return None;
+        }
+        // coupling of each external DOF to the internal node q
+        let mut deq = [C::new(0.0, 0.0); 12];
+        for (e, v) in deq.iter_mut().enumerate() {
+            *v = if e == TOP_Z { -kb } else { dw[e][TOP_Z] };
+        }
+        let mut out = dw;
+        // the member's top z is now the internal node: its own couplings
+        // move to q; the external top z only sees the blade
+        for e in 0..12 {
+            out[TOP_Z][e] = C::new(0.0, 0.0);
+            out[e][TOP_Z] = C::new(0.0, 0.0);
+        }
+        out[TOP_Z][TOP_Z] = kb;
+        for i in 0..12 {
+            for j in 0..12 {
+                out[i][j] -= deq[i] * deq[j] / dqq;
+            }
+        }
+        Some(out)
+    }
+
+    fn singular(&self, omega: Option<f64>) -> DynamicsError {
+        let at = omega.map_or(String::new(), |w| format!(" at {} Hz", w / (2.0 * PI)));
+        DynamicsError::Invalid {
+            member: self.name().to_string(),
+            reason: format!("blade and member in series are singular{at}"),
+        }
+    }
+
     /// The loss-free condensed pivot `d_qq = k_b + D_w[2][2]` at `omega`.
     fn pivot(&self, omega: f64, tension_n: f64) -> Result<f64, DynamicsError> {
         let d = self
@@ -240,36 +277,30 @@ impl EndStiffness for BladedMember {
         loss: LossSelect,
     ) -> Result<[[C; 12]; 12], DynamicsError> {
         let dw = self.inner.end_dynamic_stiffness(omega, tension_n, loss)?;
-        let kb = self.blade.stiffness(omega, loss);
-        let dqq = kb + dw[TOP_Z][TOP_Z];
-        if dqq.norm() == 0.0 {
-            return Err(DynamicsError::Invalid {
-                member: self.name().to_string(),
-                reason: format!(
-                    "blade and member in series are singular at {} Hz",
-                    omega / (2.0 * PI)
-                ),
-            });
-        }
-        // coupling of each external DOF to the internal node q
-        let mut deq = [C::new(0.0, 0.0); 12];
-        for (e, v) in deq.iter_mut().enumerate() {
-            *v = if e == TOP_Z { -kb } else { dw[e][TOP_Z] };
-        }
-        let mut out = dw;
-        // the member's top z is now the internal node: its own couplings
-        // move to q; the external top z only sees the blade
-        for e in 0..12 {
-            out[TOP_Z][e] = C::new(0.0, 0.0);
-            out[e][TOP_Z] = C::new(0.0, 0.0);
-        }
-        out[TOP_Z][TOP_Z] = kb;
-        for i in 0..12 {
-            for j in 0..12 {
-                out[i][j] -= deq[i] * deq[j] / dqq;
-            }
-        }
-        Ok(out)
+        Self::condense(dw, self.blade.stiffness(omega, loss))
+            .ok_or_else(|| self.singular(Some(omega)))
+    }
+
+    /// The member's channels, then the blade's.
+    fn loss_channels(&self) -> Option<usize> {
+        Some(self.inner.loss_channels()? + 1)
+    }
+
+    fn channel_loss_angles(&self, omega: f64, loss: LossSelect, out: &mut [f64]) {
+        let (member, blade) = out.split_at_mut(out.len() - 1);
+        self.inner.channel_loss_angles(omega, loss, member);
+        blade[0] = self.blade.loss_angle(omega, loss);
+    }
+
+    fn stiffness_with_losses(
+        &self,
+        tension_n: f64,
+        phi: &[f64],
+    ) -> Result<[[C; 12]; 12], DynamicsError> {
+        let (member, blade) = phi.split_at(phi.len() - 1);
+        let dw = self.inner.stiffness_with_losses(tension_n, member)?;
+        let k = self.blade.stiffness_n_per_m;
+        Self::condense(dw, C::new(k, k * blade[0])).ok_or_else(|| self.singular(None))
     }
 
     fn clamped_modes_below(&self, omega: f64, tension_n: f64) -> Result<usize, DynamicsError> {

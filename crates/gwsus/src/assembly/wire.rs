@@ -36,7 +36,7 @@
 //! of gyration squared I_p/A).
 
 use crate::dynamics::{DynamicsError, EndStiffness, LossSelect};
-use crate::material::loss::{loss_breakdown, LossBreakdown, LossOptions};
+use crate::material::loss::{LossBreakdown, LossLaw, LossOptions};
 use crate::material::Material;
 use crate::section::{BendDir, Motion, Profile};
 use num_complex::Complex64;
@@ -83,7 +83,18 @@ pub struct MasslessWire {
     sections: Vec<WireSection>,
     props: Vec<SectionProps>,
     loss_options: LossOptions,
+    /// per section: the loss laws of bending along a, bending along b,
+    /// stretch and torsion (the section's four loss channels)
+    laws: Vec<[LossLaw; 4]>,
 }
+
+/// The motions of a section's loss channels, in channel order.
+const CHANNEL_MOTIONS: [Motion; 4] = [
+    Motion::Bending(BendDir::AcrossThickness),
+    Motion::Bending(BendDir::AcrossWidth),
+    Motion::Stretch,
+    Motion::Torsion,
+];
 
 /// Geometric properties of a section, computed once (the rectangle's
 /// torsion constant is a slowly converging series).
@@ -160,12 +171,15 @@ impl MasslessWire {
                 polar_moment: s.profile.polar_moment(),
             })
             .collect();
-        Ok(MasslessWire {
+        let mut w = MasslessWire {
             name,
             sections,
             props,
             loss_options: LossOptions::default(),
-        })
+            laws: Vec::new(),
+        };
+        w.laws = w.loss_laws();
+        Ok(w)
     }
 
     /// A uniform wire of one section.
@@ -191,7 +205,18 @@ impl MasslessWire {
     /// eq. 2.7 surface factor, nonlinear thermoelastic stress) for the loss.
     pub fn with_loss_options(mut self, opts: LossOptions) -> Self {
         self.loss_options = opts;
+        self.laws = self.loss_laws();
         self
+    }
+
+    fn loss_laws(&self) -> Vec<[LossLaw; 4]> {
+        self.sections
+            .iter()
+            .map(|s| {
+                CHANNEL_MOTIONS
+                    .map(|m| LossLaw::new(&s.material, &s.profile, m, &self.loss_options))
+            })
+            .collect()
     }
 
     /// The sections, top first.
@@ -209,29 +234,36 @@ impl MasslessWire {
 
     /// Loss angles of section `i` at `frequency_hz` for the selection.
     pub fn section_loss(&self, i: usize, frequency_hz: f64, loss: LossSelect) -> SectionLoss {
-        let s = &self.sections[i];
-        let f = frequency_hz.abs();
-        let get = |motion: Motion, on: bool| {
-            if !on {
-                return 0.0;
-            }
-            select(
-                &loss_breakdown(&s.material, &s.profile, motion, f, &self.loss_options),
-                loss,
-            )
-        };
+        let mut phi = [0.0; 4];
+        self.section_channels(i, frequency_hz, loss, &mut phi);
         SectionLoss {
-            bending_a: get(Motion::Bending(BendDir::AcrossThickness), loss.bending),
-            bending_b: get(Motion::Bending(BendDir::AcrossWidth), loss.bending),
-            stretch: get(Motion::Stretch, loss.stretch),
-            torsion: get(Motion::Torsion, loss.torsion),
+            bending_a: phi[0],
+            bending_b: phi[1],
+            stretch: phi[2],
+            torsion: phi[3],
         }
     }
 
-    /// 12 x 12 static stiffness of section `i` in the member frame.
-    fn section_stiffness(&self, i: usize, omega: f64, tension: f64, loss: LossSelect) -> M12 {
+    /// Section `i`'s four channel loss angles (bending a, bending b,
+    /// stretch, torsion) at `frequency_hz`.
+    fn section_channels(&self, i: usize, frequency_hz: f64, loss: LossSelect, out: &mut [f64]) {
+        let f = frequency_hz.abs();
+        let on = [loss.bending, loss.bending, loss.stretch, loss.torsion];
+        for ((o, law), on) in out.iter_mut().zip(&self.laws[i]).zip(on) {
+            *o = if on { select(&law.at(f), loss) } else { 0.0 };
+        }
+    }
+
+    /// 12 x 12 static stiffness of section `i` in the member frame, with
+    /// loss angles `phi` (bending a, bending b, stretch, torsion).
+    fn section_stiffness(&self, i: usize, tension: f64, phi: &[f64]) -> M12 {
         let s = &self.sections[i];
-        let phi = self.section_loss(i, omega / (2.0 * PI), loss);
+        let phi = SectionLoss {
+            bending_a: phi[0],
+            bending_b: phi[1],
+            stretch: phi[2],
+            torsion: phi[3],
+        };
         let e = s.material.youngs_modulus_pa;
         let g = s.material.shear_modulus_pa();
         let p = &self.props[i];
@@ -374,26 +406,49 @@ impl EndStiffness for MasslessWire {
         tension_n: f64,
         loss: LossSelect,
     ) -> Result<[[C; 12]; 12], DynamicsError> {
+        let mut phi = vec![0.0; 4 * self.sections.len()];
+        self.channel_loss_angles(omega, loss, &mut phi);
+        self.stiffness_with_losses(tension_n, &phi)
+    }
+
+    /// Always 0: a massless wire has no modes of its own.
+    fn clamped_modes_below(&self, _omega: f64, _tension_n: f64) -> Result<usize, DynamicsError> {
+        Ok(0)
+    }
+
+    /// Four per section, top first: bending along a, bending along b,
+    /// stretch, torsion.
+    fn loss_channels(&self) -> Option<usize> {
+        Some(4 * self.sections.len())
+    }
+
+    fn channel_loss_angles(&self, omega: f64, loss: LossSelect, out: &mut [f64]) {
+        let f = omega / (2.0 * PI);
+        for (i, o) in out.chunks_exact_mut(4).enumerate() {
+            self.section_channels(i, f, loss, o);
+        }
+    }
+
+    fn stiffness_with_losses(
+        &self,
+        tension_n: f64,
+        phi: &[f64],
+    ) -> Result<[[C; 12]; 12], DynamicsError> {
         if !(tension_n.is_finite() && tension_n >= 0.0) {
             return Err(DynamicsError::Invalid {
                 member: self.name.clone(),
                 reason: format!("tension = {tension_n} N must be zero or positive"),
             });
         }
-        let mut k = self.section_stiffness(0, omega, tension_n, loss);
+        let mut k = self.section_stiffness(0, tension_n, &phi[0..4]);
         for i in 1..self.sections.len() {
-            let s = self.section_stiffness(i, omega, tension_n, loss);
+            let s = self.section_stiffness(i, tension_n, &phi[4 * i..4 * i + 4]);
             k = chain(&k, &s).map_err(|_| DynamicsError::Invalid {
                 member: self.name.clone(),
                 reason: format!("interface {i} is singular (no stiffness between sections)"),
             })?;
         }
         Ok(k)
-    }
-
-    /// Always 0: a massless wire has no modes of its own.
-    fn clamped_modes_below(&self, _omega: f64, _tension_n: f64) -> Result<usize, DynamicsError> {
-        Ok(0)
     }
 }
 

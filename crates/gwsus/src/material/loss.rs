@@ -175,13 +175,64 @@ pub fn thermoelastic_loss(
     frequency_hz: f64,
     opts: &LossOptions,
 ) -> f64 {
-    let Some(tau) = thermoelastic_tau(m, profile, motion) else {
-        return 0.0;
-    };
-    let t = opts.temperature_k.unwrap_or(m.temperature_k);
-    let delta = thermoelastic_strength(m, t, opts.nonlinear_stress_pa);
-    let wt = 2.0 * PI * frequency_hz * tau;
-    delta * wt / (1.0 + wt * wt)
+    LossLaw::new(m, profile, motion, opts).thermoelastic(frequency_hz)
+}
+
+/// The loss of one (material, section, motion) as a function of frequency,
+/// with its frequency-independent parts computed once: bulk and surface
+/// angles and the thermoelastic Debye peak (thesis eqs. 2.5-2.10). Spectra
+/// and mode searches evaluate it at thousands of frequencies; `at` costs a
+/// few floating-point operations.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LossLaw {
+    /// Bulk loss angle.
+    pub bulk: f64,
+    /// Surface loss angle (the excess over bulk).
+    pub surface: f64,
+    /// Thermoelastic strength Delta (thesis eq. 2.9), 0 where the motion has
+    /// no thermoelastic loss.
+    pub thermoelastic_strength: f64,
+    /// Thermoelastic relaxation time tau, s (thesis eq. 2.10).
+    pub thermoelastic_tau_s: f64,
+}
+
+impl LossLaw {
+    /// The law of `motion` of `profile` in material `m`.
+    pub fn new(m: &Material, profile: &Profile, motion: Motion, opts: &LossOptions) -> LossLaw {
+        let (delta, tau) = match thermoelastic_tau(m, profile, motion) {
+            Some(tau) => {
+                let t = opts.temperature_k.unwrap_or(m.temperature_k);
+                (thermoelastic_strength(m, t, opts.nonlinear_stress_pa), tau)
+            }
+            None => (0.0, 0.0),
+        };
+        LossLaw {
+            bulk: bulk_loss(m),
+            surface: surface_loss(m, profile, motion, opts.n_elements),
+            thermoelastic_strength: delta,
+            thermoelastic_tau_s: tau,
+        }
+    }
+
+    /// Thermoelastic loss angle Delta w tau / (1 + (w tau)^2) at
+    /// `frequency_hz` (thesis eq. 2.8).
+    #[inline]
+    pub fn thermoelastic(&self, frequency_hz: f64) -> f64 {
+        let wt = 2.0 * PI * frequency_hz * self.thermoelastic_tau_s;
+        self.thermoelastic_strength * wt / (1.0 + wt * wt)
+    }
+
+    /// All mechanisms and their sum at `frequency_hz`.
+    pub fn at(&self, frequency_hz: f64) -> LossBreakdown {
+        let thermoelastic = self.thermoelastic(frequency_hz);
+        LossBreakdown {
+            frequency_hz,
+            bulk: self.bulk,
+            surface: self.surface,
+            thermoelastic,
+            total: self.bulk + self.surface + thermoelastic,
+        }
+    }
 }
 
 /// All mechanisms and their sum at one frequency (thesis sec. 2.3.4).
@@ -192,16 +243,7 @@ pub fn loss_breakdown(
     frequency_hz: f64,
     opts: &LossOptions,
 ) -> LossBreakdown {
-    let bulk = bulk_loss(m);
-    let surface = surface_loss(m, profile, motion, opts.n_elements);
-    let thermoelastic = thermoelastic_loss(m, profile, motion, frequency_hz, opts);
-    LossBreakdown {
-        frequency_hz,
-        bulk,
-        surface,
-        thermoelastic,
-        total: bulk + surface + thermoelastic,
-    }
+    LossLaw::new(m, profile, motion, opts).at(frequency_hz)
 }
 
 /// Total loss angle (thesis eq. 2.16 for ribbons).
