@@ -28,7 +28,7 @@ pub mod presets;
 mod tests;
 
 use crate::dynamics::{DynamicsError, EndStiffness, LossSelect};
-use crate::material::loss::{loss_breakdown, LossOptions};
+use crate::material::loss::{loss_breakdown, LossLaw, LossOptions};
 use crate::material::{Material, SurfaceModel};
 use crate::section::{BendDir, Motion, Profile};
 use beam::{rod_clamped_count, rod_stiffness, BeamBasis, Field};
@@ -165,7 +165,22 @@ pub struct Element {
     /// static stress F_T / A (Cagnoli and Willems 2002).
     pub nonlinear_thermoelastic: bool,
     props: Vec<SectionProps>,
+    /// Each section's loss laws, in the order of [`MOTION_SLOTS`], for the
+    /// loss options `laws_opts` (those of construction): every end
+    /// stiffness evaluates four loss angles per section, and the laws keep
+    /// their frequency-independent parts. Used while `loss` still equals
+    /// `laws_opts` and the tension-dependent thermoelastic option is off.
+    laws: Vec<[LossLaw; 4]>,
+    laws_opts: LossOptions,
 }
+
+/// The motions of a section with a loss law each.
+const MOTION_SLOTS: [Motion; 4] = [
+    Motion::Bending(BendDir::AcrossThickness),
+    Motion::Bending(BendDir::AcrossWidth),
+    Motion::Stretch,
+    Motion::Torsion,
+];
 
 /// A group of decoupled degrees of freedom per node.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -316,12 +331,18 @@ impl Element {
             }
         }
         let props = sections.iter().map(Section::props).collect();
+        let laws = sections
+            .iter()
+            .map(|s| MOTION_SLOTS.map(|m| LossLaw::new(&s.material, &s.profile, m, &loss)))
+            .collect();
         Ok(Element {
             name,
             sections,
             loss,
             nonlinear_thermoelastic: false,
             props,
+            laws,
+            laws_opts: loss,
         })
     }
 
@@ -375,12 +396,17 @@ impl Element {
         if !on || !sel.any() {
             return 0.0;
         }
-        let s = &self.sections[i];
-        let mut opts = self.loss;
-        if self.nonlinear_thermoelastic {
-            opts.nonlinear_stress_pa = Some(tension / self.props[i].area);
-        }
-        let b = loss_breakdown(&s.material, &s.profile, motion, freq_hz, &opts);
+        let b = if !self.nonlinear_thermoelastic && self.loss == self.laws_opts {
+            let slot = MOTION_SLOTS.iter().position(|m| *m == motion).unwrap_or(0);
+            self.laws[i][slot].at(freq_hz)
+        } else {
+            let s = &self.sections[i];
+            let mut opts = self.loss;
+            if self.nonlinear_thermoelastic {
+                opts.nonlinear_stress_pa = Some(tension / self.props[i].area);
+            }
+            loss_breakdown(&s.material, &s.profile, motion, freq_hz, &opts)
+        };
         let mut phi = 0.0;
         if sel.bulk {
             phi += b.bulk;
@@ -667,15 +693,18 @@ impl Element {
 
     /// Full 12 x 12 member matrix of section `i` in the global
     /// `[top ux uy uz rx ry rz, bottom ...]` order.
+    /// Added into `k` (zero on entry), in place: the 2.3 kB complex
+    /// matrices are not moved through return values. `None` at a
+    /// clamped-clamped resonance of the section.
     fn section_12<F: Field>(
         &self,
         i: usize,
         omega: f64,
         tension: f64,
         loss: LossSelect,
-    ) -> Option<[[F; 12]; 12]> {
+        k: &mut [[F; 12]; 12],
+    ) -> Option<()> {
         let l = self.props[i].length;
-        let mut k = [[F::zero(); 12]; 12];
         let place = |k: &mut [[F; 12]; 12], m: &Member<F>, map: &[usize]| {
             for (r, &gr) in map.iter().enumerate() {
                 for (c, &gc) in map.iter().enumerate() {
@@ -691,18 +720,18 @@ impl Element {
             // coupled form's frame change is a signed permutation (the same
             // values, without its products)
             let bx = self.member::<F>(i, Group::BendX, l, omega, tension, loss, 1)?;
-            place(&mut k, &bx, &[0, 4]);
+            place(k, &bx, &[0, 4]);
             let by = self.member::<F>(i, Group::BendY, l, omega, tension, loss, 1)?;
-            place(&mut k, &by, &[1, 3]);
+            place(k, &by, &[1, 3]);
         } else {
             let bend = self.member::<F>(i, Group::Coupled, l, omega, tension, loss, 1)?;
-            place(&mut k, &bend, &[0, 4, 1, 3]);
+            place(k, &bend, &[0, 4, 1, 3]);
         }
         let ax = self.member::<F>(i, Group::Axial, l, omega, tension, loss, 1)?;
-        place(&mut k, &ax, &[2]);
+        place(k, &ax, &[2]);
         let to = self.member::<F>(i, Group::Torsion, l, omega, tension, loss, 1)?;
-        place(&mut k, &to, &[5]);
-        Some(k)
+        place(k, &to, &[5]);
+        Some(())
     }
 
     /// Clamped-clamped count of `group` strictly below `omega` for the
@@ -799,14 +828,16 @@ impl Element {
 
 impl Element {
     /// The 12 x 12 end dynamic stiffness in field `F` (real for the
-    /// loss-free case): the sections' member matrices condensed in series
-    /// onto the two outer ends, symmetrised.
-    fn end_stiffness_in<F: Field>(
+    /// loss-free case), written to `out` (zero on entry): the sections'
+    /// member matrices condensed in series onto the two outer ends,
+    /// symmetrised.
+    fn end_stiffness_into<F: Field>(
         &self,
         omega: f64,
         tension_n: f64,
         loss: LossSelect,
-    ) -> Result<[[F; 12]; 12], DynamicsError> {
+        out: &mut [[F; 12]; 12],
+    ) -> Result<(), DynamicsError> {
         if !(omega.is_finite() && omega >= 0.0) {
             return Err(self.invalid_dyn(format!("omega = {omega} rad/s must be finite and >= 0")));
         }
@@ -815,8 +846,8 @@ impl Element {
                 self.invalid_dyn(format!("tension = {tension_n} N must be finite and >= 0"))
             );
         }
-        let section = |i: usize| {
-            self.section_12::<F>(i, omega, tension_n, loss)
+        let section = |i: usize, k: &mut [[F; 12]; 12]| {
+            self.section_12::<F>(i, omega, tension_n, loss, k)
                 .ok_or_else(|| {
                     self.invalid_dyn(format!(
                         "section[{i}] is at a clamped-clamped resonance at omega = {omega} rad/s"
@@ -824,10 +855,11 @@ impl Element {
                 })
         };
         // at least one section (validated in Element::new)
-        let mut out = section(0)?;
+        section(0, out)?;
         for i in 1..self.props.len() {
-            let k = section(i)?;
-            out = condense_series(&out, &k).ok_or_else(|| {
+            let mut k = [[F::zero(); 12]; 12];
+            section(i, &mut k)?;
+            *out = condense_series(out, &k).ok_or_else(|| {
                 self.invalid_dyn(format!(
                     "the element is at a clamped-clamped resonance at omega = {omega} rad/s"
                 ))
@@ -841,7 +873,7 @@ impl Element {
                 out[c][r] = v;
             }
         }
-        Ok(out)
+        Ok(())
     }
 }
 
@@ -901,14 +933,22 @@ impl EndStiffness for Element {
         tension_n: f64,
         loss: LossSelect,
     ) -> Result<[[Complex64; 12]; 12], DynamicsError> {
+        let mut out = [[Complex64::new(0.0, 0.0); 12]; 12];
         if loss.any() {
-            return self.end_stiffness_in::<Complex64>(omega, tension_n, loss);
+            self.end_stiffness_into::<Complex64>(omega, tension_n, loss, &mut out)?;
+            return Ok(out);
         }
         // loss-free: the same evaluation in real arithmetic (the mode counts'
         // case), about half the cost of complex numbers with zero imaginary
         // parts
-        let re = self.end_stiffness_in::<f64>(omega, tension_n, loss)?;
-        Ok(re.map(|row| row.map(|v| Complex64::new(v, 0.0))))
+        let mut re = [[0.0; 12]; 12];
+        self.end_stiffness_into::<f64>(omega, tension_n, loss, &mut re)?;
+        for (o, r) in out.iter_mut().zip(&re) {
+            for (z, v) in o.iter_mut().zip(r) {
+                z.re = *v;
+            }
+        }
+        Ok(out)
     }
 
     fn bulk_loss_angle(&self) -> Option<f64> {
