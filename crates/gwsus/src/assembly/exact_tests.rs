@@ -329,3 +329,35 @@ fn round_fibre_violin_modes_form_one_group_of_eight() {
         );
     }
 }
+
+#[test]
+fn mode_search_is_the_same_on_any_number_of_threads_and_sits_on_the_count() {
+    // The isolation and the per-mode post-processing run on rayon; the
+    // result must not depend on the pool. Every frequency must sit on the
+    // Wittrick-Williams count's step to 1e-13 (the count is the arbiter,
+    // independent of the refinement on det D): J(f (1 - 1e-13)) < index
+    // <= J(f (1 + 1e-13)).
+    let a = aigo("exact");
+    let run = |n: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+            .install(|| a.modes(2000.0).unwrap())
+    };
+    let one = run(1);
+    assert!(one.len() > 80, "{}", one.len());
+    assert_eq!(one, run(2));
+    assert_eq!(one, run(3));
+    for m in &one {
+        let w = 2.0 * std::f64::consts::PI * m.frequency_hz;
+        let below = a.count_modes_below(w * (1.0 - 1e-13)).unwrap();
+        let above = a.count_modes_below(w * (1.0 + 1e-13)).unwrap();
+        assert!(
+            below < m.index && m.index <= above,
+            "mode {} at {} Hz: J = {below}, {above}",
+            m.index,
+            m.frequency_hz
+        );
+    }
+}

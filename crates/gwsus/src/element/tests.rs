@@ -732,3 +732,131 @@ fn thick_rod_at_10_khz_is_the_clamped_beam() {
     }
     assert!(roots[f.len()].powi(2) * c >= 10_000.0);
 }
+
+#[test]
+fn closed_form_clamped_mode_loss_matches_the_quadrature() {
+    // The single-section closed form (Rayleigh derivative of the
+    // characteristic function, beam::beam_clamped_dilution) against the
+    // mode shape's energies by Gauss-Legendre quadrature
+    // (ElementProblem::mode_at_frequency), for an AIGO-like niobium ribbon
+    // (string-like, dilution ~ 2 / (k_e l)), a stiff untensioned steel rod
+    // (dilution 1) and a fused-silica fibre, every motion.
+    let cases = [
+        (
+            presets::ribbon(&mat("niobium"), 0.3, 25e-6, 3e-3, 0.0),
+            10.3,
+            3000.0,
+        ),
+        (presets::fibre(&mat("steel-c85"), 0.2, 1e-3), 0.0, 20000.0),
+        (
+            presets::fibre(&mat("fused-silica"), 0.6, 200e-6),
+            100.0,
+            8000.0,
+        ),
+    ];
+    for (sections, t, fmax) in cases {
+        let el = Element::new("e", sections, LossOptions::default()).unwrap();
+        let p = ElementProblem::new(
+            el.clone(),
+            t,
+            EndCondition::clamped(),
+            EndCondition::clamped(),
+        )
+        .unwrap();
+        let opts = ModeOptions {
+            f_max_hz: fmax,
+            ..Default::default()
+        };
+        let ms = p.modes(&opts).unwrap();
+        assert!(ms.modes.len() >= 4, "{}", ms.modes.len());
+        for m in &ms.modes {
+            // the clamped frequency to 1e-15 (the search's is 1e-10; the
+            // closed form is a derivative at the root) by bisection on the
+            // closed-form count
+            let w0 = 2.0 * PI * m.frequency_hz;
+            let n0 = el.clamped_modes_below(w0 * (1.0 - 1e-8), t).unwrap();
+            let (mut lo, mut hi) = (w0 * (1.0 - 1e-8), w0 * (1.0 + 1e-8));
+            assert!(el.clamped_modes_below(hi, t).unwrap() > n0);
+            while hi - lo > 1e-15 * hi {
+                let mid = 0.5 * (lo + hi);
+                if el.clamped_modes_below(mid, t).unwrap() > n0 {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            let w = 0.5 * (lo + hi);
+            let q = p.mode_at_frequency(m.group, w).unwrap();
+            let (phi, dil) = el
+                .uniform_clamped_mode_loss(m.group, w, t)
+                .expect("single aligned section");
+            assert_relative_eq!(dil, q.dilution, max_relative = 1e-9);
+            assert_relative_eq!(phi, q.loss_angle, max_relative = 1e-9);
+            if t == 0.0 {
+                assert_relative_eq!(dil, 1.0, max_relative = 1e-14);
+            }
+        }
+    }
+    // string limit: the stiff clamped string's frequencies
+    // w_n = w_n,string (1 + 2 / lambda + (4 + n^2 pi^2 / 2) / lambda^2),
+    // lambda = l sqrt(T / E I) (Fletcher 1964), and E I d/d(E I) =
+    // (1 / 2 lambda) d/d(1 / lambda) give the violin-mode dilution
+    // 2 / lambda + (4 + n^2 pi^2) / lambda^2 + O(lambda^-3) (the leading
+    // terms of Gonzalez and Saulson 1994, Cagnoli et al. 2000)
+    let el = Element::new(
+        "r",
+        presets::ribbon(&mat("niobium"), 0.3, 25e-6, 3e-3, 0.0),
+        LossOptions::default(),
+    )
+    .unwrap();
+    let pr = el.props()[0];
+    let (t, l) = (10.3, 0.3);
+    let ei = pr.e * pr.i_a;
+    let lambda = l * (t / ei).sqrt();
+    let p = ElementProblem::new(el, t, EndCondition::clamped(), EndCondition::clamped()).unwrap();
+    let f = freqs(&p, 2000.0, ModeMotion::Bending, Axis::X);
+    assert!(f.len() >= 5);
+    for (i, fi) in f.iter().enumerate() {
+        let n = (i + 1) as f64;
+        // the search's 1e-10 frequency is ample for a 1e-6 comparison
+        let d = beam::beam_clamped_dilution(ei, t, pr.rho_l, l, 2.0 * PI * fi).unwrap();
+        let asym = 2.0 / lambda + (4.0 + (n * PI).powi(2)) / lambda.powi(2);
+        let next = (1.0 + (n * PI).powi(2)).powi(2) / lambda.powi(2);
+        assert_relative_eq!(d, asym, max_relative = next);
+        assert!(
+            (d - asym).abs() < 0.1 * (d - 2.0 / lambda),
+            "{n}: {d} {asym}"
+        );
+    }
+}
+
+#[test]
+fn real_loss_free_end_stiffness_is_the_complex_one() {
+    // The loss-free end stiffness runs in real arithmetic; the complex
+    // evaluation with zero loss angles must give the same matrix (to the
+    // rounding of complex division), for an aligned ribbon and a turned
+    // two-section element.
+    let m = mat("niobium");
+    let turned = {
+        let mut s = presets::orthogonal_ribbon(&m, 0.3, 0.01, 100e-6, 6e-3);
+        s[1].angle = 0.5;
+        s
+    };
+    for sections in [presets::ribbon(&m, 0.3, 25e-6, 3e-3, 0.0), turned] {
+        let el = Element::new("e", sections, LossOptions::default()).unwrap();
+        for f in [0.0, 0.7, 30.0, 333.3, 2999.0] {
+            let w = 2.0 * PI * f;
+            let re = el.end_dynamic_stiffness(w, 10.0, LossSelect::NONE).unwrap();
+            let mut c = [[Complex64::new(0.0, 0.0); 12]; 12];
+            el.end_stiffness_into::<Complex64>(w, 10.0, LossSelect::NONE, &mut c)
+                .unwrap();
+            let big = c.iter().flatten().fold(0.0f64, |a, z| a.max(z.norm()));
+            for (rr, cr) in re.iter().zip(&c) {
+                for (a, b) in rr.iter().zip(cr) {
+                    assert_eq!(a.im, 0.0);
+                    assert!((a.re - b.re).abs() <= 1e-12 * big, "{f} Hz: {a} vs {b}");
+                }
+            }
+        }
+    }
+}
