@@ -69,6 +69,11 @@ pub trait Field:
     fn cos(self) -> Self;
     /// Sine.
     fn sin(self) -> Self;
+    /// Cosine and sine together (complex: one `sin_cos` of the real part
+    /// and one `exp_m1` of the imaginary part instead of two of each).
+    fn cos_sin(self) -> (Self, Self) {
+        (self.cos(), self.sin())
+    }
     /// Modulus.
     fn modulus(self) -> f64;
     /// Real part.
@@ -98,6 +103,11 @@ impl Field for f64 {
     }
     fn sin(self) -> Self {
         f64::sin(self)
+    }
+    #[inline]
+    fn cos_sin(self) -> (Self, Self) {
+        let (s, c) = self.sin_cos();
+        (c, s)
     }
     fn modulus(self) -> f64 {
         self.abs()
@@ -134,6 +144,25 @@ impl Field for Complex64 {
     }
     fn sin(self) -> Self {
         Complex64::sin(self)
+    }
+    #[inline]
+    fn cos_sin(self) -> (Self, Self) {
+        // cos(a + ib) = cos a cosh b - i sin a sinh b,
+        // sin(a + ib) = sin a cosh b + i cos a sinh b, with cosh and sinh
+        // from one e^b - 1 (no cancellation in sinh for small b)
+        let (sa, ca) = self.re.sin_cos();
+        let b = self.im;
+        let (ch, sh) = if b == 0.0 {
+            (1.0, b)
+        } else {
+            let em = b.exp_m1();
+            let inv = 1.0 / (1.0 + em);
+            (0.5 * (1.0 + em + inv), 0.5 * em * (1.0 + inv))
+        };
+        (
+            Complex64::new(ca * ch, -(sa * sh)),
+            Complex64::new(sa * ch, ca * sh),
+        )
     }
     fn modulus(self) -> f64 {
         complex_abs(self)
@@ -206,6 +235,17 @@ fn sinc<F: Field>(x: F) -> F {
         F::one() - x2.scale(1.0 / 6.0) + (x2 * x2).scale(1.0 / 120.0)
     } else {
         x.sin() / x
+    }
+}
+
+/// cos(x) and sin(x)/x together (see [`sinc`]).
+#[inline]
+fn cos_sinc<F: Field>(x: F) -> (F, F) {
+    let (c, s) = x.cos_sin();
+    if x.modulus() < 1e-3 {
+        (c, sinc(x))
+    } else {
+        (c, s / x)
     }
 }
 
@@ -467,7 +507,8 @@ impl<F: Field> BeamBasis<F> {
         // the transcendental functions once for both ends
         let l = self.length;
         let x = self.kt.scale(l);
-        let (c, zs) = (x.cos(), sinc(x).scale(l));
+        let (c, sc) = cos_sinc(x);
+        let zs = sc.scale(l);
         let e = (-self.ke.scale(l)).exp();
         (
             self.exp_rows(F::one(), F::zero(), F::one(), e),
@@ -534,12 +575,11 @@ impl<F: Field> BeamBasis<F> {
 /// or polar inertia per length. `None` at a clamped-clamped resonance.
 pub fn rod_stiffness<F: Field>(s: F, mu: f64, length: f64, omega: f64) -> Option<[[F; 2]; 2]> {
     let kl = (F::re(mu) / s).sqrt().scale(omega * length);
-    let sc = sinc(kl);
+    let (c, sc) = cos_sinc(kl);
     if sc.modulus() < 1e-300 {
         return None;
     }
     let k0 = s / sc.scale(length);
-    let c = kl.cos();
     let d = [[k0 * c, -k0], [-k0, k0 * c]];
     if d.iter().flatten().all(|x| x.finite()) {
         Some(d)
