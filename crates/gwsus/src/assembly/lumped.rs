@@ -401,7 +401,9 @@ impl Assembly {
     /// The halves of every split are searched in parallel (rayon); each
     /// interval's result depends only on the interval, so the roots are the
     /// same for any number of threads.
-    fn isolate_and_refine(&self, top: Count) -> Result<Vec<f64>, AssemblyError> {
+    ///
+    /// Also returns the clamped frequencies the search split at (sorted).
+    fn isolate_and_refine(&self, top: Count) -> Result<(Vec<f64>, Vec<f64>), AssemblyError> {
         // J(0) = 0 by definition of the search; D(0) = K gives det D there
         let zero = Count {
             j: 0,
@@ -414,28 +416,33 @@ impl Assembly {
                 log_det: f64::NEG_INFINITY,
             })
         };
-        let mut roots = self.isolate(Interval {
+        let mut found = self.isolate(Interval {
             lo: zero,
             hi: top,
             pole_lo: None,
             pole_hi: None,
         })?;
-        roots.sort_by(f64::total_cmp);
-        Ok(roots)
+        found.roots.sort_by(f64::total_cmp);
+        found.clamped.sort_by(f64::total_cmp);
+        Ok((found.roots, found.clamped))
     }
 
     /// The roots in one interval (see [`Assembly::isolate_and_refine`]).
-    fn isolate(&self, iv: Interval) -> Result<Vec<f64>, AssemblyError> {
+    fn isolate(&self, iv: Interval) -> Result<Found, AssemblyError> {
         let (lo, hi) = (iv.lo.w, iv.hi.w);
         let n = iv.hi.j.saturating_sub(iv.lo.j);
+        let roots = |roots: Vec<f64>| Found {
+            roots,
+            clamped: Vec::new(),
+        };
         if n == 0 {
-            return Ok(Vec::new());
+            return Ok(roots(Vec::new()));
         }
         if hi - lo <= 1e-13 * hi {
-            return Ok(vec![0.5 * (lo + hi); n]);
+            return Ok(roots(vec![0.5 * (lo + hi); n]));
         }
         if n == 1 && iv.lo.j0 == iv.hi.j0 {
-            return Ok(vec![self.refine(&iv)?]);
+            return Ok(roots(vec![self.refine(&iv)?]));
         }
         if let Some((a, b, pole)) = self.split_at_clamped(&iv)? {
             let left = Interval {
@@ -459,12 +466,13 @@ impl Assembly {
                 || rayon::join(|| self.isolate(middle), || self.isolate(right)),
             );
             let mut out = l?;
+            out.clamped.push(pole.w);
             out.extend(m?);
             out.extend(r?);
             return Ok(out);
         }
         if n == 1 {
-            return Ok(vec![self.refine(&iv)?]);
+            return Ok(roots(vec![self.refine(&iv)?]));
         }
         let mid = self.count_at(0.5 * (lo + hi))?;
         let left = Interval {
@@ -631,7 +639,7 @@ impl Assembly {
         let wmax = 2.0 * PI * fmax_hz;
         let top = self.count_at(wmax)?;
         let lumped = self.lumped()?;
-        let roots = self.isolate_and_refine(top)?;
+        let (roots, split_at) = self.isolate_and_refine(top)?;
         // rank of each mode within its degenerate group: the modes just
         // below it within 1e-9
         let ranks: Vec<usize> = (0..roots.len())
@@ -648,7 +656,7 @@ impl Assembly {
             .par_iter()
             .zip(ranks.par_iter())
             .enumerate()
-            .map(|(i, (&w, &rank))| self.stage_mode(&lumped, i, w, rank))
+            .map(|(i, (&w, &rank))| self.stage_mode(&lumped, &split_at, i, w, rank))
             .collect();
         let staged = staged.into_iter().collect::<Result<Vec<_>, _>>()?;
         // identical members' modes at one clamped frequency share the clamped
@@ -696,6 +704,7 @@ impl Assembly {
     fn stage_mode(
         &self,
         lumped: &LumpedModel,
+        split_at: &[f64],
         i: usize,
         w: f64,
         rank: usize,
@@ -749,16 +758,29 @@ impl Assembly {
                 Ok(el.clamped_modes_below_by_motion(w, t)?[k])
             };
             // the member's clamped frequency: w itself for a pure mode,
-            // else the one within 1e-4 of w, if any
+            // else the first one of this motion within 1e-4 of w, if any:
+            // a clamped frequency the search split at when this motion's
+            // count jumps there first (within its 4e-14), else by bisection
             let wc = if pure {
                 Some(w)
             } else {
                 let (lo, hi) = (w * (1.0 - 1e-4), w * (1.0 + 1e-4));
                 let n_lo = count(lo)?;
-                if count(hi)? > n_lo {
-                    Some(first_jump(lo, hi, n_lo, count)?)
-                } else {
-                    None
+                let mut known = None;
+                let start = split_at.partition_point(|&c| c <= lo);
+                for &c in split_at[start..].iter().take_while(|&&c| c < hi) {
+                    if count(c * (1.0 - 4e-14))? > n_lo {
+                        break;
+                    }
+                    if count(c * (1.0 + 4e-14))? > n_lo {
+                        known = Some(c);
+                        break;
+                    }
+                }
+                match known {
+                    Some(c) => Some(c),
+                    None if count(hi)? > n_lo => Some(first_jump(lo, hi, n_lo, count)?),
+                    None => None,
                 }
             };
             clamped_at = wc.map(|wc| (e, k, wc));
@@ -843,6 +865,20 @@ struct Interval {
     hi: Count,
     pole_lo: Option<Pole>,
     pole_hi: Option<Pole>,
+}
+
+/// What the search found in an interval: the roots, and the clamped
+/// frequencies it split at.
+struct Found {
+    roots: Vec<f64>,
+    clamped: Vec<f64>,
+}
+
+impl Found {
+    fn extend(&mut self, other: Found) {
+        self.roots.extend(other.roots);
+        self.clamped.extend(other.clamped);
+    }
 }
 
 /// A mode between the search and its loss (see [`Assembly::modes`]).
