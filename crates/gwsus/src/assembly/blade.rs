@@ -31,7 +31,7 @@
 //! Delta = E alpha^2 T / (rho C)).
 
 use crate::dynamics::{DynamicsError, EndStiffness, LossSelect};
-use crate::material::loss::{thermoelastic_loss, LossOptions};
+use crate::material::loss::{LossLaw, LossOptions};
 use crate::material::Material;
 use crate::section::{BendDir, Motion, Profile};
 use crate::units::{Length, Stiffness};
@@ -139,48 +139,60 @@ impl Blade {
     /// (a blade bends, but its bending moves the wire vertically: it counts
     /// as `stretch` motion).
     pub fn loss_angle(&self, omega: f64, sel: LossSelect) -> f64 {
-        if !sel.stretch {
-            return 0.0;
-        }
+        Self::angle_of(&self.law(), omega, sel)
+    }
+
+    /// The blade's loss law: a constant angle as bulk loss, or the
+    /// material's bulk loss plus the thermoelastic loss of a plate bent
+    /// across its thickness (pygwinc bladeTELoss: no stress term, the
+    /// blade's static stress is bending; no surface loss).
+    pub fn law(&self) -> LossLaw {
         match &self.loss {
-            BladeLoss::Constant(phi) => {
-                if sel.bulk {
-                    *phi
-                } else {
-                    0.0
-                }
-            }
+            BladeLoss::Constant(phi) => LossLaw {
+                bulk: *phi,
+                surface: 0.0,
+                thermoelastic_strength: 0.0,
+                thermoelastic_tau_s: 0.0,
+            },
             BladeLoss::Material {
                 material,
                 thickness_m,
                 temperature_k,
             } => {
-                let mut phi = 0.0;
-                if sel.bulk {
-                    phi += material.loss_bulk;
-                }
-                if sel.thermoelastic {
-                    // pygwinc bladeTELoss: plate across its thickness, no
-                    // stress term (the blade's static stress is bending)
-                    let plate = Profile::Rectangle {
-                        thickness: *thickness_m,
-                        width: 1.0,
-                    };
-                    let opts = LossOptions {
-                        temperature_k: Some(*temperature_k),
-                        ..LossOptions::default()
-                    };
-                    phi += thermoelastic_loss(
+                let plate = Profile::Rectangle {
+                    thickness: *thickness_m,
+                    width: 1.0,
+                };
+                let opts = LossOptions {
+                    temperature_k: Some(*temperature_k),
+                    ..LossOptions::default()
+                };
+                LossLaw {
+                    surface: 0.0,
+                    ..LossLaw::new(
                         material,
                         &plate,
                         Motion::Bending(BendDir::AcrossThickness),
-                        omega / (2.0 * PI),
                         &opts,
-                    );
+                    )
                 }
-                phi
             }
         }
+    }
+
+    /// The loss angle of `law` at `omega` with the selection.
+    fn angle_of(law: &LossLaw, omega: f64, sel: LossSelect) -> f64 {
+        if !sel.stretch {
+            return 0.0;
+        }
+        let mut phi = 0.0;
+        if sel.bulk {
+            phi += law.bulk;
+        }
+        if sel.thermoelastic {
+            phi += law.thermoelastic(omega / (2.0 * PI));
+        }
+        phi
     }
 
     /// Complex stiffness `k (1 + i phi(w))`, N/m.
@@ -195,12 +207,15 @@ impl Blade {
 pub struct BladedMember {
     inner: Box<dyn EndStiffness + Send + Sync>,
     blade: Blade,
+    /// the blade's loss law, computed once
+    law: LossLaw,
 }
 
 impl BladedMember {
     /// Put `blade` between the member's top end and the point it hangs from.
     pub fn new(inner: Box<dyn EndStiffness + Send + Sync>, blade: Blade) -> BladedMember {
-        BladedMember { inner, blade }
+        let law = blade.law();
+        BladedMember { inner, blade, law }
     }
 
     /// The blade.
@@ -277,8 +292,9 @@ impl EndStiffness for BladedMember {
         loss: LossSelect,
     ) -> Result<[[C; 12]; 12], DynamicsError> {
         let dw = self.inner.end_dynamic_stiffness(omega, tension_n, loss)?;
-        Self::condense(dw, self.blade.stiffness(omega, loss))
-            .ok_or_else(|| self.singular(Some(omega)))
+        let k = self.blade.stiffness_n_per_m;
+        let phi = Blade::angle_of(&self.law, omega, loss);
+        Self::condense(dw, C::new(k, k * phi)).ok_or_else(|| self.singular(Some(omega)))
     }
 
     /// The member's channels, then the blade's.
@@ -289,7 +305,7 @@ impl EndStiffness for BladedMember {
     fn channel_loss_angles(&self, omega: f64, loss: LossSelect, out: &mut [f64]) {
         let (member, blade) = out.split_at_mut(out.len() - 1);
         self.inner.channel_loss_angles(omega, loss, member);
-        blade[0] = self.blade.loss_angle(omega, loss);
+        blade[0] = Blade::angle_of(&self.law, omega, loss);
     }
 
     fn stiffness_with_losses(

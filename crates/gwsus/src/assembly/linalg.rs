@@ -149,6 +149,67 @@ impl Lu {
     }
 }
 
+/// Solve A x = b in place by Gaussian elimination with partial pivoting
+/// (pivots on |re| + |im|, as [`Lu`]): `a` is the augmented n x (n + 1)
+/// matrix [A | b], row-major; on return its last column holds x. For the
+/// many small solves of a spectrum: no allocation, no stored factors.
+pub fn solve_augmented(a: &mut [Complex64], n: usize) -> Result<(), Singular> {
+    let w = n + 1;
+    debug_assert_eq!(a.len(), n * w);
+    let mag = |z: Complex64| z.re.abs() + z.im.abs();
+    let scale = (0..n)
+        .flat_map(|i| a[i * w..i * w + n].iter())
+        .map(|z| mag(*z))
+        .fold(0.0_f64, f64::max);
+    for k in 0..n {
+        let mut p = k;
+        let mut best = mag(a[k * w + k]);
+        for i in k + 1..n {
+            let v = mag(a[i * w + k]);
+            if v > best {
+                best = v;
+                p = i;
+            }
+        }
+        if best <= scale * 1e-300 || best == 0.0 || !best.is_finite() {
+            return Err(Singular { step: k });
+        }
+        if p != k {
+            let (top, bottom) = a.split_at_mut(p * w);
+            top[k * w + k..k * w + w].swap_with_slice(&mut bottom[k..w]);
+        }
+        let (done, rest) = a.split_at_mut((k + 1) * w);
+        let pivot_row = &done[k * w..k * w + w];
+        // the pivot row's last nonzero column of A: a banded matrix (a chain
+        // of bodies is block-tridiagonal) updates only its band; the
+        // skipped terms are exact zeros
+        let hi = (k + 1..n)
+            .rev()
+            .find(|&j| pivot_row[j] != Complex64::new(0.0, 0.0))
+            .unwrap_or(k);
+        let inv = Complex64::new(1.0, 0.0) / pivot_row[k];
+        let rhs = pivot_row[n];
+        for row in rest.chunks_exact_mut(w) {
+            if row[k] == Complex64::new(0.0, 0.0) {
+                continue;
+            }
+            let f = row[k] * inv;
+            for (x, y) in row[k + 1..=hi].iter_mut().zip(&pivot_row[k + 1..=hi]) {
+                *x -= f * y;
+            }
+            row[n] -= f * rhs;
+        }
+    }
+    for i in (0..n).rev() {
+        let mut s = a[i * w + n];
+        for j in i + 1..n {
+            s -= a[i * w + j] * a[j * w + n];
+        }
+        a[i * w + n] = s / a[i * w + i];
+    }
+    Ok(())
+}
+
 /// Eigenvalues (ascending) and eigenvectors (columns, row-major n x n) of a
 /// real symmetric matrix given row-major.
 pub fn sym_eigen(n: usize, a: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
@@ -335,6 +396,17 @@ mod tests {
             }
             assert!((s - b[i]).norm() < 1e-13);
         }
+        // the in-place augmented solve (the zero first pivot forces a swap)
+        let mut aug: Vec<Complex64> = (0..3)
+            .flat_map(|i| (0..3).map(move |j| (i, j)).chain([(i, 3)]))
+            .map(|(i, j)| if j < 3 { m.get(i, j) } else { b[i] })
+            .collect();
+        solve_augmented(&mut aug, 3).unwrap();
+        for i in 0..3 {
+            assert!((aug[i * 4 + 3] - x[i]).norm() < 1e-14 * x[i].norm().max(1.0));
+        }
+        let mut singular = vec![Complex64::new(1.0, 0.0); 6];
+        assert_eq!(solve_augmented(&mut singular, 2), Err(Singular { step: 1 }));
     }
 
     #[test]

@@ -42,6 +42,7 @@ pub mod lumped;
 pub mod model;
 pub mod response;
 pub mod spring_loss;
+mod sweep;
 pub mod wire;
 
 use crate::dynamics::{DynamicsError, EndStiffness, LossSelect};
@@ -647,13 +648,21 @@ impl Assembly {
         })
     }
 
-    fn spring_global(&self, s: usize, omega: f64, loss: LossSelect) -> M12 {
-        let sp = &self.springs[s];
-        let phi = if loss.bulk && (loss.bending || loss.stretch || loss.torsion) {
-            sp.loss.angle(omega / (2.0 * std::f64::consts::PI))
+    /// Spring `s`'s loss angle at `omega` with the selection (its loss
+    /// counts as bulk loss of every motion).
+    fn spring_loss_angle(&self, s: usize, omega: f64, loss: LossSelect) -> f64 {
+        if loss.bulk && (loss.bending || loss.stretch || loss.torsion) {
+            self.springs[s]
+                .loss
+                .angle(omega / (2.0 * std::f64::consts::PI))
         } else {
             0.0
-        };
+        }
+    }
+
+    fn spring_global(&self, s: usize, omega: f64, loss: LossSelect) -> M12 {
+        let sp = &self.springs[s];
+        let phi = self.spring_loss_angle(s, omega, loss);
         let mut m = [[C::new(0.0, 0.0); 12]; 12];
         for i in 0..6 {
             for j in 0..6 {

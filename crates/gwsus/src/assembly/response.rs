@@ -77,6 +77,11 @@ pub enum Probe {
     Readout,
 }
 
+/// One spectrum point of a breakdown: PSD per part, per mechanism (bulk,
+/// surface, thermoelastic), per motion (bending, stretch, torsion) and of
+/// the springs.
+type NoiseRow = (Vec<f64>, [f64; 3], [f64; 4]);
+
 /// One trace of a noise breakdown.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct NoiseTerm {
@@ -214,7 +219,7 @@ impl Assembly {
         })
     }
 
-    fn probe_vector(&self, p: &Probe) -> Result<Vec<f64>, AssemblyError> {
+    pub(super) fn probe_vector(&self, p: &Probe) -> Result<Vec<f64>, AssemblyError> {
         let mut c = vec![0.0; self.n_dof()];
         match p {
             Probe::Dof { body, dof } => c[6 * body + dof] = 1.0,
@@ -240,6 +245,11 @@ impl Assembly {
 
     /// The complex response `probe / drive` at each frequency (Hz), with
     /// all losses on: m/N, rad/(N m), m/m, ...
+    ///
+    /// A lumped model (every member massless) is evaluated on its
+    /// first-order loss form over the coupled subsystem (`sweep` module:
+    /// exact to relative order phi^2); other models evaluate every member
+    /// at every frequency.
     pub fn transfer(
         &self,
         drive: &Drive,
@@ -247,6 +257,35 @@ impl Assembly {
         freqs_hz: &[f64],
     ) -> Result<Vec<C>, AssemblyError> {
         Self::check_freqs(freqs_hz)?;
+        match self.linear_model()? {
+            Some(lm) => {
+                let c = self.probe_vector(probe)?;
+                let mut rhs = vec![0.0; self.n_dof()];
+                let mut ground = None;
+                match drive {
+                    Drive::Force { body, dof } => rhs[6 * body + dof] = 1.0,
+                    Drive::PointForce {
+                        body,
+                        at,
+                        direction,
+                    } => {
+                        rhs[6 * body..6 * body + 6].copy_from_slice(&point_vector(*at, *direction))
+                    }
+                    Drive::Ground { dof } => ground = Some(*dof),
+                }
+                self.transfer_linear(&lm, &rhs, ground, &c, freqs_hz)
+            }
+            None => self.transfer_direct(drive, probe, freqs_hz),
+        }
+    }
+
+    /// [`Assembly::transfer`] evaluating every member at every frequency.
+    pub(crate) fn transfer_direct(
+        &self,
+        drive: &Drive,
+        probe: &Probe,
+        freqs_hz: &[f64],
+    ) -> Result<Vec<C>, AssemblyError> {
         let n = self.n_dof();
         let c = self.probe_vector(probe)?;
         freqs_hz
@@ -282,7 +321,7 @@ impl Assembly {
             .collect()
     }
 
-    fn part_temperature(&self, p: usize) -> f64 {
+    pub(super) fn part_temperature(&self, p: usize) -> f64 {
         let ne = self.members.len();
         if p < ne {
             self.members[p].temperature_k
@@ -342,6 +381,22 @@ impl Assembly {
     /// Total thermal noise ASD at the readout, m/sqrt(Hz) (no breakdown).
     pub fn thermal_noise_total(&self, freqs_hz: &[f64]) -> Result<Vec<f64>, AssemblyError> {
         Self::check_freqs(freqs_hz)?;
+        match self.linear_model()? {
+            Some(lm) => Ok(self
+                .noise_linear(&lm, &self.readout_vector()?, freqs_hz, &[])?
+                .into_iter()
+                .map(|(psd, _)| psd.max(0.0).sqrt())
+                .collect()),
+            None => self.thermal_noise_total_direct(freqs_hz),
+        }
+    }
+
+    /// [`Assembly::thermal_noise_total`] evaluating every member at every
+    /// frequency.
+    pub(crate) fn thermal_noise_total_direct(
+        &self,
+        freqs_hz: &[f64],
+    ) -> Result<Vec<f64>, AssemblyError> {
         let n = self.readout_vector()?;
         freqs_hz
             .par_iter()
@@ -359,7 +414,21 @@ impl Assembly {
 
     /// Thermal noise at the readout with its breakdown by element (and
     /// spring), by mechanism and by motion.
+    ///
+    /// Lumped models go through the first-order loss form, as
+    /// [`Assembly::transfer`].
     pub fn thermal_noise(&self, freqs_hz: &[f64]) -> Result<NoiseSpectrum, AssemblyError> {
+        self.thermal_noise_with(freqs_hz, true)
+    }
+
+    /// [`Assembly::thermal_noise`], on the first-order form where the
+    /// model allows it and `linear`, otherwise evaluating every member at
+    /// every frequency.
+    pub(crate) fn thermal_noise_with(
+        &self,
+        freqs_hz: &[f64],
+        linear: bool,
+    ) -> Result<NoiseSpectrum, AssemblyError> {
         Self::check_freqs(freqs_hz)?;
         let n = self.readout_vector()?;
         let mech = [
@@ -414,9 +483,29 @@ impl Assembly {
                 },
             ),
         ];
-        let np = self.members.len() + self.springs.len();
-        type Row = (Vec<f64>, [f64; 3], [f64; 4]);
+        type Row = NoiseRow;
         let ne = self.members.len();
+        if let Some(lm) = linear.then(|| self.linear_model()).transpose()?.flatten() {
+            // the same rows from one solve per frequency (sweep module)
+            let mut sels = vec![LossSelect::ALL];
+            sels.extend(mech.iter().chain(&motion).map(|m| m.1));
+            let rows: Vec<Row> = self
+                .noise_linear(&lm, &n, freqs_hz, &sels)?
+                .into_iter()
+                .map(|(_, per)| {
+                    let sum = |v: &[f64]| v.iter().sum::<f64>();
+                    let m3 = [sum(&per[1]), sum(&per[2]), sum(&per[3])];
+                    let t3 = [
+                        sum(&per[4][..ne]),
+                        sum(&per[5][..ne]),
+                        sum(&per[6][..ne]),
+                        sum(&per[0][ne..]),
+                    ];
+                    (per[0].clone(), m3, t3)
+                })
+                .collect();
+            return Ok(self.noise_spectrum(freqs_hz, &rows, &mech, &motion));
+        }
         let rows: Vec<Row> = freqs_hz
             .par_iter()
             .map(|&f| -> Result<Row, AssemblyError> {
@@ -443,6 +532,19 @@ impl Assembly {
                 Ok((psd, m3, t3))
             })
             .collect::<Result<_, _>>()?;
+        Ok(self.noise_spectrum(freqs_hz, &rows, &mech, &motion))
+    }
+
+    /// The spectrum from per-frequency rows (PSD per part, per mechanism,
+    /// per motion and springs).
+    fn noise_spectrum(
+        &self,
+        freqs_hz: &[f64],
+        rows: &[NoiseRow],
+        mech: &[(&str, LossSelect)],
+        motion: &[(&str, LossSelect)],
+    ) -> NoiseSpectrum {
+        let np = self.members.len() + self.springs.len();
         let asd = |v: f64| v.max(0.0).sqrt();
         let total = rows.iter().map(|r| asd(r.0.iter().sum())).collect();
         let by_element = (0..np)
@@ -471,13 +573,13 @@ impl Assembly {
                 asd: rows.iter().map(|r| asd(r.2[k])).collect(),
             })
             .collect();
-        Ok(NoiseSpectrum {
+        NoiseSpectrum {
             frequency_hz: freqs_hz.to_vec(),
             total,
             by_element,
             by_mechanism,
             by_motion,
-        })
+        }
     }
 
     /// The modal estimate of the thermal noise at the readout, ASD in

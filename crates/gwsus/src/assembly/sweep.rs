@@ -1,0 +1,851 @@
+//! Fast spectra of lumped assemblies: the first-order loss form and the
+//! coupled subsystem.
+//!
+//! When every member is massless (the lumped model: massless wires, blades
+//! on them, springs), frequency enters the dynamic stiffness only through
+//! the bodies' inertia and the loss angles. Each member's end stiffness is
+//! then, to first order in its loss angles phi_c (one per section and
+//! motion, one per blade; [`EndStiffness::loss_channels`]),
+//!
+//! ```text
+//! D_e(w) = K_e + i sum_c phi_c(w) G_e,c          G_e,c = Im D_e(phi_c = h) / h
+//! ```
+//!
+//! with K_e and G_e,c real and frequency-independent (G_e,c by complex
+//! step: one evaluation with phi_c = h = 1e-20, exact to order h^2). Springs
+//! are exactly of this form (K (1 + i phi(w))). The assembly's
+//!
+//! ```text
+//! D(w) = K_0 - w^2 M + i sum_c phi_c(w) G_c
+//! ```
+//!
+//! is built once; each frequency then costs the loss angles (a few
+//! floating-point operations per channel, [`crate::material::loss::LossLaw`]),
+//! one combination of small real matrices and one complex solve. The direct
+//! path evaluates every member with complex moduli E (1 + i phi) at every
+//! frequency; the two differ at relative order phi^2 (below 2e-6 for the
+//! largest loss angle of the aLIGO quad, the steel wires' thermoelastic
+//! peak of 1.2e-3; test `linear_form_matches_the_direct_evaluation`), which
+//! is the accuracy of the structural-damping model itself.
+//!
+//! ## The coupled subsystem
+//! A response needs only the body coordinates that the drive, the probe
+//! and the readout reach through the stiffness, mass and loss matrices. In
+//! a mirror-symmetric suspension the longitudinal-pitch (L, P: x and
+//! rotation about y), transverse-roll (T, R: y and rotation about x),
+//! vertical (V: z) and yaw (Y: rotation about z) families of all bodies are
+//! decoupled, so a longitudinal response solves 2 coordinates per body
+//! instead of 6 (8 instead of 24 for a quad). Two coordinates are taken as
+//! coupled when an entry exceeds 1e-12 of the geometric mean of its
+//! diagonal entries in K_0, M or any G_c. Every one of these matrices is a
+//! sum of positive semi-definite member contributions (K_0 plus the
+//! tension's geometric stiffness), for which |A_ij| <= sqrt(A_ii A_jj)
+//! term by term, so the rounding residue of the mirror cancellations is of
+//! order 1e-16 of that mean: the threshold separates it from any real
+//! coupling by four orders of magnitude. The kept subsystem is solved
+//! exactly as the full one would be; what is dropped is rounding residue.
+//! Test `coupled_subsystem_matches_the_full_solve` compares with the full
+//! 24-coordinate solve (1e-12).
+
+use super::linalg::{solve_augmented, CMat};
+use super::{Assembly, AssemblyError};
+use crate::constants::K_B;
+use crate::dynamics::LossSelect;
+use num_complex::Complex64;
+use rayon::prelude::*;
+use std::f64::consts::PI;
+
+type C = Complex64;
+
+/// The complex step for the channel matrices.
+const STEP: f64 = 1e-20;
+
+/// Relative size of an off-diagonal entry below which two coordinates are
+/// taken as uncoupled (module documentation).
+const COUPLING_TOL: f64 = 1e-12;
+
+/// Where a group of channels gets its loss angles.
+#[derive(Clone, Copy, Debug)]
+enum Source {
+    /// a member (and its identical twins)
+    Member(usize),
+    /// a spring
+    Spring(usize),
+}
+
+/// One part's channel matrices over bodies and ground (nf x nf, row-major).
+struct PartChannels {
+    /// the group whose loss angles the part uses
+    group: usize,
+    /// one matrix per channel of the group
+    mats: Vec<Vec<f64>>,
+}
+
+/// The first-order loss form of a lumped assembly over all coordinates.
+pub(crate) struct LinearModel {
+    /// body coordinates
+    n: usize,
+    /// body and ground coordinates
+    nf: usize,
+    /// loss-free stiffness over bodies and ground (with the geometric
+    /// stiffness), nf x nf
+    k0: Vec<f64>,
+    /// mass over bodies, n x n
+    mass: Vec<f64>,
+    /// the groups of identical loss angles, and where each starts in the
+    /// flat channel list
+    groups: Vec<(Source, usize)>,
+    /// number of channels of all groups
+    n_channels: usize,
+    /// per part (members then springs)
+    parts: Vec<PartChannels>,
+    /// per flat channel: the matrices of the parts sharing it, summed
+    /// (nf x nf)
+    summed: Vec<Vec<f64>>,
+    /// body-coordinate couplings (n x nf): `coupled[i * nf + j]`
+    coupled: Vec<bool>,
+}
+
+/// Whether |a_ij| is more than rounding residue (module documentation).
+fn couples(a: &[f64], nf: usize, i: usize, j: usize) -> bool {
+    let v = a[i * nf + j].abs();
+    v > 0.0 && v > COUPLING_TOL * (a[i * nf + i].abs() * a[j * nf + j].abs()).sqrt()
+}
+
+impl LinearModel {
+    /// The first-order form of `a`, or `None` if a member has mass (its
+    /// stiffness depends on frequency beyond the loss angles).
+    pub(crate) fn new(a: &Assembly) -> Result<Option<LinearModel>, AssemblyError> {
+        if a.members
+            .iter()
+            .any(|m| m.element.loss_channels().is_none())
+        {
+            return Ok(None);
+        }
+        let n = a.n_dof();
+        let nf = n + 6;
+        let ne = a.members.len();
+        let full = |d: &CMat| d.a.iter().map(|z| z.re).collect::<Vec<f64>>();
+        // K_0: the loss-free lumped stiffness (w = 0 leaves no inertia)
+        let k0 = full(&a.dynamic_stiffness_full(0.0, LossSelect::NONE)?);
+        let mass = a.mass_matrix();
+        let mut groups = Vec::new();
+        let mut group_of = vec![0; ne];
+        // index into `local` of each member group
+        let mut local_of = Vec::new();
+        let mut n_channels = 0;
+        // element-frame channel matrices of each distinct member
+        let mut local: Vec<Vec<[[C; 12]; 12]>> = Vec::new();
+        for e in 0..ne {
+            if let Some(i) = a.twin(e) {
+                group_of[e] = group_of[i];
+                continue;
+            }
+            let el = &a.members[e].element;
+            let nc = el.loss_channels().unwrap_or(0);
+            let mut phi = vec![0.0; nc];
+            let mut mats = Vec::with_capacity(nc);
+            for c in 0..nc {
+                phi[c] = STEP;
+                let d = el.stiffness_with_losses(a.tensions[e], &phi)?;
+                phi[c] = 0.0;
+                let mut g = [[C::new(0.0, 0.0); 12]; 12];
+                for (gr, dr) in g.iter_mut().zip(&d) {
+                    for (gv, dv) in gr.iter_mut().zip(dr) {
+                        *gv = C::new(dv.im / STEP, 0.0);
+                    }
+                }
+                mats.push(g);
+            }
+            group_of[e] = groups.len();
+            local_of.push(local.len());
+            groups.push((Source::Member(e), n_channels));
+            n_channels += nc;
+            local.push(mats);
+        }
+        let mut parts = Vec::with_capacity(ne + a.springs.len());
+        for e in 0..ne {
+            let g = group_of[e];
+            let li = local_of[g];
+            let mats = local[li]
+                .iter()
+                .map(|g| {
+                    let g = match a.frames[e] {
+                        None => *g,
+                        Some(r) => super::wire::rotate12(g, &r),
+                    };
+                    let mut out = CMat::zeros(nf);
+                    a.scatter(&g, a.part_ends(e), &mut out, false);
+                    full(&out)
+                })
+                .collect();
+            parts.push(PartChannels { group: g, mats });
+        }
+        for s in 0..a.springs.len() {
+            let g = a.spring_global(s, 0.0, LossSelect::NONE);
+            let mut out = CMat::zeros(nf);
+            a.scatter(&g, a.part_ends(ne + s), &mut out, false);
+            parts.push(PartChannels {
+                group: groups.len(),
+                mats: vec![full(&out)],
+            });
+            groups.push((Source::Spring(s), n_channels));
+            n_channels += 1;
+        }
+        // what enters D: each channel's matrix summed over the parts that
+        // share its loss angle (mirror images cancel only in the sum)
+        let mut summed = vec![vec![0.0; nf * nf]; n_channels];
+        for pc in &parts {
+            let off = groups[pc.group].1;
+            for (c, m) in pc.mats.iter().enumerate() {
+                for (s, v) in summed[off + c].iter_mut().zip(m) {
+                    *s += v;
+                }
+            }
+        }
+        let mut coupled = vec![false; n * nf];
+        for i in 0..n {
+            for j in 0..nf {
+                coupled[i * nf + j] = i == j
+                    || couples(&k0, nf, i, j)
+                    || (j < n && {
+                        let v = mass[i * n + j].abs();
+                        v > 0.0
+                            && v > COUPLING_TOL
+                                * (mass[i * n + i].abs() * mass[j * n + j].abs()).sqrt()
+                    })
+                    || summed.iter().any(|m| couples(m, nf, i, j));
+            }
+        }
+        Ok(Some(LinearModel {
+            n,
+            nf,
+            k0,
+            mass,
+            groups,
+            n_channels,
+            parts,
+            summed,
+            coupled,
+        }))
+    }
+}
+
+impl LinearModel {
+    /// Channel loss angles of every group at `omega` for the selection.
+    fn angles(&self, a: &Assembly, omega: f64, loss: LossSelect, out: &mut [f64]) {
+        for (g, &(src, off)) in self.groups.iter().enumerate() {
+            let end = self.groups.get(g + 1).map_or(self.n_channels, |x| x.1);
+            match src {
+                Source::Member(e) => {
+                    a.members[e]
+                        .element
+                        .channel_loss_angles(omega, loss, &mut out[off..end])
+                }
+                Source::Spring(s) => out[off] = a.spring_loss_angle(s, omega, loss),
+            }
+        }
+    }
+
+    /// The loss angles with all losses at every frequency (a row per
+    /// frequency).
+    fn angle_table(&self, a: &Assembly, freqs_hz: &[f64]) -> Vec<f64> {
+        let mut t = vec![0.0; freqs_hz.len() * self.n_channels];
+        if self.n_channels > 0 {
+            t.par_chunks_mut(self.n_channels)
+                .zip(freqs_hz)
+                .for_each(|(row, f)| self.angles(a, 2.0 * PI * f, LossSelect::ALL, row));
+        }
+        t
+    }
+
+    /// The body coordinates reached from `seeds` through the couplings,
+    /// ascending.
+    fn closure(&self, seeds: impl IntoIterator<Item = usize>) -> Vec<usize> {
+        let mut on = vec![false; self.n];
+        let mut stack: Vec<usize> = seeds.into_iter().collect();
+        while let Some(i) = stack.pop() {
+            if on[i] {
+                continue;
+            }
+            on[i] = true;
+            for j in 0..self.n {
+                if !on[j] && self.coupled[i * self.nf + j] {
+                    stack.push(j);
+                }
+            }
+        }
+        (0..self.n).filter(|&i| on[i]).collect()
+    }
+
+    /// The subsystem over the coordinates reached from the nonzero entries
+    /// of `vectors` (length n) and, for a ground drive, from ground
+    /// coordinate `ground`. `by_part`: keep each part's channel matrices
+    /// (for a breakdown by element).
+    fn reduce(
+        &self,
+        a: &Assembly,
+        vectors: &[&[f64]],
+        ground: Option<usize>,
+        by_part: bool,
+    ) -> Reduced {
+        let mut seeds: Vec<usize> = vectors
+            .iter()
+            .flat_map(|v| v.iter().enumerate().filter(|x| *x.1 != 0.0).map(|x| x.0))
+            .collect();
+        if let Some(g) = ground {
+            seeds.extend((0..self.n).filter(|&i| self.coupled[i * self.nf + self.n + g]));
+        }
+        let idx = self.closure(seeds);
+        let ns = idx.len();
+        let mut cols = idx.clone();
+        if let Some(g) = ground {
+            cols.push(self.n + g);
+        }
+        let pick = |m: &[f64], width: usize, cols: &[usize]| -> Vec<f64> {
+            idx.iter()
+                .flat_map(|&i| cols.iter().map(move |&j| m[i * width + j]))
+                .collect()
+        };
+        let k0 = pick(&self.k0, self.nf, &cols);
+        // mass on the same ns x nc layout (no inertia in a ground column)
+        let mass: Vec<f64> = idx
+            .iter()
+            .flat_map(|&i| {
+                cols.iter().map(move |&j| {
+                    if j < self.n {
+                        self.mass[i * self.n + j]
+                    } else {
+                        0.0
+                    }
+                })
+            })
+            .collect();
+        let temps: Vec<f64> = (0..self.parts.len())
+            .map(|p| a.part_temperature(p))
+            .collect();
+        let uniform = temps.iter().all(|t| *t == temps[0]);
+        // per flat channel: the sum over parts (ns x nc) and, with unequal
+        // temperatures, the temperature-weighted sum (ns x ns)
+        let sum: Vec<Vec<f64>> = self
+            .summed
+            .iter()
+            .map(|m| pick(m, self.nf, &cols))
+            .collect();
+        let mut tsum = vec![vec![0.0; if uniform { 0 } else { ns * ns }]; self.n_channels];
+        let mut parts = Vec::new();
+        for (p, pc) in self.parts.iter().enumerate() {
+            let off = self.groups[pc.group].1;
+            let mut mine = Vec::new();
+            for (c, m) in pc.mats.iter().enumerate() {
+                if !by_part && uniform {
+                    break;
+                }
+                let sq = pick(m, self.nf, &idx);
+                if sq.iter().all(|v| *v == 0.0) {
+                    continue;
+                }
+                if !uniform {
+                    for (s, v) in tsum[off + c].iter_mut().zip(&sq) {
+                        *s += temps[p] * v;
+                    }
+                }
+                if by_part {
+                    mine.push((off + c, sq));
+                }
+            }
+            parts.push(mine);
+        }
+        let chans = sum
+            .into_iter()
+            .zip(tsum)
+            .enumerate()
+            .filter(|(_, (s, _))| s.iter().any(|v| *v != 0.0))
+            .map(|(c, (s, t))| (c, s, t))
+            .collect();
+        Reduced {
+            idx,
+            ground: ground.is_some(),
+            k0,
+            mass,
+            chans,
+            parts,
+            temps,
+            uniform,
+        }
+    }
+}
+
+/// A coupled subsystem of a [`LinearModel`] (module documentation).
+struct Reduced {
+    /// the body coordinates kept, ascending
+    idx: Vec<usize>,
+    /// whether the last column is a ground coordinate (a ground drive)
+    ground: bool,
+    /// K_0 restricted, ns x nc
+    k0: Vec<f64>,
+    /// M restricted, ns x nc (zero in a ground column)
+    mass: Vec<f64>,
+    /// (flat channel, sum of G over parts ns x nc, temperature-weighted sum
+    /// ns x ns or empty when all temperatures are equal)
+    chans: Vec<(usize, Vec<f64>, Vec<f64>)>,
+    /// per part: (flat channel, G ns x ns), when asked for
+    parts: Vec<Vec<(usize, Vec<f64>)>>,
+    /// per part temperature, K
+    temps: Vec<f64>,
+    /// whether all parts are at one temperature
+    uniform: bool,
+}
+
+impl Reduced {
+    fn ns(&self) -> usize {
+        self.idx.len()
+    }
+
+    fn nc(&self) -> usize {
+        self.idx.len() + usize::from(self.ground)
+    }
+
+    /// The channels merged for a spectrum at the frequencies whose loss
+    /// angles (all losses) are `table` (row per frequency, n_channels
+    /// wide): a channel whose angle is the same at every frequency joins
+    /// the constant part, and channels with bitwise equal angles at every
+    /// frequency (the two bending planes of a round fibre, identical
+    /// sections, the same material law in several places) share one
+    /// matrix. Exact: the sum over channels is only regrouped.
+    fn merge(&self, table: &[f64], n_channels: usize) -> Merged {
+        let (ns, nc) = (self.ns(), self.nc());
+        let nt = if self.uniform { 0 } else { ns * ns };
+        let column =
+            |c: usize| -> Vec<f64> { table.chunks_exact(n_channels).map(|r| r[c]).collect() };
+        let mut m = Merged {
+            im0: vec![0.0; ns * nc],
+            t0: vec![0.0; nt],
+            chans: Vec::new(),
+        };
+        let mut seen: std::collections::HashMap<Vec<u64>, usize> = Default::default();
+        // the merged matrices, dense while they are summed
+        let mut dense: Vec<Vec<f64>> = Vec::new();
+        let add = |acc: &mut [f64], x: &[f64], scale: f64| {
+            for (a, v) in acc.iter_mut().zip(x) {
+                *a += scale * v;
+            }
+        };
+        for (c, g, t) in &self.chans {
+            let col = column(*c);
+            let Some(&first) = col.first() else { continue };
+            if col.iter().all(|v| v.to_bits() == first.to_bits()) {
+                add(&mut m.im0, g, first);
+                add(&mut m.t0, t, first);
+                continue;
+            }
+            let key: Vec<u64> = col.iter().map(|v| v.to_bits()).collect();
+            let k = *seen.entry(key).or_insert_with(|| {
+                m.chans.push((col, Vec::new(), vec![0.0; nt]));
+                dense.push(vec![0.0; ns * nc]);
+                m.chans.len() - 1
+            });
+            add(&mut dense[k], g, 1.0);
+            add(&mut m.chans[k].2, t, 1.0);
+        }
+        for (ch, d) in m.chans.iter_mut().zip(dense) {
+            ch.1 = d
+                .iter()
+                .enumerate()
+                .filter(|x| *x.1 != 0.0)
+                .map(|(e, v)| (e, *v))
+                .collect();
+        }
+        m
+    }
+
+    /// Fill the augmented system [D(w) | b] (ns x (ns + 1), row-major) at
+    /// frequency `k` of the merged channels in `z`, and Im D(w) (ns x nc)
+    /// in `im`. The right-hand side is `rhs` on the kept coordinates, or
+    /// minus D's ground column for a ground drive.
+    fn fill(&self, m: &Merged, k: usize, omega: f64, rhs: &[C], im: &mut [f64], z: &mut [C]) {
+        let (ns, nc) = (self.ns(), self.nc());
+        let w2 = omega * omega;
+        im.copy_from_slice(&m.im0);
+        for (angle, g, _) in &m.chans {
+            let p = angle[k];
+            if p != 0.0 {
+                for &(e, gv) in g {
+                    im[e] += p * gv;
+                }
+            }
+        }
+        for i in 0..ns {
+            let row = &mut z[i * (ns + 1)..(i + 1) * (ns + 1)];
+            for j in 0..nc {
+                let e = i * nc + j;
+                row[j] = C::new(self.k0[e] - w2 * self.mass[e], im[e]);
+            }
+            row[ns] = if self.ground { -row[ns] } else { rhs[i] };
+        }
+    }
+
+    /// sum_p T_p u^H Im(D_p) u over all parts (the FDT numerator) at
+    /// frequency `k`; `im` as from [`Reduced::fill`].
+    fn dissipation(&self, m: &Merged, k: usize, im: &[f64], u: &[C]) -> f64 {
+        let ns = self.ns();
+        if self.uniform {
+            return self.temps.first().copied().unwrap_or(0.0) * quad_form(im, ns, self.nc(), u);
+        }
+        quad_form(&m.t0, ns, ns, u)
+            + m.chans
+                .iter()
+                .map(|(angle, _, t)| angle[k] * quad_form(t, ns, ns, u))
+                .sum::<f64>()
+    }
+
+    /// Scratch space for one frequency.
+    fn work(&self, n_channels: usize) -> Work {
+        Work {
+            phi: vec![0.0; n_channels],
+            im: vec![0.0; self.ns() * self.nc()],
+            z: vec![C::new(0.0, 0.0); self.ns() * (self.ns() + 1)],
+        }
+    }
+
+    /// Solve at frequency `k` (`omega`) of the merged channels: the
+    /// solution is left in the last column of `w.z`.
+    fn solve(
+        &self,
+        m: &Merged,
+        k: usize,
+        omega: f64,
+        rhs: &[C],
+        w: &mut Work,
+    ) -> Result<(), AssemblyError> {
+        self.fill(m, k, omega, rhs, &mut w.im, &mut w.z);
+        solve_augmented(&mut w.z, self.ns()).map_err(|_| AssemblyError::Singular {
+            frequency_hz: omega / (2.0 * PI),
+        })
+    }
+
+    /// The solution after [`Reduced::solve`].
+    fn solution(&self, w: &Work) -> Vec<C> {
+        let ns = self.ns();
+        (0..ns).map(|i| w.z[i * (ns + 1) + ns]).collect()
+    }
+}
+
+/// The channels of a [`Reduced`] system regrouped for one spectrum
+/// ([`Reduced::merge`]).
+struct Merged {
+    /// the constant part of Im D (ns x nc)
+    im0: Vec<f64>,
+    /// the constant part of the temperature-weighted sum (ns x ns; empty
+    /// at one temperature)
+    t0: Vec<f64>,
+    /// (loss angle at each frequency, the nonzero entries of G (ns x nc)
+    /// as (index, value), temperature-weighted G ns x ns or empty)
+    chans: Vec<MergedChannel>,
+}
+
+/// A merged channel: (loss angle at each frequency, nonzero entries of G,
+/// temperature-weighted G).
+type MergedChannel = (Vec<f64>, Vec<(usize, f64)>, Vec<f64>);
+
+/// One point of a linear noise spectrum: the total PSD and, per selection,
+/// the PSD of each part.
+pub(crate) type NoisePoint = (f64, Vec<Vec<f64>>);
+
+/// Per-thread scratch of a spectrum.
+struct Work {
+    phi: Vec<f64>,
+    im: Vec<f64>,
+    z: Vec<C>,
+}
+
+/// u^H A u for a real symmetric A (ns x ns, rows `stride` apart).
+fn quad_form(a: &[f64], ns: usize, stride: usize, u: &[C]) -> f64 {
+    let mut s = 0.0;
+    for i in 0..ns {
+        let mut acc = C::new(0.0, 0.0);
+        for j in 0..ns {
+            acc += a[i * stride + j] * u[j];
+        }
+        s += (u[i].conj() * acc).re;
+    }
+    s
+}
+
+impl Assembly {
+    /// The first-order loss form, if every member is massless.
+    pub(crate) fn linear_model(&self) -> Result<Option<LinearModel>, AssemblyError> {
+        LinearModel::new(self)
+    }
+
+    /// [`Assembly::transfer`] on the first-order form: `rhs` is the drive
+    /// over body coordinates (ignored for a ground drive `ground`), `c` the
+    /// probe vector.
+    pub(crate) fn transfer_linear(
+        &self,
+        lm: &LinearModel,
+        rhs: &[f64],
+        ground: Option<usize>,
+        c: &[f64],
+        freqs_hz: &[f64],
+    ) -> Result<Vec<C>, AssemblyError> {
+        let red = lm.reduce(self, &[rhs, c], ground, false);
+        self.transfer_linear_on(lm, &red, rhs, c, freqs_hz)
+    }
+
+    /// [`Assembly::transfer_linear`] on a given subsystem.
+    fn transfer_linear_on(
+        &self,
+        lm: &LinearModel,
+        red: &Reduced,
+        rhs: &[f64],
+        c: &[f64],
+        freqs_hz: &[f64],
+    ) -> Result<Vec<C>, AssemblyError> {
+        let b: Vec<C> = red.idx.iter().map(|&i| C::new(rhs[i], 0.0)).collect();
+        let m = red.merge(&lm.angle_table(self, freqs_hz), lm.n_channels);
+        freqs_hz
+            .par_iter()
+            .enumerate()
+            .map_init(
+                || red.work(0),
+                |work, (k, &f)| {
+                    let w = 2.0 * PI * f;
+                    red.solve(&m, k, w, &b, work)?;
+                    let ns = red.ns();
+                    Ok(red
+                        .idx
+                        .iter()
+                        .enumerate()
+                        .map(|(k, &i)| work.z[k * (ns + 1) + ns] * c[i])
+                        .sum())
+                },
+            )
+            .collect()
+    }
+
+    /// Thermal noise PSD at the readout vector `n` on the first-order form:
+    /// the total at each frequency and, with `sels` non-empty, the PSD per
+    /// part for each selection (all losses first).
+    pub(crate) fn noise_linear(
+        &self,
+        lm: &LinearModel,
+        n: &[f64],
+        freqs_hz: &[f64],
+        sels: &[LossSelect],
+    ) -> Result<Vec<NoisePoint>, AssemblyError> {
+        let red = lm.reduce(self, &[n], None, !sels.is_empty());
+        let nr: Vec<C> = red.idx.iter().map(|&i| C::new(n[i], 0.0)).collect();
+        let m = red.merge(&lm.angle_table(self, freqs_hz), lm.n_channels);
+        let nph = if sels.is_empty() { 0 } else { lm.n_channels };
+        freqs_hz
+            .par_iter()
+            .enumerate()
+            .map_init(
+                || red.work(nph),
+                |work, (k, &f)| {
+                    let w = 2.0 * PI * f;
+                    red.solve(&m, k, w, &nr, work)?;
+                    let u = red.solution(work);
+                    let total = 4.0 * K_B / w * red.dissipation(&m, k, &work.im, &u);
+                    let phi = &mut work.phi;
+                    if sels.is_empty() {
+                        return Ok((total, Vec::new()));
+                    }
+                    // u^H G_pc u once; each selection is then a sum of them
+                    let ns = red.ns();
+                    let q: Vec<Vec<(usize, f64)>> = red
+                        .parts
+                        .iter()
+                        .map(|mine| {
+                            mine.iter()
+                                .map(|(c, g)| (*c, quad_form(g, ns, ns, &u)))
+                                .collect()
+                        })
+                        .collect();
+                    let per_sel = sels
+                        .iter()
+                        .map(|sel| {
+                            lm.angles(self, w, *sel, phi);
+                            q.iter()
+                                .zip(&red.temps)
+                                .map(|(qp, t)| {
+                                    4.0 * K_B * t / w
+                                        * qp.iter().map(|(c, v)| phi[*c] * v).sum::<f64>()
+                                })
+                                .collect()
+                        })
+                        .collect();
+                    Ok((total, per_sel))
+                },
+            )
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::assembly::model::{apply_overrides, load_model};
+
+    const QUAD: &str = include_str!("../../../../examples/assembly/aligo-quad.toml");
+
+    fn quad() -> Assembly {
+        let text = apply_overrides(QUAD, &[("model.elements".into(), "massless".into())]).unwrap();
+        load_model(&text).unwrap().assembly
+    }
+
+    /// Largest relative difference between two complex traces (a trace
+    /// that is exactly zero must be matched by exact zeros).
+    fn rel(a: &[C], b: &[C]) -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| match (x.norm(), y.norm()) {
+                (0.0, 0.0) => 0.0,
+                (_, 0.0) => f64::INFINITY,
+                (_, ny) => (x - y).norm() / ny,
+            })
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn linear_form_matches_the_direct_evaluation() {
+        // the direct path evaluates every member with complex moduli
+        // E (1 + i phi) at every frequency; the first-order form differs at
+        // relative order phi^2. The largest angle here is the steel wires'
+        // thermoelastic peak, Delta / 2 = 1.2e-3 (phi^2 = 1.4e-6), so 1e-5
+        // allows the bound with a margin; anything structurally wrong (a
+        // missing channel, a wrong sign, a dropped coupling) is O(1).
+        let a = quad();
+        let f = crate::assembly::response::log_space(0.1, 3000.0, 400);
+        let probe = a.parse_probe("readout").unwrap();
+        for drive in [
+            "tm.L",
+            "tm.P",
+            "pum.T",
+            "top.V",
+            "uim@0,0.1,0.02.x",
+            "ground.x",
+            "ground.z",
+        ] {
+            let d = a.parse_drive(drive).unwrap();
+            let fast = a.transfer(&d, &probe, &f).unwrap();
+            let direct = a.transfer_direct(&d, &probe, &f).unwrap();
+            let e = rel(&fast, &direct);
+            assert!(e < 1e-5, "{drive}: {e:e}");
+        }
+        let fast = a.thermal_noise_total(&f).unwrap();
+        let direct = a.thermal_noise_total_direct(&f).unwrap();
+        for (x, y) in fast.iter().zip(&direct) {
+            assert!((x / y - 1.0).abs() < 1e-5, "{x:e} vs {y:e}");
+        }
+        // the breakdown: every trace, by element, mechanism and motion
+        let fast = a.thermal_noise_with(&f, true).unwrap();
+        let direct = a.thermal_noise_with(&f, false).unwrap();
+        let traces = |s: &crate::assembly::response::NoiseSpectrum| {
+            let mut t = vec![("total".to_string(), s.total.clone())];
+            for x in s
+                .by_element
+                .iter()
+                .chain(&s.by_mechanism)
+                .chain(&s.by_motion)
+            {
+                t.push((x.name.clone(), x.asd.clone()));
+            }
+            t
+        };
+        let (tf, td) = (traces(&fast), traces(&direct));
+        assert_eq!(tf.len(), td.len());
+        assert_eq!(tf.len(), 1 + 14 + 3 + 3);
+        for ((name, x), (name2, y)) in tf.iter().zip(&td) {
+            assert_eq!(name, name2);
+            // a trace may be zero (no surface loss in steel, a wire that
+            // the readout does not see): then both must be
+            let scale = y.iter().fold(0.0f64, |m, v| m.max(*v));
+            for (x, y) in x.iter().zip(y) {
+                assert!(
+                    (x - y).abs() <= 1e-5 * y.max(1e-3 * scale),
+                    "{name}: {x:e} vs {y:e}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn unequal_temperatures_weight_each_part() {
+        // fibres at 120 K under a room-temperature upper chain: the
+        // temperature-weighted channel sums against the direct path
+        let text = apply_overrides(
+            QUAD,
+            &[
+                ("model.elements".into(), "massless".into()),
+                ("element.fibre.temperature".into(), "\"120 K\"".into()),
+            ],
+        )
+        .unwrap();
+        let a = load_model(&text).unwrap().assembly;
+        assert_eq!(a.members.last().unwrap().temperature_k, Some(120.0));
+        let f = crate::assembly::response::log_space(0.1, 3000.0, 300);
+        let fast = a.thermal_noise_total(&f).unwrap();
+        let direct = a.thermal_noise_total_direct(&f).unwrap();
+        for (x, y) in fast.iter().zip(&direct) {
+            assert!((x / y - 1.0).abs() < 1e-5, "{x:e} vs {y:e}");
+        }
+        // the temperature matters: the same model at one temperature differs
+        let warm = quad().thermal_noise_total(&f).unwrap();
+        assert!(fast.iter().zip(&warm).any(|(x, w)| (x / w - 1.0).abs() > 0.1));
+    }
+
+    #[test]
+    fn coupled_subsystem_matches_the_full_solve() {
+        // the reduced solve against the same first-order form over all 24
+        // coordinates (seeding every coordinate keeps them all)
+        let a = quad();
+        let lm = a.linear_model().unwrap().unwrap();
+        let n = a.n_dof();
+        let all = vec![1.0; n];
+        let f = crate::assembly::response::log_space(0.1, 3000.0, 300);
+        let probe = a.parse_probe("readout").unwrap();
+        let c = a.probe_vector(&probe).unwrap();
+        for drive in ["tm.L", "tm.Y", "pum.R"] {
+            let d = a.parse_drive(drive).unwrap();
+            let mut rhs = vec![0.0; n];
+            if let crate::assembly::response::Drive::Force { body, dof } = d {
+                rhs[6 * body + dof] = 1.0;
+            }
+            let small = a.transfer_linear(&lm, &rhs, None, &c, &f).unwrap();
+            let big = lm.reduce(&a, &[&all], None, false);
+            assert_eq!(big.idx.len(), n);
+            let full = a.transfer_linear_on(&lm, &big, &rhs, &c, &f).unwrap();
+            let scale = full.iter().fold(0.0f64, |m, z| m.max(z.norm()));
+            for (s, b) in small.iter().zip(&full) {
+                assert!((s - b).norm() <= 1e-12 * scale, "{drive}: {s} vs {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn mirror_symmetric_quad_splits_into_its_families() {
+        let a = quad();
+        let lm = a.linear_model().unwrap().unwrap();
+        let names = a.dof_names();
+        let family = |seed: &str| -> Vec<String> {
+            let i = names.iter().position(|n| n == seed).unwrap();
+            lm.closure([i]).iter().map(|&j| names[j].clone()).collect()
+        };
+        let want = |dofs: &[&str]| -> Vec<String> {
+            ["top", "uim", "pum", "tm"]
+                .iter()
+                .flat_map(|b| dofs.iter().map(move |d| format!("{b}.{d}")))
+                .collect()
+        };
+        assert_eq!(family("tm.L"), want(&["L", "P"]));
+        assert_eq!(family("tm.T"), want(&["T", "R"]));
+        assert_eq!(family("tm.V"), want(&["V"]));
+        assert_eq!(family("tm.Y"), want(&["Y"]));
+        // and the readout's subsystem is the L-P family
+        let n = a.readout_vector().unwrap();
+        let red = lm.reduce(&a, &[&n], None, false);
+        assert_eq!(red.idx.len(), 8);
+    }
+}
