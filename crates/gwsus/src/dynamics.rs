@@ -153,6 +153,31 @@ pub trait EndStiffness {
         None
     }
 
+    /// [`end_dynamic_stiffness`](EndStiffness::end_dynamic_stiffness) with
+    /// only the element-frame motions in `motions` evaluated: `[bending in
+    /// the x-z plane (ux, ry), bending in the y-z plane (uy, rx), stretch
+    /// (uz), torsion (rz)]`; the other motions' entries may be zero. An
+    /// assembly asks for this when the response it solves cannot move the
+    /// other motions (mirror symmetry, `assembly::symmetry`). The default
+    /// evaluates everything.
+    fn end_dynamic_stiffness_masked(
+        &self,
+        omega: f64,
+        tension_n: f64,
+        loss: LossSelect,
+        _motions: [bool; 4],
+    ) -> Result<[[Complex64; 12]; 12], DynamicsError> {
+        self.end_dynamic_stiffness(omega, tension_n, loss)
+    }
+
+    /// Whether the end stiffness is unchanged by reflecting x -> -x and,
+    /// separately, y -> -y in the member's own frame (every section's
+    /// principal axes along x and y, or round). The default, `false`, is
+    /// always safe: it only disables the mirror-symmetry reduction.
+    fn reflection_symmetric(&self) -> bool {
+        false
+    }
+
     /// For a member whose end stiffness depends on frequency only through
     /// its loss angles (a massless wire, a blade on one): the number of
     /// *loss channels*, the independent loss angles phi_c(w) that enter it

@@ -291,7 +291,30 @@ impl EndStiffness for BladedMember {
         tension_n: f64,
         loss: LossSelect,
     ) -> Result<[[C; 12]; 12], DynamicsError> {
-        let dw = self.inner.end_dynamic_stiffness(omega, tension_n, loss)?;
+        self.end_dynamic_stiffness_masked(omega, tension_n, loss, [true; 4])
+    }
+
+    /// The blade acts along the member's axis: the member decides.
+    fn reflection_symmetric(&self) -> bool {
+        self.inner.reflection_symmetric()
+    }
+
+    fn end_dynamic_stiffness_masked(
+        &self,
+        omega: f64,
+        tension_n: f64,
+        loss: LossSelect,
+        motions: [bool; 4],
+    ) -> Result<[[C; 12]; 12], DynamicsError> {
+        if !motions[2] {
+            // the blade is in series with the stretch alone
+            return self
+                .inner
+                .end_dynamic_stiffness_masked(omega, tension_n, loss, motions);
+        }
+        let dw = self
+            .inner
+            .end_dynamic_stiffness_masked(omega, tension_n, loss, motions)?;
         let k = self.blade.stiffness_n_per_m;
         let phi = Blade::angle_of(&self.law, omega, loss);
         Self::condense(dw, C::new(k, k * phi)).ok_or_else(|| self.singular(Some(omega)))

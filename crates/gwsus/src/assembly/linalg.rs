@@ -43,6 +43,17 @@ impl CMat {
         }
         out
     }
+    /// The submatrix on rows and columns `idx`.
+    pub fn select(&self, idx: &[usize]) -> CMat {
+        let m = idx.len();
+        let mut out = CMat::zeros(m);
+        for (r, &i) in idx.iter().enumerate() {
+            for (c, &j) in idx.iter().enumerate() {
+                out.a[r * m + c] = self.a[i * self.n + j];
+            }
+        }
+        out
+    }
     /// Real part, row-major.
     pub fn re(&self) -> Vec<f64> {
         self.a.iter().map(|z| z.re).collect()

@@ -43,6 +43,7 @@ pub mod model;
 pub mod response;
 pub mod spring_loss;
 mod sweep;
+mod symmetry;
 pub mod wire;
 
 use crate::dynamics::{DynamicsError, EndStiffness, LossSelect};
@@ -765,6 +766,17 @@ impl Assembly {
     /// 1e-12 (the matrices are then identical to rounding); only the
     /// rotation to global axes is redone.
     fn parts_global(&self, omega: f64, loss: LossSelect) -> Result<Parts, AssemblyError> {
+        self.parts_global_masked(omega, loss, None)
+    }
+
+    /// [`Assembly::parts_global`] with each member evaluating only the
+    /// motions in `motions[e]` (a [`symmetry::Subspace`]'s).
+    fn parts_global_masked(
+        &self,
+        omega: f64,
+        loss: LossSelect,
+        motions: Option<&[[bool; 4]]>,
+    ) -> Result<Parts, AssemblyError> {
         let tensions = &self.tensions;
         let ne = self.members.len();
         // each distinct matrix is stored once: `which[p]` indexes part p's
@@ -776,11 +788,13 @@ impl Assembly {
             let k = match self.twin(e) {
                 Some(i) => local[i],
                 None => {
-                    mats.push(self.members[e].element.end_dynamic_stiffness(
-                        omega,
-                        tensions[e],
-                        loss,
-                    )?);
+                    let el = &self.members[e].element;
+                    mats.push(match motions {
+                        None => el.end_dynamic_stiffness(omega, tensions[e], loss)?,
+                        Some(m) => {
+                            el.end_dynamic_stiffness_masked(omega, tensions[e], loss, m[e])?
+                        }
+                    });
                     mats.len() - 1
                 }
             };

@@ -17,6 +17,7 @@
 //! torsion); the parts add to the total to first order in the loss angles.
 
 use super::linalg::Lu;
+use super::symmetry::Subspace;
 use super::wire::M12;
 use super::{invalid, point_vector, Anchor, Assembly, AssemblyError, DOF_AXES, DOF_NAMES};
 use crate::constants::K_B;
@@ -288,35 +289,38 @@ impl Assembly {
     ) -> Result<Vec<C>, AssemblyError> {
         let n = self.n_dof();
         let c = self.probe_vector(probe)?;
+        let ground = match drive {
+            Drive::Ground { dof } => Some(*dof),
+            _ => None,
+        };
+        let mut rhs = vec![0.0; n];
+        match drive {
+            Drive::Force { body, dof } => rhs[6 * body + dof] = 1.0,
+            Drive::PointForce {
+                body,
+                at,
+                direction,
+            } => rhs[6 * body..6 * body + 6].copy_from_slice(&point_vector(*at, *direction)),
+            // a ground coordinate has the parity of the same body coordinate
+            Drive::Ground { dof } => rhs[*dof] = 1.0,
+        }
+        let sub = self.subspace(&[&rhs]);
+        let masks = sub.masks(n);
+        let idx = &sub.idx;
         freqs_hz
             .par_iter()
             .map(|&f| {
                 let w = 2.0 * PI * f;
-                let ground = matches!(drive, Drive::Ground { .. });
-                let parts = self.parts_global(w, LossSelect::ALL)?;
-                let full = self.assemble(&parts, w, !ground);
-                let mut rhs = vec![C::new(0.0, 0.0); n];
-                match drive {
-                    Drive::Force { body, dof } => rhs[6 * body + dof] = C::new(1.0, 0.0),
-                    Drive::PointForce {
-                        body,
-                        at,
-                        direction,
-                    } => {
-                        for (i, v) in point_vector(*at, *direction).iter().enumerate() {
-                            rhs[6 * body + i] = C::new(*v, 0.0);
-                        }
-                    }
-                    Drive::Ground { dof } => {
-                        for (i, r) in rhs.iter_mut().enumerate() {
-                            *r = -full.get(i, n + dof);
-                        }
-                    }
-                }
-                let lu = Lu::new(if ground { full.leading(n) } else { full })
-                    .map_err(|_| AssemblyError::Singular { frequency_hz: f })?;
-                let x = lu.solve(&rhs);
-                Ok(c.iter().zip(&x).map(|(a, b)| b * *a).sum())
+                let parts = self.parts_global_masked(w, LossSelect::ALL, masks)?;
+                let full = self.assemble(&parts, w, ground.is_none());
+                let b: Vec<C> = match ground {
+                    Some(dof) => idx.iter().map(|&i| -full.get(i, n + dof)).collect(),
+                    None => idx.iter().map(|&i| C::new(rhs[i], 0.0)).collect(),
+                };
+                let x = Lu::new(full.select(idx))
+                    .map_err(|_| AssemblyError::Singular { frequency_hz: f })?
+                    .solve(&b);
+                Ok(idx.iter().zip(&x).map(|(&i, x)| x * c[i]).sum())
             })
             .collect()
     }
@@ -365,13 +369,25 @@ impl Assembly {
 
     /// Thermal noise PSD per part at one frequency, with all losses, and
     /// the displacement field u = D^-1 n.
-    fn noise_point(&self, f: f64, n: &[f64]) -> Result<(Vec<f64>, Vec<C>), AssemblyError> {
+    ///
+    /// `sub`: the readout's subspace ([`Assembly::subspace`]); the solve is
+    /// restricted to it and u is zero outside.
+    fn noise_point(
+        &self,
+        f: f64,
+        n: &[f64],
+        sub: &Subspace,
+    ) -> Result<(Vec<f64>, Vec<C>), AssemblyError> {
         let w = 2.0 * PI * f;
-        let parts = self.parts_global(w, LossSelect::ALL)?;
+        let parts = self.parts_global_masked(w, LossSelect::ALL, sub.masks(n.len()))?;
         let d = self.assemble(&parts, w, true);
-        let lu = Lu::new(d).map_err(|_| AssemblyError::Singular { frequency_hz: f })?;
-        let rhs: Vec<C> = n.iter().map(|v| C::new(*v, 0.0)).collect();
-        let u = lu.solve(&rhs);
+        let lu =
+            Lu::new(d.select(&sub.idx)).map_err(|_| AssemblyError::Singular { frequency_hz: f })?;
+        let rhs: Vec<C> = sub.idx.iter().map(|&i| C::new(n[i], 0.0)).collect();
+        let mut u = vec![C::new(0.0, 0.0); n.len()];
+        for (&i, x) in sub.idx.iter().zip(lu.solve(&rhs)) {
+            u[i] = x;
+        }
         let psd = (0..parts.len())
             .map(|p| 4.0 * K_B * self.part_temperature(p) / w * self.dissipation(p, &parts[p], &u))
             .collect();
@@ -398,11 +414,12 @@ impl Assembly {
         freqs_hz: &[f64],
     ) -> Result<Vec<f64>, AssemblyError> {
         let n = self.readout_vector()?;
+        let sub = self.subspace(&[&n]);
         freqs_hz
             .par_iter()
             .map(|&f| {
                 Ok(self
-                    .noise_point(f, &n)?
+                    .noise_point(f, &n, &sub)?
                     .0
                     .iter()
                     .sum::<f64>()
@@ -506,15 +523,17 @@ impl Assembly {
                 .collect();
             return Ok(self.noise_spectrum(freqs_hz, &rows, &mech, &motion));
         }
+        let sub = self.subspace(&[&n]);
+        let masks = sub.masks(n.len());
         let rows: Vec<Row> = freqs_hz
             .par_iter()
             .map(|&f| -> Result<Row, AssemblyError> {
                 let w = 2.0 * PI * f;
-                let (psd, u) = self.noise_point(f, &n)?;
+                let (psd, u) = self.noise_point(f, &n, &sub)?;
                 let mut m3 = [0.0; 3];
                 let mut t3 = [0.0; 4];
                 for (k, (_, sel)) in mech.iter().enumerate() {
-                    let parts = self.parts_global(w, *sel)?;
+                    let parts = self.parts_global_masked(w, *sel, masks)?;
                     for (p, d) in parts.iter().enumerate() {
                         m3[k] +=
                             4.0 * K_B * self.part_temperature(p) / w * self.dissipation(p, d, &u);
@@ -522,7 +541,7 @@ impl Assembly {
                 }
                 // motions of the members; spring loss is a motion of its own
                 for (k, (_, sel)) in motion.iter().enumerate() {
-                    let parts = self.parts_global(w, *sel)?;
+                    let parts = self.parts_global_masked(w, *sel, masks)?;
                     for (p, d) in parts.iter().enumerate().take(ne) {
                         t3[k] +=
                             4.0 * K_B * self.part_temperature(p) / w * self.dissipation(p, d, &u);

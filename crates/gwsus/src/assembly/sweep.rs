@@ -793,7 +793,10 @@ mod tests {
         }
         // the temperature matters: the same model at one temperature differs
         let warm = quad().thermal_noise_total(&f).unwrap();
-        assert!(fast.iter().zip(&warm).any(|(x, w)| (x / w - 1.0).abs() > 0.1));
+        assert!(fast
+            .iter()
+            .zip(&warm)
+            .any(|(x, w)| (x / w - 1.0).abs() > 0.1));
     }
 
     #[test]

@@ -396,6 +396,14 @@ impl EndStiffness for MasslessWire {
         0.0
     }
 
+    /// Round and tubular sections, and ribbons whose axes are x and y.
+    fn reflection_symmetric(&self) -> bool {
+        self.sections.iter().all(|s| {
+            matches!(s.profile, Profile::Round { .. } | Profile::Tube { .. })
+                || (2.0 * s.orientation_rad).sin().abs() < 1e-12
+        })
+    }
+
     fn bulk_loss_angle(&self) -> Option<f64> {
         crate::material::loss::common_bulk_loss(self.sections.iter().map(|s| &s.material))
     }

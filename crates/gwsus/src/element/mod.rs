@@ -667,6 +667,7 @@ impl Element {
         omega: f64,
         tension: f64,
         loss: LossSelect,
+        motions: [bool; 4],
     ) -> Option<[[F; 12]; 12]> {
         let l = self.props[i].length;
         let mut k = [[F::zero(); 12]; 12];
@@ -680,22 +681,49 @@ impl Element {
                 }
             }
         };
+        // a motion left out (`motions`) gets a unit spring to ground at
+        // each end instead, which keeps a series condensation regular and
+        // couples to nothing; the caller zeroes it
+        let placeholder = |k: &mut [[F; 12]; 12], dofs: &[usize]| {
+            for &d in dofs {
+                k[d][d] = F::re(1.0);
+                k[6 + d][6 + d] = F::re(1.0);
+            }
+        };
         if self.props[i].aligned {
             // principal axes along x and y: the two planes decouple, and the
             // coupled form's frame change is a signed permutation (the same
             // values, without its products)
-            let bx = self.member::<F>(i, Group::BendX, l, omega, tension, loss, 1)?;
-            place(&mut k, &bx, &[0, 4]);
-            let by = self.member::<F>(i, Group::BendY, l, omega, tension, loss, 1)?;
-            place(&mut k, &by, &[1, 3]);
-        } else {
+            if motions[0] {
+                let bx = self.member::<F>(i, Group::BendX, l, omega, tension, loss, 1)?;
+                place(&mut k, &bx, &[0, 4]);
+            } else {
+                placeholder(&mut k, &[0, 4]);
+            }
+            if motions[1] {
+                let by = self.member::<F>(i, Group::BendY, l, omega, tension, loss, 1)?;
+                place(&mut k, &by, &[1, 3]);
+            } else {
+                placeholder(&mut k, &[1, 3]);
+            }
+        } else if motions[0] || motions[1] {
             let bend = self.member::<F>(i, Group::Coupled, l, omega, tension, loss, 1)?;
             place(&mut k, &bend, &[0, 4, 1, 3]);
+        } else {
+            placeholder(&mut k, &[0, 4, 1, 3]);
         }
-        let ax = self.member::<F>(i, Group::Axial, l, omega, tension, loss, 1)?;
-        place(&mut k, &ax, &[2]);
-        let to = self.member::<F>(i, Group::Torsion, l, omega, tension, loss, 1)?;
-        place(&mut k, &to, &[5]);
+        if motions[2] {
+            let ax = self.member::<F>(i, Group::Axial, l, omega, tension, loss, 1)?;
+            place(&mut k, &ax, &[2]);
+        } else {
+            placeholder(&mut k, &[2]);
+        }
+        if motions[3] {
+            let to = self.member::<F>(i, Group::Torsion, l, omega, tension, loss, 1)?;
+            place(&mut k, &to, &[5]);
+        } else {
+            placeholder(&mut k, &[5]);
+        }
         Some(k)
     }
 
@@ -790,6 +818,20 @@ impl EndStiffness for Element {
         tension_n: f64,
         loss: LossSelect,
     ) -> Result<[[Complex64; 12]; 12], DynamicsError> {
+        self.end_dynamic_stiffness_masked(omega, tension_n, loss, [true; 4])
+    }
+
+    fn reflection_symmetric(&self) -> bool {
+        self.aligned()
+    }
+
+    fn end_dynamic_stiffness_masked(
+        &self,
+        omega: f64,
+        tension_n: f64,
+        loss: LossSelect,
+        motions: [bool; 4],
+    ) -> Result<[[Complex64; 12]; 12], DynamicsError> {
         if !(omega.is_finite() && omega >= 0.0) {
             return Err(self.invalid_dyn(format!("omega = {omega} rad/s must be finite and >= 0")));
         }
@@ -799,7 +841,7 @@ impl EndStiffness for Element {
             );
         }
         let section = |i: usize| {
-            self.section_12::<Complex64>(i, omega, tension_n, loss)
+            self.section_12::<Complex64>(i, omega, tension_n, loss, motions)
                 .ok_or_else(|| {
                     self.invalid_dyn(format!(
                         "section[{i}] is at a clamped-clamped resonance at omega = {omega} rad/s"
@@ -822,6 +864,18 @@ impl EndStiffness for Element {
                 let v = (out[r][c] + out[c][r]) * 0.5;
                 out[r][c] = v;
                 out[c][r] = v;
+            }
+        }
+        // the placeholders of motions left out
+        const MOTION_OF_DOF: [usize; 6] = [0, 1, 2, 1, 0, 3];
+        for (d, m) in MOTION_OF_DOF.iter().enumerate() {
+            if !motions[*m] {
+                for e in [d, 6 + d] {
+                    out[e] = [Complex64::new(0.0, 0.0); 12];
+                    for row in out.iter_mut() {
+                        row[e] = Complex64::new(0.0, 0.0);
+                    }
+                }
             }
         }
         Ok(out)
