@@ -16,7 +16,7 @@
 //! mechanism (bulk, surface, thermoelastic) and motion (bending, stretch,
 //! torsion); the parts add to the total to first order in the loss angles.
 
-use super::linalg::Lu;
+use super::linalg::{CMat, Lu};
 use super::symmetry::Subspace;
 use super::wire::M12;
 use super::{invalid, point_vector, Anchor, Assembly, AssemblyError, DOF_AXES, DOF_NAMES};
@@ -312,12 +312,18 @@ impl Assembly {
             .map(|&f| {
                 let w = 2.0 * PI * f;
                 let parts = self.parts_global_masked(w, LossSelect::ALL, masks)?;
-                let full = self.assemble(&parts, w, ground.is_none());
-                let b: Vec<C> = match ground {
-                    Some(dof) => idx.iter().map(|&i| -full.get(i, n + dof)).collect(),
-                    None => idx.iter().map(|&i| C::new(rhs[i], 0.0)).collect(),
+                let (d, b): (CMat, Vec<C>) = match ground {
+                    Some(dof) => {
+                        let full = self.assemble(&parts, w, false);
+                        let b = idx.iter().map(|&i| -full.get(i, n + dof)).collect();
+                        (full.select(idx), b)
+                    }
+                    None => (
+                        sub.assemble(&parts, w),
+                        idx.iter().map(|&i| C::new(rhs[i], 0.0)).collect(),
+                    ),
                 };
-                let x = Lu::new(full.select(idx))
+                let x = Lu::new(d)
                     .map_err(|_| AssemblyError::Singular { frequency_hz: f })?
                     .solve(&b);
                 Ok(idx.iter().zip(&x).map(|(&i, x)| x * c[i]).sum())
@@ -368,7 +374,7 @@ impl Assembly {
     }
 
     /// Thermal noise PSD per part at one frequency, with all losses, and
-    /// the displacement field u = D^-1 n.
+    /// the displacement field u = D^-1 n on the subspace's coordinates.
     ///
     /// `sub`: the readout's subspace ([`Assembly::subspace`]); the solve is
     /// restricted to it and u is zero outside.
@@ -380,18 +386,14 @@ impl Assembly {
     ) -> Result<(Vec<f64>, Vec<C>), AssemblyError> {
         let w = 2.0 * PI * f;
         let parts = self.parts_global_masked(w, LossSelect::ALL, sub.masks(n.len()))?;
-        let d = self.assemble(&parts, w, true);
-        let lu =
-            Lu::new(d.select(&sub.idx)).map_err(|_| AssemblyError::Singular { frequency_hz: f })?;
+        let lu = Lu::new(sub.assemble(&parts, w))
+            .map_err(|_| AssemblyError::Singular { frequency_hz: f })?;
         let rhs: Vec<C> = sub.idx.iter().map(|&i| C::new(n[i], 0.0)).collect();
-        let mut u = vec![C::new(0.0, 0.0); n.len()];
-        for (&i, x) in sub.idx.iter().zip(lu.solve(&rhs)) {
-            u[i] = x;
-        }
+        let x = lu.solve(&rhs);
         let psd = (0..parts.len())
-            .map(|p| 4.0 * K_B * self.part_temperature(p) / w * self.dissipation(p, &parts[p], &u))
+            .map(|p| 4.0 * K_B * self.part_temperature(p) / w * sub.dissipation(p, &parts[p], &x))
             .collect();
-        Ok((psd, u))
+        Ok((psd, x))
     }
 
     /// Total thermal noise ASD at the readout, m/sqrt(Hz) (no breakdown).
@@ -536,7 +538,7 @@ impl Assembly {
                     let parts = self.parts_global_masked(w, *sel, masks)?;
                     for (p, d) in parts.iter().enumerate() {
                         m3[k] +=
-                            4.0 * K_B * self.part_temperature(p) / w * self.dissipation(p, d, &u);
+                            4.0 * K_B * self.part_temperature(p) / w * sub.dissipation(p, d, &u);
                     }
                 }
                 // motions of the members; spring loss is a motion of its own
@@ -544,7 +546,7 @@ impl Assembly {
                     let parts = self.parts_global_masked(w, *sel, masks)?;
                     for (p, d) in parts.iter().enumerate().take(ne) {
                         t3[k] +=
-                            4.0 * K_B * self.part_temperature(p) / w * self.dissipation(p, d, &u);
+                            4.0 * K_B * self.part_temperature(p) / w * sub.dissipation(p, d, &u);
                     }
                 }
                 t3[3] = psd[ne..].iter().sum();

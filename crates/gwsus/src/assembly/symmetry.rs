@@ -25,7 +25,12 @@
 //! must mirror to 1e-12 m and 1e-12; anything else means no symmetry, and
 //! the full system is solved.
 
-use super::{Anchor, Assembly, Attachment};
+use super::linalg::CMat;
+use super::wire::M12;
+use super::{Anchor, Assembly, Attachment, Parts};
+use num_complex::Complex64;
+
+type C = Complex64;
 
 /// Parity of (x, y, z, rx, ry, rz) under y -> -y.
 const EVEN_Y: [bool; 6] = [true, false, true, false, true, false];
@@ -37,14 +42,22 @@ const EVEN_X: [bool; 6] = [false, true, true, true, false, false];
 /// torsion (rz)]`, by end DOF.
 const MOTION_OF_DOF: [usize; 6] = [0, 1, 2, 1, 0, 3];
 
-/// The body coordinates a response needs, and what each member must
-/// evaluate for them.
+/// The body coordinates a response needs, what each member must evaluate
+/// for them, and the maps that assemble D(w) on them directly.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Subspace {
     /// body coordinates, ascending
     pub(crate) idx: Vec<usize>,
     /// per member: which element-frame motions reach them
     pub(crate) motions: Vec<[bool; 4]>,
+    /// per part (members then springs): the nonzero entries of the rigid
+    /// map from the kept coordinates to the part's 12 end DOFs, as (end
+    /// DOF, kept index, weight)
+    maps: Vec<Vec<(usize, usize, f64)>>,
+    /// the tension's geometric stiffness on the kept coordinates (m x m)
+    k_geo: Vec<f64>,
+    /// the mass matrix on the kept coordinates (m x m)
+    mass: Vec<f64>,
 }
 
 impl Subspace {
@@ -57,6 +70,43 @@ impl Subspace {
     /// coordinates (nothing to leave out).
     pub(crate) fn masks(&self, n: usize) -> Option<&[[bool; 4]]> {
         (!self.is_full(n)).then_some(self.motions.as_slice())
+    }
+
+    /// D(w) on the kept coordinates from the parts' end stiffnesses:
+    /// sum_p G_p^T D_p G_p + K_geo - w^2 M, entry by entry through the
+    /// sparse rigid maps (the same sum as `Assembly::assemble`, only over
+    /// what is kept).
+    pub(crate) fn assemble(&self, parts: &Parts, omega: f64) -> CMat {
+        let m = self.idx.len();
+        let w2 = omega * omega;
+        let mut d = CMat::zeros(m);
+        for (z, (k, ms)) in d.a.iter_mut().zip(self.k_geo.iter().zip(&self.mass)) {
+            *z = C::new(k - w2 * ms, 0.0);
+        }
+        for (p, mat) in parts.iter().enumerate() {
+            let map = &self.maps[p];
+            for &(u, a, ga) in map {
+                for &(v, b, gb) in map {
+                    d.a[a * m + b] += mat[u][v] * (ga * gb);
+                }
+            }
+        }
+        d
+    }
+
+    /// x^H G_p^T Im(D_p) G_p x for part `p` with end stiffness `mat` and
+    /// `x` on the kept coordinates: the part's dissipation.
+    pub(crate) fn dissipation(&self, p: usize, mat: &M12, x: &[C]) -> f64 {
+        let map = &self.maps[p];
+        let mut s = C::new(0.0, 0.0);
+        for &(u, a, ga) in map {
+            let mut acc = C::new(0.0, 0.0);
+            for &(v, b, gb) in map {
+                acc += x[b] * (mat[u][v].im * gb);
+            }
+            s += x[a].conj() * ga * acc;
+        }
+        s.re
     }
 }
 
@@ -186,7 +236,50 @@ impl Assembly {
         for e in 0..motions.len() {
             motions[e] = motions[self.root(e)];
         }
-        Subspace { idx, motions }
+        let np = self.members.len() + self.springs.len();
+        let maps = (0..np)
+            .map(|p| {
+                let mut map = Vec::new();
+                for (k, end) in self.part_ends(p).iter().enumerate() {
+                    let Anchor::Body(b) = end.anchor else {
+                        continue;
+                    };
+                    let g = super::rigid_map(end.offset_m);
+                    for (s, &i) in idx.iter().enumerate().filter(|x| *x.1 / 6 == b) {
+                        for (u, row) in g.iter().enumerate() {
+                            if row[i % 6] != 0.0 {
+                                map.push((6 * k + u, s, row[i % 6]));
+                            }
+                        }
+                    }
+                }
+                map
+            })
+            .collect();
+        let m = idx.len();
+        let (mut k_geo, mut mass) = (vec![0.0; m * m], vec![0.0; m * m]);
+        for (s, &i) in idx.iter().enumerate() {
+            for (t, &j) in idx.iter().enumerate() {
+                let (b, di, dj) = (i / 6, i % 6, j % 6);
+                if j / 6 != b {
+                    continue;
+                }
+                let body = &self.bodies[b];
+                if di < 3 && dj < 3 && di == dj {
+                    mass[s * m + t] = body.mass_kg;
+                } else if di >= 3 && dj >= 3 {
+                    mass[s * m + t] = body.inertia_kg_m2[di - 3][dj - 3];
+                    k_geo[s * m + t] = self.k_geo.get(b).map_or(0.0, |k| k[di - 3][dj - 3]);
+                }
+            }
+        }
+        Subspace {
+            idx,
+            motions,
+            maps,
+            k_geo,
+            mass,
+        }
     }
 
     /// The element-frame motions of member `e` that body coordinates `idx`
