@@ -87,6 +87,37 @@ pub struct Singular {
     pub step: usize,
 }
 
+/// The pivot magnitude |re| + |im| (no hypot in the inner loop).
+#[inline]
+fn mag(z: Complex64) -> f64 {
+    z.re.abs() + z.im.abs()
+}
+
+/// The row (k..n) of the largest entry of column `k` of the row-major `a`
+/// (rows `stride` apart); `Singular` if it is zero, not finite or below
+/// 1e-300 of `scale`.
+fn pivot(
+    a: &[Complex64],
+    n: usize,
+    stride: usize,
+    k: usize,
+    scale: f64,
+) -> Result<usize, Singular> {
+    let mut p = k;
+    let mut best = mag(a[k * stride + k]);
+    for i in k + 1..n {
+        let v = mag(a[i * stride + k]);
+        if v > best {
+            best = v;
+            p = i;
+        }
+    }
+    if best <= scale * 1e-300 || best == 0.0 || !best.is_finite() {
+        return Err(Singular { step: k });
+    }
+    Ok(p)
+}
+
 /// LU factorisation with partial pivoting, in place.
 #[derive(Clone, Debug)]
 pub struct Lu {
@@ -101,22 +132,9 @@ impl Lu {
         let n = m.n;
         let mut a = m.a;
         let mut piv = (0..n).collect::<Vec<_>>();
-        // pivot on |re| + |im| (no hypot in the inner loop)
-        let mag = |z: Complex64| z.re.abs() + z.im.abs();
         let scale = a.iter().map(|z| mag(*z)).fold(0.0_f64, f64::max);
         for k in 0..n {
-            let mut p = k;
-            let mut best = mag(a[k * n + k]);
-            for i in k + 1..n {
-                let v = mag(a[i * n + k]);
-                if v > best {
-                    best = v;
-                    p = i;
-                }
-            }
-            if best <= scale * 1e-300 || best == 0.0 || !best.is_finite() {
-                return Err(Singular { step: k });
-            }
+            let p = pivot(&a, n, n, k, scale)?;
             if p != k {
                 for j in 0..n {
                     a.swap(k * n + j, p * n + j);
@@ -167,24 +185,12 @@ impl Lu {
 pub fn solve_augmented(a: &mut [Complex64], n: usize) -> Result<(), Singular> {
     let w = n + 1;
     debug_assert_eq!(a.len(), n * w);
-    let mag = |z: Complex64| z.re.abs() + z.im.abs();
     let scale = (0..n)
         .flat_map(|i| a[i * w..i * w + n].iter())
         .map(|z| mag(*z))
         .fold(0.0_f64, f64::max);
     for k in 0..n {
-        let mut p = k;
-        let mut best = mag(a[k * w + k]);
-        for i in k + 1..n {
-            let v = mag(a[i * w + k]);
-            if v > best {
-                best = v;
-                p = i;
-            }
-        }
-        if best <= scale * 1e-300 || best == 0.0 || !best.is_finite() {
-            return Err(Singular { step: k });
-        }
+        let p = pivot(a, n, w, k, scale)?;
         if p != k {
             let (top, bottom) = a.split_at_mut(p * w);
             top[k * w + k..k * w + w].swap_with_slice(&mut bottom[k..w]);

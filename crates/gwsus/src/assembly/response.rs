@@ -261,23 +261,28 @@ impl Assembly {
         match self.linear_model()? {
             Some(lm) => {
                 let c = self.probe_vector(probe)?;
-                let mut rhs = vec![0.0; self.n_dof()];
-                let mut ground = None;
-                match drive {
-                    Drive::Force { body, dof } => rhs[6 * body + dof] = 1.0,
-                    Drive::PointForce {
-                        body,
-                        at,
-                        direction,
-                    } => {
-                        rhs[6 * body..6 * body + 6].copy_from_slice(&point_vector(*at, *direction))
-                    }
-                    Drive::Ground { dof } => ground = Some(*dof),
-                }
+                let (rhs, ground) = self.drive_vector(drive);
                 self.transfer_linear(&lm, &rhs, ground, &c, freqs_hz)
             }
             None => self.transfer_direct(drive, probe, freqs_hz),
         }
+    }
+
+    /// The drive as generalised forces on the body coordinates (zero for a
+    /// ground drive), and the ground coordinate of a ground drive.
+    fn drive_vector(&self, drive: &Drive) -> (Vec<f64>, Option<usize>) {
+        let mut rhs = vec![0.0; self.n_dof()];
+        let mut ground = None;
+        match drive {
+            Drive::Force { body, dof } => rhs[6 * body + dof] = 1.0,
+            Drive::PointForce {
+                body,
+                at,
+                direction,
+            } => rhs[6 * body..6 * body + 6].copy_from_slice(&point_vector(*at, *direction)),
+            Drive::Ground { dof } => ground = Some(*dof),
+        }
+        (rhs, ground)
     }
 
     /// [`Assembly::transfer`] evaluating every member at every frequency.
@@ -289,22 +294,13 @@ impl Assembly {
     ) -> Result<Vec<C>, AssemblyError> {
         let n = self.n_dof();
         let c = self.probe_vector(probe)?;
-        let ground = match drive {
-            Drive::Ground { dof } => Some(*dof),
-            _ => None,
+        let (rhs, ground) = self.drive_vector(drive);
+        // a ground coordinate has the parity of the same body coordinate
+        let seed: Vec<f64> = match ground {
+            Some(dof) => (0..n).map(|i| f64::from(u8::from(i == dof))).collect(),
+            None => rhs.clone(),
         };
-        let mut rhs = vec![0.0; n];
-        match drive {
-            Drive::Force { body, dof } => rhs[6 * body + dof] = 1.0,
-            Drive::PointForce {
-                body,
-                at,
-                direction,
-            } => rhs[6 * body..6 * body + 6].copy_from_slice(&point_vector(*at, *direction)),
-            // a ground coordinate has the parity of the same body coordinate
-            Drive::Ground { dof } => rhs[*dof] = 1.0,
-        }
-        let sub = self.subspace(&[&rhs]);
+        let sub = self.subspace(&[&seed]);
         let masks = sub.masks(n);
         let idx = &sub.idx;
         freqs_hz
