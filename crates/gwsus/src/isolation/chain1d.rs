@@ -379,17 +379,6 @@ impl LossCurve {
     }
 }
 
-/// Everything frequency-independent about one stage, for the fast loop.
-#[derive(Clone, Debug)]
-struct Prepared {
-    h_loss: LossCurve,
-    /// complex modulus of the axial motion and sqrt(rho / E), for the
-    /// continuum's axial wave number
-    v_modulus: C,
-    v_slowness: C,
-    blade: Option<(f64, LossCurve)>,
-}
-
 impl Stage {
     /// Radius at the wire ends (bending and its loss happen there), m.
     fn end_radius(&self) -> f64 {
@@ -458,100 +447,193 @@ impl Stage {
             .unwrap_or_else(|| self.length_m / self.bending_length())
     }
 
+    /// Everything frequency-independent about the stage's springs, with the
+    /// selected loss mechanisms.
     fn prepare(&self, sel: LossSelect) -> Prepared {
-        let phi_v = self.stretch_loss(sel);
-        let e = self.material.youngs_modulus_pa;
-        let y = C::new(e, e * phi_v);
+        let n = self.n_wires as f64;
+        let t = self.tension_n;
+        let m = &self.material;
+        let horizontal = if self.continuum {
+            HorizontalSpring::Continuum {
+                nt: n * t,
+                slowness: (m.density_kg_m3 * PI * self.radius_m.powi(2) / t).sqrt(),
+                bending_length: self.bending_length(),
+                length: self.length_m,
+            }
+        } else {
+            let k0 = n * t / self.length_m;
+            HorizontalSpring::Lumped {
+                k0,
+                k0_diluted: k0 / self.dilution_factor(),
+            }
+        };
+        let e = m.youngs_modulus_pa;
+        let y = C::new(e, e * self.stretch_loss(sel));
+        let area = |r: f64| PI * r * r;
+        // a tapered fibre: middle piece and two end pieces in series
+        let (mid, ends) = match self.taper {
+            None => ((area(self.radius_m), self.length_m), None),
+            Some((re, le)) => (
+                (area(self.radius_m), self.length_m - 2.0 * le),
+                Some((area(re), le)),
+            ),
+        };
+        let blade = self
+            .blade
+            .as_ref()
+            .map(|b| (b.stiffness_n_per_m, blade_curve(b, sel)));
+        let wire = if self.continuum {
+            Some(VerticalWire::Continuum {
+                ny: n * y,
+                slowness: (m.density_kg_m3 / y).sqrt(),
+                mid,
+                ends,
+            })
+        } else if self.wire_vertical || blade.is_none() {
+            // axial compliance L / (N E (1 + i phi_v) A) of each piece
+            let piece = |(a, len): (f64, f64)| len / (n * a * y);
+            let c = piece(mid) + ends.map_or(C::new(0.0, 0.0), |e| 2.0 * piece(e));
+            Some(VerticalWire::Lumped(recip(c)))
+        } else {
+            None
+        };
         Prepared {
+            mass: self.mass_kg,
+            temperature: self.temperature_k,
             h_loss: self.bending_loss_curve(sel),
-
-            v_modulus: y,
-            v_slowness: (self.material.density_kg_m3 / y).sqrt(),
-            blade: self
-                .blade
-                .as_ref()
-                .map(|b| (b.stiffness_n_per_m, blade_curve(b, sel))),
+            horizontal,
+            wire,
+            blade,
         }
     }
 
     /// Horizontal complex stiffness of the stage's wires, N/m.
     pub fn horizontal_stiffness(&self, omega: f64, sel: LossSelect) -> C {
-        self.kh_with(omega, self.bending_loss(omega, sel))
-    }
-
-    /// Horizontal stiffness with the bending loss angle `phi`.
-    fn kh_with(&self, omega: f64, phi: f64) -> C {
-        let n = self.n_wires as f64;
-        let t = self.tension_n;
-        if !self.continuum {
-            let k0 = n * t / self.length_m;
-            return C::new(k0, k0 * phi / self.dilution_factor());
-        }
-        // Gonzalez 2000 eq. 9 (pygwinc continuumWireKh)
-        let m = &self.material;
-        let area = PI * self.radius_m.powi(2);
-        let r_end = self.end_radius();
-        let i2 = PI * r_end.powi(4) / 4.0;
-        let k = (m.density_kg_m3 * area / t).sqrt() * omega;
-        // d = sqrt(E (1 + i phi) I / T)
-        let d = (m.youngs_modulus_pa * i2 / t).sqrt() * sqrt_1_i(phi);
-        let dk = d * k;
-        let (s, c) = (k * self.length_m).sin_cos();
-        n * t * k * (c + dk * s) / (s - 2.0 * dk * c)
+        self.prepare(sel).horizontal(omega)
     }
 
     /// Vertical complex stiffness: blade in series with the wires, N/m.
     pub fn vertical_stiffness(&self, omega: f64, sel: LossSelect) -> C {
-        let p = self.prepare(sel);
-        self.kv_with(omega, &p)
+        self.prepare(sel).vertical(omega)
+    }
+}
+
+/// A stage's horizontal spring without its loss angle.
+#[derive(Clone, Copy, Debug)]
+enum HorizontalSpring {
+    /// `k_h = k0 (1 + i phi / n_dil)`, `k0 = N T / L` (thesis eqs.
+    /// 2.14-2.15); holds `k0` and `k0 / n_dil`.
+    Lumped { k0: f64, k0_diluted: f64 },
+    /// Gonzalez 2000 eq. 9: `N T`, `sqrt(rho A / T)` (the wave number per
+    /// unit angular frequency), the loss-free bending length
+    /// `sqrt(E I / T)` at the end radius, and the length.
+    Continuum {
+        nt: f64,
+        slowness: f64,
+        bending_length: f64,
+        length: f64,
+    },
+}
+
+/// A stage's wires in the vertical direction.
+#[derive(Clone, Copy, Debug)]
+enum VerticalWire {
+    /// Massless: the frequency-independent `N E (1 + i phi_v) A / L` (a
+    /// tapered fibre's pieces in series).
+    Lumped(C),
+    /// Bounce modes (pygwinc `continuumWireKv`): each piece is
+    /// `N E (1 + i phi_v) A k / tan(k L)`, `k = w sqrt(rho / E (1 + i
+    /// phi_v))`. Holds `N E (1 + i phi_v)`, `sqrt(rho / E (1 + i phi_v))`,
+    /// the middle piece and the two ends of a tapered fibre as (area,
+    /// length).
+    Continuum {
+        ny: C,
+        slowness: C,
+        mid: (f64, f64),
+        ends: Option<(f64, f64)>,
+    },
+}
+
+/// Everything frequency-independent about one stage, for the fast loop.
+#[derive(Clone, Debug)]
+struct Prepared {
+    mass: f64,
+    temperature: f64,
+    h_loss: LossCurve,
+    horizontal: HorizontalSpring,
+    /// `None`: the blade alone (pygwinc's upper stages)
+    wire: Option<VerticalWire>,
+    /// stiffness, N/m, and loss
+    blade: Option<(f64, LossCurve)>,
+}
+
+impl Prepared {
+    /// Horizontal complex stiffness at `omega`.
+    #[inline]
+    fn horizontal(&self, omega: f64) -> C {
+        let phi = self.h_loss.at(omega);
+        match self.horizontal {
+            HorizontalSpring::Lumped { k0, k0_diluted } => C::new(k0, k0_diluted * phi),
+            HorizontalSpring::Continuum {
+                nt,
+                slowness,
+                bending_length,
+                length,
+            } => {
+                // Gonzalez 2000 eq. 9 (pygwinc continuumWireKh):
+                // N T k (cos kL + k d sin kL) / (sin kL - 2 k d cos kL),
+                // d = sqrt(E (1 + i phi) I / T)
+                let k = slowness * omega;
+                let dk = bending_length * sqrt_1_i(phi) * k;
+                let (s, c) = (k * length).sin_cos();
+                nt * k * (c + dk * s) * recip(s - 2.0 * dk * c)
+            }
+        }
     }
 
-    fn kv_with(&self, omega: f64, p: &Prepared) -> C {
-        let n = self.n_wires as f64;
-        let y = p.v_modulus;
-        let kwave = if self.continuum && omega > 0.0 {
-            Some(p.v_slowness * omega)
-        } else {
-            None
-        };
-        let piece = |radius: f64, len: f64| -> C {
-            let a = PI * radius * radius;
-            match kwave {
-                // pygwinc continuumWireKv: N A E k / tan(k L)
-                Some(k) => n * a * y * k / tan_c(k * len),
-                None => n * a * y / len,
+    /// Vertical complex stiffness at `omega`: the wires in series with the
+    /// blade, `k_w k_b / (k_w + k_b)`, evaluated as `k_b n / (k_b d + n)`
+    /// from the wire's stiffness as a fraction `n / d` (one division).
+    #[inline]
+    fn vertical(&self, omega: f64) -> C {
+        let blade = self.blade.map(|(k, curve)| C::new(k, k * curve.at(omega)));
+        let one = C::new(1.0, 0.0);
+        let (num, den) = match self.wire {
+            None => return blade.expect("prepare keeps the wire when there is no blade"),
+            Some(VerticalWire::Lumped(k)) => (k, one),
+            // the static limit of the continuum is the lumped spring
+            Some(VerticalWire::Continuum { ny, mid, ends, .. }) if omega == 0.0 => {
+                let c = mid.1 / mid.0 + ends.map_or(0.0, |(a, len)| 2.0 * len / a);
+                (ny, C::new(c, 0.0))
+            }
+            Some(VerticalWire::Continuum {
+                ny,
+                slowness,
+                mid,
+                ends,
+            }) => {
+                // 1 / k_w = sum over pieces of tan(k L) / (N E A k)
+                let k = slowness * omega;
+                let piece = |(a, len): (f64, f64)| tan_c(k * len) / a;
+                let sum = piece(mid) + ends.map_or(C::new(0.0, 0.0), |e| 2.0 * piece(e));
+                (ny * k, sum)
             }
         };
-        let blade = p.blade.map(|(k, curve)| C::new(k, k * curve.at(omega)));
-        let wire = if self.continuum || self.wire_vertical || blade.is_none() {
-            Some(match self.taper {
-                None => piece(self.radius_m, self.length_m),
-                Some((re, le)) => {
-                    let mid = piece(self.radius_m, self.length_m - 2.0 * le);
-                    let end = piece(re, le);
-                    1.0 / (2.0 / end + 1.0 / mid)
-                }
-            })
-        } else {
-            None
-        };
-        match (wire, blade) {
-            (Some(w), Some(b)) => w * b / (w + b),
-            (Some(w), None) => w,
-            (None, Some(b)) => b,
-            (None, None) => unreachable!("the wire is used when there is no blade"),
+        match blade {
+            Some(b) => b * num * recip(b * den + num),
+            None => num * recip(den),
         }
     }
 }
 
 /// tan(a + i b) = (tan a + i tanh b) / (1 - i tan a tanh b), exact, with
-/// two real functions instead of the four of the generic complex tangent.
+/// two real functions instead of the four of the generic complex tangent
+/// (the denominator's real part is 1: never singular).
 #[inline]
 fn tan_c(z: C) -> C {
     let (t, h) = (z.re.tan(), z.im.tanh());
-    C::new(t, h) / C::new(1.0, -t * h)
+    C::new(t, h) * recip(C::new(1.0, -t * h))
 }
-
 /// A blade's loss as a [`LossCurve`] (checked against
 /// [`Blade::loss_angle`] in the tests).
 fn blade_curve(b: &Blade, sel: LossSelect) -> LossCurve {
@@ -597,16 +679,29 @@ fn recip(z: C) -> C {
 }
 
 /// `sqrt(1 + i phi)` for real `phi`, principal branch, without the polar
-/// form: re = sqrt((|z| + 1) / 2), im = phi / (2 re).
+/// form: re = sqrt((|z| + 1) / 2), im = phi / (2 re); `|z| = sqrt(1 +
+/// phi^2)` directly (a loss angle cannot overflow it; `hypot` is a slow
+/// library call).
 #[inline]
 fn sqrt_1_i(phi: f64) -> C {
-    let re = ((1.0f64.hypot(phi) + 1.0) / 2.0).sqrt();
+    let re = (((1.0 + phi * phi).sqrt() + 1.0) / 2.0).sqrt();
     C::new(re, phi / (2.0 * re))
 }
 
-/// Solve one direction: springs `k` (top first), masses `m`, a force at the
-/// last mass. Returns `x_last / F`; `u` receives each spring's elongation
-/// per unit force; `g` (length 2 n) is scratch.
+/// Frequencies evaluated side by side. One chain solve is a serial chain of
+/// dependent divisions (each stage waits for the one above), which leaves
+/// the floating-point units mostly idle; `BLOCK` independent frequencies
+/// interleaved stage by stage keep them busy.
+const BLOCK: usize = 4;
+
+/// Frequencies per parallel (rayon) task: whole blocks, enough work per
+/// task that scheduling is negligible.
+const CHUNK: usize = 768;
+
+/// Solve one direction for a block of frequencies: springs `k[j][b]` (top
+/// first), masses `m`, `w2[b]` the squared angular frequencies, a force at
+/// the last mass. Returns `x_last / F` per frequency; `u` receives each
+/// spring's elongation per unit force; `g` (length 2 n) is scratch.
 ///
 /// From the top down, the dynamic stiffness of node j-1 seen from below is
 /// `Z` (its mass and everything above; infinite for ground), the stiffness
@@ -616,38 +711,78 @@ fn sqrt_1_i(phi: f64) -> C {
 /// stretches by `u_j = Z / (k_j + Z) x_j` and node j-1 moves by
 /// `x_{j-1} = k_j / (k_j + Z) x_j`: products only, no differences of
 /// nearly equal motions far above the modes, and one real division per
-/// spring.
-fn solve_chain(k: &[C], m: &[f64], omega: f64, g: &mut [C], u: &mut [C]) -> C {
+/// spring. (This is the Thomas algorithm for the chain's tridiagonal
+/// dynamic stiffness matrix with a load on the last node.)
+fn solve_block<const B: usize>(
+    k: &[[C; B]],
+    m: &[f64],
+    w2: &[f64; B],
+    g: &mut [[C; B]],
+    u: &mut [[C; B]],
+) -> [C; B] {
     let n = k.len();
-    let w2 = omega * omega;
     let (gu, gx) = g.split_at_mut(n);
-    let mut z = C::new(0.0, 0.0);
+    let mut z = [C::new(0.0, 0.0); B];
     for j in 0..n {
-        let s = if j == 0 {
-            gu[0] = C::new(1.0, 0.0);
-            gx[0] = C::new(0.0, 0.0);
-            k[0]
-        } else {
-            let r = recip(k[j] + z);
-            gu[j] = z * r;
-            gx[j] = k[j] * r;
-            k[j] * gu[j]
-        };
-        z = s - m[j] * w2;
+        for b in 0..B {
+            let s = if j == 0 {
+                gu[0][b] = C::new(1.0, 0.0);
+                gx[0][b] = C::new(0.0, 0.0);
+                k[0][b]
+            } else {
+                let r = recip(k[j][b] + z[b]);
+                gu[j][b] = z[b] * r;
+                gx[j][b] = k[j][b] * r;
+                k[j][b] * gu[j][b]
+            };
+            z[b] = s - m[j] * w2[b];
+        }
     }
-    let h = recip(z);
+    let h = z.map(recip);
     let mut x = h;
     for j in (0..n).rev() {
-        u[j] = gu[j] * x;
-        x *= gx[j];
+        for b in 0..B {
+            u[j][b] = gu[j][b] * x[b];
+            x[b] *= gx[j][b];
+        }
     }
     h
+}
+
+/// [`solve_block`] at one angular frequency `omega` (for the tests).
+#[cfg(test)]
+fn solve_chain(k: &[C], m: &[f64], omega: f64, g: &mut [C], u: &mut [C]) -> C {
+    let zero = [C::new(0.0, 0.0)];
+    let kb: Vec<[C; 1]> = k.iter().map(|&x| [x]).collect();
+    let (mut gb, mut ub) = (vec![zero; g.len()], vec![zero; u.len()]);
+    let [h] = solve_block(&kb, m, &[omega * omega], &mut gb, &mut ub);
+    for (d, s) in g.iter_mut().zip(gb).chain(u.iter_mut().zip(ub)) {
+        *d = s[0];
+    }
+    h
+}
+
+/// One task's share of a [`ChainResponse`] (the same frequency range of
+/// every output).
+struct OutChunk<'a> {
+    h_tf: &'a mut [C],
+    v_tf: &'a mut [C],
+    noise: &'a mut [f64],
+    noise_h: Vec<&'a mut [f64]>,
+    noise_v: Vec<&'a mut [f64]>,
+}
+
+/// The next chunk of each per-stage output.
+fn next_chunks<'a>(it: &mut [std::slice::ChunksMut<'a, f64>]) -> Vec<&'a mut [f64]> {
+    it.iter_mut()
+        .map(|c| c.next().expect("every output has the frequencies' length"))
+        .collect()
 }
 
 impl Chain1d {
     /// Transfer functions and thermal noise on `freq_hz` (all losses on).
     /// Long frequency vectors are split into chunks evaluated in parallel
-    /// (rayon).
+    /// (rayon); the results do not depend on the number of threads.
     pub fn response(&self, freq_hz: &[f64]) -> Result<ChainResponse, ChainError> {
         use rayon::prelude::*;
         if let Some(f) = freq_hz.iter().find(|f| !(f.is_finite() && **f > 0.0)) {
@@ -661,75 +796,91 @@ impl Chain1d {
             .iter()
             .map(|s| s.prepare(LossSelect::ALL))
             .collect();
-        const CHUNK: usize = 750;
-        if freq_hz.len() <= CHUNK {
-            return Ok(self.response_serial(freq_hz, &prep));
-        }
-        let parts: Vec<ChainResponse> = freq_hz
-            .par_chunks(CHUNK)
-            .map(|c| self.response_serial(c, &prep))
-            .collect();
-        let n = self.stages.len();
+        let (len, n) = (freq_hz.len(), self.stages.len());
         let mut out = ChainResponse {
             freq_hz: freq_hz.to_vec(),
-            h_tf: Vec::with_capacity(freq_hz.len()),
-            v_tf: Vec::with_capacity(freq_hz.len()),
-            noise: Vec::with_capacity(freq_hz.len()),
-            noise_h: vec![Vec::with_capacity(freq_hz.len()); n],
-            noise_v: vec![Vec::with_capacity(freq_hz.len()); n],
+            h_tf: vec![C::new(0.0, 0.0); len],
+            v_tf: vec![C::new(0.0, 0.0); len],
+            noise: vec![0.0; len],
+            noise_h: vec![vec![0.0; len]; n],
+            noise_v: vec![vec![0.0; len]; n],
         };
-        for p in parts {
-            out.h_tf.extend(p.h_tf);
-            out.v_tf.extend(p.v_tf);
-            out.noise.extend(p.noise);
-            for (o, q) in out.noise_h.iter_mut().zip(p.noise_h) {
-                o.extend(q);
-            }
-            for (o, q) in out.noise_v.iter_mut().zip(p.noise_v) {
-                o.extend(q);
+        let mut nh: Vec<_> = out
+            .noise_h
+            .iter_mut()
+            .map(|v| v.chunks_mut(CHUNK))
+            .collect();
+        let mut nv: Vec<_> = out
+            .noise_v
+            .iter_mut()
+            .map(|v| v.chunks_mut(CHUNK))
+            .collect();
+        let tasks: Vec<(&[f64], OutChunk)> = freq_hz
+            .chunks(CHUNK)
+            .zip(out.h_tf.chunks_mut(CHUNK))
+            .zip(out.v_tf.chunks_mut(CHUNK))
+            .zip(out.noise.chunks_mut(CHUNK))
+            .map(|(((f, h_tf), v_tf), noise)| {
+                let chunk = OutChunk {
+                    h_tf,
+                    v_tf,
+                    noise,
+                    noise_h: next_chunks(&mut nh),
+                    noise_v: next_chunks(&mut nv),
+                };
+                (f, chunk)
+            })
+            .collect();
+        if tasks.len() > 1 {
+            tasks
+                .into_par_iter()
+                .for_each(|(f, o)| self.response_chunk(f, &prep, o));
+        } else {
+            for (f, o) in tasks {
+                self.response_chunk(f, &prep, o);
             }
         }
         Ok(out)
     }
 
-    fn response_serial(&self, freq_hz: &[f64], prep: &[Prepared]) -> ChainResponse {
-        let n = self.stages.len();
-        let m: Vec<f64> = self.stages.iter().map(|s| s.mass_kg).collect();
-        let mut out = ChainResponse {
-            freq_hz: freq_hz.to_vec(),
-            h_tf: Vec::with_capacity(freq_hz.len()),
-            v_tf: Vec::with_capacity(freq_hz.len()),
-            noise: Vec::with_capacity(freq_hz.len()),
-            noise_h: vec![Vec::with_capacity(freq_hz.len()); n],
-            noise_v: vec![Vec::with_capacity(freq_hz.len()); n],
-        };
-        let z = C::new(0.0, 0.0);
-        let (mut kh, mut kv) = (vec![z; n], vec![z; n]);
-        let (mut uh, mut uv, mut scratch) = (vec![z; n], vec![z; n], vec![z; 2 * n]);
+    /// The outputs on one chunk of frequencies, [`BLOCK`] at a time.
+    fn response_chunk(&self, freq_hz: &[f64], prep: &[Prepared], mut out: OutChunk) {
+        let n = prep.len();
+        let m: Vec<f64> = prep.iter().map(|p| p.mass).collect();
         let th2 = self.theta * self.theta;
-        for &f in freq_hz {
-            let w = 2.0 * PI * f;
-            let fdt = 4.0 * K_B / w;
-            for (j, (s, p)) in self.stages.iter().zip(prep).enumerate() {
-                kh[j] = s.kh_with(w, p.h_loss.at(w));
-                kv[j] = s.kv_with(w, p);
+        let zero = [C::new(0.0, 0.0); BLOCK];
+        let (mut kh, mut kv) = (vec![zero; n], vec![zero; n]);
+        let (mut uh, mut uv, mut scratch) = (vec![zero; n], vec![zero; n], vec![zero; 2 * n]);
+        for (ib, fb) in freq_hz.chunks(BLOCK).enumerate() {
+            // a short last block is padded with its last frequency
+            let w: [f64; BLOCK] = std::array::from_fn(|b| 2.0 * PI * fb[b.min(fb.len() - 1)]);
+            for (j, p) in prep.iter().enumerate() {
+                for b in 0..BLOCK {
+                    kh[j][b] = p.horizontal(w[b]);
+                    kv[j][b] = p.vertical(w[b]);
+                }
             }
-            out.h_tf
-                .push(solve_chain(&kh, &m, w, &mut scratch, &mut uh));
-            out.v_tf
-                .push(solve_chain(&kv, &m, w, &mut scratch, &mut uv));
-            let mut total = 0.0;
-            for (j, s) in self.stages.iter().enumerate() {
-                let c = fdt * s.temperature_k;
-                let ph = c * kh[j].im * uh[j].norm_sqr();
-                let pv = c * th2 * kv[j].im * uv[j].norm_sqr();
-                out.noise_h[j].push(ph);
-                out.noise_v[j].push(pv);
-                total += ph + pv;
+            let w2 = w.map(|w| w * w);
+            let h = solve_block(&kh, &m, &w2, &mut scratch, &mut uh);
+            let v = solve_block(&kv, &m, &w2, &mut scratch, &mut uv);
+            for b in 0..fb.len() {
+                let i = ib * BLOCK + b;
+                out.h_tf[i] = h[b];
+                out.v_tf[i] = v[b];
+                // thesis eq. 2.11, spring by spring
+                let fdt = 4.0 * K_B / w[b];
+                let mut total = 0.0;
+                for (j, p) in prep.iter().enumerate() {
+                    let c = fdt * p.temperature;
+                    let ph = c * kh[j][b].im * uh[j][b].norm_sqr();
+                    let pv = c * th2 * kv[j][b].im * uv[j][b].norm_sqr();
+                    out.noise_h[j][i] = ph;
+                    out.noise_v[j][i] = pv;
+                    total += ph + pv;
+                }
+                out.noise[i] = total;
             }
-            out.noise.push(total);
         }
-        out
     }
 }
 
