@@ -612,11 +612,20 @@ impl Prepared {
                 mid,
                 ends,
             }) => {
-                // 1 / k_w = sum over pieces of tan(k L) / (N E A k)
+                // 1 / k_w = sum over pieces of tan(k L) / (N E A k), with
+                // tan(k L) = p / q (tan_frac) and the fractions added
+                // without dividing
                 let k = slowness * omega;
-                let piece = |(a, len): (f64, f64)| tan_c(k * len) / a;
-                let sum = piece(mid) + ends.map_or(C::new(0.0, 0.0), |e| 2.0 * piece(e));
-                (ny * k, sum)
+                let piece = |(a, len): (f64, f64)| {
+                    let (p, q) = tan_frac(k * len);
+                    (p, q * a)
+                };
+                let (mut sum_n, mut sum_d) = piece(mid);
+                if let Some(e) = ends {
+                    let (pe, qe) = piece(e);
+                    (sum_n, sum_d) = (sum_n * qe + 2.0 * pe * sum_d, sum_d * qe);
+                }
+                (ny * k * sum_d, sum_n)
             }
         };
         match blade {
@@ -627,12 +636,34 @@ impl Prepared {
 }
 
 /// tan(a + i b) = (tan a + i tanh b) / (1 - i tan a tanh b), exact, with
-/// two real functions instead of the four of the generic complex tangent
-/// (the denominator's real part is 1: never singular).
+/// two real functions instead of the four of the generic complex tangent,
+/// as the fraction (numerator, denominator); the denominator's real part is
+/// 1, so it is never singular.
 #[inline]
+fn tan_frac(z: C) -> (C, C) {
+    let (t, h) = (z.re.tan(), tanh(z.im));
+    (C::new(t, h), C::new(1.0, -t * h))
+}
+
+/// `tanh x`; for `|x| < 1e-3` (the imaginary part of a wave number times a
+/// length is the loss angle's order) its series `x - x^3 / 3 + 2 x^5 / 15`,
+/// whose omitted `17 x^7 / 315` is below 1e-19 of the result, instead of
+/// the library call.
+#[inline]
+fn tanh(x: f64) -> f64 {
+    if x.abs() < 1e-3 {
+        let x2 = x * x;
+        x * (1.0 - x2 * (1.0 / 3.0 - x2 * (2.0 / 15.0)))
+    } else {
+        x.tanh()
+    }
+}
+
+/// [`tan_frac`] divided out (for the tests).
+#[cfg(test)]
 fn tan_c(z: C) -> C {
-    let (t, h) = (z.re.tan(), z.im.tanh());
-    C::new(t, h) * recip(C::new(1.0, -t * h))
+    let (p, q) = tan_frac(z);
+    p * recip(q)
 }
 /// A blade's loss as a [`LossCurve`] (checked against
 /// [`Blade::loss_angle`] in the tests).
@@ -802,8 +833,9 @@ impl Chain1d {
             h_tf: vec![C::new(0.0, 0.0); len],
             v_tf: vec![C::new(0.0, 0.0); len],
             noise: vec![0.0; len],
-            noise_h: vec![vec![0.0; len]; n],
-            noise_v: vec![vec![0.0; len]; n],
+            // zeroed allocations, not copies of one
+            noise_h: (0..n).map(|_| vec![0.0; len]).collect(),
+            noise_v: (0..n).map(|_| vec![0.0; len]).collect(),
         };
         let mut nh: Vec<_> = out
             .noise_h

@@ -220,3 +220,31 @@ fn two_stage_chain_against_dense_solve() {
         assert!((u[1] - (x2 - x1)).norm() < 1e-12 * (x2 - x1).norm(), "{f}");
     }
 }
+
+#[test]
+fn small_argument_tanh_series_is_the_tanh() {
+    for x in [0.0f64, 1e-12, -3e-7, 5e-4, -9.99e-4, 1e-3, 0.3] {
+        let want = x.tanh();
+        assert!((tanh(x) - want).abs() <= 3e-16 * want.abs(), "{x}");
+    }
+}
+
+#[test]
+fn blocks_and_parallel_chunks_equal_single_frequency_solves() {
+    // 1601 frequencies: three parallel chunks, the last block of the last
+    // chunk padded. Every frequency is evaluated by the same operations as
+    // a lone one, so the results must be identical.
+    let c = load_chain(QUAD).unwrap();
+    let f = crate::assembly::response::log_space(0.05, 4000.0, 1601);
+    let all = c.response(&f).unwrap();
+    for (i, &fi) in f.iter().enumerate() {
+        let one = c.response(&[fi]).unwrap();
+        assert_eq!(all.h_tf[i], one.h_tf[0], "{fi}");
+        assert_eq!(all.v_tf[i], one.v_tf[0], "{fi}");
+        assert_eq!(all.noise[i], one.noise[0], "{fi}");
+        for j in 0..c.stages.len() {
+            assert_eq!(all.noise_h[j][i], one.noise_h[j][0], "{fi} stage {j}");
+            assert_eq!(all.noise_v[j][i], one.noise_v[j][0], "{fi} stage {j}");
+        }
+    }
+}
