@@ -59,6 +59,7 @@ use crate::section::{BendDir, Motion, Profile};
 use crate::units::{Acceleration, Length, Mass, Temperature};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
+use std::array::from_fn;
 use std::f64::consts::PI;
 
 type C = Complex64;
@@ -509,12 +510,12 @@ impl Stage {
 
     /// Horizontal complex stiffness of the stage's wires, N/m.
     pub fn horizontal_stiffness(&self, omega: f64, sel: LossSelect) -> C {
-        self.prepare(sel).horizontal(omega)
+        self.prepare(sel).horizontal(&[omega])[0]
     }
 
     /// Vertical complex stiffness: blade in series with the wires, N/m.
     pub fn vertical_stiffness(&self, omega: f64, sel: LossSelect) -> C {
-        self.prepare(sel).vertical(omega)
+        self.prepare(sel).vertical(&[omega])[0]
     }
 }
 
@@ -568,12 +569,15 @@ struct Prepared {
 }
 
 impl Prepared {
-    /// Horizontal complex stiffness at `omega`.
+    /// Horizontal complex stiffness at each angular frequency of `w`. The
+    /// frequencies go through each step together, so that the latencies of
+    /// the divisions, square roots and library calls of different
+    /// frequencies overlap.
     #[inline]
-    fn horizontal(&self, omega: f64) -> C {
-        let phi = self.h_loss.at(omega);
+    fn horizontal<const B: usize>(&self, w: &[f64; B]) -> [C; B] {
+        let phi = w.map(|w| self.h_loss.at(w));
         match self.horizontal {
-            HorizontalSpring::Lumped { k0, k0_diluted } => C::new(k0, k0_diluted * phi),
+            HorizontalSpring::Lumped { k0, k0_diluted } => phi.map(|p| C::new(k0, k0_diluted * p)),
             HorizontalSpring::Continuum {
                 nt,
                 slowness,
@@ -583,29 +587,29 @@ impl Prepared {
                 // Gonzalez 2000 eq. 9 (pygwinc continuumWireKh):
                 // N T k (cos kL + k d sin kL) / (sin kL - 2 k d cos kL),
                 // d = sqrt(E (1 + i phi) I / T)
-                let k = slowness * omega;
-                let dk = bending_length * sqrt_1_i(phi) * k;
-                let (s, c) = (k * length).sin_cos();
-                nt * k * (c + dk * s) * recip(s - 2.0 * dk * c)
+                let k = w.map(|w| slowness * w);
+                let dk: [C; B] = from_fn(|b| bending_length * sqrt_1_i(phi[b]) * k[b]);
+                let sc = k.map(|k| (k * length).sin_cos());
+                from_fn(|b| {
+                    let (s, c) = sc[b];
+                    nt * k[b] * (c + dk[b] * s) * recip(s - 2.0 * dk[b] * c)
+                })
             }
         }
     }
 
-    /// Vertical complex stiffness at `omega`: the wires in series with the
-    /// blade, `k_w k_b / (k_w + k_b)`, evaluated as `k_b n / (k_b d + n)`
-    /// from the wire's stiffness as a fraction `n / d` (one division).
+    /// Vertical complex stiffness at each angular frequency of `w`: the
+    /// wires in series with the blade, `k_w k_b / (k_w + k_b)`, evaluated as
+    /// `k_b n / (k_b d + n)` from the wire's stiffness as a fraction `n / d`
+    /// (one division).
     #[inline]
-    fn vertical(&self, omega: f64) -> C {
-        let blade = self.blade.map(|(k, curve)| C::new(k, k * curve.at(omega)));
-        let one = C::new(1.0, 0.0);
-        let (num, den) = match self.wire {
+    fn vertical<const B: usize>(&self, w: &[f64; B]) -> [C; B] {
+        let blade = self
+            .blade
+            .map(|(k, curve)| w.map(|w| C::new(k, k * curve.at(w))));
+        let (num, den): ([C; B], [C; B]) = match self.wire {
             None => return blade.expect("prepare keeps the wire when there is no blade"),
-            Some(VerticalWire::Lumped(k)) => (k, one),
-            // the static limit of the continuum is the lumped spring
-            Some(VerticalWire::Continuum { ny, mid, ends, .. }) if omega == 0.0 => {
-                let c = mid.1 / mid.0 + ends.map_or(0.0, |(a, len)| 2.0 * len / a);
-                (ny, C::new(c, 0.0))
-            }
+            Some(VerticalWire::Lumped(k)) => ([k; B], [C::new(1.0, 0.0); B]),
             Some(VerticalWire::Continuum {
                 ny,
                 slowness,
@@ -615,22 +619,32 @@ impl Prepared {
                 // 1 / k_w = sum over pieces of tan(k L) / (N E A k), with
                 // tan(k L) = p / q (tan_frac) and the fractions added
                 // without dividing
-                let k = slowness * omega;
+                let k = w.map(|w| slowness * w);
                 let piece = |(a, len): (f64, f64)| {
-                    let (p, q) = tan_frac(k * len);
-                    (p, q * a)
+                    k.map(|k| {
+                        let (p, q) = tan_frac(k * len);
+                        (p, q * a)
+                    })
                 };
-                let (mut sum_n, mut sum_d) = piece(mid);
+                let mut sum = piece(mid);
                 if let Some(e) = ends {
-                    let (pe, qe) = piece(e);
-                    (sum_n, sum_d) = (sum_n * qe + 2.0 * pe * sum_d, sum_d * qe);
+                    let end = piece(e);
+                    for ((n, d), (pe, qe)) in sum.iter_mut().zip(end) {
+                        (*n, *d) = (*n * qe + 2.0 * pe * *d, *d * qe);
+                    }
                 }
-                (ny * k * sum_d, sum_n)
+                let mut frac = (from_fn(|b| ny * k[b] * sum[b].1), sum.map(|s| s.0));
+                // the static limit of the continuum is the lumped spring
+                for b in (0..B).filter(|&b| w[b] == 0.0) {
+                    let c = mid.1 / mid.0 + ends.map_or(0.0, |(a, len)| 2.0 * len / a);
+                    (frac.0[b], frac.1[b]) = (ny, C::new(c, 0.0));
+                }
+                frac
             }
         };
         match blade {
-            Some(b) => b * num * recip(b * den + num),
-            None => num * recip(den),
+            Some(kb) => from_fn(|b| kb[b] * num[b] * recip(kb[b] * den[b] + num[b])),
+            None => from_fn(|b| num[b] * recip(den[b])),
         }
     }
 }
@@ -885,12 +899,10 @@ impl Chain1d {
         let (mut uh, mut uv, mut scratch) = (vec![zero; n], vec![zero; n], vec![zero; 2 * n]);
         for (ib, fb) in freq_hz.chunks(BLOCK).enumerate() {
             // a short last block is padded with its last frequency
-            let w: [f64; BLOCK] = std::array::from_fn(|b| 2.0 * PI * fb[b.min(fb.len() - 1)]);
+            let w: [f64; BLOCK] = from_fn(|b| 2.0 * PI * fb[b.min(fb.len() - 1)]);
             for (j, p) in prep.iter().enumerate() {
-                for b in 0..BLOCK {
-                    kh[j][b] = p.horizontal(w[b]);
-                    kv[j][b] = p.vertical(w[b]);
-                }
+                kh[j] = p.horizontal(&w);
+                kv[j] = p.vertical(&w);
             }
             let w2 = w.map(|w| w * w);
             let h = solve_block(&kh, &m, &w2, &mut scratch, &mut uh);
