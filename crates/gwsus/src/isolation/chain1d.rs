@@ -41,6 +41,14 @@
 //! with `theta` the vertical-to-beam coupling angle (thesis sec. 2.5; with
 //! uniform temperature the horizontal sum is exactly `4 k_B T |Im(x/F)| / w`).
 //!
+//! Speed (docs/performance.md, "1-D chain"): everything frequency
+//! independent about a stage is computed once per call; frequencies are
+//! evaluated four at a time, step by step, so that the serial divisions of
+//! one frequency's sweep overlap with the others'; long frequency vectors
+//! are split into chunks for rayon that write their share of the outputs in
+//! place. Every frequency goes through the same operations whatever the
+//! block, chunk or thread count, so results do not depend on them.
+//!
 //! Where this differs from pygwinc: pygwinc computes each joint's noise with
 //! only that joint's loss on; here all losses are on at once (the two agree
 //! to first order in the loss angles). The continuum stage's end stiffness
