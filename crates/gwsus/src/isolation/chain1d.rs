@@ -915,23 +915,26 @@ impl Chain1d {
             let w2 = w.map(|w| w * w);
             let h = solve_block(&kh, &m, &w2, &mut scratch, &mut uh);
             let v = solve_block(&kv, &m, &w2, &mut scratch, &mut uv);
-            for b in 0..fb.len() {
-                let i = ib * BLOCK + b;
-                out.h_tf[i] = h[b];
-                out.v_tf[i] = v[b];
-                // thesis eq. 2.11, spring by spring
-                let fdt = 4.0 * K_B / w[b];
-                let mut total = 0.0;
-                for (j, p) in prep.iter().enumerate() {
-                    let c = fdt * p.temperature;
+            let (i0, len) = (ib * BLOCK, fb.len());
+            let range = i0..i0 + len;
+            out.h_tf[range.clone()].copy_from_slice(&h[..len]);
+            out.v_tf[range.clone()].copy_from_slice(&v[..len]);
+            // thesis eq. 2.11, spring by spring
+            let fdt = w.map(|w| 4.0 * K_B / w);
+            let mut total = [0.0; BLOCK];
+            for (j, p) in prep.iter().enumerate() {
+                let noise_h = &mut out.noise_h[j][range.clone()];
+                let noise_v = &mut out.noise_v[j][range.clone()];
+                for b in 0..len {
+                    let c = fdt[b] * p.temperature;
                     let ph = c * kh[j][b].im * uh[j][b].norm_sqr();
                     let pv = c * th2 * kv[j][b].im * uv[j][b].norm_sqr();
-                    out.noise_h[j][i] = ph;
-                    out.noise_v[j][i] = pv;
-                    total += ph + pv;
+                    noise_h[b] = ph;
+                    noise_v[b] = pv;
+                    total[b] += ph + pv;
                 }
-                out.noise[i] = total;
             }
+            out.noise[range].copy_from_slice(&total[..len]);
         }
     }
 }
