@@ -734,9 +734,15 @@ fn recip(z: C) -> C {
 /// `sqrt(1 + i phi)` for real `phi`, principal branch, without the polar
 /// form: re = sqrt((|z| + 1) / 2), im = phi / (2 re); `|z| = sqrt(1 +
 /// phi^2)` directly (a loss angle cannot overflow it; `hypot` is a slow
-/// library call).
+/// library call). For `|phi| < 1e-4` (every wire loss angle) the series
+/// `re = 1 + phi^2 / 8`, `im = phi / 2 - phi^3 / 16`, whose omitted terms
+/// (`5 phi^4 / 128`, `7 phi^5 / 256`) are below 1e-17 of the result.
 #[inline]
 fn sqrt_1_i(phi: f64) -> C {
+    if phi.abs() < 1e-4 {
+        let p2 = phi * phi;
+        return C::new(1.0 + p2 / 8.0, phi * (0.5 - p2 / 16.0));
+    }
     let re = (((1.0 + phi * phi).sqrt() + 1.0) / 2.0).sqrt();
     C::new(re, phi / (2.0 * re))
 }

@@ -248,3 +248,13 @@ fn blocks_and_parallel_chunks_equal_single_frequency_solves() {
         }
     }
 }
+
+#[test]
+fn small_loss_sqrt_series_is_the_square_root() {
+    for phi in [1e-12, -2e-7, 5e-5, -9.9e-5, 1e-4, 2e-3] {
+        let want = C::new(1.0, phi).sqrt();
+        let got = sqrt_1_i(phi);
+        assert!((got.re - want.re).abs() <= 2.3e-16, "{phi}");
+        assert!((got.im - want.im).abs() <= 3e-16 * want.im.abs(), "{phi}");
+    }
+}
