@@ -42,6 +42,8 @@ pub mod lumped;
 pub mod model;
 pub mod response;
 pub mod spring_loss;
+mod sweep;
+mod symmetry;
 pub mod wire;
 
 use crate::dynamics::{DynamicsError, EndStiffness, LossSelect};
@@ -647,13 +649,21 @@ impl Assembly {
         })
     }
 
-    fn spring_global(&self, s: usize, omega: f64, loss: LossSelect) -> M12 {
-        let sp = &self.springs[s];
-        let phi = if loss.bulk && (loss.bending || loss.stretch || loss.torsion) {
-            sp.loss.angle(omega / (2.0 * std::f64::consts::PI))
+    /// Spring `s`'s loss angle at `omega` with the selection (its loss
+    /// counts as bulk loss of every motion).
+    fn spring_loss_angle(&self, s: usize, omega: f64, loss: LossSelect) -> f64 {
+        if loss.bulk && (loss.bending || loss.stretch || loss.torsion) {
+            self.springs[s]
+                .loss
+                .angle(omega / (2.0 * std::f64::consts::PI))
         } else {
             0.0
-        };
+        }
+    }
+
+    fn spring_global(&self, s: usize, omega: f64, loss: LossSelect) -> M12 {
+        let sp = &self.springs[s];
+        let phi = self.spring_loss_angle(s, omega, loss);
         let mut m = [[C::new(0.0, 0.0); 12]; 12];
         for i in 0..6 {
             for j in 0..6 {
@@ -756,6 +766,17 @@ impl Assembly {
     /// 1e-12 (the matrices are then identical to rounding); only the
     /// rotation to global axes is redone.
     fn parts_global(&self, omega: f64, loss: LossSelect) -> Result<Parts, AssemblyError> {
+        self.parts_global_masked(omega, loss, None)
+    }
+
+    /// [`Assembly::parts_global`] with each member evaluating only the
+    /// motions in `motions[e]` (a [`symmetry::Subspace`]'s).
+    fn parts_global_masked(
+        &self,
+        omega: f64,
+        loss: LossSelect,
+        motions: Option<&[[bool; 4]]>,
+    ) -> Result<Parts, AssemblyError> {
         let tensions = &self.tensions;
         let ne = self.members.len();
         // each distinct matrix is stored once: `which[p]` indexes part p's
@@ -767,11 +788,13 @@ impl Assembly {
             let k = match self.twin(e) {
                 Some(i) => local[i],
                 None => {
-                    mats.push(self.members[e].element.end_dynamic_stiffness(
-                        omega,
-                        tensions[e],
-                        loss,
-                    )?);
+                    let el = &self.members[e].element;
+                    mats.push(match motions {
+                        None => el.end_dynamic_stiffness(omega, tensions[e], loss)?,
+                        Some(m) => {
+                            el.end_dynamic_stiffness_masked(omega, tensions[e], loss, m[e])?
+                        }
+                    });
                     mats.len() - 1
                 }
             };

@@ -16,7 +16,8 @@
 //! mechanism (bulk, surface, thermoelastic) and motion (bending, stretch,
 //! torsion); the parts add to the total to first order in the loss angles.
 
-use super::linalg::Lu;
+use super::linalg::{CMat, Lu};
+use super::symmetry::Subspace;
 use super::wire::M12;
 use super::{invalid, point_vector, Anchor, Assembly, AssemblyError, DOF_AXES, DOF_NAMES};
 use crate::constants::K_B;
@@ -76,6 +77,11 @@ pub enum Probe {
     /// The readout (laser spot along the beam).
     Readout,
 }
+
+/// One spectrum point of a breakdown: PSD per part, per mechanism (bulk,
+/// surface, thermoelastic), per motion (bending, stretch, torsion) and of
+/// the springs.
+type NoiseRow = (Vec<f64>, [f64; 3], [f64; 4]);
 
 /// One trace of a noise breakdown.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -214,7 +220,7 @@ impl Assembly {
         })
     }
 
-    fn probe_vector(&self, p: &Probe) -> Result<Vec<f64>, AssemblyError> {
+    pub(super) fn probe_vector(&self, p: &Probe) -> Result<Vec<f64>, AssemblyError> {
         let mut c = vec![0.0; self.n_dof()];
         match p {
             Probe::Dof { body, dof } => c[6 * body + dof] = 1.0,
@@ -240,6 +246,11 @@ impl Assembly {
 
     /// The complex response `probe / drive` at each frequency (Hz), with
     /// all losses on: m/N, rad/(N m), m/m, ...
+    ///
+    /// A lumped model (every member massless) is evaluated on its
+    /// first-order loss form over the coupled subsystem (`sweep` module:
+    /// exact to relative order phi^2); other models evaluate every member
+    /// at every frequency.
     pub fn transfer(
         &self,
         drive: &Drive,
@@ -247,42 +258,76 @@ impl Assembly {
         freqs_hz: &[f64],
     ) -> Result<Vec<C>, AssemblyError> {
         Self::check_freqs(freqs_hz)?;
+        match self.linear_model()? {
+            Some(lm) => {
+                let c = self.probe_vector(probe)?;
+                let (rhs, ground) = self.drive_vector(drive);
+                self.transfer_linear(&lm, &rhs, ground, &c, freqs_hz)
+            }
+            None => self.transfer_direct(drive, probe, freqs_hz),
+        }
+    }
+
+    /// The drive as generalised forces on the body coordinates (zero for a
+    /// ground drive), and the ground coordinate of a ground drive.
+    fn drive_vector(&self, drive: &Drive) -> (Vec<f64>, Option<usize>) {
+        let mut rhs = vec![0.0; self.n_dof()];
+        let mut ground = None;
+        match drive {
+            Drive::Force { body, dof } => rhs[6 * body + dof] = 1.0,
+            Drive::PointForce {
+                body,
+                at,
+                direction,
+            } => rhs[6 * body..6 * body + 6].copy_from_slice(&point_vector(*at, *direction)),
+            Drive::Ground { dof } => ground = Some(*dof),
+        }
+        (rhs, ground)
+    }
+
+    /// [`Assembly::transfer`] evaluating every member at every frequency.
+    pub(crate) fn transfer_direct(
+        &self,
+        drive: &Drive,
+        probe: &Probe,
+        freqs_hz: &[f64],
+    ) -> Result<Vec<C>, AssemblyError> {
         let n = self.n_dof();
         let c = self.probe_vector(probe)?;
+        let (rhs, ground) = self.drive_vector(drive);
+        // a ground coordinate has the parity of the same body coordinate
+        let seed: Vec<f64> = match ground {
+            Some(dof) => (0..n).map(|i| f64::from(u8::from(i == dof))).collect(),
+            None => rhs.clone(),
+        };
+        let sub = self.subspace(&[&seed]);
+        let masks = sub.masks(n);
+        let idx = &sub.idx;
         freqs_hz
             .par_iter()
             .map(|&f| {
                 let w = 2.0 * PI * f;
-                let ground = matches!(drive, Drive::Ground { .. });
-                let parts = self.parts_global(w, LossSelect::ALL)?;
-                let full = self.assemble(&parts, w, !ground);
-                let mut rhs = vec![C::new(0.0, 0.0); n];
-                match drive {
-                    Drive::Force { body, dof } => rhs[6 * body + dof] = C::new(1.0, 0.0),
-                    Drive::PointForce {
-                        body,
-                        at,
-                        direction,
-                    } => {
-                        for (i, v) in point_vector(*at, *direction).iter().enumerate() {
-                            rhs[6 * body + i] = C::new(*v, 0.0);
-                        }
+                let parts = self.parts_global_masked(w, LossSelect::ALL, masks)?;
+                let (d, b): (CMat, Vec<C>) = match ground {
+                    Some(dof) => {
+                        let full = self.assemble(&parts, w, false);
+                        let b = idx.iter().map(|&i| -full.get(i, n + dof)).collect();
+                        (full.select(idx), b)
                     }
-                    Drive::Ground { dof } => {
-                        for (i, r) in rhs.iter_mut().enumerate() {
-                            *r = -full.get(i, n + dof);
-                        }
-                    }
-                }
-                let lu = Lu::new(if ground { full.leading(n) } else { full })
-                    .map_err(|_| AssemblyError::Singular { frequency_hz: f })?;
-                let x = lu.solve(&rhs);
-                Ok(c.iter().zip(&x).map(|(a, b)| b * *a).sum())
+                    None => (
+                        sub.assemble(&parts, w),
+                        idx.iter().map(|&i| C::new(rhs[i], 0.0)).collect(),
+                    ),
+                };
+                let x = Lu::new(d)
+                    .map_err(|_| AssemblyError::Singular { frequency_hz: f })?
+                    .solve(&b);
+                Ok(idx.iter().zip(&x).map(|(&i, x)| x * c[i]).sum())
             })
             .collect()
     }
 
-    fn part_temperature(&self, p: usize) -> f64 {
+    pub(super) fn part_temperature(&self, p: usize) -> f64 {
         let ne = self.members.len();
         if p < ne {
             self.members[p].temperature_k
@@ -325,29 +370,54 @@ impl Assembly {
     }
 
     /// Thermal noise PSD per part at one frequency, with all losses, and
-    /// the displacement field u = D^-1 n.
-    fn noise_point(&self, f: f64, n: &[f64]) -> Result<(Vec<f64>, Vec<C>), AssemblyError> {
+    /// the displacement field u = D^-1 n on the subspace's coordinates.
+    ///
+    /// `sub`: the readout's subspace ([`Assembly::subspace`]); the solve is
+    /// restricted to it and u is zero outside.
+    fn noise_point(
+        &self,
+        f: f64,
+        n: &[f64],
+        sub: &Subspace,
+    ) -> Result<(Vec<f64>, Vec<C>), AssemblyError> {
         let w = 2.0 * PI * f;
-        let parts = self.parts_global(w, LossSelect::ALL)?;
-        let d = self.assemble(&parts, w, true);
-        let lu = Lu::new(d).map_err(|_| AssemblyError::Singular { frequency_hz: f })?;
-        let rhs: Vec<C> = n.iter().map(|v| C::new(*v, 0.0)).collect();
-        let u = lu.solve(&rhs);
+        let parts = self.parts_global_masked(w, LossSelect::ALL, sub.masks(n.len()))?;
+        let lu = Lu::new(sub.assemble(&parts, w))
+            .map_err(|_| AssemblyError::Singular { frequency_hz: f })?;
+        let rhs: Vec<C> = sub.idx.iter().map(|&i| C::new(n[i], 0.0)).collect();
+        let x = lu.solve(&rhs);
         let psd = (0..parts.len())
-            .map(|p| 4.0 * K_B * self.part_temperature(p) / w * self.dissipation(p, &parts[p], &u))
+            .map(|p| 4.0 * K_B * self.part_temperature(p) / w * sub.dissipation(p, &parts[p], &x))
             .collect();
-        Ok((psd, u))
+        Ok((psd, x))
     }
 
     /// Total thermal noise ASD at the readout, m/sqrt(Hz) (no breakdown).
     pub fn thermal_noise_total(&self, freqs_hz: &[f64]) -> Result<Vec<f64>, AssemblyError> {
         Self::check_freqs(freqs_hz)?;
+        match self.linear_model()? {
+            Some(lm) => Ok(self
+                .noise_linear(&lm, &self.readout_vector()?, freqs_hz, &[])?
+                .into_iter()
+                .map(|(psd, _)| psd.max(0.0).sqrt())
+                .collect()),
+            None => self.thermal_noise_total_direct(freqs_hz),
+        }
+    }
+
+    /// [`Assembly::thermal_noise_total`] evaluating every member at every
+    /// frequency.
+    pub(crate) fn thermal_noise_total_direct(
+        &self,
+        freqs_hz: &[f64],
+    ) -> Result<Vec<f64>, AssemblyError> {
         let n = self.readout_vector()?;
+        let sub = self.subspace(&[&n]);
         freqs_hz
             .par_iter()
             .map(|&f| {
                 Ok(self
-                    .noise_point(f, &n)?
+                    .noise_point(f, &n, &sub)?
                     .0
                     .iter()
                     .sum::<f64>()
@@ -359,7 +429,21 @@ impl Assembly {
 
     /// Thermal noise at the readout with its breakdown by element (and
     /// spring), by mechanism and by motion.
+    ///
+    /// Lumped models go through the first-order loss form, as
+    /// [`Assembly::transfer`].
     pub fn thermal_noise(&self, freqs_hz: &[f64]) -> Result<NoiseSpectrum, AssemblyError> {
+        self.thermal_noise_with(freqs_hz, true)
+    }
+
+    /// [`Assembly::thermal_noise`], on the first-order form where the
+    /// model allows it and `linear`, otherwise evaluating every member at
+    /// every frequency.
+    pub(crate) fn thermal_noise_with(
+        &self,
+        freqs_hz: &[f64],
+        linear: bool,
+    ) -> Result<NoiseSpectrum, AssemblyError> {
         Self::check_freqs(freqs_hz)?;
         let n = self.readout_vector()?;
         let mech = [
@@ -414,35 +498,70 @@ impl Assembly {
                 },
             ),
         ];
-        let np = self.members.len() + self.springs.len();
-        type Row = (Vec<f64>, [f64; 3], [f64; 4]);
+        type Row = NoiseRow;
         let ne = self.members.len();
+        if let Some(lm) = linear.then(|| self.linear_model()).transpose()?.flatten() {
+            // the same rows from one solve per frequency (sweep module)
+            let mut sels = vec![LossSelect::ALL];
+            sels.extend(mech.iter().chain(&motion).map(|m| m.1));
+            let rows: Vec<Row> = self
+                .noise_linear(&lm, &n, freqs_hz, &sels)?
+                .into_iter()
+                .map(|(_, per)| {
+                    let sum = |v: &[f64]| v.iter().sum::<f64>();
+                    let m3 = [sum(&per[1]), sum(&per[2]), sum(&per[3])];
+                    let t3 = [
+                        sum(&per[4][..ne]),
+                        sum(&per[5][..ne]),
+                        sum(&per[6][..ne]),
+                        sum(&per[0][ne..]),
+                    ];
+                    (per[0].clone(), m3, t3)
+                })
+                .collect();
+            return Ok(self.noise_spectrum(freqs_hz, &rows, &mech, &motion));
+        }
+        let sub = self.subspace(&[&n]);
+        let masks = sub.masks(n.len());
         let rows: Vec<Row> = freqs_hz
             .par_iter()
             .map(|&f| -> Result<Row, AssemblyError> {
                 let w = 2.0 * PI * f;
-                let (psd, u) = self.noise_point(f, &n)?;
+                let (psd, u) = self.noise_point(f, &n, &sub)?;
                 let mut m3 = [0.0; 3];
                 let mut t3 = [0.0; 4];
                 for (k, (_, sel)) in mech.iter().enumerate() {
-                    let parts = self.parts_global(w, *sel)?;
+                    let parts = self.parts_global_masked(w, *sel, masks)?;
                     for (p, d) in parts.iter().enumerate() {
                         m3[k] +=
-                            4.0 * K_B * self.part_temperature(p) / w * self.dissipation(p, d, &u);
+                            4.0 * K_B * self.part_temperature(p) / w * sub.dissipation(p, d, &u);
                     }
                 }
                 // motions of the members; spring loss is a motion of its own
                 for (k, (_, sel)) in motion.iter().enumerate() {
-                    let parts = self.parts_global(w, *sel)?;
+                    let parts = self.parts_global_masked(w, *sel, masks)?;
                     for (p, d) in parts.iter().enumerate().take(ne) {
                         t3[k] +=
-                            4.0 * K_B * self.part_temperature(p) / w * self.dissipation(p, d, &u);
+                            4.0 * K_B * self.part_temperature(p) / w * sub.dissipation(p, d, &u);
                     }
                 }
                 t3[3] = psd[ne..].iter().sum();
                 Ok((psd, m3, t3))
             })
             .collect::<Result<_, _>>()?;
+        Ok(self.noise_spectrum(freqs_hz, &rows, &mech, &motion))
+    }
+
+    /// The spectrum from per-frequency rows (PSD per part, per mechanism,
+    /// per motion and springs).
+    fn noise_spectrum(
+        &self,
+        freqs_hz: &[f64],
+        rows: &[NoiseRow],
+        mech: &[(&str, LossSelect)],
+        motion: &[(&str, LossSelect)],
+    ) -> NoiseSpectrum {
+        let np = self.members.len() + self.springs.len();
         let asd = |v: f64| v.max(0.0).sqrt();
         let total = rows.iter().map(|r| asd(r.0.iter().sum())).collect();
         let by_element = (0..np)
@@ -471,13 +590,13 @@ impl Assembly {
                 asd: rows.iter().map(|r| asd(r.2[k])).collect(),
             })
             .collect();
-        Ok(NoiseSpectrum {
+        NoiseSpectrum {
             frequency_hz: freqs_hz.to_vec(),
             total,
             by_element,
             by_mechanism,
             by_motion,
-        })
+        }
     }
 
     /// The modal estimate of the thermal noise at the readout, ASD in

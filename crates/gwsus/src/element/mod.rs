@@ -702,6 +702,7 @@ impl Element {
         omega: f64,
         tension: f64,
         loss: LossSelect,
+        motions: [bool; 4],
         k: &mut [[F; 12]; 12],
     ) -> Option<()> {
         let l = self.props[i].length;
@@ -715,22 +716,49 @@ impl Element {
                 }
             }
         };
+        // a motion left out (`motions`) gets a unit spring to ground at
+        // each end instead, which keeps a series condensation regular and
+        // couples to nothing; the caller zeroes it
+        let placeholder = |k: &mut [[F; 12]; 12], dofs: &[usize]| {
+            for &d in dofs {
+                k[d][d] = F::re(1.0);
+                k[6 + d][6 + d] = F::re(1.0);
+            }
+        };
         if self.props[i].aligned {
             // principal axes along x and y: the two planes decouple, and the
             // coupled form's frame change is a signed permutation (the same
             // values, without its products)
-            let bx = self.member::<F>(i, Group::BendX, l, omega, tension, loss, 1)?;
-            place(k, &bx, &[0, 4]);
-            let by = self.member::<F>(i, Group::BendY, l, omega, tension, loss, 1)?;
-            place(k, &by, &[1, 3]);
-        } else {
+            if motions[0] {
+                let bx = self.member::<F>(i, Group::BendX, l, omega, tension, loss, 1)?;
+                place(k, &bx, &[0, 4]);
+            } else {
+                placeholder(k, &[0, 4]);
+            }
+            if motions[1] {
+                let by = self.member::<F>(i, Group::BendY, l, omega, tension, loss, 1)?;
+                place(k, &by, &[1, 3]);
+            } else {
+                placeholder(k, &[1, 3]);
+            }
+        } else if motions[0] || motions[1] {
             let bend = self.member::<F>(i, Group::Coupled, l, omega, tension, loss, 1)?;
             place(k, &bend, &[0, 4, 1, 3]);
+        } else {
+            placeholder(k, &[0, 4, 1, 3]);
         }
-        let ax = self.member::<F>(i, Group::Axial, l, omega, tension, loss, 1)?;
-        place(k, &ax, &[2]);
-        let to = self.member::<F>(i, Group::Torsion, l, omega, tension, loss, 1)?;
-        place(k, &to, &[5]);
+        if motions[2] {
+            let ax = self.member::<F>(i, Group::Axial, l, omega, tension, loss, 1)?;
+            place(k, &ax, &[2]);
+        } else {
+            placeholder(k, &[2]);
+        }
+        if motions[3] {
+            let to = self.member::<F>(i, Group::Torsion, l, omega, tension, loss, 1)?;
+            place(k, &to, &[5]);
+        } else {
+            placeholder(k, &[5]);
+        }
         Some(())
     }
 
@@ -836,6 +864,7 @@ impl Element {
         omega: f64,
         tension_n: f64,
         loss: LossSelect,
+        motions: [bool; 4],
         out: &mut [[F; 12]; 12],
     ) -> Result<(), DynamicsError> {
         if !(omega.is_finite() && omega >= 0.0) {
@@ -847,7 +876,7 @@ impl Element {
             );
         }
         let section = |i: usize, k: &mut [[F; 12]; 12]| {
-            self.section_12::<F>(i, omega, tension_n, loss, k)
+            self.section_12::<F>(i, omega, tension_n, loss, motions, k)
                 .ok_or_else(|| {
                     self.invalid_dyn(format!(
                         "section[{i}] is at a clamped-clamped resonance at omega = {omega} rad/s"
@@ -933,19 +962,45 @@ impl EndStiffness for Element {
         tension_n: f64,
         loss: LossSelect,
     ) -> Result<[[Complex64; 12]; 12], DynamicsError> {
+        self.end_dynamic_stiffness_masked(omega, tension_n, loss, [true; 4])
+    }
+
+    fn reflection_symmetric(&self) -> bool {
+        self.aligned()
+    }
+
+    fn end_dynamic_stiffness_masked(
+        &self,
+        omega: f64,
+        tension_n: f64,
+        loss: LossSelect,
+        motions: [bool; 4],
+    ) -> Result<[[Complex64; 12]; 12], DynamicsError> {
         let mut out = [[Complex64::new(0.0, 0.0); 12]; 12];
         if loss.any() {
-            self.end_stiffness_into::<Complex64>(omega, tension_n, loss, &mut out)?;
-            return Ok(out);
+            self.end_stiffness_into::<Complex64>(omega, tension_n, loss, motions, &mut out)?;
+        } else {
+            // loss-free: the same evaluation in real arithmetic (the mode
+            // counts' case), about half the cost of complex numbers with
+            // zero imaginary parts
+            let mut re = [[0.0; 12]; 12];
+            self.end_stiffness_into::<f64>(omega, tension_n, loss, motions, &mut re)?;
+            for (o, r) in out.iter_mut().zip(&re) {
+                for (z, v) in o.iter_mut().zip(r) {
+                    z.re = *v;
+                }
+            }
         }
-        // loss-free: the same evaluation in real arithmetic (the mode counts'
-        // case), about half the cost of complex numbers with zero imaginary
-        // parts
-        let mut re = [[0.0; 12]; 12];
-        self.end_stiffness_into::<f64>(omega, tension_n, loss, &mut re)?;
-        for (o, r) in out.iter_mut().zip(&re) {
-            for (z, v) in o.iter_mut().zip(r) {
-                z.re = *v;
+        // the placeholders of motions left out
+        const MOTION_OF_DOF: [usize; 6] = [0, 1, 2, 1, 0, 3];
+        for (d, m) in MOTION_OF_DOF.iter().enumerate() {
+            if !motions[*m] {
+                for e in [d, 6 + d] {
+                    out[e] = [Complex64::new(0.0, 0.0); 12];
+                    for row in out.iter_mut() {
+                        row[e] = Complex64::new(0.0, 0.0);
+                    }
+                }
             }
         }
         Ok(out)

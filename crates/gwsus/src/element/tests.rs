@@ -848,7 +848,7 @@ fn real_loss_free_end_stiffness_is_the_complex_one() {
             let w = 2.0 * PI * f;
             let re = el.end_dynamic_stiffness(w, 10.0, LossSelect::NONE).unwrap();
             let mut c = [[Complex64::new(0.0, 0.0); 12]; 12];
-            el.end_stiffness_into::<Complex64>(w, 10.0, LossSelect::NONE, &mut c)
+            el.end_stiffness_into::<Complex64>(w, 10.0, LossSelect::NONE, [true; 4], &mut c)
                 .unwrap();
             let big = c.iter().flatten().fold(0.0f64, |a, z| a.max(z.norm()));
             for (rr, cr) in re.iter().zip(&c) {
