@@ -54,6 +54,18 @@ fn six_dof_massless_tf_noise_3000(b: divan::Bencher) {
     six_dof(b, "massless");
 }
 
+/// The same job in one call (`Assembly::transfer_and_noise`: one solve per
+/// frequency, as pygwinc does it).
+#[divan::bench(sample_count = 40)]
+fn six_dof_massless_transfer_and_noise_3000(b: divan::Bencher) {
+    let text = apply_overrides(QUAD6, &[("model.elements".into(), "massless".into())]).unwrap();
+    let a = load_model(&text).unwrap().assembly;
+    let f = freqs();
+    let d = a.parse_drive("tm.L").unwrap();
+    let p = a.parse_probe("readout").unwrap();
+    b.bench(|| a.transfer_and_noise(&d, &p, &f).unwrap());
+}
+
 /// 6-DOF, exact elements (violin, bounce, torsion modes) with blades.
 #[divan::bench(sample_count = 5)]
 fn six_dof_exact_tf_noise_3000(b: divan::Bencher) {

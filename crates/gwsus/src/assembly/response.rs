@@ -392,6 +392,66 @@ impl Assembly {
         Ok((psd, x))
     }
 
+    /// The transfer function `probe / drive` ([`Assembly::transfer`]) and
+    /// the total thermal noise ASD at the readout
+    /// ([`Assembly::thermal_noise_total`]) together, from one evaluation of
+    /// the members and one factorisation per frequency (and one solve when
+    /// the drive is the force at the readout, as in pygwinc's suspension
+    /// job). The same numbers as the two calls, at about half the cost.
+    pub fn transfer_and_noise(
+        &self,
+        drive: &Drive,
+        probe: &Probe,
+        freqs_hz: &[f64],
+    ) -> Result<(Vec<C>, Vec<f64>), AssemblyError> {
+        Self::check_freqs(freqs_hz)?;
+        let (rhs, ground) = self.drive_vector(drive);
+        let lm = match ground {
+            None => self.linear_model()?,
+            // a ground drive takes the separate paths
+            Some(_) => None,
+        };
+        let n = self.readout_vector()?;
+        let c = self.probe_vector(probe)?;
+        let rows: Vec<(C, f64)> = match lm {
+            Some(lm) => self.transfer_and_noise_linear(&lm, &rhs, &c, &n, freqs_hz)?,
+            None if ground.is_none() => {
+                let sub = self.subspace(&[&rhs, &n]);
+                let masks = sub.masks(n.len());
+                let b: Vec<C> = sub.idx.iter().map(|&i| C::new(rhs[i], 0.0)).collect();
+                let nr: Vec<C> = sub.idx.iter().map(|&i| C::new(n[i], 0.0)).collect();
+                freqs_hz
+                    .par_iter()
+                    .map(|&f| {
+                        let w = 2.0 * PI * f;
+                        let parts = self.parts_global_masked(w, LossSelect::ALL, masks)?;
+                        let lu = Lu::new(sub.assemble(&parts, w))
+                            .map_err(|_| AssemblyError::Singular { frequency_hz: f })?;
+                        let x = lu.solve(&b);
+                        let tf = sub.idx.iter().zip(&x).map(|(&i, x)| x * c[i]).sum();
+                        let u = if b == nr { x } else { lu.solve(&nr) };
+                        let psd = (0..parts.len())
+                            .map(|p| {
+                                4.0 * K_B * self.part_temperature(p) / w
+                                    * sub.dissipation(p, &parts[p], &u)
+                            })
+                            .sum::<f64>();
+                        Ok((tf, psd))
+                    })
+                    .collect::<Result<_, AssemblyError>>()?
+            }
+            None => {
+                let tf = self.transfer(drive, probe, freqs_hz)?;
+                let noise = self.thermal_noise_total(freqs_hz)?;
+                return Ok((tf, noise));
+            }
+        };
+        Ok(rows
+            .into_iter()
+            .map(|(t, p)| (t, p.max(0.0).sqrt()))
+            .unzip())
+    }
+
     /// Total thermal noise ASD at the readout, m/sqrt(Hz) (no breakdown).
     pub fn thermal_noise_total(&self, freqs_hz: &[f64]) -> Result<Vec<f64>, AssemblyError> {
         Self::check_freqs(freqs_hz)?;

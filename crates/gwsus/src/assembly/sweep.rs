@@ -624,6 +624,46 @@ impl Assembly {
             .collect()
     }
 
+    /// [`Assembly::transfer_and_noise`] on the first-order form: the
+    /// response `c . x` to the force vector `rhs` and the thermal noise PSD
+    /// at the readout vector `n`, from one subsystem, one loss-angle table
+    /// and, when `rhs` is `n` (the force at the readout, pygwinc's job), one
+    /// solve per frequency.
+    pub(crate) fn transfer_and_noise_linear(
+        &self,
+        lm: &LinearModel,
+        rhs: &[f64],
+        c: &[f64],
+        n: &[f64],
+        freqs_hz: &[f64],
+    ) -> Result<Vec<(C, f64)>, AssemblyError> {
+        let red = lm.reduce(self, &[rhs, c, n], None, false);
+        let b: Vec<C> = red.idx.iter().map(|&i| C::new(rhs[i], 0.0)).collect();
+        let nr: Vec<C> = red.idx.iter().map(|&i| C::new(n[i], 0.0)).collect();
+        let same = b == nr;
+        let m = red.merge(&lm.angle_table(self, freqs_hz), lm.n_channels);
+        freqs_hz
+            .par_iter()
+            .enumerate()
+            .map_init(
+                || red.work(0),
+                |work, (k, &f)| {
+                    let w = 2.0 * PI * f;
+                    red.solve(&m, k, w, &b, work)?;
+                    let x = red.solution(work);
+                    let tf = red.idx.iter().zip(&x).map(|(&i, x)| x * c[i]).sum();
+                    let u = if same {
+                        x
+                    } else {
+                        red.solve(&m, k, w, &nr, work)?;
+                        red.solution(work)
+                    };
+                    Ok((tf, 4.0 * K_B / w * red.dissipation(&m, k, &work.im, &u)))
+                },
+            )
+            .collect()
+    }
+
     /// Thermal noise PSD at the readout vector `n` on the first-order form:
     /// the total at each frequency and, with `sels` non-empty, the PSD per
     /// part for each selection (all losses first).

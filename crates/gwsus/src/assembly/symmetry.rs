@@ -373,6 +373,46 @@ mod tests {
     }
 
     #[test]
+    fn transfer_and_noise_together_equal_the_two_calls() {
+        // lumped (first-order form), exact with symmetry, a drive that is
+        // and one that is not the readout, and a ground drive (fallback)
+        let f = log_space(0.7, 3000.0, 120);
+        for a in [
+            quad("massless"),
+            quad("exact"),
+            load_model(AIGO_TOML).unwrap().assembly,
+        ] {
+            let probe = a.parse_probe("readout").unwrap();
+            let tm = &a.bodies[a.readout.as_ref().unwrap().body].name;
+            for what in [
+                format!("{tm}.L"),
+                format!("{tm}.P"),
+                format!("{tm}.V"),
+                "ground.x".into(),
+            ] {
+                let d = a.parse_drive(&what).unwrap();
+                let (tf, noise) = a.transfer_and_noise(&d, &probe, &f).unwrap();
+                let tf1 = a.transfer(&d, &probe, &f).unwrap();
+                let noise1 = a.thermal_noise_total(&f).unwrap();
+                for k in 0..f.len() {
+                    assert!(
+                        (tf[k] - tf1[k]).norm() <= 1e-10 * tf1[k].norm().max(1e-30),
+                        "{} {what}: {} vs {}",
+                        a.name,
+                        tf[k],
+                        tf1[k]
+                    );
+                    assert!(
+                        (noise[k] / noise1[k] - 1.0).abs() <= 1e-10,
+                        "{} {what}",
+                        a.name
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn symmetric_models_are_found_symmetric_and_offsets_break_it() {
         let a = quad("exact");
         assert!(a.mirror_symmetric(0) && a.mirror_symmetric(1));
