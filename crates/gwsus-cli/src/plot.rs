@@ -232,8 +232,13 @@ impl LogLogPlot {
             .build_cartesian_2d(xspec, yspec)
             .map_err(err)?;
         let (sx, sy) = (xa.s, ya.s);
-        // a tick within rounding of zero on a linear axis is zero
-        let (zx, zy) = (1e-9 * (xa.hi - xa.lo).abs(), 1e-9 * (ya.hi - ya.lo).abs());
+        // a tick within rounding of zero on a linear axis is zero (a log
+        // axis has no zero: its small ticks are real values)
+        let zero_band = |a: &Axis, scale: Scale| match scale {
+            Scale::Linear => 1e-9 * (a.hi - a.lo).abs(),
+            Scale::Log => 0.0,
+        };
+        let (zx, zy) = (zero_band(xa, self.x_scale), zero_band(ya, self.y_scale));
         let snap = |v: f64, z: f64| if v.abs() <= z { 0.0 } else { v };
         chart
             .configure_mesh()
@@ -436,6 +441,22 @@ mod tests {
         assert!(std::fs::read_to_string(&lin[0])
             .unwrap()
             .contains("phase (deg)"));
+        // sixteen decades on a log axis: the small ticks are values, not 0
+        let deep: Vec<(f64, f64)> = (0..50)
+            .map(|i| {
+                (
+                    10f64.powf(i as f64 / 10.0),
+                    10f64.powf(-14.0 - 0.33 * i as f64),
+                )
+            })
+            .collect();
+        let deep_files = LogLogPlot::new("deep", "f (Hz)", "x (m)")
+            .series("x", deep)
+            .write_all(&dir, "deep")
+            .unwrap();
+        let deep_svg = std::fs::read_to_string(&deep_files[0]).unwrap();
+        assert!(deep_svg.contains("\n1e-26\n"), "no 1e-26 tick");
+        assert!(!deep_svg.contains("\n0\n"), "a log tick labelled 0");
         let tiny: Vec<(f64, f64)> = (0..10).map(|i| (i as f64, 1e-20 * i as f64)).collect();
         LogLogPlot::new("linear-linear", "t (s)", "x (m)")
             .x_scale(Scale::Linear)
