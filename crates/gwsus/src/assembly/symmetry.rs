@@ -373,6 +373,57 @@ mod tests {
     }
 
     #[test]
+    fn reduced_breakdown_matches_the_full_solve() {
+        // by mechanism and by motion: 4 k_B T / w u^H Im(D_sel) u with u
+        // from the full solve and D_sel the full matrix with only the
+        // selected losses
+        let sel = |f: &dyn Fn(&mut LossSelect)| {
+            let mut s = LossSelect::ALL;
+            f(&mut s);
+            s
+        };
+        let mech = [
+            sel(&|s| (s.surface, s.thermoelastic) = (false, false)),
+            sel(&|s| (s.bulk, s.thermoelastic) = (false, false)),
+            sel(&|s| (s.bulk, s.surface) = (false, false)),
+        ];
+        let motion = [
+            sel(&|s| (s.stretch, s.torsion) = (false, false)),
+            sel(&|s| (s.bending, s.torsion) = (false, false)),
+            sel(&|s| (s.bending, s.stretch) = (false, false)),
+        ];
+        for a in [load_model(AIGO_TOML).unwrap().assembly, quad("exact")] {
+            let n = a.readout_vector().unwrap();
+            let f = log_space(0.7, 3000.0, 60);
+            let spec = a.thermal_noise(&f).unwrap();
+            for (k, &fk) in f.iter().enumerate() {
+                let w = 2.0 * std::f64::consts::PI * fk;
+                let d = a.dynamic_stiffness(w, LossSelect::ALL).unwrap();
+                let u = Lu::new(d)
+                    .unwrap()
+                    .solve(&n.iter().map(|x| C::new(*x, 0.0)).collect::<Vec<_>>());
+                let total = spec.total[k].powi(2);
+                let traces = spec
+                    .by_mechanism
+                    .iter()
+                    .zip(&mech)
+                    .chain(spec.by_motion.iter().zip(&motion));
+                for (trace, s) in traces {
+                    let ds = a.dynamic_stiffness(w, *s).unwrap();
+                    let want = 4.0 * K_B * a.temperature_k / w * ds.im_form(&u);
+                    let got = trace.asd[k].powi(2);
+                    assert!(
+                        (got - want).abs() <= 1e-8 * want.abs() + 1e-12 * total,
+                        "{} {} at {fk} Hz: {got:e} vs {want:e}",
+                        a.name,
+                        trace.name
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
     fn transfer_and_noise_together_equal_the_two_calls() {
         // lumped (first-order form), exact with symmetry, a drive that is
         // and one that is not the readout, and a ground drive (fallback)
