@@ -936,15 +936,6 @@ struct MemberModeInfo {
 }
 
 impl Assembly {
-    /// The earliest member whose element is identical to member `e`'s at the
-    /// same tension (following [`Assembly::twin`]), or `e`.
-    fn canonical_member(&self, mut e: usize) -> usize {
-        while let Some(i) = self.twin(e) {
-            e = i;
-        }
-        e
-    }
-
     /// The dilution factor of the mode with body shape `u` at `w`:
     /// sum over members of u_e^H Im D_e,bulk u_e / phi_bulk,e over
     /// w^2 m_gen (the members' elastic energy over the mode's potential
@@ -959,10 +950,11 @@ impl Assembly {
             return Ok(None);
         }
         let parts = self.parts_global(w, bulk)?;
+        let full = self.full_subspace();
         let mut el = 0.0;
         for (e, m) in self.members.iter().enumerate() {
             match m.element.bulk_loss_angle() {
-                Some(phi) if phi > 0.0 => el += self.dissipation(e, &parts[e], u) / phi,
+                Some(phi) if phi > 0.0 => el += full.dissipation(e, &parts[e], u) / phi,
                 _ => return Ok(None),
             }
         }

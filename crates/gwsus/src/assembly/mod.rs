@@ -759,6 +759,15 @@ impl Assembly {
             .filter(|&i| i < e && (t[i] - t[e]).abs() <= 1e-12 * t[i].abs())
     }
 
+    /// The earliest member whose element is identical to member `e`'s at the
+    /// same tension (following [`Assembly::twin`]), or `e`.
+    pub(crate) fn canonical_member(&self, mut e: usize) -> usize {
+        while let Some(i) = self.twin(e) {
+            e = i;
+        }
+        e
+    }
+
     /// The member and spring end stiffnesses in global axes at `omega`.
     ///
     /// A member marked [`Member::same_as`] an earlier one reuses that

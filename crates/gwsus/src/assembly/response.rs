@@ -18,7 +18,6 @@
 
 use super::linalg::{CMat, Lu};
 use super::symmetry::Subspace;
-use super::wire::M12;
 use super::{invalid, point_vector, Anchor, Assembly, AssemblyError, DOF_AXES, DOF_NAMES};
 use crate::constants::K_B;
 use crate::dynamics::LossSelect;
@@ -344,29 +343,6 @@ impl Assembly {
         } else {
             &self.springs[p - ne].name
         }
-    }
-
-    /// u_e^H Im(D_e) u_e for part `p` with end stiffness `d` (global axes).
-    pub(super) fn dissipation(&self, p: usize, d: &M12, u: &[C]) -> f64 {
-        let ends = self.part_ends(p);
-        let mut ue = [C::new(0.0, 0.0); 12];
-        ue[..6].copy_from_slice(&self.end_motion(ends[0], u));
-        ue[6..].copy_from_slice(&self.end_motion(ends[1], u));
-        let zero = C::new(0.0, 0.0);
-        let mut s = 0.0;
-        for i in 0..12 {
-            if ue[i] == zero {
-                continue;
-            }
-            let mut acc = zero;
-            for j in 0..12 {
-                if ue[j] != zero {
-                    acc += d[i][j].im * ue[j];
-                }
-            }
-            s += (ue[i].conj() * acc).re;
-        }
-        s
     }
 
     /// Thermal noise PSD per part at one frequency, with all losses, and

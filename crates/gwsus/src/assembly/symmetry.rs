@@ -130,15 +130,6 @@ fn same_point(a: &Attachment, b: &Attachment, axis: usize) -> bool {
 }
 
 impl Assembly {
-    /// The element identity class of member `e` (its `same_as` root).
-    fn root(&self, e: usize) -> usize {
-        let mut r = e;
-        while let Some(i) = self.twin(r) {
-            r = i;
-        }
-        r
-    }
-
     /// Whether the assembly is unchanged by reflecting `axis` (0: x, 1: y).
     pub(crate) fn mirror_symmetric(&self, axis: usize) -> bool {
         let flip = |r: &[[f64; 3]; 3]| {
@@ -164,7 +155,7 @@ impl Assembly {
             let want = flip(&frame(e));
             (0..self.members.len()).any(|k| {
                 let o = &self.members[k];
-                self.root(k) == self.root(e)
+                self.canonical_member(k) == self.canonical_member(e)
                     && same_point(&m.top, &o.top, axis)
                     && same_point(&m.bottom, &o.bottom, axis)
                     && frame(k)
@@ -228,14 +219,29 @@ impl Assembly {
             .collect();
         // members sharing one evaluation (same_as) evaluate what any needs
         for e in 0..motions.len() {
-            let r = self.root(e);
+            let r = self.canonical_member(e);
             for k in 0..4 {
                 motions[r][k] |= motions[e][k];
             }
         }
         for e in 0..motions.len() {
-            motions[e] = motions[self.root(e)];
+            motions[e] = motions[self.canonical_member(e)];
         }
+        self.subspace_on(idx, motions)
+    }
+
+    /// Every coordinate and every motion (no reduction), for quantities
+    /// taken on full body shapes (the modes' dilution).
+    pub(crate) fn full_subspace(&self) -> Subspace {
+        self.subspace_on(
+            (0..self.n_dof()).collect(),
+            vec![[true; 4]; self.members.len()],
+        )
+    }
+
+    /// The subspace on coordinates `idx` with member motions `motions`: its
+    /// rigid maps, geometric stiffness and mass.
+    fn subspace_on(&self, idx: Vec<usize>, motions: Vec<[bool; 4]>) -> Subspace {
         let np = self.members.len() + self.springs.len();
         let maps = (0..np)
             .map(|p| {
@@ -256,20 +262,22 @@ impl Assembly {
                 map
             })
             .collect();
-        let m = idx.len();
-        let (mut k_geo, mut mass) = (vec![0.0; m * m], vec![0.0; m * m]);
+        let (n, m) = (self.n_dof(), idx.len());
+        let full_mass = self.mass_matrix();
+        let mass = idx
+            .iter()
+            .flat_map(|&i| idx.iter().map(move |&j| (i, j)))
+            .map(|(i, j)| full_mass[i * n + j])
+            .collect();
+        // the tension's geometric stiffness acts on each body's rotations
+        let mut k_geo = vec![0.0; m * m];
         for (s, &i) in idx.iter().enumerate() {
             for (t, &j) in idx.iter().enumerate() {
-                let (b, di, dj) = (i / 6, i % 6, j % 6);
-                if j / 6 != b {
-                    continue;
-                }
-                let body = &self.bodies[b];
-                if di < 3 && dj < 3 && di == dj {
-                    mass[s * m + t] = body.mass_kg;
-                } else if di >= 3 && dj >= 3 {
-                    mass[s * m + t] = body.inertia_kg_m2[di - 3][dj - 3];
-                    k_geo[s * m + t] = self.k_geo.get(b).map_or(0.0, |k| k[di - 3][dj - 3]);
+                if i / 6 == j / 6 && i % 6 >= 3 && j % 6 >= 3 {
+                    k_geo[s * m + t] = self
+                        .k_geo
+                        .get(i / 6)
+                        .map_or(0.0, |k| k[i % 6 - 3][j % 6 - 3]);
                 }
             }
         }
