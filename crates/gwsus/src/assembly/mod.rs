@@ -332,11 +332,6 @@ pub(crate) struct Parts {
 }
 
 impl Parts {
-    /// Number of parts.
-    pub(crate) fn len(&self) -> usize {
-        self.which.len()
-    }
-
     /// The parts in order.
     pub(crate) fn iter(&self) -> impl Iterator<Item = &M12> {
         self.which.iter().map(|&k| &self.mats[k])

@@ -18,7 +18,7 @@
 
 use super::linalg::{CMat, Lu};
 use super::symmetry::Subspace;
-use super::{invalid, point_vector, Anchor, Assembly, AssemblyError, DOF_AXES, DOF_NAMES};
+use super::{invalid, point_vector, Anchor, Assembly, AssemblyError, Parts, DOF_AXES, DOF_NAMES};
 use crate::constants::K_B;
 use crate::dynamics::LossSelect;
 use num_complex::Complex64;
@@ -345,6 +345,26 @@ impl Assembly {
         }
     }
 
+    /// At `f`, the parts with all losses (evaluating the subspace's
+    /// motions) and D factorised on the subspace's coordinates.
+    fn factor_on(&self, f: f64, sub: &Subspace) -> Result<(Parts, Lu), AssemblyError> {
+        let w = 2.0 * PI * f;
+        let parts = self.parts_global_masked(w, LossSelect::ALL, sub.masks(self.n_dof()))?;
+        let lu = Lu::new(sub.assemble(&parts, w))
+            .map_err(|_| AssemblyError::Singular { frequency_hz: f })?;
+        Ok((parts, lu))
+    }
+
+    /// Thermal noise PSD of each part, 4 k_B T_p / w u^H Im(D_p) u, for the
+    /// displacement `x` on the subspace's coordinates.
+    fn part_psd(&self, parts: &Parts, sub: &Subspace, omega: f64, x: &[C]) -> Vec<f64> {
+        parts
+            .iter()
+            .enumerate()
+            .map(|(p, d)| 4.0 * K_B * self.part_temperature(p) / omega * sub.dissipation(p, d, x))
+            .collect()
+    }
+
     /// Thermal noise PSD per part at one frequency, with all losses, and
     /// the displacement field u = D^-1 n on the subspace's coordinates.
     ///
@@ -356,16 +376,10 @@ impl Assembly {
         n: &[f64],
         sub: &Subspace,
     ) -> Result<(Vec<f64>, Vec<C>), AssemblyError> {
-        let w = 2.0 * PI * f;
-        let parts = self.parts_global_masked(w, LossSelect::ALL, sub.masks(n.len()))?;
-        let lu = Lu::new(sub.assemble(&parts, w))
-            .map_err(|_| AssemblyError::Singular { frequency_hz: f })?;
+        let (parts, lu) = self.factor_on(f, sub)?;
         let rhs: Vec<C> = sub.idx.iter().map(|&i| C::new(n[i], 0.0)).collect();
         let x = lu.solve(&rhs);
-        let psd = (0..parts.len())
-            .map(|p| 4.0 * K_B * self.part_temperature(p) / w * sub.dissipation(p, &parts[p], &x))
-            .collect();
-        Ok((psd, x))
+        Ok((self.part_psd(&parts, sub, 2.0 * PI * f, &x), x))
     }
 
     /// The transfer function `probe / drive` ([`Assembly::transfer`]) and
@@ -393,26 +407,17 @@ impl Assembly {
             Some(lm) => self.transfer_and_noise_linear(&lm, &rhs, &c, &n, freqs_hz)?,
             None if ground.is_none() => {
                 let sub = self.subspace(&[&rhs, &n]);
-                let masks = sub.masks(n.len());
                 let b: Vec<C> = sub.idx.iter().map(|&i| C::new(rhs[i], 0.0)).collect();
                 let nr: Vec<C> = sub.idx.iter().map(|&i| C::new(n[i], 0.0)).collect();
                 freqs_hz
                     .par_iter()
                     .map(|&f| {
-                        let w = 2.0 * PI * f;
-                        let parts = self.parts_global_masked(w, LossSelect::ALL, masks)?;
-                        let lu = Lu::new(sub.assemble(&parts, w))
-                            .map_err(|_| AssemblyError::Singular { frequency_hz: f })?;
+                        let (parts, lu) = self.factor_on(f, &sub)?;
                         let x = lu.solve(&b);
                         let tf = sub.idx.iter().zip(&x).map(|(&i, x)| x * c[i]).sum();
                         let u = if b == nr { x } else { lu.solve(&nr) };
-                        let psd = (0..parts.len())
-                            .map(|p| {
-                                4.0 * K_B * self.part_temperature(p) / w
-                                    * sub.dissipation(p, &parts[p], &u)
-                            })
-                            .sum::<f64>();
-                        Ok((tf, psd))
+                        let psd = self.part_psd(&parts, &sub, 2.0 * PI * f, &u);
+                        Ok((tf, psd.iter().sum()))
                     })
                     .collect::<Result<_, AssemblyError>>()?
             }
@@ -568,18 +573,12 @@ impl Assembly {
                 let mut t3 = [0.0; 4];
                 for (k, (_, sel)) in mech.iter().enumerate() {
                     let parts = self.parts_global_masked(w, *sel, masks)?;
-                    for (p, d) in parts.iter().enumerate() {
-                        m3[k] +=
-                            4.0 * K_B * self.part_temperature(p) / w * sub.dissipation(p, d, &u);
-                    }
+                    m3[k] = self.part_psd(&parts, &sub, w, &u).iter().sum();
                 }
                 // motions of the members; spring loss is a motion of its own
                 for (k, (_, sel)) in motion.iter().enumerate() {
                     let parts = self.parts_global_masked(w, *sel, masks)?;
-                    for (p, d) in parts.iter().enumerate().take(ne) {
-                        t3[k] +=
-                            4.0 * K_B * self.part_temperature(p) / w * sub.dissipation(p, d, &u);
-                    }
+                    t3[k] = self.part_psd(&parts, &sub, w, &u)[..ne].iter().sum();
                 }
                 t3[3] = psd[ne..].iter().sum();
                 Ok((psd, m3, t3))
