@@ -1,18 +1,8 @@
 //! The assembly commands end to end (embedded AIGO model).
 
-use std::process::Command;
+mod common;
 
-fn gwsus(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_gwsus"))
-        .args(args)
-        .output()
-        .expect("runs");
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
+use common::run as gwsus;
 
 #[test]
 fn statespace_json_has_named_signals_and_modes() {

@@ -1,25 +1,9 @@
 //! `gwsus damping` end to end: JSON schema, the AIGO example damps its
 //! modes stably, plots and CSV are written, bad input gives clear errors.
 
-use std::path::PathBuf;
-use std::process::Command;
+mod common;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn run(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_gwsus"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+use common::{root, run};
 
 const EXAMPLE: &str = "examples/electrostatic/aigo_damping.toml";
 
