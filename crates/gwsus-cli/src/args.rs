@@ -45,22 +45,13 @@ pub fn positive_number(text: &str) -> Result<f64, String> {
     positive(text, Dim::NONE)
 }
 
-/// A comma-separated list of positive frequencies: `10,100,1000`,
-/// `"10 Hz, 1 kHz"`. Bare numbers are Hz.
+/// Frequencies in the one `--freq` syntax ([`gwsus::freq`]): a value, a
+/// comma list (`10,100,1000`, `"10 Hz, 1 kHz"`), `FLO:FHI` or gwinc's
+/// `FLO:NPOINTS:FHI`. Bare numbers are Hz.
 pub fn frequency_list(text: &str) -> Result<FreqList, String> {
-    let items: Vec<&str> = text
-        .split(',')
-        .map(str::trim)
-        .filter(|s| !s.is_empty())
-        .collect();
-    if items.is_empty() {
-        return Err("the frequency list is empty; give e.g. 10,100,1000 (Hz)".to_string());
-    }
-    items
-        .into_iter()
-        .map(|s| positive(s, Dim::FREQUENCY))
-        .collect::<Result<Vec<f64>, String>>()
+    gwsus::freq::parse_freq_spec(text)
         .map(FreqList)
+        .map_err(|e| e.to_string())
 }
 
 /// A parsed list of frequencies, Hz.
@@ -78,8 +69,9 @@ mod tests {
         assert!(length("0 mm").unwrap_err().contains("positive"));
         assert!(length("-3 mm").is_err());
         assert_eq!(frequency_list("10, 1 kHz").unwrap().0, vec![10.0, 1000.0]);
-        assert!(frequency_list(" , ").unwrap_err().contains("empty"));
+        assert!(frequency_list(" , ").unwrap_err().contains("no frequency"));
         assert!(frequency_list("10,-1").unwrap_err().contains("positive"));
+        assert_eq!(frequency_list("1:3:100").unwrap().0, vec![1.0, 10.0, 100.0]);
         assert!(frequency_list("10 rad/s").is_err());
     }
 }

@@ -23,6 +23,7 @@ pub mod control;
 pub mod dynamics;
 pub mod electrostatic;
 pub mod element;
+pub mod freq;
 pub mod isolation;
 pub mod material;
 pub mod modes;

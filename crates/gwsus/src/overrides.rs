@@ -42,10 +42,45 @@ pub fn parse_set(arg: &str) -> Result<(String, String), OverrideError> {
         )
     })?;
     let k = k.trim();
-    if k.is_empty() || k.split('.').any(str::is_empty) {
-        return Err(err(arg, "the path is empty or has an empty segment"));
+    let segs = path_segments(k).ok_or_else(|| {
+        err(
+            arg,
+            "the path is empty, has an empty segment or an unclosed `[`; \
+             write it as errors print it (section[1].ribbon.thickness) or with dots (section.1.ribbon.thickness)",
+        )
+    })?;
+    Ok((segs.join("."), v.trim().to_string()))
+}
+
+/// The segments of a PATH, as errors print it (`element.w.section[2].fibre`)
+/// or with dots only (`element.w.section.2.fibre`): `a[b]` is `a.b`.
+/// `None` for an empty path, an empty segment or unbalanced brackets.
+pub fn path_segments(path: &str) -> Option<Vec<String>> {
+    let mut segs = Vec::new();
+    for part in path.split('.') {
+        let (head, mut rest) = match part.find('[') {
+            Some(i) => (&part[..i], &part[i..]),
+            None => (part, ""),
+        };
+        if head.is_empty() || head.contains(']') {
+            return None;
+        }
+        segs.push(head.trim().to_string());
+        while !rest.is_empty() {
+            let inner = rest.strip_prefix('[')?;
+            let close = inner.find(']')?;
+            let idx = inner[..close].trim().trim_matches('"');
+            if idx.is_empty() {
+                return None;
+            }
+            segs.push(idx.to_string());
+            rest = &inner[close + 1..];
+        }
     }
-    Ok((k.to_string(), v.trim().to_string()))
+    if segs.iter().any(|s| s.is_empty()) {
+        return None;
+    }
+    Some(segs)
 }
 
 /// Split every `PATH=VALUE` argument.
@@ -84,6 +119,29 @@ pub fn apply(text: &str, sets: &[(String, String)]) -> Result<String, OverrideEr
         }
     }
     toml::to_string(&root).map_err(|e| err("", e.to_string()))
+}
+
+/// Which `--set` makes `text` stop deserialising as a `T`: the first one
+/// that breaks it, as an error naming that `--set` and the schema's
+/// complaint without a position in the rewritten text (which the user never
+/// saw). `None` if the text itself does not deserialise (its own error,
+/// with its own line, is then the one to report) or if every set is fine.
+pub fn blame<T: serde::de::DeserializeOwned>(
+    text: &str,
+    sets: &[(String, String)],
+) -> Option<OverrideError> {
+    toml::from_str::<T>(text).ok()?;
+    for k in 1..=sets.len() {
+        let t = apply(text, &sets[..k]).ok()?;
+        if let Err(e) = toml::from_str::<T>(&t) {
+            let (path, value) = &sets[k - 1];
+            return Some(err(
+                &format!("{path}={value}"),
+                format!("{} (after this override)", e.message()),
+            ));
+        }
+    }
+    None
 }
 
 /// Find `segs` at or below `node` and set it; Ok(false) if absent, Err if
@@ -240,6 +298,29 @@ section = [ { length = "1 m", fibre = { radius = "200 um" } }, { length = "2 m",
             ("a.b".into(), "\"3 mm\"".into())
         );
         assert!(apply("not = toml = ", &[("a".into(), "1".into())]).is_err());
+    }
+
+    #[test]
+    fn bracket_paths_are_dotted_paths() {
+        assert_eq!(
+            parse_set("element.fibre.section[2].fibre.radius=\"1 mm\"").unwrap(),
+            parse_set("element.fibre.section.2.fibre.radius=\"1 mm\"").unwrap()
+        );
+        assert_eq!(
+            path_segments("element[fibre].section[2]").unwrap(),
+            ["element", "fibre", "section", "2"]
+        );
+        let a = apply(
+            TEXT,
+            &[parse_set("element.fibre.section[2].fibre.radius=\"1 mm\"").unwrap()],
+        )
+        .unwrap();
+        let t: toml::Table = a.parse().unwrap();
+        let r = &t["element"][1]["section"][1]["fibre"]["radius"];
+        assert_eq!(r.as_str(), Some("1 mm"));
+        for bad in ["a[", "a[]", "a]b", "[1]", "a..b", "a[1]x"] {
+            assert!(parse_set(&format!("{bad}=1")).is_err(), "{bad}");
+        }
     }
 
     #[test]

@@ -16,7 +16,7 @@
 
 use super::mode_rows::{mode_row, ModeRow};
 use anyhow::{Context, Result};
-use gwsus::assembly::model::{apply_overrides, load_model, AIGO_TOML};
+use gwsus::assembly::model::{load_model_with_sets, AIGO_TOML};
 use gwsus::assembly::response::parse_freq_spec;
 use gwsus::assembly::Assembly;
 use serde::Serialize;
@@ -32,8 +32,9 @@ pub fn load(model: &Option<PathBuf>, sets: &[String]) -> Result<Assembly> {
         None => (AIGO_TOML.to_string(), "embedded AIGO model".to_string()),
     };
     let pairs = gwsus::overrides::parse_sets(sets)?;
-    let text = apply_overrides(&text, &pairs).with_context(|| name.clone())?;
-    Ok(load_model(&text).with_context(|| name.clone())?.assembly)
+    Ok(load_model_with_sets(&text, &pairs)
+        .with_context(|| name.clone())?
+        .assembly)
 }
 
 /// Arguments of `gwsus tf`.

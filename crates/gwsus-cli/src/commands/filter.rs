@@ -1,8 +1,7 @@
 //! `gwsus filter 'zpk(...)' --freq SPEC`: evaluate and convert a filter.
 
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use gwsus::control::foton::{self, Plane};
-use gwsus::control::logspace_hz;
 
 /// Arguments of `gwsus filter`.
 #[derive(clap::Args, Debug)]
@@ -10,8 +9,8 @@ pub struct Args {
     /// The filter as a Foton string, e.g. 'zpk([1],[10;10],10,"n")'
     /// (planes "s": rad/s s-plane roots; "f": Hz; "n": Hz, unit-DC factors).
     pub zpk: String,
-    /// Frequencies in Hz: START:POINTS:STOP (log-spaced, e.g. 5:3000:6000),
-    /// a comma list (1,10,100), or one value.
+    /// Frequencies (docs/conventions.md): FLO:NPOINTS:FHI (log-spaced, e.g.
+    /// 5:3000:6000), FLO:FHI, a comma list (1,10,100), or one value.
     #[arg(long, default_value = "0.01:41:1000")]
     pub freq: String,
     /// Print machine-readable JSON instead of tables.
@@ -19,29 +18,10 @@ pub struct Args {
     pub json: bool,
 }
 
-/// Parse a frequency specification (Hz).
+/// Parse a frequency specification (Hz): the one `--freq` syntax of
+/// [`gwsus::freq`].
 pub fn parse_freq_spec(spec: &str) -> Result<Vec<f64>> {
-    let num = |s: &str| -> Result<f64> {
-        let v: f64 = s
-            .trim()
-            .parse()
-            .with_context(|| format!("{s:?} in --freq {spec:?} is not a number (Hz)"))?;
-        if !(v > 0.0 && v.is_finite()) {
-            bail!("frequency {v} in --freq {spec:?} must be positive");
-        }
-        Ok(v)
-    };
-    let parts: Vec<&str> = spec.split(':').collect();
-    match parts.as_slice() {
-        [a, n, b] => {
-            let n: usize = n.trim().parse().with_context(|| {
-                format!("points {n:?} in --freq {spec:?} is not a whole number")
-            })?;
-            Ok(logspace_hz(num(a)?, num(b)?, n)?)
-        }
-        [one] => one.split(',').map(num).collect(),
-        _ => bail!("--freq {spec:?}: expected START:POINTS:STOP, a comma list, or one value"),
-    }
+    Ok(gwsus::freq::parse_freq_spec(spec).context("--freq")?)
 }
 
 /// Run `gwsus filter`.
@@ -122,7 +102,11 @@ mod tests {
         assert!((f[0] - 5.0).abs() < 1e-12 && (f[2999] - 6000.0).abs() < 1e-9);
         assert_eq!(parse_freq_spec("1,10,100").unwrap(), vec![1.0, 10.0, 100.0]);
         assert_eq!(parse_freq_spec("3").unwrap(), vec![3.0]);
-        for bad in ["", "a:3:4", "1:x:3", "1:2", "-1,2", "5:1:6", "6:10:5"] {
+        assert_eq!(
+            parse_freq_spec("1:2").unwrap().len(),
+            gwsus::freq::DEFAULT_POINTS
+        );
+        for bad in ["", "a:3:4", "1:x:3", "-1,2", "5:1:6", "6:10:5"] {
             assert!(parse_freq_spec(bad).is_err(), "{bad}");
         }
     }

@@ -84,8 +84,9 @@ pub struct Args {
     /// Motion of the element.
     #[arg(long, value_enum, default_value_t = MotionArg::Bending)]
     pub motion: MotionArg,
-    /// Frequencies, comma separated (e.g. "1,10,100" or "10 Hz,1 kHz").
-    #[arg(long, value_parser = crate::args::frequency_list, value_name = "F1,F2,...")]
+    /// Frequencies (docs/conventions.md): a value, a comma list ("1,10,100"
+    /// or "10 Hz,1 kHz"), FLO:FHI or gwinc's FLO:NPOINTS:FHI (log-spaced).
+    #[arg(long, value_parser = crate::args::frequency_list, value_name = "SPEC")]
     pub freq: crate::args::FreqList,
     /// Print machine-readable JSON instead of a table.
     #[arg(long)]

@@ -32,7 +32,7 @@ pub use super::mode_rows::{ModeGroup, ModeRow};
 use super::{num, warn};
 use crate::plot::{LogLogPlot, Scale};
 use anyhow::{Context, Result};
-use gwsus::assembly::model::{apply_overrides, load_model, ModelFile, AIGO_TOML};
+use gwsus::assembly::model::{apply_overrides, load_model_with_sets, ModelFile, AIGO_TOML};
 use gwsus::assembly::response::log_space;
 use gwsus::assembly::{Anchor, Assembly, Mode, NoiseSpectrum};
 use gwsus::noise::pendulum::SimpleSuspension;
@@ -287,10 +287,10 @@ pub struct AssemblyReport {
 /// Returns the assembly, the final model text and its source name.
 pub fn load(text: &str, source: &str, sets: &[String]) -> Result<(Assembly, String, String)> {
     let pairs = gwsus::overrides::parse_sets(sets).with_context(|| source.to_string())?;
-    let text = apply_overrides(text, &pairs).with_context(|| source.to_string())?;
-    let asm = load_model(&text)
+    let asm = load_model_with_sets(text, &pairs)
         .with_context(|| source.to_string())?
         .assembly;
+    let text = apply_overrides(text, &pairs).with_context(|| source.to_string())?;
     let source = if sets.is_empty() {
         source.to_string()
     } else {

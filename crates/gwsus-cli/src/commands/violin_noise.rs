@@ -4,7 +4,7 @@
 
 use super::element_plot::{spectrum_svg, Curve};
 use super::modes::{load, parse_freq};
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use gwsus::element::noise::End;
 use gwsus::modes::{Axis, ModeOptions};
 use serde::Serialize;
@@ -15,8 +15,9 @@ use std::path::PathBuf;
 pub struct Args {
     /// Element-problem file (TOML).
     pub file: PathBuf,
-    /// Frequencies: a comma-separated list ("100, 1 kHz") or a logarithmic
-    /// sweep START:STOP:POINTS ("10:5000:2000").
+    /// Frequencies (docs/conventions.md): a value, a comma list
+    /// ("100, 1 kHz"), FLO:FHI or gwinc's FLO:NPOINTS:FHI ("10:2000:5000",
+    /// log-spaced).
     #[arg(long)]
     pub freq: String,
     /// Which end.
@@ -79,21 +80,18 @@ struct Out {
 }
 
 fn freqs(s: &str) -> Result<Vec<f64>> {
+    let v = gwsus::freq::parse_freq_spec(s).context("--freq")?;
+    // Before the one --freq convention, this command read START:STOP:POINTS.
     let parts: Vec<&str> = s.split(':').collect();
-    let v = if parts.len() == 3 {
-        let (a, b) = (parse_freq(parts[0])?, parse_freq(parts[1])?);
-        let n: usize = parts[2].trim().parse().context("sweep points")?;
-        if !(a > 0.0 && b > a && n >= 2) {
-            bail!("--freq START:STOP:POINTS needs 0 < START < STOP and POINTS >= 2");
-        }
-        (0..n)
-            .map(|k| a * (b / a).powf(k as f64 / (n - 1) as f64))
-            .collect()
-    } else {
-        s.split(',').map(parse_freq).collect::<Result<Vec<_>>>()?
-    };
-    if v.iter().any(|f| !(f.is_finite() && *f > 0.0)) {
-        bail!("--freq: frequencies must be positive");
+    if parts.len() == 3 && parts[2].trim().parse::<usize>().is_ok() {
+        super::warn(&format!(
+            "--freq {s}: read as FLO:NPOINTS:FHI ({} points from {} to {} Hz), the convention of \
+             every command (docs/conventions.md); before version 0.2 violin-noise read \
+             START:STOP:POINTS",
+            v.len(),
+            v[0],
+            v[v.len() - 1]
+        ));
     }
     Ok(v)
 }

@@ -60,6 +60,18 @@ pub struct BladeSpec {
     pub thickness: Option<Length>,
 }
 
+impl BladeSpec {
+    /// The typed description (SI values) of this file entry.
+    pub fn desc(&self) -> crate::assembly::builder::BladeDesc {
+        crate::assembly::builder::BladeDesc {
+            stiffness_n_per_m: self.stiffness.si,
+            loss: self.loss,
+            material: self.material.clone(),
+            thickness_m: self.thickness.map(|t| t.si),
+        }
+    }
+}
+
 /// How a blade dissipates.
 #[derive(Clone, Debug, PartialEq)]
 pub enum BladeLoss {
@@ -94,45 +106,7 @@ impl Blade {
         temperature_k: f64,
         material: impl Fn(&str) -> Result<Material, String>,
     ) -> Result<Blade, (String, String)> {
-        let k = spec.stiffness.si;
-        if !(k.is_finite() && k > 0.0) {
-            return Err(("stiffness".into(), format!("{k} N/m: must be positive")));
-        }
-        let loss = match (&spec.loss, &spec.material) {
-            (Some(_), Some(_)) => {
-                return Err((
-                    "loss".into(),
-                    "give either `loss` or `material` (with `thickness`), not both".into(),
-                ))
-            }
-            (Some(phi), None) => {
-                if !(phi.is_finite() && *phi >= 0.0) {
-                    return Err(("loss".into(), format!("{phi}: must be zero or positive")));
-                }
-                BladeLoss::Constant(*phi)
-            }
-            (None, Some(m)) => {
-                let t = spec.thickness.map(|t| t.si).ok_or_else(|| {
-                    (
-                        "thickness".to_string(),
-                        "missing: a blade `material` needs the blade `thickness`".to_string(),
-                    )
-                })?;
-                if !(t.is_finite() && t > 0.0) {
-                    return Err(("thickness".into(), format!("{t} m: must be positive")));
-                }
-                BladeLoss::Material {
-                    material: material(m).map_err(|e| ("material".to_string(), e))?,
-                    thickness_m: t,
-                    temperature_k,
-                }
-            }
-            (None, None) => BladeLoss::Constant(0.0),
-        };
-        Ok(Blade {
-            stiffness_n_per_m: k,
-            loss,
-        })
+        spec.desc().resolve(temperature_k, material)
     }
 
     /// Loss angle at angular frequency `omega` with the selected mechanisms

@@ -37,6 +37,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod blade;
+pub mod builder;
 pub mod linalg;
 pub mod lumped;
 pub mod model;

@@ -28,23 +28,19 @@
 //! (for ground, from the global origin), in global axes. Every error names
 //! the field (`element.ribbon.bottom.body`, `body.tm.inertia`).
 
-use super::blade::{Blade, BladeSpec, BladedMember};
-use super::wire::{MasslessWire, WireSection};
-use super::{
-    invalid, Anchor, Assembly, AssemblyError, AssemblyParts, Attachment, Body, Member, Readout,
-    SectionRating, Spring,
+use super::blade::BladeSpec;
+use super::builder::{
+    AssemblyBuilder, BodyDesc, ElementDesc, End, ReadoutDesc, SectionDesc, Shape, SpringDesc,
 };
-use crate::dynamics::EndStiffness;
-use crate::element::{Element, Section};
-use crate::material::loss::LossOptions;
-use crate::material::{Material, MaterialDb, MaterialSpec};
+use super::{invalid, Assembly, AssemblyError};
+use crate::material::{MaterialDb, MaterialSpec};
+use crate::modes::Axis;
 use crate::units::{
     Acceleration, Energy, Force, Frequency, Inertia, Length, Mass, RotationalStiffness, Stiffness,
     Temperature,
 };
 use serde::Deserialize;
 use std::collections::BTreeMap;
-use std::f64::consts::PI;
 
 /// A whole model file.
 #[derive(Clone, Debug, Deserialize)]
@@ -91,14 +87,7 @@ pub struct ModelSection {
     pub elements: Option<String>,
 }
 
-/// How the members of a model are built (`[model] elements`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum ElementKind {
-    /// Massless wire (quasi-static end stiffness; the lumped model).
-    Massless,
-    /// Exact distributed-mass element.
-    Exact,
-}
+pub use super::builder::ElementKind;
 
 /// Inertia: three principal values (global axes) or a full 3 x 3 tensor.
 #[derive(Clone, Debug, Deserialize)]
@@ -391,9 +380,23 @@ impl ModelFile {
         toml::from_str(text).map_err(|e| AssemblyError::Parse(e.to_string()))
     }
 
-    /// Build the assembly (materials from `db` plus the file's overrides).
+    /// Build the assembly (materials from `db` plus the file's overrides):
+    /// the file's descriptions go through [`Assembly::builder`], so a file
+    /// and the same model built in code are one model.
     pub fn build(&self, db: &MaterialDb) -> Result<LoadedModel, AssemblyError> {
         let db = db.clone().with_overrides(&self.material)?;
+        let assembly = self.builder()?.build_with(&db)?;
+        Ok(LoadedModel {
+            assembly,
+            materials: db,
+        })
+    }
+
+    /// The file as an [`AssemblyBuilder`], with the embedded material
+    /// database (without the file's `[[material]]` overrides, which
+    /// [`Self::build`] applies). Errors name the field as written
+    /// (`element.w.section[1].fibre`).
+    pub fn builder(&self) -> Result<AssemblyBuilder, AssemblyError> {
         let kind = match self.model.elements.as_deref().map(str::trim) {
             Some("massless") => ElementKind::Massless,
             None | Some("exact") => ElementKind::Exact,
@@ -404,396 +407,193 @@ impl ModelFile {
                 ))
             }
         };
-        let temperature_k = self.model.temperature.map(|t| t.si).unwrap_or(300.0);
-        let gravity = self
-            .model
-            .gravity
-            .map(|g| g.si)
-            .unwrap_or(crate::constants::G_N);
-        let material = |name: &str, field: &str| -> Result<Material, AssemblyError> {
-            match db.get_at(name, temperature_k) {
-                Ok(m) => Ok(m.clone()),
-                Err(crate::material::MaterialError::Unknown { known, .. }) => Err(invalid(
-                    field,
-                    format!("unknown material {name:?}; known: {}", known.join(", ")),
-                )),
-                Err(e) => Err(invalid(field, e.to_string())),
-            }
-        };
-        // bodies
-        let mut bodies = Vec::new();
-        for b in &self.body {
-            let f = |x: &str| format!("body.{}.{x}", b.name);
-            if b.name == "ground" {
-                return Err(invalid(
-                    "body.ground",
-                    "\"ground\" is reserved for the fixed ground",
-                ));
-            }
-            let shape_mass = match (&b.shape, &b.material) {
-                (Some(s), Some(m)) => {
-                    let rho = material(m, &f("material"))?.density_kg_m3;
-                    Some(rho * shape_volume(s))
-                }
-                _ => None,
-            };
-            let mass = b.mass.map(|m| m.si).or(shape_mass).ok_or_else(|| {
-                invalid(f("mass"), "missing: give `mass`, or `shape` and `material`")
-            })?;
-            let inertia = match (&b.inertia, &b.shape) {
-                (Some(InertiaSpec::Diagonal(d)), _) => {
-                    let mut i = [[0.0; 3]; 3];
-                    for k in 0..3 {
-                        i[k][k] = d[k].si;
-                    }
-                    i
-                }
-                (Some(InertiaSpec::Full(m)), _) => {
-                    let mut i = [[0.0; 3]; 3];
-                    for r in 0..3 {
-                        for c in 0..3 {
-                            i[r][c] = m[r][c].si;
-                        }
-                    }
-                    i
-                }
-                (None, Some(s)) => shape_inertia(s, mass, &f("shape"))?,
-                (None, None) => {
-                    return Err(invalid(
-                        f("inertia"),
-                        "missing: give `inertia` or a `shape`",
-                    ))
-                }
-            };
-            bodies.push(Body {
-                name: b.name.clone(),
-                mass_kg: mass,
-                inertia_kg_m2: inertia,
-                position_m: b.position.as_ref().map(si3).unwrap_or([0.0; 3]),
-            });
+        let mut b = Assembly::builder(self.model.name.clone())
+            .element_kind(kind)
+            .temperature(self.model.temperature.map(|t| t.si).unwrap_or(300.0))
+            .gravity(
+                self.model
+                    .gravity
+                    .map(|g| g.si)
+                    .unwrap_or(crate::constants::G_N),
+            );
+        for body in &self.body {
+            b = b.body(body.desc(&format!("body.{}", body.name))?);
         }
-        let ground_points = self.ground.clone().unwrap_or_default().points;
-        let end = |e: &EndSpec, field: String| -> Result<Attachment, AssemblyError> {
-            let (anchor, points) = if e.body == "ground" {
-                (Anchor::Ground, &ground_points)
-            } else {
-                let i = self
-                    .body
-                    .iter()
-                    .position(|b| b.name == e.body)
-                    .ok_or_else(|| {
-                        invalid(
-                            format!("{field}.body"),
-                            format!(
-                                "unknown body {:?}; bodies: ground, {}",
-                                e.body,
-                                self.body
-                                    .iter()
-                                    .map(|b| b.name.as_str())
-                                    .collect::<Vec<_>>()
-                                    .join(", ")
-                            ),
-                        )
-                    })?;
-                (Anchor::Body(i), &self.body[i].points)
-            };
-            let offset = match (&e.at, &e.point) {
-                (Some(a), None) => si3(a),
-                (None, Some(p)) => si3(points.get(p).ok_or_else(|| {
-                    invalid(
-                        format!("{field}.point"),
-                        format!(
-                            "{:?} has no point {p:?}; points: {}",
-                            e.body,
-                            points.keys().cloned().collect::<Vec<_>>().join(", ")
-                        ),
-                    )
-                })?),
-                (None, None) => [0.0; 3],
-                (Some(_), Some(_)) => return Err(invalid(field, "give `at` or `point`, not both")),
-            };
-            Ok(Attachment {
-                anchor,
-                offset_m: offset,
-            })
-        };
-        // elements
-        let mut members = Vec::new();
+        if let Some(g) = &self.ground {
+            for (name, at) in &g.points {
+                b = b.ground_point(name.clone(), si3(at));
+            }
+        }
         for el in &self.element {
-            let base = format!("element.{}", el.name);
-            let mut sections = Vec::new();
-            let mut ratings = Vec::new();
-            for (i, s) in el.section.iter().enumerate() {
-                let sf = format!("{base}.section[{}]", i + 1);
-                let mat = material(&s.material, &format!("{sf}.material"))?;
-                let (profile, angle) = s.profile().map_err(|(sub, msg)| {
-                    if sub.is_empty() {
-                        invalid(sf.clone(), msg)
-                    } else {
-                        invalid(format!("{sf}.{sub}"), msg)
-                    }
-                })?;
-                profile
-                    .validate()
-                    .map_err(|e| invalid(sf.clone(), e.to_string()))?;
-                if s.length.si.is_nan() || s.length.si <= 0.0 {
-                    return Err(invalid(format!("{sf}.length"), "must be positive"));
-                }
-                ratings.push(SectionRating {
-                    material: mat.name.clone(),
-                    area_m2: profile.area(),
-                    breaking_strength_pa: mat.breaking_strength_pa,
-                    working_stress_pa: mat.working_stress_pa(),
-                });
-                sections.push(WireSection {
-                    length_m: s.length.si,
-                    profile,
-                    orientation_rad: angle,
-                    material: mat,
-                });
-            }
-            if sections.is_empty() {
-                return Err(invalid(
-                    format!("{base}.section"),
-                    "an element needs at least one section",
-                ));
-            }
-            let top = end(&el.top, format!("{base}.top"))?;
-            let bottom = end(&el.bottom, format!("{base}.bottom"))?;
-            let mut flips: Vec<[f64; 2]> = vec![[1.0, 1.0]];
-            for m in &el.mirror {
-                let k = match m.as_str() {
-                    "x" => 0,
-                    "y" => 1,
-                    other => {
-                        return Err(invalid(
-                            format!("{base}.mirror"),
-                            format!("{other:?}: mirror in \"x\" or \"y\""),
-                        ))
-                    }
-                };
-                let extra: Vec<[f64; 2]> = flips
-                    .iter()
-                    .map(|f| {
-                        let mut g = *f;
-                        g[k] = -g[k];
-                        g
-                    })
-                    .collect();
-                flips.extend(extra);
-            }
-            let temp = el.temperature.map(|t| t.si);
-            let first = members.len();
-            let mut first_secs: Option<Vec<WireSection>> = None;
-            let blade = match &el.blade {
-                None => None,
-                Some(b) => Some(
-                    Blade::from_spec(b, temp.unwrap_or(temperature_k), |m| {
-                        material(m, &format!("{base}.blade.material")).map_err(|e| e.to_string())
-                    })
-                    .map_err(|(sub, msg)| invalid(format!("{base}.blade.{sub}"), msg))?,
-                ),
-            };
-            for (c, fl) in flips.iter().enumerate() {
-                let name = if flips.len() > 1 {
-                    format!("{}-{}", el.name, c + 1)
-                } else {
-                    el.name.clone()
-                };
-                let flip = |a: &Attachment| Attachment {
-                    offset_m: [a.offset_m[0] * fl[0], a.offset_m[1] * fl[1], a.offset_m[2]],
-                    ..*a
-                };
-                // a mirror in one axis reverses the profile's angle
-                let secs: Vec<WireSection> = sections
-                    .iter()
-                    .map(|s| WireSection {
-                        orientation_rad: s.orientation_rad * fl[0] * fl[1],
-                        ..s.clone()
-                    })
-                    .collect();
-                let opts = LossOptions {
-                    temperature_k: Some(temp.unwrap_or(temperature_k)),
-                    ..LossOptions::default()
-                };
-                let element: Box<dyn EndStiffness + Send + Sync> = match kind {
-                    ElementKind::Massless => Box::new(
-                        MasslessWire::new(name.clone(), secs.clone())?.with_loss_options(opts),
-                    ),
-                    ElementKind::Exact => Box::new(exact_element(
-                        &name,
-                        &secs,
-                        opts,
-                        el.allow_thin_sections,
-                        &base,
-                    )?),
-                };
-                let element: Box<dyn EndStiffness + Send + Sync> = match &blade {
-                    Some(b) => Box::new(BladedMember::new(element, b.clone())),
-                    None => element,
-                };
-                // a copy with the same sections is the same element
-                let same_as = match &first_secs {
-                    Some(f) if *f == secs => Some(first),
-                    _ => None,
-                };
-                if c == 0 {
-                    first_secs = Some(secs);
-                }
-                members.push(Member {
-                    name,
-                    top: flip(&top),
-                    bottom: flip(&bottom),
-                    element,
-                    temperature_k: temp,
-                    ratings: ratings.clone(),
-                    same_as,
-                });
-            }
+            b = b.element(el.desc()?);
         }
-        // springs
-        let mut springs = Vec::new();
         for s in &self.spring {
-            let base = format!("spring.{}", s.name);
-            let mut k = s.matrix.unwrap_or([[0.0; 6]; 6]);
-            if let Some(d) = &s.stiffness {
-                let v = [
-                    d.x.map(|q| q.si),
-                    d.y.map(|q| q.si),
-                    d.z.map(|q| q.si),
-                    d.rx.map(|q| q.si),
-                    d.ry.map(|q| q.si),
-                    d.rz.map(|q| q.si),
-                ];
-                for (i, x) in v.iter().enumerate() {
-                    k[i][i] += x.unwrap_or(0.0);
-                }
-            }
-            let p = s.preload.clone().unwrap_or_default();
-            let preload = [
-                p.x.map(|q| q.si).unwrap_or(0.0),
-                p.y.map(|q| q.si).unwrap_or(0.0),
-                p.z.map(|q| q.si).unwrap_or(0.0),
-                p.rx.map(|q| q.si).unwrap_or(0.0),
-                p.ry.map(|q| q.si).unwrap_or(0.0),
-                p.rz.map(|q| q.si).unwrap_or(0.0),
-            ];
-            springs.push(Spring {
-                name: s.name.clone(),
-                from: end(&s.from, format!("{base}.from"))?,
-                to: end(&s.to, format!("{base}.to"))?,
-                stiffness: k,
-                preload,
-                loss: s.loss.clone().map(SpringLossSpec::law).unwrap_or_default(),
-                temperature_k: s.temperature.map(|t| t.si),
-            });
+            b = b.spring(s.desc()?);
         }
-        let readout = match &self.readout {
-            None => None,
-            Some(r) => {
-                let body = self
-                    .body
-                    .iter()
-                    .position(|b| b.name == r.body)
-                    .ok_or_else(|| invalid("readout.body", format!("unknown body {:?}", r.body)))?;
-                Some(Readout {
-                    body,
-                    spot_m: r.spot.as_ref().map(si3).unwrap_or([0.0; 3]),
-                    beam: r.beam.unwrap_or([1.0, 0.0, 0.0]),
-                })
+        if let Some(r) = &self.readout {
+            let mut d = ReadoutDesc::new(r.body.clone());
+            if let Some(s) = &r.spot {
+                d = d.spot(si3(s));
             }
-        };
-        let assembly = Assembly::new(AssemblyParts {
-            name: self.model.name.clone(),
-            temperature_k,
-            gravity_m_s2: gravity,
-            bodies,
-            members,
-            springs,
-            readout,
-        })?;
-        Ok(LoadedModel {
-            assembly,
-            materials: db,
+            if let Some(beam) = r.beam {
+                d = d.beam(beam);
+            }
+            b = b.readout(d);
+        }
+        Ok(b)
+    }
+}
+
+fn parse_axis(text: &str, field: &str, allowed: &str) -> Result<Axis, AssemblyError> {
+    match text.trim() {
+        "x" => Ok(Axis::X),
+        "y" => Ok(Axis::Y),
+        "z" => Ok(Axis::Z),
+        other => Err(invalid(field, format!("{other:?}: use {allowed}"))),
+    }
+}
+
+impl ShapeSpec {
+    fn desc(&self, field: &str) -> Result<Shape, AssemblyError> {
+        Ok(match self {
+            ShapeSpec::Cylinder {
+                diameter,
+                thickness,
+                axis,
+            } => Shape::cylinder(
+                diameter.si,
+                thickness.si,
+                parse_axis(
+                    axis.as_deref().unwrap_or("x"),
+                    &format!("{field}.cylinder.axis"),
+                    "\"x\", \"y\" or \"z\"",
+                )?,
+            ),
+            ShapeSpec::Box { x, y, z } => Shape::cuboid(x.si, y.si, z.si),
         })
     }
 }
 
-/// The exact distributed-mass element for the sections of an assembly
-/// member (same sections, profile angles and loss options as the massless
-/// wire; the tension comes from the assembly's equilibrium).
-fn exact_element(
-    name: &str,
-    secs: &[WireSection],
-    opts: LossOptions,
-    allow_thin: bool,
-    field: &str,
-) -> Result<Element, AssemblyError> {
-    let sections = secs
-        .iter()
-        .map(|s| Section {
-            length: s.length_m,
-            profile: s.profile,
-            material: s.material.clone(),
-            angle: s.orientation_rad,
-        })
-        .collect();
-    Element::with_thin_sections(name, sections, opts, allow_thin)
-        .map_err(|e| invalid(field, e.to_string()))
-}
-
-fn shape_volume(s: &ShapeSpec) -> f64 {
-    match s {
-        ShapeSpec::Cylinder {
-            diameter,
-            thickness,
-            ..
-        } => PI * (diameter.si / 2.0).powi(2) * thickness.si,
-        ShapeSpec::Box { x, y, z } => x.si * y.si * z.si,
+impl BodySpec {
+    fn desc(&self, base: &str) -> Result<BodyDesc, AssemblyError> {
+        let mut d = BodyDesc::new(self.name.clone());
+        if let Some(m) = self.mass {
+            d = d.mass(m.si);
+        }
+        match &self.inertia {
+            Some(InertiaSpec::Diagonal(v)) => {
+                d = d.inertia_principal([v[0].si, v[1].si, v[2].si]);
+            }
+            Some(InertiaSpec::Full(m)) => {
+                d = d.inertia(m.map(|row| row.map(|x| x.si)));
+            }
+            None => {}
+        }
+        if let Some(s) = &self.shape {
+            d = d.shape_only(s.desc(&format!("{base}.shape"))?);
+        }
+        if let Some(m) = &self.material {
+            d = d.material(m.clone());
+        }
+        if let Some(p) = &self.position {
+            d = d.position(si3(p));
+        }
+        for (name, at) in &self.points {
+            d = d.point(name.clone(), si3(at));
+        }
+        Ok(d)
     }
 }
 
-fn shape_inertia(s: &ShapeSpec, mass: f64, field: &str) -> Result<[[f64; 3]; 3], AssemblyError> {
-    let mut i = [[0.0; 3]; 3];
-    match s {
-        ShapeSpec::Cylinder {
-            diameter,
-            thickness,
-            axis,
-        } => {
-            let r = diameter.si / 2.0;
-            let h = thickness.si;
-            if !(r > 0.0 && h > 0.0) {
-                return Err(invalid(field, "cylinder dimensions must be positive"));
-            }
-            let ax = match axis.as_deref().unwrap_or("x") {
-                "x" => 0,
-                "y" => 1,
-                "z" => 2,
-                o => {
-                    return Err(invalid(
-                        format!("{field}.cylinder.axis"),
-                        format!("{o:?}: use \"x\", \"y\" or \"z\""),
-                    ))
+impl EndSpec {
+    fn desc(&self, field: &str) -> Result<End, AssemblyError> {
+        match (&self.at, &self.point) {
+            (Some(a), None) => Ok(End::body(self.body.clone(), si3(a))),
+            (None, Some(p)) => Ok(End::point(self.body.clone(), p.clone())),
+            (None, None) => Ok(End::body(self.body.clone(), [0.0; 3])),
+            (Some(_), Some(_)) => Err(invalid(field, "give `at` or `point`, not both")),
+        }
+    }
+}
+
+impl ElementSpec {
+    fn desc(&self) -> Result<ElementDesc, AssemblyError> {
+        let base = format!("element.{}", self.name);
+        let mut d = ElementDesc::new(
+            self.name.clone(),
+            self.top.desc(&format!("{base}.top"))?,
+            self.bottom.desc(&format!("{base}.bottom"))?,
+        )
+        .allow_thin_sections(self.allow_thin_sections);
+        for (i, s) in self.section.iter().enumerate() {
+            let sf = format!("{base}.section[{}]", i + 1);
+            let (profile, angle) = s.profile().map_err(|(sub, msg)| {
+                if sub.is_empty() {
+                    invalid(sf.clone(), msg)
+                } else {
+                    invalid(format!("{sf}.{sub}"), msg)
                 }
-            };
-            let along = 0.5 * mass * r * r;
-            let perp = mass * (3.0 * r * r + h * h) / 12.0;
-            for (k, row) in i.iter_mut().enumerate() {
-                row[k] = if k == ax { along } else { perp };
-            }
+            })?;
+            d = d.section(SectionDesc::new(s.length.si, s.material.clone(), profile).angle(angle));
         }
-        ShapeSpec::Box { x, y, z } => {
-            let (a, b, c) = (x.si, y.si, z.si);
-            if !(a > 0.0 && b > 0.0 && c > 0.0) {
-                return Err(invalid(field, "box dimensions must be positive"));
-            }
-            i[0][0] = mass * (b * b + c * c) / 12.0;
-            i[1][1] = mass * (a * a + c * c) / 12.0;
-            i[2][2] = mass * (a * a + b * b) / 12.0;
+        if let Some(t) = self.temperature {
+            d = d.temperature(t.si);
         }
+        let axes = self
+            .mirror
+            .iter()
+            .map(|m| parse_axis(m, &format!("{base}.mirror"), "mirror in \"x\" or \"y\""))
+            .collect::<Result<Vec<_>, _>>()?;
+        d = d.mirror(axes);
+        if let Some(b) = &self.blade {
+            d = d.blade(b.desc());
+        }
+        Ok(d)
     }
-    Ok(i)
+}
+
+impl SpringSpec {
+    fn desc(&self) -> Result<SpringDesc, AssemblyError> {
+        let base = format!("spring.{}", self.name);
+        let mut d = SpringDesc::new(
+            self.name.clone(),
+            self.from.desc(&format!("{base}.from"))?,
+            self.to.desc(&format!("{base}.to"))?,
+        );
+        if let Some(k) = self.matrix {
+            d = d.matrix(k);
+        }
+        let si = |q: Option<f64>| q.unwrap_or(0.0);
+        if let Some(s) = &self.stiffness {
+            d = d.diagonal([
+                si(s.x.map(|q| q.si)),
+                si(s.y.map(|q| q.si)),
+                si(s.z.map(|q| q.si)),
+                si(s.rx.map(|q| q.si)),
+                si(s.ry.map(|q| q.si)),
+                si(s.rz.map(|q| q.si)),
+            ]);
+        }
+        let p = self.preload.clone().unwrap_or_default();
+        d = d.preload([
+            si(p.x.map(|q| q.si)),
+            si(p.y.map(|q| q.si)),
+            si(p.z.map(|q| q.si)),
+            si(p.rx.map(|q| q.si)),
+            si(p.ry.map(|q| q.si)),
+            si(p.rz.map(|q| q.si)),
+        ]);
+        d = d.loss(
+            self.loss
+                .clone()
+                .map(SpringLossSpec::law)
+                .unwrap_or_default(),
+        );
+        if let Some(t) = self.temperature {
+            d = d.temperature(t.si);
+        }
+        Ok(d)
+    }
 }
 
 /// Apply `--set PATH=VALUE` overrides to model text (the rules are those of
@@ -808,6 +608,24 @@ pub fn apply_overrides(text: &str, sets: &[(String, String)]) -> Result<String, 
             invalid(format!("--set {}", e.path), e.reason)
         }
     })
+}
+
+/// Load a model from TOML text with `--set PATH=VALUE` overrides and the
+/// embedded material database. A schema error caused by an override names
+/// that `--set` (`--set element.ribbon.thicknes="50 um": unknown field
+/// `thicknes`...`), never a line of the rewritten text.
+pub fn load_model_with_sets(
+    text: &str,
+    sets: &[(String, String)],
+) -> Result<LoadedModel, AssemblyError> {
+    let rewritten = apply_overrides(text, sets)?;
+    match ModelFile::parse(&rewritten) {
+        Ok(f) => f.build(&MaterialDb::embedded()),
+        Err(e) => match crate::overrides::blame::<ModelFile>(text, sets) {
+            Some(b) => Err(invalid(format!("--set {}", b.path), b.reason)),
+            None => Err(e),
+        },
+    }
 }
 
 /// Load a model from TOML text with the embedded material database.
@@ -857,5 +675,21 @@ mod override_tests {
         let t = apply_overrides(AIGO_TOML, &[("body.tm.colour".into(), "1".into())]).unwrap();
         let e = load_model(&t).unwrap_err().to_string();
         assert!(e.contains("colour"), "{e}");
+        // issue 11: through the loader, the error names the --set and no
+        // line of the rewritten text
+        let e = load_model_with_sets(
+            AIGO_TOML,
+            &[
+                ("body.tm.mass".into(), "5 kg".into()),
+                ("element.ribbon.thicknes".into(), "\"50 um\"".into()),
+            ],
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("--set element.ribbon.thicknes=") && e.contains("unknown field"),
+            "{e}"
+        );
+        assert!(!e.contains("line"), "{e}");
     }
 }

@@ -685,34 +685,10 @@ impl Assembly {
     }
 }
 
-/// Log-spaced frequencies from a gwinc-style `start:points:stop` spec (Hz).
+/// The frequencies of a `--freq` spec (Hz): a value, a list, `FLO:FHI` or
+/// gwinc's `FLO:NPOINTS:FHI` ([`crate::freq::parse_freq_spec`]).
 pub fn parse_freq_spec(spec: &str) -> Result<Vec<f64>, AssemblyError> {
-    let bad = || {
-        invalid(
-            "freq",
-            format!("{spec:?}: expected START:POINTS:STOP, e.g. 5:3000:6000 (Hz, log-spaced)"),
-        )
-    };
-    let parts: Vec<&str> = spec.split(':').collect();
-    if parts.len() != 3 {
-        return Err(bad());
-    }
-    let f0: f64 = parts[0].trim().parse().map_err(|_| bad())?;
-    let n: usize = parts[1].trim().parse().map_err(|_| bad())?;
-    let f1: f64 = parts[2].trim().parse().map_err(|_| bad())?;
-    if !(f0 > 0.0 && (f1 > f0 || (n == 1 && f1 == f0)) && f1.is_finite()) || n < 1 {
-        return Err(bad());
-    }
-    Ok(log_space(f0, f1, n))
+    crate::freq::parse_freq_spec(spec).map_err(|e| invalid("freq", e.to_string()))
 }
 
-/// `n` log-spaced values from `f0` to `f1` inclusive.
-pub fn log_space(f0: f64, f1: f64, n: usize) -> Vec<f64> {
-    if n == 1 {
-        return vec![f0];
-    }
-    let (l0, l1) = (f0.ln(), f1.ln());
-    (0..n)
-        .map(|i| (l0 + (l1 - l0) * i as f64 / (n - 1) as f64).exp())
-        .collect()
-}
+pub use crate::freq::log_space;

@@ -707,7 +707,10 @@ fn a_frequency_spec_is_checked() -> bool {
     let f = response::parse_freq_spec("5:3000:6000").unwrap();
     assert_eq!(f.len(), 3000);
     assert!((f[0] - 5.0).abs() < 1e-12 && (f[2999] - 6000.0).abs() < 1e-9);
-    response::parse_freq_spec("5:3000").is_err() && response::parse_freq_spec("6000:3:5").is_err()
+    // FLO:FHI is a range of the default number of points (docs/conventions.md)
+    response::parse_freq_spec("5:3000").unwrap().len() == crate::freq::DEFAULT_POINTS
+        && response::parse_freq_spec("5:x").is_err()
+        && response::parse_freq_spec("6000:3:5").is_err()
 }
 
 #[test]

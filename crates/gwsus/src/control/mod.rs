@@ -134,10 +134,7 @@ pub fn logspace_hz(start_hz: f64, stop_hz: f64, n: usize) -> Result<Vec<f64>, Co
             expected: "at least 2 points".into(),
         });
     }
-    let (a, b) = (start_hz.ln(), stop_hz.ln());
-    Ok((0..n)
-        .map(|i| (a + (b - a) * i as f64 / (n - 1) as f64).exp())
-        .collect())
+    Ok(crate::freq::log_space(start_hz, stop_hz, n))
 }
 
 /// Angular frequencies (rad/s) of frequencies in Hz.
