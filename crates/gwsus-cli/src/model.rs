@@ -235,7 +235,7 @@ impl Model {
                 toml::from_str(text).with_context(|| format!("model file {source}"))?;
             return file.resolve(source);
         }
-        let text = crate::commands::apply_sets(text, sets)
+        let text = crate::commands::apply_sets::<ModelFile>(text, sets)
             .with_context(|| format!("model file {source}"))?;
         let source = format!("{source} with --set {}", sets.join(" "));
         let file: ModelFile =

@@ -73,6 +73,16 @@ pub struct CryoOutput {
 
 /// Run `gwsus cryo`.
 pub fn run(args: Args) -> Result<()> {
+    // The documented error first (docs/cryo.md): heat flows out only if the
+    // mirror is warmer than the bath; checked before the material lookup,
+    // which would otherwise report a missing table at T_m.
+    if args.mirror_temperature <= args.bath_temperature {
+        anyhow::bail!(
+            "--mirror-temperature {} K: must be above --bath-temperature {} K for heat to flow out",
+            args.mirror_temperature,
+            args.bath_temperature
+        );
+    }
     let db = MaterialDb::embedded();
     let tk = args
         .conductivity_temperature

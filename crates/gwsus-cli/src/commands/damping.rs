@@ -73,7 +73,7 @@ struct StepSummary<'a> {
 /// Run the command.
 pub fn run(args: Args) -> Result<()> {
     let path = &args.file;
-    let text = super::read_with_sets(path, &args.set)?;
+    let text = super::read_with_sets::<DampingSpec>(path, &args.set)?;
     let spec = DampingSpec::parse(&text).with_context(|| format!("{}", path.display()))?;
     let model_path = path
         .parent()

@@ -209,7 +209,7 @@ struct Report {
 
 /// Run `gwsus esd`.
 pub fn run(args: Args) -> Result<()> {
-    let text = super::read_with_sets(&args.file, &args.set)?;
+    let text = super::read_with_sets::<EsdFile>(&args.file, &args.set)?;
     let f: EsdFile =
         toml::from_str(&text).with_context(|| format!("in {}", args.file.display()))?;
     let ctx = || format!("in {}", args.file.display());

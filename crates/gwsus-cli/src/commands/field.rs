@@ -150,7 +150,7 @@ const DEFINITION: &str = "C = 2W/V^2 between the two alternating electrode sets 
 /// Read and parse a field file, with `--set` overrides and the file name in
 /// errors.
 pub fn read(path: &Path, sets: &[String]) -> Result<FieldFile> {
-    let text = super::read_with_sets(path, sets)?;
+    let text = super::read_with_sets::<FieldFile>(path, sets)?;
     toml::from_str(&text).with_context(|| format!("in {}", path.display()))
 }
 

@@ -19,16 +19,15 @@ pub struct Args {
     /// Write Bode, Nyquist and noise/RMS plots (SVG) into this folder.
     #[arg(long)]
     pub plot: Option<PathBuf>,
-    /// Override a value of the loop file: `--set plant.gain=2` (repeatable;
-    /// see docs/model.md).
+    /// Override a value of the loop file: `--set plant.dc_gain=0.01`
+    /// (repeatable; docs/conventions.md).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub set: Vec<String>,
 }
 
 /// Run `gwsus loop`.
 pub fn run(args: Args) -> Result<()> {
-    let text = super::read_with_sets(&args.file, &args.set)
-        .with_context(|| format!("loop file {}", args.file.display()))?;
+    let text = super::read_with_sets::<LoopSpec>(&args.file, &args.set)?;
     let spec =
         LoopSpec::from_toml(&text).with_context(|| format!("loop file {}", args.file.display()))?;
     let dir = args.file.parent().map(PathBuf::from).unwrap_or_default();

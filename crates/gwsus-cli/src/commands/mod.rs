@@ -21,18 +21,33 @@ pub mod study;
 pub mod violin_noise;
 
 /// Read a model file and apply `--set PATH=VALUE` overrides to its text
-/// (see [`gwsus::overrides`]); errors name the file.
-pub fn read_with_sets(path: &std::path::Path, sets: &[String]) -> anyhow::Result<String> {
+/// (see [`gwsus::overrides`]); errors name the file. `T` is the file's
+/// schema: if an override makes the text stop fitting it, the error names
+/// that `--set` instead of a line of the rewritten text.
+pub fn read_with_sets<T: serde::de::DeserializeOwned>(
+    path: &std::path::Path,
+    sets: &[String],
+) -> anyhow::Result<String> {
     use anyhow::Context;
     let text =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    apply_sets(&text, sets).with_context(|| format!("{}", path.display()))
+    apply_sets::<T>(&text, sets).with_context(|| format!("{}", path.display()))
 }
 
-/// Apply `--set PATH=VALUE` overrides to model text.
-pub fn apply_sets(text: &str, sets: &[String]) -> anyhow::Result<String> {
+/// Apply `--set PATH=VALUE` overrides to model text of schema `T` (see
+/// [`read_with_sets`]).
+pub fn apply_sets<T: serde::de::DeserializeOwned>(
+    text: &str,
+    sets: &[String],
+) -> anyhow::Result<String> {
     let pairs = gwsus::overrides::parse_sets(sets)?;
-    Ok(gwsus::overrides::apply(text, &pairs)?)
+    let out = gwsus::overrides::apply(text, &pairs)?;
+    if !pairs.is_empty() && toml::from_str::<T>(&out).is_err() {
+        if let Some(e) = gwsus::overrides::blame::<T>(text, &pairs) {
+            return Err(e.into());
+        }
+    }
+    Ok(out)
 }
 
 /// Print a warning on stderr (results stay on stdout, so `--json` output

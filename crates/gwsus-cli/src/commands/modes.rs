@@ -28,8 +28,9 @@ pub struct Args {
     /// Element-problem file (TOML, see docs/elements.md), or an assembly
     /// model file with `[[body]]` (docs/model.md).
     pub file: PathBuf,
-    /// Assembly models only: override a model value (`--set
-    /// model.elements=exact`; repeatable, see docs/model.md).
+    /// Override a value of the file: `--set section[1].fibre.radius="250 um"`
+    /// on an element problem, `--set model.elements=massless` on an
+    /// assembly (repeatable; docs/conventions.md).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub set: Vec<String>,
     /// Upper frequency limit: modes strictly below it ("5 kHz" or Hz).
@@ -98,7 +99,7 @@ pub fn parse_freq(s: &str) -> Result<f64> {
 
 /// Read an element-problem file, with `--set` overrides.
 pub fn load(file: &Path, sets: &[String]) -> Result<ElementProblem> {
-    let text = super::read_with_sets(file, sets)?;
+    let text = super::read_with_sets::<ElementFile>(file, sets)?;
     let f = ElementFile::parse(&text).with_context(|| format!("{}", file.display()))?;
     f.problem(&MaterialDb::embedded())
         .with_context(|| format!("{}", file.display()))
