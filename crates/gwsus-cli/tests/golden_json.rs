@@ -276,9 +276,18 @@ fn run_case(case: &str, args: &[&str]) -> Result<(), String> {
     let got: Value = serde_json::from_str(&stdout)
         .map_err(|e| format!("{case}: output is not JSON ({e}): {stdout:.200}"))?;
     let path = golden_path(case);
-    if blessing() {
+    // A bless rewrites only the references that no longer match, so the
+    // others keep the values they were recorded with (not this run's
+    // rounding).
+    let matches = std::fs::read_to_string(&path).is_ok_and(|t| {
+        let mut d = Vec::new();
+        compare("", &got, &serde_json::from_str(&t).unwrap(), 0.0, &mut d);
+        d.is_empty()
+    });
+    if blessing() && !matches {
         std::fs::create_dir_all(path.parent().unwrap()).unwrap();
         std::fs::write(&path, serde_json::to_string_pretty(&got).unwrap() + "\n").unwrap();
+        eprintln!("blessed {}", path.display());
         return Ok(());
     }
     let text = std::fs::read_to_string(&path).map_err(|e| {
