@@ -159,35 +159,6 @@ fn bad_element_kind_is_an_error_naming_the_field() {
 }
 
 #[test]
-#[ignore]
-fn explore() {
-    let a = aigo("exact");
-    let m = a.modes(500.0).unwrap();
-    for x in &m {
-        println!(
-            "{:3} {:12.6} {} {} {:?} {} {:?} {:.3} {:?}",
-            x.index,
-            x.frequency_hz,
-            x.motion,
-            x.direction,
-            x.element,
-            x.dof,
-            x.group,
-            x.energy_fraction,
-            x.readout_effective_mass_kg
-        );
-    }
-    for x in aigo("massless").modes(500.0).unwrap() {
-        println!("massless {:3} {:12.6} {}", x.index, x.frequency_hz, x.dof);
-    }
-    for f in [10.0, 50.0, 100.0, 150.0, 200.0, 211.2467, 211.3, 300.0] {
-        let e = a.thermal_noise_total(&[f]).unwrap()[0];
-        let l = aigo("massless").thermal_noise_total(&[f]).unwrap()[0];
-        println!("noise {f} {e:.4e} {l:.4e} {:.5}", e / l);
-    }
-}
-
-#[test]
 fn sections_are_top_first_in_both_member_models() {
     // a thick 50 mm piece at the bottom (at the test mass): if one of the two
     // member models took the sections bottom first, the pitch and roll

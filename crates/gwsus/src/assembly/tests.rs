@@ -492,13 +492,22 @@ fn pendulum_thermal_noise_matches_eq_2_18() {
         let r = asd * asd / eq218;
         assert!((r - 1.0).abs() < 0.05, "{f} Hz: ratio {r}");
     }
-    // the breakdown adds up: elements exactly, mechanisms and motions to first order
+    // The breakdown's total (the sum of its element parts) against the
+    // total from the FDT on the whole D(w) (`thermal_noise_total`, another
+    // code path); mechanisms and motions add up to it to first order.
+    let direct = a.thermal_noise_total(&freqs).unwrap();
     for i in 0..freqs.len() {
         let tot = s.total[i].powi(2);
-        let el: f64 = s.by_element.iter().map(|t| t.asd[i].powi(2)).sum();
         let me: f64 = s.by_mechanism.iter().map(|t| t.asd[i].powi(2)).sum();
         let mo: f64 = s.by_motion.iter().map(|t| t.asd[i].powi(2)).sum();
-        assert!((el / tot - 1.0).abs() < 1e-12);
+        // 1e-5: the total path takes the first-order loss form for massless
+        // members (docs/model.md), O(phi^2) from the complex modulus
+        assert!(
+            (s.total[i] / direct[i] - 1.0).abs() < 1e-5,
+            "{} vs {}",
+            s.total[i],
+            direct[i]
+        );
         assert!((me / tot - 1.0).abs() < 1e-6, "{me} vs {tot}");
         assert!((mo / tot - 1.0).abs() < 1e-6, "{mo} vs {tot}");
     }
@@ -798,8 +807,19 @@ section = [ {{ length = "{l} m", material = "steel-c85", fibre = {{ radius = "{r
             text += "[readout]\nbody = \"b\"\nspot = [\"-0.03 m\", \"0.01 m\", \"0.02 m\"]\n";
             let a = match load_model(&text) {
                 Ok(l) => l.assembly,
-                // overloaded or unstable random designs are reported, never a panic
-                Err(e) => { prop_assert!(!e.to_string().is_empty()); return Ok(()); }
+                // An overloaded or unstable random design is refused with a
+                // message saying so, then rejected: proptest counts the
+                // rejections and fails the test if they swamp the accepted
+                // cases, so a model that never builds cannot pass.
+                Err(e) => {
+                    let msg = e.to_string();
+                    prop_assert!(
+                        ["unstable", "stress", "compression", "breaking"].iter().any(|k| msg.contains(k)),
+                        "unexpected refusal: {}", msg
+                    );
+                    prop_assume!(false);
+                    unreachable!()
+                }
             };
             let w = 2.0 * PI * 3.7;
             let dm = a.dynamic_stiffness(w, crate::dynamics::LossSelect::ALL).unwrap();
