@@ -2,10 +2,10 @@
 //!
 //! `cargo bench -p gwsus --bench assembly`
 
-use gwsus::assembly::model::{load_model, AIGO_TOML};
 use gwsus::assembly::response::log_space;
 use gwsus::assembly::Assembly;
 use gwsus::dynamics::LossSelect;
+use gwsus::model::assembly::{load_model, AIGO_TOML};
 
 fn main() {
     divan::main();

@@ -5,9 +5,9 @@
 //!
 //! `cargo bench -p gwsus --bench quad`
 
-use gwsus::assembly::model::{apply_overrides, load_model};
 use gwsus::assembly::response::log_space;
 use gwsus::isolation::chain1d::load_chain;
+use gwsus::model::assembly::{apply_overrides, load_model};
 
 const QUAD1: &str = include_str!("../../../examples/assembly/quad-1d.toml");
 const QUAD6: &str = include_str!("../../../examples/assembly/aligo-quad.toml");

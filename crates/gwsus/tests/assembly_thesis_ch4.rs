@@ -10,8 +10,8 @@
 //! the orthogonal ribbon), as at the element level: a 4 % difference in
 //! tension per unit mass between the thesis's model and ours.
 
-use gwsus::assembly::model::load_model;
 use gwsus::assembly::Assembly;
+use gwsus::model::assembly::load_model;
 
 fn model(name: &str) -> Assembly {
     let path = format!(

@@ -2,9 +2,9 @@
 //! `cargo test -p gwsus --test elements_thesis -- --nocapture` prints the
 //! agreement tables.
 
-use gwsus::element::file::ElementFile;
 use gwsus::element::ElementProblem;
 use gwsus::material::MaterialDb;
+use gwsus::model::element::ElementFile;
 use gwsus::modes::{Axis, ModeMotion, ModeOptions};
 
 fn load(name: &str) -> ElementProblem {

@@ -3,8 +3,8 @@
 //! 1-D chain (examples/assembly/quad-1d.toml) and pygwinc 0.6.2
 //! (validation/quad/pygwinc_quad.json).
 
-use gwsus::assembly::model::{apply_overrides, load_model};
 use gwsus::isolation::chain1d::load_chain;
+use gwsus::model::assembly::{apply_overrides, load_model};
 use num_complex::Complex64 as C;
 use serde::Deserialize;
 use std::f64::consts::PI;

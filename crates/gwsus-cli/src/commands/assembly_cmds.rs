@@ -16,9 +16,9 @@
 
 use super::mode_rows::{mode_row, ModeRow};
 use anyhow::{Context, Result};
-use gwsus::assembly::model::{load_model_with_sets, AIGO_TOML};
 use gwsus::assembly::response::parse_freq_spec;
 use gwsus::assembly::Assembly;
+use gwsus::model::assembly::{load_model_with_sets, AIGO_TOML};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -31,7 +31,7 @@ pub fn load(model: &Option<PathBuf>, sets: &[String]) -> Result<Assembly> {
         ),
         None => (AIGO_TOML.to_string(), "embedded AIGO model".to_string()),
     };
-    let pairs = gwsus::overrides::parse_sets(sets)?;
+    let pairs = gwsus::model::overrides::parse_sets(sets)?;
     Ok(load_model_with_sets(&text, &pairs)
         .with_context(|| name.clone())?
         .assembly)

@@ -18,8 +18,8 @@
 
 use crate::plot::{LogLogPlot, Scale};
 use anyhow::{Context, Result};
-use gwsus::assembly::model::load_model;
 use gwsus::electrostatic::damping::{DampingReport, DampingSpec, DampingSystem, DOFS};
+use gwsus::model::assembly::load_model;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

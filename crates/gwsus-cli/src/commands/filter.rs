@@ -21,7 +21,7 @@ pub struct Args {
 /// Parse a frequency specification (Hz): the one `--freq` syntax of
 /// [`gwsus::freq`].
 pub fn parse_freq_spec(spec: &str) -> Result<Vec<f64>> {
-    Ok(gwsus::freq::parse_freq_spec(spec).context("--freq")?)
+    gwsus::freq::parse_freq_spec(spec).context("--freq")
 }
 
 /// Run `gwsus filter`.

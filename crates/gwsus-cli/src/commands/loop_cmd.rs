@@ -3,9 +3,9 @@
 
 use super::control_plot;
 use anyhow::{bail, Context, Result};
-use gwsus::control::loopfile::{LoopSpec, Plant};
 use gwsus::control::margins::Stability;
 use gwsus::control::{foton, ControlError, TWO_PI};
+use gwsus::model::loopfile::{LoopSpec, Plant};
 use std::path::PathBuf;
 
 /// Arguments of `gwsus loop`.

@@ -21,7 +21,7 @@ pub mod study;
 pub mod violin_noise;
 
 /// Read a model file and apply `--set PATH=VALUE` overrides to its text
-/// (see [`gwsus::overrides`]); errors name the file. `T` is the file's
+/// (see [`gwsus::model::overrides`]); errors name the file. `T` is the file's
 /// schema: if an override makes the text stop fitting it, the error names
 /// that `--set` instead of a line of the rewritten text.
 pub fn read_with_sets<T: serde::de::DeserializeOwned>(
@@ -40,10 +40,10 @@ pub fn apply_sets<T: serde::de::DeserializeOwned>(
     text: &str,
     sets: &[String],
 ) -> anyhow::Result<String> {
-    let pairs = gwsus::overrides::parse_sets(sets)?;
-    let out = gwsus::overrides::apply(text, &pairs)?;
+    let pairs = gwsus::model::overrides::parse_sets(sets)?;
+    let out = gwsus::model::overrides::apply(text, &pairs)?;
     if !pairs.is_empty() && toml::from_str::<T>(&out).is_err() {
-        if let Some(e) = gwsus::overrides::blame::<T>(text, &pairs) {
+        if let Some(e) = gwsus::model::overrides::blame::<T>(text, &pairs) {
             return Err(e.into());
         }
     }

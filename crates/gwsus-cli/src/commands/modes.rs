@@ -15,9 +15,9 @@
 use super::element_plot::{shapes_svg, Curve};
 use super::mode_rows::{mode_groups, mode_row, ModeGroup, ModeRow};
 use anyhow::{Context, Result};
-use gwsus::element::file::ElementFile;
 use gwsus::element::ElementProblem;
 use gwsus::material::MaterialDb;
+use gwsus::model::element::ElementFile;
 use gwsus::modes::{ModeMotion, ModeOptions, Modes};
 use serde::Serialize;
 use std::path::{Path, PathBuf};

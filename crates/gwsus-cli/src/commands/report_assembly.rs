@@ -32,9 +32,9 @@ pub use super::mode_rows::{ModeGroup, ModeRow};
 use super::{num, warn};
 use crate::plot::{LogLogPlot, Scale};
 use anyhow::{Context, Result};
-use gwsus::assembly::model::{apply_overrides, load_model_with_sets, ModelFile, AIGO_TOML};
 use gwsus::assembly::response::log_space;
 use gwsus::assembly::{Anchor, Assembly, Mode, NoiseSpectrum};
+use gwsus::model::assembly::{apply_overrides, load_model_with_sets, ModelFile, AIGO_TOML};
 use gwsus::noise::pendulum::SimpleSuspension;
 use gwsus::section::Profile;
 use serde::Serialize;
@@ -286,7 +286,7 @@ pub struct AssemblyReport {
 /// Load an assembly model for the report with its `--set` overrides.
 /// Returns the assembly, the final model text and its source name.
 pub fn load(text: &str, source: &str, sets: &[String]) -> Result<(Assembly, String, String)> {
-    let pairs = gwsus::overrides::parse_sets(sets).with_context(|| source.to_string())?;
+    let pairs = gwsus::model::overrides::parse_sets(sets).with_context(|| source.to_string())?;
     let asm = load_model_with_sets(text, &pairs)
         .with_context(|| source.to_string())?
         .assembly;

@@ -1,7 +1,7 @@
 //! Typed builder of an [`Assembly`]: what a model file describes, in SI
 //! values, without text.
 //!
-//! The TOML loader ([`super::model::ModelFile::build`]) turns a file into
+//! The TOML loader ([`crate::model::assembly::ModelFile::build`]) turns a file into
 //! these descriptions and calls the same builder, so a model built in code
 //! and one loaded from a file are the same model. Errors name the field as
 //! a model file would spell it (`element.ribbon.section[1].material`), so a
@@ -1076,7 +1076,7 @@ fn exact_element(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::assembly::model::{load_model, AIGO_TOML};
+    use crate::model::assembly::{load_model, AIGO_TOML};
 
     /// The builder's AIGO (as in the module doc) against the embedded file:
     /// the same model, so modes and noise agree to rounding (issue 11:

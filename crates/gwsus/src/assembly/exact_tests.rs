@@ -1,8 +1,8 @@
 //! The assembly with exact distributed-mass elements (`[model] elements = "exact"`).
 
-use super::model::{load_model, AIGO_TOML};
 use super::response::{Drive, Probe};
 use super::{Assembly, Mode};
+use crate::model::assembly::{load_model, AIGO_TOML};
 
 fn aigo(kind: &str) -> Assembly {
     let t = AIGO_TOML.replacen("[model]\n", &format!("[model]\nelements = {kind:?}\n"), 1);

@@ -40,7 +40,6 @@ pub mod blade;
 pub mod builder;
 pub mod linalg;
 pub mod lumped;
-pub mod model;
 pub mod response;
 pub mod spring_loss;
 mod sweep;
@@ -55,7 +54,6 @@ use serde::Serialize;
 use wire::M12;
 
 pub use lumped::{LumpedModel, Mode, StateSpace};
-pub use model::{LoadedModel, ModelFile};
 pub use response::{Drive, NoiseSpectrum, NoiseTerm, Probe};
 pub use wire::{MasslessWire, WireSection};
 
@@ -243,7 +241,7 @@ pub enum AssemblyError {
     NoReadout,
 }
 
-fn invalid(field: impl Into<String>, reason: impl Into<String>) -> AssemblyError {
+pub(crate) fn invalid(field: impl Into<String>, reason: impl Into<String>) -> AssemblyError {
     AssemblyError::Invalid {
         field: field.into(),
         reason: reason.into(),

@@ -726,7 +726,7 @@ impl Assembly {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::assembly::model::{apply_overrides, load_model};
+    use crate::model::assembly::{apply_overrides, load_model};
 
     const QUAD: &str = include_str!("../../../../examples/assembly/aligo-quad.toml");
 

@@ -327,11 +327,11 @@ impl Assembly {
 #[cfg(test)]
 mod tests {
     use crate::assembly::linalg::Lu;
-    use crate::assembly::model::{apply_overrides, load_model, AIGO_TOML};
     use crate::assembly::response::log_space;
     use crate::assembly::Assembly;
     use crate::constants::K_B;
     use crate::dynamics::LossSelect;
+    use crate::model::assembly::{apply_overrides, load_model, AIGO_TOML};
     use num_complex::Complex64 as C;
 
     fn quad(elements: &str) -> Assembly {

@@ -4,10 +4,10 @@
 //! [`load_model`] below); `exact_tests.rs` checks the exact elements against
 //! this model to wire-mass order.
 
-use super::model::AIGO_TOML;
 use super::*;
 use crate::constants::{G_N, K_B};
 use crate::material::MaterialDb;
+use crate::model::assembly::{self as model, AIGO_TOML};
 use std::f64::consts::PI;
 
 /// A four-ribbon stage: wires at (+-sx, +-sy, d) from the centre of mass.

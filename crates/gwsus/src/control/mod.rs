@@ -20,7 +20,6 @@ pub mod filters;
 pub mod foton;
 pub mod hierarchy;
 pub mod linalg;
-pub mod loopfile;
 pub mod margins;
 pub mod response;
 pub mod rms;

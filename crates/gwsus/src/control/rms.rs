@@ -69,6 +69,63 @@ pub fn urban_seismic_asd(freq_hz: f64) -> f64 {
     }
 }
 
+/// Read a `freq_hz,asd` CSV and interpolate it (log-log) onto `freq_hz`;
+/// outside the table the end values are held.
+pub fn interpolate_asd_csv(text: &str, freq_hz: &[f64]) -> Result<Vec<f64>, ControlError> {
+    let mut f = Vec::new();
+    let mut a = Vec::new();
+    for (ln, line) in text.lines().enumerate() {
+        let t = line.trim();
+        if t.is_empty() || t.starts_with('#') || t.to_lowercase().starts_with("freq") {
+            continue;
+        }
+        let cols: Vec<&str> = t.split(',').collect();
+        let parse = |s: &str| {
+            s.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite() && *v > 0.0)
+        };
+        match (
+            cols.len(),
+            cols.first().and_then(|s| parse(s)),
+            cols.get(1).and_then(|s| parse(s)),
+        ) {
+            (2, Some(x), Some(y)) => {
+                f.push(x);
+                a.push(y);
+            }
+            _ => {
+                return Err(ControlError::Data {
+                    what: format!(
+                        "line {}: {t:?} is not 'freq_hz,asd' with positive numbers",
+                        ln + 1
+                    ),
+                })
+            }
+        }
+    }
+    if f.len() < 2 || f.windows(2).any(|w| !(w[1] > w[0])) {
+        return Err(ControlError::Data {
+            what: "an ASD table needs at least 2 rows with increasing frequency".into(),
+        });
+    }
+    Ok(freq_hz
+        .iter()
+        .map(|&x| {
+            if x <= f[0] {
+                return a[0];
+            }
+            if x >= f[f.len() - 1] {
+                return a[a.len() - 1];
+            }
+            let k = f.partition_point(|v| *v <= x) - 1;
+            let t = (x / f[k]).ln() / (f[k + 1] / f[k]).ln();
+            (a[k].ln() * (1.0 - t) + a[k + 1].ln() * t).exp()
+        })
+        .collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

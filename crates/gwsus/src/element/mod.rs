@@ -20,7 +20,6 @@
 
 pub mod beam;
 pub(crate) mod chain;
-pub mod file;
 pub mod noise;
 pub mod pendulum;
 pub mod presets;

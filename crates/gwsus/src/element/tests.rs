@@ -644,7 +644,7 @@ fn tapered_fibre_without_taper_is_a_fibre_and_poisson_raises_table_3_2() {
     // Poisson correction (sec. 3.3): lighter per loaded length, thinner:
     // the string-like modes rise, towards the ANSYS column of Table 3.2.
     let mut s = presets::fibre(&m, 0.4, 236e-6);
-    file::poisson_correct(&mut s, t);
+    crate::model::element::poisson_correct(&mut s, t);
     let f0 = a.iter().find(|x| x.1 == Group::BendX).unwrap().0;
     let f1 = mk(s)
         .frequencies(600.0, Some(vec![ModeMotion::Bending]))
@@ -655,7 +655,7 @@ fn tapered_fibre_without_taper_is_a_fibre_and_poisson_raises_table_3_2() {
 
 #[test]
 fn file_errors_name_the_field() {
-    use crate::element::file::ElementFile;
+    use crate::model::element::ElementFile;
     let db = MaterialDb::embedded();
     let base = |sec: &str, head: &str| {
         format!("[element]\nname = \"e\"\n{head}\n[[element.section]]\n{sec}\n")

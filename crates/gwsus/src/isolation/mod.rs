@@ -261,7 +261,7 @@ pub struct Chain {
 }
 
 /// Measured seismic spectra from a `freq_hz,asd` CSV, interpolated log-log.
-pub use crate::control::loopfile::interpolate_asd_csv as seismic_asd_from_csv;
+pub use crate::control::rms::interpolate_asd_csv as seismic_asd_from_csv;
 /// The worst-case (urban) seismic spectrum of thesis sec. 5.2.
 pub use crate::control::rms::urban_seismic_asd;
 

@@ -271,7 +271,7 @@ fn aigo_example_is_stable_and_damped() {
     let text = include_str!("../../../../../examples/electrostatic/aigo_damping.toml");
     let s = DampingSpec::parse(text).unwrap();
     let model = include_str!("../../../../../examples/assembly/aigo.toml");
-    let loaded = crate::assembly::model::load_model(model).unwrap();
+    let loaded = crate::model::assembly::load_model(model).unwrap();
     let sys = DampingSystem::from_assembly(&loaded.assembly, &s).unwrap();
     let modes = sys
         .mode_q(&s.quadrants.sensor_gain, &s.quadrants.actuator_gain, 200)
@@ -334,7 +334,7 @@ fn bad_input_is_an_error_naming_the_field() {
     assert!(e.contains("X"), "{e}");
     // An unknown body in an assembly.
     let model = include_str!("../../../../../examples/assembly/aigo.toml");
-    let loaded = crate::assembly::model::load_model(model).unwrap();
+    let loaded = crate::model::assembly::load_model(model).unwrap();
     let text = include_str!("../../../../../examples/electrostatic/aigo_damping.toml")
         .replace("body = \"tm\"", "body = \"nope\"");
     let s = DampingSpec::parse(&text).unwrap();

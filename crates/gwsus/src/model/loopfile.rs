@@ -14,13 +14,13 @@
 //! freq = { start = "1 mHz", stop = "1 kHz", points = 3000 }
 //! ```
 
-use super::filters;
-use super::foton;
-use super::margins::{analyse_rational, analyse_sampled, LoopAnalysis};
-use super::response::Response;
-use super::rms::{cumulative_rms, urban_seismic_asd, velocity_asd};
-use super::zpk::Zpk;
-use super::{logspace_hz, ControlError, C64, TWO_PI};
+use crate::control::filters;
+use crate::control::foton;
+use crate::control::margins::{analyse_rational, analyse_sampled, LoopAnalysis};
+use crate::control::response::Response;
+use crate::control::rms::{cumulative_rms, interpolate_asd_csv, urban_seismic_asd, velocity_asd};
+use crate::control::zpk::Zpk;
+use crate::control::{logspace_hz, ControlError, C64, TWO_PI};
 use crate::units::{Frequency, Time};
 use serde::Deserialize;
 
@@ -166,13 +166,13 @@ fn suspension_plant(
     };
     let mut text = read(&sp.model).map_err(|e| field("model", format!("{}: {e}", sp.model)))?;
     if let Some(el) = &sp.elements {
-        text = crate::assembly::model::apply_overrides(
+        text = crate::model::assembly::apply_overrides(
             &text,
             &[("model.elements".into(), format!("{el:?}"))],
         )
         .map_err(|e| field("elements", e.to_string()))?;
     }
-    let model = crate::assembly::model::load_model(&text)
+    let model = crate::model::assembly::load_model(&text)
         .map_err(|e| field("model", format!("{}: {e}", sp.model)))?;
     let a = &model.assembly;
     let drive = a
@@ -253,13 +253,13 @@ fn suspension_plant(
                 .and_then(|l| l.state_space())
                 .map_err(|e| field("model", e.to_string()))?;
             let ns = ss.a.len();
-            let mut am = super::linalg::Matrix::zeros(ns, ns);
+            let mut am = crate::control::linalg::Matrix::zeros(ns, ns);
             for i in 0..ns {
                 for j in 0..ns {
                     am[(i, j)] = ss.a[i][j];
                 }
             }
-            let siso = super::StateSpace {
+            let siso = crate::control::StateSpace {
                 a: am,
                 b: (0..ns).map(|i| ss.b[i][input]).collect(),
                 c: ss.c[output].clone(),
@@ -683,7 +683,7 @@ impl LoopSpec {
                 let freq_hz = match &self.analysis.freq {
                     Some(gs) => logspace_hz(gs.start.si, gs.stop.si, gs.points)?,
                     None => {
-                        let w = super::margins::rational_grid(&l);
+                        let w = crate::control::margins::rational_grid(&l);
                         let lo = w.first().copied().unwrap_or(1e-3 * TWO_PI) / TWO_PI;
                         let hi = w.last().copied().unwrap_or(1e3 * TWO_PI) / TWO_PI;
                         logspace_hz(lo.max(1e-6), hi.min(1e6).max(lo.max(1e-6) * 10.0), 2000)?
@@ -785,63 +785,6 @@ impl LoopSpec {
     }
 }
 
-/// Read a `freq_hz,asd` CSV and interpolate it (log-log) onto `freq_hz`;
-/// outside the table the end values are held.
-pub fn interpolate_asd_csv(text: &str, freq_hz: &[f64]) -> Result<Vec<f64>, ControlError> {
-    let mut f = Vec::new();
-    let mut a = Vec::new();
-    for (ln, line) in text.lines().enumerate() {
-        let t = line.trim();
-        if t.is_empty() || t.starts_with('#') || t.to_lowercase().starts_with("freq") {
-            continue;
-        }
-        let cols: Vec<&str> = t.split(',').collect();
-        let parse = |s: &str| {
-            s.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite() && *v > 0.0)
-        };
-        match (
-            cols.len(),
-            cols.first().and_then(|s| parse(s)),
-            cols.get(1).and_then(|s| parse(s)),
-        ) {
-            (2, Some(x), Some(y)) => {
-                f.push(x);
-                a.push(y);
-            }
-            _ => {
-                return Err(ControlError::Data {
-                    what: format!(
-                        "line {}: {t:?} is not 'freq_hz,asd' with positive numbers",
-                        ln + 1
-                    ),
-                })
-            }
-        }
-    }
-    if f.len() < 2 || f.windows(2).any(|w| !(w[1] > w[0])) {
-        return Err(ControlError::Data {
-            what: "an ASD table needs at least 2 rows with increasing frequency".into(),
-        });
-    }
-    Ok(freq_hz
-        .iter()
-        .map(|&x| {
-            if x <= f[0] {
-                return a[0];
-            }
-            if x >= f[f.len() - 1] {
-                return a[a.len() - 1];
-            }
-            let k = f.partition_point(|v| *v <= x) - 1;
-            let t = (x / f[k]).ln() / (f[k + 1] / f[k]).ln();
-            (a[k].ln() * (1.0 - t) + a[k + 1].ln() * t).exp()
-        })
-        .collect())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -935,7 +878,7 @@ mod tests {
 
     fn aigo_file(path: &str) -> Result<String, ControlError> {
         if path == "aigo.toml" {
-            Ok(crate::assembly::model::AIGO_TOML.to_string())
+            Ok(crate::model::assembly::AIGO_TOML.to_string())
         } else {
             Err(ControlError::Data {
                 what: format!("no such file {path}"),

@@ -16,8 +16,8 @@
 //! or, instead of sections, `preset = "orthogonal-ribbon"` with its named
 //! parameters in `[element]` (see [`PresetParams`]).
 
-use super::{presets, Element, ElementError, ElementProblem, EndCondition, Section};
 use crate::constants::G_N;
+use crate::element::{presets, Element, ElementError, ElementProblem, EndCondition, Section};
 use crate::material::loss::LossOptions;
 use crate::material::{MaterialDb, MaterialSpec};
 use crate::section::Profile;

@@ -28,11 +28,11 @@
 //! (for ground, from the global origin), in global axes. Every error names
 //! the field (`element.ribbon.bottom.body`, `body.tm.inertia`).
 
-use super::blade::BladeSpec;
-use super::builder::{
+use crate::assembly::blade::BladeSpec;
+use crate::assembly::builder::{
     AssemblyBuilder, BodyDesc, ElementDesc, End, ReadoutDesc, SectionDesc, Shape, SpringDesc,
 };
-use super::{invalid, Assembly, AssemblyError};
+use crate::assembly::{invalid, Assembly, AssemblyError};
 use crate::material::{MaterialDb, MaterialSpec};
 use crate::modes::Axis;
 use crate::units::{
@@ -87,7 +87,7 @@ pub struct ModelSection {
     pub elements: Option<String>,
 }
 
-pub use super::builder::ElementKind;
+pub use crate::assembly::builder::ElementKind;
 
 /// Inertia: three principal values (global axes) or a full 3 x 3 tensor.
 #[derive(Clone, Debug, Deserialize)]
@@ -173,7 +173,7 @@ pub struct EndSpec {
     pub point: Option<String>,
 }
 
-pub use crate::element::file::{BarSpec, FibreSpec, RibbonSpec, SectionSpec, ThinAlong, TubeSpec};
+pub use crate::model::element::{BarSpec, FibreSpec, RibbonSpec, SectionSpec, ThinAlong, TubeSpec};
 
 /// `[[element]]`
 #[derive(Clone, Debug, Deserialize)]
@@ -325,8 +325,8 @@ pub enum SpringLossLaw {
 
 impl SpringLossSpec {
     /// The library's loss law.
-    pub fn law(self) -> super::spring_loss::SpringLoss {
-        use super::spring_loss::SpringLoss as L;
+    pub fn law(self) -> crate::assembly::spring_loss::SpringLoss {
+        use crate::assembly::spring_loss::SpringLoss as L;
         match self {
             SpringLossSpec::Angle(a) | SpringLossSpec::Law(SpringLossLaw::Structural(a)) => {
                 L::Structural(a)
@@ -597,11 +597,11 @@ impl SpringSpec {
 }
 
 /// Apply `--set PATH=VALUE` overrides to model text (the rules are those of
-/// [`crate::overrides`]: by name or 1-based index in arrays of tables, a
+/// [`crate::model::overrides`]: by name or 1-based index in arrays of tables, a
 /// unique search below a missing key, `model.elements` and other defaults
 /// added where the file leaves them out).
 pub fn apply_overrides(text: &str, sets: &[(String, String)]) -> Result<String, AssemblyError> {
-    crate::overrides::apply(text, sets).map_err(|e| {
+    crate::model::overrides::apply(text, sets).map_err(|e| {
         if e.path.is_empty() {
             AssemblyError::Parse(e.reason)
         } else {
@@ -621,7 +621,7 @@ pub fn load_model_with_sets(
     let rewritten = apply_overrides(text, sets)?;
     match ModelFile::parse(&rewritten) {
         Ok(f) => f.build(&MaterialDb::embedded()),
-        Err(e) => match crate::overrides::blame::<ModelFile>(text, sets) {
+        Err(e) => match crate::model::overrides::blame::<ModelFile>(text, sets) {
             Some(b) => Err(invalid(format!("--set {}", b.path), b.reason)),
             None => Err(e),
         },

@@ -1,0 +1,24 @@
+//! The model layer: every file schema gwsus reads, and `--set` overrides.
+//!
+//! A file is parsed here into a plain description, which the physics
+//! modules' builders turn into typed objects ([`crate::assembly::builder`]
+//! for assemblies, [`crate::element::ElementProblem::new`] and the presets
+//! for element problems). Layers, each using only those before it: units,
+//! material, section -> element -> assembly (with modes) -> views (noise,
+//! isolation, control, electrostatic) -> model (files) -> CLI and Python;
+//! the physics modules do not import this one.
+//!
+//! - [`assembly`]: the 6-DOF assembly model file (docs/model.md);
+//! - [`element`]: the element-problem file (docs/elements.md);
+//! - [`loopfile`]: the control-loop file (docs/control.md), whose plants may
+//!   be isolation chains or suspension models;
+//! - [`overrides`]: `--set PATH=VALUE` on any of them (docs/conventions.md).
+//!
+//! Still to move here (issue 11): the damping, field, esd and 1-D chain
+//! schemas, the chapter-2 suspension file (in the CLI today) and the
+//! `Deserialize` derives that remain on physics types.
+
+pub mod assembly;
+pub mod element;
+pub mod loopfile;
+pub mod overrides;

@@ -1,0 +1,138 @@
+//! The layers of ARCHITECTURE.md, checked on the source (issue 11): units,
+//! material, section -> element -> assembly (with modes) -> views (noise,
+//! isolation, control, electrostatic) -> model (files) -> CLI and Python.
+//!
+//! Only non-test code counts: a file's text from its first `#[cfg(test)]`
+//! on, and files named `tests.rs` or `*_tests.rs`, may use anything.
+
+use std::path::{Path, PathBuf};
+
+fn src() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("src")
+}
+
+/// (path relative to src, non-test text) of every `.rs` file below `dir`.
+fn sources(dir: &str) -> Vec<(String, String)> {
+    fn walk(p: &Path, out: &mut Vec<PathBuf>) {
+        if p.is_dir() {
+            for e in std::fs::read_dir(p).unwrap().flatten() {
+                walk(&e.path(), out);
+            }
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p.to_path_buf());
+        }
+    }
+    let root = src();
+    let mut files = Vec::new();
+    let base = root.join(dir);
+    if base.is_dir() {
+        walk(&base, &mut files);
+    }
+    let single = root.join(format!("{dir}.rs"));
+    if single.is_file() {
+        files.push(single);
+    }
+    files.sort();
+    files
+        .into_iter()
+        .filter(|p| {
+            let n = p.file_name().unwrap().to_string_lossy();
+            n != "tests.rs" && !n.ends_with("_tests.rs")
+        })
+        .map(|p| {
+            let text = std::fs::read_to_string(&p).unwrap();
+            let code = match text.find("#[cfg(test)]") {
+                Some(i) => text[..i].to_string(),
+                None => text,
+            };
+            (p.strip_prefix(&root).unwrap().display().to_string(), code)
+        })
+        .collect()
+}
+
+fn uses(code: &str, module: &str) -> bool {
+    code.lines()
+        .filter(|l| !l.trim_start().starts_with("//"))
+        .any(|l| {
+            l.contains(&format!("crate::{module}::")) || l.contains(&format!("crate::{module};"))
+        })
+}
+
+#[test]
+fn control_takes_its_plant_as_data_not_from_assemblies_or_chains() {
+    let bad: Vec<String> = sources("control")
+        .into_iter()
+        .filter(|(_, c)| uses(c, "assembly") || uses(c, "isolation") || uses(c, "model"))
+        .map(|(p, _)| p)
+        .collect();
+    assert!(
+        bad.is_empty(),
+        "control imports assembly, isolation or model in {bad:?}; hand it an LTI or a sampled response (the model layer builds plants)"
+    );
+}
+
+#[test]
+fn physics_modules_do_not_import_the_model_layer() {
+    let mut bad = Vec::new();
+    for m in [
+        "units",
+        "material",
+        "section",
+        "element",
+        "dynamics",
+        "assembly",
+        "modes",
+        "noise",
+        "isolation",
+        "control",
+        "electrostatic",
+        "freq",
+    ] {
+        for (p, c) in sources(m) {
+            if uses(&c, "model") {
+                bad.push(p);
+            }
+        }
+    }
+    assert!(bad.is_empty(), "physics code imports crate::model: {bad:?}");
+}
+
+/// File schemas belong in `model/`. `element` and `control` have none left;
+/// the others still hold some (issue 11): their counts may only go down.
+#[test]
+fn file_schemas_leave_the_physics_modules_and_do_not_come_back() {
+    let count = |m: &str| -> usize {
+        sources(m)
+            .iter()
+            .map(|(_, c)| {
+                c.matches("derive(")
+                    .zip(c.split("derive(").skip(1))
+                    .filter(|(_, rest)| {
+                        rest.split(')').next().unwrap_or("").contains("Deserialize")
+                    })
+                    .count()
+            })
+            .sum()
+    };
+    for (m, most) in [
+        ("element", 0),
+        ("control", 0),
+        ("assembly", 1),
+        ("isolation", 11),
+        ("electrostatic", 18),
+        ("material", 7),
+        ("noise", 6),
+    ] {
+        let n = count(m);
+        assert!(
+            n <= most,
+            "{m} derives Deserialize {n} times (at most {most}): file schemas go in src/model/"
+        );
+    }
+    // the model layer does hold schemas: the count above is not vacuous
+    assert!(
+        count("model") >= 30,
+        "model/ holds {} schemas",
+        count("model")
+    );
+}
