@@ -68,6 +68,9 @@ enum Command {
     /// The lumped model (massless wires): equilibrium, modes and the
     /// state-space matrices A, B, C, D with named inputs and outputs.
     Statespace(commands::assembly_cmds::StateSpaceArgs),
+    /// A 1-D isolation chain (longitudinal and vertical, pygwinc's quad
+    /// physics): test-mass transfer functions and thermal noise by stage.
+    Chain(commands::chain::Args),
 }
 
 /// Die quietly on a closed pipe (`gwsus materials | head`), as Unix tools
@@ -100,6 +103,7 @@ fn main() {
         Command::Tf(a) => commands::assembly_cmds::run_tf(a),
         Command::Noise(a) => commands::assembly_cmds::run_noise(a),
         Command::Statespace(a) => commands::assembly_cmds::run_statespace(a),
+        Command::Chain(a) => commands::chain::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -2,6 +2,7 @@
 
 pub mod assembly_cmds;
 pub mod assembly_plot;
+pub mod chain;
 pub mod control_plot;
 pub mod cryo;
 pub mod damping;
