@@ -9,6 +9,7 @@ use clap::{Parser, Subcommand};
 mod args;
 mod commands;
 mod model;
+mod output;
 mod plot;
 
 /// gwsus: test-mass suspensions of gravitational-wave detectors.

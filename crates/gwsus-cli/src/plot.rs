@@ -17,6 +17,7 @@ use anyhow::{anyhow, Context, Result};
 use plotters::coord::ranged1d::{AsRangedCoord, Ranged, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use crate::output::OutDir;
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
@@ -115,13 +116,14 @@ impl LogLogPlot {
         self
     }
 
-    /// Write `DIR/STEM.svg` and `DIR/STEM.png`; returns both paths.
-    pub fn write_all(&self, dir: &Path, stem: &str) -> Result<Vec<PathBuf>> {
-        let svg = dir.join(format!("{stem}.svg"));
-        let png = dir.join(format!("{stem}.png"));
-        self.write_svg(&svg)?;
-        self.write_png(&png)?;
-        Ok(vec![svg, png])
+    /// Write `STEM.svg` and `STEM.png` into the output folder `out`
+    /// (through its temporaries, see [`crate::output`]); returns both final
+    /// paths.
+    pub fn write_all(&self, out: &mut OutDir, stem: &str) -> Result<Vec<PathBuf>> {
+        let (svg, png) = (format!("{stem}.svg"), format!("{stem}.png"));
+        self.write_svg(&out.path(&svg)?)?;
+        self.write_png(&out.path(&png)?)?;
+        Ok(vec![out.final_path(&svg), out.final_path(&png)])
     }
 
     /// Write an SVG file.
@@ -414,17 +416,27 @@ mod tests {
     fn writes_svg_and_png_with_text() {
         let dir = std::env::temp_dir().join(format!("gwsus-plot-test-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
+        // each set through its own output folder run, committed at once
+        // (a second run of the same command would remove the first's files)
+        let write_all = |p: &LogLogPlot, stem: &str| {
+            let mut out = OutDir::create(&dir, stem).unwrap();
+            let files = p.write_all(&mut out, stem);
+            out.commit().unwrap();
+            files
+        };
         let pts: Vec<(f64, f64)> = (0..50)
             .map(|i| {
                 let f = 10f64.powf(i as f64 / 10.0);
                 (f, 1e-7 / f)
             })
             .collect();
-        let files = LogLogPlot::new("test plot", "frequency (Hz)", "loss angle")
-            .series("one over f", pts.clone())
-            .series("with a zero", vec![(0.0, 1.0), (1.0, 2e-8), (100.0, 3e-9)])
-            .write_all(&dir, "t")
-            .unwrap();
+        let files = write_all(
+            &LogLogPlot::new("test plot", "frequency (Hz)", "loss angle")
+                .series("one over f", pts.clone())
+                .series("with a zero", vec![(0.0, 1.0), (1.0, 2e-8), (100.0, 3e-9)]),
+            "t",
+        )
+        .unwrap();
         let svg = std::fs::read_to_string(&files[0]).unwrap();
         assert!(svg.contains("frequency (Hz)") && svg.contains("one over f"));
         let png = std::fs::read(&files[1]).unwrap();
@@ -433,11 +445,13 @@ mod tests {
             .iter()
             .map(|&(f, _)| (f, -90.0 * f / (1.0 + f)))
             .collect();
-        let lin = LogLogPlot::new("phase", "frequency (Hz)", "phase (deg)")
-            .y_scale(Scale::Linear)
-            .series("phase", phase)
-            .write_all(&dir, "lin")
-            .unwrap();
+        let lin = write_all(
+            &LogLogPlot::new("phase", "frequency (Hz)", "phase (deg)")
+                .y_scale(Scale::Linear)
+                .series("phase", phase),
+            "lin",
+        )
+        .unwrap();
         assert!(std::fs::read_to_string(&lin[0])
             .unwrap()
             .contains("phase (deg)"));
@@ -450,10 +464,11 @@ mod tests {
                 )
             })
             .collect();
-        let deep_files = LogLogPlot::new("deep", "f (Hz)", "x (m)")
-            .series("x", deep)
-            .write_all(&dir, "deep")
-            .unwrap();
+        let deep_files = write_all(
+            &LogLogPlot::new("deep", "f (Hz)", "x (m)").series("x", deep),
+            "deep",
+        )
+        .unwrap();
         let deep_svg = std::fs::read_to_string(&deep_files[0]).unwrap();
         assert!(deep_svg.contains("\n1e-26\n"), "no 1e-26 tick");
         assert!(!deep_svg.contains("\n0\n"), "a log tick labelled 0");

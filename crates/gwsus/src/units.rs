@@ -279,11 +279,168 @@ pub enum UnitError {
         text: String,
     },
     /// The value is not finite.
-    #[error("{text:?} is not a finite number")]
+    #[error("{text:?} is not a finite number (in SI units)")]
     NotFinite {
         /// the text given
         text: String,
     },
+    /// The value is finite but outside the physical range of its dimension
+    /// (see [`Range`] and docs/reliability.md).
+    #[error("{text:?} is {si:e} in SI units, outside the range accepted for {what}: {range}")]
+    OutOfRange {
+        /// the text given
+        text: String,
+        /// its SI value
+        si: f64,
+        /// description of the dimension ("a length")
+        what: String,
+        /// the valid range, in words
+        range: String,
+    },
+}
+
+/// The physical range a quantity of one dimension may take when it is read
+/// from a model file or the command line.
+///
+/// The bounds are deliberately wide (many decades beyond anything a
+/// suspension model needs) and only catch values that are certainly typing
+/// errors or that overflow the arithmetic (`"1e308 km"`, `"1e-300 kg"`).
+/// Zero is accepted unless `zero` is false (a position or an offset may be
+/// 0); negative values are accepted unless `negative` is false (positions,
+/// stiffnesses of electrostatic springs, expansion coefficients may be
+/// negative); whether a particular field must be positive is checked by the
+/// schema that reads it. The table is documented in docs/reliability.md.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    /// The smallest accepted non-zero magnitude, SI (0: no lower bound).
+    pub min: f64,
+    /// The largest accepted magnitude, SI.
+    pub max: f64,
+    /// The lower bound in words with a unit ("1 nm").
+    pub min_text: &'static str,
+    /// The upper bound in words with a unit ("1 km").
+    pub max_text: &'static str,
+    /// Whether negative values are accepted.
+    pub negative: bool,
+    /// Whether zero is accepted.
+    pub zero: bool,
+}
+
+const fn r(min: f64, min_text: &'static str, max: f64, max_text: &'static str) -> Range {
+    Range {
+        min,
+        max,
+        min_text,
+        max_text,
+        negative: true,
+        zero: true,
+    }
+}
+
+/// The accepted range of each named dimension; dimensions not listed are
+/// only checked to be finite.
+const RANGES: &[(Dim, Range)] = &[
+    (Dim::LENGTH, r(1e-9, "1 nm", 1e3, "1 km")),
+    (Dim::AREA, r(1e-18, "1 nm^2", 1e6, "1 km^2")),
+    (Dim::MASS, r(1e-12, "1 ng", 1e6, "1000 t")),
+    (Dim::TIME, r(1e-12, "1 ps", 1e10, "1e10 s")),
+    (Dim::FREQUENCY, r(1e-6, "1 uHz", 1e9, "1 GHz")),
+    (Dim::ANGULAR_FREQUENCY, r(1e-6, "1e-6 rad/s", 1e10, "1e10 rad/s")),
+    (
+        Dim::TEMPERATURE,
+        Range {
+            negative: false,
+            zero: false,
+            ..r(1e-3, "1 mK", 1e4, "10000 K")
+        },
+    ),
+    (Dim::FORCE, r(1e-18, "1e-18 N", 1e8, "1e8 N")),
+    (Dim::PRESSURE, r(1e-12, "1e-12 Pa", 1e13, "1e13 Pa")),
+    (Dim::ENERGY, r(1e-24, "1e-24 J", 1e9, "1e9 J")),
+    (Dim::POWER, r(1e-18, "1e-18 W", 1e9, "1 GW")),
+    (Dim::DENSITY, r(1e-6, "1e-6 kg/m^3", 1e6, "1e6 kg/m^3")),
+    (Dim::LINEAR_DENSITY, r(1e-15, "1e-15 kg/m", 1e6, "1e6 kg/m")),
+    (Dim::STIFFNESS, r(1e-12, "1e-12 N/m", 1e13, "1e13 N/m")),
+    (Dim::INERTIA, r(1e-18, "1e-18 kg m^2", 1e7, "1e7 kg m^2")),
+    (Dim::VELOCITY, r(1e-15, "1e-15 m/s", 1e9, "1e9 m/s")),
+    (Dim::ACCELERATION, r(1e-15, "1e-15 m/s^2", 1e6, "1e6 m/s^2")),
+    (Dim::VOLTAGE, r(1e-9, "1 nV", 1e6, "1 MV")),
+    (Dim::CAPACITANCE, r(1e-21, "1 zF", 1.0, "1 F")),
+    (
+        Dim::VOLTAGE_PER_LENGTH,
+        r(1e-9, "1e-9 V/m", 1e10, "1e10 V/m"),
+    ),
+    (
+        Dim::CAPACITANCE_PER_LENGTH,
+        r(1e-21, "1e-21 F/m", 1e3, "1e3 F/m"),
+    ),
+    (Dim::INDUCTANCE, r(1e-15, "1 fH", 1e6, "1 MH")),
+    (Dim::RESISTANCE, r(1e-9, "1 nohm", 1e15, "1e15 ohm")),
+    (Dim::CURRENT, r(1e-18, "1 aA", 1e6, "1 MA")),
+    (
+        Dim::THERMAL_CONDUCTIVITY,
+        r(1e-6, "1e-6 W/m/K", 1e6, "1e6 W/m/K"),
+    ),
+    (Dim::SPECIFIC_HEAT, r(1e-9, "1e-9 J/kg/K", 1e6, "1e6 J/kg/K")),
+    (Dim::PER_KELVIN, r(0.0, "", 1.0, "1 1/K")),
+    (Dim::ANGLE, r(0.0, "", 1e3, "1000 rad")),
+    (Dim::NONE, r(0.0, "", 1e15, "1e15")),
+];
+
+impl Range {
+    /// The range of `dim`, if it has one (else only finiteness is checked).
+    pub fn of(dim: Dim) -> Option<Range> {
+        RANGES.iter().find(|(d, _)| *d == dim).map(|(_, r)| *r)
+    }
+
+    /// Whether `v` (SI) is inside the range.
+    pub fn contains(&self, v: f64) -> bool {
+        if !v.is_finite() {
+            return false;
+        }
+        if v == 0.0 {
+            return self.zero;
+        }
+        if v < 0.0 && !self.negative {
+            return false;
+        }
+        let a = v.abs();
+        a >= self.min && a <= self.max
+    }
+
+    /// The range in words ("0, or 1 nm to 1 km in magnitude").
+    pub fn describe(&self) -> String {
+        let span = if self.min > 0.0 {
+            format!("{} to {}", self.min_text, self.max_text)
+        } else {
+            format!("up to {}", self.max_text)
+        };
+        match (self.negative, self.zero) {
+            (true, true) if self.min > 0.0 => format!("0, or {span} in magnitude"),
+            (true, _) => format!("{span} in magnitude"),
+            (false, true) => format!("0, or {span}"),
+            (false, false) => format!("above 0, {span}"),
+        }
+    }
+}
+
+/// Check an SI value read from `text` against the range of `dim`: it must
+/// be finite, and inside [`Range::of`] `dim` if the dimension has one.
+pub fn check_range(text: &str, v: f64, dim: Dim) -> Result<f64, UnitError> {
+    if !v.is_finite() {
+        return Err(UnitError::NotFinite {
+            text: text.to_string(),
+        });
+    }
+    match Range::of(dim) {
+        Some(r) if !r.contains(v) => Err(UnitError::OutOfRange {
+            text: text.to_string(),
+            si: v,
+            what: dim.describe(),
+            range: r.describe(),
+        }),
+        _ => Ok(v),
+    }
 }
 
 /// (symbol, scale to SI, dimension). Prefixable symbols are marked `true`.
@@ -484,7 +641,13 @@ pub fn parse_quantity(text: &str) -> Result<(f64, Dim), UnitError> {
             other => other,
         })?
     };
-    Ok((apply_scale(value, scale), dim))
+    let si = apply_scale(value, scale);
+    if !si.is_finite() {
+        return Err(UnitError::NotFinite {
+            text: text.to_string(),
+        });
+    }
+    Ok((si, dim))
 }
 
 /// `value * scale`, but for scales that are the reciprocal of a whole number
@@ -503,7 +666,9 @@ fn apply_scale(value: f64, scale: f64) -> f64 {
 
 /// Parse `text` as a quantity of dimension `expected`, returning its SI value.
 ///
-/// A bare number (no unit) is taken as SI for any dimension.
+/// A bare number (no unit) is taken as SI for any dimension. The SI value
+/// (after the unit's scale is applied, so `"1e308 km"` overflows and is
+/// caught) must be finite and inside the [`Range`] of `expected`.
 pub fn parse_as(text: &str, expected: Dim) -> Result<f64, UnitError> {
     let (v, dim) = parse_quantity(text)?;
     if dim == Dim::NONE
@@ -512,7 +677,7 @@ pub fn parse_as(text: &str, expected: Dim) -> Result<f64, UnitError> {
             .chars()
             .any(|c| c.is_alphabetic() && c != 'e' && c != 'E')
     {
-        return Ok(v);
+        return check_range(text, v, expected);
     }
     if !dim.fits(expected) {
         return Err(UnitError::WrongDimension {
@@ -521,7 +686,7 @@ pub fn parse_as(text: &str, expected: Dim) -> Result<f64, UnitError> {
             text: text.to_string(),
         });
     }
-    Ok(v)
+    check_range(text, v, expected)
 }
 
 /// A dimension known at compile time, for the typed quantities below.
@@ -534,7 +699,9 @@ pub trait Dimension {
 ///
 /// Deserialises from a number (SI) or a string with a unit, so that model
 /// files may say `thickness = "25 um"` or `thickness = 2.5e-5`; the error for
-/// a wrong dimension names what was expected. Serialises as the SI number.
+/// a wrong dimension names what was expected. Either way the SI value must
+/// be finite and inside the [`Range`] of `D` (checked after the unit's scale
+/// is applied). Serialises as the SI number.
 #[derive(Clone, Copy, PartialEq, PartialOrd)]
 pub struct Quantity<D: Dimension> {
     /// The value in SI units.
@@ -588,17 +755,15 @@ impl<'de, D: Dimension> Deserialize<'de> for Quantity<D> {
                 )
             }
             fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Self::Value, E> {
-                if v.is_finite() {
-                    Ok(Quantity::new(v))
-                } else {
-                    Err(E::custom(format!("{v} is not a finite number")))
-                }
+                check_range(&v.to_string(), v, D::DIM)
+                    .map(Quantity::new)
+                    .map_err(|e| E::custom(e.to_string()))
             }
             fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Self::Value, E> {
-                Ok(Quantity::new(v as f64))
+                self.visit_f64(v as f64)
             }
             fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Self::Value, E> {
-                Ok(Quantity::new(v as f64))
+                self.visit_f64(v as f64)
             }
             fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Self::Value, E> {
                 parse_as(v, D::DIM)
@@ -787,6 +952,91 @@ mod tests {
         assert!(parse_quantity("inf m").is_err());
         assert!(parse_quantity("NaN").is_err());
         assert!(parse_quantity("3 m/").is_err());
+    }
+
+    #[test]
+    fn overflow_after_scaling_is_not_finite() {
+        // 1e308 is finite, 1e308 km is not: the check runs after the scale.
+        assert!(matches!(
+            parse_as("1e308 km", Dim::LENGTH),
+            Err(UnitError::NotFinite { .. })
+        ));
+        assert!(matches!(
+            parse_quantity("1e300 Tm^2"),
+            Err(UnitError::NotFinite { .. })
+        ));
+    }
+
+    #[test]
+    fn physical_ranges() {
+        // At the bounds (inclusive) and just past them, for the ranges the
+        // issue names: a length in 1 nm..1 km, a frequency in 1 uHz..1 GHz,
+        // a temperature above 0 K.
+        assert_eq!(parse_as("1 nm", Dim::LENGTH).unwrap(), 1e-9);
+        assert_eq!(parse_as("1 km", Dim::LENGTH).unwrap(), 1e3);
+        assert_eq!(parse_as("-1 km", Dim::LENGTH).unwrap(), -1e3);
+        assert_eq!(parse_as("0 mm", Dim::LENGTH).unwrap(), 0.0);
+        for bad in ["0.9 nm", "1.1 km", "-2 km", "1e300 mm", "1e-300 m"] {
+            let e = parse_as(bad, Dim::LENGTH).unwrap_err();
+            assert!(matches!(e, UnitError::OutOfRange { .. }), "{bad}: {e}");
+            let m = e.to_string();
+            assert!(m.contains(bad) && m.contains("1 nm to 1 km"), "{m}");
+        }
+        assert!(parse_as("1 uHz", Dim::FREQUENCY).is_ok());
+        assert!(parse_as("1 GHz", Dim::FREQUENCY).is_ok());
+        assert!(parse_as("2 GHz", Dim::FREQUENCY).is_err());
+        assert!(parse_as("0.5 uHz", Dim::FREQUENCY).is_err());
+        assert!(parse_as("0 K", Dim::TEMPERATURE).is_err());
+        assert!(parse_as("-4 K", Dim::TEMPERATURE).is_err());
+        assert!(parse_as("20 mK", Dim::TEMPERATURE).is_ok());
+        // real values from suspension models stay in range
+        for (t, dim) in [
+            ("10 um", Dim::LENGTH),
+            ("1e-9 N", Dim::FORCE),
+            ("1e-300", Dim::PER_KELVIN),
+            ("-6e-10 F/m", Dim::CAPACITANCE_PER_LENGTH),
+            ("4e-10", Dim::NONE),
+            ("1.5 urad", Dim::ANGLE),
+            ("1e-7 Pa", Dim::PRESSURE),
+            ("1.2e12 Pa", Dim::PRESSURE),
+            ("7.5 mg", Dim::MASS),
+            ("-30 N/m", Dim::STIFFNESS),
+        ] {
+            assert!(parse_as(t, dim).is_ok(), "{t}");
+        }
+        assert!(parse_as("1e-300 kg", Dim::MASS).is_err());
+        assert!(parse_as("1e-300 V", Dim::VOLTAGE).is_err());
+        // dimensions without a named range are only checked to be finite
+        let odd = Dim::LENGTH.pow(4);
+        assert!(Range::of(odd).is_none());
+        assert_eq!(check_range("1e-40", 1e-40, odd).unwrap(), 1e-40);
+    }
+
+    #[test]
+    fn bare_numbers_and_integers_are_range_checked_when_deserialised() {
+        #[derive(serde::Deserialize, Debug)]
+        struct S {
+            #[allow(dead_code)]
+            mass: Mass,
+        }
+        for (text, ok) in [
+            ("mass = 1e-300", false),
+            ("mass = 2000000", false),
+            ("mass = 0", true),
+            ("mass = 40", true),
+            ("mass = \"1e-300 kg\"", false),
+            ("mass = \"1e308 Mg\"", false),
+        ] {
+            let r = toml::from_str::<S>(text);
+            assert_eq!(r.is_ok(), ok, "{text}: {r:?}");
+            if let Err(e) = r {
+                let m = e.to_string();
+                assert!(
+                    m.contains("mass") && (m.contains("range") || m.contains("finite")),
+                    "{m}"
+                );
+            }
+        }
     }
 
     #[test]

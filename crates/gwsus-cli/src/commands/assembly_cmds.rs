@@ -20,7 +20,7 @@ use gwsus::assembly::model::{apply_overrides, load_model, AIGO_TOML};
 use gwsus::assembly::response::parse_freq_spec;
 use gwsus::assembly::Assembly;
 use serde::Serialize;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Load a model file, or the embedded AIGO model, with `--set` overrides.
 pub fn load(model: &Option<PathBuf>, sets: &[String]) -> Result<Assembly> {
@@ -93,7 +93,7 @@ pub fn run_tf(a: TfArgs) -> Result<()> {
         frequency_hz: freqs,
     };
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        println!("{}", crate::output::json_pretty(&out)?);
     } else {
         println!("# {}: {} -> {}", asm.name, a.from, a.to);
         println!(
@@ -149,7 +149,9 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
         None => None,
     };
     if let Some(p) = &a.plot {
-        super::assembly_plot::noise_plot(p, &asm.name, &s)?;
+        crate::output::OutDir::write_file_with(p, |tmp| {
+            super::assembly_plot::noise_plot(tmp, &asm.name, &s)
+        })?;
     }
     if a.json {
         #[derive(Serialize)]
@@ -162,7 +164,7 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
         }
         println!(
             "{}",
-            serde_json::to_string_pretty(&Out {
+            crate::output::json_pretty(&Out {
                 model: &asm.name,
                 spectrum: &s,
                 modal: modal.as_ref(),
@@ -217,7 +219,13 @@ pub struct StateSpaceArgs {
     pub csv: Option<PathBuf>,
 }
 
-fn write_csv(path: &Path, rows: &[String], cols: &[String], m: &[Vec<f64>]) -> Result<()> {
+fn write_csv(
+    out: &mut crate::output::OutDir,
+    name: &str,
+    rows: &[String],
+    cols: &[String],
+    m: &[Vec<f64>],
+) -> Result<()> {
     let mut s = String::from("name");
     for c in cols {
         s.push(',');
@@ -231,7 +239,7 @@ fn write_csv(path: &Path, rows: &[String], cols: &[String], m: &[Vec<f64>]) -> R
         }
         s.push('\n');
     }
-    std::fs::write(path, s).with_context(|| format!("writing {}", path.display()))
+    out.write(name, s).map(|_| ())
 }
 
 /// Run `gwsus statespace`.
@@ -248,11 +256,12 @@ pub fn run_statespace(a: StateSpaceArgs) -> Result<()> {
         .fold(0.0, f64::max);
     let modes = asm.modes(fmax * 1.01 + 1e-3)?;
     if let Some(dir) = &a.csv {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        write_csv(&dir.join("A.csv"), &ss.states, &ss.states, &ss.a)?;
-        write_csv(&dir.join("B.csv"), &ss.states, &ss.inputs, &ss.b)?;
-        write_csv(&dir.join("C.csv"), &ss.outputs, &ss.states, &ss.c)?;
-        write_csv(&dir.join("D.csv"), &ss.outputs, &ss.inputs, &ss.d)?;
+        let mut out = crate::output::OutDir::create(dir, "statespace")?;
+        write_csv(&mut out, "A.csv", &ss.states, &ss.states, &ss.a)?;
+        write_csv(&mut out, "B.csv", &ss.states, &ss.inputs, &ss.b)?;
+        write_csv(&mut out, "C.csv", &ss.outputs, &ss.states, &ss.c)?;
+        write_csv(&mut out, "D.csv", &ss.outputs, &ss.inputs, &ss.d)?;
+        out.commit()?;
     }
     if a.json {
         #[derive(Serialize)]
@@ -265,7 +274,7 @@ pub fn run_statespace(a: StateSpaceArgs) -> Result<()> {
         }
         println!(
             "{}",
-            serde_json::to_string_pretty(&Out {
+            crate::output::json_pretty(&Out {
                 model: &asm.name,
                 ss: &ss,
                 modes: modes.iter().map(mode_row).collect(),

@@ -94,8 +94,9 @@ pub fn run(args: Args) -> Result<()> {
         .analyse(&spec)
         .with_context(|| format!("{}", path.display()))?;
     if let Some(dir) = &args.plot {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        write_outputs(dir, &report)?;
+        let mut out = crate::output::OutDir::create(dir, "damping")?;
+        write_outputs(&mut out, &report)?;
+        out.commit()?;
     }
     if args.json {
         let j = Json {
@@ -126,7 +127,7 @@ pub fn run(args: Args) -> Result<()> {
                 })
                 .collect(),
         };
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        println!("{}", crate::output::json_pretty(&j)?);
     } else {
         print!("{}", table(&report));
     }
@@ -275,7 +276,7 @@ fn table(r: &DampingReport) -> String {
     s
 }
 
-fn write_outputs(dir: &Path, r: &DampingReport) -> Result<()> {
+fn write_outputs(out: &mut crate::output::OutDir, r: &DampingReport) -> Result<()> {
     let sp = &r.spectra;
     let unit = ["m", "rad", "rad"];
     let name = ["x (L)", "pitch (P)", "yaw (Y)"];
@@ -311,9 +312,9 @@ fn write_outputs(dir: &Path, r: &DampingReport) -> Result<()> {
             "damped, mismatched quadrant gains",
             pts(&sp.closed_mismatched[j]),
         )
-        .write_all(dir, &format!("damping_spectrum_{}", DOFS[j]))?;
+        .write_all(out, &format!("damping_spectrum_{}", DOFS[j]))?;
     }
-    std::fs::write(dir.join("damping_spectra.csv"), csv)?;
+    out.write("damping_spectra.csv", csv)?;
     let mut csv = String::from("freq_hz,f1_n,f2_n,f3_n,f4_n\n");
     for (k, f) in sp.freq_hz.iter().enumerate() {
         let q = &sp.quadrant_force;
@@ -323,7 +324,7 @@ fn write_outputs(dir: &Path, r: &DampingReport) -> Result<()> {
             q[0][k], q[1][k], q[2][k], q[3][k]
         );
     }
-    std::fs::write(dir.join("damping_quadrant_force.csv"), csv)?;
+    out.write("damping_quadrant_force.csv", csv)?;
     for d in &r.decays {
         let j = DOFS.iter().position(|x| *x == d.dof).unwrap_or(0);
         let mut csv = String::from("t_s,open_L,open_P,open_Y,closed_L,closed_P,closed_Y\n");
@@ -339,7 +340,7 @@ fn write_outputs(dir: &Path, r: &DampingReport) -> Result<()> {
                 d.closed[2][k]
             );
         }
-        std::fs::write(dir.join(format!("damping_decay_{}.csv", d.dof)), csv)?;
+        out.write(&format!("damping_decay_{}.csv", d.dof), csv)?;
         let pts = |v: &[f64]| -> Vec<(f64, f64)> {
             d.t_s.iter().copied().zip(v.iter().copied()).collect()
         };
@@ -360,7 +361,7 @@ fn write_outputs(dir: &Path, r: &DampingReport) -> Result<()> {
                 );
             }
         }
-        p.write_all(dir, &format!("damping_decay_{}", d.dof))?;
+        p.write_all(out, &format!("damping_decay_{}", d.dof))?;
     }
     for d in &r.steps {
         let j = DOFS.iter().position(|x| *x == d.dof).unwrap_or(0);
@@ -372,7 +373,7 @@ fn write_outputs(dir: &Path, r: &DampingReport) -> Result<()> {
                 d.response[0][k], d.response[1][k], d.response[2][k]
             );
         }
-        std::fs::write(dir.join(format!("damping_step_{}.csv", d.dof)), csv)?;
+        out.write(&format!("damping_step_{}.csv", d.dof), csv)?;
         let pts = |v: &[f64]| -> Vec<(f64, f64)> {
             d.t_s.iter().copied().zip(v.iter().copied()).collect()
         };
@@ -395,7 +396,7 @@ fn write_outputs(dir: &Path, r: &DampingReport) -> Result<()> {
             ],
         )
         .series("mirror", pts(&d.response[j]))
-        .write_all(dir, &format!("damping_step_{}", d.dof))?;
+        .write_all(out, &format!("damping_step_{}", d.dof))?;
     }
     Ok(())
 }

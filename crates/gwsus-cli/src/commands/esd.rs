@@ -17,6 +17,7 @@ use gwsus::electrostatic::actuator::{
     self, BiasDrive, CapacitanceModel, PitchCoupling, Quadrants, ResistiveDamping,
 };
 use gwsus::electrostatic::sensor::{displacement_noise, LrcSensor};
+use crate::output::Doc;
 use gwsus::units::{
     Angle, Area, Capacitance, Dim, Dimension, Frequency, Inductance, Inertia, Length, Mass,
     Quantity, Resistance, Voltage,
@@ -305,11 +306,13 @@ pub fn run(args: Args) -> Result<()> {
     let n_act = f.damping.as_ref().map_or(4.0, |d| d.actuators);
     if let Some(p) = &f.pendulum {
         let shifted = actuator::shifted_frequency(p.frequency.si, p.mass.si, n_act * k_es);
-        r.pendulum = Some(serde_json::json!({
-            "frequency_hz": p.frequency.si,
-            "electrostatic_stiffness_total_n_per_m": n_act * k_es,
-            "shifted_frequency_hz": shifted,
-        }));
+        r.pendulum = Some(
+            Doc::new()
+                .field("frequency_hz", &p.frequency.si)?
+                .field("electrostatic_stiffness_total_n_per_m", &(n_act * k_es))?
+                .field("shifted_frequency_hz", &shifted)?
+                .value(),
+        );
         if let Some(d) = &f.damping {
             let m_act = p.actuator_mass.map_or(f64::INFINITY, |m| m.si);
             let omega = 2.0 * std::f64::consts::PI * p.frequency.si;
@@ -323,13 +326,36 @@ pub fn run(args: Args) -> Result<()> {
                 dcdx: dc,
                 actuators: d.actuators,
             };
-            r.damping = Some(serde_json::json!({
-                "q": rd.q(),
-                "damping_coefficient_n_s_per_m": rd.damping_coefficient(),
-                "q_parallel_plate": ResistiveDamping::q_parallel_plate(p.mass.si, m_act, omega, x, c, d.resistance.si, drive.bias, d.actuators),
-                "q_eq61_as_printed": if m_act.is_finite() { Some(ResistiveDamping::q_eq61_as_printed(p.mass.si, m_act, omega, x, c, d.resistance.si, drive.bias)) } else { None },
-                "note": "q uses the real dC/dx; q_parallel_plate assumes dC/dx = -C/d; q_eq61_as_printed is not dimensionless (kg m)",
-            }));
+            let q_pp = ResistiveDamping::q_parallel_plate(
+                p.mass.si,
+                m_act,
+                omega,
+                x,
+                c,
+                d.resistance.si,
+                drive.bias,
+                d.actuators,
+            );
+            let q_61 = m_act.is_finite().then(|| {
+                ResistiveDamping::q_eq61_as_printed(
+                    p.mass.si,
+                    m_act,
+                    omega,
+                    x,
+                    c,
+                    d.resistance.si,
+                    drive.bias,
+                )
+            });
+            r.damping = Some(
+                Doc::new()
+                    .field("q", &rd.q())?
+                    .field("damping_coefficient_n_s_per_m", &rd.damping_coefficient())?
+                    .field("q_parallel_plate", &q_pp)?
+                    .field("q_eq61_as_printed", &q_61)?
+                    .field("note", "q uses the real dC/dx; q_parallel_plate assumes dC/dx = -C/d; q_eq61_as_printed is not dimensionless (kg m)")?
+                    .value(),
+            );
         }
     } else if f.damping.is_some() {
         bail!(
@@ -351,11 +377,13 @@ pub fn run(args: Args) -> Result<()> {
                 force_n: p.max_force(pc.budget.si, fr.si),
             })
             .collect();
-        r.pitch_coupling = Some(serde_json::json!({
-            "stiffness_n_m_per_rad": p.stiffness(),
-            "budget_rad": pc.budget.si,
-            "max_force_n": forces,
-        }));
+        r.pitch_coupling = Some(
+            Doc::new()
+                .field("stiffness_n_m_per_rad", &p.stiffness())?
+                .field("budget_rad", &pc.budget.si)?
+                .field("max_force_n", &forces)?
+                .value(),
+        );
     }
     if let Some(s) = &f.sensor {
         let sensor = LrcSensor {
@@ -384,16 +412,21 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
         let at_op = sensor.sensitivity(&model, x, f_res);
-        r.sensor = Some(serde_json::json!({
-            "resonance_hz": f_res,
-            "quality_factor": sensor.quality_factor(c),
-            "sensitivity_at_operating_gap_v_per_m": at_op,
-            "sensitivity_v_per_m": sens,
-            "displacement_noise_m_per_rthz": s.voltage_noise.map(|v| displacement_noise(v, at_op)),
-        }));
+        r.sensor = Some(
+            Doc::new()
+                .field("resonance_hz", &f_res)?
+                .field("quality_factor", &sensor.quality_factor(c))?
+                .field("sensitivity_at_operating_gap_v_per_m", &at_op)?
+                .field("sensitivity_v_per_m", &sens)?
+                .field(
+                    "displacement_noise_m_per_rthz",
+                    &s.voltage_noise.map(|v| displacement_noise(v, at_op)),
+                )?
+                .value(),
+        );
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&r)?);
+        println!("{}", crate::output::json_pretty(&r)?);
         return Ok(());
     }
     println!("{}", r.name);
@@ -439,7 +472,7 @@ pub fn run(args: Args) -> Result<()> {
         ("sensor", &r.sensor),
     ] {
         if let Some(v) = v {
-            println!("  {k}: {}", serde_json::to_string(v)?);
+            println!("  {k}: {}", crate::output::json_compact(v)?);
         }
     }
     Ok(())

@@ -227,12 +227,12 @@ pub fn run(args: Args) -> Result<()> {
         width_sweep: width,
     };
     if let Some(dir) = &args.plot {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-        super::esd_plot::potential_map(&res.solution, &problem, &dir.join("potential.png"))?;
+        let mut out = crate::output::OutDir::create(dir, "field")?;
+        super::esd_plot::potential_map(&res.solution, &problem, &out.path("potential.png")?)?;
         if let Some(b) = &report.box_study {
             let pts: Vec<(f64, f64)> = b.iter().map(|p| (p.size, p.capacitance_f * 1e12)).collect();
             super::esd_plot::line_plot(
-                &dir.join("box_study.svg"),
+                &out.path("box_study.svg")?,
                 "Box-size study (fig. A.4)",
                 "box size / actuator widths",
                 "capacitance (pF)",
@@ -245,7 +245,7 @@ pub fn run(args: Args) -> Result<()> {
                 .map(|p| (p.distance_m * 1e3, p.capacitance_f * 1e12))
                 .collect();
             super::esd_plot::line_plot(
-                &dir.join("capacitance_vs_distance.svg"),
+                &out.path("capacitance_vs_distance.svg")?,
                 "Capacitance vs distance (fig. A.5)",
                 "distance (mm)",
                 "capacitance (pF)",
@@ -262,16 +262,17 @@ pub fn run(args: Args) -> Result<()> {
                 }
             }
             super::esd_plot::line_plot(
-                &dir.join("width_sweep.svg"),
+                &out.path("width_sweep.svg")?,
                 "Attractive force vs electrode width (fig. A.8)",
                 "electrode width a = b (mm)",
                 "force (uN)",
                 &series,
             )?;
         }
+        out.commit()?;
     }
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        println!("{}", crate::output::json_pretty(&report)?);
         return Ok(());
     }
     println!("{}", report.name);

@@ -3,6 +3,7 @@
 use anyhow::{bail, Context, Result};
 use gwsus::control::foton::{self, Plane};
 use gwsus::control::logspace_hz;
+use crate::output::Doc;
 
 /// Arguments of `gwsus filter`.
 #[derive(clap::Args, Debug)]
@@ -50,31 +51,47 @@ pub fn run(args: Args) -> Result<()> {
     let f = parse_freq_spec(&args.freq)?;
     let h = z.response_hz(&f);
     if args.json {
-        let rows: Vec<_> = f
+        #[derive(serde::Serialize)]
+        struct Row {
+            freq_hz: f64,
+            re: f64,
+            im: f64,
+            mag: f64,
+            mag_db: f64,
+            phase_deg: f64,
+        }
+        let rows: Vec<Row> = f
             .iter()
             .zip(&h)
-            .map(|(fi, v)| {
-                serde_json::json!({
-                    "freq_hz": fi, "re": v.re, "im": v.im,
-                    "mag": v.norm(), "mag_db": 20.0 * v.norm().log10(), "phase_deg": v.arg().to_degrees()
-                })
+            .map(|(fi, v)| Row {
+                freq_hz: *fi,
+                re: v.re,
+                im: v.im,
+                mag: v.norm(),
+                mag_db: 20.0 * v.norm().log10(),
+                phase_deg: v.arg().to_degrees(),
             })
             .collect();
-        let out = serde_json::json!({
-            "zeros_rad_s": z.zeros.iter().map(|r| [r.re, r.im]).collect::<Vec<_>>(),
-            "poles_rad_s": z.poles.iter().map(|r| [r.re, r.im]).collect::<Vec<_>>(),
-            "gain": z.gain,
-            "dc_gain": z.dc_gain(),
-            "foton": { "s": foton::format(&z, Plane::S), "f": foton::format(&z, Plane::F), "n": foton::format(&z, Plane::N) },
-            "response": rows,
-        });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        let roots = |r: &[gwsus::control::C64]| r.iter().map(|r| [r.re, r.im]).collect::<Vec<_>>();
+        // keys in the order serde_json's map keeps them (sorted), as before
+        let out = Doc::new()
+            .field("dc_gain", &crate::output::number_or_inf(z.dc_gain()))?
+            .field(
+                "foton",
+                &serde_json::json!({ "s": foton::format(&z, Plane::S), "f": foton::format(&z, Plane::F), "n": foton::format(&z, Plane::N) }),
+            )?
+            .field("gain", &z.gain)?
+            .field("poles_rad_s", &roots(&z.poles))?
+            .field("response", &rows)?
+            .field("zeros_rad_s", &roots(&z.zeros))?
+            .value();
+        println!("{}", crate::output::json_pretty(&out)?);
         return Ok(());
     }
     println!("zeros (rad/s):  {}", fmt_roots(&z.zeros));
     println!("poles (rad/s):  {}", fmt_roots(&z.poles));
     println!("leading gain:   {:e}", z.gain);
-    println!("DC gain:        {:e}", z.dc_gain());
+    println!("DC gain:        {}", dc_gain_text(&z));
     for p in [Plane::S, Plane::F, Plane::N] {
         println!("foton \"{}\":     {}", p.letter(), foton::format(&z, p));
     }
@@ -93,6 +110,16 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The DC gain for the table: a number, or "inf (pole at the origin)".
+fn dc_gain_text(z: &gwsus::control::Zpk) -> String {
+    let g = z.dc_gain();
+    if g.is_finite() {
+        format!("{g:e}")
+    } else {
+        format!("{g} (pole at the origin)")
+    }
 }
 
 fn fmt_roots(r: &[gwsus::control::C64]) -> String {

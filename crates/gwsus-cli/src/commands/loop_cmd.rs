@@ -55,19 +55,22 @@ pub fn run(args: Args) -> Result<()> {
             .iter()
             .map(|p| [p.re / TWO_PI, p.im / TWO_PI])
             .collect();
-        let out = serde_json::json!({
-            "name": spec.name,
-            "stable": stable,
-            "stability": a.stability,
-            "method": a.method,
-            "crossings": a.crossings,
-            "gain_margins": a.gain_margins,
-            "nyquist": a.nyquist,
-            "closed_loop_poles_hz": cl_hz,
-            "controller_foton_n": foton::format(&r.controller_zpk, foton::Plane::N),
-            "noise": r.noises,
-        });
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        let out = crate::output::Doc::new()
+            .field("name", &spec.name)?
+            .field("stable", &stable)?
+            .field("stability", &a.stability)?
+            .field("method", &a.method)?
+            .field("crossings", &a.crossings)?
+            .field("gain_margins", &a.gain_margins)?
+            .field("nyquist", &a.nyquist)?
+            .field("closed_loop_poles_hz", &cl_hz)?
+            .field(
+                "controller_foton_n",
+                &foton::format(&r.controller_zpk, foton::Plane::N),
+            )?
+            .field("noise", &r.noises)?
+            .value();
+        println!("{}", crate::output::json_pretty(&out)?);
     } else {
         println!("loop: {}", spec.name);
         if let Some(d) = &spec.description {
@@ -121,9 +124,9 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     if let Some(d) = &args.plot {
-        std::fs::create_dir_all(d).with_context(|| format!("creating {}", d.display()))?;
+        let mut out = crate::output::OutDir::create(d, "loop")?;
         control_plot::bode(
-            &d.join("bode.svg"),
+            &out.path("bode.svg")?,
             &format!("{}: open loop", spec.name),
             &r.freq_hz,
             &[
@@ -132,18 +135,18 @@ pub fn run(args: Args) -> Result<()> {
                 ("controller", &r.controller),
             ],
         )?;
-        control_plot::nyquist(&d.join("nyquist.svg"), &spec.name, &r.open_loop)?;
+        control_plot::nyquist(&out.path("nyquist.svg")?, &spec.name, &r.open_loop)?;
         let s: Vec<_> = r.open_loop.iter().map(|l| 1.0 / (1.0 + l)).collect();
         let t: Vec<_> = r.open_loop.iter().map(|l| l / (1.0 + l)).collect();
         control_plot::bode(
-            &d.join("closed_loop.svg"),
+            &out.path("closed_loop.svg")?,
             &format!("{}: closed loop", spec.name),
             &r.freq_hz,
             &[("sensitivity 1/(1+L)", &s), ("closed loop L/(1+L)", &t)],
         )?;
         for n in &r.noises {
             control_plot::spectra(
-                &d.join(format!("noise_{}.svg", n.name)),
+                &out.path(&format!("noise_{}.svg", n.name))?,
                 &format!("{}: {} and cumulative RMS (eq. 5.4)", spec.name, n.name),
                 "ASD (unit/sqrt(Hz)), RMS (unit)",
                 &r.freq_hz,
@@ -155,6 +158,7 @@ pub fn run(args: Args) -> Result<()> {
                 ],
             )?;
         }
+        out.commit()?;
         if !args.json {
             println!("plots written to {}", d.display());
         }

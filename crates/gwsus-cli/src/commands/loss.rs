@@ -185,7 +185,7 @@ pub fn run(args: Args) -> Result<()> {
         points,
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        println!("{}", crate::output::json_pretty(&out)?);
         return Ok(());
     }
     println!(

@@ -45,7 +45,7 @@ pub fn run(args: Args) -> Result<()> {
         None => db.all().iter().collect(),
     };
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&list)?);
+        println!("{}", crate::output::json_pretty(&list)?);
         return Ok(());
     }
     println!(

@@ -165,7 +165,7 @@ fn run_assembly(a: &Args) -> Result<()> {
             modes: &rows,
             groups: &groups,
         };
-        println!("{}", serde_json::to_string_pretty(&doc)?);
+        println!("{}", crate::output::json_pretty(&doc)?);
         return Ok(());
     }
     println!(
@@ -241,7 +241,7 @@ pub fn run(a: Args) -> Result<()> {
         .modes(&opts)
         .with_context(|| format!("{}", a.file.display()))?;
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&to_json(&modes))?);
+        println!("{}", crate::output::json_pretty(&to_json(&modes))?);
     } else {
         println!(
             "{}: {} sections, {:.4} m, tension {:.4} N; {} modes below {} Hz",
@@ -286,15 +286,17 @@ pub fn run(a: Args) -> Result<()> {
         }
     }
     if let Some(dir) = &a.shapes {
-        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        // mode files of an earlier run with more modes are stale
+        let mut out =
+            crate::output::OutDir::create(dir, "modes")?.stale_numbered("mode-", ".csv");
         let mut curves = Vec::new();
         for m in &modes.modes {
-            let path = dir.join(format!("mode-{:03}.csv", m.index));
+            let name = format!("mode-{:03}.csv", m.index);
             let mut s = String::from("z_m,u1,u2\n");
             for pt in &m.shape {
                 s.push_str(&format!("{:.9e},{:.9e},{:.9e}\n", pt.z, pt.u[0], pt.u[1]));
             }
-            std::fs::write(&path, s).with_context(|| format!("writing {}", path.display()))?;
+            out.write(&name, s)?;
             if m.motion == ModeMotion::Bending && curves.len() < 6 {
                 let k = if m.direction == gwsus::modes::Axis::Y {
                     1
@@ -308,7 +310,7 @@ pub fn run(a: Args) -> Result<()> {
             }
         }
         if !curves.is_empty() {
-            let svg = dir.join("shapes.svg");
+            let svg = out.path("shapes.svg")?;
             shapes_svg(
                 &svg,
                 &format!("{}: bending mode shapes", p.element.name),
@@ -316,6 +318,7 @@ pub fn run(a: Args) -> Result<()> {
                 p.element.total_length(),
             )?;
         }
+        out.commit()?;
         if !a.json {
             println!("shapes written to {}", dir.display());
         }

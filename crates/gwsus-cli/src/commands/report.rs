@@ -26,6 +26,7 @@
 
 use super::{num, warn};
 use crate::model::Model;
+use crate::output::OutDir;
 use crate::plot::LogLogPlot;
 use anyhow::{Context, Result};
 use gwsus::material::loss::LossBreakdown;
@@ -34,7 +35,7 @@ use gwsus::noise::pendulum::{dilution_eq_2_15_as_printed, Coupling, Direction};
 use gwsus::section::{BendDir, Profile};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `gwsus report`.
 #[derive(clap::Args, Debug)]
@@ -347,16 +348,12 @@ pub fn print_table(r: &Report) {
     }
 }
 
-/// Write CSV tables, plots and a Markdown summary into `dir`; returns the
-/// paths written.
-pub fn write_files(r: &Report, model: &Model, dir: &Path) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("cannot create output folder {}", dir.display()))?;
+/// Write CSV tables, plots and a Markdown summary into the output folder
+/// `out` (renamed into place at its commit); returns the final paths.
+pub fn write_files(r: &Report, model: &Model, out: &mut OutDir) -> Result<Vec<PathBuf>> {
     let mut files = Vec::new();
-    let write = |name: &str, text: &str, files: &mut Vec<PathBuf>| -> Result<()> {
-        let p = dir.join(name);
-        std::fs::write(&p, text).with_context(|| format!("cannot write {}", p.display()))?;
-        files.push(p);
+    let write = |name: &str, text: &str, files: &mut Vec<PathBuf>, out: &mut OutDir| -> Result<()> {
+        files.push(out.write(name, text)?);
         Ok(())
     };
     // Loss spectra.
@@ -379,7 +376,7 @@ pub fn write_files(r: &Report, model: &Model, dir: &Path) -> Result<Vec<PathBuf>
             row.z.total
         )?;
     }
-    write("loss.csv", &csv, &mut files)?;
+    write("loss.csv", &csv, &mut files, out)?;
     let pts = |f: &dyn Fn(&LossRow) -> f64| -> Vec<(f64, f64)> {
         rows.iter().map(|row| (row.frequency_hz, f(row))).collect()
     };
@@ -402,7 +399,7 @@ pub fn write_files(r: &Report, model: &Model, dir: &Path) -> Result<Vec<PathBuf>
         )
         .series("y total (across width)", pts(&|row| row.y.total))
         .series("z total (stretch)", pts(&|row| row.z.total))
-        .write_all(dir, "loss")?,
+        .write_all(out, "loss")?,
     );
     // Noise spectra.
     let nf = log_space(1.0, 1e3, 50);
@@ -417,7 +414,7 @@ pub fn write_files(r: &Report, model: &Model, dir: &Path) -> Result<Vec<PathBuf>
             n.frequency_hz, n.x, n.y, n.z, n.y_coupled, n.z_coupled, n.total, n.x_eq_2_18
         )?;
     }
-    write("noise.csv", &csv, &mut files)?;
+    write("noise.csv", &csv, &mut files, out)?;
     let npts = |f: &dyn Fn(&NoiseRow) -> f64| -> Vec<(f64, f64)> {
         nrows.iter().map(|n| (n.frequency_hz, f(n))).collect()
     };
@@ -432,7 +429,7 @@ pub fn write_files(r: &Report, model: &Model, dir: &Path) -> Result<Vec<PathBuf>
         .series("x (pendulum)", npts(&|n| n.x))
         .series(format!("{c} of y"), npts(&|n| n.y_coupled))
         .series(format!("{c} of z (bounce)"), npts(&|n| n.z_coupled))
-        .write_all(dir, "noise")?,
+        .write_all(out, "noise")?,
     );
     // Summary.
     let mut md = String::new();
@@ -498,7 +495,7 @@ pub fn write_files(r: &Report, model: &Model, dir: &Path) -> Result<Vec<PathBuf>
         md,
         "\nPlots: `loss.svg`, `noise.svg` (and PNG). Data: `loss.csv`, `noise.csv`. The simple model has no violin modes; see docs/report.md."
     )?;
-    write("summary.md", &md, &mut files)?;
+    write("summary.md", &md, &mut files, out)?;
     Ok(files)
 }
 
@@ -546,16 +543,17 @@ pub fn run(args: Args) -> Result<()> {
             num(report.load.working_stress_pa / 1e6)
         ));
     }
-    let files = write_files(&report, &model, &args.out)?;
-    let json_path = args.out.join("report.json");
+    let mut out = OutDir::create(&args.out, "report")?;
+    let files = write_files(&report, &model, &mut out)?;
+    let json_path = out.final_path("report.json");
     report.files = files
         .iter()
         .chain(std::iter::once(&json_path))
         .map(|p| p.display().to_string())
         .collect();
-    let json = serde_json::to_string_pretty(&report)?;
-    std::fs::write(&json_path, &json)
-        .with_context(|| format!("cannot write {}", json_path.display()))?;
+    let json = crate::output::json_pretty(&report)?;
+    out.write("report.json", &json)?;
+    out.commit()?;
     if args.json {
         println!("{json}");
     } else {

@@ -30,6 +30,7 @@
 use super::mode_rows::{mode_groups, mode_row};
 pub use super::mode_rows::{ModeGroup, ModeRow};
 use super::{num, warn};
+use crate::output::OutDir;
 use crate::plot::{LogLogPlot, Scale};
 use anyhow::{Context, Result};
 use gwsus::assembly::model::{apply_overrides, load_model, ModelFile, AIGO_TOML};
@@ -881,16 +882,12 @@ fn csv_opt(v: Option<f64>) -> String {
     v.map(|x| format!("{x:.9e}")).unwrap_or_default()
 }
 
-/// Write CSV tables, plots and the Markdown summary into `dir`; returns the
-/// paths written.
-pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(dir)
-        .with_context(|| format!("cannot create output folder {}", dir.display()))?;
+/// Write CSV tables, plots and the Markdown summary into the output folder
+/// `out` (renamed into place at its commit); returns the final paths.
+pub fn write_files(r: &AssemblyReport, c: &Curves, out: &mut OutDir) -> Result<Vec<PathBuf>> {
     let mut files = Vec::new();
-    let write = |name: &str, text: &str, files: &mut Vec<PathBuf>| -> Result<()> {
-        let p = dir.join(name);
-        std::fs::write(&p, text).with_context(|| format!("cannot write {}", p.display()))?;
-        files.push(p);
+    let write = |name: &str, text: &str, files: &mut Vec<PathBuf>, out: &mut OutDir| -> Result<()> {
+        files.push(out.write(name, text)?);
         Ok(())
     };
     // equilibrium
@@ -911,7 +908,7 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
             s.above_working_stress
         )?;
     }
-    write("equilibrium.csv", &csv, &mut files)?;
+    write("equilibrium.csv", &csv, &mut files, out)?;
     // modes
     let mut csv = String::from("index,frequency_hz,motion,direction,body,element,dof,group,energy_fraction,loss_angle,q,dilution,readout_effective_mass_kg\n");
     for m in &r.modes.list {
@@ -933,7 +930,7 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
             csv_opt(m.readout_effective_mass_kg)
         )?;
     }
-    write("modes.csv", &csv, &mut files)?;
+    write("modes.csv", &csv, &mut files, out)?;
     // noise
     if let Some(s) = &c.noise {
         let terms: Vec<&gwsus::assembly::NoiseTerm> = s
@@ -966,7 +963,7 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
                 csv_opt(c.closed_form.as_ref().map(|v| v[i]))
             )?;
         }
-        write("noise.csv", &csv, &mut files)?;
+        write("noise.csv", &csv, &mut files, out)?;
         let pts = |v: &[f64]| -> Vec<(f64, f64)> {
             s.frequency_hz
                 .iter()
@@ -994,7 +991,7 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
                 pts(t),
             );
         }
-        files.extend(plot.write_all(dir, "noise")?);
+        files.extend(plot.write_all(out, "noise")?);
         let mut plot = LogLogPlot::new(
             format!("Thermal noise by element: {}", r.model.name),
             "frequency (Hz)",
@@ -1004,7 +1001,7 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
         for t in s.by_element.iter().take(7) {
             plot = plot.series(t.name.clone(), pts(&t.asd));
         }
-        files.extend(plot.write_all(dir, "noise_by_element")?);
+        files.extend(plot.write_all(out, "noise_by_element")?);
     }
     // transfer functions
     if !c.tf_force.is_empty() {
@@ -1023,7 +1020,7 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
                 csv_opt(g.map(|g| g.norm()))
             )?;
         }
-        write("transfer.csv", &csv, &mut files)?;
+        write("transfer.csv", &csv, &mut files, out)?;
         let body = r
             .model
             .readout
@@ -1053,7 +1050,7 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
                     .collect(),
             );
         }
-        files.extend(plot.write_all(dir, "transfer")?);
+        files.extend(plot.write_all(out, "transfer")?);
     }
     // spot study
     if let (Some(s), Some(sp)) = (&r.spot_study, &c.spot_spectra) {
@@ -1061,7 +1058,7 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
         for (v, h) in s.vertical.iter().zip(&s.horizontal) {
             writeln!(csv, "{:.6e},{:.9e},{:.9e}", v.offset_m, v.asd, h.asd)?;
         }
-        write("spot_offset.csv", &csv, &mut files)?;
+        write("spot_offset.csv", &csv, &mut files, out)?;
         files.extend(
             LogLogPlot::new(
                 format!(
@@ -1086,7 +1083,7 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
                     .map(|p| (p.offset_m * 1e3, p.asd))
                     .collect(),
             )
-            .write_all(dir, "spot_offset")?,
+            .write_all(out, "spot_offset")?,
         );
         let mm = format!("{}", SPOT_SPECTRA_OFFSET_M * 1e3);
         let mut csv = format!(
@@ -1099,7 +1096,7 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
                 sp[0][i], sp[1][i], sp[2][i]
             )?;
         }
-        write("spot_spectra.csv", &csv, &mut files)?;
+        write("spot_spectra.csv", &csv, &mut files, out)?;
         let pts = |v: &[f64]| -> Vec<(f64, f64)> {
             c.spot_freqs
                 .iter()
@@ -1116,10 +1113,10 @@ pub fn write_files(r: &AssemblyReport, c: &Curves, dir: &Path) -> Result<Vec<Pat
             .series("centred", pts(&sp[0]))
             .series(format!("{mm} mm vertical (z)"), pts(&sp[1]))
             .series(format!("{mm} mm horizontal (y)"), pts(&sp[2]))
-            .write_all(dir, "spot_spectra")?,
+            .write_all(out, "spot_spectra")?,
         );
     }
-    write("summary.md", &summary(r)?, &mut files)?;
+    write("summary.md", &summary(r)?, &mut files, out)?;
     Ok(files)
 }
 
@@ -1329,16 +1326,17 @@ pub fn run(text: &str, source: &str, sets: &[String], out: &Path, json: bool) ->
     for w in &report.warnings {
         warn(w);
     }
-    let files = write_files(&report, &curves, out)?;
-    let json_path = out.join("report.json");
+    let mut dir = OutDir::create(out, "report")?;
+    let files = write_files(&report, &curves, &mut dir)?;
+    let json_path = dir.final_path("report.json");
     report.files = files
         .iter()
         .chain(std::iter::once(&json_path))
         .map(|p| p.display().to_string())
         .collect();
-    let text = serde_json::to_string_pretty(&report)?;
-    std::fs::write(&json_path, &text)
-        .with_context(|| format!("cannot write {}", json_path.display()))?;
+    let text = crate::output::json_pretty(&report)?;
+    dir.write("report.json", &text)?;
+    dir.commit()?;
     if json {
         println!("{text}");
     } else {

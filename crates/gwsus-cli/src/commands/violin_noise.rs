@@ -137,7 +137,7 @@ pub fn run(a: Args) -> Result<()> {
             .collect(),
     };
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        println!("{}", crate::output::json_pretty(&out)?);
     } else {
         println!(
             "{}: thermal noise at the {end_s} end in {dir_s}, T = {} K (amplitude spectral densities)",

@@ -350,10 +350,27 @@ impl Zpk {
         self.response_omega(&omega)
     }
 
-    /// The gain at s = 0 (infinite with a pole at the origin, zero with a
-    /// zero there).
+    /// The gain at s = 0: infinite (`f64::INFINITY` with the sign of the
+    /// limit s -> 0+ along the real axis) with more poles than zeros at the
+    /// origin, zero with more zeros there; roots at the origin common to
+    /// numerator and denominator cancel (s^k / s^k = 1). A gain of zero is
+    /// zero even with a pole at the origin.
     pub fn dc_gain(&self) -> f64 {
-        self.eval(C64::new(0.0, 0.0)).re
+        let at_origin = |r: &&C64| r.re == 0.0 && r.im == 0.0;
+        let nz = self.zeros.iter().filter(at_origin).count();
+        let np = self.poles.iter().filter(at_origin).count();
+        let rest = Zpk {
+            zeros: self.zeros.iter().filter(|r| !at_origin(r)).copied().collect(),
+            poles: self.poles.iter().filter(|r| !at_origin(r)).copied().collect(),
+            gain: self.gain,
+        };
+        let finite = rest.eval(C64::new(0.0, 0.0)).re;
+        match nz.cmp(&np) {
+            std::cmp::Ordering::Equal => finite,
+            std::cmp::Ordering::Greater => 0.0,
+            std::cmp::Ordering::Less if finite == 0.0 => 0.0,
+            std::cmp::Ordering::Less => f64::INFINITY.copysign(finite),
+        }
     }
 
     /// Series connection `self * other`.
@@ -497,6 +514,25 @@ mod tests {
     fn unpaired_root_is_an_error() {
         let e = Zpk::new(vec![c(-1.0, 2.0)], vec![], 1.0).unwrap_err();
         assert!(matches!(e, ControlError::Unpaired { .. }), "{e}");
+    }
+
+    #[test]
+    fn dc_gain_with_roots_at_the_origin() {
+        // Closed forms: 2/s -> +inf; -2/s -> -inf (s -> 0+); 3 s/(s + 1)
+        // -> 0; 4 s/(s (s + 2)) = 4/(s + 2) -> 2 (exact: one division);
+        // 0/s -> 0.
+        let z = |zs: Vec<C64>, ps: Vec<C64>, k: f64| Zpk::new(zs, ps, k).unwrap();
+        assert_eq!(z(vec![], vec![c(0.0, 0.0)], 2.0).dc_gain(), f64::INFINITY);
+        assert_eq!(
+            z(vec![], vec![c(0.0, 0.0)], -2.0).dc_gain(),
+            f64::NEG_INFINITY
+        );
+        assert_eq!(z(vec![c(0.0, 0.0)], vec![c(-1.0, 0.0)], 3.0).dc_gain(), 0.0);
+        assert_eq!(
+            z(vec![c(0.0, 0.0)], vec![c(0.0, 0.0), c(-2.0, 0.0)], 4.0).dc_gain(),
+            2.0
+        );
+        assert_eq!(z(vec![], vec![c(0.0, 0.0)], 0.0).dc_gain(), 0.0);
     }
 
     #[test]

@@ -12,6 +12,7 @@
 //! Every CSV is a golden trace (crates/gwsus-cli/tests/golden/study-materials).
 
 use crate::commands::{num, warn};
+use crate::output::OutDir;
 use crate::plot::LogLogPlot;
 use anyhow::{Context, Result};
 use gwsus::material::{Material, MaterialDb};
@@ -21,7 +22,7 @@ use gwsus::noise::pendulum::{CoupledNoise, Coupling, Direction, SimpleSuspension
 use gwsus::section::Profile;
 use serde::Serialize;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `gwsus study materials`.
 #[derive(clap::Args, Debug)]
@@ -107,7 +108,7 @@ impl Case {
 struct Ctx<'a> {
     args: &'a Args,
     db: MaterialDb,
-    dir: &'a Path,
+    out: OutDir,
     files: Vec<PathBuf>,
 }
 
@@ -173,8 +174,7 @@ impl Ctx<'_> {
             s.push_str(&cells.join(","));
             s.push('\n');
         }
-        let p = self.dir.join(name);
-        std::fs::write(&p, s).with_context(|| format!("cannot write {}", p.display()))?;
+        let p = self.out.write(name, s)?;
         self.files.push(p);
         Ok(())
     }
@@ -200,19 +200,17 @@ impl Ctx<'_> {
                 rows.iter().map(|r| (r[0], r[i + 1])).collect(),
             );
         }
-        self.files.extend(plot.write_all(self.dir, stem)?);
+        self.files.extend(plot.write_all(&mut self.out, stem)?);
         Ok(())
     }
 }
 
 /// Run the study.
 pub fn run(args: Args) -> Result<()> {
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create output folder {}", args.out.display()))?;
     let mut cx = Ctx {
         args: &args,
         db: MaterialDb::embedded(),
-        dir: &args.out,
+        out: OutDir::create(&args.out, "study-materials")?,
         files: Vec::new(),
     };
     let n = args.elements;
@@ -307,8 +305,7 @@ pub fn run(args: Args) -> Result<()> {
     for (name, r) in &radii {
         writeln!(cryo_csv, "{name},{r:.9e}")?;
     }
-    let p = cx.dir.join("eq2_11_radii.csv");
-    std::fs::write(&p, &cryo_csv).with_context(|| format!("cannot write {}", p.display()))?;
+    let p = cx.out.write("eq2_11_radii.csv", &cryo_csv)?;
     cx.files.push(p);
 
     // Figs. 2.5-2.7: ribbons vs thickness, constant area.
@@ -386,12 +383,12 @@ pub fn run(args: Args) -> Result<()> {
                 r7.iter().map(|r| (r[0], r[base + 2])).collect(),
             );
             let stem = format!("fig2_7_{name}_{}hz", *f as u32);
-            cx.files.extend(p7.write_all(cx.dir, &stem)?);
+            cx.files.extend(p7.write_all(&mut cx.out, &stem)?);
         }
         cx.files
-            .extend(p5.write_all(cx.dir, &format!("fig2_5{tag}"))?);
+            .extend(p5.write_all(&mut cx.out, &format!("fig2_5{tag}"))?);
         cx.files
-            .extend(p6.write_all(cx.dir, &format!("fig2_6{tag}"))?);
+            .extend(p6.write_all(&mut cx.out, &format!("fig2_6{tag}"))?);
     }
 
     // Where the coupled z noise overtakes x (thesis sec. 2.5 discussion).
@@ -432,8 +429,7 @@ pub fn run(args: Args) -> Result<()> {
             });
         }
     }
-    let p = cx.dir.join("fig2_7_crossovers.csv");
-    std::fs::write(&p, &cross_csv).with_context(|| format!("cannot write {}", p.display()))?;
+    let p = cx.out.write("fig2_7_crossovers.csv", &cross_csv)?;
     cx.files.push(p);
 
     // Summary.
@@ -480,10 +476,10 @@ pub fn run(args: Args) -> Result<()> {
         };
         writeln!(md, "| {} | {} | {t} |", cr.material, cr.frequency_hz)?;
     }
-    let p = cx.dir.join("summary.md");
-    std::fs::write(&p, &md).with_context(|| format!("cannot write {}", p.display()))?;
+    let p = cx.out.write("summary.md", &md)?;
     cx.files.push(p);
 
+    cx.out.commit()?;
     let files: Vec<String> = cx.files.iter().map(|p| p.display().to_string()).collect();
     if args.json {
         let out = StudyOutput {
@@ -491,7 +487,7 @@ pub fn run(args: Args) -> Result<()> {
             files,
             crossovers,
         };
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        println!("{}", crate::output::json_pretty(&out)?);
     } else {
         print!("{md}");
         println!("\nwrote {} files to {}", files.len(), args.out.display());
