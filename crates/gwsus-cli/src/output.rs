@@ -688,7 +688,7 @@ impl ser::SerializeMap for Map<'_> {
 mod tests {
     use super::*;
 
-    #[derive(Serialize)]
+    #[derive(serde::Serialize)]
     struct Row {
         f: f64,
         v: Vec<f64>,
