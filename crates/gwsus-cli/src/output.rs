@@ -146,7 +146,10 @@ impl OutDir {
 
     /// The final paths of every file written so far, in order.
     pub fn files(&self) -> Vec<PathBuf> {
-        self.pending.iter().map(|p| self.dir.join(&p.name)).collect()
+        self.pending
+            .iter()
+            .map(|p| self.dir.join(&p.name))
+            .collect()
     }
 
     /// A fresh temporary path in the folder to write `name` to (any
@@ -179,7 +182,11 @@ impl OutDir {
     pub fn write(&mut self, name: &str, data: impl AsRef<[u8]>) -> Result<PathBuf> {
         let tmp = self.path(name)?;
         std::fs::write(&tmp, data).with_context(|| {
-            format!("cannot write {} (as {})", self.final_path(name).display(), tmp.display())
+            format!(
+                "cannot write {} (as {})",
+                self.final_path(name).display(),
+                tmp.display()
+            )
         })?;
         Ok(self.final_path(name))
     }
@@ -345,11 +352,13 @@ fn check_finite_at<T: Serialize + ?Sized>(key: Option<&str>, v: &T) -> Result<()
     };
     match v.serialize(&mut f) {
         Ok(()) => Ok(()),
-        Err(FindError::NonFinite { path, value }) => bail!(
-            "the result has a non-finite number ({value}) at {}; not writing JSON with it \
-             (see docs/reliability.md)",
+        Err(FindError::NonFinite { path, value }) => {
+            bail!(
+            "the result has a non-finite number ({value}) at {}: the arithmetic cannot be done \
+             for these inputs, and gwsus does not report it (docs/reliability.md)",
             if path.is_empty() { "the top level".to_string() } else { path }
-        ),
+        )
+        }
         Err(FindError::Other(m)) => bail!("cannot write JSON: {m}"),
     }
 }
@@ -717,10 +726,13 @@ mod tests {
         let e = Doc::new()
             .field("a", &1.0)
             .unwrap()
-            .field("outer", &Row {
-                f: f64::INFINITY,
-                v: vec![],
-            })
+            .field(
+                "outer",
+                &Row {
+                    f: f64::INFINITY,
+                    v: vec![],
+                },
+            )
             .err()
             .unwrap()
             .to_string();

@@ -13,11 +13,11 @@
 //!     .write_all(out_dir, "loss")?; // loss.svg and loss.png
 //! ```
 
+use crate::output::OutDir;
 use anyhow::{anyhow, Context, Result};
 use plotters::coord::ranged1d::{AsRangedCoord, Ranged, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use crate::output::OutDir;
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 

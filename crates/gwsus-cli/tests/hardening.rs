@@ -109,7 +109,10 @@ fn filter_dc_gain_with_a_pole_at_the_origin_is_infinite() {
     // 1/s at s = 0 is infinite (it printed NaN, and null in JSON).
     let (ok, out, err) = run(&["filter", "zpk([],[0],1)"]);
     assert!(ok, "{err}");
-    assert!(out.contains("DC gain:        inf (pole at the origin)"), "{out}");
+    assert!(
+        out.contains("DC gain:        inf (pole at the origin)"),
+        "{out}"
+    );
     assert!(!out.contains("NaN"), "{out}");
     let (ok, out, err) = run(&["filter", "--json", "zpk([],[0],-1)"]);
     assert!(ok, "{err}");
@@ -181,7 +184,12 @@ fn report_refuses_a_dangling_link() {
     std::fs::create_dir_all(&dir).unwrap();
     let target = base.join("created-outside.json");
     std::os::unix::fs::symlink(&target, dir.join("report.json")).unwrap();
-    let e = rejects(&["report", "examples/aigo.toml", "--out", dir.to_str().unwrap()]);
+    let e = rejects(&[
+        "report",
+        "examples/aigo.toml",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
     has_all(&e, &["report.json", "symbolic link"]);
     assert!(!target.exists(), "a file was created through the link");
     assert_eq!(listing(&base), vec!["out"]);
@@ -241,8 +249,14 @@ fn modes_shapes_rerun_removes_stale_mode_files() {
         "{first:?} -> {second:?}"
     );
     assert!(second.iter().all(|n| first.contains(n)));
-    assert!(err.contains("removed") && err.contains("mode-999.csv"), "{err}");
+    assert!(
+        err.contains("removed") && err.contains("mode-999.csv"),
+        "{err}"
+    );
     assert!(err.contains("replaced"), "{err}");
-    assert_eq!(std::fs::read_to_string(d.join("notes.txt")).unwrap(), "mine");
+    assert_eq!(
+        std::fs::read_to_string(d.join("notes.txt")).unwrap(),
+        "mine"
+    );
     std::fs::remove_dir_all(&base).unwrap();
 }

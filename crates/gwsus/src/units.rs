@@ -345,7 +345,10 @@ const RANGES: &[(Dim, Range)] = &[
     (Dim::MASS, r(1e-12, "1 ng", 1e6, "1000 t")),
     (Dim::TIME, r(1e-12, "1 ps", 1e10, "1e10 s")),
     (Dim::FREQUENCY, r(1e-6, "1 uHz", 1e9, "1 GHz")),
-    (Dim::ANGULAR_FREQUENCY, r(1e-6, "1e-6 rad/s", 1e10, "1e10 rad/s")),
+    (
+        Dim::ANGULAR_FREQUENCY,
+        r(1e-6, "1e-6 rad/s", 1e10, "1e10 rad/s"),
+    ),
     (
         Dim::TEMPERATURE,
         Range {
@@ -381,7 +384,10 @@ const RANGES: &[(Dim, Range)] = &[
         Dim::THERMAL_CONDUCTIVITY,
         r(1e-6, "1e-6 W/m/K", 1e6, "1e6 W/m/K"),
     ),
-    (Dim::SPECIFIC_HEAT, r(1e-9, "1e-9 J/kg/K", 1e6, "1e6 J/kg/K")),
+    (
+        Dim::SPECIFIC_HEAT,
+        r(1e-9, "1e-9 J/kg/K", 1e6, "1e6 J/kg/K"),
+    ),
     (Dim::PER_KELVIN, r(0.0, "", 1.0, "1 1/K")),
     (Dim::ANGLE, r(0.0, "", 1e3, "1000 rad")),
     (Dim::NONE, r(0.0, "", 1e15, "1e15")),

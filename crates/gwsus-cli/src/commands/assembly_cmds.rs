@@ -92,6 +92,8 @@ pub fn run_tf(a: TfArgs) -> Result<()> {
         phase_deg: h.iter().map(|z| z.arg().to_degrees()).collect(),
         frequency_hz: freqs,
     };
+    // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
+    crate::output::check_finite(&out)?;
     if a.json {
         println!("{}", crate::output::json_pretty(&out)?);
     } else {
@@ -148,6 +150,8 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
         }
         None => None,
     };
+    // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
+    crate::output::check_finite(&(&s, &modal))?;
     if let Some(p) = &a.plot {
         crate::output::OutDir::write_file_with(p, |tmp| {
             super::assembly_plot::noise_plot(tmp, &asm.name, &s)

@@ -102,6 +102,8 @@ pub fn run(args: Args) -> Result<()> {
         radiation_w_per_k: inputs.radiative_conductance_w_per_k(),
         inputs,
     };
+    // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
+    crate::output::check_finite(&out)?;
     if args.json {
         println!("{}", crate::output::json_pretty(&out)?);
         return Ok(());

@@ -12,12 +12,12 @@
 //! `sensor` (`resonance_hz`, `quality_factor`, `sensitivity_v_per_m`
 //! `[{gap_m, pump_hz, v_per_m}]`, `displacement_noise_m_per_rthz`).
 
+use crate::output::Doc;
 use anyhow::{bail, Context, Result};
 use gwsus::electrostatic::actuator::{
     self, BiasDrive, CapacitanceModel, PitchCoupling, Quadrants, ResistiveDamping,
 };
 use gwsus::electrostatic::sensor::{displacement_noise, LrcSensor};
-use crate::output::Doc;
 use gwsus::units::{
     Angle, Area, Capacitance, Dim, Dimension, Frequency, Inductance, Inertia, Length, Mass,
     Quantity, Resistance, Voltage,
@@ -425,6 +425,8 @@ pub fn run(args: Args) -> Result<()> {
                 .value(),
         );
     }
+    // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
+    crate::output::check_finite(&r)?;
     if args.json {
         println!("{}", crate::output::json_pretty(&r)?);
         return Ok(());

@@ -271,6 +271,8 @@ pub fn run(args: Args) -> Result<()> {
         }
         out.commit()?;
     }
+    // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
+    crate::output::check_finite(&report)?;
     if args.json {
         println!("{}", crate::output::json_pretty(&report)?);
         return Ok(());

@@ -1,9 +1,9 @@
 //! `gwsus filter 'zpk(...)' --freq SPEC`: evaluate and convert a filter.
 
+use crate::output::Doc;
 use anyhow::{bail, Context, Result};
 use gwsus::control::foton::{self, Plane};
 use gwsus::control::logspace_hz;
-use crate::output::Doc;
 
 /// Arguments of `gwsus filter`.
 #[derive(clap::Args, Debug)]
@@ -30,7 +30,8 @@ pub fn parse_freq_spec(spec: &str) -> Result<Vec<f64>> {
         if !(v > 0.0 && v.is_finite()) {
             bail!("frequency {v} in --freq {spec:?} must be positive");
         }
-        Ok(v)
+        gwsus::units::check_range(s.trim(), v, gwsus::units::Dim::FREQUENCY)
+            .map_err(|e| anyhow::anyhow!("--freq {spec:?}: {e}"))
     };
     let parts: Vec<&str> = spec.split(':').collect();
     match parts.as_slice() {
@@ -149,7 +150,9 @@ mod tests {
         assert!((f[0] - 5.0).abs() < 1e-12 && (f[2999] - 6000.0).abs() < 1e-9);
         assert_eq!(parse_freq_spec("1,10,100").unwrap(), vec![1.0, 10.0, 100.0]);
         assert_eq!(parse_freq_spec("3").unwrap(), vec![3.0]);
-        for bad in ["", "a:3:4", "1:x:3", "1:2", "-1,2", "5:1:6", "6:10:5"] {
+        for bad in [
+            "", "a:3:4", "1:x:3", "1:2", "-1,2", "5:1:6", "6:10:5", "1e300", "1:3:2e9",
+        ] {
             assert!(parse_freq_spec(bad).is_err(), "{bad}");
         }
     }

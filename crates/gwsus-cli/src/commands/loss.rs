@@ -184,6 +184,8 @@ pub fn run(args: Args) -> Result<()> {
         thermoelastic_peak_hz: thermoelastic_peak_hz(m, &profile, motion),
         points,
     };
+    // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
+    crate::output::check_finite(&out)?;
     if args.json {
         println!("{}", crate::output::json_pretty(&out)?);
         return Ok(());

@@ -240,6 +240,8 @@ pub fn run(a: Args) -> Result<()> {
     let modes = p
         .modes(&opts)
         .with_context(|| format!("{}", a.file.display()))?;
+    // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
+    crate::output::check_finite(&to_json(&modes))?;
     if a.json {
         println!("{}", crate::output::json_pretty(&to_json(&modes))?);
     } else {
@@ -287,8 +289,7 @@ pub fn run(a: Args) -> Result<()> {
     }
     if let Some(dir) = &a.shapes {
         // mode files of an earlier run with more modes are stale
-        let mut out =
-            crate::output::OutDir::create(dir, "modes")?.stale_numbered("mode-", ".csv");
+        let mut out = crate::output::OutDir::create(dir, "modes")?.stale_numbered("mode-", ".csv");
         let mut curves = Vec::new();
         for m in &modes.modes {
             let name = format!("mode-{:03}.csv", m.index);

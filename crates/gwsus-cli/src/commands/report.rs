@@ -352,10 +352,11 @@ pub fn print_table(r: &Report) {
 /// `out` (renamed into place at its commit); returns the final paths.
 pub fn write_files(r: &Report, model: &Model, out: &mut OutDir) -> Result<Vec<PathBuf>> {
     let mut files = Vec::new();
-    let write = |name: &str, text: &str, files: &mut Vec<PathBuf>, out: &mut OutDir| -> Result<()> {
-        files.push(out.write(name, text)?);
-        Ok(())
-    };
+    let write =
+        |name: &str, text: &str, files: &mut Vec<PathBuf>, out: &mut OutDir| -> Result<()> {
+            files.push(out.write(name, text)?);
+            Ok(())
+        };
     // Loss spectra.
     let freqs = log_space(0.1, 1e4, 20);
     let rows: Vec<LossRow> = freqs.iter().map(|&f| loss_row(model, f)).collect();

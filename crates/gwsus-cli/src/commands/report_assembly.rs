@@ -886,10 +886,11 @@ fn csv_opt(v: Option<f64>) -> String {
 /// `out` (renamed into place at its commit); returns the final paths.
 pub fn write_files(r: &AssemblyReport, c: &Curves, out: &mut OutDir) -> Result<Vec<PathBuf>> {
     let mut files = Vec::new();
-    let write = |name: &str, text: &str, files: &mut Vec<PathBuf>, out: &mut OutDir| -> Result<()> {
-        files.push(out.write(name, text)?);
-        Ok(())
-    };
+    let write =
+        |name: &str, text: &str, files: &mut Vec<PathBuf>, out: &mut OutDir| -> Result<()> {
+            files.push(out.write(name, text)?);
+            Ok(())
+        };
     // equilibrium
     let mut csv = String::from("element,section,material,tension_n,area_m2,stress_pa,breaking_strength_pa,working_stress_pa,safety_factor,above_working_stress\n");
     for s in &r.equilibrium {

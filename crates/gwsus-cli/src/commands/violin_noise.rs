@@ -136,6 +136,8 @@ pub fn run(a: Args) -> Result<()> {
             })
             .collect(),
     };
+    // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
+    crate::output::check_finite(&out)?;
     if a.json {
         println!("{}", crate::output::json_pretty(&out)?);
     } else {

@@ -360,8 +360,18 @@ impl Zpk {
         let nz = self.zeros.iter().filter(at_origin).count();
         let np = self.poles.iter().filter(at_origin).count();
         let rest = Zpk {
-            zeros: self.zeros.iter().filter(|r| !at_origin(r)).copied().collect(),
-            poles: self.poles.iter().filter(|r| !at_origin(r)).copied().collect(),
+            zeros: self
+                .zeros
+                .iter()
+                .filter(|r| !at_origin(r))
+                .copied()
+                .collect(),
+            poles: self
+                .poles
+                .iter()
+                .filter(|r| !at_origin(r))
+                .copied()
+                .collect(),
             gain: self.gain,
         };
         let finite = rest.eval(C64::new(0.0, 0.0)).re;
