@@ -363,19 +363,22 @@ fn check_finite_at<T: Serialize + ?Sized>(key: Option<&str>, v: &T) -> Result<()
     }
 }
 
-/// A value for JSON that may legitimately be infinite (a DC gain with a
-/// pole at the origin): the number if finite, else the string `"inf"` or
-/// `"-inf"` (docs/reliability.md).
-pub fn number_or_inf(v: f64) -> serde_json::Value {
-    if v.is_finite() {
-        serde_json::json!(v)
-    } else if v == f64::INFINITY {
-        serde_json::json!("inf")
-    } else if v == f64::NEG_INFINITY {
-        serde_json::json!("-inf")
-    } else {
-        // NaN stays a NaN, which the finite check then reports by path
-        serde_json::json!(v)
+/// A number for JSON that may legitimately be infinite (a DC gain with a
+/// pole at the origin, -inf dB at an exact zero): serialised as the number
+/// if finite, else as the string `"inf"` or `"-inf"` (docs/reliability.md).
+/// A NaN is serialised as a float, so the finite check still reports it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct NumberOrInf(pub f64);
+
+impl Serialize for NumberOrInf {
+    fn serialize<S: ser::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        if self.0 == f64::INFINITY {
+            s.serialize_str("inf")
+        } else if self.0 == f64::NEG_INFINITY {
+            s.serialize_str("-inf")
+        } else {
+            s.serialize_f64(self.0)
+        }
     }
 }
 
@@ -741,9 +744,17 @@ mod tests {
         map.insert("gain", f64::NEG_INFINITY);
         let e = json_compact(&map).unwrap_err().to_string();
         assert!(e.contains("at gain") && e.contains("-inf"), "{e}");
-        assert_eq!(number_or_inf(f64::INFINITY), serde_json::json!("inf"));
-        assert_eq!(number_or_inf(-f64::INFINITY), serde_json::json!("-inf"));
-        assert_eq!(number_or_inf(2.5), serde_json::json!(2.5));
+        let v = |x: f64| serde_json::to_value(NumberOrInf(x)).unwrap();
+        assert_eq!(v(f64::INFINITY), serde_json::json!("inf"));
+        assert_eq!(v(-f64::INFINITY), serde_json::json!("-inf"));
+        assert_eq!(v(2.5), serde_json::json!(2.5));
+        assert!(check_finite(&NumberOrInf(f64::INFINITY)).is_ok());
+        let e = Doc::new()
+            .field("g", &NumberOrInf(f64::NAN))
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(e.contains("NaN") && e.contains("at g"), "{e}");
     }
 
     #[test]

@@ -123,6 +123,19 @@ fn filter_dc_gain_with_a_pole_at_the_origin_is_infinite() {
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["dc_gain"], 0.5);
+    // a zero pair on the axis at exactly 1 Hz (s = +-i 2 pi): |H| = 0 there,
+    // so -inf dB, written as "-inf" (serde_json would have written null)
+    let (ok, out, err) = run(&[
+        "filter",
+        "--json",
+        "zpk([i*6.283185307179586;-i*6.283185307179586],[],1,\"s\")",
+        "--freq",
+        "1",
+    ]);
+    assert!(ok, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["response"][0]["mag"], 0.0);
+    assert_eq!(v["response"][0]["mag_db"], "-inf");
 }
 
 /// Every entry of `dir` (names), sorted.

@@ -1,6 +1,6 @@
 //! `gwsus filter 'zpk(...)' --freq SPEC`: evaluate and convert a filter.
 
-use crate::output::Doc;
+use crate::output::{Doc, NumberOrInf};
 use anyhow::{bail, Context, Result};
 use gwsus::control::foton::{self, Plane};
 use gwsus::control::logspace_hz;
@@ -58,7 +58,8 @@ pub fn run(args: Args) -> Result<()> {
             re: f64,
             im: f64,
             mag: f64,
-            mag_db: f64,
+            // -inf dB at an exact zero on the axis: "-inf" (docs/reliability.md)
+            mag_db: NumberOrInf,
             phase_deg: f64,
         }
         let rows: Vec<Row> = f
@@ -69,14 +70,14 @@ pub fn run(args: Args) -> Result<()> {
                 re: v.re,
                 im: v.im,
                 mag: v.norm(),
-                mag_db: 20.0 * v.norm().log10(),
+                mag_db: NumberOrInf(20.0 * v.norm().log10()),
                 phase_deg: v.arg().to_degrees(),
             })
             .collect();
         let roots = |r: &[gwsus::control::C64]| r.iter().map(|r| [r.re, r.im]).collect::<Vec<_>>();
         // keys in the order serde_json's map keeps them (sorted), as before
         let out = Doc::new()
-            .field("dc_gain", &crate::output::number_or_inf(z.dc_gain()))?
+            .field("dc_gain", &NumberOrInf(z.dc_gain()))?
             .field(
                 "foton",
                 &serde_json::json!({ "s": foton::format(&z, Plane::S), "f": foton::format(&z, Plane::F), "n": foton::format(&z, Plane::N) }),
