@@ -123,8 +123,10 @@ pub fn run(args: Args) -> Result<()> {
             })
             .collect(),
     };
+    // no exit 0 with a non-finite number (docs/reliability.md)
+    crate::output::check_finite(&out)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        println!("{}", crate::output::json_pretty(&out)?);
         return Ok(());
     }
     println!(

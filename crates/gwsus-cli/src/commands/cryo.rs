@@ -112,8 +112,10 @@ pub fn run(args: Args) -> Result<()> {
         radiation_w_per_k: inputs.radiative_conductance_w_per_k(),
         inputs,
     };
+    // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
+    crate::output::check_finite(&out)?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        println!("{}", crate::output::json_pretty(&out)?);
         return Ok(());
     }
     println!(

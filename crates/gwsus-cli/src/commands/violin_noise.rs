@@ -134,8 +134,10 @@ pub fn run(a: Args) -> Result<()> {
             })
             .collect(),
     };
+    // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
+    crate::output::check_finite(&out)?;
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&out)?);
+        println!("{}", crate::output::json_pretty(&out)?);
     } else {
         println!(
             "{}: thermal noise at the {end_s} end in {dir_s}, T = {} K (amplitude spectral densities)",
