@@ -71,7 +71,11 @@ mod tests {
         assert_eq!(frequency_list("10, 1 kHz").unwrap().0, vec![10.0, 1000.0]);
         assert!(frequency_list(" , ").unwrap_err().contains("no frequency"));
         assert!(frequency_list("10,-1").unwrap_err().contains("positive"));
-        assert_eq!(frequency_list("1:3:100").unwrap().0, vec![1.0, 10.0, 100.0]);
+        let g = frequency_list("1:3:100").unwrap().0;
+        assert!(g
+            .iter()
+            .zip([1.0, 10.0, 100.0])
+            .all(|(a, b)| (a / b - 1.0).abs() < 1e-14));
         assert!(frequency_list("10 rad/s").is_err());
     }
 }

@@ -54,8 +54,9 @@ fn tf_and_noise_json() {
 fn bad_arguments_are_reported() {
     let (ok, _, err) = gwsus(&["tf", "--from", "tm.Q", "--to", "readout"]);
     assert!(!ok && err.contains("unknown coordinate"), "{err}");
-    let (ok, _, err) = gwsus(&["noise", "--freq", "10:100"]);
-    assert!(!ok && err.contains("START:POINTS:STOP"), "{err}");
+    // `10:100` is a range now (docs/conventions.md); a bad point count is not
+    let (ok, _, err) = gwsus(&["noise", "--freq", "10:x:100"]);
+    assert!(!ok && err.contains("FLO:NPOINTS:FHI"), "{err}");
 }
 
 #[test]

@@ -352,7 +352,10 @@ fn cryo_json_thesis_inputs() {
         "--elements",
         "4",
     ]);
-    assert!(e.contains("mirror_temperature"), "{e}");
+    assert!(
+        e.contains("--mirror-temperature 20 K") && e.contains("bath"),
+        "{e}"
+    );
 }
 
 #[test]

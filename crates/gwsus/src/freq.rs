@@ -60,7 +60,7 @@ pub fn parse_freq_spec(spec: &str) -> Result<Vec<f64>, FreqSpecError> {
                 .filter(|s| !s.is_empty())
                 .collect();
             if items.is_empty() {
-                return Err(bad(spec, "no frequency given"));
+                return Err(bad(spec, "empty: no frequency given"));
             }
             if items.len() > MAX_POINTS {
                 return Err(bad(spec, format!("more than {MAX_POINTS} frequencies")));
