@@ -118,6 +118,17 @@ pub trait EndStiffness {
     /// `omega` (rad/s): the J0 of the Wittrick-Williams count.
     fn clamped_modes_below(&self, omega: f64, tension_n: f64) -> Result<usize, DynamicsError>;
 
+    /// A cheap estimate of
+    /// [`clamped_modes_below`](EndStiffness::clamped_modes_below) at
+    /// `omega`, for refusing a mode search that would find too many modes
+    /// before it starts. The default is the count itself; members whose
+    /// count is costly at high frequency (the exact element, whose count
+    /// splits sections into pieces) give a closed-form asymptotic estimate.
+    fn clamped_count_estimate(&self, omega: f64, tension_n: f64) -> f64 {
+        self.clamped_modes_below(omega, tension_n)
+            .map_or(0.0, |n| n as f64)
+    }
+
     /// [`clamped_modes_below`](EndStiffness::clamped_modes_below) split by
     /// motion: `[bending in the x-z plane, bending in the y-z plane, axial,
     /// torsion]` (bending of sections turned off the axes is counted as x).

@@ -338,6 +338,22 @@ fn brent(
     b
 }
 
+/// The most modes one assembly search
+/// ([`Assembly::modes`](crate::assembly::Assembly::modes)) may find: a limit
+/// whose estimated count (a closed form, before any search) exceeds it is
+/// refused with an error that gives the estimate. The aLIGO-like quad has
+/// 15 362 modes below 1 MHz (20 s on one core), AIGO 25 386 (2 s); the quad
+/// at 10 MHz (an estimated 64 000) would take many minutes.
+pub const MAX_MODES: usize = 50_000;
+
+/// The most modes one element search ([`ElementProblem::modes`],
+/// [`ElementProblem::frequencies`]) may find, as [`MAX_MODES`] for an
+/// assembly. An element's modes are found on a chain whose pieces grow in
+/// number with the limit (so the cost grows like the square of the count):
+/// the silica ribbon of fig. 4.7 has 1301 modes below 400 kHz (6 s), and
+/// about 4000 below 1 MHz (a minute).
+pub const MAX_ELEMENT_MODES: usize = 2_000;
+
 impl ElementProblem {
     fn groups_for(&self, motions: &Option<Vec<ModeMotion>>) -> Vec<Group> {
         self.element
@@ -450,6 +466,24 @@ impl ElementProblem {
                 field: "f_max".into(),
                 value: f_max_hz,
                 reason: "Hz: must be positive and finite".into(),
+            });
+        }
+        // the element's closed-form clamped count plus the end freedoms
+        // (Wittrick-Williams: J = J0 + s(D), s(D) at most 12)
+        let est = self
+            .element
+            .mode_count_estimate(2.0 * PI * f_max_hz, self.tension)
+            + 12.0;
+        if est > MAX_ELEMENT_MODES as f64 {
+            return Err(ElementError::Invalid {
+                element: self.element.name.clone(),
+                field: "f_max".into(),
+                value: f_max_hz,
+                reason: format!(
+                    "Hz: about {est:.3e} modes lie below it (the sections' closed-form \
+                     clamped counts plus the end freedoms), more than the limit of \
+                     {MAX_ELEMENT_MODES} modes per search; use a lower limit"
+                ),
             });
         }
         Ok(())

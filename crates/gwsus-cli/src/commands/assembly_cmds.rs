@@ -144,7 +144,10 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
     let modal = match &a.modal {
         Some(f) => {
             let fmax = super::modes::parse_freq(f)?;
-            Some(asm.thermal_noise_modal(&freqs, fmax)?)
+            Some(
+                asm.thermal_noise_modal(&freqs, fmax)
+                    .with_context(|| format!("--modal {f}"))?,
+            )
         }
         None => None,
     };
@@ -236,7 +239,12 @@ fn write_csv(path: &Path, rows: &[String], cols: &[String], m: &[Vec<f64>]) -> R
 
 /// Run `gwsus statespace`.
 pub fn run_statespace(a: StateSpaceArgs) -> Result<()> {
-    let asm = load(&a.model, &a.set)?;
+    // the lumped model is the massless-wire model: K and M of
+    // `--set model.elements=massless` (with exact elements D(0) would hold
+    // the members' weight in their tension while M leaves out their mass)
+    let mut sets = a.set.clone();
+    sets.push("model.elements=massless".into());
+    let asm = load(&a.model, &sets)?;
     let lumped = asm.lumped()?;
     let ss = lumped.state_space()?;
     // modes with losses (Wittrick-Williams on D(w)), up to just above the

@@ -139,7 +139,7 @@ fn run_assembly(a: &Args) -> Result<()> {
     let fmax = parse_freq(&a.fmax)?;
     let modes = asm
         .modes(fmax)
-        .with_context(|| format!("{}", a.file.display()))?;
+        .with_context(|| format!("{} (--fmax {})", a.file.display(), a.fmax))?;
     let modes: Vec<_> = modes
         .into_iter()
         .filter(|m| match a.motion {
@@ -239,7 +239,7 @@ pub fn run(a: Args) -> Result<()> {
     };
     let modes = p
         .modes(&opts)
-        .with_context(|| format!("{}", a.file.display()))?;
+        .with_context(|| format!("{} (--fmax {})", a.file.display(), a.fmax))?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&to_json(&modes))?);
     } else {

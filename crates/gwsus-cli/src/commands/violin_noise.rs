@@ -115,10 +115,15 @@ pub fn run(a: Args) -> Result<()> {
         Some(s) => parse_freq(s)?,
         None => (4.0 * f.iter().cloned().fold(0.0, f64::max)).max(5000.0),
     };
-    let modes = p.modes(&ModeOptions {
-        f_max_hz: fmax,
-        ..Default::default()
-    })?;
+    let modes = p
+        .modes(&ModeOptions {
+            f_max_hz: fmax,
+            ..Default::default()
+        })
+        .with_context(|| match &a.fmax_modes {
+            Some(s) => format!("--fmax-modes {s}"),
+            None => format!("--fmax-modes (default {fmax} Hz: 4 x the highest frequency asked)"),
+        })?;
     let exact = p.thermal_noise_exact(end, dir, &f)?;
     let modal = p.thermal_noise_modal(&modes, end, dir, &f);
     let out = Out {

@@ -260,12 +260,31 @@ impl BladedMember {
         }
     }
 
-    /// The loss-free condensed pivot `d_qq = k_b + D_w[2][2]` at `omega`.
+    /// The loss-free condensed pivot `d_qq = k_b + D_w[2][2]` at `omega`,
+    /// from the member's stretch alone (the only motion `D_w[2][2]` holds,
+    /// so the member's bending and torsion poles do not enter).
+    ///
+    /// At a clamped-clamped stretch frequency w_c of the member, where
+    /// `D_w` cannot be evaluated, the value is the limit from below, minus
+    /// infinity: `D_w[2][2]` decreases with w between its poles (d D /
+    /// d(w^2) is minus a kinetic-energy form) and has a pole at every
+    /// clamped stretch mode, as such a mode has a nonzero end force (u = 0
+    /// and EA u' = 0 at the top would make it vanish identically). This
+    /// matches the member's own count, which counts strictly below w.
     fn pivot(&self, omega: f64, tension_n: f64) -> Result<f64, DynamicsError> {
-        let d = self
-            .inner
-            .end_dynamic_stiffness(omega, tension_n, LossSelect::NONE)?;
-        Ok(self.blade.stiffness_n_per_m + d[2][2].re)
+        match self.inner.end_dynamic_stiffness_masked(
+            omega,
+            tension_n,
+            LossSelect::NONE,
+            [false, false, true, false],
+        ) {
+            Ok(d) if d[2][2].re.is_finite() => Ok(self.blade.stiffness_n_per_m + d[2][2].re),
+            Ok(_) => Ok(f64::NEG_INFINITY),
+            // a genuine error (bad input) shows in the member's own count,
+            // evaluated before the pivot; here only the pole is left
+            Err(_) if omega.is_finite() && omega > 0.0 => Ok(f64::NEG_INFINITY),
+            Err(e) => Err(e),
+        }
     }
 }
 
@@ -340,6 +359,11 @@ impl EndStiffness for BladedMember {
         let dw = self.inner.stiffness_with_losses(tension_n, member)?;
         let k = self.blade.stiffness_n_per_m;
         Self::condense(dw, C::new(k, k * blade[0])).ok_or_else(|| self.singular(None))
+    }
+
+    /// The member's estimate and the condensed node's one freedom.
+    fn clamped_count_estimate(&self, omega: f64, tension_n: f64) -> f64 {
+        self.inner.clamped_count_estimate(omega, tension_n) + 1.0
     }
 
     fn clamped_modes_below(&self, omega: f64, tension_n: f64) -> Result<usize, DynamicsError> {

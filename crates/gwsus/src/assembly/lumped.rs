@@ -18,6 +18,7 @@ use super::linalg::{generalized_sym_eigen, sym_eigen};
 use super::wire::M12;
 use super::{Assembly, AssemblyError, C, DOF_AXES, DOF_NAMES};
 use crate::dynamics::LossSelect;
+use crate::modes::MAX_MODES;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -309,7 +310,16 @@ pub struct StateSpace {
 }
 
 impl Assembly {
-    /// The lumped model: K = D(0) loss-free on body coordinates, M.
+    /// The lumped model: K = D(0) loss-free on body coordinates, M the
+    /// bodies' masses and inertias.
+    ///
+    /// This is the consistent lumped (massless-wire) model when the members
+    /// are massless (`[model] elements = "massless"`, which `gwsus
+    /// statespace` always builds): its eigenvalues are then the modes of
+    /// [`Assembly::modes`]. With exact (massive) members, K holds the
+    /// members' weight in their tensions while M leaves out their mass, a
+    /// mixed model good for the static stiffness (the stability check) but
+    /// not for modes: build the model with massless members for those.
     pub fn lumped(&self) -> Result<LumpedModel, AssemblyError> {
         let n = self.n_dof();
         let full = self.dynamic_stiffness_full(0.0, LossSelect::NONE)?;
@@ -332,11 +342,33 @@ impl Assembly {
         })
     }
 
+    /// An estimate of the number of natural frequencies below `omega`
+    /// (rad/s), without evaluating D: the members' closed-form estimates of
+    /// their clamped counts
+    /// ([`EndStiffness::clamped_count_estimate`](crate::dynamics::EndStiffness::clamped_count_estimate))
+    /// plus the body freedoms (by Wittrick-Williams, J = J0 + s(D) with
+    /// s(D) at most the number of body coordinates). [`Assembly::modes`]
+    /// refuses a limit where this exceeds [`MAX_MODES`].
+    pub fn mode_count_estimate(&self, omega: f64) -> f64 {
+        let j0: f64 = self
+            .members
+            .iter()
+            .enumerate()
+            .map(|(e, m)| m.element.clamped_count_estimate(omega, self.tensions[e]))
+            .sum();
+        j0 + self.n_dof() as f64
+    }
+
     /// Number of natural frequencies strictly below `omega` (rad/s), by
     /// Wittrick-Williams: J0 of the members plus the negative eigenvalues of
     /// the loss-free D(w).
+    ///
+    /// At (within 4e-14 of) a member's clamped-clamped frequency w_c, where
+    /// D(w) has a pole, the count is the limit from below, J(w_c-) (see
+    /// [`Assembly::count_off_clamped`]): the modes of identical members that
+    /// sit exactly at w_c are not below it.
     pub fn count_modes_below(&self, omega: f64) -> Result<usize, AssemblyError> {
-        Ok(self.count_at(omega)?.j)
+        Ok(self.count_off_clamped(omega)?.j)
     }
 
     /// The Wittrick-Williams count at `omega` with its parts: the members'
@@ -427,22 +459,50 @@ impl Assembly {
         Ok((found.roots, found.clamped))
     }
 
-    /// The roots in one interval (see [`Assembly::isolate_and_refine`]).
-    fn isolate(&self, iv: Interval) -> Result<Found, AssemblyError> {
-        let (lo, hi) = (iv.lo.w, iv.hi.w);
-        let n = iv.hi.j.saturating_sub(iv.lo.j);
-        let roots = |roots: Vec<f64>| Found {
-            roots,
+    /// The roots in the interval `root`, by an explicit work list (no
+    /// recursion: the depth of the split tree grows with the number of
+    /// clamped frequencies below the limit, thousands at high frequency).
+    /// Each round processes every pending interval in parallel (rayon) and
+    /// collects the results in order; an interval's outcome depends on the
+    /// interval alone, so the roots do not depend on the number of threads.
+    fn isolate(&self, root: Interval) -> Result<Found, AssemblyError> {
+        let mut found = Found {
+            roots: Vec::new(),
             clamped: Vec::new(),
         };
+        let mut pending = vec![root];
+        while !pending.is_empty() {
+            let steps: Vec<Result<Step, AssemblyError>> =
+                pending.par_iter().map(|iv| self.isolate_step(iv)).collect();
+            pending = Vec::new();
+            for st in steps {
+                match st? {
+                    Step::Roots(r) => found.roots.extend(r),
+                    Step::Split { parts, clamped } => {
+                        pending.extend(parts);
+                        found.clamped.extend(clamped);
+                    }
+                }
+            }
+        }
+        Ok(found)
+    }
+
+    /// One step of [`Assembly::isolate`] on one interval: its roots, or the
+    /// intervals it splits into (at a member clamped frequency, returned
+    /// too, or at the midpoint).
+    fn isolate_step(&self, iv: &Interval) -> Result<Step, AssemblyError> {
+        let iv = *iv;
+        let (lo, hi) = (iv.lo.w, iv.hi.w);
+        let n = iv.hi.j.saturating_sub(iv.lo.j);
         if n == 0 {
-            return Ok(roots(Vec::new()));
+            return Ok(Step::Roots(Vec::new()));
         }
         if hi - lo <= 1e-13 * hi {
-            return Ok(roots(vec![0.5 * (lo + hi); n]));
+            return Ok(Step::Roots(vec![0.5 * (lo + hi); n]));
         }
         if n == 1 && iv.lo.j0 == iv.hi.j0 {
-            return Ok(roots(vec![self.refine(&iv)?]));
+            return Ok(Step::Roots(vec![self.refine(&iv)?]));
         }
         if let Some((a, b, pole)) = self.split_at_clamped(&iv)? {
             let left = Interval {
@@ -461,20 +521,26 @@ impl Assembly {
                 pole_lo: Some(pole),
                 ..iv
             };
-            let (l, (m, r)) = rayon::join(
-                || self.isolate(left),
-                || rayon::join(|| self.isolate(middle), || self.isolate(right)),
-            );
-            let mut out = l?;
-            out.clamped.push(pole.w);
-            out.extend(m?);
-            out.extend(r?);
-            return Ok(out);
+            return Ok(Step::Split {
+                parts: vec![left, middle, right],
+                clamped: Some(pole.w),
+            });
         }
         if n == 1 {
-            return Ok(roots(vec![self.refine(&iv)?]));
+            return Ok(Step::Roots(vec![self.refine(&iv)?]));
         }
-        let mid = self.count_at(0.5 * (lo + hi))?;
+        // with the members' J0 constant on [lo, hi] no clamped frequency is
+        // inside and D(mid) is regular; else (a split at a clamped
+        // frequency was not possible) the count moves off it
+        let mid = 0.5 * (lo + hi);
+        let mid = if iv.lo.j0 == iv.hi.j0 {
+            self.count_at(mid)?
+        } else {
+            match self.count_off_clamped(mid)? {
+                c if c.w > lo && c.w < hi => c,
+                _ => self.count_at(mid)?,
+            }
+        };
         let left = Interval {
             hi: mid,
             pole_hi: None,
@@ -485,10 +551,43 @@ impl Assembly {
             pole_lo: None,
             ..iv
         };
-        let (l, r) = rayon::join(|| self.isolate(left), || self.isolate(right));
-        let mut out = l?;
-        out.extend(r?);
-        Ok(out)
+        Ok(Step::Split {
+            parts: vec![left, right],
+            clamped: None,
+        })
+    }
+
+    /// The Wittrick-Williams count at `omega`, or, where a member's
+    /// clamped-clamped frequency w_c lies within [`CLAMPED_MARGIN`] of
+    /// `omega` (relative) or D(omega) cannot be evaluated (a pole), at the
+    /// first point below it, stepping down by twice the margin, that is
+    /// clear of both. The returned count carries the point used (`w`).
+    ///
+    /// So a count at a clamped frequency is the limit from below, J(w_c-):
+    /// the modes strictly below the limit, the member's clamped modes at w_c
+    /// (the modes of identical members that the bodies do not see sit
+    /// exactly there) and any mode within 2 [`CLAMPED_MARGIN`] below w_c
+    /// left out, which is the margin the search splits at w_c with
+    /// (w_c (1 -+ 4e-14)) and below the search's 1e-13 precision. Away from
+    /// clamped frequencies this is [`Assembly::count_at`] itself.
+    fn count_off_clamped(&self, omega: f64) -> Result<Count, AssemblyError> {
+        let mut w = omega;
+        let mut last = None;
+        for _ in 0..64 {
+            let lo = self.members_j0(w * (1.0 - CLAMPED_MARGIN))?;
+            let hi = self.members_j0(w * (1.0 + CLAMPED_MARGIN))?;
+            if lo == hi {
+                match self.count_at(w) {
+                    Ok(c) => return Ok(c),
+                    Err(e) => last = Some(e),
+                }
+            }
+            w *= 1.0 - 2.0 * CLAMPED_MARGIN;
+        }
+        match last {
+            Some(e) => Err(e),
+            None => self.count_at(w),
+        }
     }
 
     /// The lowest member clamped-clamped frequency w_c in the interval,
@@ -515,7 +614,11 @@ impl Assembly {
         if !(a > lo && b < hi) {
             return Ok(None);
         }
-        let (ca, cb) = (self.count_at(a)?, self.count_at(b)?);
+        let (ca, cb) = match (self.count_at(a), self.count_at(b)) {
+            (Ok(ca), Ok(cb)) => (ca, cb),
+            // D not evaluable there: plain bisection goes on
+            _ => return Ok(None),
+        };
         if !(iv.lo.j <= ca.j && ca.j <= cb.j && cb.j <= iv.hi.j) {
             return Ok(None);
         }
@@ -573,7 +676,12 @@ impl Assembly {
                     if !(w > lo && w < hi) {
                         w = 0.5 * (lo + hi);
                     }
-                    let inr = self.inertia_at(w)?;
+                    let Ok(inr) = self.inertia_at(w) else {
+                        // D not evaluable (a member's internal pole): the
+                        // bisection on J below moves off it
+                        consistent = false;
+                        break;
+                    };
                     let l = log_g(w, inr.log_abs_det);
                     let fw = if l.is_finite() {
                         inr.sign * (l - r).exp()
@@ -606,16 +714,20 @@ impl Assembly {
                 }
             }
         }
-        let count = |w: f64| self.count_modes_below(w);
         for _ in 0..200 {
             if hi - lo <= 1e-13 * hi {
                 break;
             }
-            let mid = 0.5 * (lo + hi);
-            if count(mid)? > jlo {
-                hi = mid;
+            let c = self.count_off_clamped(0.5 * (lo + hi))?;
+            let mid = if c.w > lo && c.w < hi {
+                c
             } else {
-                lo = mid;
+                self.count_at(0.5 * (lo + hi))?
+            };
+            if mid.j > jlo {
+                hi = mid.w;
+            } else {
+                lo = mid.w;
             }
         }
         Ok(0.5 * (lo + hi))
@@ -637,7 +749,20 @@ impl Assembly {
             ));
         }
         let wmax = 2.0 * PI * fmax_hz;
-        let top = self.count_at(wmax)?;
+        let estimate = self.mode_count_estimate(wmax);
+        if estimate > MAX_MODES as f64 {
+            return Err(super::invalid(
+                "fmax",
+                format!(
+                    "{fmax_hz} Hz: about {estimate:.3e} modes lie below it (the members' \
+                     closed-form clamped counts plus the body freedoms), more than the \
+                     limit of {MAX_MODES} modes per search; use a lower limit"
+                ),
+            ));
+        }
+        // a limit at (within 4e-14 of) a member's clamped frequency counts
+        // from below (Assembly::count_off_clamped)
+        let top = self.count_off_clamped(wmax)?;
         let lumped = self.lumped()?;
         let (roots, split_at) = self.isolate_and_refine(top)?;
         // rank of each mode within its degenerate group: the modes just
@@ -710,7 +835,15 @@ impl Assembly {
         rank: usize,
     ) -> Result<Staged, AssemblyError> {
         let exact = self.members.iter().any(|m| m.element.mass() > 0.0);
-        let d = self.dynamic_stiffness(w, LossSelect::NONE)?;
+        // a pure member mode sits at the member's clamped frequency, the
+        // pole of its D: a point a few rounding steps off gives the shape
+        let d = match self.dynamic_stiffness(w, LossSelect::NONE) {
+            Ok(d) => d,
+            Err(e) => [1.0 + 4e-16, 1.0 - 4e-16, 1.0 + 1e-15, 1.0 - 1e-15]
+                .iter()
+                .find_map(|f| self.dynamic_stiffness(w * f, LossSelect::NONE).ok())
+                .ok_or(e)?,
+        };
         let n = d.n;
         let (vals, vecs) = sym_eigen(n, &d.re()).ok_or(AssemblyError::Singular {
             frequency_hz: w / (2.0 * PI),
@@ -867,18 +1000,28 @@ struct Interval {
     pole_hi: Option<Pole>,
 }
 
+/// Relative distance from a member's clamped-clamped frequency within which
+/// the mode search does not evaluate D(w) (see
+/// [`Assembly::count_off_clamped`]): the margin the search splits at a
+/// clamped frequency with.
+const CLAMPED_MARGIN: f64 = 4e-14;
+
+/// The outcome of one step of the search on one interval.
+enum Step {
+    /// the roots in the interval
+    Roots(Vec<f64>),
+    /// the intervals it splits into, and the clamped frequency split at
+    Split {
+        parts: Vec<Interval>,
+        clamped: Option<f64>,
+    },
+}
+
 /// What the search found in an interval: the roots, and the clamped
 /// frequencies it split at.
 struct Found {
     roots: Vec<f64>,
     clamped: Vec<f64>,
-}
-
-impl Found {
-    fn extend(&mut self, other: Found) {
-        self.roots.extend(other.roots);
-        self.clamped.extend(other.clamped);
-    }
 }
 
 /// A mode between the search and its loss (see [`Assembly::modes`]).

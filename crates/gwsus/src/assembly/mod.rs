@@ -1105,6 +1105,8 @@ impl Assembly {
 }
 
 #[cfg(test)]
+mod coincidence_tests;
+#[cfg(test)]
 mod exact_tests;
 #[cfg(test)]
 mod tests;

@@ -655,6 +655,55 @@ impl Element {
         m
     }
 
+    /// Asymptotic estimate of the number of clamped-clamped natural
+    /// frequencies below `omega` (rad/s) at `tension`, in closed form: over
+    /// the sections, k_t l / pi for each bending plane (k_t the travelling
+    /// wavenumber of the tensioned beam, thesis eq. 3.3; the n-th clamped
+    /// mode has k_t l close to (n + 1/2) pi) and k l / pi for stretch and
+    /// torsion (the rod's exact count to within one). The element's count
+    /// with its internal nodes free differs from this sum of the sections'
+    /// own counts by at most the 6 freedoms of each internal node
+    /// (Wittrick-Williams: J = sum J0 + s(D) of the internal nodes). O(1)
+    /// per section, for any `omega`; used to refuse mode searches that
+    /// would find too many modes.
+    pub fn mode_count_estimate(&self, omega: f64, tension: f64) -> f64 {
+        if !(omega.is_finite() && omega > 0.0) {
+            return 0.0;
+        }
+        let t = if tension.is_finite() {
+            tension.max(0.0)
+        } else {
+            0.0
+        };
+        let pi = std::f64::consts::PI;
+        let mut n = 0.0;
+        for (i, p) in self.props.iter().enumerate() {
+            if !(p.rho_l > 0.0 && p.length > 0.0) {
+                continue;
+            }
+            let rw2 = p.rho_l * omega * omega;
+            for ei in [p.e * p.i_a, p.e * p.i_b] {
+                let sum = t + (t * t + 4.0 * ei.max(0.0) * rw2).sqrt();
+                let kt = (2.0 * rw2 / sum).sqrt();
+                if kt.is_finite() {
+                    n += kt * p.length / pi;
+                }
+            }
+            for g in [Group::Axial, Group::Torsion] {
+                let (s, mu) = if g == Group::Axial {
+                    self.axial_params::<f64>(i, omega, t, LossSelect::NONE)
+                } else {
+                    self.torsion_params::<f64>(i, omega, t, LossSelect::NONE)
+                };
+                let k = omega * (mu / s).sqrt();
+                if k.is_finite() {
+                    n += k * p.length / pi;
+                }
+            }
+        }
+        n
+    }
+
     /// Bending stiffnesses E I of the principal planes of section `i` that
     /// take part in bending `group` (one for BendX / BendY, both for
     /// Coupled; none for axial and torsion).
@@ -1031,6 +1080,10 @@ impl EndStiffness for Element {
         .ok()?;
         let m = p.mode_at_frequency(g, omega).ok()?;
         Some((m.loss_angle, m.dilution))
+    }
+
+    fn clamped_count_estimate(&self, omega: f64, tension_n: f64) -> f64 {
+        self.mode_count_estimate(omega, tension_n)
     }
 
     fn clamped_modes_below(&self, omega: f64, tension_n: f64) -> Result<usize, DynamicsError> {
