@@ -444,7 +444,7 @@ impl ElementProblem {
         f_max_hz: f64,
         motions: Option<Vec<ModeMotion>>,
     ) -> Result<Vec<(f64, Group)>, ElementError> {
-        self.check_fmax(f_max_hz)?;
+        self.check_fmax(f_max_hz, &motions)?;
         let wmax = 2.0 * PI * f_max_hz;
         let mut out = Vec::new();
         for g in self.groups_for(&motions) {
@@ -459,7 +459,13 @@ impl ElementProblem {
         Ok(out)
     }
 
-    fn check_fmax(&self, f_max_hz: f64) -> Result<(), ElementError> {
+    /// `f_max_hz` positive and finite, and the estimated count of the
+    /// selected motions below it at most [`MAX_ELEMENT_MODES`].
+    fn check_fmax(
+        &self,
+        f_max_hz: f64,
+        motions: &Option<Vec<ModeMotion>>,
+    ) -> Result<(), ElementError> {
         if !(f_max_hz.is_finite() && f_max_hz > 0.0) {
             return Err(ElementError::Invalid {
                 element: self.element.name.clone(),
@@ -470,10 +476,16 @@ impl ElementProblem {
         }
         // the element's closed-form clamped count plus the end freedoms
         // (Wittrick-Williams: J = J0 + s(D), s(D) at most 12)
-        let est = self
-            .element
-            .mode_count_estimate(2.0 * PI * f_max_hz, self.tension)
-            + 12.0;
+        let on = |m: ModeMotion| motions.as_ref().is_none_or(|v| v.contains(&m));
+        let est = self.element.motion_count_estimate(
+            2.0 * PI * f_max_hz,
+            self.tension,
+            [
+                on(ModeMotion::Bending),
+                on(ModeMotion::Axial),
+                on(ModeMotion::Torsion),
+            ],
+        ) + 12.0;
         if est > MAX_ELEMENT_MODES as f64 {
             return Err(ElementError::Invalid {
                 element: self.element.name.clone(),
@@ -493,7 +505,7 @@ impl ElementProblem {
     /// loss and end amplitudes, sorted by frequency. An empty list if there
     /// are none (f_max below the first mode).
     pub fn modes(&self, opts: &ModeOptions) -> Result<Modes, ElementError> {
-        self.check_fmax(opts.f_max_hz)?;
+        self.check_fmax(opts.f_max_hz, &opts.motions)?;
         let wmax = 2.0 * PI * opts.f_max_hz;
         let mut modes = Vec::new();
         let mut pieces_used = Vec::new();

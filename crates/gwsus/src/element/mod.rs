@@ -667,6 +667,12 @@ impl Element {
     /// per section, for any `omega`; used to refuse mode searches that
     /// would find too many modes.
     pub fn mode_count_estimate(&self, omega: f64, tension: f64) -> f64 {
+        self.motion_count_estimate(omega, tension, [true; 3])
+    }
+
+    /// [`Element::mode_count_estimate`] of the motions in `motions`:
+    /// `[bending (both planes), stretch, torsion]`.
+    pub fn motion_count_estimate(&self, omega: f64, tension: f64, motions: [bool; 3]) -> f64 {
         if !(omega.is_finite() && omega > 0.0) {
             return 0.0;
         }
@@ -682,14 +688,22 @@ impl Element {
                 continue;
             }
             let rw2 = p.rho_l * omega * omega;
-            for ei in [p.e * p.i_a, p.e * p.i_b] {
+            let planes: &[f64] = if motions[0] {
+                &[p.e * p.i_a, p.e * p.i_b]
+            } else {
+                &[]
+            };
+            for &ei in planes {
                 let sum = t + (t * t + 4.0 * ei.max(0.0) * rw2).sqrt();
                 let kt = (2.0 * rw2 / sum).sqrt();
                 if kt.is_finite() {
                     n += kt * p.length / pi;
                 }
             }
-            for g in [Group::Axial, Group::Torsion] {
+            for (g, on) in [(Group::Axial, motions[1]), (Group::Torsion, motions[2])] {
+                if !on {
+                    continue;
+                }
                 let (s, mu) = if g == Group::Axial {
                     self.axial_params::<f64>(i, omega, t, LossSelect::NONE)
                 } else {
