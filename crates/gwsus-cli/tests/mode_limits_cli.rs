@@ -24,7 +24,10 @@ fn limits_implying_too_many_modes_are_refused_with_the_estimate() {
         "--fmax",
         "10 MHz",
     ]);
-    assert!(e.contains("--fmax 10 MHz") && e.contains("about 8.5"), "{e}");
+    assert!(
+        e.contains("--fmax 10 MHz") && e.contains("about 8.5"),
+        "{e}"
+    );
     assert!(e.contains("limit of 50000 modes"), "{e}");
     let e = refused(&["noise", "examples/assembly/aigo.toml", "--modal", "1e9"]);
     assert!(e.contains("--modal 1e9") && e.contains("about 1.9"), "{e}");
@@ -33,8 +36,18 @@ fn limits_implying_too_many_modes_are_refused_with_the_estimate() {
     let e = refused(&["modes", ribbon, "--fmax", "1e6"]);
     assert!(e.contains("--fmax 1e6") && e.contains("about "), "{e}");
     assert!(e.contains("limit of 2000 modes"), "{e}");
-    let e = refused(&["violin-noise", ribbon, "--freq", "100", "--fmax-modes", "1e7"]);
-    assert!(e.contains("--fmax-modes 1e7") && e.contains("about 2.4"), "{e}");
+    let e = refused(&[
+        "violin-noise",
+        ribbon,
+        "--freq",
+        "100",
+        "--fmax-modes",
+        "1e7",
+    ]);
+    assert!(
+        e.contains("--fmax-modes 1e7") && e.contains("about 2.4"),
+        "{e}"
+    );
     assert!(e.contains("limit of 2000 modes"), "{e}");
 }
 
@@ -100,7 +113,10 @@ fn state_space_eigenvalues_are_the_massless_modes() {
         assert_eq!(f.len(), w.len(), "{model}");
         for (wa, fm) in w.iter().zip(&f) {
             let fa = wa / (2.0 * std::f64::consts::PI);
-            assert!((fa / fm - 1.0).abs() < 1e-9, "{model}: A {fa} Hz vs mode {fm} Hz");
+            assert!(
+                (fa / fm - 1.0).abs() < 1e-9,
+                "{model}: A {fa} Hz vs mode {fm} Hz"
+            );
         }
         // the listed modes are those of the same model
         let listed: Vec<f64> = v["modes"]

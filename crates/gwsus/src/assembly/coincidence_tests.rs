@@ -35,7 +35,8 @@ fn model(
             c = 0.015 * m
         )
     };
-    let sections = |l: f64, r: f64| match split {
+    let sections = |l: f64, r: f64| {
+        match split {
         None => format!(
             "[ {{ length = \"{l} m\", material = \"steel-c85\", fibre = {{ radius = \"{r} um\" }} }} ]"
         ),
@@ -46,6 +47,7 @@ fn model(
             1.5 * r,
             (1.0 - a) * l
         ),
+    }
     };
     let mut t = format!(
         "[model]\nname = \"coincidence\"\n\n[[body]]\nname = \"b1\"\nmass = {m1}\ninertia = {}\nposition = [0, 0, {z1}]\n",
@@ -244,7 +246,12 @@ fn quad_with_20_mm_necks_searches_through_the_top_wire_pole() {
         .assembly;
     let hi = a.modes(2600.0).unwrap();
     let lo = a.modes(2275.0).unwrap();
-    assert!(lo.len() > 100 && hi.len() > lo.len(), "{} {}", lo.len(), hi.len());
+    assert!(
+        lo.len() > 100 && hi.len() > lo.len(),
+        "{} {}",
+        lo.len(),
+        hi.len()
+    );
     for (x, y) in lo.iter().zip(&hi) {
         assert!((x.frequency_hz / y.frequency_hz - 1.0).abs() < 1e-11);
     }
@@ -267,7 +274,10 @@ fn a_limit_with_too_many_modes_is_refused_with_the_estimate() {
     let e = a.modes(1e7).unwrap_err().to_string();
     assert!(t0.elapsed().as_secs_f64() < 2.0);
     assert!(e.contains("fmax") && e.contains("10000000 Hz"), "{e}");
-    assert!(e.contains("about 8.") && e.contains("e4 modes") && e.contains("50000"), "{e}");
+    assert!(
+        e.contains("about 8.") && e.contains("e4 modes") && e.contains("50000"),
+        "{e}"
+    );
     // the estimate against the count it estimates: within the body
     // freedoms plus, per member, one per section and motion (each
     // asymptotic count is within one of the section's own count), the
