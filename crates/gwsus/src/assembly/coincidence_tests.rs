@@ -291,3 +291,32 @@ fn a_limit_with_too_many_modes_is_refused_with_the_estimate() {
         assert!((est - n).abs() <= slack, "{f} Hz: {est} vs {n}");
     }
 }
+
+/// Extreme limits on AIGO: tiny ones give no modes; huge ones are refused
+/// at once by the size limit (exact elements) or, past 1e140 Hz where
+/// w^2 M would overflow D(w), by name; massless members give their 6 body
+/// modes for any limit up to there. None panics or hangs.
+#[test]
+fn extreme_limits_are_answered_at_once() {
+    let a = load_model(super::model::AIGO_TOML).unwrap().assembly;
+    for f in [1e-300, 1e-3, 0.5] {
+        assert!(a.modes(f).unwrap().is_empty(), "{f}");
+    }
+    for f in [1e8, 1e300, f64::MAX] {
+        let t0 = std::time::Instant::now();
+        let e = a.modes(f).unwrap_err().to_string();
+        assert!(t0.elapsed().as_secs_f64() < 2.0);
+        assert!(
+            e.contains("fmax") && (e.contains("modes lie below") || e.contains("below 1e140 Hz")),
+            "{f}: {e}"
+        );
+    }
+    // massless members (no clamped count): the body modes, any limit
+    let t = super::model::AIGO_TOML.replacen("[model]\n", "[model]\nelements = \"massless\"\n", 1);
+    let m = load_model(&t).unwrap().assembly;
+    assert_eq!(m.modes(1e100).unwrap().len(), 6);
+    for f in [1e300, f64::MAX] {
+        let e = m.modes(f).unwrap_err().to_string();
+        assert!(e.contains("fmax") && e.contains("below 1e140 Hz"), "{e}");
+    }
+}

@@ -749,6 +749,13 @@ impl Assembly {
             ));
         }
         let wmax = 2.0 * PI * fmax_hz;
+        if !(wmax * wmax * 1e20).is_finite() {
+            // w^2 M overflows D(w): no finite model has modes up there
+            return Err(super::invalid(
+                "fmax",
+                format!("{fmax_hz} Hz: w^2 M overflows the dynamic stiffness; use a limit below 1e140 Hz"),
+            ));
+        }
         let estimate = self.mode_count_estimate(wmax);
         if estimate > MAX_MODES as f64 {
             return Err(super::invalid(

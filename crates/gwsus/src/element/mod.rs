@@ -673,6 +673,9 @@ impl Element {
     /// [`Element::mode_count_estimate`] of the motions in `motions`:
     /// `[bending (both planes), stretch, torsion]`.
     pub fn motion_count_estimate(&self, omega: f64, tension: f64, motions: [bool; 3]) -> f64 {
+        if omega == f64::INFINITY && motions.iter().any(|&m| m) {
+            return f64::INFINITY;
+        }
         if !(omega.is_finite() && omega > 0.0) {
             return 0.0;
         }
