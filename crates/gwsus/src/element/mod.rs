@@ -762,16 +762,17 @@ impl Element {
     /// Added into `k` (zero on entry), in place: the 2.3 kB complex
     /// matrices are not moved through return values. `None` at a
     /// clamped-clamped resonance of the section.
+    #[allow(clippy::too_many_arguments)]
     fn section_12<F: Field>(
         &self,
         i: usize,
+        l: f64,
         omega: f64,
         tension: f64,
         loss: LossSelect,
         motions: [bool; 4],
         k: &mut [[F; 12]; 12],
     ) -> Option<()> {
-        let l = self.props[i].length;
         let place = |k: &mut [[F; 12]; 12], m: &Member<F>, map: &[usize]| {
             for (r, &gr) in map.iter().enumerate() {
                 for (c, &gc) in map.iter().enumerate() {
@@ -942,7 +943,7 @@ impl Element {
             );
         }
         let section = |i: usize, k: &mut [[F; 12]; 12]| {
-            self.section_12::<F>(i, omega, tension_n, loss, motions, k)
+            self.section_12::<F>(i, self.props[i].length, omega, tension_n, loss, motions, k)
                 .ok_or_else(|| {
                     self.invalid_dyn(format!(
                         "section[{i}] is at a clamped-clamped resonance at omega = {omega} rad/s"
@@ -950,15 +951,30 @@ impl Element {
                 })
         };
         // at least one section (validated in Element::new)
-        section(0, out)?;
-        for i in 1..self.props.len() {
-            let mut k = [[F::zero(); 12]; 12];
-            section(i, &mut k)?;
-            *out = condense_series(out, &k).ok_or_else(|| {
-                self.invalid_dyn(format!(
-                    "the element is at a clamped-clamped resonance at omega = {omega} rad/s"
-                ))
-            })?;
+        let fast = |out: &mut [[F; 12]; 12]| -> Result<(), DynamicsError> {
+            section(0, out)?;
+            for i in 1..self.props.len() {
+                let mut k = [[F::zero(); 12]; 12];
+                section(i, &mut k)?;
+                *out = condense_series(out, &k).ok_or_else(|| {
+                    self.invalid_dyn(format!(
+                        "the element is at a clamped-clamped resonance at omega = {omega} rad/s"
+                    ))
+                })?;
+            }
+            Ok(())
+        };
+        if let Err(e) = fast(out) {
+            // a section's (or a partial chain's) own clamped-clamped
+            // resonance is a pole of its matrix but not of the element's:
+            // condense all internal nodes at once instead
+            *out = [[F::zero(); 12]; 12];
+            if self
+                .end_stiffness_pieces::<F>(omega, tension_n, loss, motions, out)
+                .is_none()
+            {
+                return Err(e);
+            }
         }
         // symmetrise rounding
         for r in 0..12 {
@@ -969,6 +985,97 @@ impl Element {
             }
         }
         Ok(())
+    }
+}
+
+impl Element {
+    /// The end stiffness where the sequential condensation fails although
+    /// the element itself is not at a clamped-clamped frequency: at the
+    /// own clamped-clamped resonance of one section (a pole of that
+    /// section's matrix; the element's end stiffness is analytic there
+    /// unless the whole element, ends clamped, resonates), or of a partial
+    /// chain of sections. Each section is cut into the fewest of 1, 2, 3,
+    /// 5, 7, 11, 13 equal pieces whose matrices exist at `omega` (a piece's
+    /// clamped frequencies are different from the section's, as no common
+    /// multiple of these counts divides the section's mode number up to
+    /// 30 030), and all the internal nodes are condensed in one dense solve
+    /// (the Schur complement D_ee - D_ei D_ii^-1 D_ie, exact). `None` if no
+    /// cut works or D_ii is singular: the whole element resonates.
+    fn end_stiffness_pieces<F: Field>(
+        &self,
+        omega: f64,
+        tension_n: f64,
+        loss: LossSelect,
+        motions: [bool; 4],
+        out: &mut [[F; 12]; 12],
+    ) -> Option<()> {
+        let mut pieces: Vec<[[F; 12]; 12]> = Vec::new();
+        for (i, p) in self.props.iter().enumerate() {
+            let mut found = false;
+            for m in [1usize, 2, 3, 5, 7, 11, 13] {
+                let mut k = [[F::zero(); 12]; 12];
+                let piece = p.length / m as f64;
+                if self
+                    .section_12::<F>(i, piece, omega, tension_n, loss, motions, &mut k)
+                    .is_some()
+                {
+                    pieces.extend(std::iter::repeat_n(k, m));
+                    found = true;
+                    break;
+                }
+            }
+            if !found {
+                return None;
+            }
+        }
+        let np = pieces.len();
+        if np == 1 {
+            *out = pieces[0];
+            return Some(());
+        }
+        // nodes 0 (top) .. np (bottom); internal node j at rows 6 (j - 1)
+        let ni = 6 * (np - 1);
+        let mut dii = vec![F::zero(); ni * ni];
+        let mut die = vec![F::zero(); ni * 12];
+        let mut dee = [[F::zero(); 12]; 12];
+        // index of end DOF a (0..12) of piece p: Ok(external) or Err(internal)
+        let at = |p: usize, a: usize| -> Result<usize, usize> {
+            let node = if a < 6 { p } else { p + 1 };
+            if node == 0 {
+                Ok(a % 6)
+            } else if node == np {
+                Ok(6 + a % 6)
+            } else {
+                Err(6 * (node - 1) + a % 6)
+            }
+        };
+        for (p, k) in pieces.iter().enumerate() {
+            for a in 0..12 {
+                for b in 0..12 {
+                    match (at(p, a), at(p, b)) {
+                        (Ok(x), Ok(y)) => dee[x][y] += k[a][b],
+                        (Err(x), Err(y)) => dii[x * ni + y] += k[a][b],
+                        (Err(x), Ok(y)) => die[x * 12 + y] += k[a][b],
+                        // D_ei = D_ie^T: the piece matrices are symmetric
+                        (Ok(_), Err(_)) => {}
+                    }
+                }
+            }
+        }
+        let mut x = die.clone();
+        if !beam::solve_dense(&mut dii, ni, &mut x, 12) {
+            return None;
+        }
+        for r in 0..12 {
+            for c in 0..12 {
+                let mut acc = F::zero();
+                for q in 0..ni {
+                    acc += die[q * 12 + r] * x[q * 12 + c];
+                }
+                out[r][c] = dee[r][c] - acc;
+            }
+        }
+        out.iter().flatten().all(|v| v.finite()).then_some(())
     }
 }
 

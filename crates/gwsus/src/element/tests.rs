@@ -860,3 +860,73 @@ fn real_loss_free_end_stiffness_is_the_complex_one() {
         }
     }
 }
+
+#[test]
+fn condensing_all_internal_nodes_at_once_matches_the_series_condensation() {
+    // The fallback at a section's own resonance (Element::end_stiffness_pieces:
+    // sections cut into pieces where needed, all internal nodes condensed
+    // in one Schur complement) against the sequential series condensation,
+    // on a 3-section fibre, loss-free and with loss, away from the sections'
+    // resonances and 1e-6 from section[0]'s first clamped frequency (where
+    // its matrix is large and both condensations cancel it). Tolerance
+    // 1e-8 of the largest entry: the two are the same exact algebra in a
+    // different order, with rounding amplified near the section's pole.
+    let m = mat("fused-silica");
+    let sections = vec![
+        Section {
+            length: 0.02,
+            profile: Profile::Round { radius: 400e-6 },
+            material: m.clone(),
+            angle: 0.0,
+        },
+        Section {
+            length: 0.55,
+            profile: Profile::Round { radius: 205e-6 },
+            material: m.clone(),
+            angle: 0.0,
+        },
+        Section {
+            length: 0.02,
+            profile: Profile::Round { radius: 400e-6 },
+            material: m.clone(),
+            angle: 0.0,
+        },
+    ];
+    let el = Element::new("f", sections.clone(), LossOptions::default()).unwrap();
+    let neck = Element::new("n", sections[..1].to_vec(), LossOptions::default()).unwrap();
+    let t = 98.0;
+    // section[0]'s first clamped frequency (its own J0 jump), by bisection
+    let (mut a, mut b) = (1.0_f64, 1e7_f64);
+    while b - a > 1e-13 * b {
+        let mid = 0.5 * (a + b);
+        if neck.clamped_modes_below(mid, t).unwrap() >= 1 {
+            b = mid;
+        } else {
+            a = mid;
+        }
+    }
+    for w in [
+        2.0 * PI * 300.0,
+        2.0 * PI * 4000.0,
+        b * (1.0 - 1e-6),
+        b * (1.0 + 1e-6),
+    ] {
+        for loss in [LossSelect::NONE, LossSelect::ALL] {
+            let fast = el.end_dynamic_stiffness(w, t, loss).unwrap();
+            let mut out = [[Complex64::new(0.0, 0.0); 12]; 12];
+            el.end_stiffness_pieces::<Complex64>(w, t, loss, [true; 4], &mut out)
+                .unwrap();
+            let big = fast.iter().flatten().map(|z| z.norm()).fold(0.0, f64::max);
+            for r in 0..12 {
+                for c in 0..12 {
+                    assert!(
+                        (out[r][c] - fast[r][c]).norm() <= 1e-8 * big,
+                        "w {w}: [{r}][{c}] {} vs {}",
+                        out[r][c],
+                        fast[r][c]
+                    );
+                }
+            }
+        }
+    }
+}
