@@ -140,7 +140,7 @@ fn run_assembly(a: &Args) -> Result<()> {
     let fmax = parse_freq(&a.fmax)?;
     let modes = asm
         .modes(fmax)
-        .with_context(|| format!("{}", a.file.display()))?;
+        .with_context(|| format!("{} (--fmax {})", a.file.display(), a.fmax))?;
     let modes: Vec<_> = modes
         .into_iter()
         .filter(|m| match a.motion {
@@ -240,7 +240,7 @@ pub fn run(a: Args) -> Result<()> {
     };
     let modes = p
         .modes(&opts)
-        .with_context(|| format!("{}", a.file.display()))?;
+        .with_context(|| format!("{} (--fmax {})", a.file.display(), a.fmax))?;
     // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
     crate::output::check_finite(&to_json(&modes))?;
     if a.json {
