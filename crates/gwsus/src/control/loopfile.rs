@@ -18,7 +18,10 @@ use super::filters;
 use super::foton;
 use super::margins::{analyse_rational, analyse_sampled, LoopAnalysis};
 use super::response::Response;
-use super::rms::{cumulative_rms, urban_seismic_asd, velocity_asd};
+use super::rms::{
+    cumulative_rms, integrate_psd, resonance_breaks_hz, urban_seismic_asd, velocity_asd,
+    Estimate, POWER_REL_TOL,
+};
 use super::zpk::Zpk;
 use super::{logspace_hz, ControlError, C64, TWO_PI};
 use crate::units::{Frequency, Time};
@@ -535,14 +538,85 @@ pub struct NoiseResult {
     /// Cumulative RMS from the top, closed loop.
     #[serde(skip)]
     pub closed_rms: Vec<f64>,
-    /// Total RMS over the grid, open loop.
+    /// Total RMS over the band, open loop.
     pub rms_open: f64,
-    /// Total RMS over the grid, closed loop.
+    /// Total RMS over the band, closed loop.
     pub rms_closed: f64,
     /// Total RMS of the velocity (2 pi f x), open loop.
     pub rms_velocity_open: f64,
     /// Total RMS of the velocity, closed loop.
     pub rms_velocity_closed: f64,
+    /// How the totals were integrated: `"adaptive"` (rational plant: the
+    /// loop's own model, to [`POWER_REL_TOL`], independent of the grid) or
+    /// `"grid"` (sampled plant: power-law segments between the samples,
+    /// grid-limited, no error estimate).
+    pub integration: Integration,
+    /// The band integrated over, Hz: the `[analysis] freq` range (or the
+    /// default grid's).
+    pub band_hz: [f64; 2],
+    /// Estimated integration error of `rms_open` (adaptive only).
+    pub rms_error_open: Option<f64>,
+    /// Estimated integration error of `rms_closed` (adaptive only).
+    pub rms_error_closed: Option<f64>,
+    /// Estimated integration error of `rms_velocity_open` (adaptive only).
+    pub rms_velocity_error_open: Option<f64>,
+    /// Estimated integration error of `rms_velocity_closed` (adaptive only).
+    pub rms_velocity_error_closed: Option<f64>,
+}
+
+/// How a noise's RMS totals were integrated.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Integration {
+    /// Adaptive Gauss-Kronrod on the rational model, with an error estimate.
+    Adaptive,
+    /// On the sampled grid only (the plant is known only there).
+    Grid,
+}
+
+/// A noise ASD as a function of frequency: the urban spectrum, or a table
+/// interpolated log-log (held constant outside).
+enum AsdSource {
+    Urban,
+    Table(Vec<f64>, Vec<f64>),
+}
+
+impl AsdSource {
+    fn at(&self, x: f64) -> f64 {
+        match self {
+            AsdSource::Urban => urban_seismic_asd(x),
+            AsdSource::Table(f, a) => {
+                if x <= f[0] {
+                    return a[0];
+                }
+                if x >= f[f.len() - 1] {
+                    return a[a.len() - 1];
+                }
+                let k = f.partition_point(|v| *v <= x) - 1;
+                let t = (x / f[k]).ln() / (f[k + 1] / f[k]).ln();
+                (a[k].ln() * (1.0 - t) + a[k + 1].ln() * t).exp()
+            }
+        }
+    }
+    /// Where the spectrum has kinks (knee, table nodes), Hz.
+    fn breaks_hz(&self) -> Vec<f64> {
+        match self {
+            AsdSource::Urban => vec![1.0],
+            AsdSource::Table(f, _) => f.clone(),
+        }
+    }
+}
+
+/// Magnitudes of the open-loop and closed-loop transfer of a noise path
+/// from the plant, controller and open-loop values at one frequency.
+fn path_gains(path: NoisePath, gk: C64, hk: C64, lk: C64) -> (f64, f64) {
+    match path {
+        NoisePath::Plant => (gk.norm(), (gk / (1.0 + lk)).norm()),
+        NoisePath::Sensitivity => (1.0, (1.0 / (1.0 + lk)).norm()),
+        NoisePath::ClosedLoop => (0.0, (lk / (1.0 + lk)).norm()),
+        NoisePath::Force => (0.0, (hk / (1.0 + lk)).norm()),
+        NoisePath::ThesisCompensated => (gk.norm(), (gk * (1.0 + hk) / (1.0 + lk)).norm()),
+    }
 }
 
 /// Everything computed for a loop file.
@@ -713,15 +787,18 @@ impl LoopSpec {
         let hv = h.response_hz(&freq_hz);
         let lv: Vec<C64> = gv.iter().zip(&hv).map(|(a, b)| a * b).collect();
         let mut noises = Vec::new();
+        let band = [freq_hz[0], freq_hz[freq_hz.len() - 1]];
         for n in &self.noises {
-            let asd: Vec<f64> = if n.asd == "urban" {
-                freq_hz.iter().map(|&f| urban_seismic_asd(f)).collect()
+            let source = if n.asd == "urban" {
+                AsdSource::Urban
             } else {
                 let text = read(&n.asd)?;
-                interpolate_asd_csv(&text, &freq_hz).map_err(|e| ControlError::Data {
+                let (f, a) = parse_asd_csv(&text).map_err(|e| ControlError::Data {
                     what: format!("noise {} csv {}: {e}", n.name, n.asd),
-                })?
+                })?;
+                AsdSource::Table(f, a)
             };
+            let asd: Vec<f64> = freq_hz.iter().map(|&f| source.at(f)).collect();
             let shaping = match &n.shaping {
                 Some(s) => match build_plant(s, read, Some(&freq_hz))? {
                     Plant::Rational(z) => Some(z),
@@ -739,19 +816,10 @@ impl LoopSpec {
             let mut open = Vec::with_capacity(freq_hz.len());
             let mut closed = Vec::with_capacity(freq_hz.len());
             for k in 0..freq_hz.len() {
-                let (gk, hk, lk) = (gv[k], hv[k], lv[k]);
                 let sh = shaping
                     .as_ref()
                     .map_or(1.0, |z| z.eval(C64::new(0.0, TWO_PI * freq_hz[k])).norm());
-                let (o, c) = match n.path {
-                    NoisePath::Plant => (gk.norm(), (gk / (1.0 + lk)).norm()),
-                    NoisePath::Sensitivity => (1.0, (1.0 / (1.0 + lk)).norm()),
-                    NoisePath::ClosedLoop => (0.0, (lk / (1.0 + lk)).norm()),
-                    NoisePath::Force => (0.0, (hk / (1.0 + lk)).norm()),
-                    NoisePath::ThesisCompensated => {
-                        (gk.norm(), (gk * (1.0 + hk) / (1.0 + lk)).norm())
-                    }
-                };
+                let (o, c) = path_gains(n.path, gv[k], hv[k], lv[k]);
                 open.push(o * sh * asd[k]);
                 closed.push(c * sh * asd[k]);
             }
@@ -759,13 +827,55 @@ impl LoopSpec {
             let closed_rms = cumulative_rms(&freq_hz, &closed)?;
             let vo = cumulative_rms(&freq_hz, &velocity_asd(&freq_hz, &open))?;
             let vc = cumulative_rms(&freq_hz, &velocity_asd(&freq_hz, &closed))?;
+            let totals = match &plant {
+                Plant::Rational(g) => {
+                    // The loop's own model on any frequency: breakpoints at
+                    // every resonance of the plant, controller, shaping and
+                    // closed loop, and at the spectrum's kinks.
+                    let mut roots: Vec<C64> = Vec::new();
+                    for z in [Some(g), Some(&h), shaping.as_ref()].into_iter().flatten() {
+                        roots.extend(&z.poles);
+                        roots.extend(&z.zeros);
+                    }
+                    roots.extend(&analysis.closed_loop_poles);
+                    let mut breaks = resonance_breaks_hz(&roots);
+                    breaks.extend(source.breaks_hz());
+                    let psd = |f: f64| {
+                        let s = C64::new(0.0, TWO_PI * f);
+                        let (gk, hk) = (g.eval(s), h.eval(s));
+                        let sh = shaping.as_ref().map_or(1.0, |z| z.eval(s).norm());
+                        let (o, c) = path_gains(n.path, gk, hk, gk * hk);
+                        let (o2, c2) = ((o * sh * source.at(f)).powi(2), (c * sh * source.at(f)).powi(2));
+                        let w2 = (TWO_PI * f).powi(2);
+                        [o2, c2, o2 * w2, c2 * w2]
+                    };
+                    let r = integrate_psd(&psd, band[0], band[1], &breaks, POWER_REL_TOL)
+                        .map_err(|e| ControlError::Data {
+                            what: format!("noise {}: {e}", n.name),
+                        })?;
+                    Some(r.map(Estimate::sqrt))
+                }
+                Plant::Sampled(_) => None,
+            };
+            let pick = |i: usize, grid: f64| totals.map_or(grid, |t| t[i].value);
+            let err = |i: usize| totals.map(|t| t[i].error);
             noises.push(NoiseResult {
                 name: n.name.clone(),
                 path: n.path,
-                rms_open: open_rms[0],
-                rms_closed: closed_rms[0],
-                rms_velocity_open: vo[0],
-                rms_velocity_closed: vc[0],
+                rms_open: pick(0, open_rms[0]),
+                rms_closed: pick(1, closed_rms[0]),
+                rms_velocity_open: pick(2, vo[0]),
+                rms_velocity_closed: pick(3, vc[0]),
+                integration: if totals.is_some() {
+                    Integration::Adaptive
+                } else {
+                    Integration::Grid
+                },
+                band_hz: band,
+                rms_error_open: err(0),
+                rms_error_closed: err(1),
+                rms_velocity_error_open: err(2),
+                rms_velocity_error_closed: err(3),
                 open_asd: open,
                 closed_asd: closed,
                 open_rms,
@@ -788,6 +898,13 @@ impl LoopSpec {
 /// Read a `freq_hz,asd` CSV and interpolate it (log-log) onto `freq_hz`;
 /// outside the table the end values are held.
 pub fn interpolate_asd_csv(text: &str, freq_hz: &[f64]) -> Result<Vec<f64>, ControlError> {
+    let (f, a) = parse_asd_csv(text)?;
+    let src = AsdSource::Table(f, a);
+    Ok(freq_hz.iter().map(|&x| src.at(x)).collect())
+}
+
+/// The rows of a `freq_hz,asd` CSV.
+fn parse_asd_csv(text: &str) -> Result<(Vec<f64>, Vec<f64>), ControlError> {
     let mut f = Vec::new();
     let mut a = Vec::new();
     for (ln, line) in text.lines().enumerate() {
@@ -826,20 +943,7 @@ pub fn interpolate_asd_csv(text: &str, freq_hz: &[f64]) -> Result<Vec<f64>, Cont
             what: "an ASD table needs at least 2 rows with increasing frequency".into(),
         });
     }
-    Ok(freq_hz
-        .iter()
-        .map(|&x| {
-            if x <= f[0] {
-                return a[0];
-            }
-            if x >= f[f.len() - 1] {
-                return a[a.len() - 1];
-            }
-            let k = f.partition_point(|v| *v <= x) - 1;
-            let t = (x / f[k]).ln() / (f[k + 1] / f[k]).ln();
-            (a[k].ln() * (1.0 - t) + a[k + 1].ln() * t).exp()
-        })
-        .collect())
+    Ok((f, a))
 }
 
 #[cfg(test)]
@@ -914,6 +1018,67 @@ mod tests {
             .unwrap()
             .run(&no_files)
             .is_err());
+    }
+
+    /// Loop RMS totals do not depend on the plotting grid: a resonance (Q
+    /// 1e4, 0.91 Hz) driven by white noise and by 1/f^2 noise (ASD tables
+    /// held flat / interpolated log-log, exact power laws), through the
+    /// `plant` path (open loop: |G| times the ASD), against the closed forms
+    /// of `rms::tests` over the band, for grids of 100 to 10^6 points.
+    /// Tolerance: the power integral to [`POWER_REL_TOL`], so the RMS to
+    /// half of that; the printed error estimate must cover the difference.
+    /// The old grid integral is off by far more at 100 points (checked,
+    /// so that the test exercises what it claims).
+    #[test]
+    fn rms_is_independent_of_the_grid_and_matches_closed_forms() {
+        let (f0, q, a0) = (0.91, 1e4, 2e-9);
+        let files = |p: &str| -> Result<String, ControlError> {
+            match p {
+                "white.csv" => Ok("freq_hz,asd\n1e-6,1e-8\n1e6,1e-8\n".into()),
+                "red.csv" => Ok(format!("freq_hz,asd\n1e-6,{}\n1e6,{}\n", a0 / 1e-6, a0 / 1e6)),
+                _ => no_files(p),
+            }
+        };
+        let (f1, f2) = (1e-3, 1e4);
+        let white = 1e-8 * crate::control::rms::tests::white_closed_form(f0, q, f1, f2).sqrt();
+        let red = crate::control::rms::tests::red_closed_form(f0, q, a0, f1, f2).sqrt();
+        for points in [100usize, 1000, 10_000, 100_000, 1_000_000] {
+            let text = format!(
+                r#"
+                name = "oscillator"
+                [plant]
+                modes = [ {{ freq = "{f0} Hz", q = {q} }} ]
+                [[filter]]
+                type = "gain"
+                value = 1e-3
+                [analysis]
+                freq = {{ start = "{f1} Hz", stop = "{f2} Hz", points = {points} }}
+                [[noise]]
+                name = "white"
+                asd = "white.csv"
+                path = "plant"
+                [[noise]]
+                name = "red"
+                asd = "red.csv"
+                path = "plant"
+                "#
+            );
+            let r = LoopSpec::from_toml(&text).unwrap().run(&files).unwrap();
+            for (n, want) in r.noises.iter().zip([white, red]) {
+                assert_eq!(n.integration, Integration::Adaptive);
+                let e = n.rms_error_open.unwrap();
+                let d = (n.rms_open - want).abs();
+                assert!(
+                    d <= 0.5 * POWER_REL_TOL * want && d <= e + 1e-13 * want,
+                    "{} at {points} points: {} vs {want} (estimate {e:e})",
+                    n.name,
+                    n.rms_open
+                );
+                if points == 100 {
+                    assert!((n.open_rms[0] - want).abs() > 1e-3 * want, "{}", n.open_rms[0]);
+                }
+            }
+        }
     }
 
     #[test]

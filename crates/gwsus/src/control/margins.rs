@@ -1,5 +1,6 @@
 //! Loop analysis: every unity-gain crossing with its phase margin, every
-//! phase crossing with its gain margin, and stability by closed-loop poles
+//! phase crossing with its gain margin (rational loops: certified, see
+//! [`super::crossings`]), and stability by closed-loop poles
 //! (rational loops) or the Nyquist criterion (sampled loops).
 //!
 //! Conventions: the open-loop gain `L` is in negative feedback; the phase
@@ -7,6 +8,7 @@
 //! [-180, 180); a phase crossing is where `L` crosses the negative real
 //! axis (`Im L = 0`, `Re L < 0`), with gain margin `-20 log10 |L|` dB.
 
+use super::crossings::{eval_axis, find_crossings, CrossingSearch};
 use super::response::Response;
 use super::zpk::Zpk;
 use super::{ControlError, C64, TWO_PI};
@@ -86,6 +88,10 @@ pub struct LoopAnalysis {
     pub stability: Stability,
     /// How stability was judged: "closed-loop poles" or "nyquist".
     pub method: String,
+    /// True when every crossing is certified found (rational loops, see
+    /// [`super::crossings`]); false for sampled loops (interpolated between
+    /// samples) and for a rational loop with a tangency within rounding.
+    pub crossings_certified: bool,
     /// Closed-loop poles (rational loops), rad/s.
     #[serde(skip)]
     pub closed_loop_poles: Vec<C64>,
@@ -181,69 +187,24 @@ pub fn rational_grid(l: &Zpk) -> Vec<f64> {
     w
 }
 
-/// Bisection on `ln w` for a sign change of `f` in [a, b].
-fn bisect(f: &dyn Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
-    let mut fa = f(a);
-    for _ in 0..200 {
-        let m = (a * b).sqrt();
-        if (b - a) <= 1e-15 * m {
-            break;
-        }
-        let fm = f(m);
-        if fm == 0.0 {
-            return m;
-        }
-        if (fm > 0.0) == (fa > 0.0) {
-            a = m;
-            fa = fm;
-        } else {
-            b = m;
-        }
-    }
-    (a * b).sqrt()
-}
-
-/// Crossings and margins of a loop given by an evaluator `eval(omega)` on
-/// grid `w` (rad/s); each bracketed crossing is refined by bisection on the
-/// evaluator itself, to relative 1e-15 in frequency.
-fn crossings_by_root_finding(
-    eval: &dyn Fn(f64) -> C64,
-    w: &[f64],
-    vals: &[C64],
-) -> (Vec<PhaseCrossing>, Vec<GainMargin>) {
-    let lg = |v: C64| v.norm().ln();
-    let mut crossings = Vec::new();
-    let mut margins = Vec::new();
-    for k in 0..w.len() - 1 {
-        let (a, b) = (vals[k], vals[k + 1]);
-        // unity gain
-        let (ga, gb) = (lg(a), lg(b));
-        if ga.is_finite() && gb.is_finite() && (ga > 0.0) != (gb > 0.0) || ga == 0.0 {
-            let wc = if ga == 0.0 {
-                w[k]
-            } else {
-                bisect(&|x| lg(eval(x)), w[k], w[k + 1])
-            };
-            let l = eval(wc);
-            crossings.push(PhaseCrossing {
-                ugf_hz: wc / TWO_PI,
-                phase_margin_deg: phase_margin_deg(l),
-            });
-        }
-        // phase crossing: Im L changes sign with Re L < 0, robustly
-        let robust = |v: C64| v.im.abs() > 1e-10 * v.norm();
-        if robust(a) && robust(b) && (a.im > 0.0) != (b.im > 0.0) && (a.re < 0.0 || b.re < 0.0) {
-            let wp = bisect(&|x| eval(x).im, w[k], w[k + 1]);
-            let l = eval(wp);
-            // Reject sign changes through a pole on the axis.
-            if l.re < 0.0 && l.im.abs() <= 1e-6 * l.norm() {
-                margins.push(GainMargin {
-                    freq_hz: wp / TWO_PI,
-                    gain_margin_db: -20.0 * l.norm().log10(),
-                });
-            }
-        }
-    }
+/// Margins at the crossings found by the certified search.
+fn margins_at(l: &Zpk, s: &CrossingSearch) -> (Vec<PhaseCrossing>, Vec<GainMargin>) {
+    let crossings = s
+        .unity_gain_omega
+        .iter()
+        .map(|&w| PhaseCrossing {
+            ugf_hz: w / TWO_PI,
+            phase_margin_deg: phase_margin_deg(eval_axis(l, w)),
+        })
+        .collect();
+    let margins = s
+        .phase_crossing_omega
+        .iter()
+        .map(|&w| GainMargin {
+            freq_hz: w / TWO_PI,
+            gain_margin_db: -20.0 * eval_axis(l, w).norm().log10(),
+        })
+        .collect();
     (crossings, margins)
 }
 
@@ -431,12 +392,11 @@ fn arg_change(
     }
 }
 
-/// Every unity-gain crossing and phase crossing of a rational loop,
-/// refined by root finding on the factored response (no stability).
+/// Every unity-gain crossing and phase crossing of a rational loop, found
+/// by the certified search of [`super::crossings`] (no stability).
 pub fn margins_rational(l: &Zpk) -> (Vec<PhaseCrossing>, Vec<GainMargin>) {
     let w = rational_grid(l);
-    let vals = l.response_omega(&w);
-    crossings_by_root_finding(&|x: f64| l.eval(C64::new(0.0, x)), &w, &vals)
+    margins_at(l, &find_crossings(l, &w))
 }
 
 /// Analyse a rational loop: crossings refined on the factored response,
@@ -445,7 +405,8 @@ pub fn analyse_rational(l: &Zpk) -> Result<LoopAnalysis, ControlError> {
     let w = rational_grid(l);
     let eval = |x: f64| l.eval(C64::new(0.0, x));
     let values = l.response_omega(&w);
-    let (crossings, gain_margins) = crossings_by_root_finding(&eval, &w, &values);
+    let search = find_crossings(l, &w);
+    let (crossings, gain_margins) = margins_at(l, &search);
     let poles = l.closed_loop_poles()?;
     let scale = poles
         .iter()
@@ -487,6 +448,7 @@ pub fn analyse_rational(l: &Zpk) -> Result<LoopAnalysis, ControlError> {
         gain_margins,
         stability,
         method: "closed-loop poles".into(),
+        crossings_certified: search.uncertified == 0,
         closed_loop_poles: poles,
         nyquist: nyq,
     })
@@ -537,6 +499,7 @@ pub fn analyse_sampled(
         gain_margins,
         stability,
         method: "nyquist".into(),
+        crossings_certified: false,
         closed_loop_poles: vec![],
         nyquist: nyq,
     })

@@ -15,6 +15,7 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod coupling;
+pub mod crossings;
 pub mod elliptic;
 pub mod filters;
 pub mod foton;
