@@ -3,7 +3,7 @@
 
 use super::control_plot;
 use anyhow::{bail, Context, Result};
-use gwsus::control::loopfile::{LoopSpec, Plant};
+use gwsus::control::loopfile::{Integration, LoopSpec, Plant};
 use gwsus::control::margins::Stability;
 use gwsus::control::{foton, ControlError, TWO_PI};
 use std::path::PathBuf;
@@ -60,6 +60,7 @@ pub fn run(args: Args) -> Result<()> {
             "stable": stable,
             "stability": a.stability,
             "method": a.method,
+            "crossings_certified": a.crossings_certified,
             "crossings": a.crossings,
             "gain_margins": a.gain_margins,
             "nyquist": a.nyquist,
@@ -113,10 +114,29 @@ pub fn run(args: Args) -> Result<()> {
                 println!("{:>16.6e} {:>18.3}", g.freq_hz, g.gain_margin_db);
             }
         }
-        for n in &r.noises {
+        if !a.crossings_certified {
             println!(
-                "noise {}: rms open {:.3e}, closed {:.3e}; velocity rms open {:.3e}, closed {:.3e}",
-                n.name, n.rms_open, n.rms_closed, n.rms_velocity_open, n.rms_velocity_closed
+                "crossings: interpolated between samples (sampled loop), or a tangency within rounding; not certified"
+            );
+        }
+        for n in &r.noises {
+            let e = |v: f64, err: Option<f64>| match err {
+                Some(e) => format!("{v:.3e} (integration error < {e:.1e})"),
+                None => format!("{v:.3e}"),
+            };
+            let how = match n.integration {
+                Integration::Adaptive => "adaptive on the loop model",
+                Integration::Grid => "grid-limited: the plant is sampled",
+            };
+            println!(
+                "noise {} ({how}, {:.4e} to {:.4e} Hz): rms open {}, closed {}; velocity rms open {}, closed {}",
+                n.name,
+                n.band_hz[0],
+                n.band_hz[1],
+                e(n.rms_open, n.rms_error_open),
+                e(n.rms_closed, n.rms_error_closed),
+                e(n.rms_velocity_open, n.rms_velocity_error_open),
+                e(n.rms_velocity_closed, n.rms_velocity_error_closed),
             );
         }
     }

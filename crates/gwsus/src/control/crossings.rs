@@ -100,6 +100,10 @@ const TWO_PI_: f64 = 2.0 * PI;
 /// Rounding allowance on enclosures (rad, or nepers): far above the
 /// accumulated rounding of a sum of ~100 atan2/ln terms (~1e-13).
 const SLACK: f64 = 1e-11;
+/// Below this distance (rad, nepers) from a target at both ends of a
+/// monotone interval, the function equals the target within rounding there
+/// (|L| = 1 to 1e-12): no crossing is reported.
+const NOISE: f64 = 1e-12;
 
 impl Axis {
     fn new(l: &Zpk) -> Axis {
@@ -110,7 +114,11 @@ impl Axis {
                 if r.re == 0.0 && r.im == 0.0 {
                     m += e;
                 } else {
-                    terms.push(Term { a: r.re, b: r.im, e });
+                    terms.push(Term {
+                        a: r.re,
+                        b: r.im,
+                        e,
+                    });
                 }
             }
         }
@@ -350,7 +358,7 @@ fn bisect(ax: &Axis, kind: Kind, t: f64, mut lo: f64, mut hi: f64) -> f64 {
 
 /// Resolve the finite interval `[lo, hi]` into crossings (appended to
 /// `out`); returns the number of uncertified leaves.
-fn resolve(ax: &Axis, kind: Kind, lo: f64, hi: f64, out: &mut Vec<f64>) -> usize {
+fn resolve(ax: &Axis, kind: Kind, lo: f64, hi: f64, count_flat: bool, out: &mut Vec<f64>) -> usize {
     let mut uncertified = 0;
     let mut stack = vec![(lo, hi, ax.value(kind, lo), ax.value(kind, hi))];
     while let Some((lo, hi, va, vb)) = stack.pop() {
@@ -360,12 +368,37 @@ fn resolve(ax: &Axis, kind: Kind, lo: f64, hi: f64, out: &mut Vec<f64>) -> usize
         }
         let (dmin, dmax) = ax.derivative(kind, lo, hi);
         let monotone = dmin > 0.0 || dmax < 0.0;
+        // Leaves. Flat: the function varies by less than the rounding
+        // allowance over the interval while a target is inside its
+        // enclosure (it equals the target within rounding there, e.g. |L|
+        // = 1 on the plateau below the lowest root when L(0) = 1): no
+        // crossing is meaningful, none is reported (end values would only
+        // report rounding noise). Tiny: the interval is at the resolution
+        // of the frequency (a tangency): the end values decide.
+        let flat = emax - emin <= 4.0 * SLACK;
         let tiny = hi - lo <= 1e-13 * hi;
+        if flat {
+            if count_flat {
+                uncertified += 1;
+            }
+            continue;
+        }
         if monotone || tiny {
             if !monotone {
                 uncertified += 1;
             }
             for t in crossed(kind, va, vb, false) {
+                // Monotone with both ends within the rounding allowance
+                // of the target: the function equals it within rounding
+                // over the whole interval (a flat stretch whose per-term
+                // enclosure is wide because the terms cancel); the sign
+                // of the computed difference is noise. Not a crossing.
+                if (va - t).abs() <= NOISE && (vb - t).abs() <= NOISE {
+                    if count_flat {
+                        uncertified += 1;
+                    }
+                    continue;
+                }
                 out.push(bisect(ax, kind, t, lo, hi));
             }
             continue;
@@ -390,7 +423,7 @@ fn search(ax: &Axis, kind: Kind, grid: &[f64], gaps: &[(f64, f64)]) -> (Vec<f64>
     let in_gap = |x: f64| gaps.iter().any(|&(g0, g1)| x > g0 && x < g1);
     for w in grid.windows(2) {
         if !in_gap(0.5 * (w[0] + w[1])) {
-            unc += resolve(ax, kind, w[0], w[1], &mut out);
+            unc += resolve(ax, kind, w[0], w[1], true, &mut out);
         }
     }
     // Low half-line (0, w_lo].
@@ -402,8 +435,7 @@ fn search(ax: &Axis, kind: Kind, grid: &[f64], gaps: &[(f64, f64)]) -> (Vec<f64>
                 let (dmin, dmax) = ax.derivative(kind, 0.0, wl);
                 targets_in(kind, emin, emax).is_empty()
                     || ((dmin > 0.0 || dmax < 0.0)
-                        && crossed(kind, ax.value(kind, 0.0), ax.value(kind, wl), false)
-                            .is_empty())
+                        && crossed(kind, ax.value(kind, 0.0), ax.value(kind, wl), false).is_empty())
             }
             Kind::LogMag => {
                 let (emin, emax) = ax.enclosure(kind, 0.0, wl);
@@ -414,7 +446,7 @@ fn search(ax: &Axis, kind: Kind, grid: &[f64], gaps: &[(f64, f64)]) -> (Vec<f64>
             break;
         }
         let w0 = wl / 10.0;
-        unc += resolve(ax, kind, w0, wl, &mut out);
+        unc += resolve(ax, kind, w0, wl, false, &mut out);
         wl = w0;
     }
     // High half-line [w_hi, inf).
@@ -468,7 +500,7 @@ fn search(ax: &Axis, kind: Kind, grid: &[f64], gaps: &[(f64, f64)]) -> (Vec<f64>
             break;
         }
         let w1 = wh * 10.0;
-        unc += resolve(ax, kind, wh, w1, &mut out);
+        unc += resolve(ax, kind, wh, w1, false, &mut out);
         wh = w1;
     }
     out.sort_by(|a, b| a.total_cmp(b));
@@ -524,15 +556,16 @@ mod tests {
         C64::new(re, im)
     }
 
-    /// An independent dense brute force: a log grid at 400 points a decade
-    /// over [1e-6, 1e9] rad/s, plus, around every root `a + i b`, points at
+    /// An independent dense brute force: a log grid at 200 points a decade
+    /// over [1e-9, 1e18] rad/s (400 over [1e-2, 1e5], the roots' span), plus, around every root `a + i b`, points at
     /// quarter half-widths out to 50 half-widths and geometric (ratio 1.03)
     /// from there to 30 % of `|b|`; every sign change of `ln|L|` (unity
     /// gain) and of `Im L` (with `Re L < 0` at the root: a phase crossing)
     /// is refined by bisection on `L(i w)` itself.
     fn brute_force(l: &Zpk) -> (Vec<PhaseCrossing>, Vec<GainMargin>) {
-        let mut w: Vec<f64> = (0..=6000)
-            .map(|i| 1e-6 * 10f64.powf(i as f64 / 400.0))
+        let mut w: Vec<f64> = (0..=5400)
+            .map(|i| 1e-9 * 10f64.powf(i as f64 / 200.0))
+            .chain((0..=2800).map(|i| 1e-2 * 10f64.powf(i as f64 / 400.0)))
             .collect();
         for r in l.zeros.iter().chain(&l.poles) {
             let (a, b) = (r.re.abs(), r.im.abs());
@@ -613,14 +646,20 @@ mod tests {
             "{what}: phase crossings {pc:?} vs brute force {bpc:?}"
         );
         for (x, y) in ug.iter().zip(&bug) {
-            assert!((x.ugf_hz - y.ugf_hz).abs() <= 1e-9 * y.ugf_hz, "{what}: {x:?} {y:?}");
+            assert!(
+                (x.ugf_hz - y.ugf_hz).abs() <= 1e-9 * y.ugf_hz,
+                "{what}: {x:?} {y:?}"
+            );
             assert!(
                 (x.phase_margin_deg - y.phase_margin_deg).abs() <= 1e-6,
                 "{what}: {x:?} {y:?}"
             );
         }
         for (x, y) in pc.iter().zip(&bpc) {
-            assert!((x.freq_hz - y.freq_hz).abs() <= 1e-9 * y.freq_hz, "{what}: {x:?} {y:?}");
+            assert!(
+                (x.freq_hz - y.freq_hz).abs() <= 1e-9 * y.freq_hz,
+                "{what}: {x:?} {y:?}"
+            );
             assert!(
                 (x.gain_margin_db - y.gain_margin_db).abs() <= 1e-6,
                 "{what}: {x:?} {y:?}"
@@ -667,7 +706,11 @@ mod tests {
         }
         let n_zeros = n_poles - 2 - (r.next() * 4.0) as usize;
         let mut zeros = Vec::new();
-        let pole_freqs: Vec<f64> = poles.iter().filter(|p| p.im > 0.0).map(|p| p.norm()).collect();
+        let pole_freqs: Vec<f64> = poles
+            .iter()
+            .filter(|p| p.im > 0.0)
+            .map(|p| p.norm())
+            .collect();
         let mut i = 0;
         while zeros.len() + 2 <= n_zeros {
             let w0 = if i < pole_freqs.len() && r.next() < 0.6 {
@@ -700,6 +743,92 @@ mod tests {
         }
     }
 
+    fn example_loop(text: &str) -> Zpk {
+        let spec = crate::control::loopfile::LoopSpec::from_toml(text).unwrap();
+        match spec.plant(&|_: &str| unreachable!()).unwrap() {
+            crate::control::loopfile::Plant::Rational(g) => g.series(&spec.controller().unwrap()),
+            _ => panic!("rational plant"),
+        }
+    }
+
+    /// The thesis example loops (examples/control): every crossing, as the
+    /// brute force, all certified.
+    #[test]
+    fn thesis_example_loops_match_the_brute_force() {
+        for (name, text) in [
+            (
+                "initial_lock",
+                include_str!("../../../../examples/control/initial_lock.toml"),
+            ),
+            (
+                "initial_lock_emphasis",
+                include_str!("../../../../examples/control/initial_lock_emphasis.toml"),
+            ),
+            ("yaw", include_str!("../../../../examples/control/yaw.toml")),
+        ] {
+            let l = example_loop(text);
+            assert_same(&l, name);
+            assert_eq!(
+                find_crossings(&l, &rational_grid(&l)).uncertified,
+                0,
+                "{name}"
+            );
+        }
+    }
+
+    /// The local horizontal loops (Table 5.2 plant with unit DC gain, with
+    /// the Table 5.3 filter of unit DC gain, and unity feedback): |L| = 1
+    /// at w -> 0 (a "crossing at 0" that rounding turns into noise). The
+    /// search ends, reports nothing on the plateau, and the same crossings
+    /// as the brute force above 1e-3 Hz (below it the brute force sees the
+    /// rounding noise of |L| - 1 ~ 1e-16, like python-control's spurious
+    /// crossing at 3e-10 Hz, docs/control.md); tolerances as `assert_same`.
+    #[test]
+    fn unit_dc_gain_loops_match_above_the_plateau() {
+        for text in [
+            include_str!("../../../../examples/control/local_horizontal.toml"),
+            include_str!("../../../../examples/control/local_horizontal_unity.toml"),
+        ] {
+            let l = example_loop(text);
+            let (ug, pc) = margins_rational(&l);
+            assert!(
+                ug.iter().all(|c| c.ugf_hz > 1e-3),
+                "nothing on the plateau: {ug:?}"
+            );
+            let (bug, bpc) = brute_force(&l);
+            let above = |f: f64| f > 1e-3;
+            let ug: Vec<(f64, f64)> = ug
+                .iter()
+                .map(|c| (c.ugf_hz, c.phase_margin_deg))
+                .filter(|f| above(f.0))
+                .collect();
+            let bug: Vec<(f64, f64)> = bug
+                .iter()
+                .map(|c| (c.ugf_hz, c.phase_margin_deg))
+                .filter(|f| above(f.0))
+                .collect();
+            let pc: Vec<(f64, f64)> = pc
+                .iter()
+                .map(|c| (c.freq_hz, c.gain_margin_db))
+                .filter(|f| above(f.0))
+                .collect();
+            let bpc: Vec<(f64, f64)> = bpc
+                .iter()
+                .map(|c| (c.freq_hz, c.gain_margin_db))
+                .filter(|f| above(f.0))
+                .collect();
+            assert!(!ug.is_empty() && !pc.is_empty());
+            assert_eq!(ug.len(), bug.len(), "{ug:?} {bug:?}");
+            assert_eq!(pc.len(), bpc.len(), "{pc:?} {bpc:?}");
+            for (x, y) in ug.iter().zip(&bug).chain(pc.iter().zip(&bpc)) {
+                assert!(
+                    (x.0 - y.0).abs() <= 1e-9 * y.0 && (x.1 - y.1).abs() <= 1e-6,
+                    "{x:?} {y:?}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn closed_forms_and_end_cases() {
         // L = K / (s (1 + s/p)): one crossing (closed form in margins.rs).
@@ -728,12 +857,20 @@ mod tests {
         assert!((s.unity_gain_omega[0] - 8f64.sqrt()).abs() < 1e-12);
         // An undamped pole pair: the phase jumps through it (no crossing),
         // the gain crosses unity on both sides.
-        let l = Zpk::new(vec![], vec![c(0.0, 10.0), c(0.0, -10.0), c(-1.0, 0.0)], 50.0).unwrap();
+        let l = Zpk::new(
+            vec![],
+            vec![c(0.0, 10.0), c(0.0, -10.0), c(-1.0, 0.0)],
+            50.0,
+        )
+        .unwrap();
         let s = find_crossings(&l, &rational_grid(&l));
         assert_eq!(s.unity_gain_omega.len(), 2, "{s:?}");
         // Zero gain: nothing, no panic.
         let l = Zpk::new(vec![], vec![c(-1.0, 0.0)], 0.0).unwrap();
-        assert_eq!(find_crossings(&l, &rational_grid(&l)), CrossingSearch::default());
+        assert_eq!(
+            find_crossings(&l, &rational_grid(&l)),
+            CrossingSearch::default()
+        );
     }
 
     /// Issue 12 item 4: a 44-pole loop, the thesis eq. 5.6 controller
@@ -782,8 +919,12 @@ mod tests {
             for (split, q) in [(1.0, 1e5 * n as f64), (1.006, 1e7 / n as f64)] {
                 let wp = TWO_PI * 211.25 * n as f64 * split;
                 let wz = wp * (1.0 - 2e-3 / n as f64);
-                let v = Zpk::new(pair(wz, q).to_vec(), pair(wp, q).to_vec(), (wp / wz).powi(2))
-                    .unwrap();
+                let v = Zpk::new(
+                    pair(wz, q).to_vec(),
+                    pair(wp, q).to_vec(),
+                    (wp / wz).powi(2),
+                )
+                .unwrap();
                 g = g.series(&v);
             }
         }
@@ -794,13 +935,18 @@ mod tests {
         let w = rational_grid(&l);
         let v = l.response_omega(&w);
         let old = (0..w.len() - 1)
-            .filter(|&k| (v[k].im > 0.0) != (v[k + 1].im > 0.0) && (v[k].re < 0.0 || v[k + 1].re < 0.0))
+            .filter(|&k| {
+                (v[k].im > 0.0) != (v[k + 1].im > 0.0) && (v[k].re < 0.0 || v[k + 1].re < 0.0)
+            })
             .count();
         eprintln!("44-pole loop: brute force {} phase crossings, sign changes on the production grid {old}", bpc.len());
         for g in &bpc {
             eprintln!("  {:.6} Hz  {:.3} dB", g.freq_hz, g.gain_margin_db);
         }
-        assert!(bpc.len() >= 15, "the case should have many phase crossings: {bpc:?}");
+        assert!(
+            bpc.len() >= 15,
+            "the case should have many phase crossings: {bpc:?}"
+        );
         assert_same(&l, "44-pole loop");
         assert_eq!(find_crossings(&l, &w).uncertified, 0);
     }

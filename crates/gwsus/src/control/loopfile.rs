@@ -19,8 +19,8 @@ use super::foton;
 use super::margins::{analyse_rational, analyse_sampled, LoopAnalysis};
 use super::response::Response;
 use super::rms::{
-    cumulative_rms, integrate_psd, resonance_breaks_hz, urban_seismic_asd, velocity_asd,
-    Estimate, POWER_REL_TOL,
+    cumulative_rms, integrate_psd, resonance_breaks_hz, urban_seismic_asd, velocity_asd, Estimate,
+    POWER_REL_TOL,
 };
 use super::zpk::Zpk;
 use super::{logspace_hz, ControlError, C64, TWO_PI};
@@ -845,14 +845,18 @@ impl LoopSpec {
                         let (gk, hk) = (g.eval(s), h.eval(s));
                         let sh = shaping.as_ref().map_or(1.0, |z| z.eval(s).norm());
                         let (o, c) = path_gains(n.path, gk, hk, gk * hk);
-                        let (o2, c2) = ((o * sh * source.at(f)).powi(2), (c * sh * source.at(f)).powi(2));
+                        let (o2, c2) = (
+                            (o * sh * source.at(f)).powi(2),
+                            (c * sh * source.at(f)).powi(2),
+                        );
                         let w2 = (TWO_PI * f).powi(2);
                         [o2, c2, o2 * w2, c2 * w2]
                     };
-                    let r = integrate_psd(&psd, band[0], band[1], &breaks, POWER_REL_TOL)
-                        .map_err(|e| ControlError::Data {
+                    let r = integrate_psd(&psd, band[0], band[1], &breaks, POWER_REL_TOL).map_err(
+                        |e| ControlError::Data {
                             what: format!("noise {}: {e}", n.name),
-                        })?;
+                        },
+                    )?;
                     Some(r.map(Estimate::sqrt))
                 }
                 Plant::Sampled(_) => None,
@@ -1035,7 +1039,11 @@ mod tests {
         let files = |p: &str| -> Result<String, ControlError> {
             match p {
                 "white.csv" => Ok("freq_hz,asd\n1e-6,1e-8\n1e6,1e-8\n".into()),
-                "red.csv" => Ok(format!("freq_hz,asd\n1e-6,{}\n1e6,{}\n", a0 / 1e-6, a0 / 1e6)),
+                "red.csv" => Ok(format!(
+                    "freq_hz,asd\n1e-6,{}\n1e6,{}\n",
+                    a0 / 1e-6,
+                    a0 / 1e6
+                )),
                 _ => no_files(p),
             }
         };
@@ -1075,7 +1083,11 @@ mod tests {
                     n.rms_open
                 );
                 if points == 100 {
-                    assert!((n.open_rms[0] - want).abs() > 1e-3 * want, "{}", n.open_rms[0]);
+                    assert!(
+                        (n.open_rms[0] - want).abs() > 1e-3 * want,
+                        "{}",
+                        n.open_rms[0]
+                    );
                 }
             }
         }

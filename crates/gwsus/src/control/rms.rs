@@ -64,19 +64,16 @@ const WG: [f64; 4] = [
     0.417_959_183_673_469_4,
 ];
 
-/// One Gauss-Kronrod 7-15 panel on `[u0, u1]` in `u = ln f` of
-/// `p(e^u) e^u`: (Kronrod value, |Kronrod - Gauss|) per component.
-fn panel<const N: usize>(
-    p: &dyn Fn(f64) -> [f64; N],
-    u0: f64,
-    u1: f64,
-) -> ([f64; N], [f64; N]) {
+/// One Gauss-Kronrod 7-15 panel of `p(f)` on `[u0, u1]` (Hz): (Kronrod
+/// value, |Kronrod - Gauss|) per component. The variable is `f` itself, not
+/// `ln f`: a node `c + h x` is then placed to one ulp of `f`, the best
+/// possible, where in `ln f` one ulp of `u` is `|u|` times coarser (at a
+/// Q = 1e7 resonance near 600 Hz, 2e-8 of a half-width in `ln f` against
+/// 4e-9 in `f`).
+fn panel<const N: usize>(p: &dyn Fn(f64) -> [f64; N], u0: f64, u1: f64) -> ([f64; N], [f64; N]) {
     let c = 0.5 * (u0 + u1);
     let h = 0.5 * (u1 - u0);
-    let g = |u: f64| {
-        let x = u.exp();
-        p(x).map(|y| y * x)
-    };
+    let g = |u: f64| p(u);
     let fc = g(c);
     let mut k = fc.map(|y| y * WGK[7]);
     let mut gs = fc.map(|y| y * WG[3]);
@@ -102,13 +99,15 @@ fn panel<const N: usize>(
 /// Adaptive integral of a vector of power spectral densities,
 /// `int_lo^hi p(f) df` per component, independent of any plotting grid.
 ///
-/// Method: Gauss-Kronrod 7-15 panels in `u = ln f` (QUADPACK qk15; the
+/// Method: Gauss-Kronrod 7-15 panels in `f` (QUADPACK qk15; the
 /// panel error is estimated by `|K15 - G7|`, which for smooth integrands
 /// bounds the error of the Kronrod value by a wide margin), starting from
 /// a partition with 4 panels per decade and the given `breaks_hz` (for
 /// lightly damped resonances: the centre and several half-widths either
 /// side, so that no peak hides inside a panel), then repeatedly halving
-/// the panel with the largest error relative to its component's total,
+/// the panel with the largest error relative to its component's total
+/// (at the geometric mean if its ends differ by more than 1.5, else at the
+/// middle),
 /// until every component's summed error is below `rel_tol` times its
 /// value (or [`MAX_INTERVALS`] panels; the error returned is then larger
 /// than asked, never hidden).
@@ -137,16 +136,13 @@ pub fn integrate_psd<const N: usize>(
     let decades = (hi_hz / lo_hz).log10();
     let n0 = (4.0 * decades).ceil().max(1.0) as usize;
     let mut cuts: Vec<f64> = (0..=n0)
-        .map(|i| u_lo + (u_hi - u_lo) * i as f64 / n0 as f64)
+        .map(|i| (u_lo + (u_hi - u_lo) * i as f64 / n0 as f64).exp())
         .collect();
-    cuts.extend(
-        breaks_hz
-            .iter()
-            .filter(|f| **f > lo_hz && **f < hi_hz)
-            .map(|f| f.ln()),
-    );
+    cuts[0] = lo_hz;
+    cuts[n0] = hi_hz;
+    cuts.extend(breaks_hz.iter().filter(|f| **f > lo_hz && **f < hi_hz));
     cuts.sort_by(|a, b| a.total_cmp(b));
-    cuts.dedup_by(|a, b| (*a - *b).abs() <= 1e-15 * a.abs().max(1.0));
+    cuts.dedup();
     let mut panels: Vec<(f64, f64, [f64; N], [f64; N])> = Vec::new();
     let mut total = [0.0; N];
     let mut error = [0.0; N];
@@ -178,7 +174,11 @@ pub fn integrate_psd<const N: usize>(
     while !done(&total, &error) && panels.len() < MAX_INTERVALS {
         let Some((_, i)) = heap.pop() else { break };
         let (u0, u1, v, e) = panels[i];
-        let um = 0.5 * (u0 + u1);
+        let um = if u1 > 1.5 * u0 {
+            (u0 * u1).sqrt()
+        } else {
+            0.5 * (u0 + u1)
+        };
         if !(um > u0 && um < u1) {
             continue; // cannot split further
         }
@@ -374,7 +374,8 @@ pub(crate) mod tests {
         };
         let a = g * g + (w - big_w) * (w - big_w);
         let b = g * g + (w + big_w) * (w + big_w);
-        0.5 * c1 * (a / b).ln() + (c1 * big_w + c2) / g * (((w - big_w) / g).atan() + ((w + big_w) / g).atan())
+        0.5 * c1 * (a / b).ln()
+            + (c1 * big_w + c2) / g * (((w - big_w) / g).atan() + ((w + big_w) / g).atan())
     }
 
     /// Closed form of `int_f1^f2 |H(i 2 pi f)|^2 df` for the unit-DC-gain
@@ -423,10 +424,20 @@ pub(crate) mod tests {
     #[test]
     fn adaptive_integral_matches_closed_forms() {
         let a0 = 3e-7;
-        for &(f0, q) in &[(0.9, 3.0), (1.3, 30.0), (20.0, 1e3), (211.25, 1e5), (623.5, 1e7)] {
+        for &(f0, q) in &[
+            (0.9, 3.0),
+            (1.3, 30.0),
+            (20.0, 1e3),
+            (211.25, 1e5),
+            (623.5, 1e7),
+        ] {
             let h = resonance(f0, q).unwrap();
             let breaks = resonance_breaks_hz(&h.poles);
-            for &(f1, f2) in &[(f0 / 100.0, f0 * 100.0), (f0 / 7.0, f0 * 0.999), (f0 * 0.3, f0 * 1e4)] {
+            for &(f1, f2) in &[
+                (f0 / 100.0, f0 * 100.0),
+                (f0 / 7.0, f0 * 0.999),
+                (f0 * 0.3, f0 * 1e4),
+            ] {
                 let p = |f: f64| {
                     let m = h.eval(crate::control::C64::new(0.0, TWO_PI * f)).norm_sqr();
                     [m, m * a0 * a0 / (f * f)]
@@ -437,8 +448,16 @@ pub(crate) mod tests {
                     red_closed_form(f0, q, a0, f1, f2),
                 ]) {
                     let err = (est.value - want).abs();
-                    assert!(err <= POWER_REL_TOL * want, "f0 {f0} Q {q} band {f1}..{f2}: {} vs {want}", est.value);
-                    assert!(err <= est.error + 1e-13 * want, "f0 {f0} Q {q}: error {err:e} above the estimate {:e}", est.error);
+                    assert!(
+                        err <= POWER_REL_TOL * want,
+                        "f0 {f0} Q {q} band {f1}..{f2}: {} vs {want}",
+                        est.value
+                    );
+                    assert!(
+                        err <= est.error + 1e-13 * want,
+                        "f0 {f0} Q {q}: error {err:e} above the estimate {:e}",
+                        est.error
+                    );
                     assert!(est.error <= POWER_REL_TOL * want * 1.0001);
                 }
             }
