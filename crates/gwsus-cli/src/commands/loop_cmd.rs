@@ -115,9 +115,13 @@ pub fn run(args: Args) -> Result<()> {
             }
         }
         if !a.crossings_certified {
-            println!(
-                "crossings: interpolated between samples (sampled loop), or a tangency within rounding; not certified"
-            );
+            if a.method == "nyquist" {
+                println!("crossings: interpolated between samples (sampled loop), not certified");
+            } else {
+                println!(
+                    "crossings: not all certified (a tangency, or |L| = 1 or phase -180 deg within rounding over a stretch)"
+                );
+            }
         }
         for n in &r.noises {
             let e = |v: f64, err: Option<f64>| match err {

@@ -883,7 +883,8 @@ mod tests {
     /// force-to-displacement plant alternates zeros and poles), unit DC
     /// gain each. Each violin pair swings the phase by +180 deg and back
     /// within a few widths, so the phase crossings crowd the violin groups;
-    /// the count must equal the brute force's, every margin within the
+    /// the count must equal the brute force's (19; the former sign-change
+    /// scan of the production grid finds 17), every margin within the
     /// tolerances.
     #[test]
     fn forty_four_pole_violin_loop_has_every_crossing() {

@@ -390,12 +390,12 @@ pub(crate) mod tests {
     }
 
     /// Closed form of `int_f1^f2 |H|^2 (A0/f)^2 df` (noise with PSD
-    /// `A0^2 / f^2`, i.e. ASD `A0 / f`): with `df/f^2 = 2 pi dw / w^2`,
-    /// `2 pi A0^2 int w0^4 / (w^2 A B) dw`, and `1/(w^2 A B) = 1/(w0^4 w^2)
-    /// - (w^2 + kappa)/(w0^4 A B)` with `kappa = 2 w0^2 - 4 W^2` (from `A B =
-    /// w^4 + (2 w0^2 - 4 W^2) w^2 + w0^4`); so the integral is `2 pi A0^2
-    /// [(1/w1 - 1/w2) - (G(w2) - G(w1))]`, G the antiderivative with
-    /// numerator `w^2 + kappa`.
+    /// `A0^2 / f^2`, i.e. ASD `A0 / f`): with `df/f^2 = 2 pi dw / w^2`, it
+    /// is `2 pi A0^2 int w0^4 / (w^2 A B) dw`, and `1/(w^2 A B) =
+    /// 1/(w0^4 w^2) - (w^2 + kappa)/(w0^4 A B)` with `kappa = 2 w0^2 - 4
+    /// W^2` (from `A B = w^4 + (2 w0^2 - 4 W^2) w^2 + w0^4`); so the
+    /// integral is `2 pi A0^2 [(1/w1 - 1/w2) - (G(w2) - G(w1))]`, G the
+    /// antiderivative with numerator `w^2 + kappa`.
     pub(crate) fn red_closed_form(f0: f64, q: f64, a0: f64, f1: f64, f2: f64) -> f64 {
         let w0 = TWO_PI * f0;
         let g = w0 / (2.0 * q);
