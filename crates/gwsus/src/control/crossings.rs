@@ -109,7 +109,19 @@ impl Axis {
     fn new(l: &Zpk) -> Axis {
         let mut m = 0.0;
         let mut terms = Vec::new();
-        for (roots, e) in [(&l.zeros, 1.0), (&l.poles, -1.0)] {
+        // A zero identical to a pole cancels exactly (L is the same off
+        // that point); dropping both keeps the enclosures tight there.
+        let mut poles: Vec<C64> = l.poles.clone();
+        let mut zeros: Vec<C64> = Vec::with_capacity(l.zeros.len());
+        for z in &l.zeros {
+            match poles.iter().position(|p| p == z) {
+                Some(i) => {
+                    poles.swap_remove(i);
+                }
+                None => zeros.push(*z),
+            }
+        }
+        for (roots, e) in [(&zeros, 1.0), (&poles, -1.0)] {
             for r in roots.iter() {
                 if r.re == 0.0 && r.im == 0.0 {
                     m += e;
@@ -865,6 +877,14 @@ mod tests {
         .unwrap();
         let s = find_crossings(&l, &rational_grid(&l));
         assert_eq!(s.unity_gain_omega.len(), 2, "{s:?}");
+        // An exactly cancelled lightly damped pair changes nothing.
+        let base = Zpk::new(vec![], vec![c(-a, 0.0); 3], 20.0 * a * a * a).unwrap();
+        let pr = pair(30.0, 1e7).to_vec();
+        let cancelled = Zpk::new(pr.clone(), [base.poles.clone(), pr].concat(), base.gain).unwrap();
+        assert_eq!(
+            find_crossings(&cancelled, &rational_grid(&cancelled)).phase_crossing_omega,
+            find_crossings(&base, &rational_grid(&base)).phase_crossing_omega
+        );
         // Zero gain: nothing, no panic.
         let l = Zpk::new(vec![], vec![c(-1.0, 0.0)], 0.0).unwrap();
         assert_eq!(
