@@ -881,10 +881,10 @@ mod tests {
         let base = Zpk::new(vec![], vec![c(-a, 0.0); 3], 20.0 * a * a * a).unwrap();
         let pr = pair(30.0, 1e7).to_vec();
         let cancelled = Zpk::new(pr.clone(), [base.poles.clone(), pr].concat(), base.gain).unwrap();
-        assert_eq!(
-            find_crossings(&cancelled, &rational_grid(&cancelled)).phase_crossing_omega,
-            find_crossings(&base, &rational_grid(&base)).phase_crossing_omega
-        );
+        let x = find_crossings(&cancelled, &rational_grid(&cancelled));
+        assert_eq!(x.phase_crossing_omega.len(), 1);
+        assert!((x.phase_crossing_omega[0] - 3f64.sqrt() * a).abs() < 1e-12 * a);
+        assert_eq!(x.uncertified, 0);
         // Zero gain: nothing, no panic.
         let l = Zpk::new(vec![], vec![c(-1.0, 0.0)], 0.0).unwrap();
         assert_eq!(
