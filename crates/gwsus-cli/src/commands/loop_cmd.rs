@@ -5,7 +5,7 @@ use super::control_plot;
 use anyhow::{bail, Context, Result};
 use gwsus::control::margins::Stability;
 use gwsus::control::{foton, ControlError, TWO_PI};
-use gwsus::model::loopfile::{LoopSpec, Plant};
+use gwsus::model::loopfile::{Integration, LoopSpec, Plant};
 use std::path::PathBuf;
 
 /// Arguments of `gwsus loop`.
@@ -59,6 +59,7 @@ pub fn run(args: Args) -> Result<()> {
             .field("stable", &stable)?
             .field("stability", &a.stability)?
             .field("method", &a.method)?
+            .field("crossings_certified", &a.crossings_certified)?
             .field("crossings", &a.crossings)?
             .field("gain_margins", &a.gain_margins)?
             .field("nyquist", &a.nyquist)?
@@ -115,10 +116,33 @@ pub fn run(args: Args) -> Result<()> {
                 println!("{:>16.6e} {:>18.3}", g.freq_hz, g.gain_margin_db);
             }
         }
+        if !a.crossings_certified {
+            if a.method == "nyquist" {
+                println!("crossings: interpolated between samples (sampled loop), not certified");
+            } else {
+                println!(
+                    "crossings: not all certified (a tangency, or |L| = 1 or phase -180 deg within rounding over a stretch)"
+                );
+            }
+        }
         for n in &r.noises {
+            let e = |v: f64, err: Option<f64>| match err {
+                Some(e) => format!("{v:.3e} (integration error < {e:.1e})"),
+                None => format!("{v:.3e}"),
+            };
+            let how = match n.integration {
+                Integration::Adaptive => "adaptive on the loop model",
+                Integration::Grid => "grid-limited: the plant is sampled",
+            };
             println!(
-                "noise {}: rms open {:.3e}, closed {:.3e}; velocity rms open {:.3e}, closed {:.3e}",
-                n.name, n.rms_open, n.rms_closed, n.rms_velocity_open, n.rms_velocity_closed
+                "noise {} ({how}, {:.4e} to {:.4e} Hz): rms open {}, closed {}; velocity rms open {}, closed {}",
+                n.name,
+                n.band_hz[0],
+                n.band_hz[1],
+                e(n.rms_open, n.rms_error_open),
+                e(n.rms_closed, n.rms_error_closed),
+                e(n.rms_velocity_open, n.rms_velocity_error_open),
+                e(n.rms_velocity_closed, n.rms_velocity_error_closed),
             );
         }
     }
