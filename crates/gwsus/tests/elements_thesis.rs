@@ -93,7 +93,7 @@ fn table_4_3_niobium() {
         if file.contains("orthogonal") {
             // Thesis sec. 4.4.7 says 20 y modes below 5 kHz, but its own y
             // spacing (199, 398, ... Hz, Table 4.3) puts 25 below 5 kHz; the
-            // string-like y modes here are 203 Hz apart: 24 (spec errata).
+            // string-like y modes here are 203 Hz apart: 24 (docs/thesis-errata.md).
             assert_eq!(fy.len(), 24, "{file} y count");
         } else {
             assert_eq!(fy.len(), ny, "{file} y count");

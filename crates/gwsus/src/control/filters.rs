@@ -69,7 +69,7 @@ pub fn lead_lag(a: f64, t_s: f64) -> Result<Zpk, ControlError> {
 
 /// The thesis notch `(s^2 + s w0/Q + w0^2) / w0^2` (Table 5.3). It is
 /// zero-only: unity at DC, a dip at `f0`, and rising as f^2 above it (see
-/// the errata in the spec: two of them grow as f^4 up to the low-pass).
+/// docs/thesis-errata.md: two of them grow as f^4 up to the low-pass).
 pub fn thesis_notch(f0_hz: f64, q: f64) -> Result<Zpk, ControlError> {
     let z = resonance_roots(f0_hz, q)?;
     let w0 = TWO_PI * f0_hz;

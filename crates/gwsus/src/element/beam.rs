@@ -6,7 +6,7 @@
 //! X ~ e^{i w t} has the roots k_t (oscillatory) and k_e (evanescent) of
 //! thesis eqs. 3.3-3.4. The printed basis cos, sin, cosh, sinh (eq. 3.2)
 //! overflows for stiff sections (k_e L of several hundred) and its
-//! determinant has spurious roots (spec README errata). Here the basis is
+//! determinant has spurious roots (docs/thesis-errata.md). Here the basis is
 //! bounded:
 //!
 //! - k_e L > 2: cos(k_t z), sin(k_t z)/k_t, e^{-k_e z}, e^{-k_e (L - z)};

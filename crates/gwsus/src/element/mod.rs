@@ -1265,7 +1265,7 @@ impl EndStiffness for Element {
 /// and rotational inertia `inertia` on a spring `spring` (all translations)
 /// and `rotational_spring` (all rotations) to ground. From the Lagrangian
 /// the shear force at the end balances (k - M w^2) X and the bending moment
-/// (k_r - J w^2) X' (spec README errata to thesis sec. 3.2.1).
+/// (k_r - J w^2) X' (docs/thesis-errata.md, sec. 3.2.1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EndCondition {
     /// translations fixed
