@@ -1,5 +1,7 @@
 //! `gwsus modes` and `gwsus violin-noise` end to end on the example files.
 
+mod common;
+
 use std::process::Command;
 
 fn example(name: &str) -> String {
@@ -166,4 +168,58 @@ fn set_overrides_on_element_and_loop_files() {
     assert!(ugf(&["--set", "plant.dc_gain=10"]) > ugf(&[]));
     let (ok, _, err) = run(&["loop", &lp, "--set", "nowhere.x=1"]);
     assert!(!ok && err.contains("nowhere.x"), "{err}");
+}
+
+/// `modes --shapes`: columns named by what they hold, and the bending shape
+/// mass-normalised. The first violin mode of this stiff string is
+/// sqrt(2 / (mu L)) sin(pi z / L) away from the clamps, with mu = rho pi r^2
+/// (236 um fused silica, L = 0.4 m); the clamps' bending boundary layers
+/// (sqrt(EI/T) = 1.6 mm) change the amplitude and phase by about
+/// 2 x 1.6 mm / L = 0.8 %, hence 2 % on the points between 0.05 and 0.35 m.
+#[test]
+fn mode_shape_files_are_named_and_mass_normalised() {
+    let dir = common::temp_dir("shapes-norm");
+    let d = dir.join("s");
+    let (ok, _, err) = common::run(&[
+        "modes",
+        "examples/elements/table-3.2-fused-silica-fibre.toml",
+        "--fmax",
+        "1200",
+        "--shapes",
+        d.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let (ok, mats, _) = common::run(&["materials", "--json"]);
+    assert!(ok);
+    let mats: serde_json::Value = serde_json::from_str(&mats).unwrap();
+    let rho = mats
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["name"] == "fused-silica")
+        .unwrap()["density_kg_m3"]
+        .as_f64()
+        .unwrap();
+    let mu = rho * std::f64::consts::PI * 236e-6_f64.powi(2);
+    let text = std::fs::read_to_string(d.join("mode-001.csv")).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("z_m,ux_per_rtkg,uy_per_rtkg"));
+    let rows: Vec<[f64; 3]> = lines
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+            [v[0], v[1], v[2]]
+        })
+        .collect();
+    assert!(rows.len() > 20, "{} points", rows.len());
+    let (l, pi) = (0.4, std::f64::consts::PI);
+    let amp = (2.0 / (mu * l)).sqrt();
+    let mut inner = 0;
+    for r in rows.iter().filter(|r| r[0] > 0.05 && r[0] < 0.35) {
+        inner += 1;
+        let u = r[1].hypot(r[2]);
+        let want = amp * (pi * r[0] / l).sin();
+        assert!((u / want - 1.0).abs() < 2e-2, "z = {} m: {u} vs {want}", r[0]);
+    }
+    assert!(inner >= 4, "{inner} points between 0.05 and 0.35 m");
+    let _ = std::fs::remove_dir_all(&dir);
 }

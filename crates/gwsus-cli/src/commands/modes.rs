@@ -294,9 +294,26 @@ pub fn run(a: Args) -> Result<()> {
         let mut curves = Vec::new();
         for m in &modes.modes {
             let name = format!("mode-{:03}.csv", m.index);
-            let mut s = String::from("z_m,u1,u2\n");
-            for pt in &m.shape {
-                s.push_str(&format!("{:.9e},{:.9e},{:.9e}\n", pt.z, pt.u[0], pt.u[1]));
+            // columns named by what they hold (docs/elements.md): the two
+            // bending displacements, or the one axial or torsional motion
+            let mut s = String::new();
+            match m.motion {
+                ModeMotion::Bending => {
+                    s.push_str("z_m,ux_per_rtkg,uy_per_rtkg\n");
+                    for pt in &m.shape {
+                        s.push_str(&format!("{:.9e},{:.9e},{:.9e}\n", pt.z, pt.u[0], pt.u[1]));
+                    }
+                }
+                other => {
+                    s.push_str(if other == ModeMotion::Torsion {
+                        "z_m,rz_per_rtkg_m2\n"
+                    } else {
+                        "z_m,uz_per_rtkg\n"
+                    });
+                    for pt in &m.shape {
+                        s.push_str(&format!("{:.9e},{:.9e}\n", pt.z, pt.u[0]));
+                    }
+                }
             }
             out.write(&name, s)?;
             if m.motion == ModeMotion::Bending && curves.len() < 6 {
