@@ -218,7 +218,11 @@ fn mode_shape_files_are_named_and_mass_normalised() {
         inner += 1;
         let u = r[1].hypot(r[2]);
         let want = amp * (pi * r[0] / l).sin();
-        assert!((u / want - 1.0).abs() < 2e-2, "z = {} m: {u} vs {want}", r[0]);
+        assert!(
+            (u / want - 1.0).abs() < 2e-2,
+            "z = {} m: {u} vs {want}",
+            r[0]
+        );
     }
     assert!(inner >= 4, "{inner} points between 0.05 and 0.35 m");
     let _ = std::fs::remove_dir_all(&dir);

@@ -324,18 +324,22 @@ pub fn interpolate_asd_csv(text: &str, freq_hz: &[f64]) -> Result<Vec<f64>, Cont
     let (f, a) = parse_asd_csv(text)?;
     Ok(freq_hz
         .iter()
-        .map(|&x| {
-            if x <= f[0] {
-                return a[0];
-            }
-            if x >= f[f.len() - 1] {
-                return a[a.len() - 1];
-            }
-            let k = f.partition_point(|v| *v <= x) - 1;
-            let t = (x / f[k]).ln() / (f[k + 1] / f[k]).ln();
-            (a[k].ln() * (1.0 - t) + a[k + 1].ln() * t).exp()
-        })
+        .map(|&x| loglog_interpolate(&f, &a, x))
         .collect())
+}
+
+/// Log-log interpolation of a positive table `a(f)` (`f` increasing, at
+/// least 2 rows) at `x`; outside the table the end values are held.
+pub fn loglog_interpolate(f: &[f64], a: &[f64], x: f64) -> f64 {
+    if x <= f[0] {
+        return a[0];
+    }
+    if x >= f[f.len() - 1] {
+        return a[a.len() - 1];
+    }
+    let k = f.partition_point(|v| *v <= x) - 1;
+    let t = (x / f[k]).ln() / (f[k + 1] / f[k]).ln();
+    (a[k].ln() * (1.0 - t) + a[k + 1].ln() * t).exp()
 }
 
 /// The rows of a `freq_hz,asd` CSV: positive numbers, increasing

@@ -585,17 +585,7 @@ impl AsdSource {
     fn at(&self, x: f64) -> f64 {
         match self {
             AsdSource::Urban => urban_seismic_asd(x),
-            AsdSource::Table(f, a) => {
-                if x <= f[0] {
-                    return a[0];
-                }
-                if x >= f[f.len() - 1] {
-                    return a[a.len() - 1];
-                }
-                let k = f.partition_point(|v| *v <= x) - 1;
-                let t = (x / f[k]).ln() / (f[k + 1] / f[k]).ln();
-                (a[k].ln() * (1.0 - t) + a[k + 1].ln() * t).exp()
-            }
+            AsdSource::Table(f, a) => crate::control::rms::loglog_interpolate(f, a, x),
         }
     }
     /// Where the spectrum has kinks (knee, table nodes), Hz.
