@@ -1,0 +1,56 @@
+"""gwsus: gravitational-wave detector test-mass suspensions, from Python.
+
+Models come from a TOML model file (``Assembly.from_toml``) or from the
+builder (``Assembly.builder``); analyses return numpy arrays and plain
+dataclasses. All values are SI (kg, m, K, Hz, N/m, rad). See docs/python.md.
+"""
+
+from ._gwsus import (
+    Assembly,
+    AssemblyBuilder,
+    Blade,
+    Body,
+    Box,
+    Cylinder,
+    Element,
+    End,
+    FotonError,
+    InternalError,
+    ModelError,
+    ModelParseError,
+    Readout,
+    Section,
+    Spring,
+    SpringLoss,
+    Zpk,
+    __version__,
+    foton_parse,
+    materials,
+)
+from ._types import Mode, NoiseSpectrum, StateSpace
+
+__all__ = [
+    "Assembly",
+    "AssemblyBuilder",
+    "Blade",
+    "Body",
+    "Box",
+    "Cylinder",
+    "Element",
+    "End",
+    "FotonError",
+    "InternalError",
+    "Mode",
+    "ModelError",
+    "ModelParseError",
+    "NoiseSpectrum",
+    "Readout",
+    "Section",
+    "Spring",
+    "SpringLoss",
+    "StateSpace",
+    "Zpk",
+    "__version__",
+    "foton_parse",
+    "materials",
+]

@@ -1,0 +1,1008 @@
+//! Python bindings of gwsus: the native module `gwsus._gwsus`, re-exported
+//! by the `gwsus` Python package (python/gwsus/__init__.py). See
+//! docs/python.md for the API and python/gwsus/_gwsus.pyi for its types.
+//!
+//! Rules kept here:
+//! - every value is SI (kg, m, K, Hz, N/m, rad), as in
+//!   `gwsus::assembly::builder`;
+//! - every library error becomes a Python exception of the `ModelError`
+//!   family with the library's message (the CLI prints the same text);
+//! - no Rust panic crosses into Python: library calls run inside
+//!   [`std::panic::catch_unwind`] and a panic raises `gwsus.InternalError`;
+//! - library calls that compute (loading, building, modes, responses,
+//!   noise, state space) release the GIL.
+
+use gwsus::assembly::builder::{
+    BladeDesc, BodyDesc, ElementDesc, ElementKind, End, ReadoutDesc, SectionDesc, Shape,
+    SpringDesc,
+};
+use gwsus::assembly::model::load_model_with_sets;
+use gwsus::assembly::spring_loss::SpringLoss as RustSpringLoss;
+use gwsus::assembly::{Assembly, AssemblyError};
+use gwsus::control::foton::{self, Plane};
+use gwsus::control::zpk::Zpk as RustZpk;
+use gwsus::control::ControlError;
+use gwsus::freq::FreqSpecError;
+use gwsus::material::MaterialDb;
+use gwsus::modes::Axis;
+use num_complex::Complex64;
+use numpy::ndarray::Array2;
+use numpy::{AllowTypeChange, IntoPyArray, PyArrayLike1};
+use pyo3::create_exception;
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyString};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::path::PathBuf;
+
+create_exception!(
+    gwsus,
+    ModelError,
+    PyValueError,
+    "A model, a value or an argument is invalid. The message is the one the \
+     CLI prints; `field` is the model path it names (`body.tm.mass`), or None."
+);
+create_exception!(
+    gwsus,
+    ModelParseError,
+    ModelError,
+    "A model text is not valid TOML or does not follow the model schema."
+);
+create_exception!(
+    gwsus,
+    FotonError,
+    ModelError,
+    "A Foton string or a zero-pole-gain system is invalid."
+);
+create_exception!(
+    gwsus,
+    InternalError,
+    PyRuntimeError,
+    "A bug in gwsus (a Rust panic, caught before it reached Python)."
+);
+
+/// A library failure, turned into a Python exception once the GIL is back.
+enum Fail {
+    Assembly(AssemblyError),
+    Control(ControlError),
+    Freq(FreqSpecError),
+    /// An invalid argument: (field, message).
+    Arg(String, String),
+    /// A message with a prefix (the file a model came from), then the error.
+    Context(String, Box<Fail>),
+}
+
+impl From<AssemblyError> for Fail {
+    fn from(e: AssemblyError) -> Self {
+        Fail::Assembly(e)
+    }
+}
+impl From<ControlError> for Fail {
+    fn from(e: ControlError) -> Self {
+        Fail::Control(e)
+    }
+}
+impl From<FreqSpecError> for Fail {
+    fn from(e: FreqSpecError) -> Self {
+        Fail::Freq(e)
+    }
+}
+
+fn arg(field: &str, reason: impl Into<String>) -> Fail {
+    Fail::Arg(field.to_string(), reason.into())
+}
+
+impl Fail {
+    fn into_pyerr(self, py: Python<'_>) -> PyErr {
+        self.into_pyerr_with(py, String::new())
+    }
+
+    fn into_pyerr_with(self, py: Python<'_>, prefix: String) -> PyErr {
+        let (err, field) = match self {
+            Fail::Context(p, inner) => return inner.into_pyerr_with(py, format!("{prefix}{p}: ")),
+            Fail::Assembly(e) => {
+                let msg = format!("{prefix}{e}");
+                match &e {
+                    AssemblyError::Parse(_) => (ModelParseError::new_err(msg), None),
+                    AssemblyError::Invalid { field, .. } => {
+                        (ModelError::new_err(msg), Some(field.clone()))
+                    }
+                    _ => (ModelError::new_err(msg), None),
+                }
+            }
+            Fail::Control(e) => (FotonError::new_err(format!("{prefix}{e}")), None),
+            Fail::Freq(e) => (
+                ModelError::new_err(format!("{prefix}{e}")),
+                Some("freq_hz".to_string()),
+            ),
+            Fail::Arg(f, r) => (ModelError::new_err(format!("{prefix}{f}: {r}")), Some(f)),
+        };
+        // Setting an attribute on a fresh exception cannot fail in practice;
+        // if it did, the exception is still raised, without `field`.
+        let _ = err.value(py).setattr("field", field);
+        err
+    }
+}
+
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "(no message)".to_string()
+    }
+}
+
+/// Run a library call without the GIL, catching panics.
+fn run<T: Send>(py: Python<'_>, f: impl FnOnce() -> Result<T, Fail> + Send) -> PyResult<T> {
+    let r = py.detach(|| catch_unwind(AssertUnwindSafe(f)));
+    match r {
+        Ok(Ok(v)) => Ok(v),
+        Ok(Err(fail)) => Err(fail.into_pyerr(py)),
+        Err(payload) => Err(InternalError::new_err(format!(
+            "internal error in gwsus (please report it): {}",
+            panic_message(payload.as_ref())
+        ))),
+    }
+}
+
+fn axis(field: &str, s: &str) -> Result<Axis, Fail> {
+    match s.trim().to_ascii_lowercase().as_str() {
+        "x" => Ok(Axis::X),
+        "y" => Ok(Axis::Y),
+        "z" => Ok(Axis::Z),
+        _ => Err(arg(field, format!("{s:?} is not an axis; use \"x\", \"y\" or \"z\""))),
+    }
+}
+
+/// Frequencies from a str spec (the CLI's `--freq` syntax), a number or a
+/// 1-D array-like of numbers, Hz.
+fn freqs(py: Python<'_>, f: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    if let Ok(s) = f.cast::<PyString>() {
+        let s = s.to_cow()?.to_string();
+        return run(py, move || Ok(gwsus::freq::parse_freq_spec(&s)?));
+    }
+    if let Ok(x) = f.extract::<f64>() {
+        return Ok(vec![x]);
+    }
+    match f.extract::<PyArrayLike1<'_, f64, AllowTypeChange>>() {
+        Ok(a) => Ok(a.as_array().to_vec()),
+        Err(_) => Err(arg(
+            "freq_hz",
+            format!(
+                "{}: give frequencies in Hz as a number, a 1-D sequence or array of numbers, \
+                 or a spec like \"1:1000:5000\" (docs/conventions.md)",
+                f.repr().map(|r| r.to_string()).unwrap_or_default()
+            ),
+        )
+        .into_pyerr(py)),
+    }
+}
+
+/// A `serde::Serialize` value as plain Python objects (dict, list, float,
+/// str, None), through JSON.
+fn to_python<'py>(py: Python<'py>, v: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(v)
+        .map_err(|e| InternalError::new_err(format!("internal error in gwsus: {e}")))?;
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+fn types(py: Python<'_>) -> PyResult<Bound<'_, PyModule>> {
+    py.import("gwsus._types")
+}
+
+// ---------------------------------------------------------------- shapes
+
+/// A solid cylinder: `diameter` and `thickness` in m, its axis along
+/// "x", "y" or "z".
+#[pyclass(frozen, module = "gwsus")]
+struct Cylinder(Shape);
+
+#[pymethods]
+impl Cylinder {
+    #[new]
+    #[pyo3(signature = (diameter, thickness, axis = "x"))]
+    fn new(py: Python<'_>, diameter: f64, thickness: f64, axis: &str) -> PyResult<Self> {
+        let a = self::axis("axis", axis).map_err(|f| f.into_pyerr(py))?;
+        Ok(Cylinder(Shape::cylinder(diameter, thickness, a)))
+    }
+    fn __repr__(&self) -> String {
+        format!("{:?}", self.0)
+    }
+}
+
+/// A solid box (cuboid) with edges `x`, `y`, `z` along the global axes, m.
+#[pyclass(frozen, module = "gwsus", name = "Box")]
+struct Cuboid(Shape);
+
+#[pymethods]
+impl Cuboid {
+    #[new]
+    fn new(x: f64, y: f64, z: f64) -> Self {
+        Cuboid(Shape::cuboid(x, y, z))
+    }
+    fn __repr__(&self) -> String {
+        format!("{:?}", self.0)
+    }
+}
+
+#[derive(FromPyObject)]
+enum ShapeArg<'py> {
+    Cylinder(PyRef<'py, Cylinder>),
+    Box(PyRef<'py, Cuboid>),
+}
+
+impl ShapeArg<'_> {
+    fn shape(&self) -> Shape {
+        match self {
+            ShapeArg::Cylinder(c) => c.0,
+            ShapeArg::Box(b) => b.0,
+        }
+    }
+}
+
+#[derive(FromPyObject)]
+enum InertiaArg {
+    Principal([f64; 3]),
+    Full([[f64; 3]; 3]),
+}
+
+// ---------------------------------------------------------------- bodies
+
+/// A rigid body (`[[body]]` of a model file; Rust `BodyDesc`).
+#[pyclass(frozen, module = "gwsus")]
+struct Body(BodyDesc);
+
+#[pymethods]
+impl Body {
+    /// `mass` in kg; `shape` a Cylinder or Box (its inertia with `mass`, or
+    /// its mass from `material`'s density); `inertia` principal moments
+    /// (3) or a 3 x 3 tensor, kg m^2; `position` of the centre of mass, m;
+    /// `points` named attachment offsets from the centre of mass, m.
+    #[new]
+    #[pyo3(signature = (name, *, mass=None, shape=None, material=None, inertia=None, position=None, points=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        name: &str,
+        mass: Option<f64>,
+        shape: Option<ShapeArg<'_>>,
+        material: Option<&str>,
+        inertia: Option<InertiaArg>,
+        position: Option<[f64; 3]>,
+        points: Option<std::collections::BTreeMap<String, [f64; 3]>>,
+    ) -> Self {
+        let mut b = BodyDesc::new(name);
+        if let Some(m) = mass {
+            b = b.mass(m);
+        }
+        if let Some(s) = shape {
+            b = b.shape_only(s.shape());
+        }
+        if let Some(m) = material {
+            b = b.material(m);
+        }
+        match inertia {
+            Some(InertiaArg::Principal(i)) => b = b.inertia_principal(i),
+            Some(InertiaArg::Full(i)) => b = b.inertia(i),
+            None => {}
+        }
+        if let Some(p) = position {
+            b = b.position(p);
+        }
+        for (k, v) in points.unwrap_or_default() {
+            b = b.point(k, v);
+        }
+        Body(b)
+    }
+    #[getter]
+    fn name(&self) -> &str {
+        self.0.name()
+    }
+    fn __repr__(&self) -> String {
+        format!("{:?}", self.0)
+    }
+}
+
+/// One end of an element or spring (Rust `End`).
+#[pyclass(frozen, module = "gwsus", name = "End")]
+struct EndPoint(End);
+
+#[pymethods]
+impl EndPoint {
+    /// A point fixed to the ground, global coordinates, m.
+    #[staticmethod]
+    fn ground(at: [f64; 3]) -> Self {
+        EndPoint(End::ground(at))
+    }
+    /// A point on body `name`, offset `at` from its centre of mass, m.
+    #[staticmethod]
+    fn body(name: &str, at: [f64; 3]) -> Self {
+        EndPoint(End::body(name, at))
+    }
+    /// A named point of a body (`Body(points=...)`, or a ground point).
+    #[staticmethod]
+    fn point(body: &str, point: &str) -> Self {
+        EndPoint(End::point(body, point))
+    }
+    fn __repr__(&self) -> String {
+        format!("{:?}", self.0)
+    }
+}
+
+/// One uniform section of an element (Rust `SectionDesc`).
+#[pyclass(frozen, module = "gwsus")]
+struct Section(SectionDesc);
+
+fn with_angle(s: SectionDesc, angle: Option<f64>) -> Section {
+    Section(match angle {
+        Some(a) => s.angle(a),
+        None => s,
+    })
+}
+
+#[pymethods]
+impl Section {
+    /// A round fibre or wire of `radius`, m.
+    #[staticmethod]
+    #[pyo3(signature = (length, material, radius, *, angle=None))]
+    fn fibre(length: f64, material: &str, radius: f64, angle: Option<f64>) -> Section {
+        with_angle(SectionDesc::fibre(length, material, radius), angle)
+    }
+    /// A ribbon `thickness` x `width`, m, thin along `thin_along` ("x" or
+    /// "y"); `angle` (rad) turns its thin axis from x about the vertical.
+    #[staticmethod]
+    #[pyo3(signature = (length, material, thickness, width, thin_along="x", *, angle=None))]
+    fn ribbon(
+        py: Python<'_>,
+        length: f64,
+        material: &str,
+        thickness: f64,
+        width: f64,
+        thin_along: &str,
+        angle: Option<f64>,
+    ) -> PyResult<Section> {
+        let a = match axis("thin_along", thin_along) {
+            Ok(a @ (Axis::X | Axis::Y)) => a,
+            Ok(Axis::Z) => {
+                return Err(arg("thin_along", "\"z\": a ribbon is thin along \"x\" or \"y\"")
+                    .into_pyerr(py))
+            }
+            Err(f) => return Err(f.into_pyerr(py)),
+        };
+        Ok(with_angle(
+            SectionDesc::ribbon(length, material, thickness, width, a),
+            angle,
+        ))
+    }
+    /// A tube of `outer_diameter` and `wall`, m.
+    #[staticmethod]
+    #[pyo3(signature = (length, material, outer_diameter, wall, *, angle=None))]
+    fn tube(
+        length: f64,
+        material: &str,
+        outer_diameter: f64,
+        wall: f64,
+        angle: Option<f64>,
+    ) -> Section {
+        with_angle(
+            SectionDesc::tube(length, material, outer_diameter, wall),
+            angle,
+        )
+    }
+    /// A rectangular bar `x` by `y`, m.
+    #[staticmethod]
+    #[pyo3(signature = (length, material, x, y, *, angle=None))]
+    fn bar(length: f64, material: &str, x: f64, y: f64, angle: Option<f64>) -> Section {
+        with_angle(SectionDesc::bar(length, material, x, y), angle)
+    }
+    fn __repr__(&self) -> String {
+        format!("{:?}", self.0)
+    }
+}
+
+/// A blade spring at the top of an element (Rust `BladeDesc`).
+#[pyclass(frozen, module = "gwsus")]
+struct Blade(BladeDesc);
+
+#[pymethods]
+impl Blade {
+    /// `stiffness` N/m; a constant `loss` angle, or the blade's `material`
+    /// and `thickness` (m) for its bulk and thermoelastic loss.
+    #[new]
+    #[pyo3(signature = (stiffness, *, loss=None, material=None, thickness=None))]
+    fn new(
+        stiffness: f64,
+        loss: Option<f64>,
+        material: Option<String>,
+        thickness: Option<f64>,
+    ) -> Self {
+        Blade(BladeDesc {
+            stiffness_n_per_m: stiffness,
+            loss,
+            material,
+            thickness_m: thickness,
+        })
+    }
+    fn __repr__(&self) -> String {
+        format!("{:?}", self.0)
+    }
+}
+
+/// An element: a wire, fibre, ribbon or multi-section flexure between two
+/// ends (`[[element]]`; Rust `ElementDesc`).
+#[pyclass(frozen, module = "gwsus")]
+struct Element(ElementDesc);
+
+fn mirror_axes(m: Option<&Bound<'_, PyAny>>) -> Result<Vec<Axis>, Fail> {
+    let Some(m) = m else { return Ok(Vec::new()) };
+    let items: Vec<String> = if let Ok(s) = m.extract::<String>() {
+        s.chars().map(String::from).collect()
+    } else {
+        m.extract::<Vec<String>>()
+            .map_err(|_| arg("mirror", "give the axes as \"x\", \"y\", \"xy\" or a list of them"))?
+    };
+    items.iter().map(|a| axis("mirror", a)).collect()
+}
+
+#[pymethods]
+impl Element {
+    /// `sections` top first; `mirror` "x", "y", "xy" (or a list) makes
+    /// the mirrored copies NAME-1.. of the file format; `temperature` K.
+    #[new]
+    #[pyo3(signature = (name, top, bottom, sections, *, temperature=None, mirror=None, blade=None, allow_thin_sections=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        name: &str,
+        top: PyRef<'_, EndPoint>,
+        bottom: PyRef<'_, EndPoint>,
+        sections: Vec<PyRef<'_, Section>>,
+        temperature: Option<f64>,
+        mirror: Option<&Bound<'_, PyAny>>,
+        blade: Option<PyRef<'_, Blade>>,
+        allow_thin_sections: bool,
+    ) -> PyResult<Self> {
+        let mut e = ElementDesc::new(name, top.0.clone(), bottom.0.clone());
+        for s in &sections {
+            e = e.section(s.0.clone());
+        }
+        if let Some(t) = temperature {
+            e = e.temperature(t);
+        }
+        let axes = mirror_axes(mirror).map_err(|f| f.into_pyerr(py))?;
+        e = e.mirror(axes);
+        if let Some(b) = blade {
+            e = e.blade(b.0.clone());
+        }
+        Ok(Element(e.allow_thin_sections(allow_thin_sections)))
+    }
+    fn __repr__(&self) -> String {
+        format!("{:?}", self.0)
+    }
+}
+
+/// The loss law of a spring (Rust `SpringLoss`).
+#[pyclass(frozen, module = "gwsus")]
+struct SpringLoss(RustSpringLoss);
+
+#[pymethods]
+impl SpringLoss {
+    /// A constant loss angle.
+    #[staticmethod]
+    fn structural(angle: f64) -> Self {
+        SpringLoss(RustSpringLoss::Structural(angle))
+    }
+    /// Viscous damping: the loss angle `angle` at `at_hz`, proportional to f.
+    #[staticmethod]
+    fn viscous(angle: f64, at_hz: f64) -> Self {
+        SpringLoss(RustSpringLoss::Viscous { angle, at_hz })
+    }
+    /// A Debye peak of `peak_angle` at `peak_hz`.
+    #[staticmethod]
+    fn debye(peak_angle: f64, peak_hz: f64) -> Self {
+        SpringLoss(RustSpringLoss::Debye {
+            peak_angle,
+            peak_hz,
+        })
+    }
+    /// Log-log interpolation of measured loss angles.
+    #[staticmethod]
+    fn table(frequency_hz: Vec<f64>, angle: Vec<f64>) -> Self {
+        SpringLoss(RustSpringLoss::Table {
+            frequency_hz,
+            angle,
+        })
+    }
+    fn __repr__(&self) -> String {
+        format!("{:?}", self.0)
+    }
+}
+
+#[derive(FromPyObject)]
+enum LossArg<'py> {
+    Angle(f64),
+    Law(PyRef<'py, SpringLoss>),
+}
+
+/// A 6 x 6 spring on the relative motion of two ends (`[[spring]]`; Rust
+/// `SpringDesc`).
+#[pyclass(frozen, module = "gwsus")]
+struct Spring(SpringDesc);
+
+#[pymethods]
+impl Spring {
+    /// `diagonal` [x, y, z, rx, ry, rz] in N/m and N m/rad, or a full 6 x 6
+    /// `matrix` (both add); `preload` the force and moment on `to` at zero
+    /// deflection, N and N m; `loss` an angle or a SpringLoss.
+    #[new]
+    #[pyo3(signature = (name, from_, to, *, diagonal=None, matrix=None, preload=None, loss=None, temperature=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        name: &str,
+        from_: PyRef<'_, EndPoint>,
+        to: PyRef<'_, EndPoint>,
+        diagonal: Option<[f64; 6]>,
+        matrix: Option<[[f64; 6]; 6]>,
+        preload: Option<[f64; 6]>,
+        loss: Option<LossArg<'_>>,
+        temperature: Option<f64>,
+    ) -> Self {
+        let mut s = SpringDesc::new(name, from_.0.clone(), to.0.clone());
+        if let Some(d) = diagonal {
+            s = s.diagonal(d);
+        }
+        if let Some(m) = matrix {
+            s = s.matrix(m);
+        }
+        if let Some(p) = preload {
+            s = s.preload(p);
+        }
+        match loss {
+            Some(LossArg::Angle(a)) => s = s.loss(RustSpringLoss::Structural(a)),
+            Some(LossArg::Law(l)) => s = s.loss(l.0.clone()),
+            None => {}
+        }
+        if let Some(t) = temperature {
+            s = s.temperature(t);
+        }
+        Spring(s)
+    }
+    fn __repr__(&self) -> String {
+        format!("{:?}", self.0)
+    }
+}
+
+/// The interferometer readout (`[readout]`; Rust `ReadoutDesc`).
+#[pyclass(frozen, module = "gwsus")]
+struct Readout(ReadoutDesc);
+
+#[pymethods]
+impl Readout {
+    /// The laser spot at offset `spot` (m) from `body`'s centre of mass,
+    /// the beam along `beam`.
+    #[new]
+    #[pyo3(signature = (body, *, spot=None, beam=None))]
+    fn new(body: &str, spot: Option<[f64; 3]>, beam: Option<[f64; 3]>) -> Self {
+        let mut r = ReadoutDesc::new(body);
+        if let Some(s) = spot {
+            r = r.spot(s);
+        }
+        if let Some(b) = beam {
+            r = r.beam(b);
+        }
+        Readout(r)
+    }
+    fn __repr__(&self) -> String {
+        format!("{:?}", self.0)
+    }
+}
+
+/// Builds an Assembly (Rust `AssemblyBuilder`); every method but
+/// `build` returns the builder, so calls chain.
+#[pyclass(module = "gwsus")]
+struct AssemblyBuilder(gwsus::assembly::builder::AssemblyBuilder);
+
+impl AssemblyBuilder {
+    fn with(
+        slf: Bound<'_, Self>,
+        f: impl FnOnce(
+            gwsus::assembly::builder::AssemblyBuilder,
+        ) -> gwsus::assembly::builder::AssemblyBuilder,
+    ) -> Bound<'_, Self> {
+        {
+            let mut b = slf.borrow_mut();
+            let old = std::mem::replace(&mut b.0, Assembly::builder(""));
+            b.0 = f(old);
+        }
+        slf
+    }
+}
+
+#[pymethods]
+impl AssemblyBuilder {
+    /// Add a body.
+    fn body<'py>(slf: Bound<'py, Self>, body: PyRef<'py, Body>) -> Bound<'py, Self> {
+        let d = body.0.clone();
+        Self::with(slf, |b| b.body(d))
+    }
+    /// Add an element.
+    fn element<'py>(slf: Bound<'py, Self>, element: PyRef<'py, Element>) -> Bound<'py, Self> {
+        let d = element.0.clone();
+        Self::with(slf, |b| b.element(d))
+    }
+    /// Add a spring.
+    fn spring<'py>(slf: Bound<'py, Self>, spring: PyRef<'py, Spring>) -> Bound<'py, Self> {
+        let d = spring.0.clone();
+        Self::with(slf, |b| b.spring(d))
+    }
+    /// Name a point fixed to the ground, global coordinates, m.
+    fn ground_point<'py>(slf: Bound<'py, Self>, name: &str, at: [f64; 3]) -> Bound<'py, Self> {
+        let n = name.to_string();
+        Self::with(slf, |b| b.ground_point(n, at))
+    }
+    /// Set the readout.
+    fn readout<'py>(slf: Bound<'py, Self>, readout: PyRef<'py, Readout>) -> Bound<'py, Self> {
+        let d = readout.0.clone();
+        Self::with(slf, |b| b.readout(d))
+    }
+    /// Check the model, solve its equilibrium and return the Assembly
+    /// (the builder stays usable).
+    fn build(&self, py: Python<'_>) -> PyResult<PyAssembly> {
+        let b = self.0.clone();
+        run(py, move || Ok(PyAssembly { asm: b.build()? }))
+    }
+}
+
+// ---------------------------------------------------------------- assembly
+
+/// A suspension model: bodies, elements, springs and a readout, at its
+/// static equilibrium.
+#[pyclass(frozen, module = "gwsus", name = "Assembly")]
+struct PyAssembly {
+    asm: Assembly,
+}
+
+fn set_value(v: &Bound<'_, PyAny>) -> PyResult<String> {
+    if let Ok(b) = v.extract::<bool>() {
+        return Ok(b.to_string());
+    }
+    if let Ok(s) = v.cast::<PyString>() {
+        return Ok(s.to_cow()?.to_string());
+    }
+    Ok(v.str()?.to_cow()?.to_string())
+}
+
+#[pymethods]
+impl PyAssembly {
+    /// Load a model file (a path: str or os.PathLike) or model text (a str
+    /// with a newline), with `set` overrides {PATH: VALUE} as the CLI's
+    /// `--set PATH=VALUE` (VALUE a str like "50 um", or a number).
+    #[staticmethod]
+    #[pyo3(signature = (path_or_text, set=None))]
+    fn from_toml(
+        py: Python<'_>,
+        path_or_text: &Bound<'_, PyAny>,
+        set: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let mut sets = Vec::new();
+        if let Some(d) = set {
+            for (k, v) in d.iter() {
+                sets.push((k.extract::<String>()?, set_value(&v)?));
+            }
+        }
+        let text_given = path_or_text
+            .cast::<PyString>()
+            .ok()
+            .map(|s| s.to_cow().map(|t| t.contains('\n')))
+            .transpose()?
+            .unwrap_or(false);
+        if text_given {
+            let text = path_or_text.extract::<String>()?;
+            return run(py, move || {
+                Ok(PyAssembly {
+                    asm: load_model_with_sets(&text, &sets)?.assembly,
+                })
+            });
+        }
+        let path: PathBuf = path_or_text.extract()?;
+        let text = std::fs::read_to_string(&path)?;
+        let name = path.display().to_string();
+        run(py, move || {
+            load_model_with_sets(&text, &sets)
+                .map(|m| PyAssembly { asm: m.assembly })
+                .map_err(|e| Fail::Context(name, Box::new(e.into())))
+        })
+    }
+
+    /// Start building a model: `temperature` K (materials are taken at
+    /// it), `gravity` m/s^2 (default standard gravity), `elements`
+    /// "exact" (members with mass: violin, bounce and torsion modes) or
+    /// "massless".
+    #[staticmethod]
+    #[pyo3(signature = (name, *, temperature=300.0, gravity=None, elements="exact"))]
+    fn builder(
+        py: Python<'_>,
+        name: &str,
+        temperature: f64,
+        gravity: Option<f64>,
+        elements: &str,
+    ) -> PyResult<AssemblyBuilder> {
+        let kind = match elements {
+            "exact" => ElementKind::Exact,
+            "massless" => ElementKind::Massless,
+            other => {
+                return Err(arg(
+                    "elements",
+                    format!("{other:?}: use \"exact\" or \"massless\""),
+                )
+                .into_pyerr(py))
+            }
+        };
+        let mut b = Assembly::builder(name)
+            .temperature(temperature)
+            .element_kind(kind);
+        if let Some(g) = gravity {
+            b = b.gravity(g);
+        }
+        Ok(AssemblyBuilder(b))
+    }
+
+    /// The model's name.
+    #[getter]
+    fn name(&self) -> &str {
+        &self.asm.name
+    }
+
+    /// The number of body coordinates (6 per body).
+    #[getter]
+    fn n_dof(&self) -> usize {
+        self.asm.n_dof()
+    }
+
+    /// The body coordinates, `body.DOF` (DOF in L T V R P Y).
+    #[getter]
+    fn dof_names(&self) -> Vec<String> {
+        self.asm.dof_names()
+    }
+
+    /// The modes below `fmax_hz`, as `gwsus modes` finds them
+    /// (Wittrick-Williams on the dynamic stiffness), a list of Mode.
+    fn modes<'py>(&self, py: Python<'py>, fmax_hz: f64) -> PyResult<Bound<'py, PyList>> {
+        let modes = run(py, || Ok(self.asm.modes(fmax_hz)?))?;
+        let cls = types(py)?.getattr("Mode")?;
+        let out = PyList::empty(py);
+        for m in modes {
+            let kw = PyDict::new(py);
+            kw.set_item("index", m.index)?;
+            kw.set_item("frequency_hz", m.frequency_hz)?;
+            kw.set_item("motion", &m.motion)?;
+            kw.set_item("direction", &m.direction)?;
+            kw.set_item("body", &m.body)?;
+            kw.set_item("element", &m.element)?;
+            kw.set_item("dof", &m.dof)?;
+            kw.set_item("group", m.group)?;
+            kw.set_item("energy_fraction", m.energy_fraction)?;
+            kw.set_item("loss_angle", m.loss_angle)?;
+            kw.set_item("q", m.q)?;
+            kw.set_item("dilution", m.dilution)?;
+            kw.set_item("readout_effective_mass_kg", m.readout_effective_mass_kg)?;
+            kw.set_item("shape", m.shape.into_pyarray(py))?;
+            out.append(cls.call((), Some(&kw))?)?;
+        }
+        Ok(out)
+    }
+
+    /// The complex response `probe / drive` at `freq_hz` (as `gwsus tf
+    /// --from DRIVE --to PROBE`): DRIVE is BODY.DOF, BODY@X,Y,Z.DIR or
+    /// ground.DOF; PROBE is BODY.DOF, BODY@X,Y,Z.DIR or "readout".
+    fn transfer<'py>(
+        &self,
+        py: Python<'py>,
+        drive: &str,
+        probe: &str,
+        freq_hz: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let f = freqs(py, freq_hz)?;
+        let h = run(py, || {
+            let d = self.asm.parse_drive(drive)?;
+            let p = self.asm.parse_probe(probe)?;
+            Ok(self.asm.transfer(&d, &p, &f)?)
+        })?;
+        Ok(h.into_pyarray(py).into_any())
+    }
+
+    /// Suspension thermal noise at the readout, m/sqrt(Hz) (as `gwsus
+    /// noise`): the total ASD, or with `breakdown=True` a NoiseSpectrum
+    /// with the ASD by element, by mechanism and by motion.
+    #[pyo3(signature = (freq_hz, breakdown=false))]
+    fn thermal_noise<'py>(
+        &self,
+        py: Python<'py>,
+        freq_hz: &Bound<'py, PyAny>,
+        breakdown: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let f = freqs(py, freq_hz)?;
+        let s = run(py, || Ok(self.asm.thermal_noise(&f)?))?;
+        if !breakdown {
+            return Ok(s.total.into_pyarray(py).into_any());
+        }
+        let terms = |ts: Vec<gwsus::assembly::NoiseTerm>| -> PyResult<Bound<'py, PyDict>> {
+            let d = PyDict::new(py);
+            for t in ts {
+                d.set_item(t.name, t.asd.into_pyarray(py))?;
+            }
+            Ok(d)
+        };
+        let kw = PyDict::new(py);
+        kw.set_item("frequency_hz", s.frequency_hz.into_pyarray(py))?;
+        kw.set_item("total", s.total.into_pyarray(py))?;
+        kw.set_item("by_element", terms(s.by_element)?)?;
+        kw.set_item("by_mechanism", terms(s.by_mechanism)?)?;
+        kw.set_item("by_motion", terms(s.by_motion)?)?;
+        types(py)?.getattr("NoiseSpectrum")?.call((), Some(&kw))
+    }
+
+    /// The lumped (massless-wire) state-space model x' = A x + B u,
+    /// y = C x + D u (as `gwsus statespace`), a StateSpace.
+    fn statespace<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let ss = run(py, || Ok(self.asm.lumped()?.state_space()?))?;
+        let (ns, ni, no) = (ss.states.len(), ss.inputs.len(), ss.outputs.len());
+        let mat = |m: &[Vec<f64>], r: usize, c: usize| {
+            Array2::from_shape_fn((r, c), |(i, j)| m[i][j]).into_pyarray(py)
+        };
+        let kw = PyDict::new(py);
+        kw.set_item("a", mat(&ss.a, ns, ns))?;
+        kw.set_item("b", mat(&ss.b, ns, ni))?;
+        kw.set_item("c", mat(&ss.c, no, ns))?;
+        kw.set_item("d", mat(&ss.d, no, ni))?;
+        kw.set_item("states", ss.states)?;
+        kw.set_item("inputs", ss.inputs)?;
+        kw.set_item("outputs", ss.outputs)?;
+        types(py)?.getattr("StateSpace")?.call((), Some(&kw))
+    }
+
+    /// The static equilibrium: member tensions, section stresses and
+    /// safety factors, spring loads and warnings (the `equilibrium` object
+    /// of `gwsus statespace --json`), as plain dicts and lists.
+    fn equilibrium<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_python(py, self.asm.equilibrium())
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<gwsus.Assembly {:?}: {} bodies, {} members>",
+            self.asm.name,
+            self.asm.bodies.len(),
+            self.asm.members.len()
+        )
+    }
+}
+
+// ---------------------------------------------------------------- control
+
+fn plane(py: Python<'_>, s: &str) -> PyResult<Plane> {
+    match s {
+        "s" => Ok(Plane::S),
+        "f" => Ok(Plane::F),
+        "n" => Ok(Plane::N),
+        other => Err(arg(
+            "plane",
+            format!("{other:?}: use \"s\" (rad/s), \"f\" or \"n\" (Hz)"),
+        )
+        .into_pyerr(py)),
+    }
+}
+
+/// A zero-pole-gain system, roots in rad/s in the s-plane (Rust `Zpk`).
+#[pyclass(frozen, module = "gwsus")]
+struct Zpk(RustZpk);
+
+#[pymethods]
+impl Zpk {
+    /// `zeros` and `poles` in rad/s (complex roots in conjugate pairs) and
+    /// the leading `gain`.
+    #[new]
+    fn new(
+        py: Python<'_>,
+        zeros: Vec<Complex64>,
+        poles: Vec<Complex64>,
+        gain: f64,
+    ) -> PyResult<Self> {
+        run(py, move || Ok(Zpk(RustZpk::new(zeros, poles, gain)?)))
+    }
+    /// Parse a Foton design string, `zpk([z..],[p..],k,"n")`.
+    #[staticmethod]
+    fn from_foton(py: Python<'_>, text: &str) -> PyResult<Self> {
+        run(py, || Ok(Zpk(foton::parse(text)?)))
+    }
+    /// Zeros, rad/s.
+    #[getter]
+    fn zeros<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<Complex64>> {
+        self.0.zeros.clone().into_pyarray(py)
+    }
+    /// Poles, rad/s.
+    #[getter]
+    fn poles<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<Complex64>> {
+        self.0.poles.clone().into_pyarray(py)
+    }
+    /// The leading gain (not the DC gain).
+    #[getter]
+    fn gain(&self) -> f64 {
+        self.0.gain
+    }
+    /// The gain at s = 0.
+    fn dc_gain(&self) -> f64 {
+        self.0.dc_gain()
+    }
+    /// The complex response at `freq_hz` (s = 2 pi i f).
+    fn eval<'py>(&self, py: Python<'py>, freq_hz: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let f = freqs(py, freq_hz)?;
+        let h = run(py, || Ok(self.0.response_hz(&f)))?;
+        Ok(h.into_pyarray(py).into_any())
+    }
+    /// The Foton string in plane "n" (default), "f" or "s".
+    #[pyo3(signature = (plane="n"))]
+    fn to_foton(&self, py: Python<'_>, plane: &str) -> PyResult<String> {
+        let p = self::plane(py, plane)?;
+        run(py, || Ok(foton::format(&self.0, p)))
+    }
+    fn __repr__(&self) -> String {
+        format!("gwsus.Zpk.from_foton({:?})", foton::format(&self.0, Plane::S))
+    }
+}
+
+/// Parse a Foton design string into a Zpk.
+#[pyfunction]
+fn foton_parse(py: Python<'_>, text: &str) -> PyResult<Zpk> {
+    Zpk::from_foton(py, text)
+}
+
+/// The embedded material database (as `gwsus materials --json`), one dict
+/// per material and temperature; with `temperature` (K) only those
+/// tabulated at it.
+#[pyfunction]
+#[pyo3(signature = (temperature=None))]
+fn materials<'py>(py: Python<'py>, temperature: Option<f64>) -> PyResult<Bound<'py, PyAny>> {
+    let db = MaterialDb::embedded();
+    let list: Vec<&gwsus::material::Material> = match temperature {
+        Some(t) => db.at_temperature(t),
+        None => db.all().iter().collect(),
+    };
+    to_python(py, &list)
+}
+
+/// Test-only: panic inside the library-call guard, to check that a panic
+/// raises gwsus.InternalError instead of crossing into Python.
+#[pyfunction]
+fn _panic_for_test(py: Python<'_>) -> PyResult<()> {
+    run(py, || -> Result<(), Fail> { panic!("deliberate test panic") })
+}
+
+/// The native module `gwsus._gwsus`.
+#[pymodule]
+fn _gwsus(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("ModelError", py.get_type::<ModelError>())?;
+    m.add("ModelParseError", py.get_type::<ModelParseError>())?;
+    m.add("FotonError", py.get_type::<FotonError>())?;
+    m.add("InternalError", py.get_type::<InternalError>())?;
+    m.add_class::<Cylinder>()?;
+    m.add_class::<Cuboid>()?;
+    m.add_class::<Body>()?;
+    m.add_class::<EndPoint>()?;
+    m.add_class::<Section>()?;
+    m.add_class::<Blade>()?;
+    m.add_class::<Element>()?;
+    m.add_class::<SpringLoss>()?;
+    m.add_class::<Spring>()?;
+    m.add_class::<Readout>()?;
+    m.add_class::<AssemblyBuilder>()?;
+    m.add_class::<PyAssembly>()?;
+    m.add_class::<Zpk>()?;
+    m.add_function(wrap_pyfunction!(foton_parse, m)?)?;
+    m.add_function(wrap_pyfunction!(materials, m)?)?;
+    m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
+    Ok(())
+}
