@@ -22,7 +22,6 @@ use gwsus::assembly::{Assembly, AssemblyError};
 use gwsus::control::foton::{self, Plane};
 use gwsus::control::zpk::Zpk as RustZpk;
 use gwsus::control::ControlError;
-use gwsus::freq::FreqSpecError;
 use gwsus::material::MaterialDb;
 use gwsus::modes::Axis;
 use num_complex::Complex64;
@@ -65,7 +64,6 @@ create_exception!(
 enum Fail {
     Assembly(AssemblyError),
     Control(ControlError),
-    Freq(FreqSpecError),
     /// An invalid argument: (field, message).
     Arg(String, String),
     /// A message with a prefix (the file a model came from), then the error.
@@ -80,11 +78,6 @@ impl From<AssemblyError> for Fail {
 impl From<ControlError> for Fail {
     fn from(e: ControlError) -> Self {
         Fail::Control(e)
-    }
-}
-impl From<FreqSpecError> for Fail {
-    fn from(e: FreqSpecError) -> Self {
-        Fail::Freq(e)
     }
 }
 
@@ -111,10 +104,6 @@ impl Fail {
                 }
             }
             Fail::Control(e) => (FotonError::new_err(format!("{prefix}{e}")), None),
-            Fail::Freq(e) => (
-                ModelError::new_err(format!("{prefix}{e}")),
-                Some("freq_hz".to_string()),
-            ),
             Fail::Arg(f, r) => (ModelError::new_err(format!("{prefix}{f}: {r}")), Some(f)),
         };
         // Setting an attribute on a fresh exception cannot fail in practice;
@@ -161,7 +150,7 @@ fn axis(field: &str, s: &str) -> Result<Axis, Fail> {
 fn freqs(py: Python<'_>, f: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     if let Ok(s) = f.cast::<PyString>() {
         let s = s.to_cow()?.to_string();
-        return run(py, move || Ok(gwsus::freq::parse_freq_spec(&s)?));
+        return run(py, move || Ok(gwsus::assembly::response::parse_freq_spec(&s)?));
     }
     if let Ok(x) = f.extract::<f64>() {
         return Ok(vec![x]);
