@@ -1,7 +1,7 @@
 """Type stubs of the native module gwsus._gwsus (crates/gwsus-py/src/lib.rs)."""
 
 import os
-from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Tuple, Union, overload
+from typing import Any, Dict, List, Literal, Mapping, Optional, Sequence, Tuple, Union, final, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -10,9 +10,9 @@ from ._types import Mode, NoiseSpectrum, StateSpace
 
 __version__: str
 
-Vec3 = Union[Tuple[float, float, float], Sequence[float]]
-FreqLike = Union[str, float, Sequence[float], npt.NDArray[np.float64]]
-SetValue = Union[str, int, float, bool]
+_Vec3 = Union[Tuple[float, float, float], Sequence[float]]
+_FreqLike = Union[str, float, Sequence[float], npt.NDArray[np.float64]]
+_SetValue = Union[str, int, float, bool]
 
 class ModelError(ValueError):
     field: Optional[str]
@@ -21,35 +21,40 @@ class ModelParseError(ModelError): ...
 class FotonError(ModelError): ...
 class InternalError(RuntimeError): ...
 
+@final
 class Cylinder:
-    def __init__(self, diameter: float, thickness: float, axis: str = "x") -> None: ...
+    def __new__(cls, diameter: float, thickness: float, axis: str = "x") -> Cylinder: ...
 
+@final
 class Box:
-    def __init__(self, x: float, y: float, z: float) -> None: ...
+    def __new__(cls, x: float, y: float, z: float) -> Box: ...
 
+@final
 class Body:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         name: str,
         *,
         mass: Optional[float] = None,
         shape: Union[Cylinder, Box, None] = None,
         material: Optional[str] = None,
-        inertia: Union[Vec3, Sequence[Sequence[float]], None] = None,
-        position: Optional[Vec3] = None,
-        points: Optional[Mapping[str, Vec3]] = None,
-    ) -> None: ...
+        inertia: Union[_Vec3, Sequence[Sequence[float]], None] = None,
+        position: Optional[_Vec3] = None,
+        points: Optional[Mapping[str, _Vec3]] = None,
+    ) -> Body: ...
     @property
     def name(self) -> str: ...
 
+@final
 class End:
     @staticmethod
-    def ground(at: Vec3) -> End: ...
+    def ground(at: _Vec3) -> End: ...
     @staticmethod
-    def body(name: str, at: Vec3) -> End: ...
+    def body(name: str, at: _Vec3) -> End: ...
     @staticmethod
     def point(body: str, point: str) -> End: ...
 
+@final
 class Section:
     @staticmethod
     def fibre(length: float, material: str, radius: float, *, angle: Optional[float] = None) -> Section: ...
@@ -70,19 +75,21 @@ class Section:
     @staticmethod
     def bar(length: float, material: str, x: float, y: float, *, angle: Optional[float] = None) -> Section: ...
 
+@final
 class Blade:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         stiffness: float,
         *,
         loss: Optional[float] = None,
         material: Optional[str] = None,
         thickness: Optional[float] = None,
-    ) -> None: ...
+    ) -> Blade: ...
 
+@final
 class Element:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         name: str,
         top: End,
         bottom: End,
@@ -92,8 +99,9 @@ class Element:
         mirror: Union[str, Sequence[str], None] = None,
         blade: Optional[Blade] = None,
         allow_thin_sections: bool = False,
-    ) -> None: ...
+    ) -> Element: ...
 
+@final
 class SpringLoss:
     @staticmethod
     def structural(angle: float) -> SpringLoss: ...
@@ -104,9 +112,10 @@ class SpringLoss:
     @staticmethod
     def table(frequency_hz: Sequence[float], angle: Sequence[float]) -> SpringLoss: ...
 
+@final
 class Spring:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         name: str,
         from_: End,
         to: End,
@@ -116,23 +125,26 @@ class Spring:
         preload: Optional[Sequence[float]] = None,
         loss: Union[float, SpringLoss, None] = None,
         temperature: Optional[float] = None,
-    ) -> None: ...
+    ) -> Spring: ...
 
+@final
 class Readout:
-    def __init__(self, body: str, *, spot: Optional[Vec3] = None, beam: Optional[Vec3] = None) -> None: ...
+    def __new__(cls, body: str, *, spot: Optional[_Vec3] = None, beam: Optional[_Vec3] = None) -> Readout: ...
 
+@final
 class AssemblyBuilder:
     def body(self, body: Body) -> AssemblyBuilder: ...
     def element(self, element: Element) -> AssemblyBuilder: ...
     def spring(self, spring: Spring) -> AssemblyBuilder: ...
-    def ground_point(self, name: str, at: Vec3) -> AssemblyBuilder: ...
+    def ground_point(self, name: str, at: _Vec3) -> AssemblyBuilder: ...
     def readout(self, readout: Readout) -> AssemblyBuilder: ...
     def build(self) -> Assembly: ...
 
+@final
 class Assembly:
     @staticmethod
     def from_toml(
-        path_or_text: Union[str, "os.PathLike[str]"], set: Optional[Dict[str, SetValue]] = None
+        path_or_text: Union[str, "os.PathLike[str]"], set: Optional[Dict[str, _SetValue]] = None
     ) -> Assembly: ...
     @staticmethod
     def builder(
@@ -145,16 +157,17 @@ class Assembly:
     @property
     def dof_names(self) -> List[str]: ...
     def modes(self, fmax_hz: float) -> List[Mode]: ...
-    def transfer(self, drive: str, probe: str, freq_hz: FreqLike) -> npt.NDArray[np.complex128]: ...
+    def transfer(self, drive: str, probe: str, freq_hz: _FreqLike) -> npt.NDArray[np.complex128]: ...
     @overload
-    def thermal_noise(self, freq_hz: FreqLike, breakdown: Literal[False] = False) -> npt.NDArray[np.float64]: ...
+    def thermal_noise(self, freq_hz: _FreqLike, breakdown: Literal[False] = False) -> npt.NDArray[np.float64]: ...
     @overload
-    def thermal_noise(self, freq_hz: FreqLike, breakdown: Literal[True]) -> NoiseSpectrum: ...
+    def thermal_noise(self, freq_hz: _FreqLike, breakdown: Literal[True]) -> NoiseSpectrum: ...
     def statespace(self) -> StateSpace: ...
     def equilibrium(self) -> Dict[str, Any]: ...
 
+@final
 class Zpk:
-    def __init__(self, zeros: Sequence[complex], poles: Sequence[complex], gain: float) -> None: ...
+    def __new__(cls, zeros: Sequence[complex], poles: Sequence[complex], gain: float) -> Zpk: ...
     @staticmethod
     def from_foton(text: str) -> Zpk: ...
     @property
@@ -164,7 +177,7 @@ class Zpk:
     @property
     def gain(self) -> float: ...
     def dc_gain(self) -> float: ...
-    def eval(self, freq_hz: FreqLike) -> npt.NDArray[np.complex128]: ...
+    def eval(self, freq_hz: _FreqLike) -> npt.NDArray[np.complex128]: ...
     def to_foton(self, plane: str = "n") -> str: ...
 
 def foton_parse(text: str) -> Zpk: ...
