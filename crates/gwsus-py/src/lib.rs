@@ -13,8 +13,7 @@
 //!   noise, state space) release the GIL.
 
 use gwsus::assembly::builder::{
-    BladeDesc, BodyDesc, ElementDesc, ElementKind, End, ReadoutDesc, SectionDesc, Shape,
-    SpringDesc,
+    BladeDesc, BodyDesc, ElementDesc, ElementKind, End, ReadoutDesc, SectionDesc, Shape, SpringDesc,
 };
 use gwsus::assembly::model::load_model_with_sets;
 use gwsus::assembly::spring_loss::SpringLoss as RustSpringLoss;
@@ -141,7 +140,10 @@ fn axis(field: &str, s: &str) -> Result<Axis, Fail> {
         "x" => Ok(Axis::X),
         "y" => Ok(Axis::Y),
         "z" => Ok(Axis::Z),
-        _ => Err(arg(field, format!("{s:?} is not an axis; use \"x\", \"y\" or \"z\""))),
+        _ => Err(arg(
+            field,
+            format!("{s:?} is not an axis; use \"x\", \"y\" or \"z\""),
+        )),
     }
 }
 
@@ -150,7 +152,9 @@ fn axis(field: &str, s: &str) -> Result<Axis, Fail> {
 fn freqs(py: Python<'_>, f: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
     if let Ok(s) = f.cast::<PyString>() {
         let s = s.to_cow()?.to_string();
-        return run(py, move || Ok(gwsus::assembly::response::parse_freq_spec(&s)?));
+        return run(py, move || {
+            Ok(gwsus::assembly::response::parse_freq_spec(&s)?)
+        });
     }
     if let Ok(x) = f.extract::<f64>() {
         return Ok(vec![x]);
@@ -354,8 +358,10 @@ impl Section {
         let a = match axis("thin_along", thin_along) {
             Ok(a @ (Axis::X | Axis::Y)) => a,
             Ok(Axis::Z) => {
-                return Err(arg("thin_along", "\"z\": a ribbon is thin along \"x\" or \"y\"")
-                    .into_pyerr(py))
+                return Err(
+                    arg("thin_along", "\"z\": a ribbon is thin along \"x\" or \"y\"")
+                        .into_pyerr(py),
+                )
             }
             Err(f) => return Err(f.into_pyerr(py)),
         };
@@ -428,8 +434,12 @@ fn mirror_axes(m: Option<&Bound<'_, PyAny>>) -> Result<Vec<Axis>, Fail> {
     let items: Vec<String> = if let Ok(s) = m.extract::<String>() {
         s.chars().map(String::from).collect()
     } else {
-        m.extract::<Vec<String>>()
-            .map_err(|_| arg("mirror", "give the axes as \"x\", \"y\", \"xy\" or a list of them"))?
+        m.extract::<Vec<String>>().map_err(|_| {
+            arg(
+                "mirror",
+                "give the axes as \"x\", \"y\", \"xy\" or a list of them",
+            )
+        })?
     };
     items.iter().map(|a| axis("mirror", a)).collect()
 }
@@ -925,7 +935,11 @@ impl Zpk {
         self.0.dc_gain()
     }
     /// The complex response at `freq_hz` (s = 2 pi i f).
-    fn eval<'py>(&self, py: Python<'py>, freq_hz: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    fn eval<'py>(
+        &self,
+        py: Python<'py>,
+        freq_hz: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let f = freqs(py, freq_hz)?;
         let h = run(py, || Ok(self.0.response_hz(&f)))?;
         Ok(h.into_pyarray(py).into_any())
@@ -937,7 +951,10 @@ impl Zpk {
         run(py, || Ok(foton::format(&self.0, p)))
     }
     fn __repr__(&self) -> String {
-        format!("gwsus.Zpk.from_foton({:?})", foton::format(&self.0, Plane::S))
+        format!(
+            "gwsus.Zpk.from_foton({:?})",
+            foton::format(&self.0, Plane::S)
+        )
     }
 }
 
@@ -965,7 +982,9 @@ fn materials<'py>(py: Python<'py>, temperature: Option<f64>) -> PyResult<Bound<'
 /// raises gwsus.InternalError instead of crossing into Python.
 #[pyfunction]
 fn _panic_for_test(py: Python<'_>) -> PyResult<()> {
-    run(py, || -> Result<(), Fail> { panic!("deliberate test panic") })
+    run(py, || -> Result<(), Fail> {
+        panic!("deliberate test panic")
+    })
 }
 
 /// The native module `gwsus._gwsus`.
