@@ -170,28 +170,38 @@ def test_panic_becomes_internal_error() -> None:
 
 
 def test_gil_is_released_during_a_long_call() -> None:
-    # While a worker thread computes, the main thread must keep running
-    # Python code. With the GIL held it could not execute a bytecode until
-    # the call returned, and `ticks` would stay near 0.
+    # While a worker thread is inside one library call, the main thread
+    # must keep running Python code. With the GIL held it could not execute
+    # a bytecode until the call returned: no tick would fall inside the
+    # call's interval. The grid grows until one call lasts > 0.1 s (the
+    # release build is much faster than the dev one).
     asm = gwsus.Assembly.from_toml("examples/assembly/aligo-quad.toml")
+    ticks: list = []
+    calls: list = []
     done = threading.Event()
-    out = {}
 
     def work() -> None:
-        t0 = time.perf_counter()
-        out["asd"] = asm.thermal_noise("1:20000:5000")
-        out["s"] = time.perf_counter() - t0
+        n = 2000
+        while True:
+            t0 = time.perf_counter()
+            asm.thermal_noise(f"1:{n}:5000")
+            t1 = time.perf_counter()
+            calls.append((t0, t1))
+            if t1 - t0 > 0.1 or n >= 10_000_000:
+                break
+            n *= 4
         done.set()
 
     th = threading.Thread(target=work)
-    ticks = 0
     th.start()
     while not done.is_set():
-        ticks += 1
+        ticks.append(time.perf_counter())
         time.sleep(0.001)
     th.join()
-    assert out["s"] > 0.05, "the call is too short to tell"
-    assert ticks >= 10, f"main thread ran {ticks} times in {out['s']:.3f} s"
+    t0, t1 = calls[-1]
+    assert t1 - t0 > 0.1, "the call is too short to tell"
+    inside = sum(1 for t in ticks if t0 < t < t1)
+    assert inside >= 10, f"main thread ran {inside} times during a {t1 - t0:.3f} s call"
 
 
 def test_zpk_eval_is_the_closed_form_and_matches_cli() -> None:
