@@ -81,3 +81,10 @@ MODELS = ["aigo.toml", "aligo-quad.toml", "aigo-chain.toml"]
 def model(request: Any) -> str:
     """A model path relative to the repository root (as the CLI is given it)."""
     return f"examples/assembly/{request.param}"
+
+
+@pytest.fixture(autouse=True)
+def at_repository_root(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Model paths are relative to the repository root, for the CLI and the
+    package alike, wherever pytest is started from."""
+    monkeypatch.chdir(ROOT)
