@@ -15,7 +15,7 @@
 use gwsus::assembly::builder::{
     BladeDesc, BodyDesc, ElementDesc, ElementKind, End, ReadoutDesc, SectionDesc, Shape, SpringDesc,
 };
-use gwsus::assembly::model::load_model_with_sets;
+use gwsus::model::assembly::load_model_with_sets;
 use gwsus::assembly::spring_loss::SpringLoss as RustSpringLoss;
 use gwsus::assembly::{Assembly, AssemblyError};
 use gwsus::control::foton::{self, Plane};
