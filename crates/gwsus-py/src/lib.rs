@@ -15,13 +15,13 @@
 use gwsus::assembly::builder::{
     BladeDesc, BodyDesc, ElementDesc, ElementKind, End, ReadoutDesc, SectionDesc, Shape, SpringDesc,
 };
-use gwsus::model::assembly::load_model_with_sets;
 use gwsus::assembly::spring_loss::SpringLoss as RustSpringLoss;
 use gwsus::assembly::{Assembly, AssemblyError};
 use gwsus::control::foton::{self, Plane};
 use gwsus::control::zpk::Zpk as RustZpk;
 use gwsus::control::ControlError;
 use gwsus::material::MaterialDb;
+use gwsus::model::assembly::load_model_with_sets;
 use gwsus::modes::Axis;
 use num_complex::Complex64;
 use numpy::ndarray::Array2;
