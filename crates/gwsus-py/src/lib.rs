@@ -21,7 +21,7 @@ use gwsus::control::foton::{self, Plane};
 use gwsus::control::zpk::Zpk as RustZpk;
 use gwsus::control::ControlError;
 use gwsus::material::MaterialDb;
-use gwsus::model::assembly::load_model_with_sets;
+use gwsus::model::assembly::builder_with_sets;
 use gwsus::modes::Axis;
 use num_complex::Complex64;
 use numpy::ndarray::Array2;
@@ -649,7 +649,7 @@ impl AssemblyBuilder {
     /// (the builder stays usable).
     fn build(&self, py: Python<'_>) -> PyResult<PyAssembly> {
         let b = self.0.clone();
-        run(py, move || Ok(PyAssembly { asm: b.build()? }))
+        run(py, move || PyAssembly::from_builder(b))
     }
 }
 
@@ -660,6 +660,18 @@ impl AssemblyBuilder {
 #[pyclass(frozen, module = "gwsus", name = "Assembly")]
 struct PyAssembly {
     asm: Assembly,
+    /// The descriptions it was built from: `statespace` rebuilds them with
+    /// massless members (the one consistent lumped model, as the CLI).
+    builder: gwsus::assembly::builder::AssemblyBuilder,
+}
+
+impl PyAssembly {
+    fn from_builder(b: gwsus::assembly::builder::AssemblyBuilder) -> Result<Self, Fail> {
+        Ok(PyAssembly {
+            asm: b.clone().build()?,
+            builder: b,
+        })
+    }
 }
 
 fn set_value(v: &Bound<'_, PyAny>) -> PyResult<String> {
@@ -699,18 +711,17 @@ impl PyAssembly {
         if text_given {
             let text = path_or_text.extract::<String>()?;
             return run(py, move || {
-                Ok(PyAssembly {
-                    asm: load_model_with_sets(&text, &sets)?.assembly,
-                })
+                PyAssembly::from_builder(builder_with_sets(&text, &sets)?)
             });
         }
         let path: PathBuf = path_or_text.extract()?;
         let text = std::fs::read_to_string(&path)?;
         let name = path.display().to_string();
         run(py, move || {
-            load_model_with_sets(&text, &sets)
-                .map(|m| PyAssembly { asm: m.assembly })
-                .map_err(|e| Fail::Context(name, Box::new(e.into())))
+            builder_with_sets(&text, &sets)
+                .map_err(Fail::from)
+                .and_then(PyAssembly::from_builder)
+                .map_err(|e| Fail::Context(name, Box::new(e)))
         })
     }
 
@@ -845,7 +856,8 @@ impl PyAssembly {
     /// The lumped (massless-wire) state-space model x' = A x + B u,
     /// y = C x + D u (as `gwsus statespace`), a StateSpace.
     fn statespace<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let ss = run(py, || Ok(self.asm.lumped()?.state_space()?))?;
+        let b = self.builder.clone().element_kind(ElementKind::Massless);
+        let ss = run(py, move || Ok(b.build()?.lumped()?.state_space()?))?;
         let (ns, ni, no) = (ss.states.len(), ss.inputs.len(), ss.outputs.len());
         let mat = |m: &[Vec<f64>], r: usize, c: usize| {
             Array2::from_shape_fn((r, c), |(i, j)| m[i][j]).into_pyarray(py)

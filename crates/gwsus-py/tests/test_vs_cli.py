@@ -90,8 +90,11 @@ def test_statespace_matches_cli(model: str) -> None:
 
 
 def test_equilibrium_matches_cli(model: str) -> None:
+    # `gwsus statespace` reports the massless-wire model's equilibrium (its
+    # lumped model is built with massless members whatever the file says)
     cli = cli_json(["statespace", model])
-    assert_close_tree(gwsus.Assembly.from_toml(model).equilibrium(), cli["equilibrium"], "equilibrium")
+    asm = gwsus.Assembly.from_toml(model, set={"model.elements": "massless"})
+    assert_close_tree(asm.equilibrium(), cli["equilibrium"], "equilibrium")
 
 
 def test_set_overrides_match_cli() -> None:

@@ -618,14 +618,36 @@ pub fn load_model_with_sets(
     text: &str,
     sets: &[(String, String)],
 ) -> Result<LoadedModel, AssemblyError> {
+    let b = builder_with_sets(text, sets)?;
+    let materials = b.material_db();
+    Ok(LoadedModel {
+        assembly: b.build()?,
+        materials,
+    })
+}
+
+/// The [`AssemblyBuilder`] of model text with `--set` overrides, the file's
+/// `[[material]]` overrides in its database: build it as it is, or change
+/// it first (`.element_kind(ElementKind::Massless)` for the lumped model of
+/// `gwsus statespace`). Errors as [`load_model_with_sets`].
+pub fn builder_with_sets(
+    text: &str,
+    sets: &[(String, String)],
+) -> Result<AssemblyBuilder, AssemblyError> {
     let rewritten = apply_overrides(text, sets)?;
-    match ModelFile::parse(&rewritten) {
-        Ok(f) => f.build(&MaterialDb::embedded()),
-        Err(e) => match crate::model::overrides::blame::<ModelFile>(text, sets) {
-            Some(b) => Err(invalid(format!("--set {}", b.path), b.reason)),
-            None => Err(e),
-        },
-    }
+    let f = match ModelFile::parse(&rewritten) {
+        Ok(f) => f,
+        Err(e) => {
+            return Err(
+                match crate::model::overrides::blame::<ModelFile>(text, sets) {
+                    Some(b) => invalid(format!("--set {}", b.path), b.reason),
+                    None => e,
+                },
+            )
+        }
+    };
+    let db = MaterialDb::embedded().with_overrides(&f.material)?;
+    Ok(f.builder()?.materials(db))
 }
 
 /// Load a model from TOML text with the embedded material database.
