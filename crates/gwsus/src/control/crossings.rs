@@ -644,39 +644,93 @@ mod tests {
     /// bisect to ~1e-15; 1e-9 leaves room for the conditioning of a
     /// crossing where the phase or gain is nearly stationary), margins 1e-6
     /// (deg, dB).
+    ///
+    /// Every brute-force crossing must be in the certified list. The grid
+    /// can miss a pair of crossings closer together than its spacing (a
+    /// resonance peak grazing unity gain: seed 6519355250827914036 has two
+    /// at 0.760659 and 0.760847 Hz, 2.5e-4 apart, where the grid's step is
+    /// 3e-3), so a certified crossing the grid lacks is accepted only when
+    /// checked on its own: `ln|L|` (or `Im L`, with `Re L < 0`) changes
+    /// sign across `w (1 +- 1e-9)` and its margin is that of `L` there.
     fn assert_same(l: &Zpk, what: &str) {
         let (ug, pc) = margins_rational(l);
         let (bug, bpc) = brute_force(l);
-        assert_eq!(
-            ug.len(),
-            bug.len(),
-            "{what}: unity-gain crossings {ug:?} vs brute force {bug:?}"
-        );
-        assert_eq!(
-            pc.len(),
-            bpc.len(),
-            "{what}: phase crossings {pc:?} vs brute force {bpc:?}"
-        );
-        for (x, y) in ug.iter().zip(&bug) {
-            assert!(
-                (x.ugf_hz - y.ugf_hz).abs() <= 1e-9 * y.ugf_hz,
-                "{what}: {x:?} {y:?}"
-            );
+        let ev = |x: f64| l.eval(c(0.0, x));
+        let near = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b;
+        let straddles = |w: f64, f: &dyn Fn(C64) -> f64| {
+            let (lo, hi) = (w * (1.0 - 1e-9), w * (1.0 + 1e-9));
+            (f(ev(lo)) > 0.0) != (f(ev(hi)) > 0.0)
+        };
+        for y in &bug {
+            let x = ug.iter().find(|x| near(x.ugf_hz, y.ugf_hz));
+            let x = x.unwrap_or_else(|| {
+                panic!("{what}: brute-force crossing {y:?} missing from {ug:?}")
+            });
             assert!(
                 (x.phase_margin_deg - y.phase_margin_deg).abs() <= 1e-6,
                 "{what}: {x:?} {y:?}"
             );
         }
-        for (x, y) in pc.iter().zip(&bpc) {
+        for x in &ug {
+            if bug.iter().any(|y| near(x.ugf_hz, y.ugf_hz)) {
+                continue;
+            }
+            let w = x.ugf_hz * TWO_PI;
             assert!(
-                (x.freq_hz - y.freq_hz).abs() <= 1e-9 * y.freq_hz,
-                "{what}: {x:?} {y:?}"
+                straddles(w, &|z: C64| z.norm().ln()),
+                "{what}: {x:?} is not a unity-gain crossing ({bug:?})"
             );
+            assert!(
+                (x.phase_margin_deg - phase_margin_deg(ev(w))).abs() <= 1e-6,
+                "{what}: {x:?}"
+            );
+        }
+        let mut f: Vec<f64> = ug.iter().map(|x| x.ugf_hz).collect();
+        f.dedup_by(|a, b| near(*a, *b));
+        assert_eq!(f.len(), ug.len(), "{what}: a crossing twice in {ug:?}");
+        for y in &bpc {
+            let x = pc.iter().find(|x| near(x.freq_hz, y.freq_hz));
+            let x = x.unwrap_or_else(|| {
+                panic!("{what}: brute-force phase crossing {y:?} missing from {pc:?}")
+            });
             assert!(
                 (x.gain_margin_db - y.gain_margin_db).abs() <= 1e-6,
                 "{what}: {x:?} {y:?}"
             );
         }
+        for x in &pc {
+            if bpc.iter().any(|y| near(x.freq_hz, y.freq_hz)) {
+                continue;
+            }
+            let w = x.freq_hz * TWO_PI;
+            assert!(
+                straddles(w, &|z: C64| z.im) && ev(w).re < 0.0,
+                "{what}: {x:?} is not a phase crossing ({bpc:?})"
+            );
+            let gm = -20.0 * ev(w).norm().log10();
+            assert!((x.gain_margin_db - gm).abs() <= 1e-6, "{what}: {x:?}");
+        }
+        let mut f: Vec<f64> = pc.iter().map(|x| x.freq_hz).collect();
+        f.dedup_by(|a, b| near(*a, *b));
+        assert_eq!(f.len(), pc.len(), "{what}: a crossing twice in {pc:?}");
+    }
+
+    /// The seed where the grid misses a grazing pair (see `assert_same`).
+    #[test]
+    fn a_grazing_pair_the_grid_misses() {
+        let l = random_loop(6519355250827914036, 37);
+        let (ug, _) = margins_rational(&l);
+        let (bug, _) = brute_force(&l);
+        assert_eq!(ug.len(), bug.len() + 2);
+        let pair: Vec<_> = ug
+            .iter()
+            .filter(|x| x.ugf_hz > 0.7606 && x.ugf_hz < 0.7609)
+            .collect();
+        assert_eq!(pair.len(), 2, "{ug:?}");
+        // Between the two, the loop gain is above one: a real excursion.
+        let mid = 0.5 * (pair[0].ugf_hz + pair[1].ugf_hz) * TWO_PI;
+        assert!(l.eval(c(0.0, mid)).norm() > 1.0);
+        assert_same(&l, "grazing pair");
     }
 
     /// splitmix64
