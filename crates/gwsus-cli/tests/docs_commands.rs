@@ -242,8 +242,11 @@ fn every_documented_command_runs() {
     assert!(all.len() >= 20, "only {} commands found", all.len());
     let dir = sandbox();
     let mut failures = Vec::new();
+    let mut slow = Vec::new();
     for s in &all {
+        let t = std::time::Instant::now();
         let (ok, stderr) = run(&dir, &s.script);
+        slow.push((t.elapsed().as_secs_f64(), s.script.clone()));
         match &s.expect_error {
             None if !ok => failures.push(format!(
                 "{}: `{}` failed:\n{}",
@@ -259,6 +262,10 @@ fn every_documented_command_runs() {
         }
     }
     let _ = std::fs::remove_dir_all(&dir);
+    slow.sort_by(|a, b| b.0.total_cmp(&a.0));
+    for (t, script) in slow.iter().take(5) {
+        eprintln!("{t:6.2} s  {}", script.lines().next().unwrap_or(""));
+    }
     eprintln!(
         "{} documented commands run; {} synopsis lines not run:\n  {}",
         all.len(),
