@@ -72,6 +72,9 @@ enum Command {
     /// A 1-D isolation chain (longitudinal and vertical, pygwinc's quad
     /// physics): test-mass transfer functions and thermal noise by stage.
     Chain(commands::chain::Args),
+    /// Contact pin of a removable modular suspension element (thesis sec.
+    /// 4.5): contact forces and areas, bending stress and deflection.
+    Pin(commands::pin::Args),
 }
 
 /// Die quietly on a closed pipe (`gwsus materials | head`), as Unix tools
@@ -105,6 +108,7 @@ fn main() {
         Command::Noise(a) => commands::assembly_cmds::run_noise(a),
         Command::Statespace(a) => commands::assembly_cmds::run_statespace(a),
         Command::Chain(a) => commands::chain::run(a),
+        Command::Pin(a) => commands::pin::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

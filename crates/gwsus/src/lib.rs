@@ -29,5 +29,6 @@ pub mod material;
 pub mod model;
 pub mod modes;
 pub mod noise;
+pub mod pin;
 pub mod section;
 pub mod units;

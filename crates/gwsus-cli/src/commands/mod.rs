@@ -16,6 +16,7 @@ pub mod loss;
 pub mod materials;
 pub mod mode_rows;
 pub mod modes;
+pub mod pin;
 pub mod report;
 pub mod report_assembly;
 pub mod study;

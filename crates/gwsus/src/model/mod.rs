@@ -12,6 +12,7 @@
 //! - [`element`]: the element-problem file (docs/elements.md);
 //! - [`loopfile`]: the control-loop file (docs/control.md), whose plants may
 //!   be isolation chains or suspension models;
+//! - [`pin`]: the contact-pin file of `gwsus pin` (docs/pin.md);
 //! - [`overrides`]: `--set PATH=VALUE` on any of them (docs/conventions.md).
 //!
 //! Still to move here (issue 11): the damping, field, esd and 1-D chain
@@ -22,3 +23,4 @@ pub mod assembly;
 pub mod element;
 pub mod loopfile;
 pub mod overrides;
+pub mod pin;
