@@ -31,4 +31,5 @@ pub mod modes;
 pub mod noise;
 pub mod pin;
 pub mod section;
+pub mod study;
 pub mod units;
