@@ -44,7 +44,7 @@ fn local_horizontal_example_json() {
     assert!((c["phase_margin_deg"].as_f64().unwrap() - 41.174).abs() < 0.01);
     let g = &v["gain_margins"][0];
     assert!((g["gain_margin_db"].as_f64().unwrap() - 17.364).abs() < 0.01);
-    assert!(g["freq_hz"].as_f64().is_some());
+    assert!(g["frequency_hz"].as_f64().is_some());
     assert!(v["noise"][0]["rms_velocity_open"].as_f64().unwrap() > 0.0);
 }
 

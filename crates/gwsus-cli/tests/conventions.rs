@@ -16,7 +16,7 @@ fn frequencies(v: &Value) -> Vec<f64> {
                     if out.is_some() {
                         return;
                     }
-                    if k == "frequency_hz" || k == "freq_hz" {
+                    if k == "frequency_hz" {
                         if let Value::Array(a) = x {
                             *out = Some(a.iter().filter_map(Value::as_f64).collect());
                             return;
@@ -29,7 +29,7 @@ fn frequencies(v: &Value) -> Vec<f64> {
                 // a list of points, each with its own frequency
                 let pts: Vec<f64> = a
                     .iter()
-                    .filter_map(|p| p.get("frequency_hz").or_else(|| p.get("freq_hz")))
+                    .filter_map(|p| p.get("frequency_hz"))
                     .filter_map(Value::as_f64)
                     .collect();
                 if !pts.is_empty() && pts.len() == a.len() {

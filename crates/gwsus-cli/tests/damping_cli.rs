@@ -48,7 +48,7 @@ fn aigo_damping_json_and_plots() {
         assert!(dir.join(f).exists(), "{f}");
     }
     let csv = std::fs::read_to_string(dir.join("damping_spectra.csv")).unwrap();
-    assert!(csv.starts_with("freq_hz,dof,open,closed"));
+    assert!(csv.starts_with("frequency_hz,dof,open,closed"));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

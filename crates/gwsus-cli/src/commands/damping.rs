@@ -34,7 +34,7 @@ pub struct Args {
     pub json: bool,
     /// Write spectra and time-response plots (SVG and PNG) and CSV files
     /// into this folder.
-    #[arg(long)]
+    #[arg(long, visible_alias = "out", value_name = "DIR")]
     pub plot: Option<PathBuf>,
     /// Override a value of the damping file: `--set loop.L.kd=2` (repeatable;
     /// see docs/model.md).
@@ -281,7 +281,7 @@ fn write_outputs(out: &mut crate::output::OutDir, r: &DampingReport) -> Result<(
     let unit = ["m", "rad", "rad"];
     let name = ["x (L)", "pitch (P)", "yaw (Y)"];
     let mut csv = String::from(
-        "freq_hz,dof,open,closed,closed_seismic,closed_sensor_noise,closed_mismatched\n",
+        "frequency_hz,dof,open,closed,closed_seismic,closed_sensor_noise,closed_mismatched\n",
     );
     for j in 0..3 {
         for (k, f) in sp.freq_hz.iter().enumerate() {
@@ -315,7 +315,7 @@ fn write_outputs(out: &mut crate::output::OutDir, r: &DampingReport) -> Result<(
         .write_all(out, &format!("damping_spectrum_{}", DOFS[j]))?;
     }
     out.write("damping_spectra.csv", csv)?;
-    let mut csv = String::from("freq_hz,f1_n,f2_n,f3_n,f4_n\n");
+    let mut csv = String::from("frequency_hz,f1_n,f2_n,f3_n,f4_n\n");
     for (k, f) in sp.freq_hz.iter().enumerate() {
         let q = &sp.quadrant_force;
         let _ = writeln!(

@@ -28,7 +28,7 @@ pub struct Args {
     #[arg(long)]
     pub json: bool,
     /// Write plots (potential map, studies) into this folder.
-    #[arg(long)]
+    #[arg(long, visible_alias = "out", value_name = "DIR")]
     pub plot: Option<PathBuf>,
     /// Override a value of the file: `--set PATH=VALUE` (repeatable; see
     /// docs/model.md).

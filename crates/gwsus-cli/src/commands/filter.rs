@@ -33,7 +33,7 @@ pub fn run(args: Args) -> Result<()> {
     if args.json {
         #[derive(serde::Serialize)]
         struct Row {
-            freq_hz: f64,
+            frequency_hz: f64,
             re: f64,
             im: f64,
             mag: f64,
@@ -45,7 +45,7 @@ pub fn run(args: Args) -> Result<()> {
             .iter()
             .zip(&h)
             .map(|(fi, v)| Row {
-                freq_hz: *fi,
+                frequency_hz: *fi,
                 re: v.re,
                 im: v.im,
                 mag: v.norm(),
@@ -79,7 +79,7 @@ pub fn run(args: Args) -> Result<()> {
     println!();
     println!(
         "{:>14} {:>14} {:>12} {:>11}",
-        "freq_hz", "mag", "mag_db", "phase_deg"
+        "frequency_hz", "mag", "mag_db", "phase_deg"
     );
     for (fi, v) in f.iter().zip(&h) {
         println!(

@@ -17,7 +17,7 @@ pub struct Args {
     #[arg(long)]
     pub json: bool,
     /// Write Bode, Nyquist and noise/RMS plots (SVG) into this folder.
-    #[arg(long)]
+    #[arg(long, visible_alias = "out", value_name = "DIR")]
     pub plot: Option<PathBuf>,
     /// Override a value of the loop file: `--set plant.dc_gain=0.01`
     /// (repeatable; docs/conventions.md).
@@ -111,7 +111,7 @@ pub fn run(args: Args) -> Result<()> {
         if a.gain_margins.is_empty() {
             println!("phase crossings: none");
         } else {
-            println!("{:>16} {:>18}", "freq_hz", "gain_margin_db");
+            println!("{:>16} {:>18}", "frequency_hz", "gain_margin_db");
             for g in &a.gain_margins {
                 println!("{:>16.6e} {:>18.3}", g.freq_hz, g.gain_margin_db);
             }

@@ -28,7 +28,7 @@ pub struct Args {
     pub direction: DirArg,
     /// Modes up to this frequency enter the modal sum (default: 4 x the
     /// highest frequency asked, at least 5 kHz).
-    #[arg(long)]
+    #[arg(long, visible_alias = "fmax", value_name = "F")]
     pub fmax_modes: Option<String>,
     /// Print JSON.
     #[arg(long)]

@@ -31,7 +31,8 @@ pub struct HierarchicalSplit {
 /// Departure of the combined split from unity at one frequency.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Departure {
-    /// Frequency, Hz.
+    /// Frequency, Hz (JSON `frequency_hz`).
+    #[serde(rename = "frequency_hz")]
     pub freq_hz: f64,
     /// |sum T_k|.
     pub gain: f64,

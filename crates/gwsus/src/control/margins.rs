@@ -26,7 +26,8 @@ pub struct PhaseCrossing {
 /// A phase crossing (L on the negative real axis).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct GainMargin {
-    /// Frequency of the phase crossing, Hz.
+    /// Frequency of the phase crossing, Hz (JSON `frequency_hz`).
+    #[serde(rename = "frequency_hz")]
     pub freq_hz: f64,
     /// Gain margin `-20 log10 |L|`, dB (negative when |L| > 1 there).
     pub gain_margin_db: f64,

@@ -78,12 +78,12 @@ impl Response {
             .collect::<Vec<_>>()
             .as_slice()
         {
-            ["freq_hz", "re", "im"] => false,
-            ["freq_hz", "mag", "phase_deg"] => true,
+            ["freq_hz" | "frequency_hz", "re", "im"] => false,
+            ["freq_hz" | "frequency_hz", "mag", "phase_deg"] => true,
             _ => {
                 return Err(ControlError::Data {
                     what: format!(
-                        "CSV header {header:?}: expected freq_hz,re,im or freq_hz,mag,phase_deg"
+                        "CSV header {header:?}: expected frequency_hz,re,im or frequency_hz,mag,phase_deg (or freq_hz for frequency_hz)"
                     ),
                 })
             }
