@@ -80,7 +80,8 @@ pub struct ModelInfo {
 pub struct SuspensionSpec {
     /// Suspended mass.
     pub mass: Mass,
-    /// Number of identical elements.
+    /// Number of identical elements, 1 to 10000.
+    #[serde(deserialize_with = "gwsus::units::count::range::<1, 10000, _>")]
     pub n_elements: usize,
     /// Element length.
     pub length: Length,
@@ -272,8 +273,12 @@ impl ModelFile {
                 "must be positive (K)",
             ));
         }
-        if s.n_elements == 0 {
-            return Err(bad("suspension.n_elements", 0.0, "must be at least 1"));
+        if s.n_elements == 0 || s.n_elements > gwsus::noise::pendulum::MAX_ELEMENTS {
+            return Err(bad(
+                "suspension.n_elements",
+                s.n_elements as f64,
+                "must be a count from 1 to 10000",
+            ));
         }
         let profile = s.profile.profile();
         profile
@@ -282,10 +287,17 @@ impl ModelFile {
         let db = MaterialDb::embedded()
             .with_overrides(&self.material)
             .with_context(|| format!("model file {source}: [[material]]"))?;
-        let material = db
-            .get_at(&s.material, s.temperature.si)
-            .with_context(|| format!("model file {source}: suspension.material"))?
-            .clone();
+        crate::output::print_warnings(&format!("model file {source}"), &db.warnings());
+        let material = match db.get_at(&s.material, s.temperature.si) {
+            Ok(m) => m.clone(),
+            Err(e @ gwsus::material::MaterialError::NotAtTemperature { .. }) => bail!(
+                "model file {source}: suspension.temperature = {} K: {e}; give a tabulated temperature, or a [[material]] at this one",
+                s.temperature.si
+            ),
+            Err(e) => {
+                return Err(e).with_context(|| format!("model file {source}: suspension.material"))
+            }
+        };
         let freqs = |v: &[Frequency], field: &str| -> Result<Vec<f64>> {
             if v.is_empty() {
                 bail!("model file {source}: {field} is empty; give at least one frequency");
@@ -303,13 +315,8 @@ impl ModelFile {
         let loss_frequencies = freqs(&self.report.loss_frequencies, "report.loss_frequencies")?;
         let noise_frequencies = freqs(&self.report.noise_frequencies, "report.noise_frequencies")?;
         let c = self.report.coupling.si;
-        if !(0.0..=1.0).contains(&c) {
-            return Err(bad(
-                "report.coupling",
-                c,
-                "must be an amplitude ratio in [0, 1]",
-            ));
-        }
+        Coupling::checked("report.coupling", c, c)
+            .with_context(|| format!("model file {source}"))?;
         let mut warnings = Vec::new();
         let test_mass_kg = match &self.test_mass {
             Some(tm) => {

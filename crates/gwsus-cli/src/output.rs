@@ -805,3 +805,12 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
+
+/// Print the library's warnings (implausible material values, ...) on
+/// stderr, one `warning: SOURCE: ...` line each. The library returns them
+/// and never prints.
+pub fn print_warnings(source: &str, warnings: &[String]) {
+    for w in warnings {
+        eprintln!("warning: {source}: {w}");
+    }
+}

@@ -546,7 +546,11 @@ impl ElementProblem {
     ) -> Result<Vec<[f64; MAXB]>, ElementError> {
         let err = || ElementError::Numerical {
             element: self.element.name.clone(),
-            reason: format!("no mode shape at {} Hz", w / (2.0 * PI)),
+            reason: format!(
+                "no mode shape at {} Hz (from the element's values: {})",
+                w / (2.0 * PI),
+                self.element.describe_inputs(self.tension)
+            ),
         };
         let mut ww = if w > 0.0 { w } else { 1e-9 };
         for _ in 0..6 {
@@ -919,7 +923,11 @@ impl ElementProblem {
         if !(sc.is_finite() && sc > 0.0) {
             return Err(ElementError::Numerical {
                 element: el.name.clone(),
-                reason: format!("mode at {} Hz has no kinetic energy", w / (2.0 * PI)),
+                reason: format!(
+                    "mode at {} Hz has no kinetic energy (from the element's values: {})",
+                    w / (2.0 * PI),
+                    el.describe_inputs(self.tension)
+                ),
             });
         }
         for v in nodal.iter_mut() {

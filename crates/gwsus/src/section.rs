@@ -12,7 +12,7 @@ use std::f64::consts::PI;
 
 /// Shape of a uniform cross-section, SI units.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Profile {
     /// Solid round fibre or wire.
     Round {

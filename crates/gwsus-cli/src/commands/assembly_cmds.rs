@@ -32,9 +32,9 @@ pub fn load(model: &Option<PathBuf>, sets: &[String]) -> Result<Assembly> {
         None => (AIGO_TOML.to_string(), "embedded AIGO model".to_string()),
     };
     let pairs = gwsus::model::overrides::parse_sets(sets)?;
-    Ok(load_model_with_sets(&text, &pairs)
-        .with_context(|| name.clone())?
-        .assembly)
+    let loaded = load_model_with_sets(&text, &pairs).with_context(|| name.clone())?;
+    crate::output::print_warnings(&name, &loaded.materials.warnings());
+    Ok(loaded.assembly)
 }
 
 /// Arguments of `gwsus tf`.
@@ -268,6 +268,13 @@ pub fn run_statespace(a: StateSpaceArgs) -> Result<()> {
         .map(|m| m.frequency_hz)
         .fold(0.0, f64::max);
     let modes = asm.modes(fmax * 1.01 + 1e-3)?;
+    // every number printed, written or serialised, checked first (issue 15
+    // item 4): the table and the CSV files as the JSON
+    crate::output::check_finite(&(
+        &ss,
+        modes.iter().map(mode_row).collect::<Vec<_>>(),
+        asm.equilibrium(),
+    ))?;
     if let Some(dir) = &a.csv {
         let mut out = crate::output::OutDir::create(dir, "statespace")?;
         write_csv(&mut out, "A.csv", &ss.states, &ss.states, &ss.a)?;

@@ -98,7 +98,7 @@ pub fn run(args: Args) -> Result<()> {
         write_outputs(&mut out, &report)?;
         out.commit()?;
     }
-    if args.json {
+    {
         let j = Json {
             name: &report.name,
             stable: report.stable,
@@ -127,9 +127,13 @@ pub fn run(args: Args) -> Result<()> {
                 })
                 .collect(),
         };
-        println!("{}", crate::output::json_pretty(&j)?);
-    } else {
-        print!("{}", table(&report));
+        // checked for the table too (issue 15 item 4)
+        crate::output::check_finite(&j)?;
+        if args.json {
+            println!("{}", crate::output::json_pretty(&j)?);
+        } else {
+            print!("{}", table(&report));
+        }
     }
     Ok(())
 }

@@ -88,6 +88,7 @@ struct DriveSpec {
 #[serde(deny_unknown_fields)]
 struct QuadrantSpec {
     radius: Option<Length>,
+    #[serde(default, deserialize_with = "gwsus::units::exact::option_vec")]
     positions: Option<Vec<[Length; 2]>>,
 }
 

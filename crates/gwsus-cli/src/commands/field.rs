@@ -161,6 +161,15 @@ pub fn run(args: Args) -> Result<()> {
     let problem = file.problem();
     let mesh = file.mesh.unwrap_or_else(default_mesh);
     let tol = file.tolerance.unwrap_or(1e-3);
+    // Size checks first (issue 15 item 2): the finer of the two meshes and
+    // every box size of the study are estimated before the first solve.
+    problem
+        .validate()
+        .and_then(|_| problem.check_mesh(&refined_mesh(&mesh)))
+        .with_context(ctx)?;
+    if let Some(sizes) = file.study.as_ref().and_then(|st| st.box_sizes.as_ref()) {
+        gwsus::electrostatic::geometry::check_box_sizes(&problem, &mesh, sizes).with_context(ctx)?;
+    }
     let res = problem.solve(&mesh).with_context(ctx)?;
     let fine = problem.solve(&refined_mesh(&mesh)).with_context(ctx)?;
     let err = ((res.capacitance - fine.capacitance) / fine.capacitance).abs();

@@ -48,7 +48,9 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     let stable = a.stability.is_stable().unwrap_or(false);
-    if args.json {
+    // The JSON document is built for the table too: both are finite-checked
+    // through it before anything is printed (issue 15 item 4).
+    {
         let cl_hz: Vec<[f64; 2]> = a
             .closed_loop_poles
             .iter()
@@ -70,8 +72,12 @@ pub fn run(args: Args) -> Result<()> {
             )?
             .field("noise", &r.noises)?
             .value();
-        println!("{}", crate::output::json_pretty(&out)?);
-    } else {
+        crate::output::check_finite(&out)?;
+        if args.json {
+            println!("{}", crate::output::json_pretty(&out)?);
+        }
+    }
+    if !args.json {
         println!("loop: {}", spec.name);
         if let Some(d) = &spec.description {
             println!("      {d}");

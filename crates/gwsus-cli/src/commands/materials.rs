@@ -44,6 +44,7 @@ pub fn run(args: Args) -> Result<()> {
         }
         None => db.all().iter().collect(),
     };
+    crate::output::check_finite(&list)?;
     if args.json {
         println!("{}", crate::output::json_pretty(&list)?);
         return Ok(());

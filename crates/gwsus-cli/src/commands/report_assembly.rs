@@ -288,9 +288,9 @@ pub struct AssemblyReport {
 /// Returns the assembly, the final model text and its source name.
 pub fn load(text: &str, source: &str, sets: &[String]) -> Result<(Assembly, String, String)> {
     let pairs = gwsus::model::overrides::parse_sets(sets).with_context(|| source.to_string())?;
-    let asm = load_model_with_sets(text, &pairs)
-        .with_context(|| source.to_string())?
-        .assembly;
+    let loaded = load_model_with_sets(text, &pairs).with_context(|| source.to_string())?;
+    crate::output::print_warnings(source, &loaded.materials.warnings());
+    let asm = loaded.assembly;
     let text = apply_overrides(text, &pairs).with_context(|| source.to_string())?;
     let source = if sets.is_empty() {
         source.to_string()

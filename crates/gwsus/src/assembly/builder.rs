@@ -780,6 +780,14 @@ impl AssemblyBuilder {
                     field,
                     format!("unknown material {name:?}; known: {}", known.join(", ")),
                 )),
+                // The table has the material, not at this temperature: the
+                // value at fault is the model's temperature (issue 15 item 5).
+                Err(e @ crate::material::MaterialError::NotAtTemperature { .. }) => Err(invalid(
+                    "model.temperature",
+                    format!(
+                        "{temperature_k} K: {e} (needed by {field}); set model.temperature to a tabulated temperature, or add a [[material]] with base = {name:?} and temperature = \"{temperature_k} K\""
+                    ),
+                )),
                 Err(e) => Err(invalid(field, e.to_string())),
             }
         };

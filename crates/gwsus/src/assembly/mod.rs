@@ -297,6 +297,12 @@ pub struct Equilibrium {
     pub warnings: Vec<String>,
 }
 
+/// The most member evaluations (frequencies x members and springs) one
+/// response or noise sweep may cost: about a minute for the 24-member aLIGO
+/// quad on one core (issue 15 item 2, docs/reliability.md). A longer
+/// sweep is refused with its estimate before any work is done.
+pub const MAX_SWEEP_WORK: usize = 4_000_000;
+
 /// A suspension assembly with its equilibrium solved.
 #[derive(Debug)]
 pub struct Assembly {

@@ -18,7 +18,7 @@
 
 use super::linalg::{CMat, Lu};
 use super::symmetry::Subspace;
-use super::{invalid, point_vector, Anchor, Assembly, AssemblyError, Parts, DOF_AXES, DOF_NAMES};
+use super::{invalid, point_vector, Anchor, Assembly, AssemblyError, Parts, DOF_AXES, DOF_NAMES, MAX_SWEEP_WORK};
 use crate::constants::K_B;
 use crate::dynamics::LossSelect;
 use num_complex::Complex64;
@@ -233,11 +233,25 @@ impl Assembly {
         Ok(c)
     }
 
-    fn check_freqs(freqs_hz: &[f64]) -> Result<(), AssemblyError> {
+    fn check_freqs(&self, freqs_hz: &[f64]) -> Result<(), AssemblyError> {
         if let Some(f) = freqs_hz.iter().find(|f| !(f.is_finite() && **f > 0.0)) {
             return Err(invalid(
                 "freq",
                 format!("{f} Hz: frequencies must be positive"),
+            ));
+        }
+        // Work estimate (issue 15 item 2): every frequency evaluates every
+        // member and spring (and solves the 6 x bodies system).
+        let parts = (self.members.len() + self.springs.len()).max(1);
+        let work = freqs_hz.len().saturating_mul(parts);
+        if work > MAX_SWEEP_WORK {
+            return Err(invalid(
+                "freq",
+                format!(
+                    "{} frequencies x {parts} members and springs = {work} member evaluations, over the limit of {MAX_SWEEP_WORK} (about a minute); use at most {} frequencies for this model",
+                    freqs_hz.len(),
+                    MAX_SWEEP_WORK / parts
+                ),
             ));
         }
         Ok(())
@@ -256,7 +270,7 @@ impl Assembly {
         probe: &Probe,
         freqs_hz: &[f64],
     ) -> Result<Vec<C>, AssemblyError> {
-        Self::check_freqs(freqs_hz)?;
+        self.check_freqs(freqs_hz)?;
         match self.linear_model()? {
             Some(lm) => {
                 let c = self.probe_vector(probe)?;
@@ -394,7 +408,7 @@ impl Assembly {
         probe: &Probe,
         freqs_hz: &[f64],
     ) -> Result<(Vec<C>, Vec<f64>), AssemblyError> {
-        Self::check_freqs(freqs_hz)?;
+        self.check_freqs(freqs_hz)?;
         let (rhs, ground) = self.drive_vector(drive);
         let lm = match ground {
             None => self.linear_model()?,
@@ -435,7 +449,7 @@ impl Assembly {
 
     /// Total thermal noise ASD at the readout, m/sqrt(Hz) (no breakdown).
     pub fn thermal_noise_total(&self, freqs_hz: &[f64]) -> Result<Vec<f64>, AssemblyError> {
-        Self::check_freqs(freqs_hz)?;
+        self.check_freqs(freqs_hz)?;
         match self.linear_model()? {
             Some(lm) => Ok(self
                 .noise_linear(&lm, &self.readout_vector()?, freqs_hz, &[])?
@@ -485,7 +499,7 @@ impl Assembly {
         freqs_hz: &[f64],
         linear: bool,
     ) -> Result<NoiseSpectrum, AssemblyError> {
-        Self::check_freqs(freqs_hz)?;
+        self.check_freqs(freqs_hz)?;
         let n = self.readout_vector()?;
         let mech = [
             (
@@ -650,7 +664,7 @@ impl Assembly {
         freqs_hz: &[f64],
         fmax_hz: f64,
     ) -> Result<Vec<f64>, AssemblyError> {
-        Self::check_freqs(freqs_hz)?;
+        self.check_freqs(freqs_hz)?;
         let n = self.readout_vector()?;
         let modes = self.modes(fmax_hz)?;
         freqs_hz

@@ -134,6 +134,13 @@ pub fn logspace_hz(start_hz: f64, stop_hz: f64, n: usize) -> Result<Vec<f64>, Co
             expected: "at least 2 points".into(),
         });
     }
+    if n > crate::freq::MAX_POINTS {
+        return Err(ControlError::Parameter {
+            name: "points".into(),
+            value: n as f64,
+            expected: format!("at most {} points", crate::freq::MAX_POINTS),
+        });
+    }
     Ok(crate::freq::log_space(start_hz, stop_hz, n))
 }
 

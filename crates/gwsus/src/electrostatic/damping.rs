@@ -97,7 +97,7 @@ pub struct Pid {
     #[serde(default)]
     pub lowpass: Option<Frequency>,
     /// Order of the low-pass (default 2).
-    #[serde(default = "two")]
+    #[serde(default = "two", deserialize_with = "crate::units::count::range::<1, 40, _>")]
     pub lowpass_order: usize,
 }
 
@@ -188,10 +188,10 @@ pub struct QuadrantSpec {
     pub radius: Length,
     /// Relative sensitivity of each quadrant sensor (1 = nominal); order
     /// (+y +z), (-y +z), (-y -z), (+y -z).
-    #[serde(default = "ones")]
+    #[serde(default = "ones", deserialize_with = "crate::units::exact::array")]
     pub sensor_gain: [f64; 4],
     /// Relative force per command of each quadrant actuator.
-    #[serde(default = "ones")]
+    #[serde(default = "ones", deserialize_with = "crate::units::exact::array")]
     pub actuator_gain: [f64; 4],
 }
 
@@ -238,7 +238,9 @@ pub struct GridSpec {
     pub fmin: Frequency,
     /// Highest frequency.
     pub fmax: Frequency,
-    /// Number of log-spaced points (the open-loop mode peaks are added).
+    /// Number of log-spaced points (the open-loop mode peaks are added),
+    /// 2 to 100000.
+    #[serde(deserialize_with = "crate::units::count::range::<2, 100000, _>")]
     pub points: usize,
 }
 
@@ -328,19 +330,21 @@ impl DampingSpec {
             positive(&format!("quadrants.actuator_gain[{i}]"), *g)?;
         }
         positive("sensor.sensitivity", self.sensor.sensitivity.si)?;
-        if !(self.sensor.voltage_noise.is_finite() && self.sensor.voltage_noise >= 0.0) {
+        // A white voltage noise from 0 to 1 V/sqrt(Hz): real readouts are
+        // nV to uV/sqrt(Hz) (the thesis's is 1e-6).
+        if !(self.sensor.voltage_noise.is_finite() && (0.0..=1.0).contains(&self.sensor.voltage_noise)) {
             return Err(invalid(
                 "sensor.voltage_noise",
                 self.sensor.voltage_noise,
-                "must be >= 0 (V/sqrt(Hz))",
+                "must be 0 to 1 V/sqrt(Hz)",
             ));
         }
         positive("actuator.bandwidth", self.actuator.bandwidth.si)?;
-        if !(self.noise.seismic_scale.is_finite() && self.noise.seismic_scale >= 0.0) {
+        if !(self.noise.seismic_scale.is_finite() && (0.0..=1e6).contains(&self.noise.seismic_scale)) {
             return Err(invalid(
                 "noise.seismic_scale",
                 self.noise.seismic_scale,
-                "must be >= 0",
+                "must be 0 to 1e6 (a multiple of the urban seismic spectrum)",
             ));
         }
         positive("noise.rotation_lever", self.noise.rotation_lever.si)?;
@@ -361,13 +365,21 @@ impl DampingSpec {
         if t / dt > 2e6 || t < dt {
             return Err(invalid("time.duration", t, "must be 1 to 2e6 time steps"));
         }
+        if !self.time.offset_l.si.is_finite() {
+            return Err(invalid("time.offset_l", self.time.offset_l.si, "must be finite"));
+        }
+        // The plant is linear in the angles: initial offsets up to 0.1 rad
+        // (the thesis's are about 1e-4 rad).
         for (n, v) in [
-            ("time.offset_l", self.time.offset_l.si),
             ("time.offset_p", self.time.offset_p),
             ("time.offset_y", self.time.offset_y),
         ] {
-            if !v.is_finite() {
-                return Err(invalid(n, v, "must be finite"));
+            if !(v.is_finite() && v.abs() <= 0.1) {
+                return Err(invalid(
+                    n,
+                    v,
+                    "must be -0.1 to 0.1 rad (the model is linear in small angles)",
+                ));
             }
         }
         if self.loops.l.is_none() && self.loops.p.is_none() && self.loops.y.is_none() {

@@ -34,7 +34,9 @@ fn zero_length() -> Length {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CombSpec {
-    /// Number of electrodes (alternating polarity).
+    /// Number of electrodes (alternating polarity), 2 to 10^5 (the mesh
+    /// estimate bounds it further).
+    #[serde(deserialize_with = "crate::units::count::range::<2, 100000, _>")]
     pub count: usize,
     /// Electrode width a, m.
     pub width: Length,
@@ -57,11 +59,12 @@ pub struct RingSpec {
     pub width: Length,
     /// Radial gap between rings, m.
     pub gap: Length,
-    /// Number of rings (alternating polarity).
+    /// Number of rings (alternating polarity), 2 to 10^5.
+    #[serde(deserialize_with = "crate::units::count::range::<2, 100000, _>")]
     pub count: usize,
     /// Number of equal sectors the rings are cut into (4 for the AIGO
     /// quadrants); capacitance and force are reported per sector.
-    #[serde(default = "one")]
+    #[serde(default = "one", deserialize_with = "crate::units::count::range::<1, 360, _>")]
     pub quadrants: usize,
     /// Electrode thickness, m; 0 for thin electrodes.
     #[serde(default = "zero_length")]
@@ -418,10 +421,62 @@ impl ElectrodeProblem {
         })
     }
 
+    /// A lower estimate of the mesh nodes `mesh` gives this problem, made
+    /// from the inputs alone, before any geometry is built (issue 15 item
+    /// 2): along the electrode axis the box's half-width in `max_size`
+    /// elements plus, at each electrode edge, the graded run from
+    /// `min_size` up to the electrode spacing (`log(spacing / min) /
+    /// log(growth)` elements); across, the box in `max_size` elements plus
+    /// one graded run; each axis doubled per `subdivide`; P2 nodes
+    /// `(2 ny - 1)(2 nx - 1)`. The mesher makes at least this many, so a
+    /// problem refused on the estimate would also be refused after meshing.
+    pub fn estimated_mesh_nodes(&self, mesh: &MeshControls) -> f64 {
+        let (count, a, b) = match self.electrodes {
+            Electrodes::Comb(c) => (c.count as f64, c.width.si, c.gap.si),
+            Electrodes::Rings(r) => (r.count as f64, r.width.si, r.gap.si),
+        };
+        let (hmin, hmax) = (mesh.min_size.si, mesh.max_size.si);
+        let ln_g = mesh.growth.ln().max(1e-3);
+        let run = |len: f64| ((len.min(hmax) / hmin).max(1.0)).ln() / ln_g;
+        let half_box = 0.5 * self.box_.size * self.actuator_width();
+        let scale = 2f64.powi(mesh.subdivide.min(30) as i32);
+        let ny = (half_box / hmax + count * run(a.min(b))) * scale;
+        let gap_layer = if self.test_mass.is_some() {
+            mesh.gap_elements as f64
+        } else {
+            0.0
+        };
+        let nx = (2.0 * half_box / hmax + run(a.min(b)) + gap_layer) * scale;
+        (2.0 * ny - 1.0).max(1.0) * (2.0 * nx - 1.0).max(1.0)
+    }
+
     /// Check the mesh against the geometry (the gap and the electrode
-    /// widths must each span at least two elements at the edge size).
+    /// widths must each span at least two elements at the edge size), and
+    /// refuse a mesh whose [estimate](Self::estimated_mesh_nodes) is over
+    /// [`crate::electrostatic::fem::MAX_NODES`] before anything is built.
     pub fn check_mesh(&self, mesh: &MeshControls) -> Result<()> {
         mesh.validate()?;
+        let est = self.estimated_mesh_nodes(mesh);
+        let limit = crate::electrostatic::fem::MAX_NODES;
+        if !(est <= limit as f64) {
+            let what = match self.electrodes {
+                Electrodes::Comb(c) => format!("electrodes.comb.count = {}", c.count),
+                Electrodes::Rings(r) => format!("electrodes.rings.count = {}", r.count),
+            };
+            return Err(ElectrostaticError::MeshEstimateTooLarge {
+                estimate: est,
+                limit,
+                inputs: format!(
+                    "{what}, box.size = {} actuator widths ({:.4e} m across), mesh.min_size = {:e} m, mesh.max_size = {:e} m, mesh.growth = {}, mesh.subdivide = {}",
+                    self.box_.size,
+                    self.box_.size * self.actuator_width(),
+                    mesh.min_size.si,
+                    mesh.max_size.si,
+                    mesh.growth,
+                    mesh.subdivide
+                ),
+            });
+        }
         let h = mesh.min_size.si;
         let (a, b) = match self.electrodes {
             Electrodes::Comb(c) => (c.width.si, c.gap.si),
@@ -490,6 +545,20 @@ pub struct BoxPoint {
     pub capacitance_f: f64,
 }
 
+/// Check every box size of a [`box_size_study`] before the first solve
+/// (inputs and the mesh estimate), so that a size that cannot be meshed is
+/// refused at once, naming `study.box_sizes` and the size.
+pub fn check_box_sizes(p: &ElectrodeProblem, mesh: &MeshControls, sizes: &[f64]) -> Result<()> {
+    for &s in sizes {
+        let mut q = *p;
+        q.box_.size = s;
+        q.validate()
+            .and_then(|_| q.check_mesh(mesh))
+            .map_err(|e| invalid("study.box_sizes", s, &e.to_string()))?;
+    }
+    Ok(())
+}
+
 /// Capacitance against box size (figs. A.3-A.4): the same problem solved in
 /// boxes of `sizes` actuator widths.
 pub fn box_size_study(
@@ -497,6 +566,7 @@ pub fn box_size_study(
     mesh: &MeshControls,
     sizes: &[f64],
 ) -> Result<Vec<BoxPoint>> {
+    check_box_sizes(p, mesh, sizes)?;
     sizes
         .iter()
         .map(|&s| {

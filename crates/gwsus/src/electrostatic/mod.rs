@@ -77,6 +77,17 @@ pub enum ElectrostaticError {
         /// Limit.
         limit: usize,
     },
+    /// The mesh estimated from the inputs would be too large to solve
+    /// (refused before the geometry is built).
+    #[error("mesh too large: an estimated {estimate:.3e} nodes, over the limit of {limit}, from {inputs}; lower the count or box.size, or raise mesh.min_size, mesh.max_size or mesh.growth")]
+    MeshEstimateTooLarge {
+        /// Estimated number of nodes.
+        estimate: f64,
+        /// Limit.
+        limit: usize,
+        /// The inputs that set the estimate.
+        inputs: String,
+    },
     /// The sparse factorisation failed (a singular system: no conductor at a
     /// fixed potential, for instance).
     #[error("linear solve failed: {0}")]

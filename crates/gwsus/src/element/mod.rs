@@ -233,6 +233,23 @@ fn cplx<F: Field>(re: f64, im: f64) -> F {
 }
 
 impl Element {
+    /// The element's model values that set its numerics, for an error
+    /// (issue 15 item 5): `tension 1e-300 N; section 1: length 0.3 m,
+    /// Rectangle { .. }, niobium`. A numerical failure names them, so the
+    /// value that drove the arithmetic out of range can be found.
+    pub fn describe_inputs(&self, tension_n: f64) -> String {
+        let mut v = vec![format!("tension {tension_n:e} N")];
+        for (i, s) in self.sections.iter().enumerate() {
+            v.push(format!(
+                "section {}: length {:e} m, {:?}, {}",
+                i + 1,
+                s.length,
+                s.profile,
+                s.material.name
+            ));
+        }
+        v.join("; ")
+    }
     /// An element from its sections, validated: at least one section,
     /// positive finite lengths and dimensions, materials with positive
     /// density and modulus, and no section thinner than its material's
@@ -1441,7 +1458,10 @@ impl ElementProblem {
         let pieces = self.pieces(group, omega.max(1e-9));
         let err = || ElementError::Numerical {
             element: self.element.name.clone(),
-            reason: format!("end compliance is singular at omega = {omega} rad/s"),
+            reason: format!(
+                "end compliance is singular at omega = {omega} rad/s (from the element's values: {})",
+                self.element.describe_inputs(self.tension)
+            ),
         };
         let ch = self
             .chain::<Complex64>(group, omega, &pieces, loss)
@@ -1632,7 +1652,10 @@ impl ProblemRef<'_> {
         }
         Err(ElementError::Numerical {
             element: self.element.name.clone(),
-            reason: format!("cannot evaluate the dynamic stiffness near omega = {omega} rad/s"),
+            reason: format!(
+                "cannot evaluate the dynamic stiffness near omega = {omega} rad/s (from the element's values: {})",
+                self.element.describe_inputs(self.tension)
+            ),
         })
     }
 }

@@ -150,7 +150,8 @@ pub struct StageSpec {
     pub mass: Mass,
     /// Wire length (the pendulum length).
     pub length: Length,
-    /// Number of wires.
+    /// Number of wires, 1 to 10000.
+    #[serde(deserialize_with = "crate::units::count::range::<1, 10000, _>")]
     pub wires: usize,
     /// Wire material.
     pub material: String,

@@ -75,7 +75,8 @@ pub enum Damping {
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Wires {
-    /// Number of wires sharing the load.
+    /// Number of wires sharing the load, 1 to 10000.
+    #[serde(deserialize_with = "crate::units::count::range::<1, 10000, _>")]
     pub count: usize,
     /// Wire diameter, m (round wire).
     #[serde(deserialize_with = "si::length")]
@@ -255,6 +256,7 @@ pub struct Stage {
 
 /// A chain of stages from ground (first) to the last mass.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Chain {
     /// Stages, ground side first.
     pub stages: Vec<Stage>,

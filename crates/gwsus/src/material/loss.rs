@@ -20,6 +20,7 @@ use std::f64::consts::PI;
 
 /// Options for the loss of an element.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LossOptions {
     /// Number of identical elements sharing the load. Used only by the
     /// thesis's N-element aspect-ratio factor of eq. 2.7 for ribbons; 1 gives
@@ -184,6 +185,7 @@ pub fn thermoelastic_loss(
 /// and mode searches evaluate it at thousands of frequencies; `at` costs a
 /// few floating-point operations.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LossLaw {
     /// Bulk loss angle.
     pub bulk: f64,

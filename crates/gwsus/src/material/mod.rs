@@ -48,6 +48,7 @@ pub enum SurfaceModel {
 
 /// A material with all properties resolved, in SI units.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Material {
     /// Database name, e.g. `"fused-silica"`.
     pub name: String,
@@ -97,6 +98,65 @@ impl Material {
     /// Thermal diffusivity kappa / (rho C), m^2/s.
     pub fn thermal_diffusivity_m2_s(&self) -> f64 {
         self.thermal_conductivity_w_per_m_k / (self.density_kg_m3 * self.specific_heat_j_per_kg_k)
+    }
+
+    /// Values that are possible but implausible for a solid (issue 15
+    /// item 6): each a sentence naming the material, the field, the value and
+    /// the range of known solids. They are warnings, not errors: an unusual
+    /// material may be meant. The ranges hold every embedded material at
+    /// every tabulated temperature with room to spare (a test checks).
+    ///
+    /// | field | plausible | known extremes |
+    /// | --- | --- | --- |
+    /// | density | 100 to 25 000 kg/m^3 | aerogels aside, osmium 22 600 |
+    /// | Young's modulus | 1e7 to 1.5e12 Pa | soft polymers; diamond 1.05e12 |
+    /// | breaking strength | 1e5 Pa to 1.5e11 Pa, below E | graphene's 1.3e11 |
+    /// | bulk loss angle | up to 0.1 | lossy polymers |
+    /// | thermal expansion | magnitude up to 1e-3 /K | polymers 2e-4 |
+    /// | thermal conductivity | 1e-3 to 1e5 W/(m K) | pure sapphire near 30 K |
+    /// | specific heat | up to 1e5 J/(kg K) | hydrogen-rich solids 1e4 |
+    pub fn plausibility_warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        let mut check = |field: &str, v: f64, lo: f64, hi: f64, unit: &str| {
+            if !(lo..=hi).contains(&v) {
+                w.push(format!(
+                    "material \"{}\" at {} K: {field} = {v:e} {unit} is outside {lo:e} to {hi:e} {unit}, the range of known solids; check the value and its unit",
+                    self.name, self.temperature_k
+                ));
+            }
+        };
+        check("density", self.density_kg_m3, 100.0, 2.5e4, "kg/m^3");
+        check("youngs_modulus", self.youngs_modulus_pa, 1e7, 1.5e12, "Pa");
+        check(
+            "breaking_strength",
+            self.breaking_strength_pa,
+            1e5,
+            1.5e11_f64.min(self.youngs_modulus_pa.max(1e5)),
+            "Pa",
+        );
+        check("loss_bulk", self.loss_bulk, 0.0, 0.1, "");
+        check(
+            "thermal_expansion",
+            self.thermal_expansion_per_k,
+            -1e-3,
+            1e-3,
+            "1/K",
+        );
+        check(
+            "thermal_conductivity",
+            self.thermal_conductivity_w_per_m_k,
+            1e-3,
+            1e5,
+            "W/(m K)",
+        );
+        check(
+            "specific_heat",
+            self.specific_heat_j_per_kg_k,
+            0.0,
+            1e5,
+            "J/(kg K)",
+        );
+        w
     }
 
     fn validate(&self) -> Result<(), MaterialError> {
@@ -268,6 +328,7 @@ pub enum MaterialError {
 }
 
 #[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
 struct DbFile {
     material: Vec<MaterialSpec>,
 }
@@ -488,6 +549,16 @@ impl MaterialDb {
         Ok(&self.materials[idx])
     }
 
+    /// [`Material::plausibility_warnings`] of every material in the
+    /// database, in order. The library does not print them: a caller (the
+    /// CLI prints `warning: ...` on stderr) decides.
+    pub fn warnings(&self) -> Vec<String> {
+        self.materials
+            .iter()
+            .flat_map(Material::plausibility_warnings)
+            .collect()
+    }
+
     /// This database with a file's `[[material]]` definitions added in order
     /// (later ones may use earlier ones as `base`).
     pub fn with_overrides(mut self, specs: &[MaterialSpec]) -> Result<Self, MaterialError> {
@@ -523,6 +594,19 @@ fn spec_fields_given(s: &MaterialSpec) -> Vec<&'static str> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn embedded_materials_are_plausible_and_a_5e12_pa_modulus_warns() {
+        let db = MaterialDb::embedded();
+        assert_eq!(db.warnings(), Vec::<String>::new());
+        let spec: MaterialSpec =
+            toml::from_str("name = \"niobium\"\nbase = \"niobium\"\nyoungs_modulus = 5e12")
+                .unwrap();
+        let w = db.clone().with_overrides(&[spec]).unwrap().warnings();
+        assert_eq!(w.len(), 1, "{w:?}");
+        assert!(w[0].contains("youngs_modulus = 5e12"), "{}", w[0]);
+        assert!(w[0].contains("niobium"), "{}", w[0]);
+    }
 
     #[test]
     fn embedded_database_is_complete_and_sourced() {

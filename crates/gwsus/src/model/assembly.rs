@@ -143,10 +143,10 @@ pub struct BodySpec {
     #[serde(default)]
     pub shape: Option<ShapeSpec>,
     /// Centre of mass (default: the origin).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::units::exact::option")]
     pub position: Option<[Length; 3]>,
     /// Named attachment points, offsets from the centre of mass.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::units::exact::map")]
     pub points: BTreeMap<String, [Length; 3]>,
 }
 
@@ -155,7 +155,7 @@ pub struct BodySpec {
 #[serde(deny_unknown_fields)]
 pub struct GroundSpec {
     /// Named points on ground (global coordinates).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::units::exact::map")]
     pub points: BTreeMap<String, [Length; 3]>,
 }
 
@@ -166,7 +166,7 @@ pub struct EndSpec {
     /// Body name, or `"ground"`.
     pub body: String,
     /// Offset from the body's centre of mass (ground: global position).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::units::exact::option")]
     pub at: Option<[Length; 3]>,
     /// A named point of the body instead of `at`.
     #[serde(default)]
@@ -267,7 +267,7 @@ pub struct SpringSpec {
     #[serde(default)]
     pub stiffness: Option<SpringDiag>,
     /// Full 6 x 6 stiffness, SI numbers (added to `stiffness`).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::units::exact::option_matrix")]
     pub matrix: Option<[[f64; 6]; 6]>,
     /// Preload.
     #[serde(default)]
@@ -354,10 +354,10 @@ pub struct ReadoutSpec {
     /// Body name.
     pub body: String,
     /// Spot, offset from the centre of mass (default 0).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::units::exact::option")]
     pub spot: Option<[Length; 3]>,
     /// Beam direction (default [1, 0, 0]).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::units::exact::option")]
     pub beam: Option<[f64; 3]>,
 }
 

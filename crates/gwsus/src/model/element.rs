@@ -253,6 +253,7 @@ pub struct PresetParams {
     /// taper radius at the bottom
     pub radius_bottom: Option<Length>,
     /// number of sections of a taper
+    #[serde(default, deserialize_with = "crate::units::count::option::<1, 1000, _>")]
     pub pieces: Option<usize>,
 }
 
@@ -273,6 +274,7 @@ pub struct ElementSpec {
     /// temperature for thermoelastic loss and thermal noise
     pub temperature: Option<Temperature>,
     /// number of elements sharing the load (ribbon surface-loss factor)
+    #[serde(default, deserialize_with = "crate::units::count::option::<1, 10000, _>")]
     pub n_elements: Option<usize>,
     /// apply the Poisson correction of loaded dimensions (sec. 3.3)
     #[serde(default)]
@@ -319,8 +321,13 @@ impl ElementFile {
                 Some(t) => db.get_at(n, t),
                 None => db.get(n),
             };
-            m.cloned()
-                .map_err(|er| ElementError::File(format!("{field}: {er}")))
+            m.cloned().map_err(|er| match er {
+                crate::material::MaterialError::NotAtTemperature { .. } => ElementError::File(format!(
+                    "element.temperature = {} K: {er} (needed by {field}); give a tabulated temperature, or a [[material]] at this one",
+                    temp.unwrap_or(f64::NAN)
+                )),
+                _ => ElementError::File(format!("{field}: {er}")),
+            })
         };
         let mut sections: Vec<Section> = Vec::new();
         if let Some(p) = &e.preset {

@@ -288,7 +288,7 @@ fn suspension_plant(
 
 /// One controller filter in series.
 #[derive(Clone, Debug, Deserialize)]
-#[serde(tag = "type", rename_all = "snake_case")]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum FilterSpec {
     /// Constant gain.
     Gain {
@@ -336,28 +336,32 @@ pub enum FilterSpec {
     Lowpass {
         /// Corner.
         f: Frequency,
-        /// Order.
+        /// Order, 1 to 40.
+        #[serde(deserialize_with = "crate::units::count::range::<1, 40, _>")]
         order: usize,
     },
     /// `((s+w)/w)^order` (thesis eq. 5.6).
     ZerosTerm {
         /// Corner.
         f: Frequency,
-        /// Order.
+        /// Order, 1 to 40.
+        #[serde(deserialize_with = "crate::units::count::range::<1, 40, _>")]
         order: usize,
     },
     /// Butterworth low-pass.
     Butterworth {
         /// -3 dB frequency.
         f: Frequency,
-        /// Order.
+        /// Order, 1 to 40.
+        #[serde(deserialize_with = "crate::units::count::range::<1, 40, _>")]
         order: usize,
     },
     /// Elliptic low-pass.
     Elliptic {
         /// Passband edge.
         f: Frequency,
-        /// Order.
+        /// Order, 1 to 40.
+        #[serde(deserialize_with = "crate::units::count::range::<1, 40, _>")]
         order: usize,
         /// Passband ripple, dB.
         rp_db: f64,
@@ -370,7 +374,8 @@ pub enum FilterSpec {
         corner: Frequency,
         /// Flattening frequency.
         flat: Frequency,
-        /// Order.
+        /// Order, 1 to 40.
+        #[serde(deserialize_with = "crate::units::count::range::<1, 40, _>")]
         order: usize,
     },
     /// Pre-emphasis, the inverse of the de-emphasis with the same fields.
@@ -379,7 +384,8 @@ pub enum FilterSpec {
         corner: Frequency,
         /// Flattening frequency.
         flat: Frequency,
-        /// Order.
+        /// Order, 1 to 40.
+        #[serde(deserialize_with = "crate::units::count::range::<1, 40, _>")]
         order: usize,
     },
     /// A Foton string.
@@ -439,6 +445,43 @@ pub struct GridSpec {
     pub points: usize,
 }
 
+impl GridSpec {
+    /// The log-spaced grid, Hz. `points` must be 2 to
+    /// [`crate::freq::MAX_POINTS`]; the error names `analysis.freq.points`
+    /// before anything is allocated (issue 15 item 2).
+    pub fn grid(&self) -> Result<Vec<f64>, ControlError> {
+        if !(2..=crate::freq::MAX_POINTS).contains(&self.points) {
+            return Err(ControlError::Parameter {
+                name: "analysis.freq.points".into(),
+                value: self.points as f64,
+                expected: format!(
+                    "a point count from 2 to {} (the {} points asked for would take {:.1e} bytes per spectrum)",
+                    crate::freq::MAX_POINTS,
+                    self.points,
+                    self.points as f64 * 8.0
+                ),
+            });
+        }
+        for (name, f) in [("analysis.freq.start", self.start.si), ("analysis.freq.stop", self.stop.si)] {
+            if !(f.is_finite() && f > 0.0) {
+                return Err(ControlError::Parameter {
+                    name: name.into(),
+                    value: f,
+                    expected: "a positive frequency".into(),
+                });
+            }
+        }
+        if self.stop.si <= self.start.si {
+            return Err(ControlError::Parameter {
+                name: "analysis.freq.stop".into(),
+                value: self.stop.si,
+                expected: format!("a frequency above analysis.freq.start ({} Hz)", self.start.si),
+            });
+        }
+        logspace_hz(self.start.si, self.stop.si, self.points)
+    }
+}
+
 /// Analysis settings.
 #[derive(Clone, Debug, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
@@ -447,9 +490,10 @@ pub struct AnalysisSpec {
     /// roots, 1 mHz to 1 kHz if none).
     pub freq: Option<GridSpec>,
     /// Open-loop right-half-plane poles, needed for sampled plants.
+    #[serde(default, deserialize_with = "crate::units::count::option::<0, 1000, _>")]
     pub open_loop_unstable_poles: Option<usize>,
     /// Open-loop poles at the origin of a sampled plant (integrators).
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::units::count::range::<0, 100, _>")]
     pub origin_poles: usize,
 }
 
@@ -644,7 +688,7 @@ impl LoopSpec {
         read: &dyn Fn(&str) -> Result<String, ControlError>,
     ) -> Result<Plant, ControlError> {
         let grid = match &self.analysis.freq {
-            Some(gs) => Some(logspace_hz(gs.start.si, gs.stop.si, gs.points)?),
+            Some(gs) => Some(gs.grid()?),
             None => None,
         };
         build_plant(&self.plant, read, grid.as_deref())
@@ -745,7 +789,7 @@ impl LoopSpec {
                 let l = g.series(&h);
                 let analysis = analyse_rational(&l)?;
                 let freq_hz = match &self.analysis.freq {
-                    Some(gs) => logspace_hz(gs.start.si, gs.stop.si, gs.points)?,
+                    Some(gs) => gs.grid()?,
                     None => {
                         let w = crate::control::margins::rational_grid(&l);
                         let lo = w.first().copied().unwrap_or(1e-3 * TWO_PI) / TWO_PI;
@@ -760,7 +804,7 @@ impl LoopSpec {
                 // A CSV plant brings its own grid; chain and suspension
                 // plants are sampled on (a refinement of) the analysis grid.
                 if let (Some(gs), Some(_)) = (&self.analysis.freq, &self.plant.csv) {
-                    let want = logspace_hz(gs.start.si, gs.stop.si, gs.points)?;
+                    let want = gs.grid()?;
                     r.check_grid(&Response { freq_hz: want, value: vec![] }).map_err(|e| ControlError::GridMismatch {
                         what: format!("the [analysis] freq grid differs from the plant CSV grid ({e}); omit [analysis] freq for sampled plants"),
                     })?;

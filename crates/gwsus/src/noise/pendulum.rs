@@ -106,6 +106,7 @@ pub fn dilution_eq_2_13(
 /// The coupling of transverse (y) and vertical (z) motion into the beam
 /// direction (x), as an amplitude ratio (thesis sec. 2.5: "1 in 1000").
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Coupling {
     /// Amplitude coupling from y to x.
     pub y_to_x: f64,
@@ -119,6 +120,22 @@ impl Coupling {
         y_to_x: 1e-3,
         z_to_x: 1e-3,
     };
+
+    /// An amplitude coupling checked to be a ratio in [0, 1] (thesis sec. 2.5:
+    /// a fraction of the y or z motion appears along x). `field` names the
+    /// input in the error.
+    pub fn checked(field: &'static str, y_to_x: f64, z_to_x: f64) -> Result<Coupling, NoiseError> {
+        for v in [y_to_x, z_to_x] {
+            if !(v.is_finite() && (0.0..=1.0).contains(&v)) {
+                return Err(NoiseError::Invalid {
+                    field,
+                    value: v,
+                    reason: "is not an amplitude ratio: valid values are 0 to 1 (the thesis uses 1e-3)",
+                });
+            }
+        }
+        Ok(Coupling { y_to_x, z_to_x })
+    }
 
     /// The same amplitude coupling `c` from y and z.
     pub fn uniform(c: f64) -> Coupling {
@@ -159,8 +176,14 @@ pub struct CoupledNoise {
     pub total: f64,
 }
 
+/// The most elements a [`SimpleSuspension`] (or a chapter-2 file's
+/// `suspension.n_elements`) may share the load over: far beyond any
+/// suspension (4 to 8), low enough that `n` stays exact in the arithmetic.
+pub const MAX_ELEMENTS: usize = 10_000;
+
 /// A mass on N identical uniform elements: the thesis chapter-2 model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SimpleSuspension {
     /// The element material (at the temperature of interest).
     pub material: Material,
@@ -185,6 +208,13 @@ impl SimpleSuspension {
         positive("length", self.length_m)?;
         positive("temperature", self.temperature_k)?;
         positive("n_elements", self.n_elements as f64)?;
+        if self.n_elements > MAX_ELEMENTS {
+            return Err(NoiseError::Invalid {
+                field: "n_elements",
+                value: self.n_elements as f64,
+                reason: "is more elements than a suspension has: valid counts are 1 to 10000",
+            });
+        }
         self.profile.validate()?;
         Ok(())
     }

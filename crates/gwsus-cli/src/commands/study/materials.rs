@@ -40,7 +40,7 @@ pub struct Args {
     #[arg(long, default_value = "0.6 m", value_parser = crate::args::length)]
     pub length: f64,
     /// Amplitude coupling of y and z motion into x (fig. 2.7).
-    #[arg(long, default_value = "1e-3", value_parser = crate::args::positive_number)]
+    #[arg(long, default_value = "1e-3", value_parser = crate::args::amplitude_ratio)]
     pub coupling: f64,
     /// Use eqs. 2.17-2.21 exactly as printed for figs. 2.6-2.7 (eq. 2.15's
     /// dilution, the x loss for y, the bending surface factor for z) instead
@@ -478,6 +478,8 @@ pub fn run(args: Args) -> Result<()> {
     }
     let p = cx.out.write("summary.md", &md)?;
     cx.files.push(p);
+    // the summary's numbers, for the table as for --json (issue 15 item 4)
+    crate::output::check_finite(&crossovers)?;
 
     cx.out.commit()?;
     let files: Vec<String> = cx.files.iter().map(|p| p.display().to_string()).collect();
