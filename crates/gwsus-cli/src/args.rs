@@ -40,12 +40,10 @@ pub fn force(text: &str) -> Result<f64, String> {
     positive(text, Dim::FORCE)
 }
 
-/// An amplitude coupling ratio, 0 to 1 ([`gwsus::noise::pendulum::Coupling::checked`]).
-pub fn amplitude_ratio(text: &str) -> Result<f64, String> {
-    let c = gwsus::units::parse_as(text, Dim::NONE).map_err(|e| e.to_string())?;
-    gwsus::noise::pendulum::Coupling::checked("coupling", c, c)
-        .map(|c| c.y_to_x)
-        .map_err(|e| e.to_string())
+/// A pure number (finite, in the range of [`gwsus::units`]); the command
+/// checks its own range, so that the error exits 1 like a file's.
+pub fn number(text: &str) -> Result<f64, String> {
+    gwsus::units::parse_as(text, Dim::NONE).map_err(|e| e.to_string())
 }
 
 /// Frequencies in the one `--freq` syntax ([`gwsus::freq`]): a value, a

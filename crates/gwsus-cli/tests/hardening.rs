@@ -273,3 +273,272 @@ fn modes_shapes_rerun_removes_stale_mode_files() {
     );
     std::fs::remove_dir_all(&base).unwrap();
 }
+
+// ---- issue 15 items 2, 5 and 6: sizes, field names, strict schemas ----
+
+/// A copy of an example with `from` replaced by `to` (once), in a temp
+/// folder next to nothing else; returns its path.
+fn edited(name: &str, example: &str, from: &str, to: &str) -> String {
+    let text = std::fs::read_to_string(root().join(example)).unwrap();
+    assert!(text.contains(from), "{from:?} not in {example}");
+    let dir = temp_dir(&format!("hardening-{name}"));
+    let p = dir.join(Path::new(example).file_name().unwrap());
+    std::fs::write(&p, text.replacen(from, to, 1)).unwrap();
+    p.display().to_string()
+}
+
+#[test]
+fn loop_point_counts_are_bounded_before_allocation() {
+    // Was: an abort (1e9 points) and a capacity-overflow panic (2^62).
+    for n in ["1000000000", "4611686018427387904"] {
+        let e = rejects(&[
+            "loop",
+            "examples/control/yaw.toml",
+            "--set",
+            &format!("analysis.freq.points={n}"),
+        ]);
+        has_all(
+            &e,
+            &[
+                "examples/control/yaw.toml",
+                "analysis.freq.points",
+                n,
+                "2 to 1000000",
+                "bytes",
+            ],
+        );
+    }
+    let e = rejects(&["filter", "zpk([],[10],1)", "--freq", "1:100000000:10"]);
+    has_all(&e, &["--freq", "100000000 points", "limit of 1000000"]);
+}
+
+#[test]
+fn field_solver_sizes_are_refused_with_the_mesh_estimate() {
+    let f = "examples/electrostatic/thesis_comb.toml";
+    // Was: a crash (1e9 electrodes) - now the schema's count range.
+    let e = rejects(&["field", f, "--set", "electrodes.comb.count=1000000000"]);
+    has_all(
+        &e,
+        &[
+            f,
+            "electrodes.comb.count",
+            "1000000000",
+            "a count from 2 to 100000",
+        ],
+    );
+    // Was: a hang (1e5 electrodes) and crashes (box 1e9 widths): the mesh
+    // estimate, before any geometry is built.
+    for (set, value) in [
+        (
+            "electrodes.comb.count=100000",
+            "electrodes.comb.count = 100000",
+        ),
+        ("box.size=1e9", "box.size = 1000000000"),
+    ] {
+        let e = rejects(&["field", f, "--set", set]);
+        has_all(
+            &e,
+            &[f, value, "an estimated", "nodes, over the limit of 4000000"],
+        );
+    }
+    let e = rejects(&["field", f, "--set", "study.box_sizes=[1.5, 1e9]"]);
+    has_all(&e, &[f, "study.box_sizes = 1000000000", "an estimated"]);
+}
+
+#[test]
+fn an_untabulated_or_impossible_temperature_blames_model_temperature() {
+    for t in ["0 K", "-300 K"] {
+        let p = edited(
+            "temp0",
+            "examples/assembly/aigo.toml",
+            "temperature = \"300 K\"",
+            &format!("temperature = \"{t}\""),
+        );
+        let e = rejects(&["modes", &p]);
+        has_all(&e, &[&p, "temperature", t, "above 0"]);
+        assert!(!e.contains("not tabulated"), "{e}");
+    }
+    // a possible temperature the material table lacks: the temperature is
+    // at fault, and the message says what would be valid
+    let p = edited(
+        "temp5",
+        "examples/assembly/aigo.toml",
+        "temperature = \"300 K\"",
+        "temperature = \"5 K\"",
+    );
+    let e = rejects(&["modes", &p]);
+    has_all(
+        &e,
+        &[
+            &p,
+            "model.temperature",
+            "5 K",
+            "300 K",
+            "20 K",
+            "[[material]]",
+        ],
+    );
+}
+
+#[test]
+fn an_unknown_body_reference_names_the_value_given() {
+    let p = edited(
+        "body",
+        "examples/assembly/aigo.toml",
+        "bottom = { body = \"tm\"",
+        "bottom = { body = \"tmx\"",
+    );
+    let e = rejects(&["modes", &p]);
+    has_all(&e, &[&p, "bottom.body", "\"tmx\"", "bodies: ground, tm"]);
+}
+
+#[test]
+fn an_unknown_key_in_a_filter_table_is_an_error_naming_the_valid_keys() {
+    // Was: `q = 0.7` on a low-pass accepted and ignored.
+    let p = edited(
+        "filterq",
+        "examples/control/initial_lock.toml",
+        "f = \"0.2 Hz\"\norder = 9\n",
+        "f = \"0.2 Hz\"\norder = 9\nq = 0.7\n",
+    );
+    let e = rejects(&["loop", &p]);
+    has_all(&e, &[&p, "unknown field `q`", "`f`", "`order`"]);
+}
+
+#[test]
+fn a_fixed_length_array_must_have_its_exact_length() {
+    // Was: the 4th entry of an attachment point dropped silently.
+    let p = edited(
+        "at4",
+        "examples/assembly/aigo.toml",
+        "at = [\"5 mm\", \"75 mm\", \"300 mm\"]",
+        "at = [\"5 mm\", \"75 mm\", \"300 mm\", \"1 mm\"]",
+    );
+    let e = rejects(&["modes", &p]);
+    has_all(
+        &e,
+        &[&p, "at = [", "invalid length 4, expected exactly 3 entries"],
+    );
+}
+
+#[test]
+fn counts_and_ratios_out_of_range_are_refused_with_the_valid_range() {
+    let e = rejects(&[
+        "report",
+        "examples/aigo.toml",
+        "--set",
+        "suspension.n_elements=4611686018427387904",
+    ]);
+    has_all(
+        &e,
+        &[
+            "examples/aigo.toml",
+            "suspension.n_elements",
+            "4611686018427387904",
+            "1 to 10000",
+        ],
+    );
+    let out = temp_dir("hardening-coupling");
+    let e = rejects(&[
+        "study",
+        "materials",
+        "--coupling",
+        "2",
+        "--out",
+        &out.display().to_string(),
+    ]);
+    has_all(&e, &["--coupling", "2", "0 to 1"]);
+    assert_eq!(
+        std::fs::read_dir(&out).unwrap().count(),
+        0,
+        "nothing written"
+    );
+}
+
+#[test]
+fn an_implausible_material_value_warns_and_an_impossible_one_is_an_error() {
+    let base = "[[material]]\nname = \"niobium\"\nbase = \"niobium\"\n";
+    // 5e12 Pa: possible for the reader, five times diamond's modulus
+    let p = edited(
+        "e5e12",
+        "examples/assembly/aigo.toml",
+        "[[body]]",
+        &format!("{base}youngs_modulus = \"5e12 Pa\"\n\n[[body]]"),
+    );
+    let (ok, _, err) = run(&["modes", &p, "--fmax", "5"]);
+    assert!(ok, "{err}");
+    has_all(
+        &err,
+        &[
+            "warning:",
+            &p,
+            "niobium",
+            "youngs_modulus = 5e12",
+            "known solids",
+        ],
+    );
+    // 1e20 Pa: beyond the reader's range for a modulus, an error
+    let p = edited(
+        "e1e20",
+        "examples/assembly/aigo.toml",
+        "[[body]]",
+        &format!("{base}youngs_modulus = 1e20\n\n[[body]]"),
+    );
+    let e = rejects(&["modes", &p]);
+    has_all(&e, &[&p, "youngs_modulus", "1e20"]);
+}
+
+#[test]
+fn damping_angles_and_noise_have_ranges() {
+    for (set, field) in [
+        ("time.offset_p=2", "time.offset_p"),
+        ("time.offset_y=-1e300", "time.offset_y"),
+        ("sensor.voltage_noise=1e10", "sensor.voltage_noise"),
+    ] {
+        let e = rejects(&[
+            "damping",
+            "examples/electrostatic/aigo_damping.toml",
+            "--set",
+            set,
+        ]);
+        has_all(&e, &["examples/electrostatic/aigo_damping.toml", field]);
+    }
+}
+
+#[test]
+fn duplicate_names_are_errors() {
+    // two [[noise]] tables of one name (they share a JSON key and a plot file)
+    let text = std::fs::read_to_string(root().join("examples/control/initial_lock.toml")).unwrap();
+    let i = text.find("[[noise]]").unwrap();
+    let j = text[i + 1..]
+        .find("[[noise]]")
+        .map_or(text.len(), |j| i + 1 + j);
+    let dir = temp_dir("hardening-dupnoise");
+    let p = dir.join("initial_lock.toml");
+    std::fs::write(&p, format!("{text}\n{}", &text[i..j])).unwrap();
+    let p = p.display().to_string();
+    let e = rejects(&["loop", &p]);
+    has_all(&e, &[&p, "name = \"seismic\"", "two [[noise]] tables"]);
+    // a [[material]] defined twice at one temperature
+    let m = "[[material]]\nname = \"niobium\"\nbase = \"niobium\"\nloss_bulk = 1e-7\n\n";
+    let p = edited(
+        "dupmat",
+        "examples/assembly/aigo.toml",
+        "[[body]]",
+        &format!("{m}{m}[[body]]"),
+    );
+    let e = rejects(&["modes", &p]);
+    has_all(&e, &[&p, "niobium", "defined twice"]);
+    // a body twice
+    let text = std::fs::read_to_string(root().join("examples/assembly/aigo.toml")).unwrap();
+    let (i, j) = (
+        text.find("[[body]]").unwrap(),
+        text.find("[[element]]").unwrap(),
+    );
+    let dir = temp_dir("hardening-dupbody");
+    let p = dir.join("aigo.toml");
+    std::fs::write(&p, format!("{}{}{}", &text[..j], &text[i..j], &text[j..])).unwrap();
+    let p = p.display().to_string();
+    let e = rejects(&["modes", &p]);
+    has_all(&e, &[&p, "body.tm", "duplicate name"]);
+}

@@ -870,8 +870,7 @@ pub mod exact {
 
     fn sized<T, E: Error, const N: usize>(v: Vec<T>) -> Result<[T; N], E> {
         let n = v.len();
-        v.try_into()
-            .map_err(|_| E::invalid_length(n, &Expected(N)))
+        v.try_into().map_err(|_| E::invalid_length(n, &Expected(N)))
     }
 
     /// `[T; N]`, exactly `N` entries.
@@ -893,9 +892,7 @@ pub mod exact {
     }
 
     /// `[[T; M]; N]`, exactly `N` rows of exactly `M` entries.
-    pub fn matrix<'de, D, T, const N: usize, const M: usize>(
-        d: D,
-    ) -> Result<[[T; M]; N], D::Error>
+    pub fn matrix<'de, D, T, const N: usize, const M: usize>(d: D) -> Result<[[T; M]; N], D::Error>
     where
         D: Deserializer<'de>,
         T: Deserialize<'de>,
@@ -941,9 +938,7 @@ pub mod exact {
     }
 
     /// `Option<Vec<[T; N]>>` (use with `#[serde(default)]`).
-    pub fn option_vec<'de, D, T, const N: usize>(
-        d: D,
-    ) -> Result<Option<Vec<[T; N]>>, D::Error>
+    pub fn option_vec<'de, D, T, const N: usize>(d: D) -> Result<Option<Vec<[T; N]>>, D::Error>
     where
         D: Deserializer<'de>,
         T: Deserialize<'de>,
@@ -987,7 +982,10 @@ pub mod count {
         if n >= min as u64 && n <= max as u64 {
             Ok(n as usize)
         } else {
-            Err(E::invalid_value(Unexpected::Unsigned(n), &Expected(min, max)))
+            Err(E::invalid_value(
+                Unexpected::Unsigned(n),
+                &Expected(min, max),
+            ))
         }
     }
 

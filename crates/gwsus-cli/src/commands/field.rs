@@ -168,7 +168,8 @@ pub fn run(args: Args) -> Result<()> {
         .and_then(|_| problem.check_mesh(&refined_mesh(&mesh)))
         .with_context(ctx)?;
     if let Some(sizes) = file.study.as_ref().and_then(|st| st.box_sizes.as_ref()) {
-        gwsus::electrostatic::geometry::check_box_sizes(&problem, &mesh, sizes).with_context(ctx)?;
+        gwsus::electrostatic::geometry::check_box_sizes(&problem, &mesh, sizes)
+            .with_context(ctx)?;
     }
     let res = problem.solve(&mesh).with_context(ctx)?;
     let fine = problem.solve(&refined_mesh(&mesh)).with_context(ctx)?;

@@ -223,7 +223,7 @@ pub enum AssemblyError {
         tension_n: f64,
     },
     /// The equilibrium is unstable (a negative or zero stiffness).
-    #[error("unstable equilibrium: stiffness eigenvalue {eigenvalue:.4e} (w^2, rad^2/s^2) in a mode dominated by {dof}; check attachment heights and springs")]
+    #[error("unstable equilibrium: stiffness eigenvalue {eigenvalue:.4e} (w^2, rad^2/s^2) in a mode dominated by {dof} (body.{}); check the [[element]] and [[spring]] tables that hold it and their attachment heights", dof.split('.').next().unwrap_or(dof))]
     Unstable {
         /// the dominant coordinate of the offending mode, `body.DOF`
         dof: String,
@@ -476,6 +476,10 @@ impl Assembly {
                 o[2] + a.offset_m[2],
             ]
         };
+        let end_name = |a: &Anchor| match a {
+            Anchor::Ground => "ground".to_string(),
+            Anchor::Body(i) => format!("body.{}", bodies[*i].name),
+        };
         let mut frames = Vec::new();
         let mut axes = Vec::new();
         for m in &members {
@@ -498,7 +502,9 @@ impl Assembly {
                 return Err(invalid(
                     format!("element.{}", m.name),
                     format!(
-                        "the attachment points are {dist:.6} m apart but the sections add up to {len:.6} m"
+                        "the attachment points are {dist:.6} m apart (top at {pt:?} m on {}, bottom at {pb:?} m on {}: the bodies' positions plus the ends' offsets) but the sections add up to {len:.6} m",
+                        end_name(&m.top.anchor),
+                        end_name(&m.bottom.anchor)
                     ),
                 ));
             }

@@ -18,7 +18,10 @@
 
 use super::linalg::{CMat, Lu};
 use super::symmetry::Subspace;
-use super::{invalid, point_vector, Anchor, Assembly, AssemblyError, Parts, DOF_AXES, DOF_NAMES, MAX_SWEEP_WORK};
+use super::{
+    invalid, point_vector, Anchor, Assembly, AssemblyError, Parts, DOF_AXES, DOF_NAMES,
+    MAX_SWEEP_WORK,
+};
 use crate::constants::K_B;
 use crate::dynamics::LossSelect;
 use num_complex::Complex64;

@@ -59,6 +59,15 @@ pub fn integrator(f_unity_hz: f64) -> Result<Zpk, ControlError> {
 /// a lead for a > 1, a lag for a < 1.
 pub fn lead_lag(a: f64, t_s: f64) -> Result<Zpk, ControlError> {
     let a = positive("a", a)?;
+    // the zero sits at 1/(a T): a ratio beyond 1e9 either way puts it
+    // out of any grid (and 1e-300 overflows it)
+    if !(1e-9..=1e9).contains(&a) {
+        return Err(ControlError::Parameter {
+            name: "a".into(),
+            value: a,
+            expected: "a lead/lag ratio from 1e-9 to 1e9".into(),
+        });
+    }
     let t = positive("T", t_s)?;
     Zpk::new(
         vec![C64::new(-1.0 / (a * t), 0.0)],

@@ -97,7 +97,10 @@ pub struct Pid {
     #[serde(default)]
     pub lowpass: Option<Frequency>,
     /// Order of the low-pass (default 2).
-    #[serde(default = "two", deserialize_with = "crate::units::count::range::<1, 40, _>")]
+    #[serde(
+        default = "two",
+        deserialize_with = "crate::units::count::range::<1, 40, _>"
+    )]
     pub lowpass_order: usize,
 }
 
@@ -332,7 +335,9 @@ impl DampingSpec {
         positive("sensor.sensitivity", self.sensor.sensitivity.si)?;
         // A white voltage noise from 0 to 1 V/sqrt(Hz): real readouts are
         // nV to uV/sqrt(Hz) (the thesis's is 1e-6).
-        if !(self.sensor.voltage_noise.is_finite() && (0.0..=1.0).contains(&self.sensor.voltage_noise)) {
+        if !(self.sensor.voltage_noise.is_finite()
+            && (0.0..=1.0).contains(&self.sensor.voltage_noise))
+        {
             return Err(invalid(
                 "sensor.voltage_noise",
                 self.sensor.voltage_noise,
@@ -340,7 +345,9 @@ impl DampingSpec {
             ));
         }
         positive("actuator.bandwidth", self.actuator.bandwidth.si)?;
-        if !(self.noise.seismic_scale.is_finite() && (0.0..=1e6).contains(&self.noise.seismic_scale)) {
+        if !(self.noise.seismic_scale.is_finite()
+            && (0.0..=1e6).contains(&self.noise.seismic_scale))
+        {
             return Err(invalid(
                 "noise.seismic_scale",
                 self.noise.seismic_scale,
@@ -366,7 +373,11 @@ impl DampingSpec {
             return Err(invalid("time.duration", t, "must be 1 to 2e6 time steps"));
         }
         if !self.time.offset_l.si.is_finite() {
-            return Err(invalid("time.offset_l", self.time.offset_l.si, "must be finite"));
+            return Err(invalid(
+                "time.offset_l",
+                self.time.offset_l.si,
+                "must be finite",
+            ));
         }
         // The plant is linear in the angles: initial offsets up to 0.1 rad
         // (the thesis's are about 1e-4 rad).

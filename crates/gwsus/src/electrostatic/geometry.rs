@@ -64,7 +64,10 @@ pub struct RingSpec {
     pub count: usize,
     /// Number of equal sectors the rings are cut into (4 for the AIGO
     /// quadrants); capacitance and force are reported per sector.
-    #[serde(default = "one", deserialize_with = "crate::units::count::range::<1, 360, _>")]
+    #[serde(
+        default = "one",
+        deserialize_with = "crate::units::count::range::<1, 360, _>"
+    )]
     pub quadrants: usize,
     /// Electrode thickness, m; 0 for thin electrodes.
     #[serde(default = "zero_length")]
@@ -458,7 +461,7 @@ impl ElectrodeProblem {
         mesh.validate()?;
         let est = self.estimated_mesh_nodes(mesh);
         let limit = crate::electrostatic::fem::MAX_NODES;
-        if !(est <= limit as f64) {
+        if est.is_nan() || est > limit as f64 {
             let what = match self.electrodes {
                 Electrodes::Comb(c) => format!("electrodes.comb.count = {}", c.count),
                 Electrodes::Rings(r) => format!("electrodes.rings.count = {}", r.count),

@@ -1456,12 +1456,14 @@ impl ElementProblem {
         loss: LossSelect,
     ) -> Result<[[Complex64; MAXB]; MAXB], ElementError> {
         let pieces = self.pieces(group, omega.max(1e-9));
-        let err = || ElementError::Numerical {
+        let err = || {
+            ElementError::Numerical {
             element: self.element.name.clone(),
             reason: format!(
                 "end compliance is singular at omega = {omega} rad/s (from the element's values: {})",
                 self.element.describe_inputs(self.tension)
             ),
+        }
         };
         let ch = self
             .chain::<Complex64>(group, omega, &pieces, loss)

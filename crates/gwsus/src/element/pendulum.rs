@@ -48,7 +48,10 @@ impl ElementProblem {
             .chain::<f64>(group, 0.0, &pieces, LossSelect::NONE)
             .ok_or_else(|| ElementError::Numerical {
                 element: el.name.clone(),
-                reason: format!("static stiffness singular (from the element's values: {})", el.describe_inputs(self.tension)),
+                reason: format!(
+                    "static stiffness singular (from the element's values: {})",
+                    el.describe_inputs(self.tension)
+                ),
             })?;
         // dense static assembly, 2 DOFs (u, rotation DOF) per node
         let n = 2 * (ns + 1);
@@ -90,7 +93,10 @@ impl ElementProblem {
         if nf > 0 && !solve_dense(&mut a, nf, &mut b, 1) {
             return Err(ElementError::Numerical {
                 element: el.name.clone(),
-                reason: format!("static shape singular (from the element's values: {})", el.describe_inputs(self.tension)),
+                reason: format!(
+                    "static shape singular (from the element's values: {})",
+                    el.describe_inputs(self.tension)
+                ),
             });
         }
         let mut u = vec![0.0; n];

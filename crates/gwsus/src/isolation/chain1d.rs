@@ -254,8 +254,21 @@ impl ChainFile {
         let t0 = self.chain.temperature.map(|t| t.si).unwrap_or(300.0);
         let g = self.chain.gravity.map(|g| g.si).unwrap_or(G_N);
         let theta = self.chain.vh_coupling.unwrap_or(0.0);
-        if !theta.is_finite() {
-            return Err(invalid("chain.vh_coupling", "must be finite"));
+        // a coupling angle, rad: the small-angle form holds to 0.1 rad
+        // (pygwinc's is 1e-3); 1e300 overflowed the noise to infinity
+        if !(theta.is_finite() && theta.abs() <= 0.1) {
+            return Err(invalid(
+                "chain.vh_coupling",
+                format!("{theta}: must be -0.1 to 0.1 rad (a small angle)"),
+            ));
+        }
+        // the pendulum restoring force needs gravity pointing down: 0 or a
+        // negative value gave NaN transfer functions
+        if !(g.is_finite() && g > 0.0) {
+            return Err(invalid(
+                "chain.gravity",
+                format!("{g} m/s^2: must be positive (9.80665 on Earth)"),
+            ));
         }
         let te_stress = match self.chain.thermoelastic.as_deref() {
             None | Some("stress") => true,
@@ -271,7 +284,14 @@ impl ChainFile {
             return Err(invalid("stage", "a chain needs at least one stage"));
         }
         let lookup = |name: &str, t: f64| -> Result<Material, String> {
-            db.get_at(name, t).cloned().map_err(|e| e.to_string())
+            db.get_at(name, t).cloned().map_err(|e| match e {
+                // the temperature is at fault, not the material (issue 15
+                // item 5): say which one set it
+                crate::material::MaterialError::NotAtTemperature { .. } => format!(
+                    "{e}; set chain.temperature (default 300 K) or the stage's temperature to a tabulated one"
+                ),
+                e => e.to_string(),
+            })
         };
         let mut stages = Vec::new();
         for (i, s) in self.stage.iter().enumerate() {

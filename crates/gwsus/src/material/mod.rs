@@ -562,8 +562,24 @@ impl MaterialDb {
     /// This database with a file's `[[material]]` definitions added in order
     /// (later ones may use earlier ones as `base`).
     pub fn with_overrides(mut self, specs: &[MaterialSpec]) -> Result<Self, MaterialError> {
+        // one file defines a (name, temperature) once: a second definition
+        // would silently replace the first (issue 15 item 6)
+        let mut seen: Vec<(String, f64)> = Vec::new();
         for s in specs {
-            self.add(s)?;
+            let m = self.add(s)?;
+            let key = (m.name.clone(), m.temperature_k);
+            if seen
+                .iter()
+                .any(|(n, t)| *n == key.0 && (t - key.1).abs() < TEMPERATURE_MATCH_K)
+            {
+                return Err(MaterialError::Invalid {
+                    name: key.0,
+                    field: "temperature".into(),
+                    value: key.1,
+                    reason: "K: this [[material]] is defined twice in the file at this temperature; keep one".into(),
+                });
+            }
+            seen.push(key);
         }
         Ok(self)
     }

@@ -253,7 +253,10 @@ pub struct PresetParams {
     /// taper radius at the bottom
     pub radius_bottom: Option<Length>,
     /// number of sections of a taper
-    #[serde(default, deserialize_with = "crate::units::count::option::<1, 1000, _>")]
+    #[serde(
+        default,
+        deserialize_with = "crate::units::count::option::<1, 1000, _>"
+    )]
     pub pieces: Option<usize>,
 }
 
@@ -274,7 +277,10 @@ pub struct ElementSpec {
     /// temperature for thermoelastic loss and thermal noise
     pub temperature: Option<Temperature>,
     /// number of elements sharing the load (ribbon surface-loss factor)
-    #[serde(default, deserialize_with = "crate::units::count::option::<1, 10000, _>")]
+    #[serde(
+        default,
+        deserialize_with = "crate::units::count::option::<1, 10000, _>"
+    )]
     pub n_elements: Option<usize>,
     /// apply the Poisson correction of loaded dimensions (sec. 3.3)
     #[serde(default)]

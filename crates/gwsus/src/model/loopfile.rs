@@ -38,6 +38,53 @@ pub enum RootSpec {
     Pair([f64; 2]),
 }
 
+/// The smallest and largest magnitude of a non-zero root component in a
+/// loop file, rad/s: 1e-9 rad/s (1.6e-10 Hz, far below any loop) to 1e12
+/// rad/s (160 GHz). Outside them the responses and spectra overflow or lose
+/// every digit (a pole at 1e-300 rad/s sits on the axis; 1e300 overflows).
+const ROOT_RANGE_RAD_S: (f64, f64) = (1e-9, 1e12);
+
+/// Check every root of `field` (`zeros_rad_s`, `poles_rad_s`): finite, each
+/// component 0 or inside [`ROOT_RANGE_RAD_S`], naming the entry.
+fn check_roots(roots: &[RootSpec], field: &str) -> Result<(), ControlError> {
+    let (lo, hi) = ROOT_RANGE_RAD_S;
+    for (i, r) in roots.iter().enumerate() {
+        let parts: Vec<f64> = match *r {
+            RootSpec::Real(x) => vec![x],
+            RootSpec::Pair([re, im]) => vec![re, im],
+        };
+        for x in parts {
+            if !(x == 0.0 || (x.is_finite() && (lo..=hi).contains(&x.abs()))) {
+                return Err(ControlError::Parameter {
+                    name: format!("{field}[{}]", i + 1),
+                    value: x,
+                    expected: format!(
+                        "a root component of 0 or {lo:e} to {hi:e} rad/s in magnitude"
+                    ),
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// An error of a part of the file, its parameter named under `prefix`
+/// (`plant.poles_rad_s[3]`); other errors keep their own text.
+fn within(prefix: &str, e: ControlError) -> ControlError {
+    match e {
+        ControlError::Parameter {
+            name,
+            value,
+            expected,
+        } if !name.starts_with(prefix) => ControlError::Parameter {
+            name: format!("{prefix}.{name}"),
+            value,
+            expected,
+        },
+        e => e,
+    }
+}
+
 fn expand(roots: &[RootSpec]) -> Vec<C64> {
     let mut out = Vec::new();
     for r in roots {
@@ -74,6 +121,15 @@ fn one() -> f64 {
 
 impl ZpkSpec {
     fn build(&self) -> Result<Zpk, ControlError> {
+        check_roots(&self.zeros_rad_s, "zeros_rad_s")?;
+        check_roots(&self.poles_rad_s, "poles_rad_s")?;
+        if !(self.gain.is_finite() && self.gain.abs() <= 1e300) {
+            return Err(ControlError::Parameter {
+                name: "gain".into(),
+                value: self.gain,
+                expected: "a finite gain".into(),
+            });
+        }
         Zpk::new(
             expand(&self.zeros_rad_s),
             expand(&self.poles_rad_s),
@@ -402,7 +458,18 @@ impl FilterSpec {
     pub fn build(&self) -> Result<Zpk, ControlError> {
         use FilterSpec::*;
         match self {
-            Gain { value } => Ok(filters::gain(*value)),
+            Gain { value } => {
+                // a loop gain far beyond any loop (the thesis's are 1e-3 to
+                // 1e6) overflows the margin search; NaN never computes
+                if !(value.is_finite() && value.abs() <= 1e15) {
+                    return Err(ControlError::Parameter {
+                        name: "value".into(),
+                        value: *value,
+                        expected: "a finite gain of magnitude up to 1e15".into(),
+                    });
+                }
+                Ok(filters::gain(*value))
+            }
             Integrator { f_unity } => filters::integrator(f_unity.si),
             LeadLag { a, t } => filters::lead_lag(*a, t.si),
             ThesisNotch { f0, q } => filters::thesis_notch(f0.si, *q),
@@ -462,7 +529,10 @@ impl GridSpec {
                 ),
             });
         }
-        for (name, f) in [("analysis.freq.start", self.start.si), ("analysis.freq.stop", self.stop.si)] {
+        for (name, f) in [
+            ("analysis.freq.start", self.start.si),
+            ("analysis.freq.stop", self.stop.si),
+        ] {
             if !(f.is_finite() && f > 0.0) {
                 return Err(ControlError::Parameter {
                     name: name.into(),
@@ -475,7 +545,10 @@ impl GridSpec {
             return Err(ControlError::Parameter {
                 name: "analysis.freq.stop".into(),
                 value: self.stop.si,
-                expected: format!("a frequency above analysis.freq.start ({} Hz)", self.start.si),
+                expected: format!(
+                    "a frequency above analysis.freq.start ({} Hz)",
+                    self.start.si
+                ),
             });
         }
         logspace_hz(self.start.si, self.stop.si, self.points)
@@ -490,7 +563,10 @@ pub struct AnalysisSpec {
     /// roots, 1 mHz to 1 kHz if none).
     pub freq: Option<GridSpec>,
     /// Open-loop right-half-plane poles, needed for sampled plants.
-    #[serde(default, deserialize_with = "crate::units::count::option::<0, 1000, _>")]
+    #[serde(
+        default,
+        deserialize_with = "crate::units::count::option::<0, 1000, _>"
+    )]
     pub open_loop_unstable_poles: Option<usize>,
     /// Open-loop poles at the origin of a sampled plant (integrators).
     #[serde(default, deserialize_with = "crate::units::count::range::<0, 100, _>")]
@@ -677,9 +753,22 @@ pub struct LoopResult {
 impl LoopSpec {
     /// Parse a loop file.
     pub fn from_toml(text: &str) -> Result<Self, ControlError> {
-        toml::from_str(text).map_err(|e| ControlError::Data {
+        let spec: LoopSpec = toml::from_str(text).map_err(|e| ControlError::Data {
             what: e.to_string(),
-        })
+        })?;
+        // names are keys of the output (JSON, plot files): each once
+        for (i, n) in spec.noises.iter().enumerate() {
+            if spec.noises[..i].iter().any(|m| m.name == n.name) {
+                return Err(ControlError::Data {
+                    what: format!(
+                        "noise {}: name = {:?} is given to two [[noise]] tables; each needs its own name",
+                        i + 1,
+                        n.name
+                    ),
+                });
+            }
+        }
+        Ok(spec)
     }
 
     /// Build the plant; `read` resolves a relative file path to its text.
@@ -691,7 +780,7 @@ impl LoopSpec {
             Some(gs) => Some(gs.grid()?),
             None => None,
         };
-        build_plant(&self.plant, read, grid.as_deref())
+        build_plant(&self.plant, read, grid.as_deref()).map_err(|e| within("plant", e))
     }
 }
 
@@ -721,6 +810,16 @@ pub fn build_plant(
         });
     }
     let dc = p.dc_gain.unwrap_or(1.0);
+    // a DC gain from 1e-30 to 1e15 in magnitude (m/N of a 1 g mass to
+    // a nanonewton sensor): beyond, the closed loop's poles overflow the
+    // eigenvalue search (1e300 hung it)
+    if !(dc.is_finite() && (1e-30..=1e15).contains(&dc.abs())) {
+        return Err(ControlError::Parameter {
+            name: "dc_gain".into(),
+            value: dc,
+            expected: "a plant gain of magnitude 1e-30 to 1e15".into(),
+        });
+    }
     if let Some(z) = &p.zpk {
         return Ok(Plant::Rational(z.build()?));
     }
@@ -739,6 +838,7 @@ pub fn build_plant(
         return all_pole(poles);
     }
     if let Some(pl) = &p.poles_rad_s {
+        check_roots(pl, "poles_rad_s")?;
         return all_pole(expand(pl));
     }
     if let Some(sp) = &p.suspension {
@@ -787,7 +887,11 @@ impl LoopSpec {
         let (freq_hz, analysis, open_loop_zpk, gv) = match &plant {
             Plant::Rational(g) => {
                 let l = g.series(&h);
-                let analysis = analyse_rational(&l)?;
+                let analysis = analyse_rational(&l).map_err(|e| ControlError::Data {
+                    what: format!(
+                        "the open loop (the [plant] in series with the [[filter]] chain): {e}; check the filters (every one proper, gains and orders), plant.dc_gain and the plant's roots"
+                    ),
+                })?;
                 let freq_hz = match &self.analysis.freq {
                     Some(gs) => gs.grid()?,
                     None => {
@@ -826,7 +930,9 @@ impl LoopSpec {
             let source = if n.asd == "urban" {
                 AsdSource::Urban
             } else {
-                let text = read(&n.asd)?;
+                let text = read(&n.asd).map_err(|e| ControlError::Data {
+                    what: format!("noise {}: asd = {:?}: {e}", n.name, n.asd),
+                })?;
                 let (f, a) = parse_asd_csv(&text).map_err(|e| ControlError::Data {
                     what: format!("noise {} csv {}: {e}", n.name, n.asd),
                 })?;
@@ -834,7 +940,9 @@ impl LoopSpec {
             };
             let asd: Vec<f64> = freq_hz.iter().map(|&f| source.at(f)).collect();
             let shaping = match &n.shaping {
-                Some(s) => match build_plant(s, read, Some(&freq_hz))? {
+                Some(s) => match build_plant(s, read, Some(&freq_hz))
+                    .map_err(|e| within(&format!("noise {}: shaping", n.name), e))?
+                {
                     Plant::Rational(z) => Some(z),
                     Plant::Sampled(_) => {
                         return Err(ControlError::Data {
@@ -887,8 +995,25 @@ impl LoopSpec {
                         [o2, c2, o2 * w2, c2 * w2]
                     };
                     let r = integrate_psd(&psd, band[0], band[1], &breaks, POWER_REL_TOL).map_err(
-                        |e| ControlError::Data {
-                            what: format!("noise {}: {e}", n.name),
+                        |e| {
+                            // name the undamped poles, the usual cause
+                            let on_axis: Vec<String> = [("plant", Some(g)), ("noise shaping", shaping.as_ref())]
+                                .into_iter()
+                                .filter_map(|(w, z)| z.map(|z| (w, z)))
+                                .flat_map(|(w, z)| {
+                                    z.poles
+                                        .iter()
+                                        .filter(|p| p.re == 0.0 && p.im != 0.0)
+                                        .map(move |p| format!("{w} pole at {} rad/s (undamped: give it a negative real part)", p))
+                                })
+                                .collect();
+                            ControlError::Data {
+                                what: if on_axis.is_empty() {
+                                    format!("noise {}: {e}", n.name)
+                                } else {
+                                    format!("noise {}: {e}; {}", n.name, on_axis.join(", "))
+                                },
+                            }
                         },
                     )?;
                     Some(r.map(Estimate::sqrt))

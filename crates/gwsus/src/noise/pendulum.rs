@@ -130,7 +130,8 @@ impl Coupling {
                 return Err(NoiseError::Invalid {
                     field,
                     value: v,
-                    reason: "is not an amplitude ratio: valid values are 0 to 1 (the thesis uses 1e-3)",
+                    reason:
+                        "is not an amplitude ratio: valid values are 0 to 1 (the thesis uses 1e-3)",
                 });
             }
         }

@@ -40,7 +40,7 @@ pub struct Args {
     #[arg(long, default_value = "0.6 m", value_parser = crate::args::length)]
     pub length: f64,
     /// Amplitude coupling of y and z motion into x (fig. 2.7).
-    #[arg(long, default_value = "1e-3", value_parser = crate::args::amplitude_ratio)]
+    #[arg(long, default_value = "1e-3", value_parser = crate::args::number)]
     pub coupling: f64,
     /// Use eqs. 2.17-2.21 exactly as printed for figs. 2.6-2.7 (eq. 2.15's
     /// dilution, the x loss for y, the bending surface factor for z) instead
@@ -207,6 +207,8 @@ impl Ctx<'_> {
 
 /// Run the study.
 pub fn run(args: Args) -> Result<()> {
+    // checked before anything is computed or written (exit 1)
+    let coupling = Coupling::checked("--coupling", args.coupling, args.coupling)?;
     let mut cx = Ctx {
         args: &args,
         db: MaterialDb::embedded(),
@@ -311,7 +313,7 @@ pub fn run(args: Args) -> Result<()> {
     // Figs. 2.5-2.7: ribbons vs thickness, constant area.
     let thick = log_space(1e-5, 1e-3, 20);
     let freqs = [10.0, 100.0];
-    let c = Coupling::uniform(args.coupling);
+    let c = coupling;
     let mut h5 = vec!["thickness_m".to_string()];
     let mut h6 = vec!["thickness_m".to_string()];
     let mut h7 = vec!["thickness_m".to_string()];
