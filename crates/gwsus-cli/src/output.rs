@@ -696,6 +696,15 @@ impl ser::SerializeMap for Map<'_> {
     }
 }
 
+/// Print the library's warnings (implausible material values, ...) on
+/// stderr, one `warning: SOURCE: ...` line each. The library returns them
+/// and never prints.
+pub fn print_warnings(source: &str, warnings: &[String]) {
+    for w in warnings {
+        eprintln!("warning: {source}: {w}");
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -803,14 +812,5 @@ mod tests {
             .collect();
         assert!(left.is_empty(), "temporaries left: {left:?}");
         std::fs::remove_dir_all(&dir).unwrap();
-    }
-}
-
-/// Print the library's warnings (implausible material values, ...) on
-/// stderr, one `warning: SOURCE: ...` line each. The library returns them
-/// and never prints.
-pub fn print_warnings(source: &str, warnings: &[String]) {
-    for w in warnings {
-        eprintln!("warning: {source}: {w}");
     }
 }
