@@ -40,9 +40,10 @@ pub fn force(text: &str) -> Result<f64, String> {
     positive(text, Dim::FORCE)
 }
 
-/// A positive pure number.
-pub fn positive_number(text: &str) -> Result<f64, String> {
-    positive(text, Dim::NONE)
+/// A pure number (finite, in the range of [`gwsus::units`]); the command
+/// checks its own range, so that the error exits 1 like a file's.
+pub fn number(text: &str) -> Result<f64, String> {
+    gwsus::units::parse_as(text, Dim::NONE).map_err(|e| e.to_string())
 }
 
 /// Frequencies in the one `--freq` syntax ([`gwsus::freq`]): a value, a
