@@ -38,6 +38,8 @@ enum Kind {
     Loop,
     /// A 1-D chain file (`gwsus chain`).
     Chain,
+    /// A contact-pin file (`gwsus pin`).
+    Pin,
 }
 
 #[derive(Clone, Debug)]
@@ -93,6 +95,7 @@ fn files() -> Vec<(Kind, PathBuf)> {
         ("assembly", Kind::Assembly),
         ("elements", Kind::Element),
         ("control", Kind::Loop),
+        ("pin", Kind::Pin),
     ] {
         let mut fs: Vec<PathBuf> = std::fs::read_dir(examples().join(dir))
             .unwrap()
@@ -326,6 +329,35 @@ fn run(kind: Kind, file: &Path, text: &str) -> Result<Numbers, String> {
                     .map_err(|e| e.to_string())?;
                 n.extend(noise.into_iter().map(|x| ("noise".to_string(), x)));
             }
+        }
+        Kind::Pin => {
+            let r = gwsus::model::pin::PinFile::from_toml(text)
+                .and_then(|f| f.to_model())
+                .map_err(|e| e.to_string())?
+                .design
+                .solve()
+                .map_err(|e| e.to_string())?;
+            for (k, v) in r.contact_forces_n.iter().zip(&r.contact_areas_m2) {
+                n.push(("contact force_n".into(), *k));
+                n.push(("contact area_m2".into(), *v));
+            }
+            for (k, v) in [
+                ("element_tension_n", r.element_tension_n),
+                ("max_bending_stress_pa", r.max_bending_stress_pa),
+                ("end_deflection_m", r.end_deflection_m()),
+                ("load_deflection_m", r.load_deflection_m),
+                ("element_stress_factor", r.element_stress_factor),
+            ] {
+                n.push((k.into(), v));
+            }
+            n.extend(
+                r.element_stress_pa
+                    .map(|x| ("element_stress_pa".to_string(), x)),
+            );
+            n.extend(
+                r.element_safety_factor
+                    .map(|x| ("element_safety_factor".to_string(), x)),
+            );
         }
         Kind::Chain => {
             let chain = ChainFile::parse(text)
@@ -758,5 +790,14 @@ fn regression_chain_gravity_coupling_and_temperature_name_the_field() {
         ("chain.temperature", Mutation::Delete),
     ] {
         regression(Kind::Chain, "assembly/quad-1d.toml", path, m);
+    }
+}
+
+/// Found by the harness: a zero or negative hole depth was blamed on
+/// `pin.inserted_length` (which defaults to it) instead of `hole.depth`.
+#[test]
+fn regression_pin_hole_depth_is_named() {
+    for m in [Mutation::Zero, Mutation::Negate] {
+        regression(Kind::Pin, "pin/aigo_niobium_hook.toml", "hole.depth", m);
     }
 }

@@ -206,6 +206,11 @@ impl PinFile {
                 error,
             })?;
         let (hd, depth) = (self.hole.diameter.si, self.hole.depth.si);
+        for (f, v) in [("hole.diameter", hd), ("hole.depth", depth)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(field(f, format!("{v} m: must be finite and positive")));
+            }
+        }
         let d = self.pin.diameter.si;
         if d > hd {
             return Err(field(
