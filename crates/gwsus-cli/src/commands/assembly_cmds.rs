@@ -79,7 +79,7 @@ struct TfOut<'a> {
 /// Run `gwsus tf`.
 pub fn run_tf(a: TfArgs) -> Result<()> {
     let asm = load(&a.model, &a.set)?;
-    let freqs = parse_freq_spec(&a.freq)?;
+    let freqs = parse_freq_spec(&a.freq).with_context(|| format!("--freq {:?}", a.freq))?;
     let drive = asm.parse_drive(&a.from)?;
     let probe = asm.parse_probe(&a.to)?;
     let h = asm.transfer(&drive, &probe, &freqs)?;
@@ -142,11 +142,11 @@ pub struct NoiseArgs {
 /// Run `gwsus noise`.
 pub fn run_noise(a: NoiseArgs) -> Result<()> {
     let asm = load(&a.model, &a.set)?;
-    let freqs = parse_freq_spec(&a.freq)?;
+    let freqs = parse_freq_spec(&a.freq).with_context(|| format!("--freq {:?}", a.freq))?;
     let s = asm.thermal_noise(&freqs)?;
     let modal = match &a.modal {
         Some(f) => {
-            let fmax = super::modes::parse_freq(f)?;
+            let fmax = super::modes::parse_freq("--modal", f)?;
             Some(
                 asm.thermal_noise_modal(&freqs, fmax)
                     .with_context(|| format!("--modal {f}"))?,

@@ -89,12 +89,15 @@ pub struct ModesJson {
 }
 
 /// Parse a frequency with an optional unit (Hz if none).
-pub fn parse_freq(s: &str) -> Result<f64> {
-    if let Ok(v) = s.trim().parse::<f64>() {
-        return Ok(v);
+/// A frequency flag's value (`--fmax 5000`, `--fmax "5 kHz"`), range-checked
+/// like a file's frequencies (docs/reliability.md); errors name `flag`.
+pub fn parse_freq(flag: &str, s: &str) -> Result<f64> {
+    use gwsus::units::{check_range, parse_as, Dim};
+    match s.trim().parse::<f64>() {
+        Ok(v) => check_range(s, v, Dim::FREQUENCY),
+        Err(_) => parse_as(s, Dim::FREQUENCY),
     }
-    gwsus::units::parse_as(s, gwsus::units::Dim::FREQUENCY)
-        .with_context(|| format!("frequency {s:?}"))
+    .with_context(|| format!("{flag} {s:?}"))
 }
 
 /// Read an element-problem file, with `--set` overrides.
@@ -137,7 +140,7 @@ fn run_assembly(a: &Args) -> Result<()> {
         anyhow::bail!("--shapes applies to element problems only");
     }
     let asm = super::assembly_cmds::load(&Some(a.file.clone()), &a.set)?;
-    let fmax = parse_freq(&a.fmax)?;
+    let fmax = parse_freq("--fmax", &a.fmax)?;
     let modes = asm
         .modes(fmax)
         .with_context(|| format!("{} (--fmax {})", a.file.display(), a.fmax))?;
@@ -224,7 +227,7 @@ pub fn run(a: Args) -> Result<()> {
         return run_assembly(&a);
     }
     let p = load(&a.file, &a.set)?;
-    let fmax = parse_freq(&a.fmax)?;
+    let fmax = parse_freq("--fmax", &a.fmax)?;
     let motions = a.motion.map(|m| {
         vec![match m {
             MotionArg::Bending => ModeMotion::Bending,

@@ -110,7 +110,7 @@ pub fn run(a: Args) -> Result<()> {
         DirArg::Z => (Axis::Z, "z"),
     };
     let fmax = match &a.fmax_modes {
-        Some(s) => parse_freq(s)?,
+        Some(s) => parse_freq("--fmax", s)?,
         None => (4.0 * f.iter().cloned().fold(0.0, f64::max)).max(5000.0),
     };
     let modes = p
