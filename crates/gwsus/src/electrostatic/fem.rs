@@ -574,7 +574,7 @@ impl Layout {
                 }
             }
         }
-        let u = solve_spd(n, &trips, &rhs, &elimination_order(ny, nx, &kind, n))?;
+        let u = solve_spd(n, &trips, &rhs, &elimination_order(ny, nx, &kind, nfree, n))?;
         let potential: Vec<f64> = kind
             .iter()
             .map(|k| match *k {
@@ -767,9 +767,19 @@ impl Layout {
 /// (separators are vertex lines, which split the P2 cells), floating
 /// conductor unknowns last. On these grids it gives markedly less fill than
 /// approximate minimum degree.
-fn elimination_order(ny: usize, nx: usize, kind: &[NodeKind], n: usize) -> Vec<usize> {
+fn elimination_order(
+    ny: usize,
+    nx: usize,
+    kind: &[NodeKind],
+    nfree: usize,
+    n: usize,
+) -> Vec<usize> {
     let mut order = Vec::with_capacity(n);
-    let mut seen = vec![false; n];
+    // A floating conductor is one unknown shared by every node of its
+    // region; eliminated early it would couple the whole perimeter of the
+    // region into one dense clique. Marked seen here, so that it is
+    // pushed last below.
+    let mut seen: Vec<bool> = (0..n).map(|r| r >= nfree).collect();
     // Iterative recursion over boxes [i0, i1] x [j0, j1] of node indices.
     fn dissect(
         i0: usize,
@@ -844,11 +854,7 @@ fn elimination_order(ny: usize, nx: usize, kind: &[NodeKind], n: usize) -> Vec<u
         }
     }
     dissect(0, ny - 1, 0, nx - 1, ny, kind, &mut seen, &mut order);
-    for (r, s) in seen.iter().enumerate() {
-        if !s {
-            order.push(r); // floating conductor unknowns
-        }
-    }
+    order.extend(nfree..n); // floating conductor unknowns
     order
 }
 
