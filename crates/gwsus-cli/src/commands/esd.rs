@@ -242,15 +242,17 @@ pub fn run(args: Args) -> Result<()> {
             let ff = super::field::read(&path, &[])?;
             let mesh = ff.mesh.unwrap_or_else(super::field::default_mesh);
             let p = ff.problem();
-            let mut cs = vec![];
-            for g in gaps {
-                cs.push(
-                    p.with_distance(g.si)
-                        .and_then(|q| q.solve(&mesh))
-                        .with_context(|| format!("in {}", path.display()))?
-                        .capacitance,
-                );
-            }
+            let ds: Vec<f64> = gaps.iter().map(|g| g.si).collect();
+            let bar = super::field::SlowBar::new("field", ds.len());
+            // Independent solves in parallel; each is sequential, so the
+            // table does not depend on the thread count.
+            let cs: Vec<f64> =
+                gwsus::electrostatic::geometry::distance_sweep(&p, &mesh, &ds, |_, _| bar.inc())
+                    .with_context(|| format!("in {}", path.display()))?
+                    .iter()
+                    .map(|r| r.capacitance)
+                    .collect();
+            bar.finish();
             CapacitanceModel::Table {
                 gap: gaps.iter().map(|g| g.si).collect(),
                 capacitance: cs,

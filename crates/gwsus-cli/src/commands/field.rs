@@ -154,6 +154,56 @@ pub fn read(path: &Path, sets: &[String]) -> Result<FieldFile> {
     toml::from_str(&text).with_context(|| format!("in {}", path.display()))
 }
 
+/// A progress bar over the solves of a field job (stderr, TTY only), drawn
+/// only once the job has run for a second: the quick jobs print nothing.
+pub struct SlowBar {
+    bar: indicatif::ProgressBar,
+    start: std::time::Instant,
+    shown: std::sync::atomic::AtomicBool,
+}
+
+impl SlowBar {
+    /// A hidden bar over `total` solves, labelled `what`.
+    pub fn new(what: &str, total: usize) -> Self {
+        let bar = indicatif::ProgressBar::with_draw_target(
+            Some(total as u64),
+            indicatif::ProgressDrawTarget::hidden(),
+        );
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(&format!(
+                "{what} {{bar:40}} {{pos}}/{{len}} solves, eta {{eta}}"
+            ))
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        SlowBar {
+            bar,
+            start: std::time::Instant::now(),
+            shown: std::sync::atomic::AtomicBool::new(false),
+        }
+    }
+
+    /// `n` more solves done.
+    pub fn add(&self, n: usize) {
+        use std::sync::atomic::Ordering;
+        if self.start.elapsed().as_secs_f64() > 1.0 && !self.shown.swap(true, Ordering::Relaxed) {
+            // stderr draws nothing when it is not a terminal.
+            self.bar
+                .set_draw_target(indicatif::ProgressDrawTarget::stderr());
+        }
+        self.bar.inc(n as u64);
+    }
+
+    /// One more solve done.
+    pub fn inc(&self) {
+        self.add(1);
+    }
+
+    /// Clear the bar.
+    pub fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
 /// Run `gwsus field`.
 pub fn run(args: Args) -> Result<()> {
     let file = read(&args.file, &args.set)?;
@@ -161,8 +211,25 @@ pub fn run(args: Args) -> Result<()> {
     let problem = file.problem();
     let mesh = file.mesh.unwrap_or_else(default_mesh);
     let tol = file.tolerance.unwrap_or(1e-3);
-    let res = problem.solve(&mesh).with_context(ctx)?;
-    let fine = problem.solve(&refined_mesh(&mesh)).with_context(ctx)?;
+    let st = file.study.as_ref();
+    let n_box = st.and_then(|s| s.box_sizes.as_ref()).map_or(0, |v| v.len());
+    let n_dist = st.and_then(|s| s.distances.as_ref()).map_or(0, |v| v.len());
+    let n_width = st
+        .and_then(|s| s.width_sweep.as_ref())
+        .map_or(0, |w| w.widths.len() * w.distances.len());
+    let bar = SlowBar::new("field", 2 + n_box + n_dist + n_width);
+    // The base and refined solves, then the studies; independent solves run
+    // in parallel (each solve is sequential: results do not depend on the
+    // number of threads).
+    let (res, fine) = rayon::join(
+        || problem.solve(&mesh).inspect(|_| bar.inc()),
+        || {
+            problem
+                .solve_light(&refined_mesh(&mesh))
+                .inspect(|_| bar.inc())
+        },
+    );
+    let (res, fine) = (res.with_context(ctx)?, fine.with_context(ctx)?);
     let err = ((res.capacitance - fine.capacitance) / fine.capacitance).abs();
     let mut box_study = None;
     let mut distance_sweep = None;
@@ -170,14 +237,30 @@ pub fn run(args: Args) -> Result<()> {
     if let Some(st) = &file.study {
         if let Some(sizes) = &st.box_sizes {
             box_study = Some(box_size_study(&problem, &mesh, sizes).with_context(ctx)?);
+            bar.add(sizes.len());
         }
         if let Some(ds) = &st.distances {
+            // The file's own gap is the base solve: not solved again.
+            let base_d = problem.test_mass.map(|m| m.distance.si);
+            let todo: Vec<f64> = ds
+                .iter()
+                .map(|d| d.si)
+                .filter(|&d| Some(d) != base_d)
+                .collect();
+            bar.add(ds.len() - todo.len());
+            let solved =
+                gwsus::electrostatic::geometry::distance_sweep(&problem, &mesh, &todo, |_, _| {
+                    bar.inc()
+                })
+                .with_context(ctx)?;
+            let mut it = solved.iter();
             let mut pts = vec![];
             for d in ds {
-                let r = problem
-                    .with_distance(d.si)
-                    .and_then(|p| p.solve(&mesh))
-                    .with_context(ctx)?;
+                let r = if Some(d.si) == base_d {
+                    &res
+                } else {
+                    it.next().context("distance sweep: missing solve")?
+                };
                 let f = r.force.unwrap_or(f64::NAN);
                 pts.push(DistancePoint {
                     distance_m: d.si,
@@ -191,21 +274,14 @@ pub fn run(args: Args) -> Result<()> {
         if let Some(ws) = &st.width_sweep {
             let widths: Vec<f64> = ws.widths.iter().map(|w| w.si).collect();
             let ds: Vec<f64> = ws.distances.iter().map(|w| w.si).collect();
-            let bar = indicatif::ProgressBar::new((widths.len() * ds.len()) as u64);
-            bar.set_style(
-                indicatif::ProgressStyle::with_template(
-                    "width sweep {bar:40} {pos}/{len} solves, eta {eta}",
-                )
-                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
-            );
-            let pts = width_sweep(&problem, &mesh, ws.aperture.si, &widths, &ds, |done, _| {
-                bar.set_position(done as u64)
+            let pts = width_sweep(&problem, &mesh, ws.aperture.si, &widths, &ds, |_, _| {
+                bar.inc()
             })
             .with_context(ctx)?;
-            bar.finish_and_clear();
             width = Some(pts);
         }
     }
+    bar.finish();
     let report = Report {
         name: file
             .name

@@ -462,6 +462,17 @@ impl ElectrodeProblem {
         })
     }
 
+    /// [`Self::solve`] without the potential map in the returned solution
+    /// (`ys`, `xs`, `potential` empty): for studies, which only need the
+    /// capacitance and force.
+    pub fn solve_light(&self, mesh: &MeshControls) -> Result<ElectrodeResult> {
+        let mut r = self.solve(mesh)?;
+        r.solution.ys = vec![];
+        r.solution.xs = vec![];
+        r.solution.potential = vec![];
+        Ok(r)
+    }
+
     /// A copy with another test-mass gap (error if there is no test mass).
     pub fn with_distance(&self, d: f64) -> Result<ElectrodeProblem> {
         let mut p = *self;
@@ -491,21 +502,51 @@ pub struct BoxPoint {
 }
 
 /// Capacitance against box size (figs. A.3-A.4): the same problem solved in
-/// boxes of `sizes` actuator widths.
+/// boxes of `sizes` actuator widths. The solves are independent and run in
+/// parallel (rayon); each is sequential, so the results do not depend on
+/// the number of threads.
 pub fn box_size_study(
     p: &ElectrodeProblem,
     mesh: &MeshControls,
     sizes: &[f64],
 ) -> Result<Vec<BoxPoint>> {
+    use rayon::prelude::*;
     sizes
-        .iter()
+        .par_iter()
         .map(|&s| {
             let mut q = *p;
             q.box_.size = s;
             Ok(BoxPoint {
                 size: s,
-                capacitance_f: q.solve(mesh)?.capacitance,
+                capacitance_f: q.solve_light(mesh)?.capacitance,
             })
+        })
+        .collect()
+}
+
+/// The problem solved at each of `distances` (test-mass gaps, m), in
+/// parallel (rayon; each solve is sequential, so the results do not depend
+/// on the thread count), in the order given. The solutions carry no
+/// potential map (see [`ElectrodeProblem::solve_light`]).
+/// `progress` is called after each solve with (done, total).
+pub fn distance_sweep(
+    p: &ElectrodeProblem,
+    mesh: &MeshControls,
+    distances: &[f64],
+    progress: impl Fn(usize, usize) + Sync,
+) -> Result<Vec<ElectrodeResult>> {
+    use rayon::prelude::*;
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let total = distances.len();
+    distances
+        .par_iter()
+        .map(|&d| {
+            let r = p.with_distance(d)?.solve_light(mesh);
+            progress(
+                done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
+                total,
+            );
+            r
         })
         .collect()
 }
@@ -528,15 +569,18 @@ pub struct WidthPoint {
 /// Electrode-width sweep of fig. A.8: for each distance and each width `a`
 /// (with `b = a`), as many electrodes as fit the comb's total width
 /// `n a + (n - 1) b <= aperture` (at least 2); the comb's length is kept.
-/// `progress` is called after each solve with (done, total).
+/// `progress` is called after each solve with (done, total). The solves
+/// run in parallel (rayon); each is sequential, so the results do not depend
+/// on the number of threads.
 pub fn width_sweep(
     p: &ElectrodeProblem,
     mesh: &MeshControls,
     aperture: f64,
     widths: &[f64],
     distances: &[f64],
-    mut progress: impl FnMut(usize, usize),
+    progress: impl Fn(usize, usize) + Sync,
 ) -> Result<Vec<WidthPoint>> {
+    use rayon::prelude::*;
     let Electrodes::Comb(base) = p.electrodes else {
         return Err(invalid(
             "electrodes",
@@ -546,9 +590,13 @@ pub fn width_sweep(
     };
     positive("aperture", aperture)?;
     let total = widths.len() * distances.len();
-    let mut out = Vec::with_capacity(total);
-    for &d in distances {
-        for &a in widths {
+    let jobs: Vec<(f64, f64)> = distances
+        .iter()
+        .flat_map(|&d| widths.iter().map(move |&a| (d, a)))
+        .collect();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    jobs.par_iter()
+        .map(|&(d, a)| {
             let n = (((aperture + a) / (2.0 * a)).floor() as usize).max(2);
             let mut q = p.with_distance(d)?;
             q.electrodes = Electrodes::Comb(CombSpec {
@@ -561,18 +609,20 @@ pub fn width_sweep(
             q.box_.size = p.box_.size * p.actuator_width() / q.actuator_width();
             let mut m = *mesh;
             m.min_size = Length::new(mesh.min_size.si.min(0.25 * a.min(d)));
-            let r = q.solve(&m)?;
-            out.push(WidthPoint {
+            let r = q.solve_light(&m)?;
+            progress(
+                done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
+                total,
+            );
+            Ok(WidthPoint {
                 width_m: a,
                 count: n,
                 distance_m: d,
                 force_n: r.force.unwrap_or(f64::NAN),
                 capacitance_f: r.capacitance,
-            });
-            progress(out.len(), total);
-        }
-    }
-    Ok(out)
+            })
+        })
+        .collect()
 }
 
 /// The thesis comb of app. A: 8 electrodes, a = b = 3 mm, 80 mm long, on a
