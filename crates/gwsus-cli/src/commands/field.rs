@@ -3,7 +3,7 @@
 //!
 //! JSON schema (stable): `name`, `capacitance_f`, `force_n`,
 //! `force_maxwell_n`, `voltage_v`, `dofs`, `elements`, `converged`,
-//! `estimated_rel_error`, `tolerance`, `capacitance_refined_f`,
+//! `estimated_rel_error`, `rel_error_bound`, `tolerance`, `capacitance_refined_f`,
 //! `capacitance_definition`, and when asked for in the file `box_study`
 //! (`[{size, capacitance_f}]`), `distance_sweep`
 //! (`[{distance_m, capacitance_f, force_n, dcdx_f_per_m}]`), `width_sweep`
@@ -134,6 +134,7 @@ struct Report {
     elements: usize,
     converged: bool,
     estimated_rel_error: f64,
+    rel_error_bound: f64,
     tolerance: f64,
     capacitance_refined_f: f64,
     capacitance_definition: &'static str,
@@ -231,6 +232,7 @@ pub fn run(args: Args) -> Result<()> {
     );
     let (res, fine) = (res.with_context(ctx)?, fine.with_context(ctx)?);
     let err = ((res.capacitance - fine.capacitance) / fine.capacitance).abs();
+    let bound = gwsus::electrostatic::geometry::error_bound(err);
     let mut box_study = None;
     let mut distance_sweep = None;
     let mut width = None;
@@ -293,8 +295,9 @@ pub fn run(args: Args) -> Result<()> {
         voltage_v: problem.voltage.si,
         dofs: res.solution.dofs,
         elements: res.solution.elements,
-        converged: err <= tol,
+        converged: bound <= tol,
         estimated_rel_error: err,
+        rel_error_bound: bound,
         tolerance: tol,
         capacitance_refined_f: fine.capacitance,
         capacitance_definition: DEFINITION,
@@ -360,9 +363,10 @@ pub fn run(args: Args) -> Result<()> {
         DEFINITION
     );
     println!(
-        "  refined mesh      {:.4} pF  (estimated error {:.2e}, tolerance {:.0e}: {})",
+        "  refined mesh      {:.4} pF  (error between {:.2e} and {:.2e}, tolerance {:.0e}: {})",
         report.capacitance_refined_f * 1e12,
         err,
+        bound,
         tol,
         if report.converged {
             "converged"

@@ -24,16 +24,20 @@
 //!   (`F_x = -int eps/2 (E_x^2 - E_y^2) dA`, normal `-x`), as an independent
 //!   cross-check.
 //!
-//! The mesh is a tensor product of graded axes ([`super::mesh`]), each
-//! rectangle split into two P2 triangles. Assembly eliminates fixed nodes;
+//! The mesh is a graded tensor-product base grid ([`super::mesh`]) refined
+//! locally around the corners of conductors ([`super::quadtree`], hanging
+//! nodes constrained), each cell split into two P2 triangles; the virtual
+//! stretch of the layer maps this space onto itself (the constraints are
+//! affine-invariant), so the virtual-work identity above holds on it.
+//! Assembly eliminates fixed and constrained nodes;
 //! the symmetric positive-definite system is solved with faer's sparse
 //! Cholesky factorisation.
 
-use super::mesh::{graded_axis, graded_axis_with_cap, p2_axis, unique_sorted, MeshControls};
+use super::mesh::{graded_axis, graded_axis_with_cap, unique_sorted, MeshControls};
+use super::quadtree::QuadMesh;
 use super::{invalid, ElectrostaticError, Result};
 use crate::constants::EPSILON_0;
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, SymmetricOrdering,
 };
@@ -207,14 +211,53 @@ pub struct FieldSolution {
     pub dofs: usize,
     /// Number of triangles.
     pub elements: usize,
-    /// P2 node y (or r) coordinates.
-    pub ys: Vec<f64>,
-    /// P2 node x coordinates.
-    pub xs: Vec<f64>,
-    /// Potential at node `(i, j)` = `potential[i + ys.len() * j]`, V.
-    pub potential: Vec<f64>,
     /// Potentials of floating conductors, in the order of the layout.
     pub floating_potentials: Vec<f64>,
+    /// The solution domain (the layout's box).
+    pub domain: Rect,
+    /// The discrete potential, for maps: [`PotentialField::at`].
+    pub field: std::sync::Arc<PotentialField>,
+}
+
+/// The discrete P2 potential on its mesh.
+#[derive(Debug, Clone)]
+pub struct PotentialField {
+    mesh: QuadMesh,
+    values: Vec<f64>,
+}
+
+impl PotentialField {
+    /// The potential at (y, x), V; `None` outside the box.
+    pub fn at(&self, y: f64, x: f64) -> Option<f64> {
+        let leaf = self.mesh.locate(y, x)?;
+        let ty = ((y - leaf.y0) / (leaf.y1 - leaf.y0)).clamp(0.0, 1.0);
+        let tx = ((x - leaf.x0) / (leaf.x1 - leaf.x0)).clamp(0.0, 1.0);
+        // Triangle 0 holds ty >= tx (vertices (0,0), (2,0), (2,2)),
+        // triangle 1 the rest; barycentric coordinates from (ty, tx).
+        let (tri, l) = if ty >= tx {
+            (&CELL_TRIS[0], [1.0 - ty, ty - tx, tx])
+        } else {
+            (&CELL_TRIS[1], [1.0 - tx, ty, tx - ty])
+        };
+        let n = [
+            l[0] * (2.0 * l[0] - 1.0),
+            l[1] * (2.0 * l[1] - 1.0),
+            l[2] * (2.0 * l[2] - 1.0),
+            4.0 * l[0] * l[1],
+            4.0 * l[1] * l[2],
+            4.0 * l[2] * l[0],
+        ];
+        Some(
+            (0..6)
+                .map(|a| n[a] * self.values[leaf.nodes[tri[a].0 + 3 * tri[a].1]])
+                .sum(),
+        )
+    }
+
+    /// Number of P2 nodes.
+    pub fn nodes(&self) -> usize {
+        self.values.len()
+    }
 }
 
 /// Largest number of P2 nodes accepted.
@@ -454,25 +497,127 @@ impl Layout {
         e
     }
 
-    /// Solve the field problem on the mesh given by `controls`.
-    pub fn solve(&self, controls: &MeshControls) -> Result<FieldSolution> {
-        self.validate()?;
-        let (yv, xv) = self.mesh_axes(controls)?;
-        self.solve_on(&yv, &xv)
+    /// The corners of conductors and dielectric regions strictly inside the
+    /// box: the singular points of the field, where the mesh is refined.
+    /// (A corner on the box lies on a symmetry plane, the axis or a
+    /// truncation, where the region continues: no singularity.)
+    pub fn singular_points(&self) -> Vec<[f64; 2]> {
+        let d = &self.domain;
+        let tol = 1e-12 * (d.y1 - d.y0).max(d.x1 - d.x0);
+        let inside =
+            |y: f64, x: f64| y > d.y0 + tol && y < d.y1 - tol && x > d.x0 + tol && x < d.x1 - tol;
+        let mut pts: Vec<[f64; 2]> = vec![];
+        for r in self
+            .conductors
+            .iter()
+            .map(|c| c.region)
+            .chain(self.dielectrics.iter().map(|e| e.region))
+        {
+            for (y, x) in [(r.y0, r.x0), (r.y0, r.x1), (r.y1, r.x0), (r.y1, r.x1)] {
+                if inside(y, x) && !pts.iter().any(|p| p[0] == y && p[1] == x) {
+                    pts.push([y, x]);
+                }
+            }
+        }
+        pts
     }
 
-    /// Solve on given vertex axes (must contain every breakpoint).
+    /// Solve the field problem on the mesh given by `controls`: a graded
+    /// tensor-product base grid down to a quarter of the smallest interval
+    /// between region boundaries (the gap, the substrate, an electrode),
+    /// refined locally around every singular point ([`Self::singular_points`])
+    /// down to `controls.min_size` with the size growing as
+    /// `min_size + (growth - 1) s` at distance `s` ([`super::quadtree`]).
+    pub fn solve(&self, controls: &MeshControls) -> Result<FieldSolution> {
+        self.validate()?;
+        controls.validate()?;
+        let (yb, xb) = self.breakpoints();
+        let smallest = yb
+            .windows(2)
+            .chain(xb.windows(2))
+            .map(|w| w[1] - w[0])
+            .fold(f64::INFINITY, f64::min);
+        let hmin = controls.min_size.si;
+        if hmin > 0.5 * smallest {
+            // The tensor axes report which interval is too small.
+            self.mesh_axes(controls)?;
+        }
+        // Base size: min_size times a power of two, at most a quarter of the
+        // smallest interval. (A power of two keeps the base grid the same
+        // for nearby gaps of a sweep: smooth C(d).)
+        let mut h0 = hmin;
+        while 2.0 * h0 <= 0.25 * smallest && 2.0 * h0 <= controls.max_size.si {
+            h0 *= 2.0;
+        }
+        let base = MeshControls {
+            min_size: crate::units::Length::new(h0),
+            ..*controls
+        };
+        let (yv, xv) = self.mesh_axes(&base)?;
+        let pts = self.singular_points();
+        let parts = (1u32 << controls.subdivide) as f64;
+        let (g, hmax) = (controls.growth, controls.max_size.si);
+        let split = |y0: f64, y1: f64, x0: f64, x1: f64| {
+            let size = (y1 - y0).max(x1 - x0);
+            let dist = pts
+                .iter()
+                .map(|p| {
+                    let dy = (y0 - p[0]).max(p[0] - y1).max(0.0);
+                    let dx = (x0 - p[1]).max(p[1] - x1).max(0.0);
+                    dy.hypot(dx)
+                })
+                .fold(f64::INFINITY, f64::min);
+            if !dist.is_finite() {
+                return false;
+            }
+            let target = (hmin + (g - 1.0) * dist).min(hmax) / parts;
+            size > target * (1.0 + 1e-9)
+        };
+        let mesh = QuadMesh::build(&yv, &xv, split, MAX_NODES)?;
+        self.solve_mesh(mesh)
+    }
+
+    /// Solve on the tensor-product mesh of the given vertex axes (they must
+    /// contain every breakpoint), without local refinement.
     pub fn solve_on(&self, yv: &[f64], xv: &[f64]) -> Result<FieldSolution> {
+        self.validate()?;
+        let nodes = (2 * yv.len() - 1) * (2 * xv.len() - 1);
+        if nodes > MAX_NODES {
+            return Err(ElectrostaticError::MeshTooLarge {
+                nodes,
+                limit: MAX_NODES,
+            });
+        }
+        let mesh = QuadMesh::build(yv, xv, |_, _, _, _| false, MAX_NODES)?;
+        self.solve_mesh(mesh)
+    }
+
+    /// Region boundaries along y and x (sorted, unique), the motion layer
+    /// included.
+    fn breakpoints(&self) -> (Vec<f64>, Vec<f64>) {
+        let d = &self.domain;
+        let tol = 1e-12 * (d.y1 - d.y0).max(d.x1 - d.x0);
+        let mut yb = vec![d.y0, d.y1];
+        let mut xb = vec![d.x0, d.x1];
+        for r in self.dielectrics.iter().map(|e| e.region) {
+            yb.extend([r.y0.clamp(d.y0, d.y1), r.y1.clamp(d.y0, d.y1)]);
+            xb.extend([r.x0.clamp(d.x0, d.x1), r.x1.clamp(d.x0, d.x1)]);
+        }
+        for r in self.conductors.iter().map(|c| c.region) {
+            yb.extend([r.y0, r.y1]);
+            xb.extend([r.x0, r.x1]);
+        }
+        if let Some(m) = self.motion {
+            xb.extend([m.from, m.to, 0.5 * (m.from + m.to)]);
+        }
+        (unique_sorted(yb, tol), unique_sorted(xb, tol))
+    }
+
+    fn solve_mesh(&self, mesh: QuadMesh) -> Result<FieldSolution> {
         let d = &self.domain;
         let tol = 1e-9 * (d.y1 - d.y0).max(d.x1 - d.x0);
-        let ys = p2_axis(yv);
-        let xs = p2_axis(xv);
-        let (ny, nx) = (ys.len(), xs.len());
         let axi = matches!(self.symmetry, Symmetry::Axisymmetric);
-
-        // Classify nodes.
-        let mut kind = vec![NodeKind::Free(0); ny * nx];
-        let mut nfree = 0usize;
+        let nn = mesh.nodes.len();
         let floating: Vec<usize> = self
             .conductors
             .iter()
@@ -480,56 +625,83 @@ impl Layout {
             .filter(|(_, c)| c.potential == Potential::Floating)
             .map(|(i, _)| i)
             .collect();
-        let mut pending_free = vec![];
-        for j in 0..nx {
-            for i in 0..ny {
-                let (y, x) = (ys[i], xs[j]);
-                let id = i + ny * j;
-                let mut k = None;
-                for (ci, c) in self.conductors.iter().enumerate() {
-                    if c.region.contains(y, x, tol) {
-                        k = Some(match c.potential {
-                            Potential::Fixed(v) => NodeKind::Fixed(v),
-                            Potential::Floating => NodeKind::Free(usize::MAX - ci),
-                        });
-                        break;
-                    }
+        let mut is_hanging = vec![false; nn];
+        for h in &mesh.hanging {
+            is_hanging[h.node] = true;
+        }
+        // Classify nodes: on a conductor (fixed or floating), on a grounded
+        // side, constrained (hanging), or free.
+        let mut kind = vec![NodeKind::Free(0); nn];
+        let mut nfree = 0usize;
+        let mut float_of = vec![usize::MAX; nn];
+        for (id, p) in mesh.nodes.iter().enumerate() {
+            let (y, x) = (p[0], p[1]);
+            let mut k = None;
+            for (ci, c) in self.conductors.iter().enumerate() {
+                if c.region.contains(y, x, tol) {
+                    k = Some(match c.potential {
+                        Potential::Fixed(v) => NodeKind::Fixed(v),
+                        Potential::Floating => {
+                            float_of[id] = floating.iter().position(|&f| f == ci).unwrap_or(0);
+                            NodeKind::Free(0)
+                        }
+                    });
+                    break;
                 }
-                let on_grounded = (i == 0
-                    && self.boundaries.y_min == Boundary::Grounded
-                    && !(axi && d.y0 == 0.0))
-                    || (i == ny - 1 && self.boundaries.y_max == Boundary::Grounded)
-                    || (j == 0 && self.boundaries.x_min == Boundary::Grounded)
-                    || (j == nx - 1 && self.boundaries.x_max == Boundary::Grounded);
-                kind[id] = match k {
-                    Some(kk) => kk,
-                    None if on_grounded => NodeKind::Fixed(0.0),
-                    None => {
-                        pending_free.push(id);
-                        NodeKind::Free(0)
-                    }
-                };
             }
-        }
-        for id in pending_free {
-            kind[id] = NodeKind::Free(nfree);
-            nfree += 1;
-        }
-        // Floating conductors: one unknown each, after the free nodes.
-        let float_index = |ci: usize| nfree + floating.iter().position(|&f| f == ci).unwrap_or(0);
-        for k in kind.iter_mut() {
-            if let NodeKind::Free(v) = *k {
-                if v > usize::MAX / 2 {
-                    *k = NodeKind::Free(float_index(usize::MAX - v));
+            let b = self.boundaries;
+            let on_grounded =
+                ((y - d.y0).abs() <= tol && b.y_min == Boundary::Grounded && !(axi && d.y0 == 0.0))
+                    || ((y - d.y1).abs() <= tol && b.y_max == Boundary::Grounded)
+                    || ((x - d.x0).abs() <= tol && b.x_min == Boundary::Grounded)
+                    || ((x - d.x1).abs() <= tol && b.x_max == Boundary::Grounded);
+            kind[id] = match k {
+                Some(kk) => kk,
+                None if on_grounded => NodeKind::Fixed(0.0),
+                None if is_hanging[id] => NodeKind::Free(usize::MAX),
+                None => {
+                    nfree += 1;
+                    NodeKind::Free(nfree - 1)
                 }
+            };
+        }
+        for (id, &f) in float_of.iter().enumerate() {
+            if f != usize::MAX {
+                kind[id] = NodeKind::Free(nfree + f);
             }
         }
         let n = nfree + floating.len();
+        // Each node as a combination of unknowns and fixed values.
+        let mut expand: Vec<[(NodeKind, f64); 3]> = kind
+            .iter()
+            .map(|&k| {
+                [
+                    (k, 1.0),
+                    (NodeKind::Fixed(0.0), 0.0),
+                    (NodeKind::Fixed(0.0), 0.0),
+                ]
+            })
+            .collect();
+        for h in &mesh.hanging {
+            if !matches!(kind[h.node], NodeKind::Free(usize::MAX)) {
+                continue; // on a conductor or a grounded side
+            }
+            let mut e = [(NodeKind::Fixed(0.0), 0.0); 3];
+            for k in 0..3 {
+                let kk = kind[h.on[k]];
+                if matches!(kk, NodeKind::Free(usize::MAX)) {
+                    return Err(ElectrostaticError::Solver(
+                        "mesh: a hanging node constrained by another".into(),
+                    ));
+                }
+                e[k] = (kk, h.w[k]);
+            }
+            expand[h.node] = e;
+        }
 
         // Assembly.
-        let ncy = (ny - 1) / 2;
-        let ncx = (nx - 1) / 2;
-        let mut trips: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(ncy * ncx * 2 * 21);
+        let mut trips: Vec<Triplet<usize, usize, f64>> =
+            Vec::with_capacity(mesh.leaves.len() * 2 * 24);
         let mut rhs = vec![0.0; n];
         let mut elements = 0usize;
         let interior: Vec<&Rect> = self
@@ -538,35 +710,42 @@ impl Layout {
             .map(|c| &c.region)
             .filter(|r| r.has_area())
             .collect();
-        let mut cell_eps = vec![0.0; ncy * ncx];
-        for cj in 0..ncx {
-            for ci in 0..ncy {
-                let (yc, xc) = (ys[2 * ci + 1], xs[2 * cj + 1]);
-                if interior.iter().any(|r| r.contains(yc, xc, 0.0)) {
-                    continue; // inside a conductor: no field
-                }
-                let eps = self.eps_at(yc, xc) * EPSILON_0;
-                cell_eps[ci + ncy * cj] = eps;
-                for tri in CELL_TRIS.iter() {
-                    elements += 1;
-                    let ids: [usize; 6] =
-                        std::array::from_fn(|a| (2 * ci + tri[a].0) + ny * (2 * cj + tri[a].1));
-                    let p = [
-                        [ys[2 * ci + tri[0].0], xs[2 * cj + tri[0].1]],
-                        [ys[2 * ci + tri[1].0], xs[2 * cj + tri[1].1]],
-                        [ys[2 * ci + tri[2].0], xs[2 * cj + tri[2].1]],
-                    ];
-                    let ke = element_stiffness(&p, eps, axi);
-                    for a in 0..6 {
-                        if let NodeKind::Free(ra) = kind[ids[a]] {
-                            for b in 0..6 {
-                                match kind[ids[b]] {
+        let mut cell_eps = vec![0.0; mesh.leaves.len()];
+        let tri_points = |leaf: &super::quadtree::Leaf, tri: &[(usize, usize); 6]| {
+            let ids: [usize; 6] = std::array::from_fn(|a| leaf.nodes[tri[a].0 + 3 * tri[a].1]);
+            let p: [[f64; 2]; 3] = std::array::from_fn(|a| mesh.nodes[ids[a]]);
+            (ids, p)
+        };
+        for (li, leaf) in mesh.leaves.iter().enumerate() {
+            let (yc, xc) = (0.5 * (leaf.y0 + leaf.y1), 0.5 * (leaf.x0 + leaf.x1));
+            if interior.iter().any(|r| r.contains(yc, xc, 0.0)) {
+                continue; // inside a conductor: no field
+            }
+            let eps = self.eps_at(yc, xc) * EPSILON_0;
+            cell_eps[li] = eps;
+            for tri in CELL_TRIS.iter() {
+                elements += 1;
+                let (ids, p) = tri_points(leaf, tri);
+                let ke = element_stiffness(&p, eps, axi);
+                for a in 0..6 {
+                    for &(ka, wa) in &expand[ids[a]] {
+                        let NodeKind::Free(ra) = ka else { continue };
+                        if wa == 0.0 {
+                            continue;
+                        }
+                        for b in 0..6 {
+                            for &(kb, wb) in &expand[ids[b]] {
+                                if wb == 0.0 {
+                                    continue;
+                                }
+                                let v = wa * wb * ke[a][b];
+                                match kb {
                                     NodeKind::Free(rb) => {
                                         if rb <= ra {
-                                            trips.push(Triplet::new(ra, rb, ke[a][b]));
+                                            trips.push(Triplet::new(ra, rb, v));
                                         }
                                     }
-                                    NodeKind::Fixed(v) => rhs[ra] -= ke[a][b] * v,
+                                    NodeKind::Fixed(val) => rhs[ra] -= v * val,
                                 }
                             }
                         }
@@ -574,14 +753,16 @@ impl Layout {
                 }
             }
         }
-        let u = solve_spd(n, &trips, &rhs, &elimination_order(ny, nx, &kind, nfree, n))?;
-        let potential: Vec<f64> = kind
-            .iter()
-            .map(|k| match *k {
-                NodeKind::Free(r) => u[r],
-                NodeKind::Fixed(v) => v,
-            })
-            .collect();
+        let u = solve_spd(n, &trips, &rhs)?;
+        let value = |e: &[(NodeKind, f64); 3]| -> f64 {
+            e.iter()
+                .map(|&(k, w)| match k {
+                    NodeKind::Free(r) => w * u[r],
+                    NodeKind::Fixed(v) => w * v,
+                })
+                .sum()
+        };
+        let potential: Vec<f64> = expand.iter().map(value).collect();
         if potential.iter().any(|v| !v.is_finite()) {
             return Err(ElectrostaticError::Solver("non-finite potential".into()));
         }
@@ -594,42 +775,33 @@ impl Layout {
         let mut energy = 0.0;
         let mut layer_int = 0.0;
         let layer = self.motion;
-        for cj in 0..ncx {
-            let in_layer =
-                layer.is_some_and(|m| xs[2 * cj] >= m.from - tol && xs[2 * cj + 2] <= m.to + tol);
-            for ci in 0..ncy {
-                let eps = cell_eps[ci + ncy * cj];
-                if eps == 0.0 {
-                    continue;
-                }
-                for tri in CELL_TRIS.iter() {
-                    let vals: [f64; 6] = std::array::from_fn(|a| {
-                        potential[(2 * ci + tri[a].0) + ny * (2 * cj + tri[a].1)]
-                    });
-                    let p = [
-                        [ys[2 * ci + tri[0].0], xs[2 * cj + tri[0].1]],
-                        [ys[2 * ci + tri[1].0], xs[2 * cj + tri[1].1]],
-                        [ys[2 * ci + tri[2].0], xs[2 * cj + tri[2].1]],
-                    ];
-                    let (g, area) = barycentric(&p);
-                    let rule: &[([f64; 3], f64)] = if axi { &QUAD_AXI } else { &QUAD_PLANAR };
-                    for (l, w) in rule {
-                        let gr = p2_grads(&g, *l);
-                        let (mut ey, mut ex) = (0.0, 0.0);
-                        for a in 0..6 {
-                            ey -= vals[a] * gr[a][0];
-                            ex -= vals[a] * gr[a][1];
-                        }
-                        let r = if axi {
-                            two_pi * (l[0] * p[0][0] + l[1] * p[1][0] + l[2] * p[2][0])
-                        } else {
-                            1.0
-                        };
-                        let dv = w * area * r;
-                        energy += 0.5 * eps * (ex * ex + ey * ey) * dv;
-                        if in_layer {
-                            layer_int += 0.5 * eps * (ey * ey - ex * ex) * dv;
-                        }
+        for (li, leaf) in mesh.leaves.iter().enumerate() {
+            let eps = cell_eps[li];
+            if eps == 0.0 {
+                continue;
+            }
+            let in_layer = layer.is_some_and(|m| leaf.x0 >= m.from - tol && leaf.x1 <= m.to + tol);
+            for tri in CELL_TRIS.iter() {
+                let (ids, p) = tri_points(leaf, tri);
+                let vals: [f64; 6] = std::array::from_fn(|a| potential[ids[a]]);
+                let (g, area) = barycentric(&p);
+                let rule: &[([f64; 3], f64)] = if axi { &QUAD_AXI } else { &QUAD_PLANAR };
+                for (l, w) in rule {
+                    let gr = p2_grads(&g, *l);
+                    let (mut ey, mut ex) = (0.0, 0.0);
+                    for a in 0..6 {
+                        ey -= vals[a] * gr[a][0];
+                        ex -= vals[a] * gr[a][1];
+                    }
+                    let r = if axi {
+                        two_pi * (l[0] * p[0][0] + l[1] * p[1][0] + l[2] * p[2][0])
+                    } else {
+                        1.0
+                    };
+                    let dv = w * area * r;
+                    energy += 0.5 * eps * (ex * ex + ey * ey) * dv;
+                    if in_layer {
+                        layer_int += 0.5 * eps * (ey * ey - ex * ex) * dv;
                     }
                 }
             }
@@ -638,7 +810,7 @@ impl Layout {
         let (force_virtual_work, force_maxwell) = match layer {
             Some(m) => {
                 let fvw = layer_int * scale / (m.to - m.from);
-                let fm = self.maxwell_line(&ys, &xs, &potential, &cell_eps, m, axi) * scale;
+                let fm = maxwell_line(&mesh, &potential, &cell_eps, m, axi, tol) * scale;
                 (Some(fvw), Some(fm))
             }
             None => (None, None),
@@ -673,9 +845,11 @@ impl Layout {
             dofs: n,
             elements,
             floating_potentials: (0..floating.len()).map(|k| u[nfree + k]).collect(),
-            ys,
-            xs,
-            potential,
+            domain: self.domain,
+            field: std::sync::Arc::new(PotentialField {
+                mesh,
+                values: potential,
+            }),
         })
     }
 
@@ -683,190 +857,73 @@ impl Layout {
         let b = self.boundaries;
         [b.y_min, b.y_max, b.x_min, b.x_max].contains(&Boundary::Grounded)
     }
-
-    /// Maxwell-stress force along +x on everything above the P2 vertex line
-    /// nearest the middle of the motion layer, per unit depth (planar) or
-    /// total (axisymmetric), without the mirror/depth scale.
-    fn maxwell_line(
-        &self,
-        ys: &[f64],
-        xs: &[f64],
-        pot: &[f64],
-        cell_eps: &[f64],
-        m: Motion,
-        axi: bool,
-    ) -> f64 {
-        let ny = ys.len();
-        let ncy = (ny - 1) / 2;
-        let ncx = (xs.len() - 1) / 2;
-        let mid = 0.5 * (m.from + m.to);
-        // Vertex lines are the even P2 indices; pick one strictly inside the layer.
-        let mut best = None;
-        for jv in 1..ncx {
-            let x = xs[2 * jv];
-            if x > m.from && x < m.to {
-                let dist = (x - mid).abs();
-                if best.is_none_or(|(_, b): (usize, f64)| dist < b) {
-                    best = Some((jv, dist));
-                }
-            }
-        }
-        let Some((jv, _)) = best else { return f64::NAN };
-        // Gauss-Legendre 3 points on [0, 1].
-        let gl = [
-            (0.5 - 0.5 * 0.6_f64.sqrt(), 5.0 / 18.0),
-            (0.5, 8.0 / 18.0),
-            (0.5 + 0.5 * 0.6_f64.sqrt(), 5.0 / 18.0),
-        ];
-        let mut total = 0.0;
-        for ci in 0..ncy {
-            let (ya, yb) = (ys[2 * ci], ys[2 * ci + 2]);
-            let eps = cell_eps[ci + ncy * jv];
-            let eps_b = cell_eps[ci + ncy * (jv - 1)];
-            for &(t, w) in &gl {
-                let y = ya + t * (yb - ya);
-                // Below: triangle 1 of cell (ci, jv - 1), top edge is (2,2)-(0,2):
-                // in triangle 1 = [(0,0),(2,2),(0,2)], on edge between vertex 1 and 2.
-                let below = {
-                    let cj = jv - 1;
-                    let tri = &CELL_TRIS[1];
-                    let vals: [f64; 6] = std::array::from_fn(|a| {
-                        pot[(2 * ci + tri[a].0) + ny * (2 * cj + tri[a].1)]
-                    });
-                    let p: [[f64; 2]; 3] =
-                        std::array::from_fn(|a| [ys[2 * ci + tri[a].0], xs[2 * cj + tri[a].1]]);
-                    // vertex 1 at y = yb, vertex 2 at y = ya.
-                    grad_at(&p, &vals, [0.0, t, 1.0 - t])
-                };
-                let above = {
-                    let cj = jv;
-                    let tri = &CELL_TRIS[0];
-                    let vals: [f64; 6] = std::array::from_fn(|a| {
-                        pot[(2 * ci + tri[a].0) + ny * (2 * cj + tri[a].1)]
-                    });
-                    let p: [[f64; 2]; 3] =
-                        std::array::from_fn(|a| [ys[2 * ci + tri[a].0], xs[2 * cj + tri[a].1]]);
-                    // vertex 0 at y = ya, vertex 1 at y = yb on the bottom edge.
-                    grad_at(&p, &vals, [1.0 - t, t, 0.0])
-                };
-                let t_xx = |g: [f64; 2], e: f64| 0.5 * e * (g[1] * g[1] - g[0] * g[0]);
-                let txx = 0.5 * (t_xx(below, eps_b) + t_xx(above, eps));
-                let r = if axi {
-                    2.0 * std::f64::consts::PI * y
-                } else {
-                    1.0
-                };
-                total -= txx * w * (yb - ya) * r;
-            }
-        }
-        total
-    }
 }
 
-/// Elimination order of the unknowns: nested dissection of the tensor grid
-/// (separators are vertex lines, which split the P2 cells), floating
-/// conductor unknowns last. On these grids it gives markedly less fill than
-/// approximate minimum degree.
-fn elimination_order(
-    ny: usize,
-    nx: usize,
-    kind: &[NodeKind],
-    nfree: usize,
-    n: usize,
-) -> Vec<usize> {
-    let mut order = Vec::with_capacity(n);
-    // A floating conductor is one unknown shared by every node of its
-    // region; eliminated early it would couple the whole perimeter of the
-    // region into one dense clique. Marked seen here, so that it is
-    // pushed last below.
-    let mut seen: Vec<bool> = (0..n).map(|r| r >= nfree).collect();
-    // Iterative recursion over boxes [i0, i1] x [j0, j1] of node indices.
-    fn dissect(
-        i0: usize,
-        i1: usize,
-        j0: usize,
-        j1: usize,
-        ny: usize,
-        kind: &[NodeKind],
-        seen: &mut [bool],
-        out: &mut Vec<usize>,
-    ) {
-        let (wi, wj) = (i1 - i0 + 1, j1 - j0 + 1);
-        let push = |i: usize, j: usize, seen: &mut [bool], out: &mut Vec<usize>| {
-            if let NodeKind::Free(r) = kind[i + ny * j] {
-                if !seen[r] {
-                    seen[r] = true;
-                    out.push(r);
-                }
-            }
-        };
-        if wi * wj <= 48 || (wi < 5 && wj < 5) {
-            for j in j0..=j1 {
-                for i in i0..=i1 {
-                    push(i, j, seen, out);
-                }
-            }
-            return;
+/// Maxwell-stress force along +x on everything above the base-grid line
+/// nearest the middle of the motion layer (a line of cell edges on both
+/// sides), per unit depth (planar) or total (axisymmetric), without the
+/// mirror/depth scale. The traces of the stress from the cells below and
+/// above the line are averaged.
+fn maxwell_line(
+    mesh: &QuadMesh,
+    pot: &[f64],
+    cell_eps: &[f64],
+    m: Motion,
+    axi: bool,
+    tol: f64,
+) -> f64 {
+    let mid = 0.5 * (m.from + m.to);
+    let line = mesh
+        .base_x()
+        .iter()
+        .copied()
+        .filter(|&x| x > m.from + tol && x < m.to - tol)
+        .min_by(|a, b| (a - mid).abs().total_cmp(&(b - mid).abs()));
+    let Some(line) = line else { return f64::NAN };
+    // Gauss-Legendre 3 points on [0, 1].
+    let gl = [
+        (0.5 - 0.5 * 0.6_f64.sqrt(), 5.0 / 18.0),
+        (0.5, 8.0 / 18.0),
+        (0.5 + 0.5 * 0.6_f64.sqrt(), 5.0 / 18.0),
+    ];
+    let mut total = 0.0;
+    for (li, leaf) in mesh.leaves.iter().enumerate() {
+        let below = (leaf.x1 - line).abs() <= tol;
+        let above = (leaf.x0 - line).abs() <= tol;
+        if !(below || above) {
+            continue;
         }
-        if wi >= wj {
-            // separator: an even row index near the middle, strictly inside
-            let mut m = (i0 + i1) / 2;
-            if m % 2 == 1 {
-                m += 1;
-            }
-            if m >= i1 || m <= i0 {
-                m = if (i0 + 2) % 2 == 0 { i0 + 2 } else { i0 + 1 };
-            }
-            if m >= i1 {
-                for j in j0..=j1 {
-                    for i in i0..=i1 {
-                        push(i, j, seen, out);
-                    }
-                }
-                return;
-            }
-            dissect(i0, m - 1, j0, j1, ny, kind, seen, out);
-            dissect(m + 1, i1, j0, j1, ny, kind, seen, out);
-            for j in j0..=j1 {
-                push(m, j, seen, out);
-            }
-        } else {
-            let mut m = (j0 + j1) / 2;
-            if m % 2 == 1 {
-                m += 1;
-            }
-            if m >= j1 || m <= j0 {
-                m = if (j0 + 2) % 2 == 0 { j0 + 2 } else { j0 + 1 };
-            }
-            if m >= j1 {
-                for j in j0..=j1 {
-                    for i in i0..=i1 {
-                        push(i, j, seen, out);
-                    }
-                }
-                return;
-            }
-            dissect(i0, i1, j0, m - 1, ny, kind, seen, out);
-            dissect(i0, i1, m + 1, j1, ny, kind, seen, out);
-            for i in i0..=i1 {
-                push(i, m, seen, out);
-            }
+        let eps = cell_eps[li];
+        // Below: triangle 1 [(0,0),(2,2),(0,2)], top edge from vertex 2
+        // (y0) to vertex 1 (y1); above: triangle 0 [(0,0),(2,0),(2,2)],
+        // bottom edge from vertex 0 (y0) to vertex 1 (y1).
+        let tri = if below { &CELL_TRIS[1] } else { &CELL_TRIS[0] };
+        let ids: [usize; 6] = std::array::from_fn(|a| leaf.nodes[tri[a].0 + 3 * tri[a].1]);
+        let vals: [f64; 6] = std::array::from_fn(|a| pot[ids[a]]);
+        let p: [[f64; 2]; 3] = std::array::from_fn(|a| mesh.nodes[ids[a]]);
+        for &(t, w) in &gl {
+            let y = leaf.y0 + t * (leaf.y1 - leaf.y0);
+            let g = if below {
+                grad_at(&p, &vals, [0.0, t, 1.0 - t])
+            } else {
+                grad_at(&p, &vals, [1.0 - t, t, 0.0])
+            };
+            let txx = 0.5 * eps * (g[1] * g[1] - g[0] * g[0]);
+            let r = if axi {
+                2.0 * std::f64::consts::PI * y
+            } else {
+                1.0
+            };
+            total -= 0.5 * txx * w * (leaf.y1 - leaf.y0) * r;
         }
     }
-    dissect(0, ny - 1, 0, nx - 1, ny, kind, &mut seen, &mut order);
-    order.extend(nfree..n); // floating conductor unknowns
-    order
+    total
 }
 
 /// Solve the SPD system given by its lower-triangle triplets with a sparse
 /// Cholesky factorisation in the given elimination order, sequentially (the
 /// result must not depend on the thread count).
-fn solve_spd(
-    n: usize,
-    trips: &[Triplet<usize, usize, f64>],
-    rhs: &[f64],
-    order: &[usize],
-) -> Result<Vec<f64>> {
+fn solve_spd(n: usize, trips: &[Triplet<usize, usize, f64>], rhs: &[f64]) -> Result<Vec<f64>> {
     if n == 0 {
         return Ok(vec![]);
     }
@@ -876,19 +933,15 @@ fn solve_spd(
         ))
     };
     let mat = csc_from_triplets(n, trips);
-    let mut inv = vec![0usize; n];
-    for (k, &r) in order.iter().enumerate() {
-        inv[r] = k;
-    }
-    let perm = PermRef::new_checked(order, &inv, n);
     let sym = factorize_symbolic_cholesky(
         mat.symbolic(),
         Side::Lower,
-        SymmetricOrdering::Custom(perm),
-        // Supernodal: the nested-dissection separators of a 2-D grid fill
-        // into dense blocks, which the supernodal kernels factor with
-        // dense (BLAS-3 style) updates; faer's automatic choice picks the
-        // simplicial (column by column) path here, about 3 times slower.
+        // Approximate minimum degree (it puts the dense rows of floating
+        // conductors last).
+        SymmetricOrdering::Amd,
+        // Supernodal: the separators of a 2-D mesh fill into dense blocks,
+        // which the supernodal kernels factor with dense (BLAS-3 style)
+        // updates.
         CholeskySymbolicParams {
             supernodal_flop_ratio_threshold: SupernodalThreshold::FORCE_SUPERNODAL,
             ..Default::default()

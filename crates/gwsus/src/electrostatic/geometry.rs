@@ -462,15 +462,10 @@ impl ElectrodeProblem {
         })
     }
 
-    /// [`Self::solve`] without the potential map in the returned solution
-    /// (`ys`, `xs`, `potential` empty): for studies, which only need the
-    /// capacitance and force.
+    /// [`Self::solve`], for studies, which only need the capacitance and
+    /// force (the same solve: the potential map is kept, shared).
     pub fn solve_light(&self, mesh: &MeshControls) -> Result<ElectrodeResult> {
-        let mut r = self.solve(mesh)?;
-        r.solution.ys = vec![];
-        r.solution.xs = vec![];
-        r.solution.potential = vec![];
-        Ok(r)
+        self.solve(mesh)
     }
 
     /// A copy with another test-mass gap (error if there is no test mass).
@@ -490,6 +485,20 @@ fn count_prefix(e: &Electrodes) -> &'static str {
         Electrodes::Comb(_) => "electrodes.comb",
         Electrodes::Rings(_) => "electrodes.rings",
     }
+}
+
+/// Upper bound of the relative discretisation error of the capacitance from
+/// the lower bound `est = |C(mesh) - C(refined)| / C(refined)`, the refined
+/// mesh having a quarter of the edge size and half the growth excess.
+///
+/// The discrete energy is the minimum over the discrete space, so every
+/// mesh over-estimates C: `C(refined) >= C`, and `est` is a lower bound of
+/// the true error of `C(mesh)`. If the refined error is at most a quarter
+/// of the coarse one (measured: 0.15-0.16 on the thesis comb and the AIGO
+/// rings, test `error_estimate_brackets_the_true_error`), the true error is
+/// at most `est / (1 - 1/4) = 4/3 est`.
+pub fn error_bound(est: f64) -> f64 {
+    est * 4.0 / 3.0
 }
 
 /// One point of the box-size study (thesis figs. A.3-A.4).
@@ -847,10 +856,14 @@ mod skfem_tests {
     /// solver: agreement to 1e-9.
     #[test]
     fn comb_matches_scikit_fem_on_the_same_mesh() {
-        let c = thesis_comb(1e-3)
-            .solve(&MeshControls::new(1e-4, 0.1, 2.0, 0))
-            .unwrap()
-            .capacitance;
+        // The tensor-product mesh (no local refinement) scikit-fem was run
+        // on: checks the assembly, constraints and energy of the solver.
+        let p = thesis_comb(1e-3);
+        let lay = p.layout().unwrap();
+        let (yv, xv) = lay
+            .mesh_axes(&MeshControls::new(1e-4, 0.1, 2.0, 0))
+            .unwrap();
+        let c = lay.solve_on(&yv, &xv).unwrap().capacitance;
         assert_relative_eq!(c, 1.2737010484051012e-11, max_relative = 1e-9);
     }
 
@@ -895,5 +908,118 @@ mod skfem_tests {
         let measured = 25.9e-12;
         assert!((c16 - measured).abs() < 0.06 * measured, "{c16}");
         assert!((c8 - measured).abs() > 0.4 * measured, "{c8}");
+    }
+}
+
+#[cfg(test)]
+mod reference_tests {
+    use super::*;
+
+    /// The AIGO quadrant of examples/electrostatic/aigo_rings.toml at 3 mm.
+    fn aigo_quadrant() -> ElectrodeProblem {
+        ElectrodeProblem {
+            voltage: Voltage::new(100.0),
+            electrodes: Electrodes::Rings(RingSpec {
+                inner_diameter: Length::new(60e-3),
+                width: Length::new(3e-3),
+                gap: Length::new(3e-3),
+                count: 9,
+                quadrants: 4,
+                thickness: Length::new(0.0),
+            }),
+            substrate: Some(Substrate {
+                thickness: Length::new(1.6e-3),
+                eps_r: 4.5,
+            }),
+            test_mass: Some(TestMass {
+                distance: Length::new(3e-3),
+                thickness: Some(Length::new(60e-3)),
+                width: Some(Length::new(150e-3)),
+                eps_r: None,
+                conductor: true,
+            }),
+            box_: BoxSpec {
+                size: 10.0,
+                grounded: false,
+            },
+        }
+    }
+
+    // Reference values, produced once by `cargo run --release -p gwsus
+    // --example field_reference` (branch field-speed, the commit that adds
+    // this test): the locally refined mesh at min_size 0.25 um, growth 1.3
+    // (comb 154 916 unknowns, rings 227 306). Independent cross-checks:
+    // comb C: scikit-fem's finest 12.676144 pF (8e-6 away) and the former
+    // tensor-product solver's 2.1-million-unknown 12.67589 pF (1.2e-5);
+    // rings: the tensor-product mesh (`Layout::solve_on`, the discretisation
+    // before local refinement) at 1.25 um, growth 1.5, 261 446 unknowns:
+    // C 15.09539 pF (4e-6), F -1.4797498e-6 N (3e-5). The finer of those
+    // sequences moves by < 1e-5, so these are good to about 1e-5.
+    const COMB_C: f64 = 12.676043e-12;
+    const COMB_F: f64 = -1.4938473e-5;
+    const RING_C: f64 = 15.095328e-12;
+    const RING_F: f64 = -1.4797911e-6;
+
+    fn default_mesh() -> MeshControls {
+        MeshControls::new(5e-6, 0.1, 2.0, 0)
+    }
+
+    /// The `gwsus field` default mesh (also the mesh of the example files):
+    /// capacitance and force within the 0.1 % the CLI claims, on the comb
+    /// and on the rings.
+    #[test]
+    fn default_mesh_is_within_a_tenth_of_a_percent_of_the_references() {
+        for (p, c_ref, f_ref) in [
+            (thesis_comb(1e-3), COMB_C, COMB_F),
+            (aigo_quadrant(), RING_C, RING_F),
+        ] {
+            let r = p.solve(&default_mesh()).unwrap();
+            let ec = (r.capacitance - c_ref).abs() / c_ref;
+            let ef = (r.force.unwrap() - f_ref).abs() / f_ref.abs();
+            assert!(ec < 1e-3 && ef < 1e-3, "C error {ec:.2e}, F error {ef:.2e}");
+            // The Maxwell stress is the independent check of the force.
+            assert!(
+                (r.force_maxwell.unwrap() - f_ref).abs() < 1e-2 * f_ref.abs(),
+                "{r:?}"
+            );
+        }
+    }
+
+    /// The a-posteriori estimate of `gwsus field` (default mesh against the
+    /// refined one: edge / 4, growth 1.5) brackets the true error: it is a
+    /// lower bound (every mesh over-estimates C) and [`error_bound`] an
+    /// upper one.
+    #[test]
+    fn error_estimate_brackets_the_true_error() {
+        for (p, c_ref) in [(thesis_comb(1e-3), COMB_C), (aigo_quadrant(), RING_C)] {
+            let c = p.solve(&default_mesh()).unwrap().capacitance;
+            let fine = p
+                .solve(&MeshControls::new(1.25e-6, 0.1, 1.5, 0))
+                .unwrap()
+                .capacitance;
+            let est = (c - fine).abs() / fine;
+            let truth = (c - c_ref) / c_ref;
+            assert!(c > fine && fine > c_ref, "{c} {fine} {c_ref}");
+            assert!(
+                est <= truth && truth <= error_bound(est),
+                "estimate {est:.3e}, true {truth:.3e}, bound {:.3e}",
+                error_bound(est)
+            );
+        }
+    }
+
+    /// Local refinement: the ring quadrant needs well under half the
+    /// unknowns of the tensor-product mesh with the same controls (85 524)
+    /// for the same edge size.
+    #[test]
+    fn local_refinement_saves_unknowns_on_the_rings() {
+        let r = aigo_quadrant().solve(&default_mesh()).unwrap();
+        assert!(r.solution.dofs < 42_000, "{}", r.solution.dofs);
+        let lay = aigo_quadrant().layout().unwrap();
+        let (yv, xv) = lay.mesh_axes(&default_mesh()).unwrap();
+        assert_eq!(
+            (2 * yv.len() - 1) * (2 * xv.len() - 1) > 2 * r.solution.dofs,
+            true
+        );
     }
 }

@@ -35,6 +35,7 @@ pub mod damping;
 pub mod fem;
 pub mod geometry;
 pub mod mesh;
+pub mod quadtree;
 pub mod sensor;
 
 /// Errors of the electrostatic models and the field solver. Each names the
