@@ -8,8 +8,64 @@
 //! electrode edges, growth 2, gap layer resolved for the force: 0.066 %);
 //! `comb_lean_mesh_0p09_percent` the cheapest capacitance-only mesh.
 
-use gwsus::electrostatic::geometry::thesis_comb;
+use gwsus::electrostatic::geometry::{
+    thesis_comb, BoxSpec, ElectrodeProblem, Electrodes, RingSpec, Substrate, TestMass,
+};
 use gwsus::electrostatic::mesh::MeshControls;
+use gwsus::units::{Length, Voltage};
+
+/// The AIGO ring quadrant of examples/electrostatic/aigo_rings.toml at 3 mm.
+fn aigo_quadrant() -> ElectrodeProblem {
+    ElectrodeProblem {
+        voltage: Voltage::new(100.0),
+        electrodes: Electrodes::Rings(RingSpec {
+            inner_diameter: Length::new(60e-3),
+            width: Length::new(3e-3),
+            gap: Length::new(3e-3),
+            count: 9,
+            quadrants: 4,
+            thickness: Length::new(0.0),
+        }),
+        substrate: Some(Substrate {
+            thickness: Length::new(1.6e-3),
+            eps_r: 4.5,
+        }),
+        test_mass: Some(TestMass {
+            distance: Length::new(3e-3),
+            thickness: Some(Length::new(60e-3)),
+            width: Some(Length::new(150e-3)),
+            eps_r: None,
+            conductor: true,
+        }),
+        box_: BoxSpec {
+            size: 10.0,
+            grounded: false,
+        },
+    }
+}
+
+/// Issue 14 row: the AIGO quadrant capacitance and dC/dd (= 2 F / V^2,
+/// virtual work) at one gap, default mesh: 0.04 % and 0.02 % from the
+/// references (test `default_mesh_is_within_a_tenth_of_a_percent_of_the_references`).
+#[divan::bench(sample_count = 20)]
+fn aigo_quadrant_c_and_dcdd_default_mesh() -> (f64, f64) {
+    let r = aigo_quadrant()
+        .solve(divan::black_box(&MeshControls::new(5e-6, 0.1, 2.0, 0)))
+        .unwrap();
+    (r.capacitance, 2.0 * r.force.unwrap() / 1e4)
+}
+
+/// Issue 14 row: what `gwsus field` does for the comb without studies: the
+/// default mesh and the refined mesh of the error estimate, in parallel.
+#[divan::bench(sample_count = 20)]
+fn comb_cli_default_with_error_estimate() -> f64 {
+    let p = thesis_comb(1e-3);
+    let (a, b) = rayon::join(
+        || p.solve(&MeshControls::new(5e-6, 0.1, 2.0, 0)).unwrap(),
+        || p.solve(&MeshControls::new(1.25e-6, 0.1, 1.5, 0)).unwrap(),
+    );
+    a.capacitance - b.capacitance
+}
 
 fn main() {
     divan::main();

@@ -91,7 +91,7 @@ pub fn line_plot(
 pub fn potential_map(sol: &FieldSolution, p: &ElectrodeProblem, path: &Path) -> Result<()> {
     register();
     let w = p.actuator_width();
-    let (ya, yb) = (sol.ys[0], sol.ys[0] + 0.75 * w);
+    let (ya, yb) = (sol.domain.y0, sol.domain.y0 + 0.75 * w);
     let (xa, xb) = (-0.3 * w, 0.3 * w);
     let vmax = 0.5 * p.voltage.si.abs();
     let (nw, nh) = (700u32, 420u32);
@@ -114,23 +114,14 @@ pub fn potential_map(sol: &FieldSolution, p: &ElectrodeProblem, path: &Path) -> 
         .y_desc("x (mm)")
         .draw()
         .map_err(|e| err(&e))?;
-    let ny = sol.ys.len();
-    let locate = |v: &[f64], t: f64| v.partition_point(|&a| a <= t).clamp(1, v.len() - 1) - 1;
     let (gw, gh) = (140usize, 84usize);
     let mut cells = Vec::with_capacity(gw * gh);
     for a in 0..gw {
         for b in 0..gh {
             let y = ya + (a as f64 + 0.5) / gw as f64 * (yb - ya);
             let x = xa + (b as f64 + 0.5) / gh as f64 * (xb - xa);
-            let (i, j) = (locate(&sol.ys, y), locate(&sol.xs, x));
-            // bilinear between neighbouring P2 nodes
-            let ty = ((y - sol.ys[i]) / (sol.ys[i + 1] - sol.ys[i])).clamp(0.0, 1.0);
-            let tx = ((x - sol.xs[j]) / (sol.xs[j + 1] - sol.xs[j])).clamp(0.0, 1.0);
-            let at = |a: usize, b: usize| sol.potential[a + ny * b];
-            let u = (1.0 - ty) * (1.0 - tx) * at(i, j)
-                + ty * (1.0 - tx) * at(i + 1, j)
-                + (1.0 - ty) * tx * at(i, j + 1)
-                + ty * tx * at(i + 1, j + 1);
+            // the P2 field itself (outside the box: not drawn as a value)
+            let u = sol.field.at(y, x).unwrap_or(0.0);
             let t = ((u / vmax) * 0.5 + 0.5).clamp(0.0, 1.0);
             let c = RGBColor(
                 (255.0 * t) as u8,

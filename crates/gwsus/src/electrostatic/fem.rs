@@ -38,6 +38,7 @@ use super::quadtree::QuadMesh;
 use super::{invalid, ElectrostaticError, Result};
 use crate::constants::EPSILON_0;
 use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, SymmetricOrdering,
 };
@@ -557,21 +558,25 @@ impl Layout {
         let pts = self.singular_points();
         let parts = (1u32 << controls.subdivide) as f64;
         let (g, hmax) = (controls.growth, controls.max_size.si);
+        // Split while the cell is larger than the target size
+        // (min_size + (growth - 1) s).min(max_size) / 2^subdivide at the
+        // distance s of the nearest singular point, i.e. while some point is
+        // closer than s* = (size 2^subdivide (1 - 1e-9) - min_size) / (growth - 1).
         let split = |y0: f64, y1: f64, x0: f64, x1: f64| {
-            let size = (y1 - y0).max(x1 - x0);
-            let dist = pts
-                .iter()
-                .map(|p| {
-                    let dy = (y0 - p[0]).max(p[0] - y1).max(0.0);
-                    let dx = (x0 - p[1]).max(p[1] - x1).max(0.0);
-                    dy.hypot(dx)
-                })
-                .fold(f64::INFINITY, f64::min);
-            if !dist.is_finite() {
+            let size = (y1 - y0).max(x1 - x0) * parts / (1.0 + 1e-9);
+            if size <= hmin || size <= hmax.min(hmin) {
                 return false;
             }
-            let target = (hmin + (g - 1.0) * dist).min(hmax) / parts;
-            size > target * (1.0 + 1e-9)
+            if size > hmax {
+                return !pts.is_empty();
+            }
+            let s_star = (size - hmin) / (g - 1.0);
+            let s2 = s_star * s_star;
+            pts.iter().any(|p| {
+                let dy = (y0 - p[0]).max(p[0] - y1).max(0.0);
+                let dx = (x0 - p[1]).max(p[1] - x1).max(0.0);
+                dy * dy + dx * dx < s2
+            })
         };
         let mesh = QuadMesh::build(&yv, &xv, split, MAX_NODES)?;
         self.solve_mesh(mesh)
@@ -670,6 +675,7 @@ impl Layout {
                 kind[id] = NodeKind::Free(nfree + f);
             }
         }
+        let is_hanging_free = |id: usize| matches!(kind[id], NodeKind::Free(usize::MAX));
         let n = nfree + floating.len();
         // Each node as a combination of unknowns and fixed values.
         let mut expand: Vec<[(NodeKind, f64); 3]> = kind
@@ -698,6 +704,11 @@ impl Layout {
             }
             expand[h.node] = e;
         }
+
+        let exp_len: Vec<usize> = expand
+            .iter()
+            .map(|e| if e[1].1 == 0.0 && e[2].1 == 0.0 { 1 } else { 3 })
+            .collect();
 
         // Assembly.
         let mut trips: Vec<Triplet<usize, usize, f64>> =
@@ -728,13 +739,13 @@ impl Layout {
                 let (ids, p) = tri_points(leaf, tri);
                 let ke = element_stiffness(&p, eps, axi);
                 for a in 0..6 {
-                    for &(ka, wa) in &expand[ids[a]] {
+                    for &(ka, wa) in &expand[ids[a]][..exp_len[ids[a]]] {
                         let NodeKind::Free(ra) = ka else { continue };
                         if wa == 0.0 {
                             continue;
                         }
                         for b in 0..6 {
-                            for &(kb, wb) in &expand[ids[b]] {
+                            for &(kb, wb) in &expand[ids[b]][..exp_len[ids[b]]] {
                                 if wb == 0.0 {
                                     continue;
                                 }
@@ -753,7 +764,17 @@ impl Layout {
                 }
             }
         }
-        let u = solve_spd(n, &trips, &rhs)?;
+        let unknown: Vec<Option<usize>> = kind
+            .iter()
+            .enumerate()
+            .map(|(id, k)| match *k {
+                NodeKind::Free(r) if r < nfree && !is_hanging_free(id) => Some(r),
+                _ => None,
+            })
+            .collect();
+        let mut order = mesh.dissection_order(&unknown);
+        order.extend(nfree..n); // floating conductors last
+        let u = solve_spd(n, &trips, &rhs, &order)?;
         let value = |e: &[(NodeKind, f64); 3]| -> f64 {
             e.iter()
                 .map(|&(k, w)| match k {
@@ -923,7 +944,12 @@ fn maxwell_line(
 /// Solve the SPD system given by its lower-triangle triplets with a sparse
 /// Cholesky factorisation in the given elimination order, sequentially (the
 /// result must not depend on the thread count).
-fn solve_spd(n: usize, trips: &[Triplet<usize, usize, f64>], rhs: &[f64]) -> Result<Vec<f64>> {
+fn solve_spd(
+    n: usize,
+    trips: &[Triplet<usize, usize, f64>],
+    rhs: &[f64],
+    order: &[usize],
+) -> Result<Vec<f64>> {
     if n == 0 {
         return Ok(vec![]);
     }
@@ -933,12 +959,18 @@ fn solve_spd(n: usize, trips: &[Triplet<usize, usize, f64>], rhs: &[f64]) -> Res
         ))
     };
     let mat = csc_from_triplets(n, trips);
+    let mut inv = vec![0usize; n];
+    for (k, &r) in order.iter().enumerate() {
+        inv[r] = k;
+    }
+    let perm = PermRef::new_checked(order, &inv, n);
     let sym = factorize_symbolic_cholesky(
         mat.symbolic(),
         Side::Lower,
-        // Approximate minimum degree (it puts the dense rows of floating
-        // conductors last).
-        SymmetricOrdering::Amd,
+        // Nested dissection (QuadMesh::dissection_order), floating
+        // conductors last: less fill and much less ordering time than
+        // approximate minimum degree on these meshes.
+        SymmetricOrdering::Custom(perm),
         // Supernodal: the separators of a 2-D mesh fill into dense blocks,
         // which the supernodal kernels factor with dense (BLAS-3 style)
         // updates.

@@ -73,6 +73,8 @@ pub(crate) struct QuadMesh {
     pub nodes: Vec<[f64; 2]>,
     /// Constrained nodes.
     pub hanging: Vec<Hanging>,
+    /// Node keys: (base line or cell index << KB | offset) along y and x.
+    keys: Vec<(u64, u64)>,
     /// Every cell of the tree: `Some(leaf index)` or `None` (split).
     cells: HashMap<CellKey, Option<usize>>,
 }
@@ -200,6 +202,7 @@ impl QuadMesh {
             leaves: vec![],
             nodes: vec![],
             hanging: vec![],
+            keys: vec![],
             cells: HashMap::new(),
         };
         let too_large = |leaves: usize| {
@@ -291,13 +294,14 @@ impl QuadMesh {
             .filter(|(_, v)| v.is_some())
             .map(|(k, _)| *k)
             .collect();
-        keys.sort_by_key(|k| {
+        keys.sort_by_cached_key(|k| {
             // Morton order within the base cell, at the finest level.
             let s = MAX_LEVEL - k.l;
             (k.bj, k.bi, interleave(k.li << s, k.lj << s))
         });
         let mut node_ids: HashMap<(u64, u64), usize> = HashMap::with_capacity(4 * keys.len());
         let mut nodes = vec![];
+        let mut nkeys = vec![];
         let mut leaves = Vec::with_capacity(keys.len());
         for (idx, k) in keys.iter().enumerate() {
             let (y0, y1, x0, x1) = m.rect(k);
@@ -307,6 +311,7 @@ impl QuadMesh {
                     let key = k.node_key(di, dj);
                     let id = *node_ids.entry(key).or_insert_with(|| {
                         nodes.push([coord(&m.yb, key.0), coord(&m.xb, key.1)]);
+                        nkeys.push(key);
                         nodes.len() - 1
                     });
                     ids[(di + 3 * dj) as usize] = id;
@@ -369,8 +374,88 @@ impl QuadMesh {
         }
         m.leaves = leaves;
         m.nodes = nodes;
+        m.keys = nkeys;
         m.hanging = hanging;
         Ok(m)
+    }
+
+    /// Elimination order of the given unknowns (`unknown[node]`, `None`
+    /// for nodes that are not unknowns): nested dissection along base-grid
+    /// lines, which no cell crosses, so the unknowns on a line separate the
+    /// two sides (a hanging node's constraining nodes lie on the same coarse
+    /// edge as it). The line is chosen to halve the unknowns. Returns the
+    /// unknowns in elimination order (each once).
+    pub fn dissection_order(&self, unknown: &[Option<usize>]) -> Vec<usize> {
+        // Base position of a node along an axis: 2 b on base line b,
+        // 2 b + 1 inside base cell b.
+        let pos = |k: u64| -> u32 {
+            let b = (k >> KB) as u32;
+            if k & ((1u64 << KB) - 1) == 0 {
+                2 * b
+            } else {
+                2 * b + 1
+            }
+        };
+        let items: Vec<(u32, u32, usize)> = self
+            .keys
+            .iter()
+            .enumerate()
+            .filter_map(|(id, k)| unknown[id].map(|r| (pos(k.0), pos(k.1), r)))
+            .collect();
+        let mut out = Vec::with_capacity(items.len());
+        let mut stack = vec![(items, false)];
+        // Iterative: (set, is_separator). Separators are pushed after both
+        // halves: a stack of pending work in reverse order.
+        while let Some((set, sep)) = stack.pop() {
+            if sep || set.len() <= 64 {
+                out.extend(set.iter().map(|t| t.2));
+                continue;
+            }
+            let (ylo, yhi) = set
+                .iter()
+                .fold((u32::MAX, 0), |a, t| (a.0.min(t.0), a.1.max(t.0)));
+            let (xlo, xhi) = set
+                .iter()
+                .fold((u32::MAX, 0), |a, t| (a.0.min(t.1), a.1.max(t.1)));
+            // Candidate lines: even positions strictly inside the range.
+            let pick = |coord: &dyn Fn(&(u32, u32, usize)) -> u32, lo: u32, hi: u32| {
+                let mut c: Vec<u32> = set.iter().map(coord).collect();
+                let mid = c.len() / 2;
+                let med = *c.select_nth_unstable(mid).1;
+                let mut best = None;
+                for cand in [med & !1, (med & !1) + 2] {
+                    if cand > lo && cand < hi {
+                        best = Some(cand);
+                        break;
+                    }
+                }
+                best
+            };
+            let line = if yhi - ylo >= xhi - xlo {
+                pick(&|t| t.0, ylo, yhi).map(|l| (0, l))
+            } else {
+                pick(&|t| t.1, xlo, xhi).map(|l| (1, l))
+            }
+            .or_else(|| pick(&|t| t.0, ylo, yhi).map(|l| (0, l)))
+            .or_else(|| pick(&|t| t.1, xlo, xhi).map(|l| (1, l)));
+            let Some((axis, l)) = line else {
+                out.extend(set.iter().map(|t| t.2));
+                continue;
+            };
+            let c = |t: &(u32, u32, usize)| if axis == 0 { t.0 } else { t.1 };
+            let (mut a, mut b, mut s) = (vec![], vec![], vec![]);
+            for t in set {
+                match c(&t).cmp(&l) {
+                    std::cmp::Ordering::Less => a.push(t),
+                    std::cmp::Ordering::Greater => b.push(t),
+                    std::cmp::Ordering::Equal => s.push(t),
+                }
+            }
+            stack.push((s, true));
+            stack.push((b, false));
+            stack.push((a, false));
+        }
+        out
     }
 
     /// The base-grid vertex lines along x.
