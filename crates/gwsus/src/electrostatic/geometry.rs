@@ -1017,9 +1017,7 @@ mod reference_tests {
         assert!(r.solution.dofs < 42_000, "{}", r.solution.dofs);
         let lay = aigo_quadrant().layout().unwrap();
         let (yv, xv) = lay.mesh_axes(&default_mesh()).unwrap();
-        assert_eq!(
-            (2 * yv.len() - 1) * (2 * xv.len() - 1) > 2 * r.solution.dofs,
-            true
-        );
+        let tensor_nodes = (2 * yv.len() - 1) * (2 * xv.len() - 1);
+        assert!(tensor_nodes > 2 * r.solution.dofs, "{tensor_nodes}");
     }
 }

@@ -150,7 +150,7 @@ impl CellKey {
         let sh = KB - self.l - 1;
         let norm = |b: u32, off: u64| -> u64 {
             if off == 1u64 << KB {
-                ((b as u64 + 1) << KB) | 0
+                (b as u64 + 1) << KB
             } else {
                 ((b as u64) << KB) | off
             }
