@@ -520,6 +520,12 @@ impl ElectrodeProblem {
         })
     }
 
+    /// [`Self::solve`], for studies, which only need the capacitance and
+    /// force (the same solve: the potential map is kept, shared).
+    pub fn solve_light(&self, mesh: &MeshControls) -> Result<ElectrodeResult> {
+        self.solve(mesh)
+    }
+
     /// A copy with another test-mass gap (error if there is no test mass).
     pub fn with_distance(&self, d: f64) -> Result<ElectrodeProblem> {
         let mut p = *self;
@@ -537,6 +543,20 @@ fn count_prefix(e: &Electrodes) -> &'static str {
         Electrodes::Comb(_) => "electrodes.comb",
         Electrodes::Rings(_) => "electrodes.rings",
     }
+}
+
+/// Upper bound of the relative discretisation error of the capacitance from
+/// the lower bound `est = |C(mesh) - C(refined)| / C(refined)`, the refined
+/// mesh having a quarter of the edge size and half the growth excess.
+///
+/// The discrete energy is the minimum over the discrete space, so every
+/// mesh over-estimates C: `C(refined) >= C`, and `est` is a lower bound of
+/// the true error of `C(mesh)`. If the refined error is at most a quarter
+/// of the coarse one (measured: 0.15-0.16 on the thesis comb and the AIGO
+/// rings, test `error_estimate_brackets_the_true_error`), the true error is
+/// at most `est / (1 - 1/4) = 4/3 est`.
+pub fn error_bound(est: f64) -> f64 {
+    est * 4.0 / 3.0
 }
 
 /// One point of the box-size study (thesis figs. A.3-A.4).
@@ -563,22 +583,52 @@ pub fn check_box_sizes(p: &ElectrodeProblem, mesh: &MeshControls, sizes: &[f64])
 }
 
 /// Capacitance against box size (figs. A.3-A.4): the same problem solved in
-/// boxes of `sizes` actuator widths.
+/// boxes of `sizes` actuator widths. The solves are independent and run in
+/// parallel (rayon); each is sequential, so the results do not depend on
+/// the number of threads.
 pub fn box_size_study(
     p: &ElectrodeProblem,
     mesh: &MeshControls,
     sizes: &[f64],
 ) -> Result<Vec<BoxPoint>> {
+    use rayon::prelude::*;
     check_box_sizes(p, mesh, sizes)?;
     sizes
-        .iter()
+        .par_iter()
         .map(|&s| {
             let mut q = *p;
             q.box_.size = s;
             Ok(BoxPoint {
                 size: s,
-                capacitance_f: q.solve(mesh)?.capacitance,
+                capacitance_f: q.solve_light(mesh)?.capacitance,
             })
+        })
+        .collect()
+}
+
+/// The problem solved at each of `distances` (test-mass gaps, m), in
+/// parallel (rayon; each solve is sequential, so the results do not depend
+/// on the thread count), in the order given. The solutions carry no
+/// potential map (see [`ElectrodeProblem::solve_light`]).
+/// `progress` is called after each solve with (done, total).
+pub fn distance_sweep(
+    p: &ElectrodeProblem,
+    mesh: &MeshControls,
+    distances: &[f64],
+    progress: impl Fn(usize, usize) + Sync,
+) -> Result<Vec<ElectrodeResult>> {
+    use rayon::prelude::*;
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let total = distances.len();
+    distances
+        .par_iter()
+        .map(|&d| {
+            let r = p.with_distance(d)?.solve_light(mesh);
+            progress(
+                done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
+                total,
+            );
+            r
         })
         .collect()
 }
@@ -601,15 +651,18 @@ pub struct WidthPoint {
 /// Electrode-width sweep of fig. A.8: for each distance and each width `a`
 /// (with `b = a`), as many electrodes as fit the comb's total width
 /// `n a + (n - 1) b <= aperture` (at least 2); the comb's length is kept.
-/// `progress` is called after each solve with (done, total).
+/// `progress` is called after each solve with (done, total). The solves
+/// run in parallel (rayon); each is sequential, so the results do not depend
+/// on the number of threads.
 pub fn width_sweep(
     p: &ElectrodeProblem,
     mesh: &MeshControls,
     aperture: f64,
     widths: &[f64],
     distances: &[f64],
-    mut progress: impl FnMut(usize, usize),
+    progress: impl Fn(usize, usize) + Sync,
 ) -> Result<Vec<WidthPoint>> {
+    use rayon::prelude::*;
     let Electrodes::Comb(base) = p.electrodes else {
         return Err(invalid(
             "electrodes",
@@ -619,9 +672,13 @@ pub fn width_sweep(
     };
     positive("aperture", aperture)?;
     let total = widths.len() * distances.len();
-    let mut out = Vec::with_capacity(total);
-    for &d in distances {
-        for &a in widths {
+    let jobs: Vec<(f64, f64)> = distances
+        .iter()
+        .flat_map(|&d| widths.iter().map(move |&a| (d, a)))
+        .collect();
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    jobs.par_iter()
+        .map(|&(d, a)| {
             let n = (((aperture + a) / (2.0 * a)).floor() as usize).max(2);
             let mut q = p.with_distance(d)?;
             q.electrodes = Electrodes::Comb(CombSpec {
@@ -634,18 +691,20 @@ pub fn width_sweep(
             q.box_.size = p.box_.size * p.actuator_width() / q.actuator_width();
             let mut m = *mesh;
             m.min_size = Length::new(mesh.min_size.si.min(0.25 * a.min(d)));
-            let r = q.solve(&m)?;
-            out.push(WidthPoint {
+            let r = q.solve_light(&m)?;
+            progress(
+                done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
+                total,
+            );
+            Ok(WidthPoint {
                 width_m: a,
                 count: n,
                 distance_m: d,
                 force_n: r.force.unwrap_or(f64::NAN),
                 capacitance_f: r.capacitance,
-            });
-            progress(out.len(), total);
-        }
-    }
-    Ok(out)
+            })
+        })
+        .collect()
 }
 
 /// The thesis comb of app. A: 8 electrodes, a = b = 3 mm, 80 mm long, on a
@@ -870,10 +929,14 @@ mod skfem_tests {
     /// solver: agreement to 1e-9.
     #[test]
     fn comb_matches_scikit_fem_on_the_same_mesh() {
-        let c = thesis_comb(1e-3)
-            .solve(&MeshControls::new(1e-4, 0.1, 2.0, 0))
-            .unwrap()
-            .capacitance;
+        // The tensor-product mesh (no local refinement) scikit-fem was run
+        // on: checks the assembly, constraints and energy of the solver.
+        let p = thesis_comb(1e-3);
+        let lay = p.layout().unwrap();
+        let (yv, xv) = lay
+            .mesh_axes(&MeshControls::new(1e-4, 0.1, 2.0, 0))
+            .unwrap();
+        let c = lay.solve_on(&yv, &xv).unwrap().capacitance;
         assert_relative_eq!(c, 1.2737010484051012e-11, max_relative = 1e-9);
     }
 
@@ -918,5 +981,116 @@ mod skfem_tests {
         let measured = 25.9e-12;
         assert!((c16 - measured).abs() < 0.06 * measured, "{c16}");
         assert!((c8 - measured).abs() > 0.4 * measured, "{c8}");
+    }
+}
+
+#[cfg(test)]
+mod reference_tests {
+    use super::*;
+
+    /// The AIGO quadrant of examples/electrostatic/aigo_rings.toml at 3 mm.
+    fn aigo_quadrant() -> ElectrodeProblem {
+        ElectrodeProblem {
+            voltage: Voltage::new(100.0),
+            electrodes: Electrodes::Rings(RingSpec {
+                inner_diameter: Length::new(60e-3),
+                width: Length::new(3e-3),
+                gap: Length::new(3e-3),
+                count: 9,
+                quadrants: 4,
+                thickness: Length::new(0.0),
+            }),
+            substrate: Some(Substrate {
+                thickness: Length::new(1.6e-3),
+                eps_r: 4.5,
+            }),
+            test_mass: Some(TestMass {
+                distance: Length::new(3e-3),
+                thickness: Some(Length::new(60e-3)),
+                width: Some(Length::new(150e-3)),
+                eps_r: None,
+                conductor: true,
+            }),
+            box_: BoxSpec {
+                size: 10.0,
+                grounded: false,
+            },
+        }
+    }
+
+    // Reference values, produced once by `cargo run --release -p gwsus
+    // --example field_reference` (branch field-speed, the commit that adds
+    // this test): the locally refined mesh at min_size 0.25 um, growth 1.3
+    // (comb 154 916 unknowns, rings 227 306). Independent cross-checks:
+    // comb C: scikit-fem's finest 12.676144 pF (8e-6 away) and the former
+    // tensor-product solver's 2.1-million-unknown 12.67589 pF (1.2e-5);
+    // rings: the tensor-product mesh (`Layout::solve_on`, the discretisation
+    // before local refinement) at 1.25 um, growth 1.5, 261 446 unknowns:
+    // C 15.09539 pF (4e-6), F -1.4797498e-6 N (3e-5). The finer of those
+    // sequences moves by < 1e-5, so these are good to about 1e-5.
+    const COMB_C: f64 = 12.676043e-12;
+    const COMB_F: f64 = -1.4938473e-5;
+    const RING_C: f64 = 15.095328e-12;
+    const RING_F: f64 = -1.4797911e-6;
+
+    fn default_mesh() -> MeshControls {
+        MeshControls::new(5e-6, 0.1, 2.0, 0)
+    }
+
+    /// The `gwsus field` default mesh (also the mesh of the example files):
+    /// capacitance and force within the 0.1 % the CLI claims, on the comb
+    /// and on the rings.
+    #[test]
+    fn default_mesh_is_within_a_tenth_of_a_percent_of_the_references() {
+        for (p, c_ref, f_ref) in [
+            (thesis_comb(1e-3), COMB_C, COMB_F),
+            (aigo_quadrant(), RING_C, RING_F),
+        ] {
+            let r = p.solve(&default_mesh()).unwrap();
+            let ec = (r.capacitance - c_ref).abs() / c_ref;
+            let ef = (r.force.unwrap() - f_ref).abs() / f_ref.abs();
+            assert!(ec < 1e-3 && ef < 1e-3, "C error {ec:.2e}, F error {ef:.2e}");
+            // The Maxwell stress is the independent check of the force.
+            assert!(
+                (r.force_maxwell.unwrap() - f_ref).abs() < 1e-2 * f_ref.abs(),
+                "{r:?}"
+            );
+        }
+    }
+
+    /// The a-posteriori estimate of `gwsus field` (default mesh against the
+    /// refined one: edge / 4, growth 1.5) brackets the true error: it is a
+    /// lower bound (every mesh over-estimates C) and [`error_bound`] an
+    /// upper one.
+    #[test]
+    fn error_estimate_brackets_the_true_error() {
+        for (p, c_ref) in [(thesis_comb(1e-3), COMB_C), (aigo_quadrant(), RING_C)] {
+            let c = p.solve(&default_mesh()).unwrap().capacitance;
+            let fine = p
+                .solve(&MeshControls::new(1.25e-6, 0.1, 1.5, 0))
+                .unwrap()
+                .capacitance;
+            let est = (c - fine).abs() / fine;
+            let truth = (c - c_ref) / c_ref;
+            assert!(c > fine && fine > c_ref, "{c} {fine} {c_ref}");
+            assert!(
+                est <= truth && truth <= error_bound(est),
+                "estimate {est:.3e}, true {truth:.3e}, bound {:.3e}",
+                error_bound(est)
+            );
+        }
+    }
+
+    /// Local refinement: the ring quadrant needs well under half the
+    /// unknowns of the tensor-product mesh with the same controls (85 524)
+    /// for the same edge size.
+    #[test]
+    fn local_refinement_saves_unknowns_on_the_rings() {
+        let r = aigo_quadrant().solve(&default_mesh()).unwrap();
+        assert!(r.solution.dofs < 42_000, "{}", r.solution.dofs);
+        let lay = aigo_quadrant().layout().unwrap();
+        let (yv, xv) = lay.mesh_axes(&default_mesh()).unwrap();
+        let tensor_nodes = (2 * yv.len() - 1) * (2 * xv.len() - 1);
+        assert!(tensor_nodes > 2 * r.solution.dofs, "{tensor_nodes}");
     }
 }
