@@ -30,4 +30,5 @@ pub mod model;
 pub mod modes;
 pub mod noise;
 pub mod section;
+pub mod study;
 pub mod units;

@@ -109,16 +109,30 @@ pub fn apply(text: &str, sets: &[(String, String)]) -> Result<String, OverrideEr
         text.parse::<toml::Table>()
             .map_err(|e| err("", format!("the file is not valid TOML: {e}")))?,
     );
-    for (path, value) in sets {
-        let v = parse_value(value);
+    let values: Vec<(String, toml::Value)> = sets
+        .iter()
+        .map(|(p, v)| (p.clone(), parse_value(v)))
+        .collect();
+    apply_values(&mut root, &values)?;
+    toml::to_string(&root).map_err(|e| err("", e.to_string()))
+}
+
+/// [`apply`] on a parsed file with values that are already TOML values:
+/// the same rules without the text round trip (a study builds many
+/// variants of one file). PATHs are dotted (`a.b.1.c`, as [`parse_set`]
+/// returns them).
+pub fn apply_values(
+    root: &mut toml::Value,
+    sets: &[(String, toml::Value)],
+) -> Result<(), OverrideError> {
+    for (path, v) in sets {
         let segs: Vec<&str> = path.split('.').collect();
-        if !set_path(&mut root, &segs, &v).map_err(|r| err(path, r))?
-            && !insert_literal(&mut root, &segs, &v)
+        if !set_path(root, &segs, v).map_err(|r| err(path, r))? && !insert_literal(root, &segs, v)
         {
             return Err(err(path, "no such field in the file"));
         }
     }
-    toml::to_string(&root).map_err(|e| err("", e.to_string()))
+    Ok(())
 }
 
 /// Which `--set` makes `text` stop deserialising as a `T`: the first one
@@ -142,6 +156,49 @@ pub fn blame<T: serde::de::DeserializeOwned>(
         }
     }
     None
+}
+
+/// The value a `--set PATH` would replace in a parsed file (the same rules
+/// as [`apply_values`]: by name or 1-based index in arrays of tables, a
+/// unique search below a missing key). `Ok(None)` if the path is nowhere
+/// in the file; an error if it is ambiguous.
+pub fn get_value<'a>(
+    root: &'a toml::Value,
+    path: &str,
+) -> Result<Option<&'a toml::Value>, OverrideError> {
+    let segs: Vec<&str> = path.split('.').collect();
+    get_path(root, &segs).map_err(|r| err(path, r))
+}
+
+fn get_path<'a>(node: &'a toml::Value, segs: &[&str]) -> Result<Option<&'a toml::Value>, String> {
+    let Some((first, rest)) = segs.split_first() else {
+        return Ok(Some(node));
+    };
+    match node {
+        toml::Value::Table(t) => {
+            if let Some(c) = t.get(*first) {
+                return get_path(c, rest);
+            }
+            let mut hit = None;
+            for child in t.values() {
+                if matches!(child, toml::Value::Table(_) | toml::Value::Array(_)) {
+                    if let Some(v) = get_path(child, segs)? {
+                        if hit.is_some() {
+                            return Err("ambiguous: give the full path".into());
+                        }
+                        hit = Some(v);
+                    }
+                }
+            }
+            Ok(hit)
+        }
+        toml::Value::Array(a) => match array_index(a, first) {
+            Some(i) => get_path(&a[i], rest),
+            None if a.len() == 1 => get_path(&a[0], segs),
+            None => Ok(None),
+        },
+        _ => Ok(None),
+    }
 }
 
 /// Find `segs` at or below `node` and set it; Ok(false) if absent, Err if
