@@ -69,6 +69,15 @@ enum Command {
     /// The lumped model (massless wires): equilibrium, modes and the
     /// state-space matrices A, B, C, D with named inputs and outputs.
     Statespace(commands::assembly_cmds::StateSpaceArgs),
+    /// Parameter sweep of a model: metrics on a grid of values of any
+    /// model paths (docs/studies.md); `sweep merge` joins shards.
+    Sweep(commands::sweep::Args),
+    /// Tolerance Monte Carlo: metrics of randomly perturbed models, their
+    /// statistics and rank correlations (docs/studies.md).
+    Montecarlo(commands::montecarlo::Args),
+    /// Bounded derivative-free optimisation of a metric over model values
+    /// (docs/studies.md).
+    Optimize(commands::optimize::Args),
     /// A 1-D isolation chain (longitudinal and vertical, pygwinc's quad
     /// physics): test-mass transfer functions and thermal noise by stage.
     Chain(commands::chain::Args),
@@ -105,6 +114,9 @@ fn main() {
         Command::Noise(a) => commands::assembly_cmds::run_noise(a),
         Command::Statespace(a) => commands::assembly_cmds::run_statespace(a),
         Command::Chain(a) => commands::chain::run(a),
+        Command::Sweep(a) => commands::sweep::run(a),
+        Command::Montecarlo(a) => commands::montecarlo::run(a),
+        Command::Optimize(a) => commands::optimize::run(a),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

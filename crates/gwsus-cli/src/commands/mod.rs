@@ -16,9 +16,12 @@ pub mod loss;
 pub mod materials;
 pub mod mode_rows;
 pub mod modes;
+pub mod montecarlo;
+pub mod optimize;
 pub mod report;
 pub mod report_assembly;
 pub mod study;
+pub mod sweep;
 pub mod violin_noise;
 
 /// Read a model file and apply `--set PATH=VALUE` overrides to its text

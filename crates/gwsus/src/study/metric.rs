@@ -23,6 +23,7 @@
 //! | `noise_min`, `noise_min_freq` | the ASD minimum between the x pendulum and the first x violin mode |
 //! | `violin_split:N` | spread (Hz) of the N-th group of x violin modes of an assembly |
 //! | `db:METRIC` | 20 log10(METRIC / METRIC of the reference design), dB |
+//! | `value:PATH` | the SI number at PATH of the point (a parameter, or the file's value) |
 //!
 //! Mode selectors SEL: `pendulum-x`, `pendulum-y`, `violin-x[-N]`,
 //! `violin-y[-N]`, `bounce[-N]`, `torsion[-N]`, and on assemblies the body
@@ -101,6 +102,8 @@ pub enum Kind {
     ViolinSplit(usize),
     /// dB against the reference design.
     Db(Box<Metric>),
+    /// The SI value at a model path (a study parameter or the file's).
+    Param(String),
 }
 
 fn bad(name: &str, reason: impl Into<String>) -> StudyError {
@@ -152,7 +155,7 @@ fn parse_selector(name: &str, s: &str) -> Result<Selector, StudyError> {
     }
 }
 
-const NAMES: &str = "freq:SEL, dilution:SEL, q:SEL, loss_angle:SEL, loss_angle_te:SEL, noise:F, noise_rms:FLO:FHI, tf:DRIVE:PROBE:F, safety_factor, stress, violin_count_x:F, violin_count_y:F, violin_peak:N, violin_peak_mean, violin_peak_max, noise_min, noise_min_freq, violin_split:N, db:METRIC";
+const NAMES: &str = "value:PATH, freq:SEL, dilution:SEL, q:SEL, loss_angle:SEL, loss_angle_te:SEL, noise:F, noise_rms:FLO:FHI, tf:DRIVE:PROBE:F, safety_factor, stress, violin_count_x:F, violin_count_y:F, violin_peak:N, violin_peak_mean, violin_peak_max, noise_min, noise_min_freq, violin_split:N, db:METRIC";
 
 impl Metric {
     /// Parse a metric name.
@@ -214,6 +217,7 @@ impl Metric {
             "noise_min" => none(rest, Kind::NoiseMin)?,
             "noise_min_freq" => none(rest, Kind::NoiseMinFreq)?,
             "violin_split" => Kind::ViolinSplit(count(rest)?),
+            "value" => Kind::Param(super::canonical_path(need(rest)?)?),
             "db" => {
                 let inner = Metric::parse(need(rest)?)?;
                 if matches!(inner.kind, Kind::Db(_)) {
@@ -402,24 +406,39 @@ impl<'a> Evaluator<'a> {
                             ..Default::default()
                         })
                         .map_err(|e| e.to_string())?;
+                    // the pendulum mode of each direction: the bending mode
+                    // with the largest mass-normalised amplitude at the free
+                    // end (the smallest effective mass); violin modes are the
+                    // bending modes above it, a body's rocking modes below it
                     let pend = Self::element_pendulum(p);
-                    let mut seen = [false; 2];
+                    let end = usize::from(!p.bottom.fixed_translation);
+                    let pend_of = |d: Axis| -> Option<usize> {
+                        if !pend {
+                            return None;
+                        }
+                        modes
+                            .modes
+                            .iter()
+                            .enumerate()
+                            .filter(|(_, m)| m.motion == ModeMotion::Bending && m.direction == d && m.frequency_hz > 0.0)
+                            .max_by(|a, b| a.1.end_amplitude_sq[end].total_cmp(&b.1.end_amplitude_sq[end]))
+                            .map(|(i, _)| i)
+                    };
+                    let pends = [pend_of(Axis::X), pend_of(Axis::Y)];
                     let views = modes
                         .modes
                         .iter()
                         .enumerate()
-                        .map(|(i, m)| {
+                        .flat_map(|(i, m)| {
                             let class = match (m.motion, m.direction) {
                                 (ModeMotion::Bending, d @ (Axis::X | Axis::Y)) => {
                                     let c = if d == Axis::X { 'x' } else { 'y' };
                                     let k = usize::from(d == Axis::Y);
-                                    if pend && !seen[k] && m.frequency_hz > 0.0 {
-                                        seen[k] = true;
-                                        Class::Pendulum(c)
-                                    } else if m.frequency_hz > 0.0 {
-                                        Class::Violin(c)
-                                    } else {
-                                        Class::Other
+                                    match pends[k] {
+                                        Some(j) if j == i => Class::Pendulum(c),
+                                        Some(j) if m.frequency_hz <= modes.modes[j].frequency_hz => Class::Other,
+                                        _ if m.frequency_hz > 0.0 => Class::Violin(c),
+                                        _ => Class::Other,
                                     }
                                 }
                                 (ModeMotion::Axial, _) => Class::Axial,
@@ -438,7 +457,6 @@ impl<'a> Evaluator<'a> {
                                 })
                                 .collect::<Vec<_>>()
                         })
-                        .flatten()
                         .collect();
                     Ok(ModeSet::Element(modes, views))
                 }
@@ -702,6 +720,9 @@ impl<'a> Evaluator<'a> {
                 }
                 f.iter().cloned().fold(f64::NEG_INFINITY, f64::max)
                     - f.iter().cloned().fold(f64::INFINITY, f64::min)
+            }
+            Kind::Param(_) => {
+                return Err(e("value:PATH is read from the point's parameters (Core::evaluate)".into()))
             }
             Kind::Db(inner) => {
                 let v = self.value(inner)?;

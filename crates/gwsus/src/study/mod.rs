@@ -289,15 +289,29 @@ impl Core {
                     .chain(self.constraints.iter().map(|c| c.metric.clone()))
                     .collect();
                 let ev = metric::Evaluator::new(&built, self.fmax_hz, &all);
+                let value = |m: &Metric, r: Option<f64>| -> Result<f64, StudyError> {
+                    match &m.kind {
+                        metric::Kind::Param(p) => params
+                            .iter()
+                            .find(|(q, _)| q == p)
+                            .and_then(|(_, v)| v.as_f64())
+                            .or(self.model.nominal(p)?)
+                            .ok_or_else(|| StudyError::Metric {
+                                metric: m.name.clone(),
+                                reason: "no number at this path".into(),
+                            }),
+                        _ => ev.value_ref(m, r),
+                    }
+                };
                 for (k, m) in self.metrics.iter().enumerate() {
-                    match ev.value_ref(m, self.reference[k]) {
+                    match value(m, self.reference[k]) {
                         Ok(v) => metrics[k] = Some(v),
                         Err(e) => errors.push(e.to_string()),
                     }
                 }
                 feasible = true;
                 for c in &self.constraints {
-                    match ev.value(&c.metric) {
+                    match value(&c.metric, None) {
                         Ok(v) => feasible &= c.holds(v),
                         Err(e) => {
                             feasible = false;

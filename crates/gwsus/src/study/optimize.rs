@@ -7,6 +7,7 @@
 //! objective cannot be evaluated costs 1e300. Every evaluation is kept, in
 //! order, as the history (a sweep-like table).
 
+use super::expr::Expr;
 use super::spec::{parse_bounds, Value};
 use super::sweep::PointResult;
 use super::{canonical_path, spec_err, Constraint, Core, Metric, Model, StudyError};
@@ -20,6 +21,7 @@ use std::sync::Mutex;
 pub struct Optimize {
     core: Core,
     vars: Vec<(String, f64, f64)>,
+    derived: Vec<(String, Expr, String)>,
     maximize: bool,
     x_tol: f64,
     max_evals: u64,
@@ -30,6 +32,7 @@ pub struct Optimize {
 pub struct OptimizeBuilder {
     text: String,
     vars: Vec<(String, String)>,
+    derived: Vec<(String, String)>,
     objective: Option<(String, bool)>,
     constraints: Vec<String>,
     fmax_hz: f64,
@@ -148,6 +151,7 @@ impl Optimize {
         OptimizeBuilder {
             text: text.to_string(),
             vars: Vec::new(),
+            derived: Vec::new(),
             objective: None,
             constraints: Vec::new(),
             fmax_hz: 5000.0,
@@ -206,14 +210,25 @@ impl Optimize {
     pub fn run(&self) -> Result<OptimizeResult, StudyError> {
         let history: Mutex<Vec<PointResult>> = Mutex::new(Vec::new());
         let f = |x: &[f64]| -> f64 {
-            let params: Vec<(String, Value)> = self
+            let mut params: Vec<(String, Value)> = self
                 .vars
                 .iter()
                 .zip(x)
                 .map(|((p, _, _), &v)| (p.clone(), Value::Number(v)))
                 .collect();
+            let mut bad = None;
+            for (p, e, t) in &self.derived {
+                match e.eval(&|n| super::sweep::lookup(&params, n)) {
+                    Ok(v) => params.push((p.clone(), Value::Number(v))),
+                    Err(r) => bad = Some(format!("--derive {p}={t}: {r}")),
+                }
+            }
             let mut h = history.lock().unwrap_or_else(|e| e.into_inner());
-            let r = self.core.evaluate(h.len(), params);
+            let mut r = self.core.evaluate(h.len(), params);
+            if let Some(b) = bad {
+                r.metrics.iter_mut().for_each(|m| *m = None);
+                r.errors.push(b);
+            }
             let c = self.cost(&r);
             h.push(r);
             c
@@ -239,6 +254,12 @@ impl OptimizeBuilder {
     /// A variable `path` in the bounds `LO:HI` (units allowed).
     pub fn vary(mut self, path: &str, bounds: &str) -> Self {
         self.vars.push((path.to_string(), bounds.to_string()));
+        self
+    }
+    /// Set `path` at every evaluation to an expression of the variables
+    /// (see [`super::expr`]).
+    pub fn derive(mut self, path: &str, expr: &str) -> Self {
+        self.derived.push((path.to_string(), expr.to_string()));
         self
     }
     /// Minimise a metric.
@@ -285,6 +306,10 @@ impl OptimizeBuilder {
             let (lo, hi) = parse_bounds(p, b)?;
             vars.push((c, lo, hi));
         }
+        let mut derived = Vec::new();
+        for (p, t) in &self.derived {
+            derived.push((canonical_path(p)?, Expr::parse(t)?, t.clone()));
+        }
         let (obj, maximize) = self
             .objective
             .ok_or_else(|| spec_err("--minimize", "give the metric to minimise (or --maximize)"))?;
@@ -301,12 +326,24 @@ impl OptimizeBuilder {
             return Err(spec_err("x_tol", format!("{}: give 0 < x_tol < 0.1", self.x_tol)));
         }
         let core = Core::new(model, metrics, constraints, self.fmax_hz, None)?;
-        Ok(Optimize {
+        let o = Optimize {
             core,
             vars,
+            derived,
             maximize,
             x_tol: self.x_tol,
             max_evals: self.max_evals,
-        })
+        };
+        // the expressions name existing variables
+        let probe: Vec<(String, Value)> = o
+            .vars
+            .iter()
+            .map(|(p, l, _)| (p.clone(), Value::Number(*l)))
+            .collect();
+        for (p, e, t) in &o.derived {
+            e.eval(&|n| super::sweep::lookup(&probe, n))
+                .map_err(|r| spec_err(format!("--derive {p}={t}"), r))?;
+        }
+        Ok(o)
     }
 }

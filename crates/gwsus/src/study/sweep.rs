@@ -211,7 +211,7 @@ pub fn shard_indices(len: usize, k: usize, n: usize) -> Result<Vec<usize>, Study
 
 /// A parameter value by full path or a unique ending of it (`flexure_length`,
 /// `section[1].length`).
-fn lookup(params: &[(String, Value)], name: &str) -> Option<f64> {
+pub(crate) fn lookup(params: &[(String, Value)], name: &str) -> Option<f64> {
     let canon = canonical_path(name).ok()?;
     if let Some((_, v)) = params.iter().find(|(p, _)| *p == canon) {
         return v.as_f64();

@@ -190,10 +190,16 @@ fn violin_peak_is_the_single_mode_lorentzian_and_the_minimum_a_dense_scan() {
     };
     let modes = q.modes(&ModeOptions::default()).unwrap();
     let vx = modes.of(crate::modes::ModeMotion::Bending, crate::modes::Axis::X);
-    // vx[0] is the pendulum, vx[1] the first violin mode
-    let v = vx[1];
+    // the pendulum: the mode nearest sqrt(g/L)/(2 pi) (the body's rocking
+    // mode lies below it); the first violin mode is the next one up
+    let fp = (G_N / 0.3).sqrt() / (2.0 * PI);
+    let ip = (0..vx.len())
+        .min_by(|&a, &b| (vx[a].frequency_hz - fp).abs().total_cmp(&(vx[b].frequency_hz - fp).abs()))
+        .unwrap();
+    assert!(rel(vx[ip].frequency_hz, fp) < 0.01);
+    let v = vx[ip + 1];
     assert!(rel(p.metrics[1].unwrap(), v.frequency_hz) < 1e-14);
-    assert!(rel(p.metrics[4].unwrap(), vx[0].frequency_hz) < 1e-14);
+    assert!(rel(p.metrics[4].unwrap(), vx[ip].frequency_hz) < 1e-14);
     // eq. 3.9 at w = w_n with one mode: S = 4 k_B T psi^2 / (phi w_n^3);
     // the other modes add O(phi) relative at the peak (phi ~ 1e-5 here)
     let wn = 2.0 * PI * v.frequency_hz;
@@ -202,10 +208,10 @@ fn violin_peak_is_the_single_mode_lorentzian_and_the_minimum_a_dense_scan() {
     assert!(rel(got, lorentz) < 1e-3, "{got} vs {lorentz}");
     assert!(p.metrics[5].unwrap() >= got);
     // the count below 2 kHz against the mode list
-    let n = vx[1..].iter().filter(|m| m.frequency_hz < 2000.0).count();
+    let n = vx[ip + 1..].iter().filter(|m| m.frequency_hz < 2000.0).count();
     assert_eq!(p.metrics[6].unwrap(), n as f64);
     // noise minimum against a dense direct scan of the same ASD
-    let (lo, hi) = (vx[0].frequency_hz, v.frequency_hz);
+    let (lo, hi) = (vx[ip].frequency_hz, v.frequency_hz);
     let fs: Vec<f64> = (1..4000).map(|k| (lo.ln() + (hi.ln() - lo.ln()) * k as f64 / 4000.0).exp()).collect();
     let asd: Vec<f64> = q
         .thermal_noise_exact(crate::element::noise::End::Bottom, crate::modes::Axis::X, &fs)

@@ -1,0 +1,139 @@
+//! `gwsus optimize MODEL --vary PATH=LO:HI ... --minimize METRIC
+//! [--subject-to 'METRIC>=X']`: bounded derivative-free optimisation
+//! (docs/studies.md); the history of evaluations is written like a sweep.
+
+use super::sweep::{model_text, report, Header};
+use anyhow::{bail, Context, Result};
+use gwsus::study::Optimize;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+/// Arguments of `gwsus optimize`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Model file (element problem or assembly).
+    pub model: PathBuf,
+    /// A variable PATH=LO:HI (units allowed; repeatable: one variable uses
+    /// Brent's method, several Nelder-Mead).
+    #[arg(long = "vary", value_name = "PATH=LO:HI", required = true)]
+    pub vary: Vec<String>,
+    /// A derived value PATH=EXPR of the variables, set at every evaluation
+    /// (repeatable; as `gwsus sweep --derive`).
+    #[arg(long = "derive", value_name = "PATH=EXPR")]
+    pub derive: Vec<String>,
+    /// The metric to minimise.
+    #[arg(long, conflicts_with = "maximize")]
+    pub minimize: Option<String>,
+    /// The metric to maximise.
+    #[arg(long)]
+    pub maximize: Option<String>,
+    /// A constraint METRIC>=X (also <=, >, <; repeatable).
+    #[arg(long = "subject-to", value_name = "METRIC>=X")]
+    pub subject_to: Vec<String>,
+    /// Override a value of the model (repeatable).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Mode-search limit of the mode metrics.
+    #[arg(long, default_value = "5 kHz")]
+    pub fmax: String,
+    /// Relative tolerance on the variables.
+    #[arg(long, default_value_t = 1e-10)]
+    pub x_tol: f64,
+    /// Most iterations.
+    #[arg(long, default_value_t = 500)]
+    pub max_iters: u64,
+    /// Output folder for the history (study.json, points.jsonl, points.csv,
+    /// summary.md).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print JSON: { "best", "feasible", "history" }.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Run `gwsus optimize`.
+pub fn run(a: Args) -> Result<()> {
+    let text = model_text(&a.model, &a.set)?;
+    let fmax = super::modes::parse_freq(&a.fmax).context("--fmax")?;
+    let mut b = Optimize::builder(&text)
+        .fmax_hz(fmax)
+        .x_tol(a.x_tol)
+        .max_evals(a.max_iters);
+    for v in &a.vary {
+        let (p, s) = v
+            .split_once('=')
+            .with_context(|| format!("--vary {v}: give PATH=LO:HI"))?;
+        b = b.vary(p.trim(), s.trim());
+    }
+    for v in &a.derive {
+        let (p, s) = v
+            .split_once('=')
+            .with_context(|| format!("--derive {v}: give PATH=EXPR"))?;
+        b = b.derive(p.trim(), s.trim());
+    }
+    let objective = match (&a.minimize, &a.maximize) {
+        (Some(m), None) => {
+            b = b.minimize(m);
+            m.clone()
+        }
+        (None, Some(m)) => {
+            b = b.maximize(m);
+            m.clone()
+        }
+        _ => bail!("give --minimize METRIC or --maximize METRIC"),
+    };
+    for c in &a.subject_to {
+        b = b.subject_to(c);
+    }
+    let opt = b.build().with_context(|| format!("{}", a.model.display()))?;
+    let res = opt.run()?;
+    let metric_names: Vec<String> = std::iter::once(objective.trim().to_string())
+        .chain(opt.core().constraints.iter().map(|c| c.metric.name.clone()))
+        .collect();
+    let h = Header {
+        command: "optimize".into(),
+        model: a.model.display().to_string(),
+        params: res.history.first().map_or_else(
+            || opt.variables().iter().map(|v| v.0.clone()).collect(),
+            |r| r.params.iter().map(|p| p.0.clone()).collect(),
+        ),
+        metrics: metric_names.clone(),
+        constraints: a.subject_to.clone(),
+        points: res.history.len(),
+        definition: serde_json::json!({
+            "vary": a.vary,
+            "derive": a.derive,
+            "minimize": a.minimize,
+            "maximize": a.maximize,
+            "set": a.set,
+            "fmax_hz": fmax,
+        }),
+        shard: None,
+    };
+    let mut lines = BTreeMap::new();
+    for r in &res.history {
+        lines.insert(r.index, super::sweep::record(r, &metric_names)?);
+    }
+    let recs = lines
+        .values()
+        .map(|l| serde_json::from_str(l).context("a history line"))
+        .collect::<Result<Vec<serde_json::Value>>>()?;
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        super::sweep::finish(dir, &h, &lines, &recs)?;
+    }
+    let best: serde_json::Value = serde_json::from_str(&super::sweep::record(&res.best, &metric_names)?)?;
+    if a.json {
+        let doc = serde_json::json!({ "study": h, "best": best, "feasible": res.feasible, "history": recs });
+        println!("{}", crate::output::json_pretty(&doc)?);
+        return Ok(());
+    }
+    println!(
+        "{} {} after {} evaluations{}:",
+        if a.maximize.is_some() { "maximum of" } else { "minimum of" },
+        objective,
+        res.history.len(),
+        if res.feasible { "" } else { " (NO feasible point found)" }
+    );
+    report(&h, &[best], false)
+}
