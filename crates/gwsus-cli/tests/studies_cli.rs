@@ -15,7 +15,11 @@ fn gwsus(args: &[&str]) -> String {
         .current_dir(root())
         .output()
         .unwrap();
-    assert!(o.status.success(), "gwsus {args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "gwsus {args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     String::from_utf8(o.stdout).unwrap()
 }
 
@@ -55,14 +59,24 @@ fn resumed_and_merged_runs_equal_the_single_run() {
     let jl = read(&full, "points.jsonl");
     assert_eq!(jl.lines().count(), 6);
     let csv = read(&full, "points.csv");
-    assert!(csv.starts_with("index,element.section.1.ribbon.thickness,element.section.1.length,freq:violin-x-1,"), "{csv}");
+    assert!(
+        csv.starts_with(
+            "index,element.section.1.ribbon.thickness,element.section.1.length,freq:violin-x-1,"
+        ),
+        "{csv}"
+    );
 
     // a killed run: two points out of order and a line cut half-way
     let part = base.join("part");
     let ps = part.to_str().unwrap();
     gwsus(&sweep_args(ps, &[]));
     let lines: Vec<&str> = jl.lines().collect();
-    let cut = format!("{}\n{}\n{}", lines[3], lines[1], &lines[4][..lines[4].len() / 2]);
+    let cut = format!(
+        "{}\n{}\n{}",
+        lines[3],
+        lines[1],
+        &lines[4][..lines[4].len() / 2]
+    );
     std::fs::write(part.join("points.jsonl"), cut).unwrap();
     std::fs::remove_file(part.join("points.csv")).unwrap();
     gwsus(&sweep_args(ps, &["--resume"]));
@@ -71,7 +85,17 @@ fn resumed_and_merged_runs_equal_the_single_run() {
     }
     // --resume on another study is refused
     let o = Command::new(env!("CARGO_BIN_EXE_gwsus"))
-        .args(["sweep", MODEL, "--vary", "element.load=7 kg", "--metric", "freq:violin-x-1", "--out", ps, "--resume"])
+        .args([
+            "sweep",
+            MODEL,
+            "--vary",
+            "element.load=7 kg",
+            "--metric",
+            "freq:violin-x-1",
+            "--out",
+            ps,
+            "--resume",
+        ])
         .current_dir(root())
         .output()
         .unwrap();
@@ -98,7 +122,14 @@ fn resumed_and_merged_runs_equal_the_single_run() {
     }
     // a missing shard is an error that says so
     let o = Command::new(env!("CARGO_BIN_EXE_gwsus"))
-        .args(["sweep", "merge", &ds[0], &ds[1], "--out", merged.to_str().unwrap()])
+        .args([
+            "sweep",
+            "merge",
+            &ds[0],
+            &ds[1],
+            "--out",
+            merged.to_str().unwrap(),
+        ])
         .current_dir(root())
         .output()
         .unwrap();
@@ -107,7 +138,16 @@ fn resumed_and_merged_runs_equal_the_single_run() {
     // a 2-D sweep has no line plots; a 1-D sweep has one per metric
     assert!(!full.join("plot-1.svg").exists());
     let one = base.join("one");
-    gwsus(&["sweep", MODEL, "--vary", "element.section[1].ribbon.thickness=90 um:110 um:3", "--metric", "freq:violin-x-1", "--out", one.to_str().unwrap()]);
+    gwsus(&[
+        "sweep",
+        MODEL,
+        "--vary",
+        "element.section[1].ribbon.thickness=90 um:110 um:3",
+        "--metric",
+        "freq:violin-x-1",
+        "--out",
+        one.to_str().unwrap(),
+    ]);
     assert!(read(&one, "plot-1.svg").contains("<svg"));
     let _ = std::fs::remove_dir_all(&base);
 }
@@ -126,12 +166,24 @@ fn a_study_file_is_the_same_sweep_as_the_flags() {
     )
     .unwrap();
     let a = gwsus(&["sweep", study.to_str().unwrap(), "--json"]);
-    let b = gwsus(&["sweep", MODEL, "--vary", "element.section[1].length=290 mm, 310 mm", "--metric", "freq:violin-x-1", "--json"]);
+    let b = gwsus(&[
+        "sweep",
+        MODEL,
+        "--vary",
+        "element.section[1].length=290 mm, 310 mm",
+        "--metric",
+        "freq:violin-x-1",
+        "--json",
+    ]);
     let pa: serde_json::Value = serde_json::from_str(&a).unwrap();
     let pb: serde_json::Value = serde_json::from_str(&b).unwrap();
     assert_eq!(pa["points"], pb["points"]);
     // a longer string vibrates lower
-    let f = |k: usize| pa["points"][k]["metrics"]["freq:violin-x-1"].as_f64().unwrap();
+    let f = |k: usize| {
+        pa["points"][k]["metrics"]["freq:violin-x-1"]
+            .as_f64()
+            .unwrap()
+    };
     assert!(f(1) < f(0));
     let _ = std::fs::remove_dir_all(&base);
 }
@@ -141,9 +193,20 @@ fn monte_carlo_and_optimize_run_from_the_command_line() {
     let base = temp_dir("studies-mc");
     let args = |out: &str| -> Vec<String> {
         [
-            "montecarlo", MODEL, "--perturb", "element.section[1].ribbon.thickness=normal(0, 2 um)",
-            "--perturb", "element.section[1].length=uniform(-1%, 1%)", "--samples", "8", "--seed", "3",
-            "--metric", "freq:violin-x-1", "--out", out,
+            "montecarlo",
+            MODEL,
+            "--perturb",
+            "element.section[1].ribbon.thickness=normal(0, 2 um)",
+            "--perturb",
+            "element.section[1].length=uniform(-1%, 1%)",
+            "--samples",
+            "8",
+            "--seed",
+            "3",
+            "--metric",
+            "freq:violin-x-1",
+            "--out",
+            out,
         ]
         .iter()
         .map(|s| s.to_string())
@@ -167,18 +230,35 @@ fn monte_carlo_and_optimize_run_from_the_command_line() {
     // pendulum dilution: the largest safety factor with the dilution at
     // most that of a 100 um ribbon is the 100 um ribbon
     let d0: serde_json::Value = serde_json::from_str(&gwsus(&[
-        "sweep", MODEL, "--vary", "element.section[1].ribbon.thickness=100 um", "--metric", "dilution:pendulum-x", "--json",
+        "sweep",
+        MODEL,
+        "--vary",
+        "element.section[1].ribbon.thickness=100 um",
+        "--metric",
+        "dilution:pendulum-x",
+        "--json",
     ]))
     .unwrap();
-    let d0 = d0["points"][0]["metrics"]["dilution:pendulum-x"].as_f64().unwrap();
+    let d0 = d0["points"][0]["metrics"]["dilution:pendulum-x"]
+        .as_f64()
+        .unwrap();
     let c = format!("dilution:pendulum-x<={d0:e}");
     let out = gwsus(&[
-        "optimize", MODEL, "--vary", "element.section[1].ribbon.thickness=50 um:200 um",
-        "--maximize", "safety_factor", "--subject-to", &c, "--json",
+        "optimize",
+        MODEL,
+        "--vary",
+        "element.section[1].ribbon.thickness=50 um:200 um",
+        "--maximize",
+        "safety_factor",
+        "--subject-to",
+        &c,
+        "--json",
     ]);
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["feasible"], true);
-    let t = v["best"]["params"]["element.section.1.ribbon.thickness"].as_f64().unwrap();
+    let t = v["best"]["params"]["element.section.1.ribbon.thickness"]
+        .as_f64()
+        .unwrap();
     assert!((t / 100e-6 - 1.0).abs() < 1e-6, "{t}");
     let _ = std::fs::remove_dir_all(&base);
 }

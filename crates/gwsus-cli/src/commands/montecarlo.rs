@@ -20,6 +20,10 @@ pub struct Args {
     /// on every number, relative (repeatable).
     #[arg(long = "perturb", value_name = "PATH=DIST")]
     pub perturb: Vec<String>,
+    /// A derived value PATH=EXPR of the perturbed values and the file's
+    /// values, e.g. a ribbon's length from its moved attachment (repeatable).
+    #[arg(long = "derive", value_name = "PATH=EXPR")]
+    pub derive: Vec<String>,
     /// Number of samples.
     #[arg(long, default_value_t = 100)]
     pub samples: usize,
@@ -93,13 +97,21 @@ pub fn run(a: Args) -> Result<()> {
             .with_context(|| format!("--perturb {p}: give PATH=DIST"))?;
         b = b.perturb(k.trim(), v.trim());
     }
+    for d in &a.derive {
+        let (k, v) = d
+            .split_once('=')
+            .with_context(|| format!("--derive {d}: give PATH=EXPR"))?;
+        b = b.derive(k.trim(), v.trim());
+    }
     for m in &a.metric {
         b = b.metric(m);
     }
     for c in &a.constraint {
         b = b.constraint(c);
     }
-    let mc = b.build().with_context(|| format!("{}", a.model.display()))?;
+    let mc = b
+        .build()
+        .with_context(|| format!("{}", a.model.display()))?;
     let mut h = Header {
         command: "montecarlo".into(),
         model: a.model.display().to_string(),
@@ -109,6 +121,7 @@ pub fn run(a: Args) -> Result<()> {
         points: mc.len(),
         definition: serde_json::json!({
             "perturb": a.perturb,
+            "derive": a.derive,
             "seed": a.seed,
             "set": a.set,
             "fmax_hz": fmax,

@@ -85,7 +85,9 @@ pub fn run(a: Args) -> Result<()> {
     for c in &a.subject_to {
         b = b.subject_to(c);
     }
-    let opt = b.build().with_context(|| format!("{}", a.model.display()))?;
+    let opt = b
+        .build()
+        .with_context(|| format!("{}", a.model.display()))?;
     let res = opt.run()?;
     let metric_names: Vec<String> = std::iter::once(objective.trim().to_string())
         .chain(opt.core().constraints.iter().map(|c| c.metric.name.clone()))
@@ -122,7 +124,8 @@ pub fn run(a: Args) -> Result<()> {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         super::sweep::finish(dir, &h, &lines, &recs)?;
     }
-    let best: serde_json::Value = serde_json::from_str(&super::sweep::record(&res.best, &metric_names)?)?;
+    let best: serde_json::Value =
+        serde_json::from_str(&super::sweep::record(&res.best, &metric_names)?)?;
     if a.json {
         let doc = serde_json::json!({ "study": h, "best": best, "feasible": res.feasible, "history": recs });
         println!("{}", crate::output::json_pretty(&doc)?);
@@ -130,10 +133,18 @@ pub fn run(a: Args) -> Result<()> {
     }
     println!(
         "{} {} after {} evaluations{}:",
-        if a.maximize.is_some() { "maximum of" } else { "minimum of" },
+        if a.maximize.is_some() {
+            "maximum of"
+        } else {
+            "minimum of"
+        },
         objective,
         res.history.len(),
-        if res.feasible { "" } else { " (NO feasible point found)" }
+        if res.feasible {
+            ""
+        } else {
+            " (NO feasible point found)"
+        }
     );
     report(&h, &[best], false)
 }

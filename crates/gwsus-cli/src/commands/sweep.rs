@@ -126,8 +126,12 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize)> {
         .split_once('/')
         .with_context(|| format!("--shard {s}: give K/N, e.g. 0/4"))?;
     let (k, n): (usize, usize) = (
-        k.trim().parse().with_context(|| format!("--shard {s}: K"))?,
-        n.trim().parse().with_context(|| format!("--shard {s}: N"))?,
+        k.trim()
+            .parse()
+            .with_context(|| format!("--shard {s}: K"))?,
+        n.trim()
+            .parse()
+            .with_context(|| format!("--shard {s}: N"))?,
     );
     if n == 0 || k >= n {
         bail!("--shard {s}: give N >= 1 and 0 <= K < N");
@@ -199,7 +203,11 @@ fn csv(h: &Header, recs: &[serde_json::Value]) -> String {
         row.push(r["feasible"].to_string());
         let errs: Vec<String> = r["errors"]
             .as_array()
-            .map(|a| a.iter().filter_map(|e| e.as_str().map(String::from)).collect())
+            .map(|a| {
+                a.iter()
+                    .filter_map(|e| e.as_str().map(String::from))
+                    .collect()
+            })
             .unwrap_or_default();
         row.push(csv_field(&errs.join("; ")));
         out.push_str(&row.join(","));
@@ -223,7 +231,9 @@ fn read_points(path: &Path) -> Result<BTreeMap<usize, String>> {
         let Ok(v) = serde_json::from_str::<serde_json::Value>(&line) else {
             continue;
         };
-        let Some(i) = v["index"].as_u64() else { continue };
+        let Some(i) = v["index"].as_u64() else {
+            continue;
+        };
         out.insert(i as usize, line);
     }
     Ok(out)
@@ -238,26 +248,17 @@ fn read_header(dir: &Path) -> Result<Header> {
 /// A study the runner can evaluate.
 pub trait Runnable: Sync {
     /// Evaluate the points `indices`, calling `on_done` as each finishes.
-    fn run(&self, indices: &[usize], on_done: &(dyn Fn(&PointResult) + Sync))
-        -> Vec<PointResult>;
+    fn run(&self, indices: &[usize], on_done: &(dyn Fn(&PointResult) + Sync)) -> Vec<PointResult>;
 }
 
 impl Runnable for Sweep {
-    fn run(
-        &self,
-        indices: &[usize],
-        on_done: &(dyn Fn(&PointResult) + Sync),
-    ) -> Vec<PointResult> {
+    fn run(&self, indices: &[usize], on_done: &(dyn Fn(&PointResult) + Sync)) -> Vec<PointResult> {
         Sweep::run(self, indices, on_done)
     }
 }
 
 impl Runnable for gwsus::study::MonteCarlo {
-    fn run(
-        &self,
-        indices: &[usize],
-        on_done: &(dyn Fn(&PointResult) + Sync),
-    ) -> Vec<PointResult> {
+    fn run(&self, indices: &[usize], on_done: &(dyn Fn(&PointResult) + Sync)) -> Vec<PointResult> {
         gwsus::study::MonteCarlo::run(self, indices, on_done)
     }
 }
@@ -265,7 +266,11 @@ impl Runnable for gwsus::study::MonteCarlo {
 /// Run a study's points (a shard of them, minus those already done with
 /// --resume), streaming to points.jsonl, then write the canonical files.
 /// Returns the records in index order.
-pub fn execute(study: &dyn Runnable, mut h: Header, run: &RunArgs) -> Result<Vec<serde_json::Value>> {
+pub fn execute(
+    study: &dyn Runnable,
+    mut h: Header,
+    run: &RunArgs,
+) -> Result<Vec<serde_json::Value>> {
     let indices: Vec<usize> = match &run.shard {
         Some(s) => {
             let (k, n) = parse_shard(s)?;
@@ -310,7 +315,11 @@ pub fn execute(study: &dyn Runnable, mut h: Header, run: &RunArgs) -> Result<Vec
         }
         None => None,
     };
-    let todo: Vec<usize> = indices.iter().copied().filter(|i| !done.contains_key(i)).collect();
+    let todo: Vec<usize> = indices
+        .iter()
+        .copied()
+        .filter(|i| !done.contains_key(i))
+        .collect();
     let bar = if std::io::IsTerminal::is_terminal(&std::io::stderr()) && !todo.is_empty() {
         let b = indicatif::ProgressBar::new(todo.len() as u64);
         b.set_style(
@@ -331,7 +340,10 @@ pub fn execute(study: &dyn Runnable, mut h: Header, run: &RunArgs) -> Result<Vec
                 Ok(())
             });
             if let Err(e) = res {
-                failure.lock().unwrap_or_else(|e| e.into_inner()).get_or_insert(e);
+                failure
+                    .lock()
+                    .unwrap_or_else(|e| e.into_inner())
+                    .get_or_insert(e);
             }
         }
         if let Some(b) = &bar {
@@ -366,7 +378,9 @@ pub fn finish(
     lines: &BTreeMap<usize, String>,
     recs: &[serde_json::Value],
 ) -> Result<()> {
-    let mut out = OutDir::create(dir, &format!("study-{}", h.command))?.stale_numbered("plot-", ".svg").stale_numbered("plot-", ".png");
+    let mut out = OutDir::create(dir, &format!("study-{}", h.command))?
+        .stale_numbered("plot-", ".svg")
+        .stale_numbered("plot-", ".png");
     out.write("study.json", json_pretty(h)? + "\n")?;
     let mut jl = String::new();
     for l in lines.values() {
@@ -388,7 +402,10 @@ pub fn finish(
 }
 
 /// Statistics of a Monte Carlo's records.
-pub fn mc_statistics(h: &Header, recs: &[serde_json::Value]) -> Result<Vec<gwsus::study::Statistics>> {
+pub fn mc_statistics(
+    h: &Header,
+    recs: &[serde_json::Value],
+) -> Result<Vec<gwsus::study::Statistics>> {
     let metrics = h
         .metrics
         .iter()
@@ -401,14 +418,21 @@ pub fn mc_statistics(h: &Header, recs: &[serde_json::Value]) -> Result<Vec<gwsus
             params: h
                 .params
                 .iter()
-                .map(|p| (p.clone(), Value::Number(r["params"][p].as_f64().unwrap_or(f64::NAN))))
+                .map(|p| {
+                    (
+                        p.clone(),
+                        Value::Number(r["params"][p].as_f64().unwrap_or(f64::NAN)),
+                    )
+                })
                 .collect(),
             metrics: h.metrics.iter().map(|m| r["metrics"][m].as_f64()).collect(),
             feasible: r["feasible"].as_bool().unwrap_or(false),
             errors: Vec::new(),
         })
         .collect();
-    Ok(gwsus::study::montecarlo::statistics(&metrics, &h.params, &pts))
+    Ok(gwsus::study::montecarlo::statistics(
+        &metrics, &h.params, &pts,
+    ))
 }
 
 fn summary(h: &Header, recs: &[serde_json::Value]) -> String {
@@ -418,8 +442,12 @@ fn summary(h: &Header, recs: &[serde_json::Value]) -> String {
         h.model,
         recs.len(),
         h.points,
-        h.shard.as_ref().map_or(String::new(), |k| format!(" (shard {k})")),
-        recs.iter().filter(|r| r["feasible"].as_bool() == Some(true)).count(),
+        h.shard
+            .as_ref()
+            .map_or(String::new(), |k| format!(" (shard {k})")),
+        recs.iter()
+            .filter(|r| r["feasible"].as_bool() == Some(true))
+            .count(),
         recs.iter()
             .filter(|r| r["errors"].as_array().is_some_and(|a| !a.is_empty()))
             .count(),
@@ -477,7 +505,10 @@ fn plots(out: &mut OutDir, h: &Header, recs: &[serde_json::Value]) -> Result<()>
         }
         let pos = |f: fn(&(f64, f64)) -> f64| pts.iter().all(|q| f(q) > 0.0);
         let span = |f: fn(&(f64, f64)) -> f64| {
-            let (lo, hi) = pts.iter().map(f).fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
+            let (lo, hi) = pts
+                .iter()
+                .map(f)
+                .fold((f64::INFINITY, 0.0f64), |(a, b), v| (a.min(v), b.max(v)));
             hi / lo
         };
         let xs = if pos(|q| q.0) && span(|q| q.0) > 20.0 {
@@ -510,7 +541,10 @@ pub fn report(h: &Header, recs: &[serde_json::Value], json: bool) -> Result<()> 
     println!(
         "{:>6} {} feasible",
         "index",
-        cols.iter().map(|c| format!("{c:>22}")).collect::<Vec<_>>().join(" ")
+        cols.iter()
+            .map(|c| format!("{c:>22}"))
+            .collect::<Vec<_>>()
+            .join(" ")
     );
     let show = |v: &serde_json::Value| -> String {
         match v {
@@ -605,17 +639,29 @@ pub fn run(mut a: Args) -> Result<()> {
         return merge(m);
     }
     let file = a.model.clone().context("give a model file")?;
-    let head = std::fs::read_to_string(&file).with_context(|| format!("reading {}", file.display()))?;
+    let head =
+        std::fs::read_to_string(&file).with_context(|| format!("reading {}", file.display()))?;
     let mut model_path = file.clone();
     let mut grid = if a.zip { Grid::Zip } else { Grid::Product };
-    if head.parse::<toml::Table>().is_ok_and(|t| t.contains_key("study")) {
+    if head
+        .parse::<toml::Table>()
+        .is_ok_and(|t| t.contains_key("study"))
+    {
         let s: StudyFile = toml::from_str(&head).with_context(|| format!("{}", file.display()))?;
         let s = s.study;
         model_path = file.parent().unwrap_or(Path::new(".")).join(&s.model);
-        let mut vary: Vec<String> = s.vary.iter().map(|v| format!("{}={}", v.path, v.values)).collect();
+        let mut vary: Vec<String> = s
+            .vary
+            .iter()
+            .map(|v| format!("{}={}", v.path, v.values))
+            .collect();
         vary.append(&mut a.vary);
         a.vary = vary;
-        let mut d: Vec<String> = s.derive.iter().map(|v| format!("{}={}", v.path, v.expr)).collect();
+        let mut d: Vec<String> = s
+            .derive
+            .iter()
+            .map(|v| format!("{}={}", v.path, v.expr))
+            .collect();
         d.append(&mut a.derive);
         a.derive = d;
         let mut m = s.metrics;
@@ -653,7 +699,9 @@ pub fn run(mut a: Args) -> Result<()> {
     for c in &a.constraint {
         b = b.constraint(c);
     }
-    let sweep = b.build().with_context(|| format!("{}", model_path.display()))?;
+    let sweep = b
+        .build()
+        .with_context(|| format!("{}", model_path.display()))?;
     let h = Header {
         command: "sweep".into(),
         model: model_path.display().to_string(),

@@ -127,8 +127,7 @@ pub fn apply_values(
 ) -> Result<(), OverrideError> {
     for (path, v) in sets {
         let segs: Vec<&str> = path.split('.').collect();
-        if !set_path(root, &segs, v).map_err(|r| err(path, r))? && !insert_literal(root, &segs, v)
-        {
+        if !set_path(root, &segs, v).map_err(|r| err(path, r))? && !insert_literal(root, &segs, v) {
             return Err(err(path, "no such field in the file"));
         }
     }

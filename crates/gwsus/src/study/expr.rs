@@ -1,11 +1,12 @@
 //! A tiny arithmetic evaluator for derived study parameters
 //! (`element.length = 300 mm - 2 * flexure_length`).
 //!
-//! Grammar: `+ - * /`, parentheses, unary minus, numbers with an optional
+//! Grammar: `+ - * /`, parentheses, unary minus, `sqrt(..)`, numbers with an optional
 //! unit directly after them (`300 mm`, `25um`, `1.5e-3`; one unit symbol,
 //! which only scales the number to SI: the result is an SI number, no
 //! dimension check), and names of other parameters. A name is a parameter's
-//! full path (`element.flexure_length`, `element.section[2].fibre.radius`) or
+//! full path (`element.flexure_length`, `element.section[2].fibre.radius`;
+//! a name with `-` in brackets: `element[ribbon-1].top.at[3]`) or
 //! an ending of it that is unique among the parameters (`flexure_length`,
 //! `section[2].fibre.radius`).
 
@@ -22,6 +23,8 @@ pub enum Expr {
     Neg(Box<Expr>),
     /// `a op b` with op one of `+ - * /`.
     Bin(char, Box<Expr>, Box<Expr>),
+    /// `sqrt(a)`.
+    Sqrt(Box<Expr>),
 }
 
 fn bad(text: &str, reason: impl Into<String>) -> StudyError {
@@ -78,16 +81,24 @@ fn tokens(text: &str) -> Result<Vec<Tok>, StudyError> {
             out.push(Tok::Num(v));
         } else if c.is_ascii_alphabetic() || c == '_' {
             let start = i;
-            // names may hold '-' only inside brackets or dotted paths are
-            // rare; stop a name at '-' so that `a-b` is a subtraction
-            while i < cs.len() && is_ident_char(cs[i]) && cs[i] != '-' {
+            // a '-' is part of a name only inside brackets
+            // (`element[ribbon-1].length`): `a-b` is a subtraction
+            let mut depth = 0;
+            while i < cs.len() && is_ident_char(cs[i]) && (cs[i] != '-' || depth > 0) {
+                match cs[i] {
+                    '[' => depth += 1,
+                    ']' => depth -= 1,
+                    _ => {}
+                }
                 i += 1;
             }
             out.push(Tok::Ident(cs[start..i].iter().collect()));
         } else {
             return Err(bad(
                 text,
-                format!("unexpected {c:?}; use + - * / ( ), numbers with units and parameter names"),
+                format!(
+                    "unexpected {c:?}; use + - * / ( ), numbers with units and parameter names"
+                ),
             ));
         }
     }
@@ -150,6 +161,12 @@ impl Parser<'_> {
             }
             Some(Tok::Ident(n)) => {
                 self.pos += 1;
+                if n == "sqrt" {
+                    if let Some(Tok::Op('(')) = self.peek() {
+                        let a = self.atom()?;
+                        return Ok(Expr::Sqrt(Box::new(a)));
+                    }
+                }
                 Ok(Expr::Name(n))
             }
             Some(Tok::Op('(')) => {
@@ -201,7 +218,7 @@ impl Expr {
         match self {
             Expr::Num(_) => {}
             Expr::Name(n) => out.push(n.clone()),
-            Expr::Neg(a) => a.collect(out),
+            Expr::Neg(a) | Expr::Sqrt(a) => a.collect(out),
             Expr::Bin(_, a, b) => {
                 a.collect(out);
                 b.collect(out);
@@ -215,6 +232,7 @@ impl Expr {
             Expr::Num(v) => *v,
             Expr::Name(n) => lookup(n).ok_or_else(|| format!("unknown parameter {n:?}"))?,
             Expr::Neg(a) => -a.eval(lookup)?,
+            Expr::Sqrt(a) => a.eval(lookup)?.sqrt(),
             Expr::Bin(op, a, b) => {
                 let (x, y) = (a.eval(lookup)?, b.eval(lookup)?);
                 match op {
@@ -248,12 +266,23 @@ mod tests {
         // "25 um" is the double nearest 25e-6, as in model files
         assert_eq!(ev("25 um", &[]), 25e-6);
         assert_eq!(ev("25um", &[]), 25e-6);
-        assert!((ev("300 mm - 2 * flexure_length", &[("flexure_length", 2e-3)]) - 0.296).abs() < 1e-15);
+        assert!(
+            (ev("300 mm - 2 * flexure_length", &[("flexure_length", 2e-3)]) - 0.296).abs() < 1e-15
+        );
         assert_eq!(
-            ev("element.section[2].length * 2", &[("element.section[2].length", 0.25)]),
+            ev(
+                "element.section[2].length * 2",
+                &[("element.section[2].length", 0.25)]
+            ),
             0.5
         );
         assert_eq!(ev("a-b", &[("a", 3.0), ("b", 1.0)]), 2.0);
+        assert_eq!(ev("sqrt(9 + 16) * 2", &[]), 10.0);
+        assert_eq!(
+            ev("element[ribbon-1].x-1", &[("element[ribbon-1].x", 3.0)]),
+            2.0
+        );
+        assert_eq!(ev("sqrt(x * x)", &[("x", 3.0)]), 3.0);
     }
 
     #[test]

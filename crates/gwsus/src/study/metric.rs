@@ -367,6 +367,7 @@ impl ModeSet {
 pub struct Evaluator<'a> {
     built: &'a Built,
     fmax_hz: f64,
+    motions: Vec<ModeMotion>,
     modes: OnceLock<Result<ModeSet, String>>,
     noise_min: OnceLock<Result<(f64, f64), String>>,
 }
@@ -378,15 +379,43 @@ fn merr(m: &Metric, reason: impl Into<String>) -> StudyError {
     }
 }
 
-
 impl<'a> Evaluator<'a> {
     /// An evaluator for `metrics` on `built`, modes searched below
     /// `fmax_hz` (raised to what a violin-count metric needs).
     pub fn new(built: &'a Built, fmax_hz: f64, metrics: &[Metric]) -> Self {
-        let need = metrics.iter().map(Metric::fmax_need).fold(fmax_hz, f64::max);
+        let need = metrics
+            .iter()
+            .map(Metric::fmax_need)
+            .fold(fmax_hz, f64::max);
+        // an element's mode search covers only the motions the metrics use
+        let mut motions = vec![ModeMotion::Bending];
+        for m in metrics {
+            let k = match &m.kind {
+                Kind::Db(i) => &i.kind,
+                k => k,
+            };
+            let sel = match k {
+                Kind::Freq(s)
+                | Kind::Dilution(s)
+                | Kind::Q(s)
+                | Kind::Loss(s)
+                | Kind::LossTe(s) => Some(s),
+                _ => None,
+            };
+            match sel {
+                Some(Selector::Bounce(_)) if !motions.contains(&ModeMotion::Axial) => {
+                    motions.push(ModeMotion::Axial)
+                }
+                Some(Selector::Torsion(_)) if !motions.contains(&ModeMotion::Torsion) => {
+                    motions.push(ModeMotion::Torsion)
+                }
+                _ => {}
+            }
+        }
         Evaluator {
             built,
             fmax_hz: need,
+            motions,
             modes: OnceLock::new(),
             noise_min: OnceLock::new(),
         }
@@ -403,6 +432,7 @@ impl<'a> Evaluator<'a> {
                     let modes = p
                         .modes(&ModeOptions {
                             f_max_hz: self.fmax_hz,
+                            motions: Some(self.motions.clone()),
                             ..Default::default()
                         })
                         .map_err(|e| e.to_string())?;
@@ -420,8 +450,14 @@ impl<'a> Evaluator<'a> {
                             .modes
                             .iter()
                             .enumerate()
-                            .filter(|(_, m)| m.motion == ModeMotion::Bending && m.direction == d && m.frequency_hz > 0.0)
-                            .max_by(|a, b| a.1.end_amplitude_sq[end].total_cmp(&b.1.end_amplitude_sq[end]))
+                            .filter(|(_, m)| {
+                                m.motion == ModeMotion::Bending
+                                    && m.direction == d
+                                    && m.frequency_hz > 0.0
+                            })
+                            .max_by(|a, b| {
+                                a.1.end_amplitude_sq[end].total_cmp(&b.1.end_amplitude_sq[end])
+                            })
                             .map(|(i, _)| i)
                     };
                     let pends = [pend_of(Axis::X), pend_of(Axis::Y)];
@@ -436,7 +472,11 @@ impl<'a> Evaluator<'a> {
                                     let k = usize::from(d == Axis::Y);
                                     match pends[k] {
                                         Some(j) if j == i => Class::Pendulum(c),
-                                        Some(j) if m.frequency_hz <= modes.modes[j].frequency_hz => Class::Other,
+                                        Some(j)
+                                            if m.frequency_hz <= modes.modes[j].frequency_hz =>
+                                        {
+                                            Class::Other
+                                        }
                                         _ if m.frequency_hz > 0.0 => Class::Violin(c),
                                         _ => Class::Other,
                                     }
@@ -561,7 +601,10 @@ impl<'a> Evaluator<'a> {
         // one peak per distinct frequency (a degenerate group is one peak)
         f.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * b.abs());
         if f.is_empty() {
-            return Err(merr(m, format!("no x violin mode below {} Hz", self.fmax_hz)));
+            return Err(merr(
+                m,
+                format!("no x violin mode below {} Hz", self.fmax_hz),
+            ));
         }
         Ok(f)
     }
@@ -601,7 +644,11 @@ impl<'a> Evaluator<'a> {
             Kind::Dilution(s) => match (s, self.built) {
                 // both ends fixed: the static pendulum shape (eqs. 3.14-3.15)
                 (Selector::Pendulum(c), Built::Element(p)) if !Self::element_pendulum(p) => {
-                    let g = if *c == 'x' { Group::BendX } else { Group::BendY };
+                    let g = if *c == 'x' {
+                        Group::BendX
+                    } else {
+                        Group::BendY
+                    };
                     p.pendulum_dilution(g, Some(0.0), Some(0.0))
                         .map_err(|x| e(x.to_string()))?
                         .dilution
@@ -639,7 +686,9 @@ impl<'a> Evaluator<'a> {
                     .elastic_fractions
                     .iter()
                     .map(|&(k, mo, fr)| {
-                        fr * p.element.section_loss(k, mo, mode.frequency_hz, p.tension, te)
+                        fr * p
+                            .element
+                            .section_loss(k, mo, mode.frequency_hz, p.tension, te)
                     })
                     .sum()
             }
@@ -722,7 +771,9 @@ impl<'a> Evaluator<'a> {
                     - f.iter().cloned().fold(f64::INFINITY, f64::min)
             }
             Kind::Param(_) => {
-                return Err(e("value:PATH is read from the point's parameters (Core::evaluate)".into()))
+                return Err(e(
+                    "value:PATH is read from the point's parameters (Core::evaluate)".into(),
+                ))
             }
             Kind::Db(inner) => {
                 let v = self.value(inner)?;
@@ -790,12 +841,17 @@ pub fn noise_minimum(
     }
     let n = 400;
     let (a, b) = (lo.ln(), hi.ln());
-    let fs: Vec<f64> = (1..n).map(|k| (a + (b - a) * k as f64 / n as f64).exp()).collect();
+    let fs: Vec<f64> = (1..n)
+        .map(|k| (a + (b - a) * k as f64 / n as f64).exp())
+        .collect();
     let v = asd(&fs)?;
     let k = v
         .iter()
         .enumerate()
-        .fold((0, f64::INFINITY), |(bi, bv), (i, &x)| if x < bv { (i, x) } else { (bi, bv) })
+        .fold(
+            (0, f64::INFINITY),
+            |(bi, bv), (i, &x)| if x < bv { (i, x) } else { (bi, bv) },
+        )
         .0;
     let step = (b - a) / n as f64;
     let x0 = fs[k].ln();

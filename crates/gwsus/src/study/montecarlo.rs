@@ -14,6 +14,7 @@
 //! stream `s`, parameters in the order given: a sample's values depend on
 //! (seed, s) only, never on the number of threads or on the other samples.
 
+use super::expr::Expr;
 use super::spec::Value;
 use super::sweep::{shard_indices, PointResult};
 use super::{canonical_path, spec_err, Constraint, Core, Metric, Model, StudyError};
@@ -95,7 +96,9 @@ impl Distribution {
         let pct: Vec<bool> = args.iter().map(|a| a.ends_with('%')).collect();
         let relative = pct.iter().any(|p| *p);
         if relative && !pct.iter().all(|p| *p) {
-            return Err(err("put `%` on every number (relative) or on none (absolute)"));
+            return Err(err(
+                "put `%` on every number (relative) or on none (absolute)",
+            ));
         }
         let nums = args
             .iter()
@@ -232,17 +235,26 @@ fn percentile(sorted: &[f64], p: f64) -> f64 {
 
 /// Statistics of each metric of `points` (see [`Statistics`]);
 /// `params` the perturbed paths in order.
-pub fn statistics(metrics: &[Metric], params: &[String], points: &[PointResult]) -> Vec<Statistics> {
+pub fn statistics(
+    metrics: &[Metric],
+    params: &[String],
+    points: &[PointResult],
+) -> Vec<Statistics> {
     metrics
         .iter()
         .enumerate()
         .map(|(k, m)| {
-            let rows: Vec<&PointResult> = points.iter().filter(|p| p.metrics[k].is_some()).collect();
+            let rows: Vec<&PointResult> =
+                points.iter().filter(|p| p.metrics[k].is_some()).collect();
             let v: Vec<f64> = rows.iter().filter_map(|p| p.metrics[k]).collect();
             let n = v.len();
             let mut sorted = v.clone();
             sorted.sort_by(f64::total_cmp);
-            let mean = if n > 0 { v.iter().sum::<f64>() / n as f64 } else { f64::NAN };
+            let mean = if n > 0 {
+                v.iter().sum::<f64>() / n as f64
+            } else {
+                f64::NAN
+            };
             let std = if n > 1 {
                 (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
             } else if n == 1 {
@@ -317,6 +329,7 @@ pub fn statistics(metrics: &[Metric], params: &[String], points: &[PointResult])
 pub struct MonteCarlo {
     core: Core,
     perturbations: Vec<Perturbation>,
+    derived: Vec<(String, Expr, String)>,
     samples: usize,
     seed: u64,
 }
@@ -326,6 +339,7 @@ pub struct MonteCarlo {
 pub struct MonteCarloBuilder {
     text: String,
     perturb: Vec<(String, String)>,
+    derived: Vec<(String, String)>,
     metrics: Vec<String>,
     constraints: Vec<String>,
     samples: usize,
@@ -339,6 +353,7 @@ impl MonteCarlo {
         MonteCarloBuilder {
             text: text.to_string(),
             perturb: Vec::new(),
+            derived: Vec::new(),
             metrics: Vec::new(),
             constraints: Vec::new(),
             samples: 100,
@@ -372,16 +387,21 @@ impl MonteCarlo {
         &self.perturbations
     }
 
-    /// The perturbed paths.
+    /// The perturbed paths, then the derived ones.
     pub fn param_names(&self) -> Vec<String> {
-        self.perturbations.iter().map(|p| p.path.clone()).collect()
+        self.perturbations
+            .iter()
+            .map(|p| p.path.clone())
+            .chain(self.derived.iter().map(|d| d.0.clone()))
+            .collect()
     }
 
     /// The parameter values of sample `s`.
     pub fn sample(&self, s: usize) -> Result<Vec<(String, Value)>, StudyError> {
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed);
         rng.set_stream(s as u64);
-        self.perturbations
+        let mut out: Vec<(String, Value)> = self
+            .perturbations
             .iter()
             .map(|p| {
                 let d = p
@@ -395,7 +415,17 @@ impl MonteCarlo {
                 };
                 Ok((p.path.clone(), Value::Number(v)))
             })
-            .collect()
+            .collect::<Result<_, StudyError>>()?;
+        for (p, e, t) in &self.derived {
+            let v = e
+                .eval(&|n| {
+                    super::sweep::lookup(&out, n)
+                        .or_else(|| self.core.model.nominal(n).ok().flatten())
+                })
+                .map_err(|r| spec_err(format!("--derive {p}={t}"), r))?;
+            out.push((p.clone(), Value::Number(v)));
+        }
+        Ok(out)
     }
 
     /// Evaluate sample `s`.
@@ -451,6 +481,13 @@ impl MonteCarloBuilder {
     /// Perturb `path` by a distribution (`normal(0, 0.1 mm)`).
     pub fn perturb(mut self, path: &str, dist: &str) -> Self {
         self.perturb.push((path.to_string(), dist.to_string()));
+        self
+    }
+    /// Set `path` in every sample to an expression of the perturbed values
+    /// and the file's values (a path not perturbed reads the file): keep a
+    /// ribbon's length equal to its attachments' distance.
+    pub fn derive(mut self, path: &str, expr: &str) -> Self {
+        self.derived.push((path.to_string(), expr.to_string()));
         self
     }
     /// Add a metric.
@@ -520,13 +557,20 @@ impl MonteCarloBuilder {
             .iter()
             .map(|c| Constraint::parse(c))
             .collect::<Result<Vec<_>, _>>()?;
+        let mut derived = Vec::new();
+        for (p, t) in &self.derived {
+            derived.push((canonical_path(p)?, Expr::parse(t)?, t.clone()));
+        }
         let core = Core::new(model, metrics, constraints, self.fmax_hz, None)?;
-        Ok(MonteCarlo {
+        let mc = MonteCarlo {
             core,
             perturbations,
+            derived,
             samples: self.samples,
             seed: self.seed,
-        })
+        };
+        mc.sample(0)?;
+        Ok(mc)
     }
 }
 
@@ -549,10 +593,23 @@ mod tests {
     fn distributions_parse_and_sample() {
         let (d, rel) = Distribution::parse("p", "normal(0, 0.1 mm)").unwrap();
         assert!(!rel);
-        assert_eq!(d, Distribution::Normal { mean: 0.0, sd: 1e-4 });
+        assert_eq!(
+            d,
+            Distribution::Normal {
+                mean: 0.0,
+                sd: 1e-4
+            }
+        );
         let (_, rel) = Distribution::parse("p", "uniform(-1%, 1%)").unwrap();
         assert!(rel);
-        for bad in ["normal(0)", "normal(0, -1)", "uniform(1, 0)", "gauss(0, 1)", "normal(0, 1%)", "normal 0 1"] {
+        for bad in [
+            "normal(0)",
+            "normal(0, -1)",
+            "uniform(1, 0)",
+            "gauss(0, 1)",
+            "normal(0, 1%)",
+            "normal 0 1",
+        ] {
             assert!(Distribution::parse("p", bad).is_err(), "{bad}");
         }
         // moments of 20000 draws: mean within 4 sigma/sqrt(n), sd within 3 %
@@ -564,7 +621,12 @@ mod tests {
         let s = (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
         assert!((m - 1.0).abs() < 4.0 * 2.0 / (n as f64).sqrt(), "{m}");
         assert!((s / 2.0 - 1.0).abs() < 0.03, "{s}");
-        let t = Distribution::TruncNormal { mean: 0.0, sd: 1.0, lo: -0.5, hi: 0.2 };
+        let t = Distribution::TruncNormal {
+            mean: 0.0,
+            sd: 1.0,
+            lo: -0.5,
+            hi: 0.2,
+        };
         assert!((0..1000).all(|_| {
             let x = t.sample(&mut rng).unwrap();
             (-0.5..=0.2).contains(&x)

@@ -86,7 +86,10 @@ pub fn minimize_box(
 ) -> Result<(Vec<f64>, f64), StudyError> {
     let fail = |e: ArgminError| spec_err("optimize", e.to_string());
     if bounds.is_empty() || bounds.iter().any(|(l, h)| !(l < h)) {
-        return Err(spec_err("optimize", "give bounds LO < HI for every variable"));
+        return Err(spec_err(
+            "optimize",
+            "give bounds LO < HI for every variable",
+        ));
     }
     if bounds.len() == 1 {
         let (lo, hi) = bounds[0];
@@ -323,7 +326,10 @@ impl OptimizeBuilder {
         let mut metrics = vec![Metric::parse(&obj)?];
         metrics.extend(constraints.iter().map(|c| c.metric.clone()));
         if !(self.x_tol > 0.0 && self.x_tol < 0.1) {
-            return Err(spec_err("x_tol", format!("{}: give 0 < x_tol < 0.1", self.x_tol)));
+            return Err(spec_err(
+                "x_tol",
+                format!("{}: give 0 < x_tol < 0.1", self.x_tol),
+            ));
         }
         let core = Core::new(model, metrics, constraints, self.fmax_hz, None)?;
         let o = Optimize {

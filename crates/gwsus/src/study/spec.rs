@@ -97,7 +97,10 @@ pub fn parse_values(path: &str, spec: &str) -> Result<Vec<Value>, StudyError> {
     let what = format!("--vary {path}={spec}");
     let s = spec.trim();
     if s.is_empty() {
-        return Err(spec_err(what, "no values; give a list (1 mm, 2 mm), LO:HI:N or log:LO:HI:N"));
+        return Err(spec_err(
+            what,
+            "no values; give a list (1 mm, 2 mm), LO:HI:N or log:LO:HI:N",
+        ));
     }
     if s.contains(':') {
         let parts: Vec<&str> = s.split(':').collect();
@@ -115,13 +118,19 @@ pub fn parse_values(path: &str, spec: &str) -> Result<Vec<Value>, StudyError> {
         let lo = number(&what, parts[0])?;
         let hi = number(&what, parts[1])?;
         let n: usize = parts[2].trim().parse().map_err(|_| {
-            spec_err(&what, format!("N = {:?} must be a whole number of points", parts[2].trim()))
+            spec_err(
+                &what,
+                format!("N = {:?} must be a whole number of points", parts[2].trim()),
+            )
         })?;
         if !(1..=10_000_000).contains(&n) {
             return Err(spec_err(what, format!("N = {n}: give 1 to 10^7 points")));
         }
         if n == 1 && lo != hi {
-            return Err(spec_err(what, "N = 1 needs LO = HI (or give a single value)"));
+            return Err(spec_err(
+                what,
+                "N = 1 needs LO = HI (or give a single value)",
+            ));
         }
         if log && !(lo > 0.0 && hi > 0.0) {
             return Err(spec_err(what, "a log range needs LO and HI positive"));
@@ -162,7 +171,10 @@ pub fn parse_bounds(path: &str, spec: &str) -> Result<(f64, f64), StudyError> {
     let what = format!("--vary {path}={spec}");
     let parts: Vec<&str> = spec.split(':').collect();
     if parts.len() != 2 {
-        return Err(spec_err(what, "give the bounds as LO:HI, e.g. 100 um:600 um"));
+        return Err(spec_err(
+            what,
+            "give the bounds as LO:HI, e.g. 100 um:600 um",
+        ));
     }
     let lo = number(&what, parts[0])?;
     let hi = number(&what, parts[1])?;
@@ -183,7 +195,10 @@ mod tests {
         assert_eq!(parse_values("a", "20").unwrap(), vec![Value::Integer(20)]);
         assert_eq!(
             parse_values("a", "niobium, fused-silica").unwrap(),
-            vec![Value::Text("niobium".into()), Value::Text("fused-silica".into())]
+            vec![
+                Value::Text("niobium".into()),
+                Value::Text("fused-silica".into())
+            ]
         );
         let v = parse_values("a", "1 mm:5 mm:5").unwrap();
         let f: Vec<f64> = v.iter().map(|x| x.as_f64().unwrap()).collect();

@@ -115,7 +115,10 @@ impl Sweep {
         if i >= self.len {
             return Err(spec_err(
                 "point",
-                format!("{i} is beyond the last point {}", self.len.saturating_sub(1)),
+                format!(
+                    "{i} is beyond the last point {}",
+                    self.len.saturating_sub(1)
+                ),
             ));
         }
         let mut out: Vec<(String, Value)> = Vec::new();
@@ -322,7 +325,13 @@ impl SweepBuilder {
             Some(t) => Some(Model::parse(t)?),
             None => None,
         };
-        let core = Core::new(model, metrics, constraints, self.fmax_hz, reference.as_ref())?;
+        let core = Core::new(
+            model,
+            metrics,
+            constraints,
+            self.fmax_hz,
+            reference.as_ref(),
+        )?;
         let s = Sweep {
             core,
             varied,

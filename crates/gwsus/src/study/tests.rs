@@ -32,7 +32,10 @@ fn rel(a: f64, b: f64) -> f64 {
 /// The element problem of `text` with `--set` overrides, the CLI's way
 /// (text rewrite, then parse).
 fn direct(text: &str, sets: &[(&str, &str)]) -> crate::element::ElementProblem {
-    let s: Vec<(String, String)> = sets.iter().map(|(a, b)| (a.to_string(), b.to_string())).collect();
+    let s: Vec<(String, String)> = sets
+        .iter()
+        .map(|(a, b)| (a.to_string(), b.to_string()))
+        .collect();
     let t = crate::model::overrides::apply(text, &s).unwrap();
     ElementFile::parse(&t)
         .unwrap()
@@ -53,10 +56,21 @@ fn sweep_points_equal_single_runs() {
     assert_eq!(sw.len(), 4);
     let pts = sw.run_all();
     // product grid: the first parameter varies slowest
-    let expect = [("100 um", "5 mm"), ("100 um", "6 mm"), ("120 um", "5 mm"), ("120 um", "6 mm")];
+    let expect = [
+        ("100 um", "5 mm"),
+        ("100 um", "6 mm"),
+        ("120 um", "5 mm"),
+        ("120 um", "6 mm"),
+    ];
     for (p, (t, w)) in pts.iter().zip(expect) {
         assert!(p.errors.is_empty(), "{:?}", p.errors);
-        let q = direct(RIBBON, &[("element.thickness", &format!("\"{t}\"")), ("element.width", &format!("\"{w}\""))]);
+        let q = direct(
+            RIBBON,
+            &[
+                ("element.thickness", &format!("\"{t}\"")),
+                ("element.width", &format!("\"{w}\"")),
+            ],
+        );
         let m = q.modes(&ModeOptions::default()).unwrap();
         let vx: Vec<_> = m.of(crate::modes::ModeMotion::Bending, crate::modes::Axis::X);
         let d = q
@@ -95,7 +109,10 @@ ribbon = { thickness = "100 um", width = "6 mm" }
         .vary("element.section[2].bar.x", "0.5 mm, 2 mm")
         .grid(Grid::Zip)
         .derive("element.section[3].length", "section[1].length")
-        .derive("element.section.2.length", "300 mm - 2 * element.section.1.length")
+        .derive(
+            "element.section.2.length",
+            "300 mm - 2 * element.section.1.length",
+        )
         .metric("freq:violin-x-1")
         .build()
         .unwrap();
@@ -153,8 +170,14 @@ fn first_violin_frequency_matches_the_string_formula_with_bending_correction() {
     let ei = m.youngs_modulus_pa * w * t.powi(3) / 12.0;
     let d = (ei / tension).sqrt() / l;
     for (k, n, tol) in [(0usize, 1.0f64, 1e-6), (1, 3.0, 1e-5)] {
-        let f = n / (2.0 * l) * (tension / mu).sqrt() * (1.0 + 2.0 * d + (4.0 + n * n * PI * PI / 2.0) * d * d);
-        assert!(rel(p.metrics[k].unwrap(), f) < tol, "n = {n}: {} vs {f}", p.metrics[k].unwrap());
+        let f = n / (2.0 * l)
+            * (tension / mu).sqrt()
+            * (1.0 + 2.0 * d + (4.0 + n * n * PI * PI / 2.0) * d * d);
+        assert!(
+            rel(p.metrics[k].unwrap(), f) < tol,
+            "n = {n}: {} vs {f}",
+            p.metrics[k].unwrap()
+        );
     }
     // pendulum dilution of the static shape clamped at both ends:
     // sqrt(EI/T)/L to first order; exactly, with a = L/(2 lambda),
@@ -194,7 +217,11 @@ fn violin_peak_is_the_single_mode_lorentzian_and_the_minimum_a_dense_scan() {
     // mode lies below it); the first violin mode is the next one up
     let fp = (G_N / 0.3).sqrt() / (2.0 * PI);
     let ip = (0..vx.len())
-        .min_by(|&a, &b| (vx[a].frequency_hz - fp).abs().total_cmp(&(vx[b].frequency_hz - fp).abs()))
+        .min_by(|&a, &b| {
+            (vx[a].frequency_hz - fp)
+                .abs()
+                .total_cmp(&(vx[b].frequency_hz - fp).abs())
+        })
         .unwrap();
     assert!(rel(vx[ip].frequency_hz, fp) < 0.01);
     let v = vx[ip + 1];
@@ -203,25 +230,43 @@ fn violin_peak_is_the_single_mode_lorentzian_and_the_minimum_a_dense_scan() {
     // eq. 3.9 at w = w_n with one mode: S = 4 k_B T psi^2 / (phi w_n^3);
     // the other modes add O(phi) relative at the peak (phi ~ 1e-5 here)
     let wn = 2.0 * PI * v.frequency_hz;
-    let lorentz = (4.0 * K_B * q.temperature_k() * v.end_amplitude_sq[1] / (v.loss_angle * wn.powi(3))).sqrt();
+    let lorentz = (4.0 * K_B * q.temperature_k() * v.end_amplitude_sq[1]
+        / (v.loss_angle * wn.powi(3)))
+    .sqrt();
     let got = p.metrics[0].unwrap();
     assert!(rel(got, lorentz) < 1e-3, "{got} vs {lorentz}");
     assert!(p.metrics[5].unwrap() >= got);
     // the count below 2 kHz against the mode list
-    let n = vx[ip + 1..].iter().filter(|m| m.frequency_hz < 2000.0).count();
+    let n = vx[ip + 1..]
+        .iter()
+        .filter(|m| m.frequency_hz < 2000.0)
+        .count();
     assert_eq!(p.metrics[6].unwrap(), n as f64);
     // noise minimum against a dense direct scan of the same ASD
     let (lo, hi) = (vx[ip].frequency_hz, v.frequency_hz);
-    let fs: Vec<f64> = (1..4000).map(|k| (lo.ln() + (hi.ln() - lo.ln()) * k as f64 / 4000.0).exp()).collect();
+    let fs: Vec<f64> = (1..4000)
+        .map(|k| (lo.ln() + (hi.ln() - lo.ln()) * k as f64 / 4000.0).exp())
+        .collect();
     let asd: Vec<f64> = q
-        .thermal_noise_exact(crate::element::noise::End::Bottom, crate::modes::Axis::X, &fs)
+        .thermal_noise_exact(
+            crate::element::noise::End::Bottom,
+            crate::modes::Axis::X,
+            &fs,
+        )
         .unwrap()
         .iter()
         .map(|s| s.sqrt())
         .collect();
-    let (k, best) = asd.iter().enumerate().fold((0, f64::INFINITY), |b, (i, &x)| if x < b.1 { (i, x) } else { b });
+    let (k, best) =
+        asd.iter().enumerate().fold(
+            (0, f64::INFINITY),
+            |b, (i, &x)| if x < b.1 { (i, x) } else { b },
+        );
     let (vmin, fmin) = (p.metrics[2].unwrap(), p.metrics[3].unwrap());
-    assert!(vmin <= best * (1.0 + 1e-12), "{vmin} above the scan's {best}");
+    assert!(
+        vmin <= best * (1.0 + 1e-12),
+        "{vmin} above the scan's {best}"
+    );
     // the scan's grid step bounds the frequency error; the value error is
     // second order in it
     let step = (hi.ln() - lo.ln()) / 4000.0;
@@ -300,7 +345,11 @@ fn zero_width_monte_carlo_has_zero_spread() {
 
 #[test]
 fn a_symmetric_assembly_has_no_length_to_yaw_coupling() {
-    let text = format!("{}\n", crate::model::assembly::AIGO_TOML.replace("[model]\n", "[model]\nelements = \"massless\"\n"));
+    let text = format!(
+        "{}\n",
+        crate::model::assembly::AIGO_TOML
+            .replace("[model]\n", "[model]\nelements = \"massless\"\n")
+    );
     let sw = Sweep::builder(&text)
         .vary("body.tm.mass", "4.2 kg")
         .metric("tf:tm.L:tm.L:10Hz")
@@ -328,15 +377,33 @@ fn a_symmetric_assembly_has_no_length_to_yaw_coupling() {
 #[test]
 fn optimiser_finds_analytic_optima() {
     // 1-D (Brent): (x - 0.3)^2 on [0, 1]
-    let (x, _) = minimize_box(&|x: &[f64]| (x[0] - 0.3).powi(2) + 1.0, &[(0.0, 1.0)], 1e-10, 200).unwrap();
+    let (x, _) = minimize_box(
+        &|x: &[f64]| (x[0] - 0.3).powi(2) + 1.0,
+        &[(0.0, 1.0)],
+        1e-10,
+        200,
+    )
+    .unwrap();
     assert!((x[0] - 0.3).abs() < 1e-6, "{x:?}");
     // 2-D (Nelder-Mead): Rosenbrock, optimum (1, 1), inside the box
     let rb = |x: &[f64]| (1.0 - x[0]).powi(2) + 100.0 * (x[1] - x[0] * x[0]).powi(2);
     let (x, v) = minimize_box(&rb, &[(-2.0, 2.0), (-1.0, 3.0)], 1e-10, 5000).unwrap();
-    assert!((x[0] - 1.0).abs() < 1e-6 && (x[1] - 1.0).abs() < 1e-6, "{x:?} {v}");
+    assert!(
+        (x[0] - 1.0).abs() < 1e-6 && (x[1] - 1.0).abs() < 1e-6,
+        "{x:?} {v}"
+    );
     // an optimum on the boundary: x + y on [1, 2]^2
-    let (x, _) = minimize_box(&|x: &[f64]| x[0] + x[1], &[(1.0, 2.0), (1.0, 2.0)], 1e-10, 2000).unwrap();
-    assert!((x[0] - 1.0).abs() < 1e-6 && (x[1] - 1.0).abs() < 1e-6, "{x:?}");
+    let (x, _) = minimize_box(
+        &|x: &[f64]| x[0] + x[1],
+        &[(1.0, 2.0), (1.0, 2.0)],
+        1e-10,
+        2000,
+    )
+    .unwrap();
+    assert!(
+        (x[0] - 1.0).abs() < 1e-6 && (x[1] - 1.0).abs() < 1e-6,
+        "{x:?}"
+    );
 }
 
 #[test]
@@ -366,10 +433,15 @@ fibre = { radius = "300 um" }
     let r = opt.run().unwrap();
     let got = r.best.params[0].1.as_f64().unwrap();
     assert!(rel(got, r0) < 1e-6, "{got} vs {r0}");
-    assert!(r.best.metrics[0].unwrap() < 1e-9 * r.history[0].metrics[0].unwrap().max(1e-30) + 1e-20);
+    assert!(
+        r.best.metrics[0].unwrap() < 1e-9 * r.history[0].metrics[0].unwrap().max(1e-30) + 1e-20
+    );
     // against a bisection on the sign of the slope of the same metric
     let te = |x: f64| {
-        let p = vec![("element.section.1.fibre.radius".to_string(), Value::Number(x))];
+        let p = vec![(
+            "element.section.1.fibre.radius".to_string(),
+            Value::Number(x),
+        )];
         opt.core().evaluate(0, p).metrics[0].unwrap()
     };
     let (mut a, mut b) = (150e-6, 600e-6);
@@ -382,7 +454,11 @@ fibre = { radius = "300 um" }
             a = c
         }
     }
-    assert!(rel(got, 0.5 * (a + b)) < 1e-6, "{got} vs bisection {}", 0.5 * (a + b));
+    assert!(
+        rel(got, 0.5 * (a + b)) < 1e-6,
+        "{got} vs bisection {}",
+        0.5 * (a + b)
+    );
 }
 
 #[test]
@@ -398,7 +474,12 @@ fn bad_inputs_are_errors_naming_them() {
         let e = b().metric(m).build().unwrap_err().to_string();
         assert!(e.contains(frag), "{m}: {e}");
     }
-    let e = b().metric("freq:violin-x-1").constraint("safety_factor=2").build().unwrap_err().to_string();
+    let e = b()
+        .metric("freq:violin-x-1")
+        .constraint("safety_factor=2")
+        .build()
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("METRIC>=X"), "{e}");
     // a path not in the file: the point's error names it
     let sw = Sweep::builder(RIBBON)
@@ -410,11 +491,59 @@ fn bad_inputs_are_errors_naming_them() {
     assert!(p.metrics[0].is_none());
     assert!(p.errors[0].contains("nowhere"), "{:?}", p.errors);
     // a metric that does not apply to element problems
-    let sw = b().metric("freq:pitch").metric("safety_factor").constraint("safety_factor>=2").build().unwrap();
+    let sw = b()
+        .metric("freq:pitch")
+        .metric("safety_factor")
+        .constraint("safety_factor>=2")
+        .build()
+        .unwrap();
     let p = &sw.run_all()[0];
-    assert!(p.metrics[0].is_none() && p.errors[0].contains("assemblies"), "{:?}", p.errors);
+    assert!(
+        p.metrics[0].is_none() && p.errors[0].contains("assemblies"),
+        "{:?}",
+        p.errors
+    );
     // fused silica, 18 MPa... 7.5 kg on 100 um x 5.5 mm: 134 MPa against
     // the database's strength; feasibility follows the constraint
     let sf = p.metrics[1].unwrap();
     assert_eq!(p.feasible, sf >= 2.0);
+}
+
+#[test]
+fn one_longer_ribbon_couples_length_to_yaw_and_pitch() {
+    let text = include_str!("../../../../examples/assembly/aigo-four-ribbons.toml");
+    let mc = |dz: &str| {
+        MonteCarlo::builder(text)
+            .perturb(
+                "element[ribbon-1].top.at[3]",
+                &format!("uniform({dz}, {dz})"),
+            )
+            .derive(
+                "element[ribbon-1].section[1].length",
+                "element[ribbon-1].top.at[3] - element[ribbon-1].bottom.at[3]",
+            )
+            .metric("tf:tm.L:tm.L:0.1Hz")
+            .metric("tf:tm.L:tm.Y:0.1Hz")
+            .metric("tf:tm.L:tm.P:0.1Hz")
+            .samples(1)
+            .build()
+            .unwrap()
+            .run_all()
+            .remove(0)
+    };
+    let sym = mc("0 mm");
+    let asym = mc("1 mm");
+    assert!(
+        sym.errors.is_empty() && asym.errors.is_empty(),
+        "{:?} {:?}",
+        sym.errors,
+        asym.errors
+    );
+    let v = |p: &PointResult, k: usize| p.metrics[k].unwrap();
+    // the symmetric model: no L-Y coupling
+    assert!(v(&sym, 1) <= 1e-12 * v(&sym, 0), "{:?}", sym.metrics);
+    // one ribbon 1 mm longer (its top 1 mm higher): the load shifts off
+    // the other ribbons and the mass couples L to yaw
+    assert_eq!(asym.params[1].1, Value::Number(0.301));
+    assert!(v(&asym, 1) > 1e-6 * v(&asym, 0), "{:?}", asym.metrics);
 }
