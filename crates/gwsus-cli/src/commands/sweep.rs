@@ -521,7 +521,7 @@ fn plots(out: &mut OutDir, h: &Header, recs: &[serde_json::Value]) -> Result<()>
         } else {
             crate::plot::Scale::Linear
         };
-        crate::plot::LogLogPlot::new(&format!("{m} against {p}"), &format!("{p} (SI)"), m)
+        crate::plot::LogLogPlot::new(format!("{m} against {p}"), format!("{p} (SI)"), m)
             .x_scale(xs)
             .y_scale(ys)
             .series(m.clone(), pts)

@@ -195,7 +195,7 @@ impl Metric {
                     .split_once(':')
                     .ok_or_else(|| bad(n, "noise_rms:FLO:FHI"))?;
                 let (lo, hi) = (freq(n, a)?, freq(n, b)?);
-                if !(hi > lo) {
+                if hi.partial_cmp(&lo) != Some(std::cmp::Ordering::Greater) {
                     return Err(bad(n, "FHI must be above FLO"));
                 }
                 Kind::NoiseRms(lo, hi)
@@ -826,14 +826,13 @@ fn strength(b: &Built) -> Result<(f64, f64), String> {
     Ok((sf, st))
 }
 
+/// An ASD function of frequencies (Hz).
+pub type AsdFn<'a> = dyn Fn(&[f64]) -> Result<Vec<f64>, String> + 'a;
+
 /// The minimum of `asd` strictly between `lo` and `hi` (Hz): a 400-point
 /// log scan, then golden section in ln f around the lowest point to
 /// 1e-7 relative. Returns (ASD, frequency).
-pub fn noise_minimum(
-    asd: &dyn Fn(&[f64]) -> Result<Vec<f64>, String>,
-    lo: f64,
-    hi: f64,
-) -> Result<(f64, f64), String> {
+pub fn noise_minimum(asd: &AsdFn<'_>, lo: f64, hi: f64) -> Result<(f64, f64), String> {
     if !(hi > lo && lo > 0.0) {
         return Err(format!(
             "the first violin mode ({hi} Hz) is not above the pendulum mode ({lo} Hz)"

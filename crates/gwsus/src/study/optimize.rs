@@ -85,7 +85,11 @@ pub fn minimize_box(
     max_iters: u64,
 ) -> Result<(Vec<f64>, f64), StudyError> {
     let fail = |e: ArgminError| spec_err("optimize", e.to_string());
-    if bounds.is_empty() || bounds.iter().any(|(l, h)| !(l < h)) {
+    if bounds.is_empty()
+        || bounds
+            .iter()
+            .any(|(l, h)| l.partial_cmp(h) != Some(std::cmp::Ordering::Less))
+    {
         return Err(spec_err(
             "optimize",
             "give bounds LO < HI for every variable",

@@ -178,7 +178,7 @@ pub fn parse_bounds(path: &str, spec: &str) -> Result<(f64, f64), StudyError> {
     }
     let lo = number(&what, parts[0])?;
     let hi = number(&what, parts[1])?;
-    if !(lo < hi) {
+    if lo.partial_cmp(&hi) != Some(std::cmp::Ordering::Less) {
         return Err(spec_err(what, "LO must be below HI"));
     }
     Ok((lo, hi))
