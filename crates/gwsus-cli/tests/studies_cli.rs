@@ -135,8 +135,10 @@ fn resumed_and_merged_runs_equal_the_single_run() {
         .unwrap();
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("in none of the shards"));
-    // a 2-D sweep has no line plots; a 1-D sweep has one per metric
+    // a 2-D sweep has heat maps and no line plots; a 1-D sweep has one
+    // line plot per metric
     assert!(!full.join("plot-1.svg").exists());
+    assert!(read(&full, "map-1.svg").contains("<svg"));
     let one = base.join("one");
     gwsus(&[
         "sweep",

@@ -47,7 +47,7 @@ fn montecarlo_aigo_500_samples(b: divan::Bencher) {
     let text = gwsus::model::assembly::AIGO_TOML
         .replace("[model]\n", "[model]\nelements = \"massless\"\n");
     let mut mb = MonteCarlo::builder(&text)
-        .perturb("body.tm.mass", "normal(0, 1%)")
+        .perturb("body.tm.mass", "normal(0%, 1%)")
         .perturb("element.ribbon.bottom.at[1]", "normal(0, 0.1 mm)")
         .perturb("element.ribbon.bottom.at[3]", "normal(0, 0.5 mm)")
         .derive(

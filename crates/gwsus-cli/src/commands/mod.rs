@@ -21,6 +21,7 @@ pub mod optimize;
 pub mod report;
 pub mod report_assembly;
 pub mod study;
+pub mod study_plot;
 pub mod sweep;
 pub mod violin_noise;
 

@@ -10,7 +10,8 @@
 //!   "metrics": { NAME: value | null }, "feasible", "errors": [..] }`;
 //! - `points.csv`: the same table (`index, PATH..., NAME..., feasible,
 //!   errors`), SI values;
-//! - `summary.md`, and for a 1-D sweep `plot-K.svg` / `.png` of each metric.
+//! - `summary.md`, and for a 1-D sweep `plot-K.svg` / `.png` of each metric,
+//!   for a 2-D product sweep heat maps with contours `map-K.svg` / `.png`.
 
 use crate::output::{json_compact, json_pretty, OutDir};
 use anyhow::{bail, Context, Result};
@@ -490,6 +491,9 @@ fn summary(h: &Header, recs: &[serde_json::Value]) -> String {
 /// a 1-D sweep (infeasible points left out when there are constraints).
 fn plots(out: &mut OutDir, h: &Header, recs: &[serde_json::Value]) -> Result<()> {
     let varied: usize = h.definition["varied"].as_array().map_or(0, |a| a.len());
+    if h.command == "sweep" && varied == 2 && h.definition["grid"] == "product" {
+        return heat_maps(out, h, recs);
+    }
     if h.command != "sweep" || varied != 1 || recs.len() < 2 {
         return Ok(());
     }
@@ -526,6 +530,53 @@ fn plots(out: &mut OutDir, h: &Header, recs: &[serde_json::Value]) -> Result<()>
             .y_scale(ys)
             .series(m.clone(), pts)
             .write_all(out, &format!("plot-{}", k + 1))?;
+    }
+    Ok(())
+}
+
+/// Heat maps with contours of each metric of a 2-D product sweep
+/// (`map-K.svg`, `map-K.png`; infeasible points grey when there are
+/// constraints).
+fn heat_maps(out: &mut OutDir, h: &Header, recs: &[serde_json::Value]) -> Result<()> {
+    let (p, q) = (&h.params[0], &h.params[1]);
+    let distinct = |k: &String| -> Vec<f64> {
+        let mut v: Vec<f64> = recs
+            .iter()
+            .filter_map(|r| r["params"][k].as_f64())
+            .collect();
+        v.sort_by(f64::total_cmp);
+        v.dedup();
+        v
+    };
+    let (xs, ys) = (distinct(p), distinct(q));
+    if xs.len() < 2 || ys.len() < 2 || xs.len() * ys.len() != recs.len() {
+        return Ok(());
+    }
+    for (k, m) in h.metrics.iter().enumerate() {
+        let mut z = vec![vec![None; ys.len()]; xs.len()];
+        for r in recs {
+            let (Some(a), Some(b)) = (r["params"][p].as_f64(), r["params"][q].as_f64()) else {
+                continue;
+            };
+            let i = xs.iter().position(|x| *x == a).unwrap_or(0);
+            let j = ys.iter().position(|y| *y == b).unwrap_or(0);
+            let ok = h.constraints.is_empty() || r["feasible"].as_bool() == Some(true);
+            z[i][j] = r["metrics"][m].as_f64().filter(|_| ok);
+        }
+        if z.iter().flatten().all(|v| v.is_none()) {
+            continue;
+        }
+        let g = super::study_plot::Grid2 {
+            title: m.clone(),
+            x_label: format!("{p} (SI)"),
+            y_label: format!("{q} (SI)"),
+            x: xs.clone(),
+            y: ys.clone(),
+            z,
+        };
+        let (svg, png) = (format!("map-{}.svg", k + 1), format!("map-{}.png", k + 1));
+        g.write_svg(&out.path(&svg)?)?;
+        g.write_png(&out.path(&png)?)?;
     }
     Ok(())
 }
