@@ -370,6 +370,10 @@ pub struct Evaluator<'a> {
     motions: Vec<ModeMotion>,
     modes: OnceLock<Result<ModeSet, String>>,
     noise_min: OnceLock<Result<(f64, f64), String>>,
+    /// the frequencies of the `tf` metrics of each (drive, probe): one
+    /// transfer-function call serves them all
+    tf_freqs: Vec<((String, String), Vec<f64>)>,
+    tf_cache: std::sync::Mutex<Vec<((String, String), Result<Vec<f64>, String>)>>,
 }
 
 fn merr(m: &Metric, reason: impl Into<String>) -> StudyError {
@@ -412,12 +416,28 @@ impl<'a> Evaluator<'a> {
                 _ => {}
             }
         }
+        let mut tf_freqs: Vec<((String, String), Vec<f64>)> = Vec::new();
+        for m in metrics {
+            let k = match &m.kind {
+                Kind::Db(i) => &i.kind,
+                k => k,
+            };
+            if let Kind::Tf(a, b, f) = k {
+                let key = (a.clone(), b.clone());
+                match tf_freqs.iter_mut().find(|x| x.0 == key) {
+                    Some(x) => x.1.push(*f),
+                    None => tf_freqs.push((key, vec![*f])),
+                }
+            }
+        }
         Evaluator {
             built,
             fmax_hz: need,
             motions,
             modes: OnceLock::new(),
             noise_min: OnceLock::new(),
+            tf_freqs,
+            tf_cache: std::sync::Mutex::new(Vec::new()),
         }
     }
 
@@ -708,7 +728,7 @@ impl<'a> Evaluator<'a> {
                 let Built::Assembly(a) = self.built else {
                     return Err(e("tf is a metric of assemblies".into()));
                 };
-                tf_abs(a, from, to, *f).map_err(e)?
+                self.tf(a, from, to, *f).map_err(e)?
             }
             Kind::SafetyFactor | Kind::Stress => {
                 let (sf, st) = strength(self.built).map_err(e)?;
@@ -789,6 +809,40 @@ impl<'a> Evaluator<'a> {
             return Err(e(format!("not finite ({v})")));
         }
         Ok(v)
+    }
+}
+
+impl Evaluator<'_> {
+    /// |TF| of `probe / drive` at `f`: one [`Assembly::transfer`] call per
+    /// (drive, probe) at every frequency the metrics ask for (the same
+    /// numbers as separate calls: the frequencies are independent).
+    fn tf(&self, a: &Assembly, from: &str, to: &str, f: f64) -> Result<f64, String> {
+        let key = (from.to_string(), to.to_string());
+        let freqs = self
+            .tf_freqs
+            .iter()
+            .find(|x| x.0 == key)
+            .map(|x| x.1.clone())
+            .unwrap_or_else(|| vec![f]);
+        let mut cache = self.tf_cache.lock().unwrap_or_else(|p| p.into_inner());
+        if !cache.iter().any(|x| x.0 == key) {
+            let v = (|| -> Result<Vec<f64>, String> {
+                let d = a.parse_drive(from).map_err(|e| e.to_string())?;
+                let p = a.parse_probe(to).map_err(|e| e.to_string())?;
+                Ok(a.transfer(&d, &p, &freqs)
+                    .map_err(|e| e.to_string())?
+                    .iter()
+                    .map(|c| c.norm())
+                    .collect())
+            })();
+            cache.push((key.clone(), v));
+        }
+        let (_, v) = cache.iter().find(|x| x.0 == key).expect("just filled");
+        let v = v.as_ref().map_err(|e| e.clone())?;
+        match freqs.iter().position(|&g| g == f) {
+            Some(i) => Ok(v[i]),
+            None => tf_abs(a, from, to, f),
+        }
     }
 }
 
