@@ -362,6 +362,9 @@ impl ModeSet {
     }
 }
 
+/// A cached transfer function: (drive, probe) and abs TF at its frequencies.
+type TfEntry = ((String, String), Result<Vec<f64>, String>);
+
 /// Evaluates metrics on one built model, sharing the mode search between
 /// them.
 pub struct Evaluator<'a> {
@@ -373,7 +376,7 @@ pub struct Evaluator<'a> {
     /// the frequencies of the `tf` metrics of each (drive, probe): one
     /// transfer-function call serves them all
     tf_freqs: Vec<((String, String), Vec<f64>)>,
-    tf_cache: std::sync::Mutex<Vec<((String, String), Result<Vec<f64>, String>)>>,
+    tf_cache: std::sync::Mutex<Vec<TfEntry>>,
 }
 
 fn merr(m: &Metric, reason: impl Into<String>) -> StudyError {
@@ -826,15 +829,7 @@ impl Evaluator<'_> {
             .unwrap_or_else(|| vec![f]);
         let mut cache = self.tf_cache.lock().unwrap_or_else(|p| p.into_inner());
         if !cache.iter().any(|x| x.0 == key) {
-            let v = (|| -> Result<Vec<f64>, String> {
-                let d = a.parse_drive(from).map_err(|e| e.to_string())?;
-                let p = a.parse_probe(to).map_err(|e| e.to_string())?;
-                Ok(a.transfer(&d, &p, &freqs)
-                    .map_err(|e| e.to_string())?
-                    .iter()
-                    .map(|c| c.norm())
-                    .collect())
-            })();
+            let v = tf_abs_all(a, from, to, &freqs);
             cache.push((key.clone(), v));
         }
         let (_, v) = cache.iter().find(|x| x.0 == key).expect("just filled");
@@ -844,6 +839,17 @@ impl Evaluator<'_> {
             None => tf_abs(a, from, to, f),
         }
     }
+}
+
+/// |TF| of `probe / drive` at each of `freqs` (Hz).
+fn tf_abs_all(a: &Assembly, from: &str, to: &str, freqs: &[f64]) -> Result<Vec<f64>, String> {
+    let d = a.parse_drive(from).map_err(|e| e.to_string())?;
+    let p = a.parse_probe(to).map_err(|e| e.to_string())?;
+    Ok(a.transfer(&d, &p, freqs)
+        .map_err(|e| e.to_string())?
+        .iter()
+        .map(|c| c.norm())
+        .collect())
 }
 
 /// |TF| of `probe / drive` at `f` (Hz).
