@@ -17,7 +17,8 @@
 //!
 //! No numerical choice is left to chance: the noise minimum between the
 //! pendulum and the first violin mode is a dense log scan refined by
-//! golden-section search (the minimum of a smooth curve), and each violin
+//! golden-section search ([`super::metric::noise_minimum`], the `sweep`
+//! metric's), and each violin
 //! peak is evaluated at the mode frequency itself (the peak of a resonance
 //! of loss angle phi lies within f phi^2 of it), not read off a grid.
 
@@ -470,42 +471,15 @@ pub fn noise_summary(id: &str, text: &str, points: usize) -> Result<NoiseSummary
     peaks.sort_by(|a, b| a.0.total_cmp(&b.0));
     let freqs = log_points(1.0, 5000.0, points);
     let asd = a.thermal_noise_total(&freqs).map_err(ae)?;
-    // the minimum between the pendulum and the first violin mode: a dense
-    // scan from 3x the highest body mode below 10 Hz up to 0.97 f_v1, then
-    // golden-section on ln f around the best sample
+    // the minimum between the pendulum and the first violin mode: from
+    // 10 Hz (above every body mode of these models) to 0.97 f_v1, by the
+    // metric library's scan and golden-section refinement
     let lo = 10.0;
     let hi = 0.97 * first_violin[0].min(first_violin[1]);
-    let scan = log_points(lo, hi, 200);
-    let vals = a.thermal_noise_total(&scan).map_err(ae)?;
-    let kbest = (0..vals.len())
-        .min_by(|&i, &j| vals[i].total_cmp(&vals[j]))
-        .unwrap_or(0);
-    let (mut x0, mut x3) = (
-        scan[kbest.saturating_sub(1)].ln(),
-        scan[(kbest + 1).min(scan.len() - 1)].ln(),
-    );
-    let eval =
-        |x: f64| -> Result<f64, Ch4Error> { Ok(a.thermal_noise_total(&[x.exp()]).map_err(ae)?[0]) };
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut x1, mut x2) = (x3 - r * (x3 - x0), x0 + r * (x3 - x0));
-    let (mut f1, mut f2) = (eval(x1)?, eval(x2)?);
-    while x3 - x0 > 1e-7 {
-        if f1 < f2 {
-            x3 = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = x3 - r * (x3 - x0);
-            f1 = eval(x1)?;
-        } else {
-            x0 = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = x0 + r * (x3 - x0);
-            f2 = eval(x2)?;
-        }
-    }
-    let xm = 0.5 * (x0 + x3);
-    let minimum = (xm.exp(), eval(xm)?.min(vals[kbest]));
+    let asd_fn = |f: &[f64]| a.thermal_noise_total(f).map_err(|e| e.to_string());
+    let (asd_min, f_min) = super::metric::noise_minimum(&asd_fn, lo, hi)
+        .map_err(|e| Ch4Error::Search(format!("{id}: noise minimum: {e}")))?;
+    let minimum = (f_min, asd_min);
     Ok(NoiseSummary {
         id: id.to_string(),
         frequency_hz: freqs,
