@@ -16,7 +16,7 @@
 
 use super::expr::Expr;
 use super::spec::Value;
-use super::sweep::{shard_indices, PointResult};
+use super::sweep::{evaluate_point, run_points, shard_indices, PointResult};
 use super::{canonical_path, spec_err, Constraint, Core, Metric, Model, StudyError};
 use rand_chacha::rand_core::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -430,16 +430,7 @@ impl MonteCarlo {
 
     /// Evaluate sample `s`.
     pub fn evaluate(&self, s: usize) -> PointResult {
-        match self.sample(s) {
-            Ok(p) => self.core.evaluate(s, p),
-            Err(e) => PointResult {
-                index: s,
-                params: Vec::new(),
-                metrics: vec![None; self.core.metrics.len()],
-                feasible: false,
-                errors: vec![e.to_string()],
-            },
-        }
+        evaluate_point(&self.core, s, self.sample(s))
     }
 
     /// Evaluate the samples `indices` in parallel (results in that order),
@@ -449,15 +440,7 @@ impl MonteCarlo {
         indices: &[usize],
         on_done: &(dyn Fn(&PointResult) + Sync),
     ) -> Vec<PointResult> {
-        use rayon::prelude::*;
-        indices
-            .par_iter()
-            .map(|&i| {
-                let r = self.evaluate(i);
-                on_done(&r);
-                r
-            })
-            .collect()
+        run_points(indices, &|i| self.evaluate(i), on_done)
     }
 
     /// Every sample, in order.

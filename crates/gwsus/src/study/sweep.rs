@@ -158,16 +158,7 @@ impl Sweep {
 
     /// Evaluate point `i`.
     pub fn evaluate(&self, i: usize) -> PointResult {
-        match self.point(i) {
-            Ok(p) => self.core.evaluate(i, p),
-            Err(e) => PointResult {
-                index: i,
-                params: Vec::new(),
-                metrics: vec![None; self.core.metrics.len()],
-                feasible: false,
-                errors: vec![e.to_string()],
-            },
-        }
+        evaluate_point(&self.core, i, self.point(i))
     }
 
     /// Evaluate the points `indices` in parallel; `on_done` is called as
@@ -178,15 +169,7 @@ impl Sweep {
         indices: &[usize],
         on_done: &(dyn Fn(&PointResult) + Sync),
     ) -> Vec<PointResult> {
-        use rayon::prelude::*;
-        indices
-            .par_iter()
-            .map(|&i| {
-                let r = self.evaluate(i);
-                on_done(&r);
-                r
-            })
-            .collect()
+        run_points(indices, &|i| self.evaluate(i), on_done)
     }
 
     /// Every point, in order.
@@ -199,6 +182,43 @@ impl Sweep {
     pub fn shard(&self, k: usize, n: usize) -> Result<Vec<usize>, StudyError> {
         shard_indices(self.len, k, n)
     }
+}
+
+/// Point `i` evaluated from its parameters, or recorded with the error that
+/// kept it from being made (shared by sweeps and Monte Carlo).
+pub(crate) fn evaluate_point(
+    core: &Core,
+    i: usize,
+    params: Result<Vec<(String, Value)>, StudyError>,
+) -> PointResult {
+    match params {
+        Ok(p) => core.evaluate(i, p),
+        Err(e) => PointResult {
+            index: i,
+            params: Vec::new(),
+            metrics: vec![None; core.metrics.len()],
+            feasible: false,
+            errors: vec![e.to_string()],
+        },
+    }
+}
+
+/// `eval` over `indices` in parallel (rayon), results in the order of
+/// `indices` whatever the thread count; `on_done` as each finishes.
+pub(crate) fn run_points(
+    indices: &[usize],
+    eval: &(dyn Fn(usize) -> PointResult + Sync),
+    on_done: &(dyn Fn(&PointResult) + Sync),
+) -> Vec<PointResult> {
+    use rayon::prelude::*;
+    indices
+        .par_iter()
+        .map(|&i| {
+            let r = eval(i);
+            on_done(&r);
+            r
+        })
+        .collect()
 }
 
 /// The indices of shard `k` of `n` among `len` points.
