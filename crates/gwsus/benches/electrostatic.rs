@@ -8,40 +8,12 @@
 //! electrode edges, growth 2, gap layer resolved for the force: 0.066 %);
 //! `comb_lean_mesh_0p09_percent` the cheapest capacitance-only mesh.
 
-use gwsus::electrostatic::geometry::{
-    thesis_comb, BoxSpec, ElectrodeProblem, Electrodes, RingSpec, Substrate, TestMass,
-};
+use gwsus::electrostatic::geometry::{thesis_comb, ElectrodeProblem};
 use gwsus::electrostatic::mesh::MeshControls;
-use gwsus::units::{Length, Voltage};
 
 /// The AIGO ring quadrant of examples/electrostatic/aigo_rings.toml at 3 mm.
 fn aigo_quadrant() -> ElectrodeProblem {
-    ElectrodeProblem {
-        voltage: Voltage::new(100.0),
-        electrodes: Electrodes::Rings(RingSpec {
-            inner_diameter: Length::new(60e-3),
-            width: Length::new(3e-3),
-            gap: Length::new(3e-3),
-            count: 9,
-            quadrants: 4,
-            thickness: Length::new(0.0),
-        }),
-        substrate: Some(Substrate {
-            thickness: Length::new(1.6e-3),
-            eps_r: 4.5,
-        }),
-        test_mass: Some(TestMass {
-            distance: Length::new(3e-3),
-            thickness: Some(Length::new(60e-3)),
-            width: Some(Length::new(150e-3)),
-            eps_r: None,
-            conductor: true,
-        }),
-        box_: BoxSpec {
-            size: 10.0,
-            grounded: false,
-        },
-    }
+    gwsus::electrostatic::geometry::aigo_ring_quadrant(3e-3)
 }
 
 /// Issue 14 row: the AIGO quadrant capacitance and dC/dd (= 2 F / V^2,

@@ -10,41 +10,13 @@
 //! were produced by this program; with `tensor` it also runs the
 //! tensor-product meshes (slow: up to a few million unknowns).
 
-use gwsus::electrostatic::geometry::{
-    thesis_comb, BoxSpec, ElectrodeProblem, Electrodes, RingSpec, Substrate, TestMass,
-};
+use gwsus::electrostatic::geometry::{thesis_comb, ElectrodeProblem, Electrodes};
 use gwsus::electrostatic::mesh::MeshControls;
-use gwsus::units::{Length, Voltage};
 use std::time::Instant;
 
 /// The AIGO quadrant of examples/electrostatic/aigo_rings.toml at gap `d`.
 fn aigo(d: f64) -> ElectrodeProblem {
-    ElectrodeProblem {
-        voltage: Voltage::new(100.0),
-        electrodes: Electrodes::Rings(RingSpec {
-            inner_diameter: Length::new(60e-3),
-            width: Length::new(3e-3),
-            gap: Length::new(3e-3),
-            count: 9,
-            quadrants: 4,
-            thickness: Length::new(0.0),
-        }),
-        substrate: Some(Substrate {
-            thickness: Length::new(1.6e-3),
-            eps_r: 4.5,
-        }),
-        test_mass: Some(TestMass {
-            distance: Length::new(d),
-            thickness: Some(Length::new(60e-3)),
-            width: Some(Length::new(150e-3)),
-            eps_r: None,
-            conductor: true,
-        }),
-        box_: BoxSpec {
-            size: 10.0,
-            grounded: false,
-        },
-    }
+    gwsus::electrostatic::geometry::aigo_ring_quadrant(d)
 }
 
 fn row(label: &str, p: &ElectrodeProblem, m: &MeshControls, tensor: bool) {

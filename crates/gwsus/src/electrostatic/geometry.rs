@@ -707,6 +707,40 @@ pub fn width_sweep(
         .collect()
 }
 
+/// The AIGO four-quadrant electrode plate of thesis sec. 6.3.1 (fig. 6.6),
+/// as `examples/electrostatic/aigo_rings.toml`: one quadrant of 9 rings
+/// 3 mm wide with 3 mm gaps from 60 mm diameter, on a 1.6 mm PCB (eps 4.5),
+/// facing the floating aluminium dummy (150 mm x 60 mm) at `distance`,
+/// 100 V, Neumann box of 10 widths.
+pub fn aigo_ring_quadrant(distance: f64) -> ElectrodeProblem {
+    ElectrodeProblem {
+        voltage: Voltage::new(100.0),
+        electrodes: Electrodes::Rings(RingSpec {
+            inner_diameter: Length::new(60e-3),
+            width: Length::new(3e-3),
+            gap: Length::new(3e-3),
+            count: 9,
+            quadrants: 4,
+            thickness: Length::new(0.0),
+        }),
+        substrate: Some(Substrate {
+            thickness: Length::new(1.6e-3),
+            eps_r: 4.5,
+        }),
+        test_mass: Some(TestMass {
+            distance: Length::new(distance),
+            thickness: Some(Length::new(60e-3)),
+            width: Some(Length::new(150e-3)),
+            eps_r: None,
+            conductor: true,
+        }),
+        box_: BoxSpec {
+            size: 10.0,
+            grounded: false,
+        },
+    }
+}
+
 /// The thesis comb of app. A: 8 electrodes, a = b = 3 mm, 80 mm long, on a
 /// 1 mm FR4 substrate (eps 4.5), facing a sapphire test mass (eps 9.4) at
 /// `distance`, 100 V across the sets.
@@ -988,34 +1022,8 @@ mod skfem_tests {
 mod reference_tests {
     use super::*;
 
-    /// The AIGO quadrant of examples/electrostatic/aigo_rings.toml at 3 mm.
     fn aigo_quadrant() -> ElectrodeProblem {
-        ElectrodeProblem {
-            voltage: Voltage::new(100.0),
-            electrodes: Electrodes::Rings(RingSpec {
-                inner_diameter: Length::new(60e-3),
-                width: Length::new(3e-3),
-                gap: Length::new(3e-3),
-                count: 9,
-                quadrants: 4,
-                thickness: Length::new(0.0),
-            }),
-            substrate: Some(Substrate {
-                thickness: Length::new(1.6e-3),
-                eps_r: 4.5,
-            }),
-            test_mass: Some(TestMass {
-                distance: Length::new(3e-3),
-                thickness: Some(Length::new(60e-3)),
-                width: Some(Length::new(150e-3)),
-                eps_r: None,
-                conductor: true,
-            }),
-            box_: BoxSpec {
-                size: 10.0,
-                grounded: false,
-            },
-        }
+        aigo_ring_quadrant(3e-3)
     }
 
     // Reference values, produced once by `cargo run --release -p gwsus
