@@ -1,5 +1,6 @@
 //! The mutation harness of issue 15 (item 8): every example model file
-//! (assemblies, the 1-D chain, elements, control loops) mutated one field at a time, in the
+//! (assemblies, the 1-D chain, elements, control loops, contact pins, field
+//! problems, actuators and local damping) mutated one field at a time, in the
 //! issue's classes - deleted, zeroed, negated, NaN, infinity, 1e300, 1e-300,
 //! a wrong unit (or an unknown name), a wrong type, duplicated (array
 //! entries), an unknown key - then parsed and analysed through the library
@@ -16,7 +17,9 @@
 //! drawn with `GWSUS_FUZZ_SEED` (default 20261220). Run it long with
 //! `GWSUS_FUZZ_CASES=all` (every case, about 9000) or a larger count and
 //! another seed (docs/reliability.md). `GWSUS_FUZZ_BUDGET_S` sets the
-//! per-case budget (default 20 s in the debug test profile).
+//! per-case budget (default 20 s in the debug test profile), and
+//! `GWSUS_FUZZ_ONLY` keeps the files whose path contains it (e.g.
+//! `electrostatic`).
 //!
 //! Regressions it found are kept as named tests at the end of this file.
 
@@ -24,6 +27,8 @@ use gwsus::isolation::chain1d::ChainFile;
 use gwsus::material::MaterialDb;
 use gwsus::model::assembly::load_model;
 use gwsus::model::element::ElementFile;
+use gwsus::model::esd::EsdFile;
+use gwsus::model::field::FieldFile;
 use gwsus::model::loopfile::LoopSpec;
 use gwsus::modes::ModeOptions;
 use std::path::{Path, PathBuf};
@@ -40,6 +45,12 @@ enum Kind {
     Chain,
     /// A contact-pin file (`gwsus pin`).
     Pin,
+    /// A field-problem file (`gwsus field`).
+    Field,
+    /// An actuator file (`gwsus esd`).
+    Esd,
+    /// A local-damping file (`gwsus damping`).
+    Damping,
 }
 
 #[derive(Clone, Debug)]
@@ -96,17 +107,32 @@ fn files() -> Vec<(Kind, PathBuf)> {
         ("elements", Kind::Element),
         ("control", Kind::Loop),
         ("pin", Kind::Pin),
+        ("electrostatic", Kind::Field),
     ] {
         let mut fs: Vec<PathBuf> = std::fs::read_dir(examples().join(dir))
             .unwrap()
             .map(|e| e.unwrap().path())
             .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            // bad_*.toml are invalid on purpose (checked by their own test)
+            .filter(|p| !p.file_name().unwrap().to_string_lossy().starts_with("bad_"))
             .collect();
         fs.sort();
         v.extend(fs.into_iter().map(|p| {
-            // the 1-D chain file lives with the assemblies
-            let is_chain = std::fs::read_to_string(&p).is_ok_and(|t| t.contains("[[stage]]"));
-            (if is_chain { Kind::Chain } else { kind }, p)
+            let text = std::fs::read_to_string(&p).unwrap_or_default();
+            let root: Value = toml::from_str(&text).unwrap_or(Value::Integer(0));
+            let has = |k: &str| root.get(k).is_some();
+            // the 1-D chain file lives with the assemblies; actuator and
+            // damping files with the field problems
+            let kind = if has("stage") {
+                Kind::Chain
+            } else if kind == Kind::Field && has("capacitance") {
+                Kind::Esd
+            } else if kind == Kind::Field && has("model") {
+                Kind::Damping
+            } else {
+                kind
+            };
+            (kind, p)
         }));
     }
     v
@@ -308,7 +334,12 @@ type Numbers = Vec<(String, f64)>;
 
 /// Parse and analyse one document of `kind`, relative files read next to
 /// `file`. The work is bounded by the analysis limits: modes to 100 Hz,
-/// noise at three frequencies, the loop file's own grid.
+/// noise at three frequencies, the loop file's own grid. A field file is
+/// checked whole ([`FieldFile::check`]: every study point's inputs and mesh
+/// size) and then solved with each study list cut to its first entry, and
+/// an actuator's `[capacitance.field]` with its first three gaps (a table
+/// needs three), since every
+/// field solve takes about a second in the debug test profile.
 fn run(kind: Kind, file: &Path, text: &str) -> Result<Numbers, String> {
     let mut n: Numbers = vec![];
     match kind {
@@ -390,6 +421,55 @@ fn run(kind: Kind, file: &Path, text: &str) -> Result<Numbers, String> {
                 n.push((format!("mode {} dilution", m.index), m.dilution));
             }
         }
+        Kind::Field => {
+            let mut f = FieldFile::parse(text).map_err(|e| e.to_string())?;
+            f.check().map_err(|e| e.to_string())?;
+            if let Some(st) = &mut f.study {
+                if let Some(v) = st.box_sizes.as_mut() {
+                    v.truncate(1);
+                }
+                if let Some(v) = st.distances.as_mut() {
+                    v.truncate(1);
+                }
+                if let Some(w) = &mut st.width_sweep {
+                    w.widths.truncate(1);
+                    w.distances.truncate(1);
+                }
+            }
+            let r = f
+                .evaluate("fuzz", &|_| ())
+                .map_err(|e| e.to_string())?
+                .report;
+            n.extend(report_numbers(&r));
+        }
+        Kind::Esd => {
+            let mut f = EsdFile::parse(text).map_err(|e| e.to_string())?;
+            if let gwsus::model::esd::CapacitanceSpec::Field { gaps, .. } = &mut f.capacitance {
+                gaps.truncate(3);
+            }
+            let field_text = match f.field_file() {
+                Some(rel) => Some(
+                    std::fs::read_to_string(file.parent().unwrap().join(rel))
+                        .map_err(|e| format!("capacitance.field.file: {e}"))?,
+                ),
+                None => None,
+            };
+            let r = f
+                .evaluate("fuzz", field_text.as_deref(), &|_| ())
+                .map_err(|e| e.to_string())?;
+            n.extend(report_numbers(&r));
+        }
+        Kind::Damping => {
+            use gwsus::electrostatic::damping::{DampingSpec, DampingSystem};
+            let spec = DampingSpec::parse(text).map_err(|e| e.to_string())?;
+            let model = std::fs::read_to_string(file.parent().unwrap().join(&spec.model))
+                .map_err(|e| format!("model: {e}"))?;
+            let asm = load_model(&model).map_err(|e| e.to_string())?.assembly;
+            let r = DampingSystem::from_assembly(&asm, &spec)
+                .and_then(|s| s.analyse(&spec))
+                .map_err(|e| e.to_string())?;
+            n.extend(report_numbers(&r));
+        }
         Kind::Loop => {
             let dir = file.parent().unwrap().to_path_buf();
             let read = move |rel: &str| {
@@ -422,6 +502,29 @@ fn run(kind: Kind, file: &Path, text: &str) -> Result<Numbers, String> {
         }
     }
     Ok(n)
+}
+
+/// Every number of a serialised result by its key path. TOML, unlike
+/// JSON, keeps NaN and infinities as numbers and leaves out `None`, so a
+/// non-finite float cannot hide as an absent value.
+fn report_numbers(r: &impl serde::Serialize) -> Numbers {
+    fn walk(v: &Value, key: &str, out: &mut Numbers) {
+        match v {
+            Value::Float(x) => out.push((key.to_string(), *x)),
+            Value::Integer(i) => out.push((key.to_string(), *i as f64)),
+            Value::Array(a) => a.iter().for_each(|x| walk(x, key, out)),
+            Value::Table(t) => t
+                .iter()
+                .for_each(|(k, x)| walk(x, &format!("{key}.{k}"), out)),
+            _ => {}
+        }
+    }
+    let mut out = vec![];
+    match Value::try_from(r) {
+        Ok(v) => walk(&v, "", &mut out),
+        Err(e) => out.push((format!("report does not serialise: {e}"), f64::NAN)),
+    }
+    out
 }
 
 /// Does the error name the field: a key of the path, the name of a table
@@ -505,7 +608,11 @@ fn run_case(case: &Case, root: &Value, budget: Duration) -> Option<Outcome> {
 
 #[test]
 fn mutated_example_files_end_in_a_finite_result_or_a_named_error() {
-    let cases = all_cases();
+    let only = std::env::var("GWSUS_FUZZ_ONLY").unwrap_or_default();
+    let cases: Vec<_> = all_cases()
+        .into_iter()
+        .filter(|(c, _)| c.file.to_string_lossy().contains(&only))
+        .collect();
     let total = cases.len();
     let want = std::env::var("GWSUS_FUZZ_CASES").unwrap_or_else(|_| "300".into());
     let seed: u64 = std::env::var("GWSUS_FUZZ_SEED")
@@ -590,6 +697,20 @@ fn mutated_example_files_end_in_a_finite_result_or_a_named_error() {
 }
 
 // ---- regressions the harness found, each kept as a named case ----
+
+#[test]
+fn the_deliberately_bad_field_example_is_refused_naming_the_gap() {
+    let text = std::fs::read_to_string(examples().join("electrostatic/bad_touching.toml")).unwrap();
+    let e = FieldFile::parse(&text)
+        .unwrap()
+        .check()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("test_mass.distance") && e.contains("touches"),
+        "{e}"
+    );
+}
 
 /// `filter[1].a` as path segments.
 fn parse_path(s: &str) -> Vec<Seg> {
@@ -800,4 +921,53 @@ fn regression_pin_hole_depth_is_named() {
     for m in [Mutation::Zero, Mutation::Negate] {
         regression(Kind::Pin, "pin/aigo_niobium_hook.toml", "hole.depth", m);
     }
+}
+
+/// Found by the harness: a set point of inf or NaN was refused as
+/// `setpoint` (no table), and a loop gain of 1e300 ran for minutes.
+#[test]
+fn regression_damping_set_points_and_huge_gains_are_named() {
+    for (path, m) in [
+        ("time.setpoint_p", Mutation::Inf),
+        ("time.setpoint_y", Mutation::Nan),
+        ("loop.L.kp", Mutation::Huge),
+        ("loop.P.kd", Mutation::Huge),
+    ] {
+        let o = regression(Kind::Damping, "electrostatic/aigo_damping.toml", path, m);
+        assert!(matches!(o, Outcome::CleanError), "{path}: {o:?}");
+    }
+}
+
+/// Found by the harness: a plant Q of 1e-300 or a quadrant gain of 1e300
+/// gave "i w - A singular" with no field named.
+#[test]
+fn regression_damping_plant_q_and_quadrant_gains_are_named() {
+    for (path, m) in [
+        ("plant.q", Mutation::Tiny),
+        ("quadrants.sensor_gain[0]", Mutation::Huge),
+        ("quadrants.actuator_gain[3]", Mutation::Huge),
+    ] {
+        let o = regression(Kind::Damping, "electrostatic/aigo_damping.toml", path, m);
+        assert!(matches!(o, Outcome::CleanError), "{path}: {o:?}");
+    }
+}
+
+/// Found by the harness: a relative permittivity of 1e-300 reached the
+/// solver (a non-positive pivot, no field named, and a 20 s width sweep).
+#[test]
+fn regression_field_permittivity_below_one_is_named() {
+    for file in [
+        "electrostatic/thesis_comb.toml",
+        "electrostatic/width_sweep.toml",
+    ] {
+        let o = regression(Kind::Field, file, "substrate.eps_r", Mutation::Tiny);
+        assert!(matches!(o, Outcome::CleanError), "{file}: {o:?}");
+    }
+    let o = regression(
+        Kind::Field,
+        "electrostatic/thesis_comb.toml",
+        "test_mass.eps_r",
+        Mutation::Zero,
+    );
+    assert!(matches!(o, Outcome::CleanError), "{o:?}");
 }

@@ -10,13 +10,7 @@
 //! (`[{width_m, count, distance_m, force_n, capacitance_f}]`).
 
 use anyhow::{Context, Result};
-use gwsus::electrostatic::geometry::{
-    box_size_study, width_sweep, BoxPoint, BoxSpec, ElectrodeProblem, Electrodes, Substrate,
-    TestMass, WidthPoint,
-};
-use gwsus::electrostatic::mesh::MeshControls;
-use gwsus::units::{Length, Voltage};
-use serde::{Deserialize, Serialize};
+use gwsus::model::field::{FieldFile, CAPACITANCE_DEFINITION as DEFINITION};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `gwsus field`.
@@ -36,123 +30,11 @@ pub struct Args {
     pub set: Vec<String>,
 }
 
-/// Optional studies in a field file.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Studies {
-    /// Box sizes (actuator widths) for the study of figs. A.3-A.4.
-    pub box_sizes: Option<Vec<f64>>,
-    /// Gaps for a capacitance/force-vs-distance table (fig. A.5).
-    pub distances: Option<Vec<Length>>,
-    /// Electrode-width sweep of fig. A.8.
-    pub width_sweep: Option<WidthSweepSpec>,
-}
-
-/// The electrode-width sweep of fig. A.8.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct WidthSweepSpec {
-    /// Total comb width kept fixed, m.
-    pub aperture: Length,
-    /// Electrode widths (gap = width), m.
-    pub widths: Vec<Length>,
-    /// Test-mass distances, m.
-    pub distances: Vec<Length>,
-}
-
-/// A field problem file.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct FieldFile {
-    /// Name of the problem.
-    pub name: Option<String>,
-    /// Potential difference between the two electrode sets.
-    pub voltage: Voltage,
-    /// `[electrodes.comb]` or `[electrodes.rings]`.
-    pub electrodes: Electrodes,
-    /// Substrate.
-    pub substrate: Option<Substrate>,
-    /// Test mass.
-    pub test_mass: Option<TestMass>,
-    /// Outer box.
-    #[serde(rename = "box", default)]
-    pub box_: BoxSpec,
-    /// Mesh controls.
-    pub mesh: Option<MeshControls>,
-    /// Relative tolerance for `converged`.
-    pub tolerance: Option<f64>,
-    /// Optional studies.
-    pub study: Option<Studies>,
-}
-
-impl FieldFile {
-    /// The electrode problem.
-    pub fn problem(&self) -> ElectrodeProblem {
-        ElectrodeProblem {
-            voltage: self.voltage,
-            electrodes: self.electrodes,
-            substrate: self.substrate,
-            test_mass: self.test_mass,
-            box_: self.box_,
-        }
-    }
-}
-
-/// Default mesh: 0.1 % on the thesis comb (see docs/performance.md).
-pub fn default_mesh() -> MeshControls {
-    MeshControls::new(5e-6, 0.1, 2.0, 0)
-}
-
-/// The refined mesh used to estimate the discretisation error: edge size
-/// / 4 and growth halved towards 1.
-pub fn refined_mesh(m: &MeshControls) -> MeshControls {
-    MeshControls::new(
-        m.min_size.si / 4.0,
-        m.max_size.si,
-        1.0 + 0.5 * (m.growth - 1.0),
-        m.subdivide,
-    )
-    .with_gap_elements(m.gap_elements)
-}
-
-#[derive(Debug, Serialize)]
-struct DistancePoint {
-    distance_m: f64,
-    capacitance_f: f64,
-    force_n: f64,
-    dcdx_f_per_m: f64,
-}
-
-#[derive(Debug, Serialize)]
-struct Report {
-    name: String,
-    capacitance_f: f64,
-    force_n: Option<f64>,
-    force_maxwell_n: Option<f64>,
-    voltage_v: f64,
-    dofs: usize,
-    elements: usize,
-    converged: bool,
-    estimated_rel_error: f64,
-    rel_error_bound: f64,
-    tolerance: f64,
-    capacitance_refined_f: f64,
-    capacitance_definition: &'static str,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    box_study: Option<Vec<BoxPoint>>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    distance_sweep: Option<Vec<DistancePoint>>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    width_sweep: Option<Vec<WidthPoint>>,
-}
-
-const DEFINITION: &str = "C = 2W/V^2 between the two alternating electrode sets held at +-V/2, test mass floating (conductor) or dielectric, Neumann box; 2-D: per unit length times electrode length; rings: per quadrant";
-
 /// Read and parse a field file, with `--set` overrides and the file name in
 /// errors.
 pub fn read(path: &Path, sets: &[String]) -> Result<FieldFile> {
     let text = super::read_with_sets::<FieldFile>(path, sets)?;
-    toml::from_str(&text).with_context(|| format!("in {}", path.display()))
+    FieldFile::parse(&text).with_context(|| format!("in {}", path.display()))
 }
 
 /// A progress bar over the solves of a field job (stderr, TTY only), drawn
@@ -194,11 +76,6 @@ impl SlowBar {
         self.bar.inc(n as u64);
     }
 
-    /// One more solve done.
-    pub fn inc(&self) {
-        self.add(1);
-    }
-
     /// Clear the bar.
     pub fn finish(&self) {
         self.bar.finish_and_clear();
@@ -209,112 +86,21 @@ impl SlowBar {
 pub fn run(args: Args) -> Result<()> {
     let file = read(&args.file, &args.set)?;
     let ctx = || format!("in {}", args.file.display());
-    let problem = file.problem();
-    let mesh = file.mesh.unwrap_or_else(default_mesh);
-    let tol = file.tolerance.unwrap_or(1e-3);
     // Size checks first (issue 15 item 2): the finer of the two meshes and
     // every box size of the study are estimated before the first solve.
-    problem
-        .validate()
-        .and_then(|_| problem.check_mesh(&refined_mesh(&mesh)))
+    file.check().with_context(ctx)?;
+    let problem = file.problem();
+    let bar = SlowBar::new("field", file.solve_count());
+    let run = file
+        .evaluate(&args.file.display().to_string(), &|n| bar.add(n))
         .with_context(ctx)?;
-    if let Some(sizes) = file.study.as_ref().and_then(|st| st.box_sizes.as_ref()) {
-        gwsus::electrostatic::geometry::check_box_sizes(&problem, &mesh, sizes)
-            .with_context(ctx)?;
-    }
-    let st = file.study.as_ref();
-    let n_box = st.and_then(|s| s.box_sizes.as_ref()).map_or(0, |v| v.len());
-    let n_dist = st.and_then(|s| s.distances.as_ref()).map_or(0, |v| v.len());
-    let n_width = st
-        .and_then(|s| s.width_sweep.as_ref())
-        .map_or(0, |w| w.widths.len() * w.distances.len());
-    let bar = SlowBar::new("field", 2 + n_box + n_dist + n_width);
-    // The base and refined solves, then the studies; independent solves run
-    // in parallel (each solve is sequential: results do not depend on the
-    // number of threads).
-    let (res, fine) = rayon::join(
-        || problem.solve(&mesh).inspect(|_| bar.inc()),
-        || {
-            problem
-                .solve_light(&refined_mesh(&mesh))
-                .inspect(|_| bar.inc())
-        },
-    );
-    let (res, fine) = (res.with_context(ctx)?, fine.with_context(ctx)?);
-    let err = ((res.capacitance - fine.capacitance) / fine.capacitance).abs();
-    let bound = gwsus::electrostatic::geometry::error_bound(err);
-    let mut box_study = None;
-    let mut distance_sweep = None;
-    let mut width = None;
-    if let Some(st) = &file.study {
-        if let Some(sizes) = &st.box_sizes {
-            box_study = Some(box_size_study(&problem, &mesh, sizes).with_context(ctx)?);
-            bar.add(sizes.len());
-        }
-        if let Some(ds) = &st.distances {
-            // The file's own gap is the base solve: not solved again.
-            let base_d = problem.test_mass.map(|m| m.distance.si);
-            let todo: Vec<f64> = ds
-                .iter()
-                .map(|d| d.si)
-                .filter(|&d| Some(d) != base_d)
-                .collect();
-            bar.add(ds.len() - todo.len());
-            let solved =
-                gwsus::electrostatic::geometry::distance_sweep(&problem, &mesh, &todo, |_, _| {
-                    bar.inc()
-                })
-                .with_context(ctx)?;
-            let mut it = solved.iter();
-            let mut pts = vec![];
-            for d in ds {
-                let r = if Some(d.si) == base_d {
-                    &res
-                } else {
-                    it.next().context("distance sweep: missing solve")?
-                };
-                let f = r.force.unwrap_or(f64::NAN);
-                pts.push(DistancePoint {
-                    distance_m: d.si,
-                    capacitance_f: r.capacitance,
-                    force_n: f,
-                    dcdx_f_per_m: 2.0 * f / problem.voltage.si.powi(2),
-                });
-            }
-            distance_sweep = Some(pts);
-        }
-        if let Some(ws) = &st.width_sweep {
-            let widths: Vec<f64> = ws.widths.iter().map(|w| w.si).collect();
-            let ds: Vec<f64> = ws.distances.iter().map(|w| w.si).collect();
-            let pts = width_sweep(&problem, &mesh, ws.aperture.si, &widths, &ds, |_, _| {
-                bar.inc()
-            })
-            .with_context(ctx)?;
-            width = Some(pts);
-        }
-    }
     bar.finish();
-    let report = Report {
-        name: file
-            .name
-            .clone()
-            .unwrap_or_else(|| args.file.display().to_string()),
-        capacitance_f: res.capacitance,
-        force_n: res.force,
-        force_maxwell_n: res.force_maxwell,
-        voltage_v: problem.voltage.si,
-        dofs: res.solution.dofs,
-        elements: res.solution.elements,
-        converged: bound <= tol,
-        estimated_rel_error: err,
-        rel_error_bound: bound,
-        tolerance: tol,
-        capacitance_refined_f: fine.capacitance,
-        capacitance_definition: DEFINITION,
-        box_study,
-        distance_sweep,
-        width_sweep: width,
-    };
+    let (report, res) = (run.report, run.base);
+    let (err, bound, tol) = (
+        report.estimated_rel_error,
+        report.rel_error_bound,
+        report.tolerance,
+    );
     if let Some(dir) = &args.plot {
         let mut out = crate::output::OutDir::create(dir, "field")?;
         super::esd_plot::potential_map(&res.solution, &problem, &out.path("potential.png")?)?;

@@ -108,6 +108,9 @@ fn two() -> usize {
     2
 }
 
+/// The largest PID gain a damping file may give, SI.
+pub const MAX_PID_GAIN: f64 = 1e7;
+
 impl Pid {
     /// The filter as zeros, poles and gain (rad/s). `field` names the loop
     /// in errors (`loop.L`).
@@ -118,6 +121,15 @@ impl Pid {
                     &format!("{field}.{name}"),
                     v,
                     "must be finite and >= 0 (the loop sign is fixed: negative feedback)",
+                ));
+            }
+            // SI (N/m, N/(m s), N s/m; N m/rad for P and Y): the thesis's
+            // loops are 1e-2 to 1e2; 1e7 N/m holds a tonne at 16 Hz.
+            if v > MAX_PID_GAIN {
+                return Err(invalid(
+                    &format!("{field}.{name}"),
+                    v,
+                    &format!("must be at most {MAX_PID_GAIN:e} (SI)"),
                 ));
             }
         }
@@ -324,13 +336,28 @@ impl DampingSpec {
     }
 
     fn validate(&self) -> Result<()> {
-        positive("plant.q", self.plant.q)?;
-        positive("quadrants.radius", self.quadrants.radius.si)?;
-        for (i, g) in self.quadrants.sensor_gain.iter().enumerate() {
-            positive(&format!("quadrants.sensor_gain[{i}]"), *g)?;
+        let q = self.plant.q;
+        if !(q.is_finite() && (1e-3..=1e12).contains(&q)) {
+            return Err(invalid(
+                "plant.q",
+                q,
+                "a mode quality factor must be 1e-3 (overdamped) to 1e12",
+            ));
         }
-        for (i, g) in self.quadrants.actuator_gain.iter().enumerate() {
-            positive(&format!("quadrants.actuator_gain[{i}]"), *g)?;
+        positive("quadrants.radius", self.quadrants.radius.si)?;
+        for (name, gains) in [
+            ("sensor_gain", &self.quadrants.sensor_gain),
+            ("actuator_gain", &self.quadrants.actuator_gain),
+        ] {
+            for (i, &g) in gains.iter().enumerate() {
+                if !(g.is_finite() && g > 0.0 && g <= 1e3) {
+                    return Err(invalid(
+                        &format!("quadrants.{name}[{i}]"),
+                        g,
+                        "a relative calibration (1 = nominal) must be > 0 and at most 1e3",
+                    ));
+                }
+            }
         }
         positive("sensor.sensitivity", self.sensor.sensitivity.si)?;
         // A white voltage noise from 0 to 1 V/sqrt(Hz): real readouts are
@@ -379,11 +406,18 @@ impl DampingSpec {
                 "must be finite",
             ));
         }
-        // The plant is linear in the angles: initial offsets up to 0.1 rad
-        // (the thesis's are about 1e-4 rad).
+        if let Some(v) = self.time.setpoint_l {
+            if !v.si.is_finite() {
+                return Err(invalid("time.setpoint_l", v.si, "must be finite"));
+            }
+        }
+        // The plant is linear in the angles: initial offsets and set-point
+        // steps up to 0.1 rad (the thesis's are about 1e-4 rad).
         for (n, v) in [
             ("time.offset_p", self.time.offset_p),
             ("time.offset_y", self.time.offset_y),
+            ("time.setpoint_p", self.time.setpoint_p.unwrap_or(0.0)),
+            ("time.setpoint_y", self.time.setpoint_y.unwrap_or(0.0)),
         ] {
             if !(v.is_finite() && v.abs() <= 0.1) {
                 return Err(invalid(

@@ -240,7 +240,7 @@ impl ElectrodeProblem {
         }
         if let Some(s) = self.substrate {
             positive("substrate.thickness", s.thickness.si)?;
-            positive("substrate.eps_r", s.eps_r)?;
+            dielectric("substrate.eps_r", s.eps_r)?;
         }
         if let Some(m) = self.test_mass {
             if !(m.distance.si > 0.0) || !m.distance.si.is_finite() {
@@ -272,7 +272,7 @@ impl ElectrodeProblem {
                     ))
                 }
                 (false, Some(e)) => {
-                    positive("test_mass.eps_r", e)?;
+                    dielectric("test_mass.eps_r", e)?;
                 }
                 _ => {}
             }
@@ -538,6 +538,20 @@ impl ElectrodeProblem {
     }
 }
 
+/// A relative permittivity of a dielectric: 1 (vacuum) to 1e5 (the
+/// highest ceramics are about 1e4).
+fn dielectric(field: &str, eps_r: f64) -> Result<f64> {
+    if eps_r.is_finite() && (1.0..=1e5).contains(&eps_r) {
+        Ok(eps_r)
+    } else {
+        Err(invalid(
+            field,
+            eps_r,
+            "a relative permittivity must be 1 (vacuum) to 1e5",
+        ))
+    }
+}
+
 fn count_prefix(e: &Electrodes) -> &'static str {
     match e {
         Electrodes::Comb(_) => "electrodes.comb",
@@ -648,9 +662,96 @@ pub struct WidthPoint {
     pub capacitance_f: f64,
 }
 
+/// The comb of one point of the electrode-width sweep (fig. A.8): width
+/// `a` = gap, as many electrodes as fit `n a + (n - 1) a <= aperture` (at
+/// least 2), the test mass at `d`, the box kept at the base comb's absolute
+/// size and the edge mesh refined to a quarter of the smaller of `a` and
+/// `d`. Returns the problem, its mesh and the electrode count.
+pub fn width_point(
+    p: &ElectrodeProblem,
+    mesh: &MeshControls,
+    aperture: f64,
+    a: f64,
+    d: f64,
+) -> Result<(ElectrodeProblem, MeshControls, usize)> {
+    let Electrodes::Comb(base) = p.electrodes else {
+        return Err(invalid(
+            "electrodes",
+            "rings",
+            "the width sweep is for combs",
+        ));
+    };
+    positive("aperture", aperture)?;
+    positive("width", a)?;
+    if aperture / a > 1e5 {
+        return Err(invalid(
+            "width",
+            a,
+            &format!(
+                "{:.3e} electrodes would fit the aperture of {aperture} m: at most 1e5",
+                aperture / a
+            ),
+        ));
+    }
+    let n = (((aperture + a) / (2.0 * a)).floor() as usize).max(2);
+    let mut q = p.with_distance(d)?;
+    q.electrodes = Electrodes::Comb(CombSpec {
+        count: n,
+        width: Length::new(a),
+        gap: Length::new(a),
+        ..base
+    });
+    // Keep the box the same absolute size as for the base comb.
+    q.box_.size = p.box_.size * p.actuator_width() / q.actuator_width();
+    let mut m = *mesh;
+    m.min_size = Length::new(mesh.min_size.si.min(0.25 * a.min(d)));
+    Ok((q, m, n))
+}
+
+/// Check every point of a [`width_sweep`] before the first solve (inputs
+/// and the mesh estimate), naming `study.width_sweep` and the entry.
+pub fn check_width_sweep(
+    p: &ElectrodeProblem,
+    mesh: &MeshControls,
+    aperture: f64,
+    widths: &[f64],
+    distances: &[f64],
+) -> Result<()> {
+    positive("study.width_sweep.aperture", aperture)?;
+    for (j, &d) in distances.iter().enumerate() {
+        for (i, &a) in widths.iter().enumerate() {
+            width_point(p, mesh, aperture, a, d)
+                .and_then(|(q, m, _)| q.validate().and_then(|_| q.check_mesh(&m)))
+                .map_err(|e| {
+                    invalid(
+                        &format!("study.width_sweep (widths[{i}], distances[{j}])"),
+                        format!("{a} m, {d} m"),
+                        &e.to_string(),
+                    )
+                })?;
+        }
+    }
+    Ok(())
+}
+
+/// Check every gap of a [`distance_sweep`] before the first solve,
+/// naming `field` (`study.distances`) and the entry.
+pub fn check_distances(
+    p: &ElectrodeProblem,
+    mesh: &MeshControls,
+    distances: &[f64],
+    field: &str,
+) -> Result<()> {
+    for (i, &d) in distances.iter().enumerate() {
+        p.with_distance(d)
+            .and_then(|q| q.validate().and_then(|_| q.check_mesh(mesh)))
+            .map_err(|e| invalid(&format!("{field}[{i}]"), d, &e.to_string()))?;
+    }
+    Ok(())
+}
+
 /// Electrode-width sweep of fig. A.8: for each distance and each width `a`
-/// (with `b = a`), as many electrodes as fit the comb's total width
-/// `n a + (n - 1) b <= aperture` (at least 2); the comb's length is kept.
+/// (with `b = a`), the comb of [`width_point`]; the comb's length is kept.
 /// `progress` is called after each solve with (done, total). The solves
 /// run in parallel (rayon); each is sequential, so the results do not depend
 /// on the number of threads.
@@ -663,14 +764,7 @@ pub fn width_sweep(
     progress: impl Fn(usize, usize) + Sync,
 ) -> Result<Vec<WidthPoint>> {
     use rayon::prelude::*;
-    let Electrodes::Comb(base) = p.electrodes else {
-        return Err(invalid(
-            "electrodes",
-            "rings",
-            "the width sweep is for combs",
-        ));
-    };
-    positive("aperture", aperture)?;
+    check_width_sweep(p, mesh, aperture, widths, distances)?;
     let total = widths.len() * distances.len();
     let jobs: Vec<(f64, f64)> = distances
         .iter()
@@ -679,18 +773,7 @@ pub fn width_sweep(
     let done = std::sync::atomic::AtomicUsize::new(0);
     jobs.par_iter()
         .map(|&(d, a)| {
-            let n = (((aperture + a) / (2.0 * a)).floor() as usize).max(2);
-            let mut q = p.with_distance(d)?;
-            q.electrodes = Electrodes::Comb(CombSpec {
-                count: n,
-                width: Length::new(a),
-                gap: Length::new(a),
-                ..base
-            });
-            // Keep the box the same absolute size as for the base comb.
-            q.box_.size = p.box_.size * p.actuator_width() / q.actuator_width();
-            let mut m = *mesh;
-            m.min_size = Length::new(mesh.min_size.si.min(0.25 * a.min(d)));
+            let (q, m, n) = width_point(p, mesh, aperture, a, d)?;
             let r = q.solve_light(&m)?;
             progress(
                 done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,

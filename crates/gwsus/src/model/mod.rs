@@ -13,14 +13,18 @@
 //! - [`loopfile`]: the control-loop file (docs/control.md), whose plants may
 //!   be isolation chains or suspension models;
 //! - [`pin`]: the contact-pin file of `gwsus pin` (docs/pin.md);
+//! - [`field`]: the field-problem file of `gwsus field`, and [`esd`]: the
+//!   actuator file of `gwsus esd` (docs/electrostatic.md);
 //! - [`overrides`]: `--set PATH=VALUE` on any of them (docs/conventions.md).
 //!
-//! Still to move here (issue 11): the damping, field, esd and 1-D chain
+//! Still to move here (issue 11): the damping and 1-D chain
 //! schemas, the chapter-2 suspension file (in the CLI today) and the
 //! `Deserialize` derives that remain on physics types.
 
 pub mod assembly;
 pub mod element;
+pub mod esd;
+pub mod field;
 pub mod loopfile;
 pub mod overrides;
 pub mod pin;

@@ -509,8 +509,90 @@ fn bad_inputs_are_errors_naming_them() {
     assert_eq!(p.feasible, sf >= 2.0);
 }
 
+/// The static L -> yaw coupling of a rigid body on vertical strings, by
+/// hand: the 6x6 stiffness of the linear statics (tensions from the load
+/// sharing of the axial springs `E A / L_i`, geometry as drawn), then the
+/// compliance to a force along x at the centre of mass, `theta_z / x`.
+/// Each string at body point `r` (from the centre of mass) with tension
+/// `T` and length `L` adds `J^T K J`, with `K = k_a e_z e_z^T + (T / L)
+/// (I - e_z e_z^T)` and `J = [I, -[r]x]`, and the second-order term of the
+/// rotated attachment, `sym(g r^T) - (g . r) I` with `g = -T e_z`.
+fn string_suspension_yaw_per_l(points: &[[f64; 3]], lengths: &[f64], ea: f64, weight: f64) -> f64 {
+    // load sharing: s_i = a + b y_i + c x_i, T_i = k_i s_i; sum T = W,
+    // sum T y = sum T x = 0 (moments about x and y)
+    let k: Vec<f64> = lengths.iter().map(|l| ea / l).collect();
+    let mut a = [[0.0; 3]; 3];
+    for (r, &ki) in points.iter().zip(&k) {
+        let v = [1.0, r[1], r[0]];
+        for i in 0..3 {
+            for j in 0..3 {
+                a[i][j] += ki * v[i] * v[j];
+            }
+        }
+    }
+    let abc = solve_dense(
+        a.iter().map(|r| r.to_vec()).collect(),
+        vec![weight, 0.0, 0.0],
+    );
+    let mut kk = vec![vec![0.0; 6]; 6];
+    for ((r, &ki), &l) in points.iter().zip(&k).zip(lengths) {
+        let t = ki * (abc[0] + abc[1] * r[1] + abc[2] * r[0]);
+        // J = [I, -[r]x]: rows are the attachment's x, y, z
+        let cross = [[0.0, -r[2], r[1]], [r[2], 0.0, -r[0]], [-r[1], r[0], 0.0]];
+        let mut j = [[0.0; 6]; 3];
+        for i in 0..3 {
+            j[i][i] = 1.0;
+            for c in 0..3 {
+                j[i][3 + c] = -cross[i][c];
+            }
+        }
+        let kd = [t / l, t / l, ki];
+        for p in 0..6 {
+            for q in 0..6 {
+                kk[p][q] += (0..3).map(|i| j[i][p] * kd[i] * j[i][q]).sum::<f64>();
+            }
+        }
+        let g = [0.0, 0.0, -t];
+        let gr: f64 = (0..3).map(|i| g[i] * r[i]).sum();
+        for p in 0..3 {
+            for q in 0..3 {
+                kk[3 + p][3 + q] +=
+                    0.5 * (g[p] * r[q] + r[p] * g[q]) - if p == q { gr } else { 0.0 };
+            }
+        }
+    }
+    let c = solve_dense(kk, vec![1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    (c[5] / c[0]).abs()
+}
+
+/// Gaussian elimination with partial pivoting (a test's own small solver).
+fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
+    let n = b.len();
+    for col in 0..n {
+        let piv = (col..n)
+            .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
+            .unwrap();
+        a.swap(col, piv);
+        b.swap(col, piv);
+        let prow = a[col].clone();
+        for row in col + 1..n {
+            let f = a[row][col] / prow[col];
+            for (x, p) in a[row][col..].iter_mut().zip(&prow[col..]) {
+                *x -= f * p;
+            }
+            b[row] -= f * b[col];
+        }
+    }
+    let mut x = vec![0.0; n];
+    for row in (0..n).rev() {
+        let s: f64 = (row + 1..n).map(|c| a[row][c] * x[c]).sum();
+        x[row] = (b[row] - s) / a[row][row];
+    }
+    x
+}
+
 #[test]
-fn one_longer_ribbon_couples_length_to_yaw_and_pitch() {
+fn one_longer_ribbon_couples_length_to_yaw_as_the_hand_statics_give() {
     let text = include_str!("../../../../examples/assembly/aigo-four-ribbons.toml");
     let mc = |dz: &str| {
         MonteCarlo::builder(text)
@@ -522,9 +604,10 @@ fn one_longer_ribbon_couples_length_to_yaw_and_pitch() {
                 "element[ribbon-1].section[1].length",
                 "element[ribbon-1].top.at[3] - element[ribbon-1].bottom.at[3]",
             )
-            .metric("tf:tm.L:tm.L:0.1Hz")
-            .metric("tf:tm.L:tm.Y:0.1Hz")
-            .metric("tf:tm.L:tm.P:0.1Hz")
+            // 1 mHz: quasi-static, (f / f_pendulum)^2 ~ 1e-6
+            .metric("tf:tm.L:tm.L:0.001Hz")
+            .metric("tf:tm.L:tm.Y:0.001Hz")
+            .metric("tf:tm.L:tm.P:0.001Hz")
             .samples(1)
             .build()
             .unwrap()
@@ -542,8 +625,47 @@ fn one_longer_ribbon_couples_length_to_yaw_and_pitch() {
     let v = |p: &PointResult, k: usize| p.metrics[k].unwrap();
     // the symmetric model: no L-Y coupling
     assert!(v(&sym, 1) <= 1e-12 * v(&sym, 0), "{:?}", sym.metrics);
-    // one ribbon 1 mm longer (its top 1 mm higher): the load shifts off
-    // the other ribbons and the mass couples L to yaw
+    // one ribbon 1 mm longer (its top 1 mm higher): softer axially, so the
+    // load shifts off it and its diagonal partner; with less tension over a
+    // longer length its pendulum stiffness T/L drops, the stiffness centre
+    // moves off the centre of mass and a force along L turns the mass in yaw
     assert_eq!(asym.params[1].1, Value::Number(0.301));
-    assert!(v(&asym, 1) > 1e-6 * v(&asym, 0), "{:?}", asym.metrics);
+    let nb = crate::material::MaterialDb::embedded()
+        .get_at("niobium", 300.0)
+        .unwrap()
+        .youngs_modulus_pa;
+    let ea = nb * 25e-6 * 3e-3;
+    let pts = [
+        [5e-3, 75e-3, 0.0],
+        [-5e-3, 75e-3, 0.0],
+        [5e-3, -75e-3, 0.0],
+        [-5e-3, -75e-3, 0.0],
+    ];
+    let hand = string_suspension_yaw_per_l(&pts, &[0.301, 0.3, 0.3, 0.3], ea, 4.2 * G_N);
+    let model = v(&asym, 1) / v(&asym, 0);
+    // 1 %: the hand model leaves out the ribbons' bending (lambda =
+    // sqrt(EI/T) is 0.2 mm across the 25 um thickness, 0.1 % of the
+    // length; 24 mm across the 3 mm width, which enters yaw only through
+    // the 5 mm lever) and their torsion (1e-5 of the yaw stiffness)
+    assert!(
+        rel(model, hand) < 0.01,
+        "yaw/L {model:.6e} rad/m vs hand statics {hand:.6e} rad/m"
+    );
+    // L-P: strings alone give none here (every attachment is at the
+    // centre-of-mass height); the ribbons' bending does, in the symmetric
+    // model too. A tensioned ribbon clamped at both ends and offset by x
+    // puts a moment T lambda x / L on its clamp (lambda = sqrt(E I / T)
+    // across the thickness, to first order in lambda / L), against the
+    // pitch stiffness of the axial springs, sum E A / L x_i^2. 5 %: the
+    // first-order end moment and the pitch stiffness without bending.
+    let t = 4.2 * G_N / 4.0;
+    let lambda = (nb * 3e-3 * 25e-6f64.powi(3) / 12.0 / t).sqrt();
+    let k_pitch = 4.0 * ea / 0.3 * 5e-3f64.powi(2);
+    let hand_p = 4.0 * t * lambda / 0.3 / k_pitch;
+    let model_p = v(&sym, 2) / v(&sym, 0);
+    assert!(
+        rel(model_p, hand_p) < 0.05,
+        "pitch/L {model_p:.6e} rad/m vs the clamp moments {hand_p:.6e} rad/m"
+    );
+    eprintln!("yaw/L {model:.6e} vs {hand:.6e}; pitch/L {model_p:.6e} vs {hand_p:.6e}");
 }
