@@ -186,6 +186,28 @@ fn suspension_model_loop_matches_the_pendulum_loop() {
     let f = |v: &serde_json::Value, k: &str| v[k].as_f64().unwrap();
     assert!((f(cs, "ugf_hz") - f(cp, "ugf_hz")).abs() < 2e-3 * f(cp, "ugf_hz"));
     assert!((f(cs, "phase_margin_deg") - f(cp, "phase_margin_deg")).abs() < 0.2);
+    // The closed loop at frequencies off the suspension's grid, from the
+    // exact model there: the sensitivity within 1 % of the pendulum loop's
+    // between its pendulum modes and the violin modes.
+    let at = |name: &str| {
+        json_of(
+            &gwsus()
+                .args(["loop", "--json", "--freq", "3.3,10.7,47,99"])
+                .arg(root().join("examples/control").join(name))
+                .output()
+                .unwrap(),
+        )["closed_loop"]
+            .clone()
+    };
+    let (s, p) = (at("aigo-suspension-loop.toml"), at("initial_lock.toml"));
+    for (a, b) in s.as_array().unwrap().iter().zip(p.as_array().unwrap()) {
+        let (x, y) = (f(a, "sensitivity_abs"), f(b, "sensitivity_abs"));
+        assert!(
+            (x - y).abs() < 1e-2 * y,
+            "{}: {x} vs {y}",
+            f(a, "frequency_hz")
+        );
+    }
 }
 
 #[test]
@@ -204,4 +226,175 @@ fn suspension_model_loop_bad_dof_names_the_field() {
     assert!(!out.status.success());
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("plant.suspension.from"), "{err}");
+}
+
+/// The thesis eq. 5.6 loop of `initial_lock.toml` by hand: the plant
+/// `dc w0^2/(s^2 + s w0/Q + w0^2)` (0.9099 Hz, Q 100, dc 0.007281) and `H =
+/// 1e12 (w1/(s+w1))^9 ((s+w2)/w2)^10 (w3/(s+w3))^5`, w1,2,3 = 2 pi (0.2,
+/// 1.5, 500) Hz.
+fn initial_lock_by_hand(f: f64) -> (num_complex::Complex64, num_complex::Complex64) {
+    use num_complex::Complex64 as C;
+    let tau = std::f64::consts::TAU;
+    let s = C::new(0.0, tau * f);
+    let w0 = tau * 0.9099;
+    let p = 0.007281 * w0 * w0 / (s * s + s * (w0 / 100.0) + w0 * w0);
+    let (w1, w2, w3) = (tau * 0.2, tau * 1.5, tau * 500.0);
+    let h = 1e12 * (w1 / (s + w1)).powi(9) * ((s + w2) / w2).powi(10) * (w3 / (s + w3)).powi(5);
+    (p, h)
+}
+
+#[test]
+fn loop_freq_gives_closed_loop_transfers() {
+    let file = root().join("examples/control/initial_lock.toml");
+    let v = json_of(
+        &gwsus()
+            .args(["loop", "--json", "--freq", "1:5:100"])
+            .arg(&file)
+            .output()
+            .unwrap(),
+    );
+    let rows = v["closed_loop"].as_array().unwrap();
+    assert_eq!(rows.len(), 5);
+    let stems = [
+        "plant",
+        "controller",
+        "open_loop",
+        "sensitivity",
+        "complementary_sensitivity",
+        "closed_loop_plant",
+        "closed_loop_controller",
+    ];
+    let num = |r: &serde_json::Value, k: &str| r[k].as_f64().unwrap_or_else(|| panic!("{k}"));
+    for (i, r) in rows.iter().enumerate() {
+        let keys = r.as_object().unwrap();
+        assert_eq!(keys.len(), 1 + 4 * stems.len(), "{keys:?}");
+        // FLO:NPOINTS:FHI: 1, 10^0.5, 10, 10^1.5, 100 Hz
+        let f = num(r, "frequency_hz");
+        let want_f = 10f64.powf(i as f64 / 2.0);
+        assert!((f - want_f).abs() <= 1e-14 * want_f, "{f}");
+        for k in stems {
+            for suffix in ["re", "im", "abs", "phase_deg"] {
+                assert!(keys.contains_key(&format!("{k}_{suffix}")), "{k}_{suffix}");
+            }
+        }
+        // against the loop by hand, 1e-9 relative
+        let (p, h) = initial_lock_by_hand(f);
+        let l = p * h;
+        for (k, w) in [
+            ("sensitivity", 1.0 / (1.0 + l)),
+            ("complementary_sensitivity", l / (1.0 + l)),
+            ("closed_loop_plant", p / (1.0 + l)),
+            ("closed_loop_controller", h / (1.0 + l)),
+        ] {
+            let got =
+                num_complex::Complex64::new(num(r, &format!("{k}_re")), num(r, &format!("{k}_im")));
+            assert!(
+                (got - w).norm() <= 1e-9 * w.norm(),
+                "{k} at {f} Hz: {got} vs {w}"
+            );
+            assert!((num(r, &format!("{k}_abs")) - w.norm()).abs() <= 1e-9 * w.norm());
+            let dphi = (num(r, &format!("{k}_phase_deg")) - w.arg().to_degrees() + 180.0)
+                .rem_euclid(360.0)
+                - 180.0;
+            assert!(dphi.abs() < 1e-6, "{k} phase at {f} Hz");
+        }
+    }
+    // one value against the library, bit for bit (JSON numbers round-trip)
+    let spec =
+        gwsus::model::loopfile::LoopSpec::from_toml(&std::fs::read_to_string(&file).unwrap())
+            .unwrap();
+    let f = num(&rows[2], "frequency_hz");
+    let lib = spec
+        .closed_loop_at(&|_: &str| unreachable!("no files"), &[f])
+        .unwrap()[0];
+    assert_eq!(num(&rows[2], "sensitivity_re"), lib.sensitivity.re);
+    assert_eq!(num(&rows[2], "sensitivity_im"), lib.sensitivity.im);
+    // without --freq there is no closed_loop key
+    let v = json_of(
+        &gwsus()
+            .args(["loop", "--json"])
+            .arg(&file)
+            .output()
+            .unwrap(),
+    );
+    assert!(v.get("closed_loop").is_none());
+}
+
+#[test]
+fn loop_freq_bad_specs_name_the_flag() {
+    let file = root().join("examples/control/initial_lock.toml");
+    for spec in ["0", "5:1", "abc", "1:2:3:4", "", "-3"] {
+        let out = gwsus()
+            .args(["loop", "--freq", spec])
+            .arg(&file)
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "{spec}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("error: --freq"), "{spec}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    // a CSV plant: interpolated inside its table, refused outside, naming --freq
+    tmp(
+        "cl_plant.csv",
+        "freq_hz,re,im\n0.1,0.5,0\n1,0.2,-0.2\n10,0.001,-0.01\n",
+    );
+    let f = tmp(
+        "cl_sampled.toml",
+        "name = 's'\n[plant]\ncsv = 'cl_plant.csv'\n[analysis]\nopen_loop_unstable_poles = 0\n",
+    );
+    let v = json_of(
+        &gwsus()
+            .args(["loop", "--json", "--freq", "0.1,1,3"])
+            .arg(&f)
+            .output()
+            .unwrap(),
+    );
+    let rows = v["closed_loop"].as_array().unwrap();
+    // at a sample: the sample itself, S = 1/(1 + P) (no filter: H = 1)
+    let s = 1.0 / num_complex::Complex64::new(1.2, -0.2);
+    assert!((rows[1]["sensitivity_re"].as_f64().unwrap() - s.re).abs() < 1e-15);
+    assert!((rows[1]["sensitivity_im"].as_f64().unwrap() - s.im).abs() < 1e-15);
+    let out = gwsus()
+        .args(["loop", "--freq", "20"])
+        .arg(&f)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("--freq") && err.contains("20 Hz is outside"),
+        "{err}"
+    );
+}
+
+#[test]
+fn loop_plot_writes_closed_loop_csv_and_plant_plot() {
+    let dir = std::env::temp_dir().join(format!("gwsus-control-cl-{}", std::process::id()));
+    let out = gwsus()
+        .args(["loop", "--freq", "2,20,200", "--plot"])
+        .arg(&dir)
+        .arg(root().join("examples/control/initial_lock.toml"))
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let t = std::fs::read_to_string(dir.join("closed_loop_plant.svg")).unwrap();
+    assert!(t.starts_with("<svg") && t.contains("<text"));
+    let csv = std::fs::read_to_string(dir.join("closed_loop.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 4, "{csv}");
+    assert!(lines[0].starts_with("frequency_hz,plant_re,plant_im,plant_abs,plant_phase_deg,"));
+    assert!(lines[0].ends_with("closed_loop_controller_abs,closed_loop_controller_phase_deg"));
+    assert_eq!(lines[0].split(',').count(), 29);
+    let row: Vec<f64> = lines[2].split(',').map(|x| x.parse().unwrap()).collect();
+    assert_eq!(row[0], 20.0);
+    let (p, h) = initial_lock_by_hand(20.0);
+    let s = 1.0 / (1.0 + p * h);
+    // sensitivity_re, _im: columns 13, 14
+    assert!((row[13] - s.re).abs() <= 1e-9 * s.norm() && (row[14] - s.im).abs() <= 1e-9 * s.norm());
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -101,6 +101,19 @@ fn a_freq_spec_is_the_same_grid_on_every_command() {
                 assert_eq!(g, w, "{c:?}");
             }
         }
+        // `loop` keeps other frequencies too (gain margins): its --freq
+        // rows are the key `closed_loop`
+        let args = [
+            "loop",
+            "examples/control/initial_lock.toml",
+            "--freq",
+            spec,
+            "--json",
+        ];
+        let (ok, out, err) = run(&args);
+        assert!(ok, "gwsus {args:?}: {err}");
+        let v: Value = serde_json::from_str(&out).unwrap();
+        assert_eq!(frequencies(&v["closed_loop"]), want, "{args:?}");
     }
 }
 

@@ -1,11 +1,12 @@
-//! `gwsus loop FILE [--json] [--plot DIR]`: margins, stability, noise and
-//! RMS of a loop described in TOML (see docs/control.md).
+//! `gwsus loop FILE [--json] [--plot DIR] [--freq SPEC]`: margins,
+//! stability, noise and RMS of a loop described in TOML, and its
+//! closed-loop transfers at any frequencies (see docs/control.md).
 
 use super::control_plot;
 use anyhow::{bail, Context, Result};
 use gwsus::control::margins::Stability;
 use gwsus::control::{foton, ControlError, TWO_PI};
-use gwsus::model::loopfile::{Integration, LoopSpec, Plant};
+use gwsus::model::loopfile::{ClosedLoopPoint, Integration, LoopSpec, Plant};
 use std::path::PathBuf;
 
 /// Arguments of `gwsus loop`.
@@ -23,10 +24,70 @@ pub struct Args {
     /// (repeatable; docs/conventions.md).
     #[arg(long = "set", value_name = "PATH=VALUE")]
     pub set: Vec<String>,
+    /// Evaluate the closed-loop transfers (sensitivity S = 1/(1+L),
+    /// complementary T = L/(1+L), closed-loop plant P/(1+L) and controller
+    /// H/(1+L)) at these frequencies, from the loop's own plant and
+    /// controller: a value, a list, `FLO:FHI` or `FLO:NPOINTS:FHI`
+    /// (docs/conventions.md). Printed as a table, or the JSON key
+    /// `closed_loop`; with `--plot`, `closed_loop.csv` holds these rows.
+    #[arg(long, value_name = "SPEC", allow_hyphen_values = true)]
+    pub freq: Option<String>,
+}
+
+/// The JSON rows (and CSV columns) of closed-loop transfers: `frequency_hz`
+/// then, for each transfer X of [`ClosedLoopPoint::named`], `X_re`, `X_im`,
+/// `X_abs`, `X_phase_deg` (the library has checked them finite).
+fn closed_loop_rows(points: &[ClosedLoopPoint]) -> Vec<serde_json::Value> {
+    points
+        .iter()
+        .map(|p| {
+            let mut m = serde_json::Map::new();
+            m.insert("frequency_hz".into(), p.frequency_hz.into());
+            for (k, v) in p.named() {
+                m.insert(format!("{k}_re"), v.re.into());
+                m.insert(format!("{k}_im"), v.im.into());
+                m.insert(format!("{k}_abs"), v.norm().into());
+                m.insert(format!("{k}_phase_deg"), v.arg().to_degrees().into());
+            }
+            serde_json::Value::Object(m)
+        })
+        .collect()
+}
+
+/// The closed-loop CSV: the same columns as [`closed_loop_rows`].
+fn closed_loop_csv(points: &[ClosedLoopPoint]) -> String {
+    use std::fmt::Write;
+    let mut s = String::from("frequency_hz");
+    if let Some(p) = points.first() {
+        for (k, _) in p.named() {
+            let _ = write!(s, ",{k}_re,{k}_im,{k}_abs,{k}_phase_deg");
+        }
+    }
+    s.push('\n');
+    for p in points {
+        let _ = write!(s, "{:e}", p.frequency_hz);
+        for (_, v) in p.named() {
+            let _ = write!(
+                s,
+                ",{:e},{:e},{:e},{:e}",
+                v.re,
+                v.im,
+                v.norm(),
+                v.arg().to_degrees()
+            );
+        }
+        s.push('\n');
+    }
+    s
 }
 
 /// Run `gwsus loop`.
 pub fn run(args: Args) -> Result<()> {
+    // a bad --freq fails before the loop is analysed
+    let freq = match &args.freq {
+        Some(t) => Some(gwsus::freq::parse_freq_spec(t).context("--freq")?),
+        None => None,
+    };
     let text = super::read_with_sets::<LoopSpec>(&args.file, &args.set)?;
     let spec =
         LoopSpec::from_toml(&text).with_context(|| format!("loop file {}", args.file.display()))?;
@@ -48,6 +109,13 @@ pub fn run(args: Args) -> Result<()> {
         );
     }
     let stable = a.stability.is_stable().unwrap_or(false);
+    let at = match &freq {
+        Some(f) => Some(
+            spec.closed_loop_at(&read, f)
+                .with_context(|| format!("loop file {}: --freq", args.file.display()))?,
+        ),
+        None => None,
+    };
     // The JSON document is built for the table too: both are finite-checked
     // through it before anything is printed (issue 15 item 4).
     {
@@ -70,8 +138,12 @@ pub fn run(args: Args) -> Result<()> {
                 "controller_foton_n",
                 &foton::format(&r.controller_zpk, foton::Plane::N),
             )?
-            .field("noise", &r.noises)?
-            .value();
+            .field("noise", &r.noises)?;
+        let out = match &at {
+            Some(p) => out.field("closed_loop", &closed_loop_rows(p))?,
+            None => out,
+        }
+        .value();
         crate::output::check_finite(&out)?;
         if args.json {
             println!("{}", crate::output::json_pretty(&out)?);
@@ -152,6 +224,28 @@ pub fn run(args: Args) -> Result<()> {
             );
         }
     }
+    if let (Some(p), false) = (&at, args.json) {
+        println!("closed-loop transfers (S = 1/(1+L), T = L/(1+L), L = P H):");
+        if spec.plant.csv.is_some() {
+            println!("  the CSV plant is interpolated between its samples (ln |P| and phase linear in ln f)");
+        }
+        println!(
+            "{:>14} {:>12} {:>10} {:>12} {:>10} {:>12} {:>12}",
+            "frequency_hz", "|S|", "arg S deg", "|T|", "arg T deg", "|P/(1+L)|", "|H/(1+L)|"
+        );
+        for q in p {
+            println!(
+                "{:>14.6e} {:>12.4e} {:>10.2} {:>12.4e} {:>10.2} {:>12.4e} {:>12.4e}",
+                q.frequency_hz,
+                q.sensitivity.norm(),
+                q.sensitivity.arg().to_degrees(),
+                q.complementary.norm(),
+                q.complementary.arg().to_degrees(),
+                q.closed_plant.norm(),
+                q.closed_controller.norm()
+            );
+        }
+    }
     if let Some(d) = &args.plot {
         let mut out = crate::output::OutDir::create(d, "loop")?;
         control_plot::bode(
@@ -172,6 +266,19 @@ pub fn run(args: Args) -> Result<()> {
             &format!("{}: closed loop", spec.name),
             &r.freq_hz,
             &[("sensitivity 1/(1+L)", &s), ("closed loop L/(1+L)", &t)],
+        )?;
+        let grid = r.closed_loop();
+        let ps: Vec<_> = grid.iter().map(|p| p.closed_plant).collect();
+        control_plot::bode(
+            &out.path("closed_loop_plant.svg")?,
+            &format!("{}: plant, open and closed loop", spec.name),
+            &r.freq_hz,
+            &[("plant P", &r.plant), ("closed-loop plant P/(1+L)", &ps)],
+        )?;
+        // the --freq rows when given, else the analysis grid of the plots
+        out.write(
+            "closed_loop.csv",
+            closed_loop_csv(at.as_deref().unwrap_or(&grid)),
         )?;
         for n in &r.noises {
             control_plot::spectra(

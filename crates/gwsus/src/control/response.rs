@@ -185,4 +185,62 @@ impl Response {
     pub fn magnitude(&self) -> Vec<f64> {
         self.value.iter().map(|v| v.norm()).collect()
     }
+
+    /// The response at `f_hz` inside the sampled range, interpolated as
+    /// the crossings of a sampled loop are (`control::margins`): between
+    /// the neighbouring samples `a` (at `fa`) and `b` (at `fb`), `ln |v|`
+    /// and the phase are linear in `ln f`, the phase going the short way
+    /// from `arg a` by `arg(b / a)` (so the samples must be closer than
+    /// 180 deg in phase). Exact at a sample and for any `A f^n e^(i c ln
+    /// f)` between samples; where a neighbour is 0, `v` is linear in `ln
+    /// f`. `None` outside `[freq_hz[0], freq_hz[last]]` (or for a
+    /// non-finite `f_hz`): a table says nothing beyond its ends.
+    pub fn interpolate(&self, f_hz: f64) -> Option<C64> {
+        let (f, v) = (&self.freq_hz, &self.value);
+        if !(f_hz >= f[0] && f_hz <= f[f.len() - 1]) {
+            return None;
+        }
+        let k = f.partition_point(|&x| x < f_hz);
+        if f[k] == f_hz {
+            return Some(v[k]);
+        }
+        // f[k - 1] < f_hz < f[k], k >= 1
+        let (fa, fb, a, b) = (f[k - 1], f[k], v[k - 1], v[k]);
+        let t = (f_hz / fa).ln() / (fb / fa).ln();
+        if a.norm() == 0.0 || b.norm() == 0.0 {
+            return Some(a * (1.0 - t) + b * t);
+        }
+        let lm = a.norm().ln() * (1.0 - t) + b.norm().ln() * t;
+        Some(C64::from_polar(lm.exp(), a.arg() + (b / a).arg() * t))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `A f^n e^(i (c ln f + p))` has `ln |v|` and phase linear in `ln f`:
+    /// the interpolation reproduces it between samples to rounding, gives
+    /// the samples themselves, and nothing outside the table.
+    #[test]
+    fn interpolation_is_exact_for_power_laws_and_refuses_outside() {
+        let law = |f: f64| C64::from_polar(3.0 * f.powi(-2), -0.4 * f.ln() + 0.3);
+        let f = vec![1.0, 2.0, 4.0, 8.0];
+        let r = Response::new(f.clone(), f.iter().map(|&x| law(x)).collect()).unwrap();
+        for x in [1.0, 1.37, 2.0, 3.999, 5.5, 8.0] {
+            let (got, want) = (r.interpolate(x).unwrap(), law(x));
+            assert!(
+                (got - want).norm() <= 1e-13 * want.norm(),
+                "{x}: {got} vs {want}"
+            );
+        }
+        assert_eq!(r.interpolate(4.0), Some(r.value[2]));
+        for x in [0.999, 8.001, f64::NAN, f64::INFINITY] {
+            assert_eq!(r.interpolate(x), None, "{x}");
+        }
+        // a zero neighbour: linear in ln f, halfway at the geometric mean
+        let z =
+            Response::new(vec![1.0, 4.0], vec![C64::new(0.0, 0.0), C64::new(2.0, 2.0)]).unwrap();
+        assert!((z.interpolate(2.0).unwrap() - C64::new(1.0, 1.0)).norm() < 1e-15);
+    }
 }

@@ -704,6 +704,13 @@ impl Chain {
 
     /// Ground-to-last-mass transmission on a grid (Hz), a sampled plant.
     pub fn transmission(&self, freq_hz: &[f64]) -> Result<Response, ControlError> {
+        Response::new(freq_hz.to_vec(), self.transmission_values(freq_hz)?)
+    }
+
+    /// Ground-to-last-mass transmission at any frequencies (Hz, in any
+    /// order, one or more): the values of [`Chain::transmission`] without
+    /// the grid's ordering rules.
+    pub fn transmission_values(&self, freq_hz: &[f64]) -> Result<Vec<C64>, ControlError> {
         if self.stages.is_empty() {
             return Err(ControlError::Data {
                 what: "an isolation chain needs at least one stage".into(),
@@ -714,7 +721,7 @@ impl Chain {
         for &f in freq_hz {
             v.push(*self.try_transmissions_at(f, &k)?.last().expect("non-empty"));
         }
-        Response::new(freq_hz.to_vec(), v)
+        Ok(v)
     }
 
     /// Resonance estimate of each stage alone, Hz: `sqrt(k / M_eff) / 2 pi`

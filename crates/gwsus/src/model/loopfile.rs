@@ -214,15 +214,26 @@ pub struct SuspensionSpec {
     pub elements: Option<String>,
 }
 
-fn suspension_plant(
+/// An error of the `plant.suspension` field `f`.
+fn suspension_field(f: &str, e: String) -> ControlError {
+    ControlError::Data {
+        what: format!("plant.suspension.{f}: {e}"),
+    }
+}
+
+/// A loaded suspension model with the drive and probe of a plant.
+type SuspensionParts = (
+    crate::model::assembly::LoadedModel,
+    crate::assembly::Drive,
+    crate::assembly::Probe,
+);
+
+/// The suspension model of `sp` with its drive and probe.
+fn load_suspension(
     sp: &SuspensionSpec,
     read: &dyn Fn(&str) -> Result<String, ControlError>,
-    grid_hz: Option<&[f64]>,
-) -> Result<Plant, ControlError> {
-    use crate::assembly::{Drive, Probe};
-    let field = |f: &str, e: String| ControlError::Data {
-        what: format!("plant.suspension.{f}: {e}"),
-    };
+) -> Result<SuspensionParts, ControlError> {
+    let field = suspension_field;
     let mut text = read(&sp.model).map_err(|e| field("model", format!("{}: {e}", sp.model)))?;
     if let Some(el) = &sp.elements {
         text = crate::model::assembly::apply_overrides(
@@ -240,15 +251,40 @@ fn suspension_plant(
     let probe = a
         .parse_probe(&sp.to)
         .map_err(|e| field("to", e.to_string()))?;
+    if sp.form == SuspensionForm::Exact && sp.q.is_some() {
+        return Err(field(
+            "q",
+            "only for form = \"lumped\" (the exact response has the model's own losses)".into(),
+        ));
+    }
+    Ok((model, drive, probe))
+}
+
+/// The exact suspension response (`Assembly::transfer`) at `freq_hz` (any
+/// order), without the plant's `dc_gain`.
+fn suspension_exact_at(
+    sp: &SuspensionSpec,
+    read: &dyn Fn(&str) -> Result<String, ControlError>,
+    freq_hz: &[f64],
+) -> Result<Vec<C64>, ControlError> {
+    let (model, drive, probe) = load_suspension(sp, read)?;
+    model
+        .assembly
+        .transfer(&drive, &probe, freq_hz)
+        .map_err(|e| suspension_field("model", format!("transfer {} -> {}: {e}", sp.from, sp.to)))
+}
+
+fn suspension_plant(
+    sp: &SuspensionSpec,
+    read: &dyn Fn(&str) -> Result<String, ControlError>,
+    grid_hz: Option<&[f64]>,
+) -> Result<Plant, ControlError> {
+    use crate::assembly::{Drive, Probe};
+    let field = suspension_field;
+    let (model, drive, probe) = load_suspension(sp, read)?;
+    let a = &model.assembly;
     match sp.form {
         SuspensionForm::Exact => {
-            if sp.q.is_some() {
-                return Err(field(
-                    "q",
-                    "only for form = \"lumped\" (the exact response has the model's own losses)"
-                        .into(),
-                ));
-            }
             let grid = grid_hz.ok_or_else(|| ControlError::Data {
                 what: "a suspension plant (exact form) is sampled: give [analysis] freq = { start, stop, points }".into(),
             })?;
@@ -750,6 +786,79 @@ pub struct LoopResult {
     pub noises: Vec<NoiseResult>,
 }
 
+/// The closed-loop transfers of a negative-feedback loop at one frequency
+/// (the loop of thesis figs. 5.22 and 5.27, plant G = `P`, filter `H`):
+/// open loop `L = P H`, sensitivity `S = 1/(1 + L)` (output disturbance to
+/// output), complementary sensitivity `T = L/(1 + L)` (sensor noise or
+/// reference to output, sign aside), the closed-loop plant `P S` (a force
+/// at the plant input to the output: the controlled plant's response) and
+/// the closed-loop controller `H S` (an output disturbance to the actuator
+/// command: the lock force of fig. 5.25).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClosedLoopPoint {
+    /// Frequency, Hz.
+    pub frequency_hz: f64,
+    /// Plant `P` (the plant's units).
+    pub plant: C64,
+    /// Controller `H` (the controller's units).
+    pub controller: C64,
+    /// Open loop `L = P H` (dimensionless).
+    pub open_loop: C64,
+    /// Sensitivity `S = 1/(1 + L)`.
+    pub sensitivity: C64,
+    /// Complementary sensitivity `T = L/(1 + L) = 1 - S`.
+    pub complementary: C64,
+    /// Closed-loop plant `P/(1 + L)` (the plant's units).
+    pub closed_plant: C64,
+    /// Closed-loop controller `H/(1 + L)` (the controller's units).
+    pub closed_controller: C64,
+}
+
+impl ClosedLoopPoint {
+    /// The transfers from the plant and controller values at `frequency_hz`.
+    pub fn new(frequency_hz: f64, plant: C64, controller: C64) -> Self {
+        let open_loop = plant * controller;
+        let sensitivity = 1.0 / (1.0 + open_loop);
+        ClosedLoopPoint {
+            frequency_hz,
+            plant,
+            controller,
+            open_loop,
+            sensitivity,
+            complementary: open_loop * sensitivity,
+            closed_plant: plant * sensitivity,
+            closed_controller: controller * sensitivity,
+        }
+    }
+
+    /// The values with their output names (the JSON and CSV key stems of
+    /// `gwsus loop`), in output order: `plant`, `controller`, `open_loop`,
+    /// `sensitivity`, `complementary_sensitivity`, `closed_loop_plant`,
+    /// `closed_loop_controller`.
+    pub fn named(&self) -> [(&'static str, C64); 7] {
+        [
+            ("plant", self.plant),
+            ("controller", self.controller),
+            ("open_loop", self.open_loop),
+            ("sensitivity", self.sensitivity),
+            ("complementary_sensitivity", self.complementary),
+            ("closed_loop_plant", self.closed_plant),
+            ("closed_loop_controller", self.closed_controller),
+        ]
+    }
+}
+
+impl LoopResult {
+    /// The closed-loop transfers on the result's grid.
+    pub fn closed_loop(&self) -> Vec<ClosedLoopPoint> {
+        self.freq_hz
+            .iter()
+            .zip(self.plant.iter().zip(&self.controller))
+            .map(|(&f, (&g, &h))| ClosedLoopPoint::new(f, g, h))
+            .collect()
+    }
+}
+
 impl LoopSpec {
     /// Parse a loop file.
     pub fn from_toml(text: &str) -> Result<Self, ControlError> {
@@ -784,12 +893,9 @@ impl LoopSpec {
     }
 }
 
-/// Build a plant from its description.
-pub fn build_plant(
-    p: &PlantSpec,
-    read: &dyn Fn(&str) -> Result<String, ControlError>,
-    grid_hz: Option<&[f64]>,
-) -> Result<Plant, ControlError> {
+/// Check that exactly one plant form is given and return the plant's
+/// `dc_gain` (default 1), checked.
+fn plant_form_dc(p: &PlantSpec) -> Result<f64, ControlError> {
     let count = [
         p.suspension.is_some(),
         p.chain.is_some(),
@@ -820,6 +926,16 @@ pub fn build_plant(
             expected: "a plant gain of magnitude 1e-30 to 1e15".into(),
         });
     }
+    Ok(dc)
+}
+
+/// Build a plant from its description.
+pub fn build_plant(
+    p: &PlantSpec,
+    read: &dyn Fn(&str) -> Result<String, ControlError>,
+    grid_hz: Option<&[f64]>,
+) -> Result<Plant, ControlError> {
+    let dc = plant_form_dc(p)?;
     if let Some(z) = &p.zpk {
         return Ok(Plant::Rational(z.build()?));
     }
@@ -864,7 +980,111 @@ pub fn build_plant(
     )?))
 }
 
+/// The plant's values at any frequencies `freq_hz` (Hz, positive, in any
+/// order), from its own model where it has one: a rational plant (zpk,
+/// foton, modes, poles, lumped suspension) evaluated exactly, an isolation
+/// chain by its transfer matrices at these frequencies, an exact
+/// suspension by `Assembly::transfer` at these frequencies. A CSV plant is
+/// known only at its samples: inside the table it is interpolated by
+/// [`Response::interpolate`] (exact at a sample; `ln |P|` and phase linear
+/// in `ln f` between samples); a frequency outside the table is an error
+/// naming it and the table's range.
+pub fn plant_at(
+    p: &PlantSpec,
+    read: &dyn Fn(&str) -> Result<String, ControlError>,
+    freq_hz: &[f64],
+) -> Result<Vec<C64>, ControlError> {
+    let dc = plant_form_dc(p)?;
+    if let Some(stages) = &p.chain {
+        let chain = crate::isolation::Chain {
+            stages: stages.clone(),
+        };
+        return Ok(chain
+            .transmission_values(freq_hz)?
+            .into_iter()
+            .map(|v| v * dc)
+            .collect());
+    }
+    if let Some(sp) = p
+        .suspension
+        .as_ref()
+        .filter(|sp| sp.form == SuspensionForm::Exact)
+    {
+        return Ok(suspension_exact_at(sp, read, freq_hz)?
+            .into_iter()
+            .map(|v| v * dc)
+            .collect());
+    }
+    match build_plant(p, read, None)? {
+        Plant::Rational(z) => Ok(freq_hz
+            .iter()
+            .map(|&f| z.eval(C64::new(0.0, TWO_PI * f)))
+            .collect()),
+        Plant::Sampled(r) => freq_hz
+            .iter()
+            .map(|&f| {
+                r.interpolate(f).ok_or_else(|| ControlError::Data {
+                    what: format!(
+                        "{f} Hz is outside the sampled plant's table ({} to {} Hz): a CSV plant is known only there",
+                        r.freq_hz[0],
+                        r.freq_hz[r.freq_hz.len() - 1]
+                    ),
+                })
+            })
+            .collect(),
+    }
+}
+
 impl LoopSpec {
+    /// The closed-loop transfers at any frequencies `freq_hz` (Hz, each
+    /// positive and finite, in any order; the output keeps it) from the
+    /// loop's plant and controller evaluated at these frequencies, not
+    /// interpolated from the analysis grid: the controller is rational and
+    /// exact, the plant as [`plant_at`] gives it (exact from its model;
+    /// a CSV plant interpolated inside its table, an error outside). A
+    /// non-finite transfer (a plant or controller pole on the axis at one
+    /// of the frequencies, or `1 + L = 0`) is an error naming the
+    /// frequency.
+    pub fn closed_loop_at(
+        &self,
+        read: &dyn Fn(&str) -> Result<String, ControlError>,
+        freq_hz: &[f64],
+    ) -> Result<Vec<ClosedLoopPoint>, ControlError> {
+        if freq_hz.is_empty() {
+            return Err(ControlError::Data {
+                what: "no frequency given for the closed-loop transfers".into(),
+            });
+        }
+        for &f in freq_hz {
+            if !(f > 0.0 && f.is_finite()) {
+                return Err(ControlError::Parameter {
+                    name: "frequency".into(),
+                    value: f,
+                    expected: "a positive finite frequency, Hz".into(),
+                });
+            }
+        }
+        let h = self.controller()?;
+        let g = plant_at(&self.plant, read, freq_hz).map_err(|e| within("plant", e))?;
+        let mut out = Vec::with_capacity(freq_hz.len());
+        for (&f, &gk) in freq_hz.iter().zip(&g) {
+            let p = ClosedLoopPoint::new(f, gk, h.eval(C64::new(0.0, TWO_PI * f)));
+            if let Some((k, _)) = p
+                .named()
+                .into_iter()
+                .find(|(_, v)| !(v.re.is_finite() && v.im.is_finite()))
+            {
+                return Err(ControlError::Data {
+                    what: format!(
+                        "the closed-loop transfers at {f} Hz: {k} is not finite (a pole of the plant or controller on the imaginary axis at this frequency, or 1 + L = 0)"
+                    ),
+                });
+            }
+            out.push(p);
+        }
+        Ok(out)
+    }
+
     /// The controller: all filters in series.
     pub fn controller(&self) -> Result<Zpk, ControlError> {
         let mut h = Zpk::gain(1.0);
@@ -1198,6 +1418,311 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    /// The pendulum (m, f0, Q) and lead (g, a, T) of the closed-loop
+    /// tests: UGF near 5 Hz, phase margin near 45 deg.
+    const PEND: (f64, f64, f64) = (4.2, 0.91, 100.0);
+    const LEAD: (f64, f64, f64) = (1700.0, 6.0, 0.013);
+
+    /// `P = 1/(m (w0^2 - w^2 + i w w0/Q))` under `H = g (1 + a T s)/(1 +
+    /// T s)` as a loop file, on a coarse 50-point grid (10 mHz to 100 Hz).
+    fn pendulum_lead_loop() -> LoopSpec {
+        let ((m, f0, q), (g, a, t)) = (PEND, LEAD);
+        let w0 = TWO_PI * f0;
+        LoopSpec::from_toml(&format!(
+            r#"
+            name = "pendulum with a lead"
+            [plant]
+            modes = [ {{ freq = "{f0} Hz", q = {q} }} ]
+            dc_gain = {}
+            [[filter]]
+            type = "gain"
+            value = {g}
+            [[filter]]
+            type = "lead_lag"
+            a = {a}
+            t = "{t} s"
+            [analysis]
+            freq = {{ start = "10 mHz", stop = "100 Hz", points = 50 }}
+            "#,
+            1.0 / (m * w0 * w0)
+        ))
+        .unwrap()
+    }
+
+    /// Plant and controller of [`pendulum_lead_loop`] from their formulas.
+    fn pendulum_lead_by_hand(f: f64) -> (C64, C64) {
+        let ((m, f0, q), (g, a, t)) = (PEND, LEAD);
+        let (w, w0) = (TWO_PI * f, TWO_PI * f0);
+        let p = 1.0 / (m * C64::new(w0 * w0 - w * w, w * w0 / q));
+        let h = g * C64::new(1.0, a * t * w) / C64::new(1.0, t * w);
+        (p, h)
+    }
+
+    #[test]
+    fn closed_loop_matches_the_hand_computed_pendulum_with_a_lead() {
+        let spec = pendulum_lead_loop();
+        // off the analysis grid, one above it, unsorted, one repeated
+        let f = [47.0, 0.05, 0.91, 3.3, 5.2, 1234.5, 0.91];
+        let pts = spec.closed_loop_at(&no_files, &f).unwrap();
+        assert_eq!(pts.len(), f.len());
+        for (p, &fk) in pts.iter().zip(&f) {
+            assert_eq!(p.frequency_hz, fk);
+            let (g, h) = pendulum_lead_by_hand(fk);
+            let l = g * h;
+            let want = [
+                ("plant", g),
+                ("controller", h),
+                ("open_loop", l),
+                ("sensitivity", 1.0 / (1.0 + l)),
+                ("complementary_sensitivity", l / (1.0 + l)),
+                ("closed_loop_plant", g / (1.0 + l)),
+                ("closed_loop_controller", h / (1.0 + l)),
+            ];
+            for ((k, got), (kw, w)) in p.named().into_iter().zip(want) {
+                assert_eq!(k, kw);
+                assert!(
+                    (got - w).norm() <= 1e-9 * w.norm(),
+                    "{k} at {fk} Hz: {got} vs {w}"
+                );
+            }
+        }
+        // At the resonance the loop damps the pendulum: |P S| far below
+        // the open |P| = Q/(m w0^2).
+        assert!(pts[2].closed_plant.norm() < 0.1 * pts[2].plant.norm());
+        // bad frequencies are refused, naming what is wrong
+        for bad in [vec![-1.0], vec![0.0], vec![f64::NAN], vec![]] {
+            let e = spec
+                .closed_loop_at(&no_files, &bad)
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("frequency"), "{bad:?}: {e}");
+        }
+    }
+
+    #[test]
+    fn sensitivity_and_complementary_sensitivity_sum_to_one() {
+        let lead = pendulum_lead_loop();
+        let text = std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../examples/control/initial_lock.toml"),
+        )
+        .unwrap();
+        let lock = LoopSpec::from_toml(&text).unwrap();
+        let f = crate::freq::log_space(1e-3, 1e4, 300);
+        for spec in [&lead, &lock] {
+            for p in spec.closed_loop_at(&no_files, &f).unwrap() {
+                let (s, t) = (p.sensitivity, p.complementary);
+                let scale = 1.0 + s.norm() + t.norm();
+                assert!(
+                    (s + t - 1.0).norm() <= 1e-14 * scale,
+                    "{}: S + T - 1 = {} at {} Hz",
+                    spec.name,
+                    s + t - 1.0,
+                    p.frequency_hz
+                );
+            }
+        }
+    }
+
+    /// At a unity-gain frequency `L = e^(i (PM - 180 deg))`, so `|1 + L| =
+    /// 2 sin(PM/2)`: the sensitivity there is `1/(2 sin(PM/2))`. The UGF
+    /// and PM of the pendulum loop are found in the test by bisection on
+    /// the hand formulas; the thesis eq. 5.6 loop is checked against its
+    /// own certified crossings.
+    #[test]
+    fn sensitivity_at_the_unity_gain_frequency_gives_the_phase_margin() {
+        let spec = pendulum_lead_loop();
+        let ln_l = |f: f64| {
+            let (g, h) = pendulum_lead_by_hand(f);
+            (g * h).norm().ln()
+        };
+        // |L| falls through 1 once above the resonance
+        let (mut lo, mut hi) = (1.5, 100.0);
+        assert!(ln_l(lo) > 0.0 && ln_l(hi) < 0.0);
+        for _ in 0..200 {
+            let mid = (lo * hi).sqrt();
+            if ln_l(mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let ugf = (lo * hi).sqrt();
+        let (g, h) = pendulum_lead_by_hand(ugf);
+        let pm = 180.0 + (g * h).arg().to_degrees();
+        assert!((40.0..50.0).contains(&pm), "{pm}");
+        let r = spec.run(&no_files).unwrap();
+        assert_eq!(r.analysis.crossings.len(), 1);
+        let c = &r.analysis.crossings[0];
+        assert!((c.ugf_hz - ugf).abs() < 1e-9 * ugf, "{} vs {ugf}", c.ugf_hz);
+        assert!(
+            (c.phase_margin_deg - pm).abs() < 1e-6,
+            "{} vs {pm}",
+            c.phase_margin_deg
+        );
+        let s = spec.closed_loop_at(&no_files, &[ugf]).unwrap()[0].sensitivity;
+        let want = 1.0 / (2.0 * (pm.to_radians() / 2.0).sin());
+        assert!(
+            (s.norm() - want).abs() < 1e-9 * want,
+            "{} vs {want}",
+            s.norm()
+        );
+
+        let text = std::fs::read_to_string(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../examples/control/initial_lock.toml"),
+        )
+        .unwrap();
+        let lock = LoopSpec::from_toml(&text).unwrap();
+        let r = lock.run(&no_files).unwrap();
+        assert!(!r.analysis.crossings.is_empty());
+        for c in &r.analysis.crossings {
+            let p = lock.closed_loop_at(&no_files, &[c.ugf_hz]).unwrap()[0];
+            assert!((p.open_loop.norm() - 1.0).abs() < 1e-9);
+            let want = 1.0 / (2.0 * (c.phase_margin_deg.to_radians() / 2.0).sin()).abs();
+            assert!(
+                (p.sensitivity.norm() - want).abs() < 1e-8 * want,
+                "UGF {} Hz: |S| {} vs {want}",
+                c.ugf_hz,
+                p.sensitivity.norm()
+            );
+        }
+    }
+
+    /// A pendulum (m, f0, Q) under velocity feedback through a first-order
+    /// lag, `H = g s / (1 + tau s)`: with `D = m (s^2 + w0 s/Q + w0^2)(1 +
+    /// tau s) + g s`, the closed forms are `S = m (s^2 + ..)(1 + tau s)/D`,
+    /// `T = g s / D`, `P S = (1 + tau s)/D`, `H S = g s m (s^2 + ..)/D`.
+    /// Checked on the grid and at frequencies off the grid (at the
+    /// resonance, where the damping matters most) to 1e-9 relative: at the
+    /// Q = 1e4 resonance `s^2 + w0^2` cancels, and the root form and the
+    /// polynomial form differ by about `eps Q` = 2e-12 there.
+    #[test]
+    fn closed_loop_transfers_match_the_damped_pendulum_closed_form() {
+        let (m, f0, q, g, tau) = (4.2, 0.91, 1e4, 30.0, 2e-3);
+        let w0 = TWO_PI * f0;
+        let text = format!(
+            r#"
+            name = "velocity damping"
+            [plant]
+            modes = [ {{ freq = "{f0} Hz", q = {q} }} ]
+            dc_gain = {}
+            [[filter]]
+            type = "zpk"
+            zeros_rad_s = [0.0]
+            poles_rad_s = [{}]
+            gain = {}
+            [analysis]
+            freq = {{ start = "10 mHz", stop = "100 Hz", points = 400 }}
+            "#,
+            1.0 / (m * w0 * w0),
+            -1.0 / tau,
+            g / tau
+        );
+        let spec = LoopSpec::from_toml(&text).unwrap();
+        let r = spec.run(&no_files).unwrap();
+        let want = |f: f64| {
+            let s = C64::new(0.0, TWO_PI * f);
+            let osc = s * s + s * (w0 / q) + w0 * w0;
+            let d = m * osc * (1.0 + tau * s) + g * s;
+            [
+                m * osc * (1.0 + tau * s) / d,
+                g * s / d,
+                (1.0 + tau * s) / d,
+                g * s * m * osc / d,
+            ]
+        };
+        let check = |p: &ClosedLoopPoint| {
+            let got = [
+                p.sensitivity,
+                p.complementary,
+                p.closed_plant,
+                p.closed_controller,
+            ];
+            for (i, (a, b)) in got.iter().zip(want(p.frequency_hz)).enumerate() {
+                assert!(
+                    (a - b).norm() <= 1e-9 * b.norm(),
+                    "transfer {i} at {} Hz: {a} vs {b}",
+                    p.frequency_hz
+                );
+            }
+        };
+        let grid = r.closed_loop();
+        assert_eq!(grid.len(), 400);
+        grid.iter().for_each(check);
+        let off = [0.0123, f0, 0.9100001, 7.77, 1234.5];
+        let pts = spec.closed_loop_at(&no_files, &off).unwrap();
+        assert_eq!(pts.len(), off.len());
+        pts.iter().for_each(check);
+        // At the resonance the loop adds damping: |P S| = 1/|D| there,
+        // far below the open plant's Q / (m w0^2).
+        let at = &pts[1];
+        assert!(at.closed_plant.norm() < 1e-3 * at.plant.norm());
+    }
+
+    /// A chain plant is computed at the asked frequencies, not taken from
+    /// its analysis grid (5 points here): one pendulum, `x/x_g = k(1 +
+    /// i/Q)/(k(1 + i/Q) - w^2)` per unit mass, `k = g/L`.
+    #[test]
+    fn chain_plant_closed_loop_is_exact_off_its_grid() {
+        let spec = LoopSpec::from_toml(
+            r#"
+            name = "pendulum"
+            [plant]
+            chain = [ { mass_kg = 4.2, q = 100, restoring = { kind = "pendulum", length_m = 0.3 } } ]
+            [[filter]]
+            type = "gain"
+            value = 0.5
+            [analysis]
+            freq = { start = "10 mHz", stop = "100 Hz", points = 5 }
+            open_loop_unstable_poles = 0
+            "#,
+        )
+        .unwrap();
+        let f = [0.9123, 3.3];
+        let pts = spec.closed_loop_at(&no_files, &f).unwrap();
+        let kc = C64::new(1.0, 0.01) * crate::constants::G_N / 0.3;
+        for (p, &fk) in pts.iter().zip(&f) {
+            let w = TWO_PI * fk;
+            let g = kc / (kc - w * w);
+            let s = 1.0 / (1.0 + 0.5 * g);
+            assert!((p.plant - g).norm() <= 1e-12 * g.norm(), "{fk}");
+            assert!((p.sensitivity - s).norm() <= 1e-12 * s.norm(), "{fk}");
+        }
+        // one frequency alone is fine (no grid of two is needed)
+        assert_eq!(spec.closed_loop_at(&no_files, &[3.3]).unwrap()[0], pts[1]);
+    }
+
+    /// A CSV plant is known only at its samples: exact there, interpolated
+    /// between (exact for the power law `0.5 f^-2` of this table), refused
+    /// outside the table with its range in the message.
+    #[test]
+    fn csv_plant_is_interpolated_inside_its_table_and_refused_outside() {
+        let csv = |p: &str| -> Result<String, ControlError> {
+            match p {
+                "p.csv" => Ok("freq_hz,re,im\n1,0.5,0\n2,0.125,0\n4,0.03125,0\n".into()),
+                _ => no_files(p),
+            }
+        };
+        let cs = LoopSpec::from_toml(
+            "name='c'\n[plant]\ncsv='p.csv'\n[analysis]\nopen_loop_unstable_poles=0\n",
+        )
+        .unwrap();
+        let pts = cs.closed_loop_at(&csv, &[2.0, 3.0, 1.0, 4.0]).unwrap();
+        for p in &pts {
+            let g = 0.5 / (p.frequency_hz * p.frequency_hz);
+            let s = 1.0 / (1.0 + g);
+            assert!((p.plant - g).norm() <= 1e-14 * g, "{}", p.frequency_hz);
+            assert!((p.sensitivity - s).norm() <= 1e-14, "{}", p.frequency_hz);
+        }
+        assert_eq!(pts[0].plant, C64::new(0.125, 0.0));
+        for f in [0.5, 4.5] {
+            let e = cs.closed_loop_at(&csv, &[2.0, f]).unwrap_err().to_string();
+            assert!(e.contains(&format!("{f} Hz is outside")), "{e}");
+            assert!(e.contains("1 to 4 Hz"), "{e}");
         }
     }
 
