@@ -57,6 +57,49 @@ fn field_json_schema_and_value() {
     assert_eq!(v["dofs"].as_u64().unwrap(), 9848);
 }
 
+/// Issue 12 item 9: one answer per electrode geometry. `esd` with the
+/// solver's C(x) table and `field` on the same ring file give the same
+/// dC/dx at 3 mm (the table carries the solver's virtual-work slopes; with
+/// three-point slopes of the 0.5 mm table it was -3.123e-10 against
+/// -2.959e-10, 5.5 %), and the numbers docs/electrostatic.md quotes.
+#[test]
+fn esd_with_the_solver_table_has_the_field_solvers_dcdx() {
+    let (ok, out, err) = run(&["field", "examples/electrostatic/aigo_rings.toml", "--json"]);
+    assert!(ok, "{err}");
+    let f: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let at3 = f["distance_sweep"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|p| (p["distance_m"].as_f64().unwrap() - 3e-3).abs() < 1e-12)
+        .unwrap()["dcdx_f_per_m"]
+        .as_f64()
+        .unwrap();
+    let (ok, out, err) = run(&[
+        "esd",
+        "examples/electrostatic/aigo_actuator_solver.toml",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let e: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let dc = e["dcdx_f_per_m"].as_f64().unwrap();
+    assert!(
+        (dc / at3 - 1.0).abs() < 1e-12,
+        "esd {dc:e} vs field {at3:e}"
+    );
+    assert!((dc / -2.96e-10 - 1.0).abs() < 2e-3, "{dc:e}");
+    // docs: 37 uN at 500 V, 65 uN over 280-720 V, -0.038 N/m, Q 2.2e7
+    let close = |x: f64, want: f64, tol: f64| (x / want - 1.0).abs() < tol;
+    let fb = e["force_at_bias_n"].as_f64().unwrap();
+    assert!(close(fb, -37e-6, 0.01), "{fb}");
+    let range = e["force_range_n"][2].as_f64().unwrap();
+    assert!(close(range, 65e-6, 0.01), "{range}");
+    let k = e["stiffness_n_per_m"].as_f64().unwrap();
+    assert!(close(k, -0.038, 0.01), "{k}");
+    let q = e["damping"]["q"].as_f64().unwrap();
+    assert!(close(q, 2.2e7, 0.02), "{q}");
+}
+
 /// Thesis sec. 6.3.4 and 6.3.2 through the CLI.
 #[test]
 fn esd_thesis_numbers() {

@@ -27,13 +27,17 @@ pub enum CapacitanceModel {
         stray: f64,
     },
     /// A table of (gap, capacitance) points from a measurement or the
-    /// field solver, interpolated by cubic Hermite segments with
-    /// three-point slopes.
+    /// field solver, interpolated by cubic Hermite segments: with the
+    /// given slopes (the field solver's dC/dx = 2 F / V^2 at each gap, so
+    /// that the actuator's dC/dx at a table gap is the solver's own), or
+    /// else three-point slopes.
     Table {
         /// Gaps, m, strictly increasing.
         gap: Vec<f64>,
         /// Capacitances, F.
         capacitance: Vec<f64>,
+        /// dC/dx at each gap, F/m (`None`: three-point slopes).
+        slope: Option<Vec<f64>>,
     },
     /// A quoted gradient about an operating gap (thesis sec. 6.3.4 quotes
     /// `dC/dx`): `C(x) = c0 + dcdx (x - x0)`.
@@ -64,7 +68,20 @@ impl CapacitanceModel {
                     return Err(invalid("capacitance.stray", stray, "must be >= 0"));
                 }
             }
-            CapacitanceModel::Table { gap, capacitance } => {
+            CapacitanceModel::Table {
+                gap,
+                capacitance,
+                slope,
+            } => {
+                if let Some(sl) = slope {
+                    if sl.len() != gap.len() || sl.iter().any(|v| !v.is_finite()) {
+                        return Err(invalid(
+                            "capacitance.table.slope",
+                            format!("{sl:?}"),
+                            "one finite dC/dx per gap",
+                        ));
+                    }
+                }
                 if gap.len() < 3 || gap.len() != capacitance.len() {
                     return Err(invalid(
                         "capacitance.table",
@@ -114,16 +131,23 @@ impl CapacitanceModel {
                 )
             }
             CapacitanceModel::Gradient { x0, c0, dcdx } => (c0 + dcdx * (x - x0), *dcdx, 0.0),
-            CapacitanceModel::Table { gap, capacitance } => hermite(gap, capacitance, x),
+            CapacitanceModel::Table {
+                gap,
+                capacitance,
+                slope,
+            } => hermite(gap, capacitance, slope.as_deref(), x),
         }
     }
 }
 
-/// Cubic Hermite interpolation with three-point (parabolic) slopes;
-/// linear extrapolation outside the table.
-fn hermite(xs: &[f64], ys: &[f64], x: f64) -> (f64, f64, f64) {
+/// Cubic Hermite interpolation with the given slopes or three-point
+/// (parabolic) ones; linear extrapolation outside the table.
+fn hermite(xs: &[f64], ys: &[f64], given: Option<&[f64]>, x: f64) -> (f64, f64, f64) {
     let n = xs.len();
     let slope = |i: usize| -> f64 {
+        if let Some(g) = given {
+            return g[i];
+        }
         let (a, b, c) = if i == 0 {
             (0, 1, 2)
         } else if i == n - 1 {
@@ -563,12 +587,40 @@ mod tests {
         };
         let gap: Vec<f64> = (0..21).map(|k| 1e-3 + k as f64 * 1e-4).collect();
         let capacitance = gap.iter().map(|&x| pp.eval(x).0).collect();
-        let t = CapacitanceModel::Table { gap, capacitance };
+        let slope: Vec<f64> = gap.iter().map(|&x| pp.eval(x).1).collect();
+        let t = CapacitanceModel::Table {
+            gap: gap.clone(),
+            capacitance,
+            slope: None,
+        };
         t.validate().unwrap();
         let (c, dc, _) = t.eval(1.55e-3);
         let (c0, dc0, _) = pp.eval(1.55e-3);
         assert_relative_eq!(c, c0, max_relative = 1e-4);
         assert_relative_eq!(dc, dc0, max_relative = 5e-3);
+        // with the exact slopes: dC/dx exact at the table's gaps, and the
+        // Hermite error between them fourth order, (h / x)^4 ~ 1e-5
+        let CapacitanceModel::Table {
+            gap, capacitance, ..
+        } = t
+        else {
+            unreachable!()
+        };
+        let te = CapacitanceModel::Table {
+            gap,
+            capacitance,
+            slope: Some(slope),
+        };
+        te.validate().unwrap();
+        assert_relative_eq!(te.eval(1.5e-3).1, pp.eval(1.5e-3).1, max_relative = 1e-12);
+        assert_relative_eq!(te.eval(1.55e-3).1, dc0, max_relative = 1e-4);
+        assert_relative_eq!(te.eval(1.55e-3).0, c0, max_relative = 1e-6);
+        let bad = CapacitanceModel::Table {
+            gap: vec![1e-3, 2e-3, 3e-3],
+            capacitance: vec![3e-12, 2e-12, 1e-12],
+            slope: Some(vec![1.0, f64::NAN, 1.0]),
+        };
+        assert!(bad.validate().unwrap_err().to_string().contains("slope"));
         // Parallel-plate stiffness is an anti-spring.
         assert!(electrostatic_stiffness(pp.eval(2e-3).2, 500.0) < 0.0);
         assert!(shifted_frequency(1.0, 4.2, -1e3).is_none());

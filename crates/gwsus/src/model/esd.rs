@@ -424,6 +424,7 @@ impl EsdFile {
             CapacitanceSpec::Table { gap, capacitance } => CapacitanceModel::Table {
                 gap: gap.iter().map(|g| g.si).collect(),
                 capacitance: capacitance.iter().map(|c| c.si).collect(),
+                slope: None,
             },
             CapacitanceSpec::Gradient { x0, c0, dcdx } => CapacitanceModel::Gradient {
                 x0: x0.si,
@@ -439,20 +440,28 @@ impl EsdFile {
                 let ff = FieldFile::parse(text).map_err(|e| fail(e.to_string()))?;
                 let p = ff.problem();
                 let mesh = ff.mesh();
-                let solve = || -> Result<Vec<f64>, FieldFileError> {
+                // C and the virtual-work dC/dx = 2 F / V^2 of each solve:
+                // the table's dC/dx at a gap is the field solver's own
+                // (`gwsus field` prints the same number; issue 12 item 9)
+                let solve = || -> Result<(Vec<f64>, Option<Vec<f64>>), FieldFileError> {
                     ff.check()?;
                     let ds: Vec<f64> = gaps.iter().map(|g| g.si).collect();
                     for (i, &d) in ds.iter().enumerate() {
                         positive(&format!("capacitance.field.gaps[{i}]"), d)?;
                     }
-                    Ok(distance_sweep(&p, &mesh, &ds, |_, _| progress(1))?
+                    let rs = distance_sweep(&p, &mesh, &ds, |_, _| progress(1))?;
+                    let v2 = p.voltage.si.powi(2);
+                    let slope = rs
                         .iter()
-                        .map(|r| r.capacitance)
-                        .collect())
+                        .map(|r| r.force.map(|f| 2.0 * f / v2))
+                        .collect::<Option<Vec<f64>>>();
+                    Ok((rs.iter().map(|r| r.capacitance).collect(), slope))
                 };
+                let (capacitance, slope) = solve().map_err(|e| fail(e.to_string()))?;
                 CapacitanceModel::Table {
                     gap: gaps.iter().map(|g| g.si).collect(),
-                    capacitance: solve().map_err(|e| fail(e.to_string()))?,
+                    capacitance,
+                    slope,
                 }
             }
         };
