@@ -1307,23 +1307,31 @@ mod tests {
         assert!((r.analysis.crossings[0].phase_margin_deg - 90.0).abs() < 1e-9);
     }
 
+    /// One 4.2 kg pendulum (0.3 m, Q 100) as a chain plant, a gain of
+    /// 0.5, and `points` analysis frequencies from 10 mHz to 100 Hz.
+    fn pendulum_chain_loop(points: usize) -> String {
+        format!(
+            r#"
+            name = "pendulum"
+            [plant]
+            chain = [ {{ mass_kg = 4.2, q = 100, restoring = {{ kind = "pendulum", length_m = 0.3 }} }} ]
+            [[filter]]
+            type = "gain"
+            value = 0.5
+            [analysis]
+            freq = {{ start = "10 mHz", stop = "100 Hz", points = {points} }}
+            open_loop_unstable_poles = 0
+            "#
+        )
+    }
+
     #[test]
     fn chain_plant_is_sampled_on_the_grid() {
         // One pendulum, x/x_g = k(1+i/Q)/(k(1+i/Q) - m w^2), with a gain of 0.5:
         // |L| = 0.5 at DC, peak 0.5 Q at resonance -> two crossings; the
         // Nyquist verdict needs the declared pole count (0 here).
-        let text = r#"
-            name = "pendulum"
-            [plant]
-            chain = [ { mass_kg = 4.2, q = 100, restoring = { kind = "pendulum", length_m = 0.3 } } ]
-            [[filter]]
-            type = "gain"
-            value = 0.5
-            [analysis]
-            freq = { start = "10 mHz", stop = "100 Hz", points = 20000 }
-            open_loop_unstable_poles = 0
-        "#;
-        let r = LoopSpec::from_toml(text).unwrap().run(&no_files).unwrap();
+        let text = pendulum_chain_loop(20000);
+        let r = LoopSpec::from_toml(&text).unwrap().run(&no_files).unwrap();
         let f0 = (crate::constants::G_N / 0.3f64).sqrt() / TWO_PI;
         let k = 0;
         let w = TWO_PI * r.freq_hz[k];
@@ -1668,20 +1676,7 @@ mod tests {
     /// i/Q)/(k(1 + i/Q) - w^2)` per unit mass, `k = g/L`.
     #[test]
     fn chain_plant_closed_loop_is_exact_off_its_grid() {
-        let spec = LoopSpec::from_toml(
-            r#"
-            name = "pendulum"
-            [plant]
-            chain = [ { mass_kg = 4.2, q = 100, restoring = { kind = "pendulum", length_m = 0.3 } } ]
-            [[filter]]
-            type = "gain"
-            value = 0.5
-            [analysis]
-            freq = { start = "10 mHz", stop = "100 Hz", points = 5 }
-            open_loop_unstable_poles = 0
-            "#,
-        )
-        .unwrap();
+        let spec = LoopSpec::from_toml(&pendulum_chain_loop(5)).unwrap();
         let f = [0.9123, 3.3];
         let pts = spec.closed_loop_at(&no_files, &f).unwrap();
         let kc = C64::new(1.0, 0.01) * crate::constants::G_N / 0.3;
