@@ -142,3 +142,20 @@ fn bad_inputs_are_clear_errors_not_panics() {
         assert!(!err.contains("panicked"), "case {k}: {err}");
     }
 }
+
+/// The text output has labelled lines, not JSON fragments, and no `-0`
+/// (issue 11 item 9).
+#[test]
+fn esd_text_output_is_labelled_lines() {
+    let (ok, out, err) = run(&["esd", "examples/electrostatic/aigo_actuator.toml"]);
+    assert!(ok, "{err}");
+    assert!(!out.contains('{') && !out.contains("-0.0000"), "{out}");
+    for want in [
+        "pendulum 0.9100 Hz",
+        "resistive damping (eq. 6.1 redone): Q = 5.418e6",
+        "pitch coupling: kappa = 1.8950 N m/rad",
+        "displacement noise 1.317e-9 m/sqrt(Hz)",
+    ] {
+        assert!(out.contains(want), "missing {want:?} in\n{out}");
+    }
+}

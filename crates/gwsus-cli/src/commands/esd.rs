@@ -80,49 +80,101 @@ pub fn run(args: Args) -> Result<()> {
         "  gap {:.3} mm: C = {:.3} pF, dC/dx = {:.3e} F/m, d2C/dx2 = {:.3e} F/m^2",
         x * 1e3,
         c * 1e12,
-        dc,
-        ddc
+        nz(dc),
+        nz(ddc)
     );
     println!(
         "  force at {} V bias: {:.4e} N (per actuator, +x away from electrodes)",
-        bias, r.force_at_bias_n
+        bias,
+        nz(r.force_at_bias_n)
     );
     println!(
         "  voltage range {:.0}-{:.0} V: force {:.4e} to {:.4e} N, range {:.4e} N",
-        vlo, vhi, flo, fhi, range
+        vlo,
+        vhi,
+        nz(flo),
+        nz(fhi),
+        nz(range)
     );
     println!(
         "  small-signal {:.4e} N/V, electrostatic stiffness {:.4e} N/m",
-        r.force_per_volt_n_per_v, k_es
+        nz(r.force_per_volt_n_per_v),
+        nz(k_es)
     );
     if let (Some(a), Some(d)) = (&r.actuation_matrix, &r.drive_matrix) {
         println!("  actuation matrix (rows F_x, tau_pitch, tau_yaw; columns quadrants):");
         for row in a {
             println!(
                 "    {}",
-                row.iter().map(|v| format!("{v:10.4}")).collect::<String>()
+                row.iter()
+                    .map(|v| format!("{:10.4}", nz(*v)))
+                    .collect::<String>()
             );
         }
         println!("  drive matrix (rows quadrants; columns F_x, tau_pitch, tau_yaw):");
         for row in d {
             println!(
                 "    {}",
-                row.iter().map(|v| format!("{v:10.4}")).collect::<String>()
+                row.iter()
+                    .map(|v| format!("{:10.4}", nz(*v)))
+                    .collect::<String>()
             );
         }
     }
-    for (k, v) in [
-        ("pendulum", r.pendulum.as_ref().map(serde_json::to_value)),
-        ("damping", r.damping.as_ref().map(serde_json::to_value)),
-        (
-            "pitch coupling",
-            r.pitch_coupling.as_ref().map(serde_json::to_value),
-        ),
-        ("sensor", r.sensor.as_ref().map(serde_json::to_value)),
-    ] {
-        if let Some(v) = v {
-            println!("  {k}: {}", crate::output::json_compact(&v?)?);
+    if let Some(p) = &r.pendulum {
+        let shifted = match p.shifted_frequency_hz {
+            Some(f) => format!("{f:.4} Hz"),
+            None => "none (the electrostatic anti-spring exceeds the pendulum's stiffness)".into(),
+        };
+        println!(
+            "  pendulum {:.4} Hz: all actuators {:.4e} N/m, shifted to {shifted}",
+            p.frequency_hz,
+            nz(p.electrostatic_stiffness_total_n_per_m)
+        );
+    }
+    if let Some(d) = &r.damping {
+        println!(
+            "  resistive damping (eq. 6.1 redone): Q = {:.3e}, b = {:.4e} N s/m; parallel-plate form Q = {:.3e}{}",
+            d.q,
+            d.damping_coefficient_n_s_per_m,
+            d.q_parallel_plate,
+            d.q_eq61_as_printed
+                .map(|q| format!(", eq. 6.1 as printed {q:.3e} (kg m, not dimensionless)"))
+                .unwrap_or_default()
+        );
+    }
+    if let Some(pc) = &r.pitch_coupling {
+        println!(
+            "  pitch coupling: kappa = {:.4} N m/rad; largest force within {:.3e} rad:",
+            pc.stiffness_n_m_per_rad, pc.budget_rad
+        );
+        for ff in &pc.max_force_n {
+            println!("    {:>10.3} Hz  {:.4e} N", ff.frequency_hz, ff.force_n);
+        }
+    }
+    if let Some(se) = &r.sensor {
+        println!(
+            "  sensor: resonance {:.1} Hz, Q {:.2}, {:.4e} V/m at the operating gap{}",
+            se.resonance_hz,
+            se.quality_factor,
+            nz(se.sensitivity_at_operating_gap_v_per_m),
+            se.displacement_noise_m_per_rthz
+                .map(|n| format!(", displacement noise {n:.3e} m/sqrt(Hz)"))
+                .unwrap_or_default()
+        );
+        for p in &se.sensitivity_v_per_m {
+            println!(
+                "    gap {:.3} mm, pump {:.1} Hz: {:.4e} V/m",
+                p.gap_m * 1e3,
+                p.pump_hz,
+                nz(p.v_per_m)
+            );
         }
     }
     Ok(())
+}
+
+/// Zero printed as 0, never -0.
+fn nz(v: f64) -> f64 {
+    v + 0.0
 }
