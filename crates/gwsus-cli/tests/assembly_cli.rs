@@ -57,6 +57,14 @@ fn bad_arguments_are_reported() {
     // `10:100` is a range now (docs/conventions.md); a bad point count is not
     let (ok, _, err) = gwsus(&["noise", "--freq", "10:x:100"]);
     assert!(!ok && err.contains("FLO:NPOINTS:FHI"), "{err}");
+    // a plot name the writer cannot honour (it wrote SVG under .pdf)
+    let pdf = std::env::temp_dir().join(format!("gwsus-noise-{}.pdf", std::process::id()));
+    let (ok, _, err) = gwsus(&["noise", "--plot", pdf.to_str().unwrap()]);
+    assert!(
+        !ok && err.contains("--plot") && err.contains(".svg or .png"),
+        "{err}"
+    );
+    assert!(!pdf.exists());
 }
 
 #[test]

@@ -141,6 +141,18 @@ pub struct NoiseArgs {
 
 /// Run `gwsus noise`.
 pub fn run_noise(a: NoiseArgs) -> Result<()> {
+    if let Some(p) = &a.plot {
+        let ext = p
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(|e| e.to_ascii_lowercase());
+        if !matches!(ext.as_deref(), Some("svg" | "png")) {
+            anyhow::bail!(
+                "--plot {}: the plot is written as SVG or PNG: name the file .svg or .png",
+                p.display()
+            );
+        }
+    }
     let asm = load(&a.model, &a.set)?;
     let freqs = parse_freq_spec(&a.freq).with_context(|| format!("--freq {:?}", a.freq))?;
     let s = asm.thermal_noise(&freqs)?;
