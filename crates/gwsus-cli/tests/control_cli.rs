@@ -398,3 +398,30 @@ fn loop_plot_writes_closed_loop_csv_and_plant_plot() {
     assert!((row[13] - s.re).abs() <= 1e-9 * s.norm() && (row[14] - s.im).abs() <= 1e-9 * s.norm());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// An unstable loop gets no closed-loop RMS in the table (it had one, right
+/// under "UNSTABLE"; issue 11 item 9): the eq. 5.6 loop with 10x its gain.
+#[test]
+fn an_unstable_loop_prints_no_closed_loop_rms() {
+    let file = root().join("examples/control/initial_lock.toml");
+    let out = gwsus()
+        .args(["loop", "--set", "filter[1].value=1e13"])
+        .arg(&file)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(text.contains("UNSTABLE"), "{text}");
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("noise seismic"))
+        .unwrap();
+    assert!(
+        line.contains("closed none (closed loop unstable)") && line.contains("rms open 8.08"),
+        "{line}"
+    );
+}

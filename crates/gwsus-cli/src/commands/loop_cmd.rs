@@ -212,15 +212,24 @@ pub fn run(args: Args) -> Result<()> {
                 Integration::Adaptive => "adaptive on the loop model",
                 Integration::Grid => "grid-limited: the plant is sampled",
             };
+            // an unstable loop has no closed-loop steady state to take an
+            // RMS of (the JSON keeps the numbers, with `stable` beside them)
+            let closed = |v: f64, err: Option<f64>| {
+                if stable {
+                    e(v, err)
+                } else {
+                    "none (closed loop unstable)".to_string()
+                }
+            };
             println!(
-                "noise {} ({how}, {:.4e} to {:.4e} Hz): rms open {}, closed {}; velocity rms open {}, closed {}",
+                "noise {} ({how}, {:.4e} to {:.4e} Hz; in the noise's unit through its path): rms open {}, closed {}; velocity rms (unit/s) open {}, closed {}",
                 n.name,
                 n.band_hz[0],
                 n.band_hz[1],
                 e(n.rms_open, n.rms_error_open),
-                e(n.rms_closed, n.rms_error_closed),
+                closed(n.rms_closed, n.rms_error_closed),
                 e(n.rms_velocity_open, n.rms_velocity_error_open),
-                e(n.rms_velocity_closed, n.rms_velocity_error_closed),
+                closed(n.rms_velocity_closed, n.rms_velocity_error_closed),
             );
         }
     }
