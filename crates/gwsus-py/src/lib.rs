@@ -417,6 +417,8 @@ impl Blade {
             loss,
             material,
             thickness_m: thickness,
+            direction: None,
+            across_stiffness_n_per_m: None,
         })
     }
     fn __repr__(&self) -> String {

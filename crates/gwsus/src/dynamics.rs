@@ -189,6 +189,23 @@ pub trait EndStiffness {
         false
     }
 
+    /// Tell the member its frame: `r` rotates the member's own axes (z
+    /// along its axis, top above bottom) to the global axes, `global = r
+    /// local` (the columns of `r` are the member's x, y, z in global axes).
+    /// An assembly calls this once per member, before any evaluation. The
+    /// default ignores it: most members are described in their own frame
+    /// alone; a blade whose tip direction is given in global axes needs it.
+    fn set_frame(&mut self, _r: &[[f64; 3]; 3]) {}
+
+    /// Whether the member-frame end stiffness is the same in every frame
+    /// (true, the default, for a member that knows nothing of the global
+    /// axes). A mirrored copy in another frame reuses the first copy's
+    /// member-frame matrix only when this holds (`Assembly` twins); a blade
+    /// tipped off the member's axis makes it false.
+    fn frame_independent(&self) -> bool {
+        true
+    }
+
     /// For a member whose end stiffness depends on frequency only through
     /// its loss angles (a massless wire, a blade on one): the number of
     /// *loss channels*, the independent loss angles phi_c(w) that enter it

@@ -1,28 +1,64 @@
-//! Blade springs: a massless vertical spring with loss in series with a
-//! member, at the member's top end (the cantilever blades of an aLIGO quad
-//! from which the wires of each stage hang).
+//! Blade springs: a massless spring with loss in series with a member, at
+//! the member's top end (the cantilever blades of an aLIGO quad from which
+//! the wires of each stage hang).
 //!
 //! The blade tip is an internal node between the attachment point on the
-//! body above and the top of the wire. The blade is stiff in every
-//! direction but the vertical (z, V), so the internal node carries a single
-//! degree of freedom, the vertical displacement `q` of the wire's top end.
-//! With the member's end stiffness `D_w` (12 x 12, top z at index 2) and the
-//! blade stiffness `k_b (1 + i phi_b)` between the attachment's z and `q`,
-//! the extended 13 x 13 system is condensed exactly at every frequency
-//! (static condensation, Guyan's reduction without approximation because the
-//! internal node is massless):
+//! body above and the top of the wire. The blade is soft along its **tip
+//! direction** `d` (a unit vector in global axes, by default the vertical
+//! +z, V) with stiffness `k_b`, and either rigid across it (the default) or
+//! of a given stiffness `k_c` across it; its tip turns with the body above
+//! (rigid in the three rotations). The wire's tension acts through the tip.
+//! The member's end stiffness `D_w` (12 x 12) is in the member's own frame,
+//! whose z is the member's axis; the assembly gives the member its frame
+//! rotation R (local -> global, [`EndStiffness::set_frame`]) and the
+//! blade works with `d_l = R^T d`.
+//!
+//! **Rigid across** (one internal freedom): the tip translation is
+//! `(I - d_l d_l^T) a + q d_l`, with `a` the attachment's translation and
+//! `q` the tip's displacement along `d_l`; the blade's energy is
+//! `k_b (q - d_l . a)^2 / 2`. With `T` the identity on the 12 end DOFs
+//! except `I - d_l d_l^T` on the top translations and `d` the 12-vector
+//! holding `d_l` at the top translations, the extended system over (ends,
+//! q) is condensed exactly at every frequency (static condensation, Guyan's
+//! reduction without approximation because the node is massless):
 //!
 //! ```text
-//! D = D_ee - d_eq d_qe / d_qq,   d_qq = k_b + D_w[2][2],
-//! d_eq = -k_b (e = top z),  D_w[e][2] (any other end DOF e)
+//! D = A - b b^T / c,  A = T^T D_w T + k_b d d^T,
+//! b = T^T D_w d - k_b d,  c = k_b + d^T D_w d
 //! ```
 //!
-//! where `D_ee` is `D_w` with `k_b` added to its top-z diagonal. The
-//! Wittrick-Williams count of the member with its 12 end DOFs clamped
-//! becomes the member's own clamped count (q clamped too) plus the sign
-//! count of the condensed pivot: one more natural frequency below w when the
-//! loss-free `d_qq(w)` is negative (Wittrick and Williams 1971, the J0 of a
-//! substructure with condensed internal freedoms).
+//! which is the same as `D_w - (D_w d)(d^T D_w) / (k_b + d^T D_w d)` (the
+//! deflection `q - d . a` condensed instead of `q`). For `d_l` along the
+//! member's axis (a vertical blade on a vertical wire) this is the
+//! member's top-z row and column moved to the node, `D = D_ee - d_eq d_qe /
+//! d_qq`, `d_qq = k_b + D_w[2][2]`, `d_eq = -k_b` (e = top z) and `D_w[e][2]`
+//! otherwise, where `D_ee` is `D_w` with `k_b` on its top-z diagonal: the
+//! code then evaluates exactly that (the numbers of the axial blade before
+//! issue 12).
+//!
+//! **Given stiffness across** (three internal freedoms): the blade's 3 x 3
+//! stiffness is `K_b = k_b d_l d_l^T + k_c (I - d_l d_l^T)`. The tip's
+//! translation is `(I - d_l d_l^T) a + z_0 d_l + z_1 e_1 + z_2 e_2`, with
+//! `e_1`, `e_2` unit vectors across the tip: `z_0` the tip's absolute
+//! displacement along it, `z_1`, `z_2` the blade's deflection across it
+//! (absolute along the soft direction, relative across it, where a blade
+//! is stiff: neither subtracts large numbers). With `G = [d, e_1, e_2]` at the top
+//! translations,
+//!
+//! ```text
+//! D = A - B C^-1 B^T,  A as above,  B = T^T D_w G - k_b d (first column),
+//! C = G^T D_w G + diag(k_b, k_c, k_c)
+//! ```
+//!
+//! which is `D_w - D_w[:, t] (K_b + D_w[t, t])^-1 D_w[t, :]` (t: the top
+//! translations; `C` is congruent to `K_b + D_w[t, t]`). A loss angle
+//! multiplies both stiffnesses.
+//!
+//! The Wittrick-Williams count of the member with its 12 end DOFs clamped
+//! becomes the member's own clamped count (the node clamped too) plus the
+//! number of negative eigenvalues of the loss-free condensed pivot, `c` or
+//! `C` (Wittrick and Williams 1971, the J0 of a substructure with condensed
+//! internal freedoms).
 //!
 //! The blade's loss angle is either a given constant or, after pygwinc's
 //! `bladeTELoss` (gwinc/suspension.py), the bulk loss of the blade material
@@ -58,6 +94,13 @@ pub struct BladeSpec {
     /// Blade thickness (for the thermoelastic loss), m.
     #[serde(default)]
     pub thickness: Option<Length>,
+    /// Tip direction in global axes, `[x, y, z]` (normalised; default
+    /// `[0, 0, 1]`, vertical): the blade is soft along it.
+    #[serde(default)]
+    pub direction: Option<[f64; 3]>,
+    /// Stiffness across the tip direction, N/m (default: rigid).
+    #[serde(default)]
+    pub across_stiffness: Option<Stiffness>,
 }
 
 impl BladeSpec {
@@ -68,6 +111,8 @@ impl BladeSpec {
             loss: self.loss,
             material: self.material.clone(),
             thickness_m: self.thickness.map(|t| t.si),
+            direction: self.direction,
+            across_stiffness_n_per_m: self.across_stiffness.map(|k| k.si),
         }
     }
 }
@@ -89,16 +134,36 @@ pub enum BladeLoss {
     },
 }
 
-/// A massless blade spring: vertical stiffness and loss.
+/// A massless blade spring: its tip direction, the stiffness along it (and
+/// across it) and its loss.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Blade {
-    /// Vertical stiffness, N/m.
+    /// Stiffness along the tip direction, N/m.
     pub stiffness_n_per_m: f64,
     /// Loss model.
     pub loss: BladeLoss,
+    /// Unit tip direction in global axes (x L, y T, z V); [`Blade::VERTICAL`]
+    /// by default.
+    pub direction: [f64; 3],
+    /// Stiffness across the tip direction, N/m; `None`: rigid.
+    pub across_stiffness_n_per_m: Option<f64>,
 }
 
 impl Blade {
+    /// The default tip direction: vertical, +z.
+    pub const VERTICAL: [f64; 3] = [0.0, 0.0, 1.0];
+
+    /// A blade of stiffness `stiffness_n_per_m` along the vertical, rigid
+    /// across it, with `loss`.
+    pub fn vertical(stiffness_n_per_m: f64, loss: BladeLoss) -> Blade {
+        Blade {
+            stiffness_n_per_m,
+            loss,
+            direction: Self::VERTICAL,
+            across_stiffness_n_per_m: None,
+        }
+    }
+
     /// Resolve a spec; `material` looks a material name up (the caller's
     /// database at its temperature). Errors are `(sub-field, message)`.
     pub fn from_spec(
@@ -183,13 +248,35 @@ pub struct BladedMember {
     blade: Blade,
     /// the blade's loss law, computed once
     law: LossLaw,
+    /// the tip direction in the member's frame, `R^T d`
+    d_local: [f64; 3],
 }
+
+/// Index of the top end's axial displacement in the 12 end DOFs.
+const TOP_Z: usize = 2;
+
+/// Below this, a component of the tip direction across the member's axis
+/// is zero: the blade acts along the axis (the vertical wire's case, and a
+/// sloped wire's blade aimed along it).
+const ON_AXIS: f64 = 1e-12;
+
+type M12 = [[C; 12]; 12];
+const Z: C = C::new(0.0, 0.0);
 
 impl BladedMember {
     /// Put `blade` between the member's top end and the point it hangs from.
+    /// The member's frame is the global one until
+    /// [`EndStiffness::set_frame`] says otherwise (an assembly does so for
+    /// every member).
     pub fn new(inner: Box<dyn EndStiffness + Send + Sync>, blade: Blade) -> BladedMember {
         let law = blade.law();
-        BladedMember { inner, blade, law }
+        let d_local = blade.direction;
+        BladedMember {
+            inner,
+            blade,
+            law,
+            d_local,
+        }
     }
 
     /// The blade.
@@ -197,16 +284,49 @@ impl BladedMember {
         &self.blade
     }
 
-    /// The blade (complex stiffness `kb`) in series with the member's top
-    /// end (end stiffness `dw`): the internal node condensed. `None` if
-    /// the condensed pivot vanishes.
-    fn condense(dw: [[C; 12]; 12], kb: C) -> Option<[[C; 12]; 12]> {
+    /// The tip direction in the member's own frame (z along its axis).
+    pub fn direction_local(&self) -> [f64; 3] {
+        self.d_local
+    }
+
+    /// Whether the blade acts along the member's axis only: its tip
+    /// direction is the axis (either sense).
+    fn on_axis(&self) -> bool {
+        self.d_local[0].abs() <= ON_AXIS && self.d_local[1].abs() <= ON_AXIS
+    }
+
+    /// The blade's stiffnesses along and across its tip with the loss angle
+    /// `phi`: `k (1 + i phi)`.
+    fn complex_stiffnesses(&self, phi: f64) -> (C, Option<C>) {
+        let k = self.blade.stiffness_n_per_m;
+        (
+            C::new(k, k * phi),
+            self.blade
+                .across_stiffness_n_per_m
+                .map(|kc| C::new(kc, kc * phi)),
+        )
+    }
+
+    /// The blade in series with the member's top end (end stiffness `dw`,
+    /// member frame): the internal node condensed. `None` if the condensed
+    /// pivot is singular.
+    fn condense(&self, dw: M12, phi: f64) -> Option<M12> {
+        let (kb, kc) = self.complex_stiffnesses(phi);
+        if kc.is_none() && self.on_axis() {
+            return Self::condense_axial(dw, kb);
+        }
+        Self::condense_tip(&dw, &self.tip_basis(), kb, kc)
+    }
+
+    /// The blade (complex stiffness `kb`) along the member's axis: the
+    /// member's top-z row and column moved to the node and eliminated.
+    fn condense_axial(dw: M12, kb: C) -> Option<M12> {
         let dqq = kb + dw[TOP_Z][TOP_Z];
         if dqq.norm() == 0.0 {
             return None;
         }
         // coupling of each external DOF to the internal node q
-        let mut deq = [C::new(0.0, 0.0); 12];
+        let mut deq = [Z; 12];
         for (e, v) in deq.iter_mut().enumerate() {
             *v = if e == TOP_Z { -kb } else { dw[e][TOP_Z] };
         }
@@ -214,8 +334,8 @@ impl BladedMember {
         // the member's top z is now the internal node: its own couplings
         // move to q; the external top z only sees the blade
         for e in 0..12 {
-            out[TOP_Z][e] = C::new(0.0, 0.0);
-            out[e][TOP_Z] = C::new(0.0, 0.0);
+            out[TOP_Z][e] = Z;
+            out[e][TOP_Z] = Z;
         }
         out[TOP_Z][TOP_Z] = kb;
         for i in 0..12 {
@@ -226,6 +346,114 @@ impl BladedMember {
         Some(out)
     }
 
+    /// The internal freedoms' directions (member frame): the tip direction
+    /// `d_l` (the tip's absolute displacement along it), then, with a finite
+    /// stiffness across, two unit vectors across it (the blade's deflection
+    /// across the tip).
+    fn tip_basis(&self) -> Vec<[f64; 3]> {
+        let d = self.d_local;
+        if self.blade.across_stiffness_n_per_m.is_none() {
+            return vec![d];
+        }
+        // the axis d is most across, crossed with d
+        let k = (0..3)
+            .min_by(|&i, &j| d[i].abs().total_cmp(&d[j].abs()))
+            .unwrap_or(0);
+        let mut a = [0.0; 3];
+        a[k] = 1.0;
+        let e1 = unit3(cross3(d, a));
+        let e2 = cross3(d, e1);
+        vec![d, e1, e2]
+    }
+
+    /// The blade along `g[0]` (stiffness `kb`), with `kc` across it on
+    /// `g[1]`, `g[2]` when given (rigid across otherwise), in series with
+    /// the member's top translations: `D = A - B C^-1 B^T` over the
+    /// freedoms `z` of [`BladedMember::tip_basis`] (module documentation).
+    /// The tip's translation is `P a + g[0] z_0 + g[1] z_1 + g[2] z_2`
+    /// (`P = I - d d^T`, `a` the attachment's translation): absolute along
+    /// the tip, relative across it, so that neither a soft blade on a stiff
+    /// wire (along) nor a stiff one on a string (across) subtracts large
+    /// numbers.
+    fn condense_tip(dw: &M12, g: &[[f64; 3]], kb: C, kc: Option<C>) -> Option<M12> {
+        let d = g[0];
+        let n = g.len();
+        // p = I - d d^T, the part of the attachment's motion the tip follows
+        let mut p = [[0.0; 3]; 3];
+        for (i, row) in p.iter_mut().enumerate() {
+            for (j, v) in row.iter_mut().enumerate() {
+                *v = f64::from(u8::from(i == j)) - d[i] * d[j];
+            }
+        }
+        // v_k = D_w g_k (g_k at the top translations)
+        let mut v = vec![[Z; 12]; n];
+        for (vk, gk) in v.iter_mut().zip(g) {
+            for (i, vi) in vk.iter_mut().enumerate() {
+                *vi = (0..3).map(|k| dw[i][k] * gk[k]).sum();
+            }
+        }
+        // C = G^T D_w G + diag(kb, kc, kc)
+        let mut c = [[Z; 3]; 3];
+        for k in 0..n {
+            for l in 0..n {
+                c[k][l] = (0..3).map(|i| v[l][i] * g[k][i]).sum();
+            }
+            c[k][k] += if k == 0 { kb } else { kc? };
+        }
+        let ci = if n == 1 {
+            if c[0][0].norm() == 0.0 {
+                return None;
+            }
+            let mut m = [[Z; 3]; 3];
+            m[0][0] = c[0][0].inv();
+            m
+        } else {
+            inverse3(&c)?
+        };
+        // B: columns T^T v_k, the tip's own column less kb d
+        let mut bm = vec![[Z; 12]; n];
+        for k in 0..n {
+            bm[k] = v[k];
+            for i in 0..3 {
+                bm[k][i] = (0..3).map(|j| v[k][j] * p[i][j]).sum::<C>()
+                    - if k == 0 { kb * d[i] } else { Z };
+            }
+        }
+        // A = T^T D_w T + kb d d^T: columns then rows of the top
+        // translations through p
+        let mut m = *dw;
+        for row in m.iter_mut() {
+            let top = [row[0], row[1], row[2]];
+            for j in 0..3 {
+                row[j] = (0..3).map(|k| top[k] * p[k][j]).sum();
+            }
+        }
+        for j in 0..12 {
+            let top = [m[0][j], m[1][j], m[2][j]];
+            for i in 0..3 {
+                m[i][j] = (0..3).map(|k| p[i][k] * top[k]).sum();
+            }
+        }
+        for i in 0..3 {
+            for j in 0..3 {
+                m[i][j] += kb * d[i] * d[j];
+            }
+        }
+        // B C^-1, then times B^T
+        let mut bc = vec![[Z; 3]; 12];
+        for (i, row) in bc.iter_mut().enumerate() {
+            for (l, x) in row.iter_mut().enumerate().take(n) {
+                *x = (0..n).map(|k| bm[k][i] * ci[k][l]).sum();
+            }
+        }
+        for i in 0..12 {
+            for j in 0..12 {
+                m[i][j] -= (0..n).map(|l| bc[i][l] * bm[l][j]).sum::<C>();
+            }
+        }
+        Some(m)
+    }
+
     fn singular(&self, omega: Option<f64>) -> DynamicsError {
         let at = omega.map_or(String::new(), |w| format!(" at {} Hz", w / (2.0 * PI)));
         DynamicsError::Invalid {
@@ -234,36 +462,132 @@ impl BladedMember {
         }
     }
 
-    /// The loss-free condensed pivot `d_qq = k_b + D_w[2][2]` at `omega`,
-    /// from the member's stretch alone (the only motion `D_w[2][2]` holds,
-    /// so the member's bending and torsion poles do not enter).
+    /// The member's motions that its top translations hold (member frame):
+    /// the stretch alone for a blade along the axis, else both bending
+    /// planes too (torsion never moves them).
+    fn tip_motions(&self) -> [bool; 4] {
+        if self.on_axis() && self.blade.across_stiffness_n_per_m.is_none() {
+            [false, false, true, false]
+        } else {
+            [true, true, true, false]
+        }
+    }
+
+    /// The number of negative eigenvalues of the loss-free condensed pivot
+    /// at `omega`: `c = k_b + d^T D_w d` (rigid across) or the 3 x 3 `C =
+    /// K_b + D_w[t, t]`, from the motions the top translations hold (the
+    /// member's other poles do not enter).
     ///
-    /// At a clamped-clamped stretch frequency w_c of the member, where
-    /// `D_w` cannot be evaluated, the value is the limit from below, minus
-    /// infinity: `D_w[2][2]` decreases with w between its poles (d D /
-    /// d(w^2) is minus a kinetic-energy form) and has a pole at every
-    /// clamped stretch mode, as such a mode has a nonzero end force (u = 0
-    /// and EA u' = 0 at the top would make it vanish identically). This
-    /// matches the member's own count, which counts strictly below w.
-    fn pivot(&self, omega: f64, tension_n: f64) -> Result<f64, DynamicsError> {
-        match self.inner.end_dynamic_stiffness_masked(
+    /// At a clamped-clamped frequency w_c of the member that moves the tip,
+    /// where `D_w` cannot be evaluated, the scalar pivot's value is the
+    /// limit from below, minus infinity: `d^T D_w d` decreases with w
+    /// between its poles (d D / d(w^2) is minus a kinetic-energy form) and
+    /// has a pole at every clamped mode with a nonzero end force along `d`.
+    /// This matches the member's own count, which counts strictly below w.
+    /// The 3 x 3 pivot has no such limit in one number: there the member's
+    /// error is returned (the assembly's D cannot be evaluated at w_c
+    /// either).
+    fn pivot_negatives(&self, omega: f64, tension_n: f64) -> Result<usize, DynamicsError> {
+        let d = self.inner.end_dynamic_stiffness_masked(
             omega,
             tension_n,
             LossSelect::NONE,
-            [false, false, true, false],
-        ) {
-            Ok(d) if d[2][2].re.is_finite() => Ok(self.blade.stiffness_n_per_m + d[2][2].re),
-            Ok(_) => Ok(f64::NEG_INFINITY),
+            self.tip_motions(),
+        );
+        let finite = |d: &M12| (0..3).all(|i| (0..3).all(|j| d[i][j].re.is_finite()));
+        let dl = self.d_local;
+        match (self.blade.across_stiffness_n_per_m, d) {
+            (None, Ok(d)) if finite(&d) => {
+                let mut c = self.blade.stiffness_n_per_m;
+                for i in 0..3 {
+                    for j in 0..3 {
+                        c += dl[i] * d[i][j].re * dl[j];
+                    }
+                }
+                Ok(usize::from(c < 0.0))
+            }
             // a genuine error (bad input) shows in the member's own count,
             // evaluated before the pivot; here only the pole is left
-            Err(_) if omega.is_finite() && omega > 0.0 => Ok(f64::NEG_INFINITY),
-            Err(e) => Err(e),
+            (None, Ok(_)) => Ok(1),
+            (None, Err(_)) if omega.is_finite() && omega > 0.0 => Ok(1),
+            (_, Err(e)) => Err(e),
+            (Some(kc), Ok(d)) => {
+                // C of the condensation, loss-free: congruent (G orthogonal)
+                // to K_b + D_w[t, t]
+                let g = self.tip_basis();
+                let mut c = [0.0; 9];
+                for k in 0..3 {
+                    for l in 0..3 {
+                        let mut x = 0.0;
+                        for i in 0..3 {
+                            for j in 0..3 {
+                                x += g[k][i] * d[i][j].re * g[l][j];
+                            }
+                        }
+                        c[3 * k + l] = x;
+                    }
+                }
+                c[0] += self.blade.stiffness_n_per_m;
+                c[4] += kc;
+                c[8] += kc;
+                let ev =
+                    crate::assembly::linalg::small_sym_eigenvalues(3, &c).ok_or_else(|| {
+                        DynamicsError::Invalid {
+                            member: self.name().to_string(),
+                            reason: format!(
+                                "the member's end stiffness is not finite at {} Hz",
+                                omega / (2.0 * PI)
+                            ),
+                        }
+                    })?;
+                Ok(ev.iter().filter(|&&x| x < 0.0).count())
+            }
+        }
+    }
+
+    /// The condensed node's freedoms: one along the tip, or three.
+    fn node_freedoms(&self) -> usize {
+        if self.blade.across_stiffness_n_per_m.is_some() {
+            3
+        } else {
+            1
         }
     }
 }
 
-/// Index of the top end's vertical displacement in the 12 end DOFs.
-const TOP_Z: usize = 2;
+fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn unit3(a: [f64; 3]) -> [f64; 3] {
+    let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    a.map(|x| x / n)
+}
+
+/// The inverse of a complex 3 x 3 matrix (cofactors), `None` if singular.
+fn inverse3(m: &[[C; 3]; 3]) -> Option<[[C; 3]; 3]> {
+    let cof = |i: usize, j: usize| {
+        let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
+        let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
+        m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0]
+    };
+    let det = m[0][0] * cof(0, 0) + m[0][1] * cof(0, 1) + m[0][2] * cof(0, 2);
+    if det.norm() == 0.0 || !det.is_finite() {
+        return None;
+    }
+    let mut inv = [[Z; 3]; 3];
+    for (i, row) in inv.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            // (adj M)_ij = cofactor_ji
+            *v = cof(j, i) / det;
+        }
+    }
+    Some(inv)
+}
 
 impl EndStiffness for BladedMember {
     fn name(&self) -> &str {
@@ -287,9 +611,25 @@ impl EndStiffness for BladedMember {
         self.end_dynamic_stiffness_masked(omega, tension_n, loss, [true; 4])
     }
 
-    /// The blade acts along the member's axis: the member decides.
+    /// The tip direction in the member's frame is `R^T d`.
+    fn set_frame(&mut self, r: &[[f64; 3]; 3]) {
+        let d = self.blade.direction;
+        for (j, v) in self.d_local.iter_mut().enumerate() {
+            *v = (0..3).map(|i| r[i][j] * d[i]).sum();
+        }
+        self.inner.set_frame(r);
+    }
+
+    /// A blade along the axis keeps the member's symmetry (rigid or given
+    /// across it, the tip stiffness is then symmetric about the axis); a
+    /// blade tipped off the axis has none.
     fn reflection_symmetric(&self) -> bool {
-        self.inner.reflection_symmetric()
+        self.on_axis() && self.inner.reflection_symmetric()
+    }
+
+    /// Copies in other frames see a blade tipped off their axes differently.
+    fn frame_independent(&self) -> bool {
+        self.on_axis() && self.inner.frame_independent()
     }
 
     fn end_dynamic_stiffness_masked(
@@ -299,18 +639,26 @@ impl EndStiffness for BladedMember {
         loss: LossSelect,
         motions: [bool; 4],
     ) -> Result<[[C; 12]; 12], DynamicsError> {
-        if !motions[2] {
-            // the blade is in series with the stretch alone
+        let tip = self.tip_motions();
+        if !(0..4).any(|m| motions[m] && tip[m]) {
+            // the blade is in series with motions not asked for
             return self
                 .inner
                 .end_dynamic_stiffness_masked(omega, tension_n, loss, motions);
         }
+        // a blade off the axis couples the motions it holds: evaluate them
+        let mut want = motions;
+        if !self.on_axis() || self.blade.across_stiffness_n_per_m.is_some() {
+            for m in 0..4 {
+                want[m] |= tip[m];
+            }
+        }
         let dw = self
             .inner
-            .end_dynamic_stiffness_masked(omega, tension_n, loss, motions)?;
-        let k = self.blade.stiffness_n_per_m;
+            .end_dynamic_stiffness_masked(omega, tension_n, loss, want)?;
         let phi = Blade::angle_of(&self.law, omega, loss);
-        Self::condense(dw, C::new(k, k * phi)).ok_or_else(|| self.singular(Some(omega)))
+        self.condense(dw, phi)
+            .ok_or_else(|| self.singular(Some(omega)))
     }
 
     /// The member's channels, then the blade's.
@@ -331,18 +679,18 @@ impl EndStiffness for BladedMember {
     ) -> Result<[[C; 12]; 12], DynamicsError> {
         let (member, blade) = phi.split_at(phi.len() - 1);
         let dw = self.inner.stiffness_with_losses(tension_n, member)?;
-        let k = self.blade.stiffness_n_per_m;
-        Self::condense(dw, C::new(k, k * blade[0])).ok_or_else(|| self.singular(None))
+        self.condense(dw, blade[0])
+            .ok_or_else(|| self.singular(None))
     }
 
-    /// The member's estimate and the condensed node's one freedom.
+    /// The member's estimate and the condensed node's freedoms.
     fn clamped_count_estimate(&self, omega: f64, tension_n: f64) -> f64 {
-        self.inner.clamped_count_estimate(omega, tension_n) + 1.0
+        self.inner.clamped_count_estimate(omega, tension_n) + self.node_freedoms() as f64
     }
 
     fn clamped_modes_below(&self, omega: f64, tension_n: f64) -> Result<usize, DynamicsError> {
         let n = self.inner.clamped_modes_below(omega, tension_n)?;
-        Ok(n + usize::from(self.pivot(omega, tension_n)? < 0.0))
+        Ok(n + self.pivot_negatives(omega, tension_n)?)
     }
 
     fn clamped_modes_below_by_motion(
@@ -351,8 +699,8 @@ impl EndStiffness for BladedMember {
         tension_n: f64,
     ) -> Result<[usize; 4], DynamicsError> {
         let mut n = self.inner.clamped_modes_below_by_motion(omega, tension_n)?;
-        // the condensed node moves the member vertically: axial
-        n[2] += usize::from(self.pivot(omega, tension_n)? < 0.0);
+        // the condensed node stretches the blade: counted as axial
+        n[2] += self.pivot_negatives(omega, tension_n)?;
         Ok(n)
     }
 }
@@ -385,10 +733,7 @@ mod tests {
         let d = w.end_dynamic_stiffness(0.0, 50.0, LossSelect::ALL).unwrap();
         let kw = d[8][8];
         let kb = 4000.0;
-        let blade = Blade {
-            stiffness_n_per_m: kb,
-            loss: BladeLoss::Constant(1e-4),
-        };
+        let blade = Blade::vertical(kb, BladeLoss::Constant(1e-4));
         let bm = BladedMember::new(Box::new(wire()), blade);
         let d2 = bm
             .end_dynamic_stiffness(0.0, 50.0, LossSelect::ALL)
@@ -411,6 +756,150 @@ mod tests {
         }
     }
 
+    fn unit(v: [f64; 3]) -> [f64; 3] {
+        let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        v.map(|x| x / n)
+    }
+
+    fn blade(kb: f64, direction: [f64; 3], across: Option<f64>) -> Blade {
+        Blade {
+            direction: unit(direction),
+            across_stiffness_n_per_m: across,
+            ..Blade::vertical(kb, BladeLoss::Constant(1e-4))
+        }
+    }
+
+    fn max_norm(d: &M12) -> f64 {
+        d.iter().flatten().map(|x| x.norm()).fold(0.0, f64::max)
+    }
+
+    /// Largest entry of `a - b` over the largest of `b`.
+    fn rel_diff(a: &M12, b: &M12) -> f64 {
+        let mut m = 0.0_f64;
+        for i in 0..12 {
+            for j in 0..12 {
+                m = m.max((a[i][j] - b[i][j]).norm());
+            }
+        }
+        m / max_norm(b)
+    }
+
+    #[test]
+    fn tilted_blade_is_its_deflection_condensed() {
+        // The blade's deflection s along d (rigid across) eliminated from
+        // the energy (x + s d)^T D_w (x + s d) / 2 + k_b s^2 / 2: the
+        // condensed stiffness is D_w - (D_w d)(d^T D_w) / (k_b + d^T D_w d),
+        // another algebra than the code's (which eliminates the tip's
+        // absolute position).
+        let (kb, t) = (900.0, 50.0);
+        let d = unit([0.3, -0.2, 0.9]);
+        let dw = wire()
+            .end_dynamic_stiffness(0.0, t, LossSelect::ALL)
+            .unwrap();
+        let bm = BladedMember::new(Box::new(wire()), blade(kb, d, None));
+        let got = bm.end_dynamic_stiffness(0.0, t, LossSelect::ALL).unwrap();
+        let kbc = C::new(kb, kb * 1e-4);
+        let mut v = [Z; 12];
+        for (i, vi) in v.iter_mut().enumerate() {
+            *vi = (0..3).map(|k| dw[i][k] * d[k]).sum();
+        }
+        let c = kbc + (0..3).map(|k| v[k] * d[k]).sum::<C>();
+        let mut want = dw;
+        for i in 0..12 {
+            for j in 0..12 {
+                want[i][j] -= v[i] * v[j] / c;
+            }
+        }
+        // the reference subtracts numbers of the wire's axial stiffness
+        // (2e4 N/m) to leave the blade's: 1e-12 of the largest entry
+        assert!(rel_diff(&got, &want) < 1e-12, "{}", rel_diff(&got, &want));
+        // a rigid translation of both ends strains nothing
+        for axis in 0..3 {
+            for (i, row) in got.iter().enumerate() {
+                let f = row[axis] + row[6 + axis];
+                assert!(f.norm() < 1e-9 * max_norm(&got), "{axis} {i}: {f}");
+            }
+        }
+        // symmetric, and no longer symmetric about the wire's axis
+        for i in 0..12 {
+            for j in 0..12 {
+                assert!((got[i][j] - got[j][i]).norm() <= 1e-12 * max_norm(&got));
+            }
+        }
+        assert!(!bm.reflection_symmetric() && !bm.frame_independent());
+    }
+
+    #[test]
+    fn blade_along_a_tilted_member_is_the_axial_blade() {
+        // A member tilted by 0.4 rad about y (frame R: local z -> (sin, 0,
+        // cos)) with its blade aimed along that axis acts as the axial
+        // blade in the member's frame; a vertical blade on it does not.
+        let (s, c) = 0.4f64.sin_cos();
+        let r = [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]];
+        let axial = BladedMember::new(Box::new(wire()), blade(700.0, [0.0, 0.0, 1.0], None));
+        let mut along = BladedMember::new(Box::new(wire()), blade(700.0, [s, 0.0, c], None));
+        along.set_frame(&r);
+        let dl = along.direction_local();
+        assert!(dl[0].abs() < 1e-15 && dl[1].abs() < 1e-15 && (dl[2] - 1.0).abs() < 1e-15);
+        assert!(along.reflection_symmetric() && along.frame_independent());
+        let a = axial
+            .end_dynamic_stiffness(0.0, 40.0, LossSelect::ALL)
+            .unwrap();
+        let b = along
+            .end_dynamic_stiffness(0.0, 40.0, LossSelect::ALL)
+            .unwrap();
+        assert_eq!(a, b);
+        let mut vertical = BladedMember::new(Box::new(wire()), blade(700.0, [0.0, 0.0, 1.0], None));
+        vertical.set_frame(&r);
+        let dl = vertical.direction_local();
+        assert!(
+            (dl[0] + s).abs() < 1e-15 && (dl[2] - c).abs() < 1e-15,
+            "{dl:?}"
+        );
+        assert!(!vertical.reflection_symmetric());
+    }
+
+    #[test]
+    fn across_stiffness_is_in_series_sideways() {
+        // With a finite stiffness k_c across its tip, a vertical blade on a
+        // vertical wire is k_c in series with the wire's lateral stiffness
+        // (ends translating without turning) and k_b in series with its
+        // axial one, seen from the bottom end with the top fixed.
+        let (kb, kc, t) = (800.0, 120.0, 30.0);
+        let dw = wire()
+            .end_dynamic_stiffness(0.0, t, LossSelect::NONE)
+            .unwrap();
+        let bm = BladedMember::new(Box::new(wire()), blade(kb, [0.0, 0.0, 1.0], Some(kc)));
+        let d = bm.end_dynamic_stiffness(0.0, t, LossSelect::NONE).unwrap();
+        let series = |a: f64, b: f64| a * b / (a + b);
+        for (i, k) in [(6, kc), (7, kc), (8, kb)] {
+            let want = series(k, dw[i][i].re);
+            assert!(
+                (d[i][i].re / want - 1.0).abs() < 1e-12,
+                "{i}: {} vs {want}",
+                d[i][i]
+            );
+        }
+        // the tip turns with the body above: the bottom's rotation sees the
+        // wire's bending with its top end free to translate only
+        assert!(bm.reflection_symmetric() && bm.frame_independent());
+        // a very stiff across spring is the rigid blade, tilted or not
+        for dir in [[0.0, 0.0, 1.0], [0.3, -0.2, 0.9]] {
+            let rigid = BladedMember::new(Box::new(wire()), blade(kb, dir, None));
+            let stiff = BladedMember::new(Box::new(wire()), blade(kb, dir, Some(1e13)));
+            let a = rigid
+                .end_dynamic_stiffness(0.0, t, LossSelect::ALL)
+                .unwrap();
+            let b = stiff
+                .end_dynamic_stiffness(0.0, t, LossSelect::ALL)
+                .unwrap();
+            // differences of order k_wire / k_c = 2e4 / 1e13
+            assert!(rel_diff(&b, &a) < 1e-7, "{dir:?}: {}", rel_diff(&b, &a));
+        }
+        // a count: the pivot K_b + D_w[t, t] is positive definite at rest
+        assert_eq!(bm.clamped_modes_below(1e-3, t).unwrap(), 0);
+    }
+
     #[test]
     fn blade_material_loss_is_bulk_plus_debye_peak() {
         // maraging steel blade 4.2 mm thick at 290 K (pygwinc aLIGO values):
@@ -423,14 +912,14 @@ mod tests {
         m.youngs_modulus_pa = 187e9;
         m.loss_bulk = 1e-4;
         let (t, temp) = (4.2e-3, 290.0);
-        let b = Blade {
-            stiffness_n_per_m: 5200.0,
-            loss: BladeLoss::Material {
+        let b = Blade::vertical(
+            5200.0,
+            BladeLoss::Material {
                 material: m,
                 thickness_m: t,
                 temperature_k: temp,
             },
-        };
+        );
         let tau = 7800.0 * 460.0 * t * t / (PI * PI * 20.0);
         let delta = 187e9 * 11e-6 * 11e-6 * temp / (7800.0 * 460.0);
         for f in [1.0, 10.0, 100.0] {
@@ -462,5 +951,25 @@ mod tests {
         )
         .unwrap_err();
         assert_eq!(e.0, "loss");
+        for bad in [
+            "direction = [0, 0, 0]",
+            "direction = [0, nan, 1]",
+            "direction = [0, 0, -inf]",
+        ] {
+            let e =
+                Blade::from_spec(&spec(&format!("stiffness = 1\n{bad}")), 300.0, mat).unwrap_err();
+            assert_eq!(e.0, "direction", "{bad}");
+        }
+        let e = Blade::from_spec(&spec("stiffness = 1\nacross_stiffness = -2"), 300.0, mat)
+            .unwrap_err();
+        assert_eq!(e.0, "across_stiffness");
+        // any finite length is a direction
+        let b = Blade::from_spec(
+            &spec("stiffness = 1\ndirection = [3e300, 0, 4e300]"),
+            300.0,
+            mat,
+        )
+        .unwrap();
+        assert!((b.direction[0] - 0.6).abs() < 1e-15 && (b.direction[2] - 0.8).abs() < 1e-15);
     }
 }

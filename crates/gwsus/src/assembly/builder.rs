@@ -406,6 +406,11 @@ pub struct BladeDesc {
     pub material: Option<String>,
     /// Blade thickness, m, for the thermoelastic loss.
     pub thickness_m: Option<f64>,
+    /// Tip direction in global axes, any length (normalised; `None`: the
+    /// vertical, +z). The blade is soft along it.
+    pub direction: Option<[f64; 3]>,
+    /// Stiffness across the tip direction, N/m (`None`: rigid).
+    pub across_stiffness_n_per_m: Option<f64>,
 }
 
 impl BladeDesc {
@@ -417,7 +422,26 @@ impl BladeDesc {
             loss: None,
             material: None,
             thickness_m: None,
+            direction: None,
+            across_stiffness_n_per_m: None,
         }
+    }
+
+    /// The blade's tip direction in global axes (normalised), when it is
+    /// not vertical: a blade whose tip moves along a tilted line. Mirrored
+    /// copies of the element get mirrored directions.
+    #[must_use]
+    pub fn direction(mut self, d: [f64; 3]) -> BladeDesc {
+        self.direction = Some(d);
+        self
+    }
+
+    /// A finite stiffness across the tip direction, N/m (default: rigid),
+    /// for a blade whose tip also gives sideways.
+    #[must_use]
+    pub fn across_stiffness(mut self, k_n_per_m: f64) -> BladeDesc {
+        self.across_stiffness_n_per_m = Some(k_n_per_m);
+        self
     }
 
     /// A constant structural loss angle.
@@ -477,9 +501,35 @@ impl BladeDesc {
             }
             (None, None) => BladeLoss::Constant(0.0),
         };
+        let direction = match self.direction {
+            None => Blade::VERTICAL,
+            Some(d) => {
+                // scaled by the largest component first: any finite length
+                let big = d.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+                if !(d.iter().all(|x| x.is_finite()) && big > 0.0) {
+                    return Err((
+                        "direction".into(),
+                        format!("{d:?}: must be a finite, non-zero vector [x, y, z]"),
+                    ));
+                }
+                let s = d.map(|x| x / big);
+                let n = (s[0] * s[0] + s[1] * s[1] + s[2] * s[2]).sqrt();
+                s.map(|x| x / n)
+            }
+        };
+        if let Some(kc) = self.across_stiffness_n_per_m {
+            if !(kc.is_finite() && kc > 0.0) {
+                return Err((
+                    "across_stiffness".into(),
+                    format!("{kc} N/m: must be positive (leave it out for a blade rigid across its tip)"),
+                ));
+            }
+        }
         Ok(Blade {
             stiffness_n_per_m: k,
             loss,
+            direction,
+            across_stiffness_n_per_m: self.across_stiffness_n_per_m,
         })
     }
 }
@@ -982,7 +1032,15 @@ impl AssemblyBuilder {
                     )?),
                 };
                 let element: Box<dyn EndStiffness + Send + Sync> = match &blade {
-                    Some(b) => Box::new(BladedMember::new(element, b.clone())),
+                    // a mirrored copy's blade tip is mirrored too
+                    Some(b) => {
+                        let d = b.direction;
+                        let b = Blade {
+                            direction: [d[0] * fl[0], d[1] * fl[1], d[2]],
+                            ..b.clone()
+                        };
+                        Box::new(BladedMember::new(element, b))
+                    }
                     None => element,
                 };
                 // a copy with the same sections is the same element

@@ -482,7 +482,8 @@ impl Assembly {
         };
         let mut frames = Vec::new();
         let mut axes = Vec::new();
-        for m in &members {
+        let mut members = members;
+        for m in &mut members {
             if !names.insert(m.name.clone()) {
                 return Err(invalid(format!("element.{}", m.name), "duplicate name"));
             }
@@ -539,6 +540,10 @@ impl Assembly {
                 }
                 frames.push(Some(r));
             }
+            // members that need the global axes (a blade's tip direction)
+            let identity = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+            m.element
+                .set_frame(frames.last().and_then(|f| f.as_ref()).unwrap_or(&identity));
         }
         for s in &springs {
             if !names.insert(s.name.clone()) {
@@ -760,9 +765,14 @@ impl Assembly {
     /// matrices are then identical to rounding).
     pub(crate) fn twin(&self, e: usize) -> Option<usize> {
         let t = &self.tensions;
-        self.members[e]
-            .same_as
-            .filter(|&i| i < e && (t[i] - t[e]).abs() <= 1e-12 * t[i].abs())
+        let m = &self.members;
+        m[e].same_as.filter(|&i| {
+            i < e
+                && (t[i] - t[e]).abs() <= 1e-12 * t[i].abs()
+                // a blade tipped off the axes differs between frames
+                && m[e].element.frame_independent()
+                && m[i].element.frame_independent()
+        })
     }
 
     /// The earliest member whose element is identical to member `e`'s at the

@@ -335,6 +335,18 @@ impl ChainFile {
             }
             let blade = match &s.blade {
                 None => None,
+                // the chain is 1-D: its blades act along the vertical alone
+                Some(b) if b.direction.is_some() || b.across_stiffness.is_some() => {
+                    let sub = if b.direction.is_some() {
+                        "direction"
+                    } else {
+                        "across_stiffness"
+                    };
+                    return Err(invalid(
+                        f(&format!("blade.{sub}")),
+                        "a 1-D chain's blades are vertical: give the tip direction and the stiffness across it in a 6-DOF assembly file",
+                    ));
+                }
                 Some(b) => Some(
                     Blade::from_spec(b, temperature_k, |m| lookup(m, temperature_k))
                         .map_err(|(sub, msg)| invalid(f(&format!("blade.{sub}")), msg))?,
