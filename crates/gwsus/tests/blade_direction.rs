@@ -103,6 +103,28 @@ fn sloped_wires_on_vertical_blades_bounce_is_the_vertical_series() {
         .frequency_hz;
     eprintln!("exact wires: bounce {v} Hz, closed form {want} Hz");
     assert!((v / want - 1.0).abs() < 1e-3, "{v} vs {want}");
+    // The wires' own modes below 600 Hz are violin modes, two groups near
+    // 274 and 549 Hz (a wire's first axial mode is near the quarter wave
+    // sqrt(E / rho) / (4 L) = 4.3 kHz): 4 wires x 2 planes x 2 harmonics,
+    // the in-plane ones with the top sliding on its blade, which only the
+    // condensed pivot's sign count finds.
+    let own: Vec<_> = a
+        .modes(600.0)
+        .unwrap()
+        .into_iter()
+        .filter(|m| m.motion != "body")
+        .collect();
+    assert_eq!(own.len(), 16, "{own:?}");
+    // string estimate n / (2 L) sqrt(T / mu), within the bending stiffening
+    let mu = 7800.0 * PI * RADIUS * RADIUS;
+    let f1 = (te / mu).sqrt() / (2.0 * LENGTH);
+    for m in &own {
+        let n = (m.frequency_hz / f1).round();
+        assert!(
+            (1.0..=2.0).contains(&n) && (m.frequency_hz / (n * f1) - 1.0).abs() < 0.05,
+            "{m:?} vs {f1} Hz"
+        );
+    }
 }
 
 #[test]

@@ -487,7 +487,24 @@ impl BladedMember {
     /// The 3 x 3 pivot has no such limit in one number: there the member's
     /// error is returned (the assembly's D cannot be evaluated at w_c
     /// either).
-    fn pivot_negatives(&self, omega: f64, tension_n: f64) -> Result<usize, DynamicsError> {
+    ///
+    /// By motion (as [`EndStiffness::clamped_modes_below_by_motion`]): the
+    /// negatives count as the member motion (bending in x, in y, or axial)
+    /// whose part of the pivot's diagonal, `d_m^2 D_w[m][m]` or
+    /// `D_w[m][m]`, is the most negative (axial when none is: the pole
+    /// limits, a blade along the axis).
+    fn pivot_negatives(&self, omega: f64, tension_n: f64) -> Result<[usize; 4], DynamicsError> {
+        let total = self.pivot_total(omega, tension_n)?;
+        let mut out = [0; 4];
+        if total.0 == 0 {
+            return Ok(out);
+        }
+        out[total.1] = total.0;
+        Ok(out)
+    }
+
+    /// The pivot's negative count and the motion it counts as.
+    fn pivot_total(&self, omega: f64, tension_n: f64) -> Result<(usize, usize), DynamicsError> {
         let d = self.inner.end_dynamic_stiffness_masked(
             omega,
             tension_n,
@@ -496,6 +513,14 @@ impl BladedMember {
         );
         let finite = |d: &M12| (0..3).all(|i| (0..3).all(|j| d[i][j].re.is_finite()));
         let dl = self.d_local;
+        // the member motion of the most negative diagonal part (top ux:
+        // bending in x, uy: in y, uz: axial), weights w
+        let motion = |d: &M12, w: [f64; 3]| {
+            (0..3)
+                .filter(|&m| w[m] * d[m][m].re < 0.0)
+                .min_by(|&a, &b| (w[a] * d[a][a].re).total_cmp(&(w[b] * d[b][b].re)))
+                .unwrap_or(TOP_Z)
+        };
         match (self.blade.across_stiffness_n_per_m, d) {
             (None, Ok(d)) if finite(&d) => {
                 let mut c = self.blade.stiffness_n_per_m;
@@ -504,12 +529,12 @@ impl BladedMember {
                         c += dl[i] * d[i][j].re * dl[j];
                     }
                 }
-                Ok(usize::from(c < 0.0))
+                Ok((usize::from(c < 0.0), motion(&d, dl.map(|x| x * x))))
             }
             // a genuine error (bad input) shows in the member's own count,
             // evaluated before the pivot; here only the pole is left
-            (None, Ok(_)) => Ok(1),
-            (None, Err(_)) if omega.is_finite() && omega > 0.0 => Ok(1),
+            (None, Ok(_)) => Ok((1, TOP_Z)),
+            (None, Err(_)) if omega.is_finite() && omega > 0.0 => Ok((1, TOP_Z)),
             (_, Err(e)) => Err(e),
             (Some(kc), Ok(d)) => {
                 // C of the condensation, loss-free: congruent (G orthogonal)
@@ -540,7 +565,10 @@ impl BladedMember {
                             ),
                         }
                     })?;
-                Ok(ev.iter().filter(|&&x| x < 0.0).count())
+                Ok((
+                    ev.iter().filter(|&&x| x < 0.0).count(),
+                    motion(&d, [1.0; 3]),
+                ))
             }
         }
     }
@@ -690,7 +718,7 @@ impl EndStiffness for BladedMember {
 
     fn clamped_modes_below(&self, omega: f64, tension_n: f64) -> Result<usize, DynamicsError> {
         let n = self.inner.clamped_modes_below(omega, tension_n)?;
-        Ok(n + self.pivot_negatives(omega, tension_n)?)
+        Ok(n + self.pivot_total(omega, tension_n)?.0)
     }
 
     fn clamped_modes_below_by_motion(
@@ -699,8 +727,9 @@ impl EndStiffness for BladedMember {
         tension_n: f64,
     ) -> Result<[usize; 4], DynamicsError> {
         let mut n = self.inner.clamped_modes_below_by_motion(omega, tension_n)?;
-        // the condensed node stretches the blade: counted as axial
-        n[2] += self.pivot_negatives(omega, tension_n)?;
+        for (m, p) in n.iter_mut().zip(self.pivot_negatives(omega, tension_n)?) {
+            *m += p;
+        }
         Ok(n)
     }
 }
