@@ -402,23 +402,27 @@ struct Blade(BladeDesc);
 
 #[pymethods]
 impl Blade {
-    /// `stiffness` N/m; a constant `loss` angle, or the blade's `material`
-    /// and `thickness` (m) for its bulk and thermoelastic loss.
+    /// `stiffness` N/m along the tip; a constant `loss` angle, or the
+    /// blade's `material` and `thickness` (m) for its bulk and
+    /// thermoelastic loss; the tip `direction` `(x, y, z)` in global axes
+    /// (default vertical) and `across_stiffness` N/m (default rigid).
     #[new]
-    #[pyo3(signature = (stiffness, *, loss=None, material=None, thickness=None))]
+    #[pyo3(signature = (stiffness, *, loss=None, material=None, thickness=None, direction=None, across_stiffness=None))]
     fn new(
         stiffness: f64,
         loss: Option<f64>,
         material: Option<String>,
         thickness: Option<f64>,
+        direction: Option<[f64; 3]>,
+        across_stiffness: Option<f64>,
     ) -> Self {
         Blade(BladeDesc {
             stiffness_n_per_m: stiffness,
             loss,
             material,
             thickness_m: thickness,
-            direction: None,
-            across_stiffness_n_per_m: None,
+            direction,
+            across_stiffness_n_per_m: across_stiffness,
         })
     }
     fn __repr__(&self) -> String {

@@ -84,6 +84,8 @@ class Blade:
         loss: Optional[float] = None,
         material: Optional[str] = None,
         thickness: Optional[float] = None,
+        direction: Optional[_Vec3] = None,
+        across_stiffness: Optional[float] = None,
     ) -> Blade: ...
 
 @final
