@@ -4,6 +4,8 @@
 //! stiffnesses; vertical blades on vertical wires unchanged; bad tip
 //! directions refused by name.
 
+mod common;
+
 use gwsus::isolation::chain1d::load_chain;
 use gwsus::model::assembly::{apply_overrides, load_model};
 use std::f64::consts::PI;
@@ -215,26 +217,7 @@ fn vertical_blades_on_vertical_wires_are_unchanged() {
         532.3498952229377,
         532.3498986802849,
     ];
-    let stage = |direction: &str| {
-        format!(
-            r#"
-[model]
-name = "one stage on blades"
-elements = "exact"
-[[body]]
-name = "m"
-mass = "10 kg"
-shape = {{ box = {{ x = "0.1 m", y = "0.2 m", z = "0.1 m" }} }}
-[[element]]
-name = "w"
-mirror = ["x", "y"]
-top = {{ body = "ground", at = ["10 mm", "50 mm", "0.401 m"] }}
-bottom = {{ body = "m", at = ["10 mm", "50 mm", "1 mm"] }}
-section = [ {{ length = "0.4 m", material = "steel-c85", fibre = {{ radius = "150 um" }} }} ]
-blade = {{ stiffness = "800 N/m", loss = 1e-4{direction} }}
-"#
-        )
-    };
+    let stage = |direction: &str| common::one_stage_on_blades("exact", direction);
     // the default, the vertical given, and its opposite sense (a spring
     // does not care) are one blade
     for d in ["", ", direction = [0, 0, 1]", ", direction = [0, 0, -2.5]"] {

@@ -3,6 +3,8 @@
 //! 1-D chain (examples/assembly/quad-1d.toml) and pygwinc 0.6.2
 //! (validation/quad/pygwinc_quad.json).
 
+mod common;
+
 use gwsus::isolation::chain1d::load_chain;
 use gwsus::model::assembly::{apply_overrides, load_model};
 use num_complex::Complex64 as C;
@@ -23,24 +25,7 @@ struct Reference {
 }
 
 fn one_stage(elements: &str) -> String {
-    format!(
-        r#"
-[model]
-name = "one stage on blades"
-elements = "{elements}"
-[[body]]
-name = "m"
-mass = "10 kg"
-shape = {{ box = {{ x = "0.1 m", y = "0.2 m", z = "0.1 m" }} }}
-[[element]]
-name = "w"
-mirror = ["x", "y"]
-top = {{ body = "ground", at = ["10 mm", "50 mm", "0.401 m"] }}
-bottom = {{ body = "m", at = ["10 mm", "50 mm", "1 mm"] }}
-section = [ {{ length = "0.4 m", material = "steel-c85", fibre = {{ radius = "150 um" }} }} ]
-blade = {{ stiffness = "800 N/m", loss = 1e-4 }}
-"#
-    )
+    common::one_stage_on_blades(elements, "")
 }
 
 #[test]
