@@ -151,7 +151,9 @@ def test_bad_drive_and_freq_match_cli_messages() -> None:
     with pytest.raises(gwsus.ModelError) as e:
         asm.thermal_noise("1:0:5")
     cli = run_cli(["noise", AIGO, "--freq", "1:0:5"], check=False)
-    assert cli.stderr.strip() == f"error: {e.value}"
+    # the CLI names its flag first (issue 15: errors name the flag), then
+    # the same message as the library
+    assert cli.stderr.strip() == f'error: --freq "1:0:5": {e.value}'
     assert e.value.field == "freq"
     with pytest.raises(gwsus.ModelError, match="freq_hz"):
         asm.thermal_noise([[1.0, 2.0]])
