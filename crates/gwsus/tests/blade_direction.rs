@@ -12,6 +12,15 @@ use std::f64::consts::PI;
 
 const SLOPED: &str = include_str!("../../../examples/assembly/sloped-blades.toml");
 
+/// The example with its wires made vertical (tops straight above the
+/// bottoms, 0.30 m up).
+fn vertical_wires() -> String {
+    SLOPED.replace(
+        "\"0.24 m\", \"0.1 m\", \"0.265329983228432 m\"",
+        "\"0.1 m\", \"0.1 m\", \"0.3 m\"",
+    )
+}
+
 /// The example's numbers (examples/assembly/sloped-blades.toml).
 const MASS: f64 = 20.0;
 const LENGTH: f64 = 0.30;
@@ -163,19 +172,14 @@ fn vertical_wires_on_tilted_blades_bounce_is_the_tip_series() {
     // k_lat (s sin a)^2 / 2, least at s = k_w cos a / c with c = k_b +
     // k_w cos^2 a + k_lat sin^2 a, so k_leg = k_w - (k_w cos a)^2 / c.
     let a_tilt: f64 = 0.5;
-    let text = SLOPED
-        .replace(
-            "\"0.24 m\", \"0.1 m\", \"0.265329983228432 m\"",
-            "\"0.1 m\", \"0.1 m\", \"0.3 m\"",
-        )
-        .replace(
-            "loss = 1e-4 }",
-            &format!(
-                "loss = 1e-4, direction = [{}, 0, {}] }}",
-                a_tilt.sin(),
-                a_tilt.cos()
-            ),
-        );
+    let text = vertical_wires().replace(
+        "loss = 1e-4 }",
+        &format!(
+            "loss = 1e-4, direction = [{}, 0, {}] }}",
+            a_tilt.sin(),
+            a_tilt.cos()
+        ),
+    );
     let t = tension(&text);
     let kw = E * PI * RADIUS * RADIUS / LENGTH;
     let (s, c) = a_tilt.sin_cos();
@@ -245,15 +249,10 @@ fn across_stiffness_leaves_the_vertical_bounce_of_vertical_wires() {
     // the bounce is the axial series alone, k_b k_w / (k_b + k_w). (The
     // sideways series k_c k_lat / (k_c + k_lat) is checked on the end
     // stiffness itself, assembly::blade's unit tests.)
-    let text = SLOPED
-        .replace(
-            "\"0.24 m\", \"0.1 m\", \"0.265329983228432 m\"",
-            "\"0.1 m\", \"0.1 m\", \"0.3 m\"",
-        )
-        .replace(
-            "loss = 1e-4 }",
-            "loss = 1e-4, across_stiffness = \"150 N/m\" }",
-        );
+    let text = vertical_wires().replace(
+        "loss = 1e-4 }",
+        "loss = 1e-4, across_stiffness = \"150 N/m\" }",
+    );
     let kw = E * PI * RADIUS * RADIUS / LENGTH;
     let want = bounce_hz(K_BLADE * kw / (K_BLADE + kw));
     let (lumped, ww) = vertical_modes(&text);
