@@ -86,9 +86,8 @@ impl SlowBar {
 pub fn run(args: Args) -> Result<()> {
     let file = read(&args.file, &args.set)?;
     let ctx = || format!("in {}", args.file.display());
-    // Size checks first (issue 15 item 2): the finer of the two meshes and
-    // every box size of the study are estimated before the first solve.
-    file.check().with_context(ctx)?;
+    // `evaluate` checks the whole file (every mesh size, issue 15 item 2)
+    // before its first solve.
     let problem = file.problem();
     let bar = SlowBar::new("field", file.solve_count());
     let run = file

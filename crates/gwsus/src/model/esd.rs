@@ -28,7 +28,7 @@ use super::field::{FieldFile, FieldFileError};
 use crate::electrostatic::actuator::{
     self, BiasDrive, CapacitanceModel, PitchCoupling, Quadrants, ResistiveDamping,
 };
-use crate::electrostatic::geometry::distance_sweep;
+use crate::electrostatic::geometry::{check_distances, distance_sweep};
 use crate::electrostatic::sensor::{displacement_noise, LrcSensor};
 use crate::electrostatic::{invalid, positive, ElectrostaticError};
 use crate::units::{
@@ -444,11 +444,14 @@ impl EsdFile {
                 // the table's dC/dx at a gap is the field solver's own
                 // (`gwsus field` prints the same number; issue 12 item 9)
                 let solve = || -> Result<(Vec<f64>, Option<Vec<f64>>), FieldFileError> {
-                    ff.check()?;
+                    // only the gaps solved here: the field file's own
+                    // studies are not run, so not checked
                     let ds: Vec<f64> = gaps.iter().map(|g| g.si).collect();
                     for (i, &d) in ds.iter().enumerate() {
                         positive(&format!("capacitance.field.gaps[{i}]"), d)?;
                     }
+                    p.validate()?;
+                    check_distances(&p, &mesh, &ds, "capacitance.field.gaps")?;
                     let rs = distance_sweep(&p, &mesh, &ds, |_, _| progress(1))?;
                     let v2 = p.voltage.si.powi(2);
                     let slope = rs
