@@ -33,7 +33,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::dynamics::LossSelect;
-use crate::element::beam::BeamBasis;
+use crate::element::beam::{shape_integrals, static_shape_integrals, BeamBasis};
 use crate::element::chain::MAXB;
 use crate::element::{ElementError, ElementProblem, Group};
 use crate::section::{BendDir, Motion};
@@ -86,6 +86,10 @@ pub struct ModeOptions {
     pub rel_tol: f64,
     /// Shape sample points per piece (0: no samples kept).
     pub samples_per_piece: usize,
+    /// Only the bending modes along these directions (x along the beam, y
+    /// transverse; `None`: both). A coupled group (sections at different
+    /// angles, whose modes move in x and y together) is always searched.
+    pub directions: Option<Vec<Axis>>,
 }
 
 impl Default for ModeOptions {
@@ -95,6 +99,7 @@ impl Default for ModeOptions {
             motions: None,
             rel_tol: 1e-10,
             samples_per_piece: 0,
+            directions: None,
         }
     }
 }
@@ -187,6 +192,17 @@ impl Modes {
             .find(|(h, _)| *h == g)
             .map(|(_, p)| p.as_slice())
     }
+}
+
+/// Kinetic norm (total and its x and y parts), elastic and tension
+/// energies of a shape, and the elastic energy by (section, motion).
+pub(crate) struct PieceEnergies {
+    pub kinetic: f64,
+    pub kx: f64,
+    pub ky: f64,
+    pub e_el: f64,
+    pub e_t: f64,
+    pub by: Vec<(usize, Motion, f64)>,
 }
 
 /// A quadrature sample of a shape inside a piece.
@@ -510,6 +526,10 @@ impl ElementProblem {
         let mut modes = Vec::new();
         let mut pieces_used = Vec::new();
         for g in self.groups_for(&opts.motions) {
+            let along = |d: Axis| opts.directions.as_ref().is_none_or(|v| v.contains(&d));
+            if (g == Group::BendX && !along(Axis::X)) || (g == Group::BendY && !along(Axis::Y)) {
+                continue;
+            }
             let cp = self.count_pieces(g, wmax);
             let pieces = self.pieces(g, wmax);
             for (w, mult) in self.group_frequencies(g, wmax, &cp, opts.rel_tol)? {
@@ -838,57 +858,17 @@ impl ElementProblem {
     ) -> Result<Mode, ElementError> {
         let el = &self.element;
         let mut nodal = self.null_vector(g, w, pieces)?;
-        let qp = self.qpoints(g, w, w_grid, pieces, &nodal);
-        let mut e_el = 0.0;
-        let mut e_t = 0.0;
-        let mut kinetic = 0.0;
-        let mut by: Vec<(usize, Motion, f64)> = Vec::new();
-        let push = |by: &mut Vec<(usize, Motion, f64)>, i: usize, m: Motion, v: f64| {
-            if let Some(x) = by.iter_mut().find(|x| x.0 == i && x.1 == m) {
-                x.2 += v;
-            } else {
-                by.push((i, m, v));
-            }
+        let PieceEnergies {
+            mut kinetic,
+            mut kx,
+            mut ky,
+            e_el,
+            e_t,
+            mut by,
+        } = match self.exact_energies(g, w, pieces, &nodal) {
+            Some(x) => x,
+            None => self.sampled_energies(g, w, w_grid, pieces, &nodal),
         };
-        let (mut kx, mut ky) = (0.0, 0.0);
-        for q in &qp {
-            let p = el.props()[q.section];
-            match g {
-                Group::Axial => {
-                    kinetic += q.weight * p.rho_l * q.disp[0].powi(2);
-                    let v = 0.5 * q.weight * p.e * p.area * q.slope[0].powi(2);
-                    e_el += v;
-                    push(&mut by, q.section, Motion::Stretch, v);
-                }
-                Group::Torsion => {
-                    kinetic += q.weight * p.rho * p.i_p * q.disp[0].powi(2);
-                    let v = 0.5 * q.weight * p.g * p.j_t * q.slope[0].powi(2);
-                    e_el += v;
-                    e_t += 0.5 * q.weight * self.tension * p.i_p / p.area * q.slope[0].powi(2);
-                    push(&mut by, q.section, Motion::Torsion, v);
-                }
-                _ => {
-                    kinetic += q.weight * p.rho_l * (q.disp[0].powi(2) + q.disp[1].powi(2));
-                    kx += q.weight * p.rho_l * q.disp[0].powi(2);
-                    ky += q.weight * p.rho_l * q.disp[1].powi(2);
-                    for slot in 0..2 {
-                        if q.curv[slot] == 0.0 && q.slope[slot] == 0.0 {
-                            continue;
-                        }
-                        let dir = self.slot_dir(g, q.section, slot);
-                        let ii = match dir {
-                            BendDir::AcrossThickness => p.i_a,
-                            BendDir::AcrossWidth => p.i_b,
-                        };
-                        // thesis eqs. 3.8, 3.12 and 3.7, 3.13
-                        let v = 0.5 * q.weight * p.e * ii * q.curv[slot].powi(2);
-                        e_el += v;
-                        e_t += 0.5 * q.weight * self.tension * q.slope[slot].powi(2);
-                        push(&mut by, q.section, Motion::Bending(dir), v);
-                    }
-                }
-            }
-        }
         let last = nodal.len() - 1;
         let mut e_s = 0.0;
         let mut end_sq = [0.0; 2];
@@ -1000,6 +980,190 @@ impl ElementProblem {
         })
     }
 
+    /// Energies of the shape `nodal` of group `g` at `w` summed over the
+    /// quadrature samples of [`Self::qpoints`] (the general path: axial,
+    /// torsion, coupled sections at general angles, or a piece at its own
+    /// clamped resonance).
+    fn sampled_energies(
+        &self,
+        g: Group,
+        w: f64,
+        w_grid: f64,
+        pieces: &[usize],
+        nodal: &[[f64; MAXB]],
+    ) -> PieceEnergies {
+        let el = &self.element;
+        let qp = self.qpoints(g, w, w_grid, pieces, nodal);
+        let mut e_el = 0.0;
+        let mut e_t = 0.0;
+        let mut kinetic = 0.0;
+        let mut by: Vec<(usize, Motion, f64)> = Vec::new();
+        let push = |by: &mut Vec<(usize, Motion, f64)>, i: usize, m: Motion, v: f64| {
+            if let Some(x) = by.iter_mut().find(|x| x.0 == i && x.1 == m) {
+                x.2 += v;
+            } else {
+                by.push((i, m, v));
+            }
+        };
+        let (mut kx, mut ky) = (0.0, 0.0);
+        for q in &qp {
+            let p = el.props()[q.section];
+            match g {
+                Group::Axial => {
+                    kinetic += q.weight * p.rho_l * q.disp[0].powi(2);
+                    let v = 0.5 * q.weight * p.e * p.area * q.slope[0].powi(2);
+                    e_el += v;
+                    push(&mut by, q.section, Motion::Stretch, v);
+                }
+                Group::Torsion => {
+                    kinetic += q.weight * p.rho * p.i_p * q.disp[0].powi(2);
+                    let v = 0.5 * q.weight * p.g * p.j_t * q.slope[0].powi(2);
+                    e_el += v;
+                    e_t += 0.5 * q.weight * self.tension * p.i_p / p.area * q.slope[0].powi(2);
+                    push(&mut by, q.section, Motion::Torsion, v);
+                }
+                _ => {
+                    kinetic += q.weight * p.rho_l * (q.disp[0].powi(2) + q.disp[1].powi(2));
+                    kx += q.weight * p.rho_l * q.disp[0].powi(2);
+                    ky += q.weight * p.rho_l * q.disp[1].powi(2);
+                    for slot in 0..2 {
+                        if q.curv[slot] == 0.0 && q.slope[slot] == 0.0 {
+                            continue;
+                        }
+                        let dir = self.slot_dir(g, q.section, slot);
+                        let ii = match dir {
+                            BendDir::AcrossThickness => p.i_a,
+                            BendDir::AcrossWidth => p.i_b,
+                        };
+                        // thesis eqs. 3.8, 3.12 and 3.7, 3.13
+                        let v = 0.5 * q.weight * p.e * ii * q.curv[slot].powi(2);
+                        e_el += v;
+                        e_t += 0.5 * q.weight * self.tension * q.slope[slot].powi(2);
+                        push(&mut by, q.section, Motion::Bending(dir), v);
+                    }
+                }
+            }
+        }
+        PieceEnergies {
+            kinetic,
+            kx,
+            ky,
+            e_el,
+            e_t,
+            by,
+        }
+    }
+
+    /// Energies of the bending shape `nodal` of group `g` at `w` from each
+    /// piece's exact integrals ([`shape_integrals`]: derivatives of its
+    /// dynamic stiffness, no sampling). `None` for groups it does not
+    /// cover (axial, torsion, a coupled group with a section at a general
+    /// angle, whose x-y kinetic split needs the cross integral of its two
+    /// planes) or when a piece is at its own clamped resonance. At `w` = 0
+    /// (a static shape) the kinetic parts are zero.
+    pub(crate) fn exact_energies(
+        &self,
+        g: Group,
+        w: f64,
+        pieces: &[usize],
+        nodal: &[[f64; MAXB]],
+    ) -> Option<PieceEnergies> {
+        let el = &self.element;
+        if matches!(g, Group::Axial | Group::Torsion) {
+            return None;
+        }
+        if g == Group::Coupled && el.props().iter().any(|p| p.c * p.s != 0.0) {
+            return None;
+        }
+        let (_, edges) = self.geometry(pieces);
+        let mut out = PieceEnergies {
+            kinetic: 0.0,
+            kx: 0.0,
+            ky: 0.0,
+            e_el: 0.0,
+            e_t: 0.0,
+            by: Vec::new(),
+        };
+        for (e, &(i, l)) in edges.iter().enumerate() {
+            let p = el.props()[i];
+            let (top, bot) = (nodal[e], nodal[e + 1]);
+            let (c, s) = (p.c, p.s);
+            // (plane, end values [w(0), w'(0), w(L), w'(L)] from the bottom,
+            // global axis 0 = x, 1 = y): as in `qpoints`
+            let mut planes: [(BendDir, [f64; 4], usize); 2] =
+                [(BendDir::AcrossThickness, [0.0; 4], 0); 2];
+            let n = match g {
+                Group::BendX => {
+                    let dir = if c != 0.0 {
+                        BendDir::AcrossThickness
+                    } else {
+                        BendDir::AcrossWidth
+                    };
+                    planes[0] = (dir, [bot[0], bot[1], top[0], top[1]], 0);
+                    1
+                }
+                Group::BendY => {
+                    let dir = if c == 0.0 {
+                        BendDir::AcrossThickness
+                    } else {
+                        BendDir::AcrossWidth
+                    };
+                    planes[0] = (dir, [bot[0], -bot[1], top[0], -top[1]], 1);
+                    1
+                }
+                _ => {
+                    // local a = c x + s y, b = -s x + c y with c s = 0: each
+                    // plane lies along one global axis
+                    let loc = |v: [f64; MAXB]| {
+                        (
+                            c * v[0] + s * v[2],
+                            c * v[1] - s * v[3],
+                            -s * v[0] + c * v[2],
+                            -s * v[1] - c * v[3],
+                        )
+                    };
+                    let (ba, bta, bb, btb) = loc(bot);
+                    let (ta, tta, tb, ttb) = loc(top);
+                    let (axis_a, axis_b) = if c != 0.0 { (0, 1) } else { (1, 0) };
+                    planes[0] = (BendDir::AcrossThickness, [ba, bta, ta, tta], axis_a);
+                    planes[1] = (BendDir::AcrossWidth, [bb, btb, tb, ttb], axis_b);
+                    2
+                }
+            };
+            for &(dir, ends, axis) in &planes[..n] {
+                let ii = match dir {
+                    BendDir::AcrossThickness => p.i_a,
+                    BendDir::AcrossWidth => p.i_b,
+                };
+                let ei = p.e * ii;
+                let [w2, w1, w0] = if w > 0.0 {
+                    shape_integrals(ei, self.tension, p.rho_l * w * w, l, ends)?
+                } else {
+                    let [w1, w0] = static_shape_integrals(ei, self.tension, l, ends)?;
+                    [0.0, w1, w0]
+                };
+                let k = p.rho_l * w2;
+                out.kinetic += k;
+                if axis == 0 {
+                    out.kx += k;
+                } else {
+                    out.ky += k;
+                }
+                // thesis eqs. 3.8, 3.12 and 3.7, 3.13
+                let v = 0.5 * ei * w0;
+                out.e_el += v;
+                out.e_t += 0.5 * self.tension * w1;
+                let m = Motion::Bending(dir);
+                if let Some(x) = out.by.iter_mut().find(|x| x.0 == i && x.1 == m) {
+                    x.2 += v;
+                } else {
+                    out.by.push((i, m, v));
+                }
+            }
+        }
+        Some(out)
+    }
+
     /// Shape sampled at `n` uniform points per piece (plus the ends).
     pub fn sample_shape(
         &self,
@@ -1040,5 +1204,96 @@ impl ElementProblem {
             u: end(nodal.len() - 1),
         });
         out
+    }
+}
+
+#[cfg(test)]
+mod exact_energy_tests {
+    use super::*;
+    use crate::material::MaterialDb;
+    use crate::model::element::ElementFile;
+
+    /// Every example element, every mode below 5 kHz (2 kHz for the
+    /// triple): the energies from the pieces' exact integrals
+    /// (`exact_energies`) equal the quadrature over the sampled shape
+    /// (`sampled_energies`, the method they replace) to 1e-9 relative
+    /// (the quadrature is converged to about 1e-12 on these shapes), total
+    /// and by section and motion. Covers the multi-section orthogonal
+    /// ribbons, the tube, the thick-ended (tapered) fibre and the bar
+    /// flexure.
+    #[test]
+    fn exact_piece_energies_equal_the_quadrature_on_every_example_element() {
+        let db = MaterialDb::embedded();
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../../examples/elements");
+        let mut files: Vec<_> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            .collect();
+        files.sort();
+        assert!(files.len() >= 10, "{} example elements", files.len());
+        let mut compared = 0;
+        for path in files {
+            let text = std::fs::read_to_string(&path).unwrap();
+            let p = ElementFile::parse(&text).unwrap().problem(&db).unwrap();
+            let fmax = if path.to_string_lossy().contains("triple") {
+                2000.0
+            } else {
+                5000.0
+            };
+            let modes = p
+                .modes(&ModeOptions {
+                    f_max_hz: fmax,
+                    motions: Some(vec![ModeMotion::Bending]),
+                    ..Default::default()
+                })
+                .unwrap();
+            let wmax = 2.0 * PI * fmax;
+            for m in &modes.modes {
+                let w = 2.0 * PI * m.frequency_hz;
+                if w == 0.0 {
+                    continue;
+                }
+                let pieces = modes.pieces_of(m.group).unwrap();
+                let nodal = p.null_vector(m.group, w, pieces).unwrap();
+                let ex = p.exact_energies(m.group, w, pieces, &nodal);
+                let Some(ex) = ex else {
+                    // only a coupled group at general angles may fall back
+                    assert!(m.group == Group::Coupled, "{path:?}: {:?}", m.group);
+                    continue;
+                };
+                let sa = p.sampled_energies(m.group, w, wmax, pieces, &nodal);
+                let scale = sa.kinetic;
+                let close = |a: f64, b: f64, what: &str| {
+                    assert!(
+                        (a - b).abs() <= 1e-9 * b.abs().max(1e-6 * scale),
+                        "{path:?} mode {} ({} Hz) {what}: exact {a} vs quadrature {b}",
+                        m.index,
+                        m.frequency_hz
+                    );
+                };
+                close(ex.kinetic, sa.kinetic, "kinetic");
+                close(ex.kx, sa.kx, "x kinetic");
+                close(ex.ky, sa.ky, "y kinetic");
+                let escale = sa.e_el + sa.e_t;
+                let eclose = |a: f64, b: f64, what: &str| {
+                    assert!(
+                        (a - b).abs() <= 1e-9 * escale,
+                        "{path:?} mode {} ({} Hz) {what}: exact {a} vs quadrature {b}",
+                        m.index,
+                        m.frequency_hz
+                    );
+                };
+                eclose(ex.e_el, sa.e_el, "elastic");
+                eclose(ex.e_t, sa.e_t, "tension");
+                assert_eq!(ex.by.len(), sa.by.len(), "{path:?}");
+                for (a, b) in ex.by.iter().zip(&sa.by) {
+                    assert_eq!((a.0, a.1), (b.0, b.1), "{path:?}");
+                    eclose(a.2, b.2, "elastic by section");
+                }
+                compared += 1;
+            }
+        }
+        assert!(compared > 200, "{compared} modes compared");
     }
 }

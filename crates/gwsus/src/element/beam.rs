@@ -362,6 +362,9 @@ pub struct BeamBasis<F: Field> {
     pub ke2: F,
     ke: F,
     kt: F,
+    /// The tension as a field value (complex only for a complex-step
+    /// derivative, see [`shape_integrals`]).
+    t: F,
     series: bool,
 }
 
@@ -372,27 +375,34 @@ impl<F: Field> BeamBasis<F> {
     /// The basis for bending stiffness `ei`, tension `tension`, linear
     /// density `rho_l` and length `length` at angular frequency `omega`.
     pub fn new(ei: F, tension: f64, rho_l: f64, length: f64, omega: f64) -> Self {
+        Self::with_loads(ei, F::re(tension), F::re(rho_l * omega * omega), length)
+    }
+
+    /// The basis for bending stiffness `ei`, tension `t` and inertia load
+    /// `rw2` = rho_L w^2 as field values (complex tension or inertia only
+    /// for complex-step derivatives).
+    fn with_loads(ei: F, t: F, rw2: F, length: f64) -> Self {
         // thesis eqs. 3.3-3.4: k^2 = (-+T + sqrt(T^2 + 4 E I rho w^2)) / 2 E I,
         // k_t^2 rationalised to avoid cancellation at low frequency.
-        let rw2 = rho_l * omega * omega;
-        let disc = (F::re(tension * tension) + ei * F::re(4.0 * rw2)).sqrt();
-        let sum = F::re(tension) + disc;
+        let disc = (t * t + ei * rw2.scale(4.0)).sqrt();
+        let sum = t + disc;
         let (kt2, ke2) = if sum.modulus() == 0.0 {
             (F::zero(), F::zero())
         } else {
-            (F::re(2.0 * rw2) / sum, sum / (ei.scale(2.0)))
+            (rw2.scale(2.0) / sum, sum / (ei.scale(2.0)))
         };
         let ke = ke2.sqrt();
         let kt = kt2.sqrt();
         let series = ke.modulus() * length <= 2.0;
         BeamBasis {
             ei,
-            tension,
+            tension: t.real(),
             length,
             kt2,
             ke2,
             ke,
             kt,
+            t,
             series,
         }
     }
@@ -521,7 +531,7 @@ impl<F: Field> BeamBasis<F> {
     pub fn stiffness(&self) -> Option<[[F; 4]; 4]> {
         let (v0, vl) = self.end_values();
         let ei = self.ei;
-        let t = F::re(self.tension);
+        let t = self.t;
         // B^T (4x4): row j = basis function j, columns the four end values.
         let mut bt = [[F::zero(); 4]; 4];
         let mut ft = [[F::zero(); 4]; 4];
@@ -567,6 +577,225 @@ impl<F: Field> BeamBasis<F> {
             None
         }
     }
+}
+
+/// A value with three first-order derivative parts (forward-mode automatic
+/// differentiation, exact to rounding): the dynamic stiffness evaluated on
+/// it gives its partial derivatives in E I, F_T and rho_L w^2 in one pass.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Dual3 {
+    v: f64,
+    d: [f64; 3],
+}
+
+impl Dual3 {
+    fn chain(self, f: f64, df: f64) -> Self {
+        Dual3 {
+            v: f,
+            d: [df * self.d[0], df * self.d[1], df * self.d[2]],
+        }
+    }
+}
+
+impl Add for Dual3 {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        Dual3 {
+            v: self.v + o.v,
+            d: [self.d[0] + o.d[0], self.d[1] + o.d[1], self.d[2] + o.d[2]],
+        }
+    }
+}
+impl Sub for Dual3 {
+    type Output = Self;
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        Dual3 {
+            v: self.v - o.v,
+            d: [self.d[0] - o.d[0], self.d[1] - o.d[1], self.d[2] - o.d[2]],
+        }
+    }
+}
+impl Mul for Dual3 {
+    type Output = Self;
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        let (a, b) = (self.v, o.v);
+        Dual3 {
+            v: a * b,
+            d: [
+                self.d[0] * b + a * o.d[0],
+                self.d[1] * b + a * o.d[1],
+                self.d[2] * b + a * o.d[2],
+            ],
+        }
+    }
+}
+impl Div for Dual3 {
+    type Output = Self;
+    #[inline]
+    fn div(self, o: Self) -> Self {
+        let inv = 1.0 / o.v;
+        let q = self.v * inv;
+        Dual3 {
+            v: q,
+            d: [
+                (self.d[0] - q * o.d[0]) * inv,
+                (self.d[1] - q * o.d[1]) * inv,
+                (self.d[2] - q * o.d[2]) * inv,
+            ],
+        }
+    }
+}
+impl Neg for Dual3 {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        Dual3 {
+            v: -self.v,
+            d: [-self.d[0], -self.d[1], -self.d[2]],
+        }
+    }
+}
+impl AddAssign for Dual3 {
+    #[inline]
+    fn add_assign(&mut self, o: Self) {
+        *self = *self + o;
+    }
+}
+impl SubAssign for Dual3 {
+    #[inline]
+    fn sub_assign(&mut self, o: Self) {
+        *self = *self - o;
+    }
+}
+
+impl Field for Dual3 {
+    fn re(x: f64) -> Self {
+        Dual3 { v: x, d: [0.0; 3] }
+    }
+    fn sqrt(self) -> Self {
+        let r = self.v.sqrt();
+        if r == 0.0 && self.d == [0.0; 3] {
+            // a constant zero (k_t at w = 0) stays a constant zero
+            return self;
+        }
+        self.chain(r, 0.5 / r)
+    }
+    fn exp(self) -> Self {
+        let e = self.v.exp();
+        self.chain(e, e)
+    }
+    fn cos(self) -> Self {
+        let (s, c) = self.v.sin_cos();
+        self.chain(c, -s)
+    }
+    fn sin(self) -> Self {
+        let (s, c) = self.v.sin_cos();
+        self.chain(s, c)
+    }
+    #[inline]
+    fn cos_sin(self) -> (Self, Self) {
+        let (s, c) = self.v.sin_cos();
+        (self.chain(c, -s), self.chain(s, c))
+    }
+    fn modulus(self) -> f64 {
+        self.v.abs()
+    }
+    fn real(self) -> f64 {
+        self.v
+    }
+    fn imag(self) -> f64 {
+        0.0
+    }
+    fn scale(self, s: f64) -> Self {
+        self.chain(self.v * s, s)
+    }
+    fn complex(re: f64, _im: f64) -> Self {
+        Self::re(re)
+    }
+    fn finite(self) -> bool {
+        self.v.is_finite() && self.d.iter().all(|x| x.is_finite())
+    }
+}
+
+/// `u^T (dD/dp) u` for p = E I, F_T, rho_L w^2 (the last only when
+/// `with_inertia`; at w = 0 its derivative does not exist in this basis).
+fn stiffness_derivatives(
+    ei: f64,
+    tension: f64,
+    rw2: f64,
+    length: f64,
+    ends: [f64; 4],
+    with_inertia: bool,
+) -> Option<[f64; 3]> {
+    if !(rw2 > 0.0 || tension > 0.0) {
+        // k_e^2 k_t^2 and k_e^2 - k_t^2 both vanish: sqrt(T^2 + 4 E I rho w^2)
+        // has no derivative there
+        return None;
+    }
+    let seed = |v: f64, k: usize| {
+        let mut d = [0.0; 3];
+        d[k] = 1.0;
+        Dual3 { v, d }
+    };
+    let r = if with_inertia {
+        seed(rw2, 2)
+    } else {
+        Dual3::re(rw2)
+    };
+    let d = BeamBasis::with_loads(seed(ei, 0), seed(tension, 1), r, length).stiffness()?;
+    let mut out = [0.0; 3];
+    for i in 0..4 {
+        for j in 0..4 {
+            let u = ends[i] * ends[j];
+            for (o, dd) in out.iter_mut().zip(d[i][j].d) {
+                *o += u * dd;
+            }
+        }
+    }
+    out.iter().all(|x| x.is_finite()).then_some(out)
+}
+
+/// The integrals `[int w^2, int w'^2, int w''^2]` dz over a loss-free
+/// tensioned beam piece of length `length` whose exact shape at
+/// `rw2` = rho_L w^2 > 0 has end values `ends` = `[w(0), w'(0), w(L), w'(L)]`,
+/// without sampling the shape.
+///
+/// For the exact shape, `Pi = u^T D u = int (E I w''^2 + T w'^2 - rho_L w^2
+/// w^2) dz` (integrate by parts with the beam equation, thesis eq. 3.1, and
+/// the end forces of this module's conventions), and `Pi` is stationary in
+/// `w` at fixed end values, so its partial derivatives in E I, F_T and
+/// rho_L w^2 at fixed `u` are the three integrals (the last with a minus
+/// sign). The derivatives come from one evaluation of D on dual numbers
+/// (forward-mode differentiation, exact to rounding). `None` where the
+/// piece is at a clamped-clamped resonance (D does not exist) or
+/// `rw2 <= 0` (see [`static_shape_integrals`]).
+pub fn shape_integrals(
+    ei: f64,
+    tension: f64,
+    rw2: f64,
+    length: f64,
+    ends: [f64; 4],
+) -> Option<[f64; 3]> {
+    if !(rw2 > 0.0) {
+        return None;
+    }
+    let [dei, dt, drw2] = stiffness_derivatives(ei, tension, rw2, length, ends, true)?;
+    Some([-drw2, dt, dei])
+}
+
+/// `[int w'^2, int w''^2]` dz of the static (w = 0) shape with end values
+/// `ends`, as [`shape_integrals`] does at w > 0.
+pub fn static_shape_integrals(
+    ei: f64,
+    tension: f64,
+    length: f64,
+    ends: [f64; 4],
+) -> Option<[f64; 2]> {
+    let [dei, dt, _] = stiffness_derivatives(ei, tension, 0.0, length, ends, false)?;
+    Some([dt, dei])
 }
 
 /// Dynamic stiffness of a uniform rod or shaft, DOFs `[end z = 0, end z = L]`:
@@ -768,6 +997,110 @@ pub fn beam_clamped_dilution(ei: f64, tension: f64, rho_l: f64, l: f64, omega: f
 mod tests {
     use super::*;
     use approx::assert_relative_eq;
+    use std::f64::consts::PI;
+
+    /// Composite Gauss-Legendre (5 points on each of `n` panels) of the
+    /// three shape integrals from the sampled basis.
+    fn sampled_integrals(b: &BeamBasis<f64>, ends: [f64; 4], n: usize) -> [f64; 3] {
+        let x = [
+            0.0,
+            0.538_469_310_105_683,
+            -0.538_469_310_105_683,
+            0.906_179_845_938_664,
+            -0.906_179_845_938_664,
+        ];
+        let w = [
+            0.568_888_888_888_889,
+            0.478_628_670_499_366,
+            0.478_628_670_499_366,
+            0.236_926_885_056_189,
+            0.236_926_885_056_189,
+        ];
+        let c = b.coefficients(ends).unwrap();
+        let l = b.length;
+        // uniform panels plus panels of 0.25 / k_e through the end layers
+        let mut pts: Vec<f64> = (0..=n).map(|k| l * k as f64 / n as f64).collect();
+        let ke = b.ke2.sqrt();
+        let layer = (40.0 / ke).min(l / 2.0);
+        let mut z = 0.0;
+        while z < layer {
+            pts.push(z);
+            pts.push(l - z);
+            z += 0.25 / ke;
+        }
+        pts.sort_by(f64::total_cmp);
+        pts.dedup();
+        let mut out = [0.0; 3];
+        for p in pts.windows(2) {
+            let h = p[1] - p[0];
+            for (xi, wi) in x.iter().zip(w) {
+                let z = p[0] + h * (0.5 + 0.5 * xi);
+                let f = b.eval(z);
+                let d: Vec<f64> = (0..3)
+                    .map(|m| (0..4).map(|j| c[j] * f[j][m]).sum())
+                    .collect();
+                for m in 0..3 {
+                    out[m] += 0.5 * h * wi * d[m] * d[m];
+                }
+            }
+        }
+        out
+    }
+
+    /// The complex-step energy integrals equal the static Hermite-cubic
+    /// closed forms (w = 3 xi^2 - 2 xi^3: 13 L / 35, 6 / 5 L, 12 / L^3) in
+    /// the untensioned quasi-static limit.
+    #[test]
+    fn shape_integrals_static_limit_is_the_hermite_cubic() {
+        let (ei, l) = (2.0, 0.3);
+        let [w2, w1, w0] = shape_integrals(ei, 0.0, 1e-9, l, [0.0, 0.0, 1.0, 0.0]).unwrap();
+        assert_relative_eq!(w2, 13.0 * l / 35.0, max_relative = 1e-8);
+        assert_relative_eq!(w1, 6.0 / (5.0 * l), max_relative = 1e-8);
+        assert_relative_eq!(w0, 12.0 / l.powi(3), max_relative = 1e-8);
+        // static: a tension of 1e-9 N changes the shape by T L^2 / E I ~ 5e-11
+        let [w1, w0] = static_shape_integrals(ei, 1e-9, l, [0.0, 0.0, 1.0, 0.0]).unwrap();
+        assert_relative_eq!(w1, 6.0 / (5.0 * l), max_relative = 1e-9);
+        assert_relative_eq!(w0, 12.0 / l.powi(3), max_relative = 1e-9);
+        // untensioned and static: sqrt(T^2) has no derivative at 0
+        assert!(static_shape_integrals(ei, 0.0, l, [0.0, 0.0, 1.0, 0.0]).is_none());
+    }
+
+    /// The complex-step integrals equal a dense quadrature of the sampled
+    /// exact shape, on pieces from series-expansion (k_e L < 2) to
+    /// boundary-layer (k_e L ~ 600) regimes and through several
+    /// wavelengths; 1e-9 relative to the largest term (the quadrature is
+    /// converged to better than that at 4000 panels).
+    #[test]
+    fn shape_integrals_match_dense_quadrature() {
+        // (E I, T, rho_L, L, omega): a flexure, a bar, a stiff short bar,
+        // a violin-range fibre
+        let cases = [
+            (5.25e-11, 73.6, 0.0048, 0.0005, 2.0 * PI * 400.0),
+            (5.25e-5, 73.6, 0.05, 0.072, 2.0 * PI * 300.0),
+            (6.6e-3, 73.6, 0.25, 0.02, 2.0 * PI * 50.0),
+            (1.0e-6, 700.0, 3.0e-4, 0.6, 2.0 * PI * 2500.0),
+        ];
+        for (ei, t, rho, l, w) in cases {
+            let b = BeamBasis::<f64>::new(ei, t, rho, l, w);
+            for ends in [
+                [1.0, 0.0, 0.0, 0.0],
+                [0.3, -2.0, 1.0, 5.0],
+                [0.0, 1.0, 0.0, -1.0],
+            ] {
+                let got = shape_integrals(ei, t, rho * w * w, l, ends).unwrap();
+                let want = sampled_integrals(&b, ends, 4000);
+                for m in 0..3 {
+                    let scale = want[m].abs().max(1e-300);
+                    assert!(
+                        (got[m] - want[m]).abs() <= 1e-9 * scale,
+                        "EI {ei} L {l} ends {ends:?} integral {m}: {} vs {}",
+                        got[m],
+                        want[m]
+                    );
+                }
+            }
+        }
+    }
 
     fn static_beam(ei: f64, l: f64) -> [[f64; 4]; 4] {
         // Standard static beam stiffness for [w0, th0, wL, thL].

@@ -109,19 +109,25 @@ impl ElementProblem {
         let nodal: Vec<[f64; MAXB]> = (0..=ns)
             .map(|j| [u[2 * j], u[2 * j + 1], 0.0, 0.0])
             .collect();
-        let qp = self.qpoints(group, 0.0, 0.0, &pieces, &nodal);
-        let (mut e_el, mut e_t) = (0.0, 0.0);
-        let slot = if group == Group::BendX { 0 } else { 1 };
-        for q in &qp {
-            let p = el.props()[q.section];
-            let c = p.c;
-            let ii = match (group, c != 0.0) {
-                (Group::BendX, true) | (Group::BendY, false) => p.i_a,
-                _ => p.i_b,
-            };
-            e_el += 0.5 * q.weight * p.e * ii * q.curv[slot].powi(2);
-            e_t += 0.5 * q.weight * self.tension * q.slope[slot].powi(2);
-        }
+        let (e_el, e_t) = match self.exact_energies(group, 0.0, &pieces, &nodal) {
+            Some(x) => (x.e_el, x.e_t),
+            None => {
+                let qp = self.qpoints(group, 0.0, 0.0, &pieces, &nodal);
+                let (mut e_el, mut e_t) = (0.0, 0.0);
+                let slot = if group == Group::BendX { 0 } else { 1 };
+                for q in &qp {
+                    let p = el.props()[q.section];
+                    let c = p.c;
+                    let ii = match (group, c != 0.0) {
+                        (Group::BendX, true) | (Group::BendY, false) => p.i_a,
+                        _ => p.i_b,
+                    };
+                    e_el += 0.5 * q.weight * p.e * ii * q.curv[slot].powi(2);
+                    e_t += 0.5 * q.weight * self.tension * q.slope[slot].powi(2);
+                }
+                (e_el, e_t)
+            }
+        };
         // per unit chord angle^2: the chord displacement was L
         let s2 = 1.0 / (l * l);
         Ok(PendulumDilution {

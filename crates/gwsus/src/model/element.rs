@@ -315,10 +315,18 @@ impl ElementFile {
     /// Build the element problem, resolving materials against `db` plus the
     /// file's `[[material]]` definitions.
     pub fn problem(&self, db: &MaterialDb) -> Result<ElementProblem, ElementError> {
-        let db = db
-            .clone()
-            .with_overrides(&self.material)
-            .map_err(|e| ElementError::File(e.to_string()))?;
+        // the database is copied only when the file adds materials (a sweep
+        // builds one problem per point)
+        let owned;
+        let db = if self.material.is_empty() {
+            db
+        } else {
+            owned = db
+                .clone()
+                .with_overrides(&self.material)
+                .map_err(|e| ElementError::File(e.to_string()))?;
+            &owned
+        };
         let e = &self.element;
         let name = e.name.clone().unwrap_or_else(|| "element".into());
         let temp = e.temperature.map(|t| t.get());

@@ -247,6 +247,36 @@ impl Metric {
     }
 
     /// The mode-search limit this metric needs beyond the study's, Hz.
+    /// Whether the metric reads bending modes along x and along y (x along
+    /// the beam, y transverse), so that an element's mode search skips a
+    /// direction no metric reads.
+    fn bending_directions(&self) -> [bool; 2] {
+        let c = |c: char| [c == 'x', c == 'y'];
+        let sel = |s: &Selector| match *s {
+            Selector::Pendulum(d) | Selector::Violin(d, _) => c(d),
+            _ => [false; 2],
+        };
+        match &self.kind {
+            Kind::Freq(s) | Kind::Dilution(s) | Kind::Q(s) | Kind::Loss(s) | Kind::LossTe(s) => {
+                sel(s)
+            }
+            Kind::ViolinCount(d, _) => c(*d),
+            Kind::ViolinPeak(_)
+            | Kind::ViolinPeakMean
+            | Kind::ViolinPeakMax
+            | Kind::NoiseMin
+            | Kind::NoiseMinFreq
+            | Kind::ViolinSplit(_) => [true, false],
+            Kind::Db(m) => m.bending_directions(),
+            Kind::Noise(_)
+            | Kind::NoiseRms(..)
+            | Kind::Tf(..)
+            | Kind::SafetyFactor
+            | Kind::Stress
+            | Kind::Param(_) => [false; 2],
+        }
+    }
+
     fn fmax_need(&self) -> f64 {
         match &self.kind {
             Kind::ViolinCount(_, f) => *f,
@@ -371,6 +401,8 @@ pub struct Evaluator<'a> {
     built: &'a Built,
     fmax_hz: f64,
     motions: Vec<ModeMotion>,
+    /// the bending directions the metrics read
+    directions: Vec<Axis>,
     modes: OnceLock<Result<ModeSet, String>>,
     noise_min: OnceLock<Result<(f64, f64), String>>,
     /// the frequencies of the `tf` metrics of each (drive, probe): one
@@ -419,6 +451,16 @@ impl<'a> Evaluator<'a> {
                 _ => {}
             }
         }
+        let mut along = [false; 2];
+        for m in metrics {
+            let d = m.bending_directions();
+            along = [along[0] || d[0], along[1] || d[1]];
+        }
+        let directions: Vec<Axis> = [Axis::X, Axis::Y]
+            .into_iter()
+            .zip(along)
+            .filter_map(|(a, on)| on.then_some(a))
+            .collect();
         let mut tf_freqs: Vec<((String, String), Vec<f64>)> = Vec::new();
         for m in metrics {
             let k = match &m.kind {
@@ -437,6 +479,7 @@ impl<'a> Evaluator<'a> {
             built,
             fmax_hz: need,
             motions,
+            directions,
             modes: OnceLock::new(),
             noise_min: OnceLock::new(),
             tf_freqs,
@@ -456,6 +499,7 @@ impl<'a> Evaluator<'a> {
                         .modes(&ModeOptions {
                             f_max_hz: self.fmax_hz,
                             motions: Some(self.motions.clone()),
+                            directions: Some(self.directions.clone()),
                             ..Default::default()
                         })
                         .map_err(|e| e.to_string())?;
