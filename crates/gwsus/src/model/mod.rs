@@ -15,6 +15,8 @@
 //! - [`pin`]: the contact-pin file of `gwsus pin` (docs/pin.md);
 //! - [`field`]: the field-problem file of `gwsus field`, and [`esd`]: the
 //!   actuator file of `gwsus esd` (docs/electrostatic.md);
+//! - [`simulate`]: the mirror-stop file of `gwsus simulate`, and the
+//!   closed-loop responses of loop files (docs/control.md);
 //! - [`overrides`]: `--set PATH=VALUE` on any of them (docs/conventions.md).
 //!
 //! Still to move here (issue 11): the damping and 1-D chain
@@ -28,3 +30,4 @@ pub mod field;
 pub mod loopfile;
 pub mod overrides;
 pub mod pin;
+pub mod simulate;
