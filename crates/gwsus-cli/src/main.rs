@@ -58,6 +58,10 @@ enum Command {
     ViolinNoise(commands::violin_noise::Args),
     /// Analyse a control loop file: margins, stability, noise and RMS.
     Loop(commands::loop_cmd::Args),
+    /// Time-domain simulation: the mirror stop of thesis sec. 5.4.1 (a
+    /// `[mirror_stop]` file), or the closed-loop impulse or step response
+    /// of a loop file (`--response`).
+    Simulate(commands::simulate::Args),
     /// Evaluate and convert a Foton zpk filter string.
     Filter(commands::filter::Args),
     /// Transfer function of an assembly model: force, torque or ground
@@ -112,6 +116,7 @@ fn main() {
         Command::Modes(a) => commands::modes::run(a),
         Command::ViolinNoise(a) => commands::violin_noise::run(a),
         Command::Loop(a) => commands::loop_cmd::run(a),
+        Command::Simulate(a) => commands::simulate::run(a),
         Command::Filter(a) => commands::filter::run(a),
         Command::Tf(a) => commands::assembly_cmds::run_tf(a),
         Command::Noise(a) => commands::assembly_cmds::run_noise(a),

@@ -133,6 +133,28 @@ fn slots() -> Vec<(Vec<&'static str>, &'static str)> {
             vec!["loop", "examples/control/yaw.toml", "--json"],
             "--set=filter.1.a",
         ),
+        (
+            vec!["simulate", "examples/control/mirror_stop.toml", "--json"],
+            "--dt",
+        ),
+        (
+            vec!["simulate", "examples/control/mirror_stop.toml", "--json"],
+            "--t-end",
+        ),
+        (
+            vec!["simulate", "examples/control/mirror_stop.toml", "--json"],
+            "--set=mirror_stop.tau",
+        ),
+        (
+            vec![
+                "simulate",
+                "examples/control/pendulum_pd.toml",
+                "--response",
+                "step",
+                "--json",
+            ],
+            "--t-end",
+        ),
     ]
 }
 

@@ -51,6 +51,8 @@ enum Kind {
     Esd,
     /// A local-damping file (`gwsus damping`).
     Damping,
+    /// A mirror-stop file (`gwsus simulate`).
+    MirrorStop,
 }
 
 #[derive(Clone, Debug)]
@@ -125,6 +127,8 @@ fn files() -> Vec<(Kind, PathBuf)> {
             // damping files with the field problems
             let kind = if has("stage") {
                 Kind::Chain
+            } else if kind == Kind::Loop && has("mirror_stop") {
+                Kind::MirrorStop
             } else if kind == Kind::Field && has("capacitance") {
                 Kind::Esd
             } else if kind == Kind::Field && has("model") {
@@ -469,6 +473,29 @@ fn run(kind: Kind, file: &Path, text: &str) -> Result<Numbers, String> {
                 .and_then(|s| s.analyse(&spec))
                 .map_err(|e| e.to_string())?;
             n.extend(report_numbers(&r));
+        }
+        Kind::MirrorStop => {
+            let r = gwsus::model::simulate::SimulationFile::from_toml(text)
+                .and_then(|f| f.run(Default::default()))
+                .map_err(|e| e.to_string())?;
+            let tr = &r.trajectory;
+            for (k, v) in [
+                ("travel_m", tr.travel_m),
+                ("peak_force_n", tr.peak_force_n),
+                ("peak_force_time_s", tr.peak_force_time_s),
+                ("dt_s", r.dt_s),
+                ("t_end_s", r.t_end_s),
+            ] {
+                n.push((k.into(), v));
+            }
+            n.extend(tr.stop_time_s.map(|t| ("stop_time_s".to_string(), t)));
+            for (k, v) in [
+                ("position_m", &tr.x_m),
+                ("velocity_m_s", &tr.v_m_s),
+                ("force_n", &tr.force_n),
+            ] {
+                n.extend(v.iter().map(|&x| (k.to_string(), x)));
+            }
         }
         Kind::Loop => {
             let dir = file.parent().unwrap().to_path_buf();

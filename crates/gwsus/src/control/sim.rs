@@ -347,13 +347,14 @@ pub fn step_count(dt_s: f64, t_end_s: f64) -> Result<usize, ControlError> {
             expected: "a positive end time".into(),
         });
     }
-    let n = (t_end_s / dt_s * (1.0 - 1e-12)).ceil();
+    let ratio = t_end_s / dt_s;
+    let n = (ratio * (1.0 - 1e-12)).ceil();
     if n > MAX_STEPS {
         return Err(ControlError::Parameter {
             name: "t_end".into(),
             value: t_end_s,
             expected: format!(
-                "at most {MAX_STEPS:e} steps of dt = {dt_s:e} s (t_end / dt = {n:e}): give a larger dt or a shorter t_end"
+                "at most {MAX_STEPS:e} steps of dt = {dt_s:e} s (t_end / dt = {ratio:.3e}): give a larger dt or a shorter t_end"
             ),
         });
     }

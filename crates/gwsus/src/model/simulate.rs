@@ -238,9 +238,21 @@ impl SimulationFile {
                 let g = s.gain.ok_or_else(|| ControlError::Data {
                     what: "mirror_stop.gain: law = \"velocity\" needs the feedback gain (e.g. gain = \"3889 N s/m\")".into(),
                 })?;
-                ForceLaw::VelocityFeedback {
-                    gain_n_s_per_m: positive("mirror_stop.gain", g.si)?,
+                let g = positive("mirror_stop.gain", g.si)?;
+                // gain tau / m sets the ratio of the fast to the slow time
+                // scale; beyond 1e12 the poles span more than 24 decades
+                if g * tau_s / mass_kg > 1e12 {
+                    return Err(ControlError::Parameter {
+                        name: "mirror_stop.gain".into(),
+                        value: g,
+                        expected: format!(
+                            "a gain with gain tau / mass up to 1e12 (here {:e}): the force would ring at {:e} rad/s against a {tau_s:e} s lag",
+                            g * tau_s / mass_kg,
+                            (g / (mass_kg * tau_s)).sqrt()
+                        ),
+                    });
                 }
+                ForceLaw::VelocityFeedback { gain_n_s_per_m: g }
             }
         };
         Ok(MirrorStop {
@@ -303,9 +315,13 @@ impl SimulationFile {
         let names = |e| {
             name_times(
                 e,
-                if dt_default { "dt (default)" } else { &dt_name },
+                if dt_default {
+                    "dt (the default from the [mirror_stop] time constants)"
+                } else {
+                    &dt_name
+                },
                 if t_end_default {
-                    "t_end (default)"
+                    "t_end (the default from the [mirror_stop] time constants)"
                 } else {
                     &t_name
                 },

@@ -1,0 +1,445 @@
+//! `gwsus simulate FILE [--response impulse|step] [--transfer NAME] [--dt T]
+//! [--t-end T] [--set PATH=VALUE] [--json] [--out DIR] [--plot FILE]`:
+//! time-domain simulation (docs/control.md, "Time-domain simulation").
+//!
+//! A file with a `[mirror_stop]` table is the mirror stop of thesis sec.
+//! 5.4.1 (fig. 5.19); any other file is a loop file (the schema of `gwsus
+//! loop`), whose closed-loop impulse or step response `--response` asks
+//! for.
+//!
+//! JSON schema: `name`, `kind` (`mirror_stop`, `impulse` or `step`),
+//! `dt_s`, `t_end_s`, `steps`, `warnings`, and
+//! - mirror stop: `law` (`bang`, `velocity`), `mass_kg`, `v0_m_s`, `tau_s`,
+//!   `force_n` (bang) or `gain_n_s_per_m` (velocity), `stop_time_s` (null
+//!   if the velocity does not reach zero), `travel_m`, `peak_force_n`,
+//!   `peak_force_time_s`, `final_travel_m` (velocity: `m v0 / gain`), and
+//!   `series` rows `{time_s, position_m, velocity_m_s, force_n}`;
+//! - loop response: `transfer`, `stability` (`stable`, `marginal`,
+//!   `unstable`), `closed_loop_poles_hz` (`[re, im]` pairs), `peak`,
+//!   `peak_time_s`, `final_value`, `overshoot_percent`,
+//!   `settling_time_s` (step; null where undefined),
+//!   `impulse_feedthrough` (impulse), and `series` rows `{time_s,
+//!   response}` (the transfer's unit; per second for an impulse).
+
+use crate::plot::{LogLogPlot, Scale};
+use anyhow::{bail, Context, Result};
+use gwsus::control::sim::{PoleVerdict, ResponseKind};
+use gwsus::control::{ControlError, TWO_PI};
+use gwsus::model::loopfile::LoopSpec;
+use gwsus::model::simulate::{
+    is_mirror_stop, LoopResponseOptions, LoopResponseReport, MirrorStopReport, SimulationFile,
+    TimeOverrides, Transfer,
+};
+use gwsus::units::{parse_as, Dim};
+use std::path::{Path, PathBuf};
+
+/// Which response of a loop file.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Response {
+    /// Unit impulse response.
+    Impulse,
+    /// Unit step response.
+    Step,
+}
+
+/// Arguments of `gwsus simulate`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// A mirror-stop file (with a `[mirror_stop]` table, e.g.
+    /// examples/control/mirror_stop.toml) or a loop file (with
+    /// `--response`).
+    pub file: PathBuf,
+    /// Loop files: the closed-loop response to simulate.
+    #[arg(long, value_enum)]
+    pub response: Option<Response>,
+    /// Loop files: the closed-loop transfer (names as in `gwsus loop`):
+    /// complementary_sensitivity (T = L/(1+L), the default), sensitivity
+    /// (1/(1+L)), closed_loop_plant (P/(1+L)), closed_loop_controller
+    /// (H/(1+L)).
+    #[arg(long, value_name = "NAME")]
+    pub transfer: Option<String>,
+    /// Time step ("5 us"; bare numbers are s). Default: from the time
+    /// constants (docs/control.md).
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    pub dt: Option<String>,
+    /// End time ("5 ms"). Default: from the time constants.
+    #[arg(long = "t-end", value_name = "T", allow_hyphen_values = true)]
+    pub t_end: Option<String>,
+    /// Override a value of the file: `--set mirror_stop.tau="0.3 ms"`
+    /// (repeatable; docs/conventions.md).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Print machine-readable JSON instead of the summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the time series as CSV into this folder (`trajectory.csv`
+    /// for a mirror stop, `response.csv` for a loop).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Write a plot of the time series (.svg or .png).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+}
+
+/// A time from a flag: a unit string or bare seconds.
+fn time_flag(flag: &str, text: &Option<String>) -> Result<Option<f64>> {
+    match text {
+        None => Ok(None),
+        Some(t) => Ok(Some(
+            parse_as(t, Dim::TIME).with_context(|| format!("{flag} {t:?}"))?,
+        )),
+    }
+}
+
+/// Run `gwsus simulate`.
+pub fn run(args: Args) -> Result<()> {
+    if let Some(p) = &args.plot {
+        let ext = p
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(|e| e.to_ascii_lowercase());
+        if !matches!(ext.as_deref(), Some("svg" | "png")) {
+            bail!(
+                "--plot {}: the plot is written as SVG or PNG: name the file .svg or .png",
+                p.display()
+            );
+        }
+    }
+    let times = TimeOverrides {
+        dt_s: time_flag("--dt", &args.dt)?,
+        t_end_s: time_flag("--t-end", &args.t_end)?,
+    };
+    let file = &args.file;
+    let text =
+        std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
+    let ctx = || format!("simulation file {}", file.display());
+    if is_mirror_stop(&text) {
+        if let Some(r) = args.response {
+            bail!(
+                "{}: --response {} is for loop files; a [mirror_stop] file simulates the stop",
+                file.display(),
+                match r {
+                    Response::Impulse => "impulse",
+                    Response::Step => "step",
+                }
+            );
+        }
+        if args.transfer.is_some() {
+            bail!(
+                "{}: --transfer is for loop files; a [mirror_stop] file simulates the stop",
+                file.display()
+            );
+        }
+        let text = super::apply_sets::<SimulationFile>(&text, &args.set)
+            .with_context(|| file.display().to_string())?;
+        let r = SimulationFile::from_toml(&text)
+            .and_then(|f| f.run(times))
+            .with_context(ctx)?;
+        mirror_stop_output(&args, &r)
+    } else {
+        let kind = match args.response {
+            Some(Response::Impulse) => ResponseKind::Impulse,
+            Some(Response::Step) => ResponseKind::Step,
+            None => bail!(
+                "{}: not a mirror-stop file (no [mirror_stop] table), so read as a loop file: give --response impulse or --response step",
+                file.display()
+            ),
+        };
+        let transfer = match &args.transfer {
+            Some(t) => Transfer::parse(t).context("--transfer")?,
+            None => Transfer::default(),
+        };
+        let text = super::apply_sets::<LoopSpec>(&text, &args.set)
+            .with_context(|| file.display().to_string())?;
+        let spec =
+            LoopSpec::from_toml(&text).with_context(|| format!("loop file {}", file.display()))?;
+        let dir = file.parent().map(PathBuf::from).unwrap_or_default();
+        let read = |rel: &str| -> Result<String, ControlError> {
+            let p = dir.join(rel);
+            std::fs::read_to_string(&p).map_err(|e| ControlError::Data {
+                what: format!("cannot read {}: {e}", p.display()),
+            })
+        };
+        let r = spec
+            .simulate(
+                &read,
+                &LoopResponseOptions {
+                    kind,
+                    transfer,
+                    times,
+                },
+            )
+            .with_context(|| format!("loop file {}", file.display()))?;
+        loop_output(&args, &r)
+    }
+}
+
+fn mirror_stop_output(args: &Args, r: &MirrorStopReport) -> Result<()> {
+    let tr = &r.trajectory;
+    let s = &r.stop;
+    let steps = tr.t_s.len() - 1;
+    let series: Vec<serde_json::Value> = (0..tr.t_s.len())
+        .map(|k| {
+            serde_json::json!({
+                "time_s": tr.t_s[k],
+                "position_m": tr.x_m[k],
+                "velocity_m_s": tr.v_m_s[k],
+                "force_n": tr.force_n[k],
+            })
+        })
+        .collect();
+    // no exit 0 with a NaN or an infinity (docs/reliability.md): the
+    // series is checked before it becomes JSON values
+    crate::output::check_finite(&(&tr.t_s, &tr.x_m, &tr.v_m_s, &tr.force_n))?;
+    let mut doc = crate::output::Doc::new()
+        .field("name", &r.name)?
+        .field("kind", "mirror_stop")?
+        .field("law", &r.law)?
+        .field("mass_kg", &s.mass_kg)?
+        .field("v0_m_s", &s.v0_m_s)?
+        .field("tau_s", &s.tau_s)?;
+    doc = match s.law {
+        gwsus::control::sim::ForceLaw::Bang { force_n } => doc.field("force_n", &force_n)?,
+        gwsus::control::sim::ForceLaw::VelocityFeedback { gain_n_s_per_m } => {
+            doc.field("gain_n_s_per_m", &gain_n_s_per_m)?
+        }
+    };
+    let doc = doc
+        .field("dt_s", &r.dt_s)?
+        .field("t_end_s", &r.t_end_s)?
+        .field("steps", &steps)?
+        .field("stop_time_s", &tr.stop_time_s)?
+        .field("travel_m", &tr.travel_m)?
+        .field("peak_force_n", &tr.peak_force_n)?
+        .field("peak_force_time_s", &tr.peak_force_time_s)?
+        .field("final_travel_m", &r.final_travel_m)?
+        .field("warnings", &r.warnings)?
+        .field("series", &series)?
+        .value();
+    for w in &r.warnings {
+        super::warn(w);
+    }
+    if args.json {
+        println!("{}", crate::output::json_pretty(&doc)?);
+    } else {
+        println!("simulate: {}", r.name);
+        println!(
+            "mirror stop (thesis sec. 5.4.1): mass {} kg, initial velocity {:e} m/s, actuator lag tau {:e} s",
+            s.mass_kg, s.v0_m_s, s.tau_s
+        );
+        match s.law {
+            gwsus::control::sim::ForceLaw::Bang { force_n } => println!(
+                "force law: bang, a {force_n:e} N command opposing the velocity, released when it reaches 0"
+            ),
+            gwsus::control::sim::ForceLaw::VelocityFeedback { gain_n_s_per_m } => println!(
+                "force law: velocity feedback, command -{gain_n_s_per_m:e} N s/m x velocity"
+            ),
+        }
+        println!(
+            "time step: {:.4e} s{}; end: {:.4e} s{}; {steps} steps",
+            r.dt_s,
+            if r.dt_default { " (default)" } else { "" },
+            r.t_end_s,
+            if r.t_end_default { " (default)" } else { "" },
+        );
+        match tr.stop_time_s {
+            Some(t) => {
+                println!("stop time: {t:.6e} s");
+                println!("travel to the stop: {:.6e} m", tr.travel_m);
+            }
+            None => {
+                println!("stop time: none (the velocity does not reach 0 within the end time)");
+                println!("travel at the end: {:.6e} m", tr.travel_m);
+            }
+        }
+        if let Some(x) = r.final_travel_m {
+            println!("final travel (m v0 / gain): {x:.6e} m");
+        }
+        println!(
+            "peak force: {:.6e} N at {:.6e} s",
+            tr.peak_force_n, tr.peak_force_time_s
+        );
+    }
+    if let Some(d) = &args.out {
+        use std::fmt::Write;
+        let mut csv = String::from("time_s,position_m,velocity_m_s,force_n\n");
+        for k in 0..tr.t_s.len() {
+            let _ = writeln!(
+                csv,
+                "{:e},{:e},{:e},{:e}",
+                tr.t_s[k], tr.x_m[k], tr.v_m_s[k], tr.force_n[k]
+            );
+        }
+        let mut out = crate::output::OutDir::create(d, "simulate")?;
+        out.write("trajectory.csv", csv)?;
+        out.commit()?;
+        if !args.json {
+            println!(
+                "trajectory written to {}",
+                d.join("trajectory.csv").display()
+            );
+        }
+    }
+    if let Some(p) = &args.plot {
+        // three quantities in three units: each normalised to its largest
+        // magnitude, named in the legend
+        let norm = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
+        let (xs, vs, fs) = (norm(&tr.x_m), norm(&tr.v_m_s), norm(&tr.force_n));
+        let pts = |v: &[f64], sc: f64| -> Vec<(f64, f64)> {
+            tr.t_s.iter().zip(v).map(|(&t, &y)| (t, y / sc)).collect()
+        };
+        let plot = LogLogPlot::new(
+            format!("{}: mirror stop", r.name),
+            "time (s)",
+            "normalised (see legend)",
+        )
+        .x_scale(Scale::Linear)
+        .y_scale(Scale::Linear)
+        .series(format!("position / {xs:.4e} m"), pts(&tr.x_m, xs))
+        .series(format!("velocity / {vs:.4e} m/s"), pts(&tr.v_m_s, vs))
+        .series(format!("force / {fs:.4e} N"), pts(&tr.force_n, fs));
+        write_plot(p, &plot)?;
+        if !args.json {
+            println!("plot written to {}", p.display());
+        }
+    }
+    Ok(())
+}
+
+fn write_plot(p: &Path, plot: &LogLogPlot) -> Result<()> {
+    let png = p
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    crate::output::OutDir::write_file_with(p, |tmp| {
+        if png {
+            plot.write_png(tmp)
+        } else {
+            plot.write_svg(tmp)
+        }
+    })
+}
+
+fn loop_output(args: &Args, r: &LoopResponseReport) -> Result<()> {
+    let t = &r.response;
+    let steps = t.t_s.len() - 1;
+    crate::output::check_finite(&(&t.t_s, &t.y))?;
+    let series: Vec<serde_json::Value> = t
+        .t_s
+        .iter()
+        .zip(&t.y)
+        .map(|(&ts, &y)| serde_json::json!({ "time_s": ts, "response": y }))
+        .collect();
+    let poles_hz: Vec<[f64; 2]> = t
+        .poles
+        .iter()
+        .map(|p| [p.re / TWO_PI, p.im / TWO_PI])
+        .collect();
+    let kind = match t.kind {
+        ResponseKind::Impulse => "impulse",
+        ResponseKind::Step => "step",
+    };
+    let doc = crate::output::Doc::new()
+        .field("name", &r.name)?
+        .field("kind", kind)?
+        .field("transfer", &r.transfer)?
+        .field("dt_s", &t.dt_s)?
+        .field("t_end_s", &r.t_end_s)?
+        .field("steps", &steps)?
+        .field("stability", &t.verdict)?
+        .field("closed_loop_poles_hz", &poles_hz)?
+        .field("peak", &t.peak)?
+        .field("peak_time_s", &t.peak_time_s)?
+        .field("final_value", &t.final_value)?
+        .field("overshoot_percent", &t.overshoot_percent)?
+        .field("settling_time_s", &t.settling_time_s)?
+        .field("impulse_feedthrough", &t.impulse_feedthrough)?
+        .field("warnings", &r.warnings)?
+        .field("series", &series)?
+        .value();
+    for w in &r.warnings {
+        super::warn(w);
+    }
+    let formula = match r.transfer {
+        Transfer::ComplementarySensitivity => "T = L/(1+L)",
+        Transfer::Sensitivity => "S = 1/(1+L)",
+        Transfer::ClosedLoopPlant => "P/(1+L)",
+        Transfer::ClosedLoopController => "H/(1+L)",
+    };
+    if args.json {
+        println!("{}", crate::output::json_pretty(&doc)?);
+    } else {
+        println!("simulate: {}", r.name);
+        println!(
+            "closed-loop {kind} response of {} {formula} (L = P H, negative feedback)",
+            r.transfer.name()
+        );
+        println!(
+            "closed loop: {}, {} poles",
+            match t.verdict {
+                PoleVerdict::Stable => "stable",
+                PoleVerdict::Marginal => "MARGINAL (poles on the imaginary axis)",
+                PoleVerdict::Unstable => "UNSTABLE",
+            },
+            t.poles.len()
+        );
+        println!(
+            "time step: {:.4e} s{}; end: {:.4e} s{}; {steps} steps",
+            t.dt_s,
+            if r.dt_default { " (default)" } else { "" },
+            r.t_end_s,
+            if r.t_end_default { " (default)" } else { "" },
+        );
+        println!("peak: {:.6e} at {:.6e} s", t.peak, t.peak_time_s);
+        if t.kind == ResponseKind::Step {
+            match t.final_value {
+                Some(v) => println!("final value (DC closed-loop gain): {v:.6e}"),
+                None => println!("final value: none (the closed loop is not stable)"),
+            }
+            if let Some(o) = t.overshoot_percent {
+                println!("overshoot: {o:.4} %");
+            }
+            match (t.final_value, t.settling_time_s) {
+                (Some(_), Some(s)) => println!("settling time (2 %): {s:.6e} s"),
+                (Some(_), None) => println!("settling time (2 %): not within the end time"),
+                _ => {}
+            }
+        } else if t.impulse_feedthrough != 0.0 {
+            println!(
+                "plus a Dirac term {:e} delta(t) at t = 0, not in the series",
+                t.impulse_feedthrough
+            );
+        }
+    }
+    if let Some(d) = &args.out {
+        use std::fmt::Write;
+        let mut csv = String::from("time_s,response\n");
+        for (ts, y) in t.t_s.iter().zip(&t.y) {
+            let _ = writeln!(csv, "{ts:e},{y:e}");
+        }
+        let mut out = crate::output::OutDir::create(d, "simulate")?;
+        out.write("response.csv", csv)?;
+        out.commit()?;
+        if !args.json {
+            println!("response written to {}", d.join("response.csv").display());
+        }
+    }
+    if let Some(p) = &args.plot {
+        let plot = LogLogPlot::new(
+            format!("{}: closed-loop {kind} response", r.name),
+            "time (s)",
+            format!("{} {formula}", r.transfer.name()),
+        )
+        .x_scale(Scale::Linear)
+        .y_scale(Scale::Linear)
+        .series(
+            format!("{kind} response"),
+            t.t_s.iter().copied().zip(t.y.iter().copied()).collect(),
+        );
+        write_plot(p, &plot)?;
+        if !args.json {
+            println!("plot written to {}", p.display());
+        }
+    }
+    Ok(())
+}
