@@ -325,12 +325,14 @@ impl MirrorStop {
     }
 }
 
-/// The largest number of steps of one simulation: 1e7 (a longer run is a
+/// The largest number of steps of one simulation (the mirror stop of
+/// thesis sec. 5.4.1 or a ch. 5 loop response): 1e7 (a longer run is a
 /// typing error in `dt` or `t_end`, and its series would not fit in memory
 /// as output).
 pub const MAX_STEPS: f64 = 1e7;
 
-/// The number of steps `ceil(t_end / dt)`, checked: `dt` and `t_end`
+/// The number of steps `ceil(t_end / dt)` of a simulation (thesis sec.
+/// 5.4.1), checked: `dt` and `t_end`
 /// positive and finite, at most [`MAX_STEPS`] steps.
 pub fn step_count(dt_s: f64, t_end_s: f64) -> Result<usize, ControlError> {
     if !(dt_s > 0.0 && dt_s.is_finite()) {
@@ -392,7 +394,8 @@ fn golden_max(
     Ok((t, f(t)?))
 }
 
-/// Which input response of a linear system is simulated.
+/// Which input response of a linear system is simulated (the closed loops
+/// of thesis ch. 5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ResponseKind {
@@ -404,7 +407,8 @@ pub enum ResponseKind {
     Step,
 }
 
-/// Where the poles of a simulated system lie.
+/// Where the poles of a simulated system lie (thesis ch. 5: the
+/// closed-loop poles decide stability).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PoleVerdict {
@@ -454,7 +458,7 @@ pub struct TimeResponse {
     pub impulse_feedthrough: f64,
 }
 
-/// The poles' verdict (see [`PoleVerdict`]).
+/// The poles' verdict (see [`PoleVerdict`]; thesis ch. 5).
 pub fn pole_verdict(poles: &[C64]) -> PoleVerdict {
     let on_axis = |p: &C64| p.re.abs() <= 1e-10 * p.norm() || p.norm() == 0.0;
     if poles.iter().any(|p| p.re > 0.0 && !on_axis(p)) {
@@ -466,7 +470,7 @@ pub fn pole_verdict(poles: &[C64]) -> PoleVerdict {
     }
 }
 
-/// Default `(dt, t_end)` for the response of a system with `poles`
+/// Default `(dt, t_end)` for the response (thesis ch. 5) of a system with `poles`
 /// (rad/s): `t_end = 10 / min |Re p|` over the stable poles (the slowest
 /// decays by e^-10, far inside 2 %), or `10 / max Re p` if a pole is
 /// unstable; `dt = min(1/(20 max |p|), t_end/1000)`, at least `t_end/1e5`

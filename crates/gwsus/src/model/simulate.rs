@@ -31,8 +31,8 @@ use crate::model::loopfile::{LoopSpec, Plant};
 use crate::units::{Dim, Dimension, Force, Mass, Quantity, Time, Velocity};
 use serde::Deserialize;
 
-/// Marker for a damping coefficient (velocity-feedback gain), N s/m =
-/// kg/s.
+/// Marker for a damping coefficient (the velocity-feedback gain of the
+/// mirror stop, thesis sec. 5.4.1), N s/m = kg/s.
 #[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
 pub struct DampingDim;
 
@@ -50,14 +50,16 @@ impl Dimension for DampingDim {
 /// A damping coefficient in N s/m (`"3889 N s/m"` or `"3.9 kN s/m"`).
 pub type Damping = Quantity<DampingDim>;
 
-/// Whether `text` is a mirror-stop file (it has a top-level `[mirror_stop]`
-/// table); anything else is taken for a loop file. Text that is not TOML is
+/// Whether `text` is a mirror-stop file (thesis sec. 5.4.1: it has a
+/// top-level `[mirror_stop]` table); anything else is taken for a loop
+/// file. Text that is not TOML is
 /// not a mirror-stop file (the loop reader then reports the TOML error).
 pub fn is_mirror_stop(text: &str) -> bool {
     toml::from_str::<toml::Table>(text).is_ok_and(|t| t.contains_key("mirror_stop"))
 }
 
-/// The force law's name in a file.
+/// The force law's name in a file (thesis sec. 5.4.1 gives none; both are
+/// ours).
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum LawName {
@@ -89,7 +91,8 @@ pub struct MirrorStopSpec {
     pub gain: Option<Damping>,
 }
 
-/// `[simulation]`: time step and end time (each optional).
+/// `[simulation]`: time step and end time of the mirror stop (thesis sec.
+/// 5.4.1, fig. 5.19), each optional.
 #[derive(Clone, Debug, Default, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationSpec {
@@ -101,7 +104,7 @@ pub struct SimulationSpec {
     pub t_end: Option<Time>,
 }
 
-/// A mirror-stop file.
+/// A mirror-stop file (thesis sec. 5.4.1, fig. 5.19).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SimulationFile {
@@ -118,8 +121,9 @@ pub struct SimulationFile {
     pub simulation: SimulationSpec,
 }
 
-/// Time settings given outside the file (`--dt`, `--t-end`): they replace
-/// the file's `[simulation]` values. SI seconds.
+/// Time settings given outside the file (`--dt`, `--t-end`) for the
+/// simulations of thesis ch. 5: they replace the file's `[simulation]`
+/// values. SI seconds.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct TimeOverrides {
     /// Time step, s.
@@ -128,7 +132,8 @@ pub struct TimeOverrides {
     pub t_end_s: Option<f64>,
 }
 
-/// The result of a mirror-stop file (thesis sec. 5.4.1, fig. 5.19).
+/// The result of a mirror-stop file (thesis sec. 5.4.1, fig. 5.19: the
+/// trajectories of x, v and F).
 #[derive(Clone, Debug)]
 pub struct MirrorStopReport {
     /// The file's name (or "mirror stop").
@@ -361,7 +366,8 @@ impl SimulationFile {
     }
 }
 
-/// Which closed-loop transfer of a loop is simulated (the names of
+/// Which closed-loop transfer of a loop is simulated (the loop of thesis
+/// figs. 5.22 and 5.27; the names of
 /// [`crate::model::loopfile::ClosedLoopPoint::named`], as in `gwsus loop`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -413,7 +419,8 @@ impl Transfer {
     }
 }
 
-/// How a loop file is simulated.
+/// How a loop file is simulated (its closed-loop response in time, thesis
+/// ch. 5).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LoopResponseOptions {
     /// Impulse or step.
@@ -425,7 +432,7 @@ pub struct LoopResponseOptions {
     pub times: TimeOverrides,
 }
 
-/// The closed-loop response of a loop file.
+/// The closed-loop response of a loop file (thesis ch. 5).
 #[derive(Clone, Debug)]
 pub struct LoopResponseReport {
     /// The loop's name.
