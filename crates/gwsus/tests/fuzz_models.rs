@@ -1,6 +1,7 @@
 //! The mutation harness of issue 15 (item 8): every example model file
-//! (assemblies, the 1-D chain, elements, control loops, contact pins, field
-//! problems, actuators and local damping) mutated one field at a time, in the
+//! (assemblies, the 1-D chain, elements, control loops, mirror stops,
+//! contact pins, field problems, actuators and local damping) mutated one
+//! field at a time, in the
 //! issue's classes - deleted, zeroed, negated, NaN, infinity, 1e300, 1e-300,
 //! a wrong unit (or an unknown name), a wrong type, duplicated (array
 //! entries), an unknown key - then parsed and analysed through the library
