@@ -303,6 +303,14 @@ fn simulate_bad_input_names_the_field_or_flag() {
         e.contains("plant.suspension.form") && e.contains("rational"),
         "{e}"
     );
+    // a file that is not TOML: the reader's error with its line, not a
+    // request for --response
+    let dir = common::temp_dir("simulate-bad-toml");
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "[mirror_stop\nmass = 1\n").unwrap();
+    let e = fails(&["simulate", &bad.display().to_string()]);
+    assert!(e.contains("bad.toml") && e.contains("line 1"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
     // an improper closed-loop controller H/(1+L) of a PD is refused, named
     let e = fails(&[
         "simulate",

@@ -158,7 +158,7 @@ fn underdamped_velocity_feedback_matches_the_closed_form() {
 fn bang_stop_matches_the_closed_form_and_releases_at_the_stop() {
     let f0 = 460e-6;
     let text = stop_file("law = \"bang\"\nforce = \"460 uN\"", None, None);
-    assert!(is_mirror_stop(&text));
+    assert!(is_mirror_stop(&text).unwrap());
     let r = SimulationFile::from_toml(&text)
         .unwrap()
         .run(TimeOverrides::default())
@@ -259,7 +259,11 @@ fn mirror_stop_errors_name_the_field() {
     assert!(e.contains("gain"), "{e}");
     let e = err(&stop_file(bang, None, None).replace("tau", "taux"), none);
     assert!(e.contains("taux"), "{e}");
-    assert!(!is_mirror_stop("name = 'x'\n[plant]\nzpk = {}\n"));
+    assert!(!is_mirror_stop("name = 'x'\n[plant]\nzpk = {}\n").unwrap());
+    let e = is_mirror_stop("[mirror_stop\nmass = 1")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("line 1"), "{e}");
 }
 
 /// A free mass `1/(m s^2)` under PD control `H = kd (s + z)`:

@@ -113,7 +113,7 @@ pub fn run(args: Args) -> Result<()> {
     let text =
         std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
     let ctx = || format!("simulation file {}", file.display());
-    if is_mirror_stop(&text) {
+    if is_mirror_stop(&text).with_context(ctx)? {
         if let Some(r) = args.response {
             bail!(
                 "{}: --response {} is for loop files; a [mirror_stop] file simulates the stop",

@@ -52,10 +52,14 @@ pub type Damping = Quantity<DampingDim>;
 
 /// Whether `text` is a mirror-stop file (thesis sec. 5.4.1: it has a
 /// top-level `[mirror_stop]` table); anything else is taken for a loop
-/// file. Text that is not TOML is
-/// not a mirror-stop file (the loop reader then reports the TOML error).
-pub fn is_mirror_stop(text: &str) -> bool {
-    toml::from_str::<toml::Table>(text).is_ok_and(|t| t.contains_key("mirror_stop"))
+/// file. Text that is not TOML is an error (the TOML reader's, with the
+/// line).
+pub fn is_mirror_stop(text: &str) -> Result<bool, ControlError> {
+    toml::from_str::<toml::Table>(text)
+        .map(|t| t.contains_key("mirror_stop"))
+        .map_err(|e| ControlError::Data {
+            what: e.to_string(),
+        })
 }
 
 /// The force law's name in a file (thesis sec. 5.4.1 gives none; both are
