@@ -285,10 +285,20 @@ pub fn nyquist(
     }
     let mut total = 0.0;
     let mut min_rd = f64::INFINITY;
+    let mut budget = MAX_REFINEMENTS;
     for k in 0..omega.len() - 1 {
         let (a, b) = (1.0 + values[k], 1.0 + values[k + 1]);
         min_rd = min_rd.min(a.norm()).min(b.norm());
-        total += arg_change(refine, omega[k], omega[k + 1], a, b, 0, &mut min_rd)?;
+        total += arg_change(
+            refine,
+            omega[k],
+            omega[k + 1],
+            a,
+            b,
+            0,
+            &mut min_rd,
+            &mut budget,
+        )?;
     }
     let mut first = 1.0 + values[0];
     let last = 1.0 + values[values.len() - 1];
@@ -306,7 +316,7 @@ pub fn nyquist(
             let w_next = w_low / 10.0;
             let v = 1.0 + f(w_next);
             min_rd = min_rd.min(v.norm());
-            total += arg_change(refine, w_next, w_low, v, first, 0, &mut min_rd)?;
+            total += arg_change(refine, w_next, w_low, v, first, 0, &mut min_rd, &mut budget)?;
             first = v;
             w_low = w_next;
         }
@@ -354,6 +364,10 @@ pub fn nyquist(
     })
 }
 
+/// Most evaluations of L that one Nyquist count may add to its grid.
+const MAX_REFINEMENTS: usize = 1_000_000;
+
+#[allow(clippy::too_many_arguments)]
 fn arg_change(
     refine: Option<&dyn Fn(f64) -> C64>,
     wa: f64,
@@ -362,18 +376,40 @@ fn arg_change(
     b: C64,
     depth: usize,
     min_rd: &mut f64,
+    budget: &mut usize,
 ) -> Result<f64, ControlError> {
+    let finite = |z: C64| z.re.is_finite() && z.im.is_finite();
+    if !(finite(a) && finite(b)) {
+        return Err(ControlError::NyquistInconclusive {
+            reason: format!(
+                "1 + L is not finite between {:.6e} Hz and {:.6e} Hz (the loop gain overflows a double): check the plant's and the filters' gains",
+                wa / TWO_PI,
+                wb / TWO_PI
+            ),
+        });
+    }
     let d = (b / a).arg();
     if d.abs() <= PI / 4.0 {
         return Ok(d);
     }
     match refine {
         Some(f) if depth < 40 => {
+            // each refinement is one evaluation of L; a bound on their
+            // number keeps a pathological loop from running for ever
+            if *budget == 0 {
+                return Err(ControlError::NyquistInconclusive {
+                    reason: format!(
+                        "arg(1 + L) still turns faster than pi/4 per step after {MAX_REFINEMENTS} refinements (near {:.6e} Hz)",
+                        wa / TWO_PI
+                    ),
+                });
+            }
+            *budget -= 1;
             let wm = (wa * wb).sqrt();
             let m = 1.0 + f(wm);
             *min_rd = min_rd.min(m.norm());
-            Ok(arg_change(refine, wa, wm, a, m, depth + 1, min_rd)?
-                + arg_change(refine, wm, wb, m, b, depth + 1, min_rd)?)
+            Ok(arg_change(refine, wa, wm, a, m, depth + 1, min_rd, budget)?
+                + arg_change(refine, wm, wb, m, b, depth + 1, min_rd, budget)?)
         }
         Some(_) => Ok(d),
         None => {
@@ -408,15 +444,33 @@ pub fn analyse_rational(l: &Zpk) -> Result<LoopAnalysis, ControlError> {
     let values = l.response_omega(&w);
     let search = find_crossings(l, &w);
     let (crossings, gain_margins) = margins_at(l, &search);
-    let poles = l.closed_loop_poles()?;
+    let mut poles = l.closed_loop_poles()?;
     let scale = poles
         .iter()
         .map(|p| p.norm())
         .fold(0.0, f64::max)
         .max(1e-300);
     let tol = 1e-10 * scale;
-    let rhp = poles.iter().filter(|p| p.re > tol).count();
-    let marginal = poles.iter().any(|p| p.re.abs() <= tol);
+    // An eigenvalue is accurate to about eps times the largest: a pole far
+    // below the largest that looks marginal is polished on 1 + L = 0 in
+    // the factored form (relative accuracy) and judged against its own
+    // magnitude, so a stiff loop (poles 1e30 apart) is not called marginal.
+    let mut polished = vec![false; poles.len()];
+    for (p, done) in poles.iter_mut().zip(polished.iter_mut()) {
+        if p.re.abs() <= tol && p.norm() < 1e-6 * scale {
+            if let Some(q) = polish_closed_loop_pole(l, *p) {
+                *p = q;
+                *done = true;
+            }
+        }
+    }
+    let tols: Vec<f64> = poles
+        .iter()
+        .zip(&polished)
+        .map(|(p, &done)| if done { 1e-10 * p.norm() } else { tol })
+        .collect();
+    let rhp = poles.iter().zip(&tols).filter(|(p, t)| p.re > **t).count();
+    let marginal = poles.iter().zip(&tols).any(|(p, t)| p.re.abs() <= *t);
     let stability = if rhp > 0 {
         Stability::Unstable {
             closed_loop_rhp_poles: rhp,
@@ -453,6 +507,48 @@ pub fn analyse_rational(l: &Zpk) -> Result<LoopAnalysis, ControlError> {
         closed_loop_poles: poles,
         nyquist: nyq,
     })
+}
+
+/// `a / b` by Smith's algorithm: no overflow or underflow of |b|^2.
+fn smith_div(a: C64, b: C64) -> C64 {
+    if b.re.abs() >= b.im.abs() {
+        let r = b.im / b.re;
+        let d = b.re + b.im * r;
+        C64::new((a.re + a.im * r) / d, (a.im - a.re * r) / d)
+    } else {
+        let r = b.re / b.im;
+        let d = b.re * r + b.im;
+        C64::new((a.re * r + a.im) / d, (a.im * r - a.re) / d)
+    }
+}
+
+/// Newton on `1 + L(s) = 0` from `s`, with `L'/L = sum 1/(s - z) - sum
+/// 1/(s - p)` of the factored loop; `None` unless it converges to 1e-13
+/// relative within 60 steps (or lands on an open-loop zero, which a very
+/// high gain makes the root to rounding).
+fn polish_closed_loop_pole(l: &Zpk, mut s: C64) -> Option<C64> {
+    for _ in 0..60 {
+        let lv = l.eval(s);
+        let mut dlog = C64::new(0.0, 0.0);
+        for z in &l.zeros {
+            dlog += 1.0 / (s - z);
+        }
+        for p in &l.poles {
+            dlog -= 1.0 / (s - p);
+        }
+        // (1 + L) / (L L'/L) without forming |L|^2 (L reaches 1e300)
+        let step = smith_div(smith_div(1.0 + lv, lv), dlog);
+        if !(step.re.is_finite() && step.im.is_finite()) {
+            // on an open-loop zero exactly: at a gain so high that the
+            // closed-loop pole equals the zero to rounding
+            return (lv == C64::new(0.0, 0.0)).then_some(s);
+        }
+        s -= step;
+        if step.norm() <= 1e-13 * s.norm() {
+            return Some(s);
+        }
+    }
+    None
 }
 
 /// Analyse a sampled loop. Stability by the Nyquist criterion needs the
@@ -509,6 +605,52 @@ pub fn analyse_sampled(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A stiff loop: a PD controller of gain K from 1e10 to 1e300 on a
+    /// pendulum, L = K (s + z) / (s^2 + s w0/Q + w0^2). The closed loop
+    /// s^2 + (w0/Q + K) s + w0^2 + K z has one pole near -K and one at
+    /// -(w0^2 + K z) / (its partner), within rounding of -z: the verdict
+    /// is stable for every K (it was "marginal" from K ~ 1e30, the slow
+    /// pole lost in the eigenvalue error of the fast one, and the Nyquist
+    /// refinement ran for ever on the overflowing response beyond 1e200).
+    #[test]
+    fn a_stiff_high_gain_loop_is_stable_with_its_slow_pole_in_place() {
+        let (w0, q, z): (f64, f64, f64) = (2.0 * PI * 0.9099, 100.0, 30.4309);
+        let wd = w0 * (1.0 - 1.0 / (4.0 * q * q)).sqrt();
+        for k in [1e10, 1e20, 1e30, 1e60, 1e100, 1e200, 1e300] {
+            let l = Zpk::new(
+                vec![C64::new(-z, 0.0)],
+                vec![
+                    C64::new(-w0 / (2.0 * q), wd),
+                    C64::new(-w0 / (2.0 * q), -wd),
+                ],
+                k,
+            )
+            .unwrap();
+            let a = analyse_rational(&l).unwrap();
+            assert_eq!(a.stability, Stability::Stable, "K = {k:e}");
+            // closed form: b = w0/Q + K, c = w0^2 + K z; fast root -(b +
+            // sqrt(b^2 - 4c))/2 (no cancellation), slow = c / fast
+            let (b, c) = (w0 / q + k, w0 * w0 + k * z);
+            let fast = -(b + (b * b - 4.0 * c).sqrt()) / 2.0;
+            let (fast, slow) = if (b * b).is_finite() {
+                (fast, c / fast)
+            } else {
+                // b^2 overflows: fast = -b (1 - c/b^2 ...), slow = -c/b
+                (-b, -c / b)
+            };
+            let mut p: Vec<f64> = a.closed_loop_poles.iter().map(|p| p.re).collect();
+            p.sort_by(f64::total_cmp);
+            assert!(
+                (p[0] - fast).abs() <= 1e-9 * fast.abs(),
+                "K = {k:e}: {p:?} vs {fast}"
+            );
+            assert!(
+                (p[1] - slow).abs() <= 1e-9 * slow.abs(),
+                "K = {k:e}: {p:?} vs {slow}"
+            );
+        }
+    }
 
     fn c(re: f64, im: f64) -> C64 {
         C64::new(re, im)

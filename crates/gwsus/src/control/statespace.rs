@@ -342,9 +342,38 @@ impl StateSpace {
         Ok(StateSpace { a, b, c: cy, d: dy })
     }
 
-    /// Poles: eigenvalues of the balanced state matrix.
+    /// Poles: eigenvalues of the balanced state matrix. An eigenvalue is
+    /// accurate to about eps times the largest, so poles more than 1e6
+    /// below the largest are taken from the eigenvalues of A^-1 (where
+    /// they are the largest, 1/lambda): a stiff system (a loop gain of
+    /// 1e30 N/m puts one closed-loop pole at -1e30 and one near the
+    /// controller's zero) keeps its slow poles to relative accuracy.
     pub fn poles(&self) -> Result<Vec<C64>, ControlError> {
-        self.a.eigenvalues()
+        let ev = self.a.eigenvalues()?;
+        let scale = ev.iter().map(|p| p.norm()).fold(0.0, f64::max);
+        let t = 1e-6 * scale;
+        if !ev.iter().any(|p| p.norm() < t) {
+            return Ok(ev);
+        }
+        let n = self.order();
+        let Some(inv) = self.a.solve(&Matrix::identity(n)) else {
+            return Ok(ev);
+        };
+        let Ok(mu) = inv.eigenvalues() else {
+            return Ok(ev);
+        };
+        let slow: Vec<C64> = mu
+            .iter()
+            .filter(|m| m.norm() > 1.0 / t)
+            .map(|m| 1.0 / m)
+            .collect();
+        let mut out: Vec<C64> = ev.iter().copied().filter(|p| p.norm() >= t).collect();
+        if out.len() + slow.len() != n || !slow.iter().all(|p| p.re.is_finite() && p.im.is_finite())
+        {
+            return Ok(ev);
+        }
+        out.extend(slow);
+        Ok(out)
     }
 
     /// Evaluate `C (sI - A)^-1 B + D` by a complex LU solve (O(n^3) per
