@@ -33,7 +33,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use crate::dynamics::LossSelect;
-use crate::element::beam::{shape_integrals, static_shape_integrals, BeamBasis};
+use crate::element::beam::{rod_integrals, shape_integrals, static_shape_integrals, BeamBasis};
 use crate::element::chain::MAXB;
 use crate::element::{ElementError, ElementProblem, Group};
 use crate::section::{BendDir, Motion};
@@ -1054,12 +1054,58 @@ impl ElementProblem {
         }
     }
 
-    /// Energies of the bending shape `nodal` of group `g` at `w` from each
-    /// piece's exact integrals ([`shape_integrals`]: derivatives of its
-    /// dynamic stiffness, no sampling). `None` for groups it does not
-    /// cover (axial, torsion, a coupled group with a section at a general
-    /// angle, whose x-y kinetic split needs the cross integral of its two
-    /// planes) or when a piece is at its own clamped resonance. At `w` = 0
+    /// [`Self::exact_energies`] for the axial and torsion groups: each
+    /// piece's integrals from [`rod_integrals`].
+    fn exact_rod_energies(
+        &self,
+        g: Group,
+        w: f64,
+        pieces: &[usize],
+        nodal: &[[f64; MAXB]],
+    ) -> Option<PieceEnergies> {
+        let el = &self.element;
+        let (_, edges) = self.geometry(pieces);
+        let mut out = PieceEnergies {
+            kinetic: 0.0,
+            kx: 0.0,
+            ky: 0.0,
+            e_el: 0.0,
+            e_t: 0.0,
+            by: Vec::new(),
+        };
+        for (e, &(i, l)) in edges.iter().enumerate() {
+            let p = el.props()[i];
+            let (s, mu) = if g == Group::Axial {
+                el.axial_params::<f64>(i, w, self.tension, LossSelect::NONE)
+            } else {
+                el.torsion_params::<f64>(i, w, self.tension, LossSelect::NONE)
+            };
+            // z = 0 at the piece's lower node, as in `qpoints`
+            let [u2, du2] = rod_integrals(s, mu, l, w, [nodal[e + 1][0], nodal[e][0]])?;
+            let (v, m) = if g == Group::Axial {
+                out.kinetic += p.rho_l * u2;
+                (0.5 * p.e * p.area * du2, Motion::Stretch)
+            } else {
+                out.kinetic += p.rho * p.i_p * u2;
+                out.e_t += 0.5 * self.tension * p.i_p / p.area * du2;
+                (0.5 * p.g * p.j_t * du2, Motion::Torsion)
+            };
+            out.e_el += v;
+            if let Some(x) = out.by.iter_mut().find(|x| x.0 == i && x.1 == m) {
+                x.2 += v;
+            } else {
+                out.by.push((i, m, v));
+            }
+        }
+        Some(out)
+    }
+
+    /// Energies of the shape `nodal` of group `g` at `w` from each piece's
+    /// exact integrals ([`shape_integrals`], [`rod_integrals`]: derivatives
+    /// of its dynamic stiffness, no sampling). `None` for a coupled group
+    /// with a section at a general angle (its x-y kinetic split needs the
+    /// cross integral of the two planes) or when a piece is at its own
+    /// clamped resonance. At `w` = 0
     /// (a static shape) the kinetic parts are zero.
     pub(crate) fn exact_energies(
         &self,
@@ -1070,7 +1116,7 @@ impl ElementProblem {
     ) -> Option<PieceEnergies> {
         let el = &self.element;
         if matches!(g, Group::Axial | Group::Torsion) {
-            return None;
+            return self.exact_rod_energies(g, w, pieces, nodal);
         }
         if g == Group::Coupled && el.props().iter().any(|p| p.c * p.s != 0.0) {
             return None;
@@ -1244,7 +1290,6 @@ mod exact_energy_tests {
             let modes = p
                 .modes(&ModeOptions {
                     f_max_hz: fmax,
-                    motions: Some(vec![ModeMotion::Bending]),
                     ..Default::default()
                 })
                 .unwrap();

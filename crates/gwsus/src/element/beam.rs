@@ -779,7 +779,7 @@ pub fn shape_integrals(
     length: f64,
     ends: [f64; 4],
 ) -> Option<[f64; 3]> {
-    if !(rw2 > 0.0) {
+    if rw2.is_nan() || rw2 <= 0.0 {
         return None;
     }
     let [dei, dt, drw2] = stiffness_derivatives(ei, tension, rw2, length, ends, true)?;
@@ -798,12 +798,44 @@ pub fn static_shape_integrals(
     Some([dt, dei])
 }
 
+/// The integrals `[int u^2, int u'^2]` dz over a uniform rod or shaft of
+/// stiffness `s` (E A, or G J + F_T I_p / A), inertia per length `mu` and
+/// length `length` whose exact shape at `omega` > 0 has end values `ends` =
+/// `[u(0), u(L)]`: as [`shape_integrals`], from the derivatives of
+/// `u^T D u = int (s u'^2 - mu w^2 u^2) dz` in `s` and `mu` (dual numbers).
+/// `None` at a clamped-clamped resonance.
+pub fn rod_integrals(s: f64, mu: f64, length: f64, omega: f64, ends: [f64; 2]) -> Option<[f64; 2]> {
+    if omega.is_nan() || omega <= 0.0 {
+        return None;
+    }
+    let seed = |v: f64, k: usize| {
+        let mut d = [0.0; 3];
+        d[k] = 1.0;
+        Dual3 { v, d }
+    };
+    let d = rod_stiffness_with(seed(s, 0), seed(mu, 1), length, omega)?;
+    let mut out = [0.0; 2];
+    for i in 0..2 {
+        for j in 0..2 {
+            let u = ends[i] * ends[j];
+            out[1] += u * d[i][j].d[0];
+            out[0] -= u * d[i][j].d[1] / (omega * omega);
+        }
+    }
+    out.iter().all(|x| x.is_finite()).then_some(out)
+}
+
 /// Dynamic stiffness of a uniform rod or shaft, DOFs `[end z = 0, end z = L]`:
 /// `s k / sin(k L) [[cos kL, -1], [-1, cos kL]]` with k = w sqrt(mu / s),
 /// where `s` is E A (axial) or G J + F_T I_p / A (torsion) and `mu` the mass
 /// or polar inertia per length. `None` at a clamped-clamped resonance.
 pub fn rod_stiffness<F: Field>(s: F, mu: f64, length: f64, omega: f64) -> Option<[[F; 2]; 2]> {
-    let kl = (F::re(mu) / s).sqrt().scale(omega * length);
+    rod_stiffness_with(s, F::re(mu), length, omega)
+}
+
+/// [`rod_stiffness`] with the inertia per length as a field value.
+fn rod_stiffness_with<F: Field>(s: F, mu: F, length: f64, omega: f64) -> Option<[[F; 2]; 2]> {
+    let kl = (mu / s).sqrt().scale(omega * length);
     let (c, sc) = cos_sinc(kl);
     if sc.modulus() < 1e-300 {
         return None;
@@ -1047,7 +1079,7 @@ mod tests {
         out
     }
 
-    /// The complex-step energy integrals equal the static Hermite-cubic
+    /// The dual-number energy integrals equal the static Hermite-cubic
     /// closed forms (w = 3 xi^2 - 2 xi^3: 13 L / 35, 6 / 5 L, 12 / L^3) in
     /// the untensioned quasi-static limit.
     #[test]
@@ -1065,7 +1097,22 @@ mod tests {
         assert!(static_shape_integrals(ei, 0.0, l, [0.0, 0.0, 1.0, 0.0]).is_none());
     }
 
-    /// The complex-step integrals equal a dense quadrature of the sampled
+    /// Rod integrals against the closed form of u = sin(k z) / sin(k L)
+    /// (ends 0 and 1): int u^2 = (L/2 - sin(2kL)/4k) / sin^2 kL and
+    /// int u'^2 = k^2 (L/2 + sin(2kL)/4k) / sin^2 kL.
+    #[test]
+    fn rod_integrals_match_the_closed_form() {
+        let (s, mu, l, w): (f64, f64, f64, f64) = (7.0e3, 2.2e-3, 0.6, 2.0 * PI * 9000.0);
+        let k = w * (mu / s).sqrt();
+        let sn = (k * l).sin();
+        let [u2, du2] = rod_integrals(s, mu, l, w, [0.0, 1.0]).unwrap();
+        let want_u2 = (l / 2.0 - (2.0 * k * l).sin() / (4.0 * k)) / (sn * sn);
+        let want_du2 = k * k * (l / 2.0 + (2.0 * k * l).sin() / (4.0 * k)) / (sn * sn);
+        assert_relative_eq!(u2, want_u2, max_relative = 1e-12);
+        assert_relative_eq!(du2, want_du2, max_relative = 1e-12);
+    }
+
+    /// The dual-number integrals equal a dense quadrature of the sampled
     /// exact shape, on pieces from series-expansion (k_e L < 2) to
     /// boundary-layer (k_e L ~ 600) regimes and through several
     /// wavelengths; 1e-9 relative to the largest term (the quadrature is
