@@ -1,9 +1,9 @@
-//! Issue 15: results do not depend on the thread count. 21 commands, each
+//! Issue 15: results do not depend on the thread count. 23 commands, each
 //! run with `RAYON_NUM_THREADS` = 1, 2 and 8, must print byte-identical
 //! `--json` output (parallel sums are ordered: rayon's `collect` keeps the
 //! order, and no reduction depends on the split). The commands are the
 //! quick ones of each kind (assembly, element, control, electrostatic,
-//! material), so the 63 runs take a few seconds in the debug profile.
+//! material), so the 69 runs take a few seconds in the debug profile.
 
 mod common;
 
@@ -116,11 +116,19 @@ const COMMANDS: &[&[&str]] = &[
         "examples/electrostatic/aigo_damping.toml",
         "--json",
     ],
+    &["simulate", "examples/control/mirror_stop.toml", "--json"],
+    &[
+        "simulate",
+        "examples/control/pendulum_pd.toml",
+        "--response",
+        "step",
+        "--json",
+    ],
 ];
 
 #[test]
-fn twenty_one_commands_give_the_same_json_on_1_2_and_8_threads() {
-    assert_eq!(COMMANDS.len(), 21);
+fn twenty_three_commands_give_the_same_json_on_1_2_and_8_threads() {
+    assert_eq!(COMMANDS.len(), 23);
     let out = temp_dir("determinism");
     for (i, args) in COMMANDS.iter().enumerate() {
         let dir = out.join(format!("c{i}"));
