@@ -29,6 +29,7 @@ pub mod material;
 pub mod model;
 pub mod modes;
 pub mod noise;
+pub mod numerics;
 pub mod pin;
 pub mod section;
 pub mod study;

@@ -285,6 +285,57 @@ fn breakpoints(l: f64, ke: f64, kt: f64, grade0: bool, grade1: bool) -> Vec<f64>
     pts
 }
 
+/// The bending planes of a piece in group `g` whose section has the
+/// principal-axis angle (cos `c`, sin `s`), with the nodal values `bot`
+/// and `top` of its ends: `(plane, end values [w(0), w'(0), w(L), w'(L)]
+/// from the bottom, slot)` for the first `n` entries. Slot 0 or 1 is the
+/// x or y plane of a decoupled group, the local a or b plane (a = c x +
+/// s y) of a coupled one.
+fn bending_planes(
+    g: Group,
+    c: f64,
+    s: f64,
+    bot: [f64; MAXB],
+    top: [f64; MAXB],
+) -> ([(BendDir, [f64; 4], usize); 2], usize) {
+    let mut planes = [(BendDir::AcrossThickness, [0.0; 4], 0); 2];
+    match g {
+        Group::BendX => {
+            let dir = if c != 0.0 {
+                BendDir::AcrossThickness
+            } else {
+                BendDir::AcrossWidth
+            };
+            planes[0] = (dir, [bot[0], bot[1], top[0], top[1]], 0);
+            (planes, 1)
+        }
+        Group::BendY => {
+            let dir = if c == 0.0 {
+                BendDir::AcrossThickness
+            } else {
+                BendDir::AcrossWidth
+            };
+            planes[0] = (dir, [bot[0], -bot[1], top[0], -top[1]], 1);
+            (planes, 1)
+        }
+        _ => {
+            let loc = |v: [f64; MAXB]| {
+                (
+                    c * v[0] + s * v[2],
+                    c * v[1] - s * v[3],
+                    -s * v[0] + c * v[2],
+                    -s * v[1] - c * v[3],
+                )
+            };
+            let (ba, bta, bb, btb) = loc(bot);
+            let (ta, tta, tb, ttb) = loc(top);
+            planes[0] = (BendDir::AcrossThickness, [ba, bta, ta, tta], 0);
+            planes[1] = (BendDir::AcrossWidth, [bb, btb, tb, ttb], 1);
+            (planes, 2)
+        }
+    }
+}
+
 /// Brent's method (zeroin) on a bracket with f(a) f(b) < 0.
 fn brent(
     mut f: impl FnMut(f64) -> f64,
@@ -690,44 +741,12 @@ impl ElementProblem {
                 _ => {
                     // local planes present and their end values
                     let (c, s) = (p.c, p.s);
-                    let planes: Vec<(BendDir, [f64; 4], usize)> = match g {
-                        Group::BendX => {
-                            let dir = if c != 0.0 {
-                                BendDir::AcrossThickness
-                            } else {
-                                BendDir::AcrossWidth
-                            };
-                            vec![(dir, [bot[0], bot[1], top[0], top[1]], 0)]
-                        }
-                        Group::BendY => {
-                            let dir = if c == 0.0 {
-                                BendDir::AcrossThickness
-                            } else {
-                                BendDir::AcrossWidth
-                            };
-                            vec![(dir, [bot[0], -bot[1], top[0], -top[1]], 1)]
-                        }
-                        _ => {
-                            let loc = |v: [f64; MAXB]| {
-                                (
-                                    c * v[0] + s * v[2],
-                                    c * v[1] - s * v[3],
-                                    -s * v[0] + c * v[2],
-                                    -s * v[1] - c * v[3],
-                                )
-                            };
-                            let (ba, bta, bb, btb) = loc(bot);
-                            let (ta, tta, tb, ttb) = loc(top);
-                            vec![
-                                (BendDir::AcrossThickness, [ba, bta, ta, tta], 0),
-                                (BendDir::AcrossWidth, [bb, btb, tb, ttb], 1),
-                            ]
-                        }
-                    };
+                    let (planes, n) = bending_planes(g, c, s, bot, top);
+                    let planes = &planes[..n];
                     // grid from the stiffest/most oscillatory plane at w_grid
                     let (mut ke_g, mut kt_g) = (0.0f64, 0.0f64);
                     let mut bases = Vec::new();
-                    for (dir, ends, slot) in &planes {
+                    for (dir, ends, slot) in planes {
                         let ei = p.e
                             * match dir {
                                 BendDir::AcrossThickness => p.i_a,
@@ -1136,47 +1155,14 @@ impl ElementProblem {
             let (c, s) = (p.c, p.s);
             // (plane, end values [w(0), w'(0), w(L), w'(L)] from the bottom,
             // global axis 0 = x, 1 = y): as in `qpoints`
-            let mut planes: [(BendDir, [f64; 4], usize); 2] =
-                [(BendDir::AcrossThickness, [0.0; 4], 0); 2];
-            let n = match g {
-                Group::BendX => {
-                    let dir = if c != 0.0 {
-                        BendDir::AcrossThickness
-                    } else {
-                        BendDir::AcrossWidth
-                    };
-                    planes[0] = (dir, [bot[0], bot[1], top[0], top[1]], 0);
-                    1
-                }
-                Group::BendY => {
-                    let dir = if c == 0.0 {
-                        BendDir::AcrossThickness
-                    } else {
-                        BendDir::AcrossWidth
-                    };
-                    planes[0] = (dir, [bot[0], -bot[1], top[0], -top[1]], 1);
-                    1
-                }
-                _ => {
-                    // local a = c x + s y, b = -s x + c y with c s = 0: each
-                    // plane lies along one global axis
-                    let loc = |v: [f64; MAXB]| {
-                        (
-                            c * v[0] + s * v[2],
-                            c * v[1] - s * v[3],
-                            -s * v[0] + c * v[2],
-                            -s * v[1] - c * v[3],
-                        )
-                    };
-                    let (ba, bta, bb, btb) = loc(bot);
-                    let (ta, tta, tb, ttb) = loc(top);
-                    let (axis_a, axis_b) = if c != 0.0 { (0, 1) } else { (1, 0) };
-                    planes[0] = (BendDir::AcrossThickness, [ba, bta, ta, tta], axis_a);
-                    planes[1] = (BendDir::AcrossWidth, [bb, btb, tb, ttb], axis_b);
-                    2
-                }
-            };
-            for &(dir, ends, axis) in &planes[..n] {
+            let (planes, n) = bending_planes(g, c, s, bot, top);
+            for &(dir, ends, slot) in &planes[..n] {
+                // the global axis of the plane: with c s = 0 the local a
+                // plane lies along x (c != 0) or y, b along the other
+                let axis = match g {
+                    Group::Coupled if c == 0.0 => 1 - slot,
+                    _ => slot,
+                };
                 let ii = match dir {
                     BendDir::AcrossThickness => p.i_a,
                     BendDir::AcrossWidth => p.i_b,

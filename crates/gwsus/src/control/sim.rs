@@ -370,28 +370,7 @@ fn golden_max(
     lo: f64,
     hi: f64,
 ) -> Result<(f64, f64), ControlError> {
-    let r = 0.5 * (5f64.sqrt() - 1.0);
-    let (mut a, mut b) = (lo, hi);
-    let mut c = b - r * (b - a);
-    let mut d = a + r * (b - a);
-    let (mut fc, mut fd) = (f(c)?, f(d)?);
-    while (b - a) > 1e-13 * (hi - lo) {
-        if fc > fd {
-            b = d;
-            d = c;
-            fd = fc;
-            c = b - r * (b - a);
-            fc = f(c)?;
-        } else {
-            a = c;
-            c = d;
-            fc = fd;
-            d = a + r * (b - a);
-            fd = f(d)?;
-        }
-    }
-    let t = 0.5 * (a + b);
-    Ok((t, f(t)?))
+    crate::numerics::golden_section_max(&mut |x| f(x), lo, hi, 1e-13 * (hi - lo))
 }
 
 /// Which input response of a linear system is simulated (the closed loops

@@ -958,27 +958,15 @@ pub fn noise_minimum(asd: &AsdFn<'_>, lo: f64, hi: f64) -> Result<(f64, f64), St
         .0;
     let step = (b - a) / n as f64;
     let x0 = fs[k].ln();
-    let (mut l, mut r) = (x0 - step, x0 + step);
-    let g = (5f64.sqrt() - 1.0) / 2.0;
-    let f1 = |x: f64| -> Result<f64, String> { Ok(asd(&[x.exp()])?[0]) };
-    let (mut c, mut d) = (r - g * (r - l), l + g * (r - l));
-    let (mut fc, mut fd) = (f1(c)?, f1(d)?);
-    while r - l > 1e-7 {
-        if fc < fd {
-            r = d;
-            d = c;
-            fd = fc;
-            c = r - g * (r - l);
-            fc = f1(c)?;
-        } else {
-            l = c;
-            c = d;
-            fc = fd;
-            d = l + g * (r - l);
-            fd = f1(d)?;
-        }
-    }
-    let (x, fx) = if fc < fd { (c, fc) } else { (d, fd) };
+    let (l, r) = (x0 - step, x0 + step);
+    // golden section on -ASD in ln f, to 1e-7
+    let (x, neg) = crate::numerics::golden_section_max(
+        &mut |x: f64| -> Result<f64, String> { Ok(-asd(&[x.exp()])?[0]) },
+        l,
+        r,
+        1e-7,
+    )?;
+    let fx = -neg;
     // the scan's own best point if the refinement did not improve on it
     if v[k] < fx {
         return Ok((v[k], fs[k]));
