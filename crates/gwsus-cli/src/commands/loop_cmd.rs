@@ -139,6 +139,12 @@ pub fn run(args: Args) -> Result<()> {
                 &foton::format(&r.controller_zpk, foton::Plane::N),
             )?
             .field("noise", &r.noises)?;
+        // only a loop with a violin_notches filter has the key
+        let out = if r.violin_notches.is_empty() {
+            out
+        } else {
+            out.field("violin_notches", &r.violin_notches)?
+        };
         let out = match &at {
             Some(p) => out.field("closed_loop", &closed_loop_rows(p))?,
             None => out,
@@ -165,6 +171,16 @@ pub fn run(args: Args) -> Result<()> {
             r.controller_zpk.zeros.len(),
             r.controller_zpk.poles.len()
         );
+        for v in &r.violin_notches {
+            let notch = match (v.notch_q, v.depth_db) {
+                (Some(q), Some(d)) => format!("notch Q {q:.4}, depth {d:.2} dB"),
+                _ => "no notch needed".to_string(),
+            };
+            println!(
+                "violin notch: {} at {:.6} Hz ({} modes, spread {:.4e} Hz): peak |L| {:.2} dB, {notch}; notched peak {:.2} dB",
+                v.label, v.centre_hz, v.mode_count, v.spread_hz, v.peak_db, v.notched_peak_db
+            );
+        }
         println!(
             "stability: {} ({})",
             match &a.stability {

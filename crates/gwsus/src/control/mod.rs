@@ -22,6 +22,7 @@ pub mod foton;
 pub mod hierarchy;
 pub mod linalg;
 pub mod margins;
+pub mod notches;
 pub mod response;
 pub mod rms;
 pub mod sim;

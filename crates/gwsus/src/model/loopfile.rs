@@ -487,6 +487,17 @@ pub enum FilterSpec {
     },
     /// A zpk in rad/s.
     Zpk(ZpkSpec),
+    /// Notches designed from the plant's own violin modes
+    /// ([`crate::control::notches::design_violin_notches`]): one per group of
+    /// member modes below `fmax` whose open-loop peak (this loop's plant and
+    /// the other filters) exceeds `-margin_db`. Needs `[plant] suspension`
+    /// with `form = "exact"`; at most one entry.
+    ViolinNotches {
+        /// The highest mode frequency considered.
+        fmax: Frequency,
+        /// The gain margin asked at every mode, dB: `|L| <= -margin_db`.
+        margin_db: f64,
+    },
 }
 
 impl FilterSpec {
@@ -532,6 +543,9 @@ impl FilterSpec {
             } => filters::deemphasis(corner.si, flat.si, *order)?.inverse(),
             Foton { zpk } => foton::parse(zpk),
             Zpk(z) => z.build(),
+            ViolinNotches { .. } => Err(ControlError::Data {
+                what: "violin_notches are designed from the loop's plant: build the controller with LoopSpec::controller_with".into(),
+            }),
         }
     }
 }
@@ -784,6 +798,9 @@ pub struct LoopResult {
     pub open_loop_zpk: Option<Zpk>,
     /// Noise propagation.
     pub noises: Vec<NoiseResult>,
+    /// The violin notches designed from the plant (a `violin_notches`
+    /// filter; empty without one): one entry per mode group.
+    pub violin_notches: Vec<crate::control::notches::GroupNotch>,
 }
 
 /// The closed-loop transfers of a negative-feedback loop at one frequency
@@ -1064,7 +1081,7 @@ impl LoopSpec {
                 });
             }
         }
-        let h = self.controller()?;
+        let (h, _) = self.controller_with(read)?;
         let g = plant_at(&self.plant, read, freq_hz).map_err(|e| within("plant", e))?;
         let mut out = Vec::with_capacity(freq_hz.len());
         for (&f, &gk) in freq_hz.iter().zip(&g) {
@@ -1085,7 +1102,8 @@ impl LoopSpec {
         Ok(out)
     }
 
-    /// The controller: all filters in series.
+    /// The controller: all filters in series. A `violin_notches` entry
+    /// needs the plant: it is an error here ([`LoopSpec::controller_with`]).
     pub fn controller(&self) -> Result<Zpk, ControlError> {
         let mut h = Zpk::gain(1.0);
         for (i, f) in self.filters.iter().enumerate() {
@@ -1097,13 +1115,125 @@ impl LoopSpec {
         Ok(h)
     }
 
+    /// The controller with a `violin_notches` entry designed from the
+    /// loop's own plant (`read` resolves the model file), and the designs
+    /// (empty without such an entry). The notches are designed against the
+    /// exact plant in series with every other filter
+    /// ([`crate::control::notches::design_violin_notches`]); the plant's
+    /// member modes below `fmax` with their Q (`Assembly::modes`) are
+    /// grouped by their `group` number.
+    pub fn controller_with(
+        &self,
+        read: &dyn Fn(&str) -> Result<String, ControlError>,
+    ) -> Result<(Zpk, Vec<crate::control::notches::GroupNotch>), ControlError> {
+        use crate::control::notches::{design_violin_notches, ModeGroup, ResonantMode};
+        let mut h = Zpk::gain(1.0);
+        let mut entry = None;
+        for (i, f) in self.filters.iter().enumerate() {
+            if let FilterSpec::ViolinNotches { fmax, margin_db } = f {
+                if let Some((j, _, _)) = entry {
+                    return Err(ControlError::Data {
+                        what: format!(
+                            "filter {} (violin_notches): filter {j} is violin_notches already; give one entry",
+                            i + 1
+                        ),
+                    });
+                }
+                entry = Some((i + 1, fmax.si, *margin_db));
+                continue;
+            }
+            let z = f.build().map_err(|e| ControlError::Data {
+                what: format!("filter {} ({f:?}): {e}", i + 1),
+            })?;
+            h = h.series(&z);
+        }
+        let Some((n, fmax, margin_db)) = entry else {
+            return Ok((h, vec![]));
+        };
+        let named = |e: String| ControlError::Data {
+            what: format!("filter {n} (violin_notches): {e}"),
+        };
+        if !(fmax > 0.0 && fmax.is_finite()) {
+            return Err(named(format!(
+                "fmax = {fmax} Hz: needs a positive frequency"
+            )));
+        }
+        if !(margin_db > 0.0 && margin_db <= 100.0) {
+            return Err(named(format!(
+                "margin_db = {margin_db}: needs a gain margin from above 0 to 100 dB"
+            )));
+        }
+        let p = &self.plant;
+        let Some(sp) = &p.suspension else {
+            let kind = [
+                (p.zpk.is_some(), "zpk"),
+                (p.foton.is_some(), "foton"),
+                (p.modes.is_some(), "modes"),
+                (p.poles_rad_s.is_some(), "poles_rad_s"),
+                (p.csv.is_some(), "csv"),
+                (p.chain.is_some(), "chain"),
+            ]
+            .into_iter()
+            .find(|k| k.0)
+            .map_or("none", |k| k.1);
+            return Err(named(format!(
+                "designs the notches from the plant's own modes: needs [plant] suspension = {{ model, from, to }} (plant.{kind} has no modes to read)"
+            )));
+        };
+        if sp.form != SuspensionForm::Exact {
+            return Err(named(
+                "plant.suspension.form = \"lumped\" has no violin modes (the lumped model is rigid-body): use form = \"exact\"".into(),
+            ));
+        }
+        let (model, _, _) = load_suspension(sp, read).map_err(|e| within("plant", e))?;
+        let modes = model
+            .assembly
+            .modes(fmax)
+            .map_err(|e| named(format!("fmax = {fmax} Hz: {e}")))?;
+        let mut groups: Vec<(Option<usize>, ModeGroup)> = Vec::new();
+        for m in modes.iter().filter(|m| m.motion != "body") {
+            let Some(q) = m.q else { continue };
+            let mode = ResonantMode {
+                frequency_hz: m.frequency_hz,
+                q,
+            };
+            match groups.iter_mut().find(|g| g.0.is_some() && g.0 == m.group) {
+                Some(g) => g.1.modes.push(mode),
+                None => groups.push((
+                    m.group,
+                    ModeGroup {
+                        label: match m.group {
+                            Some(k) => format!("group {k} ({} {})", m.motion, m.direction),
+                            None => format!("mode {} ({} {})", m.index, m.motion, m.direction),
+                        },
+                        modes: vec![mode],
+                    },
+                )),
+            }
+        }
+        let groups: Vec<ModeGroup> = groups.into_iter().map(|g| g.1).collect();
+        let open_loop = |f: &[f64]| -> Result<Vec<C64>, ControlError> {
+            let g = plant_at(p, read, f).map_err(|e| within("plant", e))?;
+            Ok(g.iter()
+                .zip(f)
+                .map(|(gk, &fk)| gk * h.eval(C64::new(0.0, TWO_PI * fk)))
+                .collect())
+        };
+        let (designs, notches) = design_violin_notches(&groups, &open_loop, margin_db)
+            .map_err(|e| named(e.to_string()))?;
+        for z in &notches {
+            h = h.series(z);
+        }
+        Ok((h, designs))
+    }
+
     /// Analyse the loop.
     pub fn run(
         &self,
         read: &dyn Fn(&str) -> Result<String, ControlError>,
     ) -> Result<LoopResult, ControlError> {
         let plant = self.plant(read)?;
-        let h = self.controller()?;
+        let (h, notches) = self.controller_with(read)?;
         let (freq_hz, analysis, open_loop_zpk, gv) = match &plant {
             Plant::Rational(g) => {
                 let l = g.series(&h);
@@ -1274,6 +1404,7 @@ impl LoopSpec {
             controller_zpk: h,
             open_loop_zpk,
             noises,
+            violin_notches: notches,
         })
     }
 }
@@ -1793,6 +1924,188 @@ mod tests {
             r.analysis.crossings
         );
         assert_eq!(r.analysis.stability.is_stable(), Some(false));
+    }
+
+    const NOTCHED: &str =
+        include_str!("../../../../examples/control/aigo-suspension-loop-notched.toml");
+
+    fn example_files(path: &str) -> Result<String, ControlError> {
+        aigo_file(path.trim_start_matches("../assembly/"))
+    }
+
+    /// The example aigo-suspension-loop-notched.toml: the eq. 5.6 loop on
+    /// the exact AIGO plant is unstable without its violin_notches filter
+    /// (the 211 and 422 Hz groups recross unity), stable with it by Nyquist
+    /// (no closed-loop RHP pole), with every phase crossing above 200 Hz
+    /// (the violin groups) at least the asked 10 dB from unity and |L| at
+    /// every mode of every group below -10 dB; a single UGF whose phase
+    /// margin is the massless-ribbon loop's less the notches' own phase at
+    /// the UGF (under 1 deg). The figures quoted in docs/control.md.
+    #[test]
+    fn notched_exact_suspension_loop_is_stable() {
+        let spec = LoopSpec::from_toml(NOTCHED).unwrap();
+        let margin = 10.0;
+        // without the notches: unstable, the violin groups recross unity
+        let mut bare = spec.clone();
+        bare.filters
+            .retain(|f| !matches!(f, FilterSpec::ViolinNotches { .. }));
+        assert_eq!(bare.filters.len(), spec.filters.len() - 1);
+        let b = bare.run(&example_files).unwrap();
+        assert_eq!(b.analysis.stability.is_stable(), Some(false));
+        assert!(b.analysis.nyquist.as_ref().unwrap().closed_loop_rhp_poles > 0);
+        for violin in [211.25, 422.49] {
+            assert!(b
+                .analysis
+                .crossings
+                .iter()
+                .any(|c| (c.ugf_hz / violin - 1.0).abs() < 1e-4));
+        }
+        // with them: stable by Nyquist
+        let r = spec.run(&example_files).unwrap();
+        let a = &r.analysis;
+        assert_eq!(a.stability.is_stable(), Some(true), "{:?}", a.stability);
+        let ny = a.nyquist.as_ref().unwrap();
+        assert_eq!(ny.closed_loop_rhp_poles, 0);
+        assert_eq!(ny.open_loop_rhp_poles, 0);
+        assert_eq!(a.crossings.len(), 1, "{:?}", a.crossings);
+        for g in a.gain_margins.iter().filter(|g| g.freq_hz > 200.0) {
+            assert!(g.gain_margin_db >= margin, "{g:?}");
+        }
+        // |L| at every mode (from the modes' own frequencies, exact plant)
+        let notched: Vec<_> = r
+            .violin_notches
+            .iter()
+            .filter(|v| v.notch_q.is_some())
+            .collect();
+        assert!(notched.len() >= 2);
+        for v in &r.violin_notches {
+            assert!(v.notched_peak_db <= -margin, "{v:?}");
+        }
+        for want in [211.25, 422.49] {
+            assert!(notched
+                .iter()
+                .any(|v| (v.centre_hz / want - 1.0).abs() < 1e-4));
+        }
+        let (h, _) = spec.controller_with(&example_files).unwrap();
+        let model = crate::model::assembly::load_model(crate::model::assembly::AIGO_TOML).unwrap();
+        let modes: Vec<f64> = model
+            .assembly
+            .modes(1000.0)
+            .unwrap()
+            .iter()
+            .filter(|m| m.motion != "body")
+            .map(|m| m.frequency_hz)
+            .collect();
+        assert!(modes.len() >= 40);
+        let g = plant_at(&spec.plant, &example_files, &modes).unwrap();
+        for (f, gk) in modes.iter().zip(&g) {
+            let l = gk * h.eval(C64::new(0.0, TWO_PI * f));
+            assert!(20.0 * l.norm().log10() <= -margin, "{f} Hz: {l}");
+        }
+        // the phase margin: the massless-ribbon loop's (no violin modes, no
+        // notches) less the notches' phase at the UGF
+        let massless = NOTCHED.replace(r#"elements = "exact""#, r#"elements = "massless""#);
+        let m = LoopSpec::from_toml(&massless).unwrap();
+        let (h0, d0) = m.controller_with(&example_files).unwrap();
+        assert!(d0.is_empty());
+        let rm = m.run(&example_files).unwrap();
+        let (c, c0) = (&a.crossings[0], &rm.analysis.crossings[0]);
+        let s = C64::new(0.0, TWO_PI * c.ugf_hz);
+        let lag = (h.eval(s) / h0.eval(s)).arg().to_degrees();
+        assert!(lag < 0.0 && lag > -1.0, "{lag}");
+        assert!(
+            (c.phase_margin_deg - c0.phase_margin_deg - lag).abs() < 0.02,
+            "{c:?} {c0:?} {lag}"
+        );
+        assert!((c0.ugf_hz - 52.336).abs() < 1e-3 && (c0.phase_margin_deg - 45.676).abs() < 1e-3);
+        // docs/control.md
+        assert!((c.ugf_hz - 52.327).abs() < 1e-3, "{c:?}");
+        assert!((c.phase_margin_deg - 44.800).abs() < 1e-3, "{c:?}");
+        let upper = a
+            .gain_margins
+            .iter()
+            .find(|g| g.gain_margin_db > 0.0)
+            .unwrap();
+        assert!(
+            (upper.freq_hz - 144.34).abs() < 0.01 && (upper.gain_margin_db - 10.370).abs() < 1e-3,
+            "{upper:?}"
+        );
+        let q: Vec<(f64, f64, f64)> = notched
+            .iter()
+            .map(|v| (v.centre_hz, v.notch_q.unwrap(), v.depth_db.unwrap()))
+            .collect();
+        let want = [
+            (211.2492, 17.28, 59.48),
+            (422.4915, 1540.7, 32.50),
+            (633.7414, 36367.0, 12.04),
+        ];
+        assert_eq!(q.len(), want.len(), "{q:?}");
+        for ((f, qn, d), (wf, wq, wd)) in q.iter().zip(want) {
+            assert!(
+                (f - wf).abs() < 1e-4 && (qn / wq - 1.0).abs() < 1e-3 && (d - wd).abs() < 0.01,
+                "{q:?}"
+            );
+        }
+    }
+
+    /// violin_notches on a plant without modes, on the lumped form, with a
+    /// bad margin, a margin that cannot be met or twice: each error names
+    /// the filter entry and the field.
+    #[test]
+    fn violin_notches_bad_input_names_the_field() {
+        let run = |t: &str| {
+            LoopSpec::from_toml(t)
+                .unwrap()
+                .run(&example_files)
+                .unwrap_err()
+                .to_string()
+        };
+        let zpk = NOTCHED.replace(
+            r#"suspension = { model = "../assembly/aigo.toml", from = "tm.L", to = "readout", elements = "exact" }"#,
+            "zpk = { poles_rad_s = [[-0.05, 5.7]], gain = 0.24 }",
+        );
+        assert_ne!(zpk, NOTCHED);
+        let e = run(&zpk);
+        assert!(
+            e.contains("filter 5 (violin_notches)") && e.contains("plant.zpk"),
+            "{e}"
+        );
+        let lumped = NOTCHED.replace(
+            r#"elements = "exact" }"#,
+            r#"elements = "exact", form = "lumped", q = 1e4 }"#,
+        );
+        let e = run(&lumped);
+        assert!(
+            e.contains("filter 5 (violin_notches)") && e.contains("plant.suspension.form"),
+            "{e}"
+        );
+        let e = run(&NOTCHED.replace("margin_db = 10", "margin_db = -3"));
+        assert!(
+            e.contains("filter 5 (violin_notches)") && e.contains("margin_db = -3"),
+            "{e}"
+        );
+        let e = run(&NOTCHED.replace("margin_db = 10", "margin_db = 90"));
+        assert!(
+            e.contains("margin_db = 90 cannot be met") && e.contains("211.2"),
+            "{e}"
+        );
+        let twice = NOTCHED.replace(
+            "margin_db = 10\n",
+            "margin_db = 10\n\n[[filter]]\ntype = \"violin_notches\"\nfmax = \"500 Hz\"\nmargin_db = 6\n",
+        );
+        let e = run(&twice);
+        assert!(
+            e.contains("filter 6 (violin_notches)") && e.contains("filter 5"),
+            "{e}"
+        );
+        assert!(LoopSpec::from_toml(&NOTCHED.replace("margin_db = 10", "margin = 10")).is_err());
+        // the plain controller cannot design them
+        let e = LoopSpec::from_toml(NOTCHED)
+            .unwrap()
+            .controller()
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("controller_with"), "{e}");
     }
 
     #[test]

@@ -551,7 +551,7 @@ impl LoopSpec {
                 ))
             }
         };
-        let h = self.controller()?;
+        let (h, _) = self.controller_with(read)?;
         let sys = closed_loop_state_space(&plant, &h, opts.transfer)?;
         let poles: Vec<C64> = if sys.order() == 0 {
             vec![]
