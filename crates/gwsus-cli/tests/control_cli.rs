@@ -210,6 +210,64 @@ fn suspension_model_loop_matches_the_pendulum_loop() {
     }
 }
 
+/// The eq. 5.6 hold on the exact AIGO plant with violin notches designed
+/// from the plant's own modes: the text output says stable (Nyquist) and
+/// lists the notches; the JSON has `violin_notches` with every notched peak
+/// below the asked -10 dB; without the notches (margin filter removed) the
+/// same loop is unstable.
+#[test]
+fn suspension_model_loop_with_violin_notches_is_stable() {
+    let file = root().join("examples/control/aigo-suspension-loop-notched.toml");
+    let out = gwsus().args(["loop"]).arg(&file).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("stability: stable (nyquist)"), "{text}");
+    assert!(
+        text.contains("violin notch: group 1 (bending x) at 211.249207 Hz"),
+        "{text}"
+    );
+    let j = json_of(
+        &gwsus()
+            .args(["loop", "--json"])
+            .arg(&file)
+            .output()
+            .unwrap(),
+    );
+    assert_eq!(j["stable"], true);
+    assert_eq!(j["nyquist"]["closed_loop_rhp_poles"], 0);
+    let v = j["violin_notches"].as_array().unwrap();
+    assert!(v.iter().filter(|g| !g["notch_q"].is_null()).count() >= 2);
+    for g in v {
+        assert!(g["notched_peak_db"].as_f64().unwrap() <= -10.0, "{g}");
+    }
+    let bare = std::fs::read_to_string(&file)
+        .unwrap()
+        .replace(
+            "type = \"violin_notches\"",
+            "type = \"gain\"\nvalue = 1.0\n#",
+        )
+        .replace("fmax = \"1 kHz\"\nmargin_db = 10", "")
+        .replace(
+            "../assembly/aigo.toml",
+            &root()
+                .join("examples/assembly/aigo.toml")
+                .display()
+                .to_string(),
+        );
+    let p = tmp("unnotched-exact.toml", &bare);
+    let out = gwsus().args(["loop"]).arg(&p).output().unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        text.contains("stability: UNSTABLE, 4 closed-loop RHP poles (nyquist)"),
+        "{text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 #[test]
 fn suspension_model_loop_bad_dof_names_the_field() {
     let text = std::fs::read_to_string(root().join("examples/control/aigo-suspension-loop.toml"))

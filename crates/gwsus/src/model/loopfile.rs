@@ -1960,6 +1960,20 @@ mod tests {
                 .iter()
                 .any(|c| (c.ugf_hz / violin - 1.0).abs() < 1e-4));
         }
+        // docs/control.md: the un-notched exact loop
+        let cb = &b.analysis.crossings[0];
+        assert!((cb.ugf_hz - 52.333).abs() < 1e-3 && (cb.phase_margin_deg - 45.677).abs() < 1e-3);
+        let worst = b
+            .analysis
+            .gain_margins
+            .iter()
+            .filter(|g| g.freq_hz > 200.0)
+            .min_by(|x, y| x.gain_margin_db.total_cmp(&y.gain_margin_db))
+            .unwrap();
+        assert!(
+            (worst.freq_hz - 211.2467).abs() < 1e-4 && (worst.gain_margin_db + 36.96).abs() < 0.01,
+            "{worst:?}"
+        );
         // with them: stable by Nyquist
         let r = spec.run(&example_files).unwrap();
         let a = &r.analysis;
@@ -1968,8 +1982,24 @@ mod tests {
         assert_eq!(ny.closed_loop_rhp_poles, 0);
         assert_eq!(ny.open_loop_rhp_poles, 0);
         assert_eq!(a.crossings.len(), 1, "{:?}", a.crossings);
-        for g in a.gain_margins.iter().filter(|g| g.freq_hz > 200.0) {
-            assert!(g.gain_margin_db >= margin, "{g:?}");
+        let high: Vec<f64> = a
+            .gain_margins
+            .iter()
+            .filter(|g| g.freq_hz > 200.0)
+            .map(|g| g.gain_margin_db)
+            .collect();
+        assert!(high.iter().all(|&g| g >= margin), "{high:?}");
+        // docs/control.md: 17.68 to 130.5 dB
+        let (lo, hi) = high
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(l, h), &g| (l.min(g), h.max(g)));
+        assert!(
+            (lo - 17.68).abs() < 0.01 && (hi - 130.5).abs() < 0.1,
+            "{high:?}"
+        );
+        // groups without a notch: below -16 dB already (docs/control.md)
+        for v in r.violin_notches.iter().filter(|v| v.notch_q.is_none()) {
+            assert!(v.peak_db < -16.0, "{v:?}");
         }
         // |L| at every mode (from the modes' own frequencies, exact plant)
         let notched: Vec<_> = r
@@ -2013,6 +2043,7 @@ mod tests {
         let s = C64::new(0.0, TWO_PI * c.ugf_hz);
         let lag = (h.eval(s) / h0.eval(s)).arg().to_degrees();
         assert!(lag < 0.0 && lag > -1.0, "{lag}");
+        assert!((lag + 0.878).abs() < 1e-3, "{lag}");
         assert!(
             (c.phase_margin_deg - c0.phase_margin_deg - lag).abs() < 0.02,
             "{c:?} {c0:?} {lag}"
@@ -2039,6 +2070,14 @@ mod tests {
             (422.4915, 1540.7, 32.50),
             (633.7414, 36367.0, 12.04),
         ];
+        // peaks before and after (docs/control.md)
+        let peaks = [(43.48, -15.38), (16.50, -15.39), (-3.96, -15.43)];
+        for (v, (pb, pa)) in notched.iter().zip(peaks) {
+            assert!(
+                (v.peak_db - pb).abs() < 0.01 && (v.notched_peak_db - pa).abs() < 0.01,
+                "{v:?}"
+            );
+        }
         assert_eq!(q.len(), want.len(), "{q:?}");
         for ((f, qn, d), (wf, wq, wd)) in q.iter().zip(want) {
             assert!(
