@@ -2087,6 +2087,97 @@ mod tests {
         }
     }
 
+    /// A rational version of the notched example's plant: the lumped
+    /// suspension (rigid-body modes, Q 1e4) times a violin dipole per member
+    /// mode below 1 kHz that the exact plant shows as a peak (poles at the
+    /// mode's frequency and Q, zeros placed so that the peak is the exact
+    /// plant's there: `P_exact / P_lumped = 1 + i Q kappa` at the mode, `w_z^2
+    /// = w_p^2 (1 - kappa)`). Its closed-loop
+    /// poles (eigenvalues, not Nyquist) agree with the Nyquist verdicts of
+    /// the exact plant: 4 in the right half-plane without the notches, all
+    /// with negative real parts with them.
+    #[test]
+    fn notched_example_rational_version_has_stable_closed_loop_poles() {
+        use crate::control::margins::analyse_rational;
+        let spec = LoopSpec::from_toml(NOTCHED).unwrap();
+        let mut bare = spec.clone();
+        bare.filters
+            .retain(|f| !matches!(f, FilterSpec::ViolinNotches { .. }));
+        let mut lumped = bare.clone();
+        let sp = lumped.plant.suspension.as_mut().unwrap();
+        sp.form = SuspensionForm::Lumped;
+        sp.q = Some(1e4);
+        let Plant::Rational(g0) = lumped.plant(&example_files).unwrap() else {
+            panic!("lumped is rational")
+        };
+        let model = crate::model::assembly::load_model(crate::model::assembly::AIGO_TOML).unwrap();
+        let modes: Vec<(f64, f64)> = model
+            .assembly
+            .modes(1000.0)
+            .unwrap()
+            .iter()
+            .filter(|m| m.motion != "body")
+            .map(|m| (m.frequency_hz, m.q.unwrap()))
+            .collect();
+        let f: Vec<f64> = modes.iter().map(|m| m.0).collect();
+        let exact = plant_at(&spec.plant, &example_files, &f).unwrap();
+        let mut g = g0.clone();
+        let mut dipoles = 0;
+        for (&(fp, q), pe) in modes.iter().zip(&exact) {
+            let ratio = pe / g0.eval(C64::new(0.0, TWO_PI * fp));
+            let kappa = ratio.im / q;
+            if ratio.norm() < 2.0 {
+                // not a peak: a mode the drive or the readout does not see,
+                // or one sitting on an anti-resonance (the exact plant dips
+                // there); leaving it out only raises the loop gain
+                continue;
+            }
+            let fz = fp * (1.0 - kappa).sqrt();
+            let pair = |f: f64| {
+                crate::control::filters::resonance_roots(f, q)
+                    .unwrap()
+                    .to_vec()
+            };
+            g = g.series(&Zpk::new(pair(fz), pair(fp), (fp / fz).powi(2)).unwrap());
+            dipoles += 1;
+        }
+        assert!(dipoles >= 3, "{dipoles}");
+        // the rational version has the exact plant's peaks (within 10 %)
+        for (&(fp, _), pe) in modes.iter().zip(&exact) {
+            let s = C64::new(0.0, TWO_PI * fp);
+            if (pe / g0.eval(s)).norm() < 2.0 {
+                continue;
+            }
+            let gr = g.eval(s);
+            assert!(
+                (gr.norm() / pe.norm() - 1.0).abs() < 0.1,
+                "{fp}: {gr} vs {pe}"
+            );
+        }
+        let h0 = bare.controller().unwrap();
+        let (h, _) = spec.controller_with(&example_files).unwrap();
+        let before = analyse_rational(&g.series(&h0)).unwrap();
+        let rhp = before
+            .closed_loop_poles
+            .iter()
+            .filter(|p| p.re > 0.0)
+            .count();
+        assert_eq!(rhp, 4, "{:?}", before.closed_loop_poles);
+        let after = analyse_rational(&g.series(&h)).unwrap();
+        assert_eq!(
+            after.stability.is_stable(),
+            Some(true),
+            "{:?}",
+            after.stability
+        );
+        let worst = after
+            .closed_loop_poles
+            .iter()
+            .map(|p| p.re)
+            .fold(f64::MIN, f64::max);
+        assert!(worst < 0.0, "{worst}");
+    }
+
     /// violin_notches on a plant without modes, on the lumped form, with a
     /// bad margin, a margin that cannot be met or twice: each error names
     /// the filter entry and the field.
