@@ -196,6 +196,7 @@ impl Modes {
 
 /// Kinetic norm (total and its x and y parts), elastic and tension
 /// energies of a shape, and the elastic energy by (section, motion).
+#[derive(Default)]
 pub(crate) struct PieceEnergies {
     pub kinetic: f64,
     pub kx: f64,
@@ -1084,14 +1085,7 @@ impl ElementProblem {
     ) -> Option<PieceEnergies> {
         let el = &self.element;
         let (_, edges) = self.geometry(pieces);
-        let mut out = PieceEnergies {
-            kinetic: 0.0,
-            kx: 0.0,
-            ky: 0.0,
-            e_el: 0.0,
-            e_t: 0.0,
-            by: Vec::new(),
-        };
+        let mut out = PieceEnergies::default();
         for (e, &(i, l)) in edges.iter().enumerate() {
             let p = el.props()[i];
             let (s, mu) = if g == Group::Axial {
@@ -1141,14 +1135,7 @@ impl ElementProblem {
             return None;
         }
         let (_, edges) = self.geometry(pieces);
-        let mut out = PieceEnergies {
-            kinetic: 0.0,
-            kx: 0.0,
-            ky: 0.0,
-            e_el: 0.0,
-            e_t: 0.0,
-            by: Vec::new(),
-        };
+        let mut out = PieceEnergies::default();
         for (e, &(i, l)) in edges.iter().enumerate() {
             let p = el.props()[i];
             let (top, bot) = (nodal[e], nodal[e + 1]);

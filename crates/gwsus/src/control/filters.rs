@@ -5,14 +5,16 @@
 use super::zpk::Zpk;
 use super::{ControlError, C64, TWO_PI};
 
-fn positive(name: &str, v: f64) -> Result<f64, ControlError> {
+/// `v` if positive and finite, else a parameter error naming `name` (the
+/// one check of the control, isolation and simulation inputs).
+pub(crate) fn positive(name: &str, v: f64) -> Result<f64, ControlError> {
     if v > 0.0 && v.is_finite() {
         Ok(v)
     } else {
         Err(ControlError::Parameter {
             name: name.into(),
             value: v,
-            expected: "a positive finite number".into(),
+            expected: "a positive finite value".into(),
         })
     }
 }

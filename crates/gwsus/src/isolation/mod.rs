@@ -306,7 +306,7 @@ impl Stage {
     /// The element's two-port at angular frequency `omega` for `load_kg`
     /// carried, without the `q` loss.
     fn element(&self, load_kg: f64, omega: f64) -> Result<TwoPort, ControlError> {
-        use stages::positive;
+        use crate::control::filters::positive;
         let r = |k: f64| C64::new(k, 0.0);
         Ok(match &self.restoring {
             Restoring::Pendulum { length_m, wires } => {

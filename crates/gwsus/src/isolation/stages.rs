@@ -10,6 +10,7 @@
 //! own inertia.
 
 use crate::constants::G_N;
+use crate::control::filters::positive;
 use crate::control::{ControlError, C64};
 use std::f64::consts::PI;
 
@@ -42,18 +43,6 @@ impl TwoPort {
             zab: self.zab - k,
             zbb: self.zbb + k,
         }
-    }
-}
-
-pub(crate) fn positive(name: &str, v: f64) -> Result<f64, ControlError> {
-    if v > 0.0 && v.is_finite() {
-        Ok(v)
-    } else {
-        Err(ControlError::Parameter {
-            name: name.into(),
-            value: v,
-            expected: "a positive finite value".into(),
-        })
     }
 }
 

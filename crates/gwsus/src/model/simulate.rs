@@ -22,6 +22,7 @@
 //! of one of its closed-loop transfers (negative feedback, `L = P H`)
 //! built as a rational state space, so its plant must be rational.
 
+use crate::control::filters::positive;
 use crate::control::sim::{
     default_times, pole_verdict, simulate_response, step_count, ForceLaw, MirrorStop, PoleVerdict,
     ResponseKind, StopTrajectory, TimeResponse,
@@ -162,18 +163,6 @@ pub struct MirrorStopReport {
     pub trajectory: StopTrajectory,
     /// Things the user should know (no stop within the time).
     pub warnings: Vec<String>,
-}
-
-fn positive(name: &str, v: f64) -> Result<f64, ControlError> {
-    if v > 0.0 && v.is_finite() {
-        Ok(v)
-    } else {
-        Err(ControlError::Parameter {
-            name: name.into(),
-            value: v,
-            expected: "a positive value".into(),
-        })
-    }
 }
 
 /// Rename a parameter error of the simulation (`dt`, `t_end`) to its field
