@@ -90,6 +90,20 @@ pub enum DynamicsError {
     },
 }
 
+/// A massless spring between a member's top end and the point it hangs
+/// from (a blade), as the static equilibrium sees it. Frame: global axes
+/// (x along the beam, L; y transverse, T; z vertical up, V).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TipSpring {
+    /// Stiffness along the tip direction, N/m.
+    pub stiffness_n_per_m: f64,
+    /// Unit tip direction, global axes, in the model geometry (it turns
+    /// with the body the spring is fixed to).
+    pub direction: [f64; 3],
+    /// Stiffness across the tip direction, N/m; `None`: rigid.
+    pub across_stiffness_n_per_m: Option<f64>,
+}
+
 /// A distributed member between two end points, seen from its ends.
 pub trait EndStiffness {
     /// The member's name (for messages).
@@ -187,6 +201,25 @@ pub trait EndStiffness {
     /// always safe: it only disables the mirror-symmetry reduction.
     fn reflection_symmetric(&self) -> bool {
         false
+    }
+
+    /// The spring at the member's top end that the member's tension acts
+    /// through (a blade), for the static equilibrium: `None` (the default)
+    /// for a member attached directly.
+    fn top_spring(&self) -> Option<TipSpring> {
+        None
+    }
+
+    /// The member's own static end stiffness under `tension_n`, without a
+    /// [`top_spring`](EndStiffness::top_spring): the end stiffness at zero
+    /// frequency, loss-free. The static equilibrium reads its axial entry
+    /// (E A / L of a uniform member, the series stiffness of its sections
+    /// otherwise) and its torsion entry.
+    fn static_end_stiffness(
+        &self,
+        tension_n: f64,
+    ) -> Result<[[Complex64; 12]; 12], DynamicsError> {
+        self.end_dynamic_stiffness(0.0, tension_n, LossSelect::NONE)
     }
 
     /// Tell the member its frame: `r` rotates the member's own axes (z

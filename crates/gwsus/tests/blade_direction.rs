@@ -57,9 +57,8 @@ fn vertical_modes(text: &str) -> (f64, f64) {
     (l, w)
 }
 
-/// The four wires' common tension in the model, N. Issue 12 item 2 (exact
-/// statics, not done here) will make it m g / (4 cos theta); the closed
-/// forms use the tension the model's linear load-sharing solve gives.
+/// The four wires' common tension in the model, N: the exact statics'
+/// m g / (4 cos theta) (issue 12 item 2, tests/statics.rs).
 fn tension(text: &str) -> f64 {
     let a = load_model(text).unwrap().assembly;
     let t = a.tensions().to_vec();

@@ -66,7 +66,7 @@
 //! bending across it (thesis eqs. 2.8-2.10: tau = rho C t^2 / (pi^2 kappa),
 //! Delta = E alpha^2 T / (rho C)).
 
-use crate::dynamics::{DynamicsError, EndStiffness, LossSelect};
+use crate::dynamics::{DynamicsError, EndStiffness, LossSelect, TipSpring};
 use crate::material::loss::{LossLaw, LossOptions};
 use crate::material::Material;
 use crate::section::{BendDir, Motion, Profile};
@@ -637,6 +637,18 @@ impl EndStiffness for BladedMember {
         loss: LossSelect,
     ) -> Result<[[C; 12]; 12], DynamicsError> {
         self.end_dynamic_stiffness_masked(omega, tension_n, loss, [true; 4])
+    }
+
+    fn top_spring(&self) -> Option<TipSpring> {
+        Some(TipSpring {
+            stiffness_n_per_m: self.blade.stiffness_n_per_m,
+            direction: self.blade.direction,
+            across_stiffness_n_per_m: self.blade.across_stiffness_n_per_m,
+        })
+    }
+
+    fn static_end_stiffness(&self, tension_n: f64) -> Result<M12, DynamicsError> {
+        self.inner.static_end_stiffness(tension_n)
     }
 
     /// The tip direction in the member's frame is `R^T d`.

@@ -42,6 +42,7 @@ pub mod linalg;
 pub mod lumped;
 pub mod response;
 pub mod spring_loss;
+mod statics;
 mod sweep;
 mod symmetry;
 pub mod wire;
@@ -230,6 +231,12 @@ pub enum AssemblyError {
         /// the eigenvalue of M^-1 K
         eigenvalue: f64,
     },
+    /// The static solve found no equilibrium.
+    #[error("no static equilibrium: {reason}")]
+    NoEquilibrium {
+        /// what failed and where
+        reason: String,
+    },
     /// D(w) is singular at this frequency (an exact resonance of a loss-free model).
     #[error("the assembly's dynamic stiffness is singular at {frequency_hz} Hz")]
     Singular {
@@ -266,10 +273,19 @@ pub struct SectionStress {
 pub struct MemberLoad {
     /// Member name.
     pub name: String,
-    /// Tension, N.
+    /// Tension, N (the mean tension of a member with mass).
     pub tension_n: f64,
     /// Stress in each section.
     pub sections: Vec<SectionStress>,
+    /// Distance between the member's ends at equilibrium (its stretched
+    /// chord; the model length is the unstretched one), m.
+    pub length_m: f64,
+    /// Unit direction of the chord at equilibrium, bottom to top, global
+    /// axes (x L, y T, z V).
+    pub direction: [f64; 3],
+    /// Displacement of the blade tip from its unloaded position, m, global
+    /// axes; `None` for a member without a blade.
+    pub blade_deflection_m: Option<[f64; 3]>,
 }
 
 /// Static force in one spring.
@@ -281,9 +297,12 @@ pub struct SpringLoad {
     pub force: [f64; 6],
 }
 
-/// The static equilibrium under gravity (linear: the model geometry is the
-/// equilibrium geometry, the load is shared according to the members' and
-/// springs' stiffnesses, which settles statically indeterminate designs).
+/// The static equilibrium under gravity: the geometrically nonlinear
+/// statics of [`statics`] (members pull along their current chords, blades
+/// deflect, springs add their preloads), solved by Newton's method from the
+/// unloaded model geometry. The dynamics is linearised with these forces at
+/// the model geometry (the sag changes the geometry by the members' strain,
+/// below 1e-2, and by blade deflections along the blade tips' lines).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Equilibrium {
     /// Member tensions and stresses.
@@ -291,8 +310,19 @@ pub struct Equilibrium {
     /// Spring forces.
     pub springs: Vec<SpringLoad>,
     /// Static displacement of each body from the unloaded geometry,
-    /// `[x, y, z, rx, ry, rz]`, m and rad.
+    /// `[x, y, z, rx, ry, rz]` (translation of the centre of mass and
+    /// rotation vector), m and rad.
     pub sag: Vec<[f64; 6]>,
+    /// Position of each body's centre of mass at equilibrium, m.
+    pub positions_m: Vec<[f64; 3]>,
+    /// Newton steps the static solve took (a diagnostic, not in the JSON:
+    /// it and the residual are rounding-level details).
+    #[serde(skip)]
+    pub newton_iterations: usize,
+    /// The largest unbalanced force left on a body over the total weight
+    /// (moments over the weight times the longest member); below 1e-10.
+    #[serde(skip)]
+    pub residual: f64,
     /// Warnings (stress above working stress).
     pub warnings: Vec<String>,
 }
@@ -302,6 +332,17 @@ pub struct Equilibrium {
 /// quad on one core (issue 15 item 2, docs/reliability.md). A longer
 /// sweep is refused with its estimate before any work is done.
 pub const MAX_SWEEP_WORK: usize = 4_000_000;
+
+/// A body that the static equilibrium turns by more than this from the
+/// model geometry gets a warning (the dynamics is linearised at the model
+/// geometry), rad.
+pub const TURN_WARNING_RAD: f64 = 1e-3;
+
+/// A body that the static equilibrium turns by more than this from the
+/// model geometry is refused: the geometric terms of the linearised
+/// dynamics (attachment offsets, inertia axes) would be wrong by about this
+/// fraction, rad.
+pub const TURN_LIMIT_RAD: f64 = 0.1;
 
 /// A suspension assembly with its equilibrium solved.
 #[derive(Debug)]
@@ -598,6 +639,9 @@ impl Assembly {
                 members: vec![],
                 springs: vec![],
                 sag: vec![],
+                positions_m: vec![],
+                newton_iterations: 0,
+                residual: 0.0,
                 warnings: vec![],
             },
             tensions: vec![],
@@ -967,8 +1011,11 @@ impl Assembly {
                 }
             }
         }
+        // The linear load-sharing solve about the model geometry: the start
+        // of the Newton iteration, whose factored stiffness is the
+        // iteration matrix.
         let mut q = vec![C::new(0.0, 0.0); n];
-        let mut member_global = Parts::from(Vec::new());
+        let mut lu = None;
         // Fixed point on the tensions: they change only the string stiffness,
         // which does not carry the vertical load, so this converges at once.
         for _ in 0..3 {
@@ -982,11 +1029,11 @@ impl Assembly {
             }
             let parts = Parts::from(parts);
             let d = self.assemble(&parts, 0.0, true);
-            let lu = Lu::new(d).map_err(|s| AssemblyError::Unstable {
+            let l = Lu::new(d).map_err(|s| AssemblyError::Unstable {
                 dof: self.dof_names()[s.step.min(n - 1)].clone(),
                 eigenvalue: 0.0,
             })?;
-            q = lu.solve(&f);
+            q = l.solve(&f);
             for (e, t) in tensions.iter_mut().enumerate() {
                 let m = &self.members[e];
                 let ut = self.end_motion(&m.top, &q);
@@ -1004,9 +1051,17 @@ impl Assembly {
                 }
                 *t = dot(ft, ax);
             }
-            member_global = parts;
+            lu = Some(l);
         }
-        drop(member_global);
+        // The exact statics (issue 12 item 2), from the linear sag.
+        let start: Vec<[f64; 6]> = (0..nb)
+            .map(|b| std::array::from_fn(|i| q[6 * b + i].re))
+            .collect();
+        let solution = match &lu {
+            Some(lu) => statics::Statics::new(self, &tensions)?.solve(start, lu)?,
+            None => unreachable!("the fixed point runs at least once"),
+        };
+        let tensions = solution.forces.tensions.clone();
         let mut loads = Vec::new();
         let mut warnings = Vec::new();
         for (e, m) in self.members.iter().enumerate() {
@@ -1043,35 +1098,50 @@ impl Assembly {
                 name: m.name.clone(),
                 tension_n: t,
                 sections,
+                length_m: solution.forces.lengths[e],
+                direction: solution.forces.chords[e],
+                blade_deflection_m: m.element.top_spring().map(|_| solution.tips[e]),
             });
         }
-        // spring forces: preload - K (u_to - u_from)
-        let mut spring_loads = Vec::new();
-        let mut spring_forces = Vec::new();
-        for s in &self.springs {
-            let ut = self.end_motion(&s.to, &q);
-            let uf = self.end_motion(&s.from, &q);
-            let mut force = s.preload;
-            for (i, fi) in force.iter_mut().enumerate() {
-                for j in 0..6 {
-                    *fi -= s.stiffness[i][j] * (ut[j] - uf[j]).re;
-                }
-            }
-            spring_forces.push(force);
-            spring_loads.push(SpringLoad {
+        let spring_forces = solution.forces.spring_forces.clone();
+        let spring_loads = self
+            .springs
+            .iter()
+            .zip(&spring_forces)
+            .map(|(s, force)| SpringLoad {
                 name: s.name.clone(),
-                force,
-            });
-        }
-        let sag = (0..nb)
-            .map(|b| {
-                let mut v = [0.0; 6];
-                for (i, vi) in v.iter_mut().enumerate() {
-                    *vi = q[6 * b + i].re;
-                }
-                v
+                force: *force,
             })
             .collect();
+        let sag = solution.poses.clone();
+        let positions_m = self
+            .bodies
+            .iter()
+            .zip(&sag)
+            .map(|(b, p)| std::array::from_fn(|i| b.position_m[i] + p[i]))
+            .collect();
+        for (bi, (b, p)) in self.bodies.iter().zip(&sag).enumerate() {
+            let turn = (p[3] * p[3] + p[4] * p[4] + p[5] * p[5]).sqrt();
+            if turn > TURN_LIMIT_RAD {
+                let held = self.held_by(bi);
+                return Err(invalid(
+                    format!("body.{}", b.name),
+                    format!(
+                        "the static equilibrium turns the body by {turn:.4e} rad (rotation vector [{:.3e}, {:.3e}, {:.3e}] rad about x, y, z) from the model geometry, more than the {TURN_LIMIT_RAD} rad within which the dynamics, linearised at the model geometry, holds; give the geometry of the hanging pose (attachment points of {} placed so that the body hangs level)",
+                        p[3],
+                        p[4],
+                        p[5],
+                        held
+                    ),
+                ));
+            }
+            if turn > TURN_WARNING_RAD {
+                warnings.push(format!(
+                    "body {}: the static equilibrium turns it by {turn:.3e} rad from the model geometry, where the dynamics is linearised; place the attachment points so that it hangs level",
+                    b.name
+                ));
+            }
+        }
         // geometric stiffness of the static forces at offsets
         let mut kg = vec![[[0.0; 3]; 3]; nb];
         let mut add = |att: &Attachment, force: [f64; 3]| {
@@ -1102,9 +1172,34 @@ impl Assembly {
             members: loads,
             springs: spring_loads,
             sag,
+            positions_m,
+            newton_iterations: solution.iterations,
+            residual: solution.residual,
             warnings,
         };
         Ok(())
+    }
+
+    /// The elements and springs attached to body `b`, as field paths
+    /// (`element.NAME, spring.NAME`), for messages.
+    pub(crate) fn held_by(&self, b: usize) -> String {
+        let held: Vec<String> = self
+            .members
+            .iter()
+            .filter(|m| [m.top.anchor, m.bottom.anchor].contains(&Anchor::Body(b)))
+            .map(|m| format!("element.{}", m.name))
+            .chain(
+                self.springs
+                    .iter()
+                    .filter(|s| [s.to.anchor, s.from.anchor].contains(&Anchor::Body(b)))
+                    .map(|s| format!("spring.{}", s.name)),
+            )
+            .collect();
+        if held.is_empty() {
+            "its members".to_string()
+        } else {
+            held.join(", ")
+        }
     }
 
     fn check_stability(&self) -> Result<(), AssemblyError> {

@@ -807,14 +807,15 @@ section = [ {{ length = "{l} m", material = "steel-c85", fibre = {{ radius = "{r
             text += "[readout]\nbody = \"b\"\nspot = [\"-0.03 m\", \"0.01 m\", \"0.02 m\"]\n";
             let a = match load_model(&text) {
                 Ok(l) => l.assembly,
-                // An overloaded or unstable random design is refused with a
-                // message saying so, then rejected: proptest counts the
+                // An overloaded or unstable random design, or one hanging
+                // more than 0.1 rad from level, is refused with a message
+                // saying so, then rejected: proptest counts the
                 // rejections and fails the test if they swamp the accepted
                 // cases, so a model that never builds cannot pass.
                 Err(e) => {
                     let msg = e.to_string();
                     prop_assert!(
-                        ["unstable", "stress", "compression", "breaking"].iter().any(|k| msg.contains(k)),
+                        ["unstable", "stress", "compression", "breaking", "turns the body"].iter().any(|k| msg.contains(k)),
                         "unexpected refusal: {}", msg
                     );
                     prop_assume!(false);
