@@ -224,3 +224,73 @@ fn blade_wire_internal_mode_is_counted() {
     let n = a.count_modes_below(2.0 * PI * want * 1.05).unwrap();
     assert_eq!(n, modes.len());
 }
+
+/// Issue 12 item 8: the quad with the installed aLIGO fibres (20 mm necks
+/// of 400 um radius, a 550 mm middle of 200 um radius;
+/// examples/assembly/aligo-quad-20mm-necks.toml). Its fibres' violin modes,
+/// harmonic by harmonic, against the measured aLIGO ones: LHO aLOG 57649
+/// (Kissel and Sadecki 2021, four ITMY fibres in air: fundamentals 501.4 to
+/// 508.1 Hz, 3rd 1448 to 1485 Hz, 4th 1930 to 1953 Hz, 5th 2392 to 2414
+/// Hz) and the installed detectors (L1 500-515 Hz and 991-1025 Hz; H1
+/// 500-509 Hz, 991-1010 Hz, 1456-1485 Hz). The model's fibres are nominal
+/// (the real ones differ in radius by a few um and in neck profile, which
+/// spreads the measured values by 1-2 %). Measured here: 508.65, 1015.97,
+/// 1520.47, 2020.37, 2513.47 Hz: the first two inside the measured ranges,
+/// the 3rd to 5th 2.4 %, 3.4 % and 4.1 % above them. The model's harmonics
+/// fall below n times its fundamental (by 1.3, 5.5, 14 and 30 Hz: the
+/// necks' extra mass, which the higher harmonics feel more, outweighs the
+/// bending stiffness, which would push them above), as measured, but less
+/// than the measured "about 25 Hz per harmonic": the real necks taper over
+/// a longer length with more mass near the welds than two 20 mm cylinders
+/// (docs/validation.md). Asserted: the fundamental and 2nd harmonic inside
+/// the measured ranges widened by 1 % (the fibres' spread), the higher
+/// harmonics within 5 % (the neck-profile difference), and every harmonic
+/// below n times the fundamental.
+#[test]
+fn aligo_20mm_necks_violin_harmonics_match_the_measured_ones() {
+    let text = include_str!("../../../examples/assembly/aligo-quad-20mm-necks.toml");
+    let a = load_model(text).unwrap().assembly;
+    let modes = a.modes(2600.0).unwrap();
+    // the fibres' own bending modes, grouped by harmonic (the 4 fibres x 2
+    // planes of a harmonic lie within 1 % of each other)
+    let violin: Vec<f64> = modes
+        .iter()
+        .filter(|m| {
+            m.motion == "bending" && m.element.as_deref().is_some_and(|e| e.starts_with("fibre"))
+        })
+        .map(|m| m.frequency_hz)
+        .collect();
+    let mut groups: Vec<Vec<f64>> = Vec::new();
+    for f in violin {
+        match groups.last_mut() {
+            Some(g) if f < 1.01 * g[0] => g.push(f),
+            _ => groups.push(vec![f]),
+        }
+    }
+    let centre: Vec<f64> = groups
+        .iter()
+        .map(|g| g.iter().sum::<f64>() / g.len() as f64)
+        .collect();
+    eprintln!("20 mm necks: fibre violin harmonics {centre:?} Hz ({:?} modes each)", groups.iter().map(|g| g.len()).collect::<Vec<_>>());
+    assert_eq!(groups.len(), 5, "{groups:?}");
+    assert!(groups.iter().all(|g| g.len() == 8), "{groups:?}");
+    // measured ranges, Hz (the union of the sources above)
+    let measured = [
+        (500.0, 515.0),
+        (991.0, 1025.0),
+        (1448.0, 1485.0),
+        (1930.0, 1953.0),
+        (2392.0, 2414.0),
+    ];
+    for (n, (f, (lo, hi))) in centre.iter().zip(measured).enumerate() {
+        let tol = if n < 2 { 0.01 } else { 0.05 };
+        assert!(
+            *f > (1.0 - tol) * lo && *f < (1.0 + tol) * hi,
+            "harmonic {}: {f} Hz vs measured {lo}-{hi} Hz",
+            n + 1
+        );
+        if n > 0 {
+            assert!(*f < (n + 1) as f64 * centre[0], "harmonic {}: {f} Hz", n + 1);
+        }
+    }
+}
