@@ -15,6 +15,11 @@ next to this script:
   (suspension_thermal; the aLIGO budget multiplies this by 4 test masses)
 - noise_h, noise_v: its horizontal part and its vertical part (already
   multiplied by theta^2), m^2/Hz
+- noise_total_dil_nan, noise_h_dil_nan, noise_v_dil_nan: the same three
+  with ifo.yaml's Stage[1..3].Dilution (106, 80, 87) set to nan, so that
+  pygwinc computes the steel wires' dilution itself, length / d_bend
+  (suspQuad: "if not, calculate"), the physics of a 6-DOF model that has
+  no dilution input
 - theta: the vertical-horizontal coupling angle pygwinc used (rad)
 - timing: median wall time of the job (suspension TFs + thermal noise)
 
@@ -51,6 +56,17 @@ def main():
     noise_h = sum(susptherm_stage(freq, sus, sustf, n, "horiz") for n in range(4))
     noise_v = sum(susptherm_stage(freq, sus, sustf, n, "vert") for n in range(4))
 
+    # the steel stages with pygwinc's computed dilution, length / d_bend
+    ifo_nan = gwinc.Struct.from_file(
+        os.path.join(os.path.dirname(gwinc.__file__), "ifo", "aLIGO", "ifo.yaml")
+    )
+    for n in range(1, 4):
+        ifo_nan.Suspension.Stage[n].Dilution = float("nan")
+    sustf_nan, noise_nan = job(freq, ifo_nan)
+    sus_nan = ifo_nan.Suspension
+    noise_h_nan = sum(susptherm_stage(freq, sus_nan, sustf_nan, n, "horiz") for n in range(4))
+    noise_v_nan = sum(susptherm_stage(freq, sus_nan, sustf_nan, n, "vert") for n in range(4))
+
     # timing: the whole job (TFs + noise), median of repeated runs
     times = []
     for _ in range(60):
@@ -74,6 +90,9 @@ def main():
         "noise_total": g(noise),
         "noise_h": g(noise_h),
         "noise_v": g(noise_v),
+        "noise_total_dil_nan": g(noise_nan),
+        "noise_h_dil_nan": g(noise_h_nan),
+        "noise_v_dil_nan": g(noise_v_nan),
         "timing": {
             "what": "precomp_suspension + suspension_thermal, 3000 points",
             "median_ms": med * 1e3,

@@ -149,6 +149,37 @@ pub trait EndStiffness {
         None
     }
 
+    /// The end stiffness whose imaginary part, divided by
+    /// [`bulk_loss_angle`](EndStiffness::bulk_loss_angle), is the member's
+    /// elastic energy form: the bulk loss of the member's own sections on
+    /// and every other loss off, including that of a spring inside the
+    /// member (a blade, whose elastic energy is a spring's, not the
+    /// member's). The default is
+    /// [`end_dynamic_stiffness`](EndStiffness::end_dynamic_stiffness) with
+    /// bulk loss only.
+    fn bulk_dissipation_stiffness(
+        &self,
+        omega: f64,
+        tension_n: f64,
+    ) -> Result<[[Complex64; 12]; 12], DynamicsError> {
+        let bulk = LossSelect {
+            surface: false,
+            thermoelastic: false,
+            ..LossSelect::ALL
+        };
+        self.end_dynamic_stiffness(omega, tension_n, bulk)
+    }
+
+    /// Choose the thermoelastic strength of the member's sections:
+    /// `Some(tension_n)`, the tension-dependent form of Cagnoli and Willems
+    /// (Phys. Rev. B 65, 174111, 2002) with each section's static stress
+    /// `tension_n` / area; `None`, the linear E alpha^2 T / (rho C) (thesis
+    /// eq. 2.9). An assembly calls this once per member after its
+    /// equilibrium, with the member's equilibrium tension, so the loss laws
+    /// are computed once and not per frequency. The default ignores it (a
+    /// member without thermoelastic loss).
+    fn set_thermoelastic_stress(&mut self, _tension_n: Option<f64>) {}
+
     /// Loss angle and dilution factor (thesis eq. 3.6) of the member's own
     /// clamped-clamped mode of `motion` (index as in
     /// [`clamped_modes_below_by_motion`](EndStiffness::clamped_modes_below_by_motion))

@@ -117,61 +117,199 @@ fn quad_6dof_longitudinal_response_agrees_with_chain_and_pygwinc() {
     }
 }
 
+/// The reference's points from 5 to 100 Hz (every `step`-th), as (indices,
+/// frequencies).
+fn band(r: &Reference, step: usize) -> (Vec<usize>, Vec<f64>) {
+    let idx: Vec<usize> = (0..r.freq_hz.len())
+        .step_by(step)
+        .filter(|&i| r.freq_hz[i] < 100.0)
+        .collect();
+    let f = idx.iter().map(|&i| r.freq_hz[i]).collect();
+    (idx, f)
+}
+
+/// The 6-DOF quad's thermal-noise PSD (m^2/Hz) along a beam tilted by
+/// pygwinc's theta (so that it holds the vertical coupling), with the
+/// elements and thermoelastic strength given, and its modes below 200 Hz.
+fn quad6_noise(kind: &str, te: &str, theta: f64, f: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let beam = format!("[{}, 0, {}]", theta.cos(), theta.sin());
+    let text = apply_overrides(
+        QUAD6,
+        &[
+            ("readout.beam".into(), beam),
+            ("model.elements".into(), kind.into()),
+            ("model.thermoelastic".into(), te.into()),
+        ],
+    )
+    .unwrap();
+    let a = load_model(&text).unwrap().assembly;
+    let n: Vec<f64> = a
+        .thermal_noise_total(f)
+        .unwrap()
+        .iter()
+        .map(|x| x * x)
+        .collect();
+    let res = a
+        .modes(200.0)
+        .unwrap()
+        .iter()
+        .map(|m| m.frequency_hz)
+        .collect();
+    (n, res)
+}
+
+/// How many of the frequencies in `lo..hi` Hz [`worst`] compares.
+fn compared(f: &[f64], res: &[f64], lo: f64, hi: f64) -> usize {
+    f.iter()
+        .filter(|x| **x >= lo && **x < hi && !res.iter().any(|r| (*x / r - 1.0).abs() < 0.02))
+        .count()
+}
+
+/// [`worst`] restricted to `lo..hi` Hz.
+fn worst_in(f: &[f64], a: &[f64], b: &[f64], res: &[f64], lo: f64, hi: f64) -> (f64, f64) {
+    let keep: Vec<usize> = (0..f.len()).filter(|&i| f[i] >= lo && f[i] < hi).collect();
+    let pick = |v: &[f64]| keep.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+    worst(&pick(f), &pick(a), &pick(b), res)
+}
+
 #[test]
 fn quad_6dof_noise_agrees_with_chain_of_the_same_physics() {
-    // The 6-DOF model's thermal noise along a beam tilted by pygwinc's theta
-    // (so it holds the vertical coupling) against the 1-D chain switched to
-    // the 6-DOF model's physics: linear thermoelastic strength (the
-    // assembly's elements use E alpha^2 T / (rho C), no stress term),
-    // dilution from the bending length instead of ifo.yaml's Dilution, and
-    // the wires' axial compliance in series with the blades. Compared from
-    // 5 to 100 Hz: the deviation grows with frequency as (f / f_violin)^2
-    // (massless wires have no distributed mass; pygwinc's continuum fibre
-    // is a uniform beam with the end radius's bending stiffness, the exact
-    // element the stepped taper).
+    // The 6-DOF model's thermal noise against the 1-D chain switched to
+    // the 6-DOF model's physics: dilution from the bending length instead
+    // of ifo.yaml's Dilution, the wires' axial compliance in series with
+    // the blades, and the same thermoelastic strength in both (linear, and
+    // the stress-dependent form of Cagnoli and Willems). Compared from 5 to
+    // 100 Hz: the deviation at the top of the band grows as (f /
+    // f_violin)^2 (massless wires have no distributed mass; pygwinc's
+    // continuum fibre is a uniform beam with the end radius's bending
+    // stiffness, the exact element the stepped taper).
     let r: Reference = serde_json::from_str(JSON).unwrap();
-    let f: Vec<f64> = r
-        .freq_hz
-        .iter()
-        .step_by(10)
-        .copied()
-        .filter(|f| *f < 100.0)
-        .collect();
-    let th = r.theta;
-    let beam = format!("[{}, 0, {}]", th.cos(), th.sin());
+    let (_, f) = band(&r, 10);
     let mut t = QUAD1.to_string();
     for d in ["dilution = 87\n", "dilution = 80\n", "dilution = 106\n"] {
         t = t.replace(d, "");
     }
     t = t.replace("wire_vertical = false", "wire_vertical = true");
-    t = t.replace("[chain]\n", "[chain]\nthermoelastic = \"linear\"\n");
-    let chain = load_chain(&t).unwrap().response(&f).unwrap();
-    // measured: massless 6.3 %, exact 4.4 %, both at the top of the band
-    for (kind, tol) in [("massless", 0.07), ("exact", 0.07)] {
-        let text = apply_overrides(
-            QUAD6,
-            &[
-                ("readout.beam".into(), beam.clone()),
-                ("model.elements".into(), kind.into()),
-            ],
-        )
-        .unwrap();
-        let a = load_model(&text).unwrap().assembly;
-        let n6: Vec<f64> = a
-            .thermal_noise_total(&f)
-            .unwrap()
-            .iter()
-            .map(|x| x * x)
-            .collect();
-        let res: Vec<f64> = a
-            .modes(200.0)
-            .unwrap()
-            .iter()
-            .map(|m| m.frequency_hz)
-            .collect();
-        let (d, at) = worst(&f, &n6, &chain.noise, &res);
-        eprintln!("{kind}: noise PSD vs chain {d:.3e} at {at:.1} Hz");
-        assert!(d < tol, "{kind}: {:.2} % at {at} Hz", d * 100.0);
+    for te in ["linear", "stress"] {
+        let tc = t.replace("[chain]\n", &format!("[chain]\nthermoelastic = \"{te}\"\n"));
+        let chain = load_chain(&tc).unwrap().response(&f).unwrap();
+        // measured (linear / stress), 5-100 Hz: massless 6.3 / 6.2 %, exact
+        // 4.4 / 4.3 %, all at the top of the band; 8-60 Hz: massless 2.5 /
+        // 2.4 %, exact 1.8 / 1.8 %. With the same physics on both sides the
+        // deviation is the wire inertia the chain's lumped stages and the
+        // massless wires lack (growing as f^2 above the band's middle) and
+        // the 6-DOF model's pitch and roll (below 8 Hz, near the pitch and
+        // bounce modes): held to 7 % (massless) and 5 % (exact) over the
+        // band, 3 % over 8-60 Hz, where neither enters much.
+        for kind in ["massless", "exact"] {
+            let (n6, res) = quad6_noise(kind, te, r.theta, &f);
+            let (d, at) = worst(&f, &n6, &chain.noise, &res);
+            let (dm, atm) = worst_in(&f, &n6, &chain.noise, &res, 8.0, 60.0);
+            eprintln!(
+                "{te} {kind}: noise PSD vs chain {d:.3e} at {at:.1} Hz (5-100 Hz, {} points), {dm:.3e} at {atm:.1} Hz (8-60 Hz, {} points)",
+                compared(&f, &res, 0.0, 100.0),
+                compared(&f, &res, 8.0, 60.0)
+            );
+            let tol = if kind == "exact" { 0.05 } else { 0.07 };
+            assert!(d < tol, "{te} {kind}: {:.2} % at {at} Hz", d * 100.0);
+            assert!(
+                dm < 0.03,
+                "{te} {kind}, 8-60 Hz: {:.2} % at {atm} Hz",
+                dm * 100.0
+            );
+        }
+    }
+}
+
+#[test]
+fn quad_6dof_noise_with_stress_thermoelastic_agrees_with_pygwinc() {
+    // Issue 12 item 6: with each section's equilibrium stress in its
+    // thermoelastic strength (`[model] thermoelastic = "stress"`, the
+    // example's setting), the 6-DOF quad's suspension thermal noise is
+    // pygwinc's. pygwinc's upper stages take ifo.yaml's Dilution (87, 80,
+    // 106); a 6-DOF model has no such input and gets L / d_bend (92.6, 87,
+    // 121) from the wires' bending, which is what pygwinc itself computes
+    // when Dilution is nan (suspQuad: "if not, calculate"), the reference's
+    // `noise_total_dil_nan`. Against that, the same loss physics, within
+    // 5 % from 5 to 100 Hz; against ifo.yaml's dilution, within 5 % from
+    // 10 to 100 Hz (below, the upper stages' horizontal noise, 10 % higher
+    // with pygwinc's smaller dilution, dominates). Exclusion: 2 % around
+    // every local maximum of pygwinc's PSDs (validation/quad/README.md) and
+    // around every mode of the 6-DOF model (it has pitch, roll and yaw,
+    // which pygwinc has not).
+    #[derive(Deserialize)]
+    struct Noise {
+        freq_hz: Vec<f64>,
+        noise_total: Vec<f64>,
+        noise_h: Vec<f64>,
+        noise_v: Vec<f64>,
+        noise_total_dil_nan: Vec<f64>,
+        noise_h_dil_nan: Vec<f64>,
+        noise_v_dil_nan: Vec<f64>,
+    }
+    let r: Reference = serde_json::from_str(JSON).unwrap();
+    let p: Noise = serde_json::from_str(JSON).unwrap();
+    let peaks = |y: &[f64]| -> Vec<f64> {
+        (1..y.len() - 1)
+            .filter(|&i| y[i] > y[i - 1] && y[i] > y[i + 1])
+            .map(|i| p.freq_hz[i])
+            .collect()
+    };
+    let mut py_res = Vec::new();
+    for y in [
+        &p.noise_total,
+        &p.noise_h,
+        &p.noise_v,
+        &p.noise_total_dil_nan,
+        &p.noise_h_dil_nan,
+        &p.noise_v_dil_nan,
+    ] {
+        py_res.extend(peaks(y));
+    }
+    let (idx, f) = band(&r, 5);
+    let at = |v: &[f64]| idx.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+    let (py, py_nan) = (at(&p.noise_total), at(&p.noise_total_dil_nan));
+    for kind in ["massless", "exact"] {
+        let (n6, mut res) = quad6_noise(kind, "stress", r.theta, &f);
+        res.extend(&py_res);
+        let (dn, atn) = worst(&f, &n6, &py_nan, &res);
+        let (d10, at10) = worst_in(&f, &n6, &py, &res, 10.0, 100.0);
+        let (d5, at5) = worst(&f, &n6, &py, &res);
+        let i18 = f.iter().position(|x| *x >= 18.0).unwrap();
+        let (lin, _) = quad6_noise(kind, "linear", r.theta, &f[i18..i18 + 1]);
+        eprintln!(
+            "{kind}: vs pygwinc (computed dilution) {dn:.3e} at {atn:.1} Hz (5-100 Hz); vs pygwinc (ifo.yaml dilution) {d10:.3e} at {at10:.1} Hz (10-100 Hz), {d5:.3e} at {at5:.1} Hz (5-100 Hz); ASD ratio at {:.1} Hz: stress {:.3}, linear {:.3}",
+            f[i18],
+            (n6[i18] / py[i18]).sqrt(),
+            (lin[0] / py[i18]).sqrt()
+        );
+        // massless wires leave out the fibres' inertia, a deviation growing
+        // as f^2 to 6 % at 100 Hz (the massless over the exact model: 3 %
+        // at 50 Hz, 11 % at 100 Hz): held to 5 % up to 70 Hz and 7 % above
+        let (dn70, at70) = worst_in(&f, &n6, &py_nan, &res, 5.0, 70.0);
+        let (top, lim) = if kind == "exact" {
+            (dn, 0.05)
+        } else {
+            (dn70, 0.05)
+        };
+        assert!(top < lim, "{kind} vs pygwinc, computed dilution: {:.2} % (5-100 Hz: {:.2} % at {atn} Hz; 5-70 Hz: at {at70} Hz)", top * 100.0, dn * 100.0);
+        assert!(
+            dn < 0.07,
+            "{kind} vs pygwinc, computed dilution: {:.2} % at {atn} Hz",
+            dn * 100.0
+        );
+        let d10_lim = if kind == "exact" { 0.05 } else { 0.07 };
+        assert!(
+            d10 < d10_lim,
+            "{kind} vs pygwinc, 10-100 Hz: {:.2} % at {at10} Hz",
+            d10 * 100.0
+        );
+        eprintln!(
+            "{kind}: vs pygwinc (computed dilution) 5-70 Hz {dn70:.3e} at {at70:.1} Hz; points compared 5-100 / 10-100 / 5-70 Hz: {} / {} / {}",
+            compared(&f, &res, 0.0, 100.0),
+            compared(&f, &res, 10.0, 100.0),
+            compared(&f, &res, 5.0, 70.0)
+        );
     }
 }
 
@@ -223,4 +361,69 @@ fn blade_wire_internal_mode_is_counted() {
     // and the count agrees with the list
     let n = a.count_modes_below(2.0 * PI * want * 1.05).unwrap();
     assert_eq!(n, modes.len());
+}
+
+#[test]
+fn bladed_member_modes_report_the_dilution_of_the_member() {
+    // A stage on four steel wires, with and without an 800 N/m blade atop
+    // each wire. The blades are vertical and rigid across. The yaw mode
+    // does not move them (the tips move vertically only to second order in
+    // the rotation) nor turn the wires' ends (the body turns about their
+    // axes' direction), so its gravitational energy and the wires' elastic
+    // energy are those of the same mode without blades: the same dilution
+    // to the rounding of the mode search and of the condensation (1e-9).
+    // The wires' own violin modes (exact elements) are the wires' clamped
+    // modes in both models (the blade, rigid across, clamps the wire's top
+    // in bending), so their dilution is the same to the same rounding.
+    // (The pendulum modes are not such modes: the soft blades free the
+    // body's pitch and roll, the body turns with the wires and their bottom
+    // ends bend less, so the dilution falls, 3.2e-3 against 4.7e-3 on
+    // rigid tops.)
+    for kind in ["massless", "exact"] {
+        let with = one_stage(kind);
+        let without: String = with
+            .lines()
+            .filter(|l| !l.starts_with("blade ="))
+            .collect::<Vec<_>>()
+            .join("\n");
+        let fmax = if kind == "exact" { 400.0 } else { 100.0 };
+        let mb = load_model(&with).unwrap().assembly.modes(fmax).unwrap();
+        let m0 = load_model(&without).unwrap().assembly.modes(fmax).unwrap();
+        // a body mode by its dominant coordinate, a member's own mode by
+        // its direction (bending plane)
+        let pick = |ms: &[gwsus::assembly::Mode], motion: &str, dof: &str| {
+            ms.iter()
+                .find(|m| {
+                    m.motion == motion
+                        && if motion == "body" {
+                            m.dof == dof
+                        } else {
+                            m.direction == dof
+                        }
+                })
+                .cloned()
+                .unwrap_or_else(|| panic!("{kind}: no {motion} {dof} mode"))
+        };
+        let mut cases = vec![("body", "Y")];
+        if kind == "exact" {
+            cases.push(("bending", "x"));
+        }
+        for (motion, dof) in cases {
+            let (b, n) = (pick(&mb, motion, dof), pick(&m0, motion, dof));
+            let db = b
+                .dilution
+                .unwrap_or_else(|| panic!("{kind} {motion} {dof}: no dilution with blades"));
+            let dn = n.dilution.unwrap();
+            eprintln!(
+                "{kind} {motion} {dof}: {:.4} Hz dilution {db:.6e} with blades, {dn:.6e} without ({:.2e})",
+                b.frequency_hz,
+                (db / dn - 1.0).abs()
+            );
+            assert!(db > 0.0 && db < 1.0);
+            assert!(
+                (db / dn - 1.0).abs() < 1e-9,
+                "{kind} {motion} {dof}: {db} vs {dn}"
+            );
+        }
+    }
 }

@@ -689,6 +689,41 @@ impl EndStiffness for BladedMember {
             .ok_or_else(|| self.singular(Some(omega)))
     }
 
+    /// The member's: the blade adds no section of the member's material.
+    fn bulk_loss_angle(&self) -> Option<f64> {
+        self.inner.bulk_loss_angle()
+    }
+
+    /// The member's bulk-only stiffness with the blade in series loss-free:
+    /// the blade's elastic energy is a spring's, left out of the member's
+    /// (as the assembly's springs are left out of the dilution).
+    fn bulk_dissipation_stiffness(
+        &self,
+        omega: f64,
+        tension_n: f64,
+    ) -> Result<[[C; 12]; 12], DynamicsError> {
+        let dw = self.inner.bulk_dissipation_stiffness(omega, tension_n)?;
+        self.condense(dw, 0.0)
+            .ok_or_else(|| self.singular(Some(omega)))
+    }
+
+    fn set_thermoelastic_stress(&mut self, tension_n: Option<f64>) {
+        self.inner.set_thermoelastic_stress(tension_n);
+    }
+
+    /// The member's own clamped mode for a motion the blade tip does not
+    /// hold (bending and torsion under a blade along the axis, rigid
+    /// across; torsion otherwise): clamping the bladed member's ends then
+    /// clamps the member's, and that motion decouples from the tip's, so
+    /// the clamped modes are the member's. `None` for the motions the tip
+    /// holds, whose clamped modes include the blade.
+    fn clamped_mode_loss(&self, omega: f64, tension_n: f64, motion: usize) -> Option<(f64, f64)> {
+        if *self.tip_motions().get(motion)? {
+            return None;
+        }
+        self.inner.clamped_mode_loss(omega, tension_n, motion)
+    }
+
     /// The member's channels, then the blade's.
     fn loss_channels(&self) -> Option<usize> {
         Some(self.inner.loss_channels()? + 1)

@@ -44,7 +44,7 @@ use super::spring_loss::SpringLoss;
 use super::wire::{MasslessWire, WireSection};
 use super::{
     invalid, Anchor, Assembly, AssemblyError, AssemblyParts, Attachment, Body, Member, Readout,
-    SectionRating, Spring,
+    SectionRating, Spring, Thermoelastic,
 };
 use crate::dynamics::EndStiffness;
 use crate::element::{Element, Section};
@@ -718,6 +718,7 @@ pub struct AssemblyBuilder {
     temperature_k: f64,
     gravity_m_s2: f64,
     kind: ElementKind,
+    thermoelastic: Thermoelastic,
     materials: Option<MaterialDb>,
     bodies: Vec<BodyDesc>,
     ground_points: BTreeMap<String, [f64; 3]>,
@@ -735,6 +736,7 @@ impl Assembly {
             temperature_k: 300.0,
             gravity_m_s2: crate::constants::G_N,
             kind: ElementKind::Exact,
+            thermoelastic: Thermoelastic::Linear,
             materials: None,
             bodies: Vec::new(),
             ground_points: BTreeMap::new(),
@@ -763,6 +765,14 @@ impl AssemblyBuilder {
     /// default, with violin modes) or massless wires (the lumped model).
     pub fn element_kind(mut self, kind: ElementKind) -> AssemblyBuilder {
         self.kind = kind;
+        self
+    }
+
+    /// The members' thermoelastic strength (default
+    /// [`Thermoelastic::Linear`]; [`Thermoelastic::Stress`] uses each
+    /// section's equilibrium stress, Cagnoli and Willems 2002).
+    pub fn thermoelastic(mut self, t: Thermoelastic) -> AssemblyBuilder {
+        self.thermoelastic = t;
         self
     }
 
@@ -1112,6 +1122,7 @@ impl AssemblyBuilder {
             members,
             springs,
             readout,
+            thermoelastic: self.thermoelastic,
         })
     }
 }

@@ -1090,23 +1090,33 @@ impl Assembly {
     /// sum over members of u_e^H Im D_e,bulk u_e / phi_bulk,e over
     /// w^2 m_gen (the members' elastic energy over the mode's potential
     /// energy, which equals its kinetic energy w^2 m_gen at resonance).
+    ///
+    /// Each member's bulk dissipation is that of its own sections
+    /// ([`EndStiffness::bulk_dissipation_stiffness`](crate::dynamics::EndStiffness::bulk_dissipation_stiffness):
+    /// a blade in series is loss-free there, its energy being a spring's);
+    /// identical members at one tension ([`Assembly::twin`]) share it.
     fn mode_dilution(&self, w: f64, u: &[C], m_gen: f64) -> Result<Option<f64>, AssemblyError> {
-        let bulk = LossSelect {
-            surface: false,
-            thermoelastic: false,
-            ..LossSelect::ALL
-        };
         if self.members.is_empty() {
             return Ok(None);
         }
-        let parts = self.parts_global(w, bulk)?;
         let full = self.full_subspace();
         let mut el = 0.0;
+        let mut local: Vec<M12> = Vec::with_capacity(self.members.len());
         for (e, m) in self.members.iter().enumerate() {
-            match m.element.bulk_loss_angle() {
-                Some(phi) if phi > 0.0 => el += full.dissipation(e, &parts[e], u) / phi,
+            let phi = match m.element.bulk_loss_angle() {
+                Some(phi) if phi > 0.0 => phi,
                 _ => return Ok(None),
-            }
+            };
+            let d = match self.twin(e) {
+                Some(i) => local[i],
+                None => m.element.bulk_dissipation_stiffness(w, self.tensions[e])?,
+            };
+            local.push(d);
+            let g = match &self.frames[e] {
+                None => d,
+                Some(r) => super::wire::rotate12(&d, r),
+            };
+            el += full.dissipation(e, &g, u) / phi;
         }
         Ok(Some(el / (w * w * m_gen)))
     }

@@ -175,6 +175,23 @@ pub struct Readout {
     pub beam: [f64; 3],
 }
 
+/// The thermoelastic strength of an assembly's members (`[model]
+/// thermoelastic` in a model file).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Thermoelastic {
+    /// E alpha^2 T / (rho C), no stress term (thesis eq. 2.9): the
+    /// default, the thesis's models.
+    #[default]
+    Linear,
+    /// The tension-dependent strength of Cagnoli and Willems (Phys. Rev. B
+    /// 65, 174111, 2002), E T / (rho C) (alpha - sigma (1/E) dE/dT)^2, with
+    /// each section's equilibrium stress sigma = tension / area (pygwinc's
+    /// and the 1-D chain's physics; a tapered fused-silica fibre's thick
+    /// ends sit near the stress that cancels it).
+    Stress,
+}
+
 /// Everything that defines an assembly, before the equilibrium is solved.
 #[derive(Debug)]
 pub struct AssemblyParts {
@@ -192,6 +209,8 @@ pub struct AssemblyParts {
     pub springs: Vec<Spring>,
     /// Readout, if any.
     pub readout: Option<Readout>,
+    /// Thermoelastic strength of the members.
+    pub thermoelastic: Thermoelastic,
 }
 
 /// Errors of assemblies.
@@ -326,6 +345,7 @@ pub struct Assembly {
     /// Member tensions, N (those of `equilibrium`, flat for the per-frequency loops).
     tensions: Vec<f64>,
     k_geo: Vec<[[f64; 3]; 3]>,
+    thermoelastic: Thermoelastic,
 }
 
 /// The end stiffnesses of the members then the springs, in global axes,
@@ -404,6 +424,7 @@ impl Assembly {
             members,
             springs,
             readout,
+            thermoelastic,
         } = parts;
         if !(temperature_k.is_finite() && temperature_k > 0.0) {
             return Err(invalid(
@@ -602,10 +623,29 @@ impl Assembly {
             },
             tensions: vec![],
             k_geo: vec![],
+            thermoelastic,
         };
         a.solve_equilibrium()?;
+        a.apply_thermoelastic();
         a.check_stability()?;
         Ok(a)
+    }
+
+    /// With [`Thermoelastic::Stress`], give every member its equilibrium
+    /// tension for the thermoelastic strength (the members cache their loss
+    /// laws at it, so the per-frequency cost does not change); members are
+    /// built linear.
+    fn apply_thermoelastic(&mut self) {
+        if self.thermoelastic == Thermoelastic::Stress {
+            for (m, t) in self.members.iter_mut().zip(&self.tensions) {
+                m.element.set_thermoelastic_stress(Some(*t));
+            }
+        }
+    }
+
+    /// The members' thermoelastic strength.
+    pub fn thermoelastic(&self) -> Thermoelastic {
+        self.thermoelastic
     }
 
     /// The static equilibrium (tensions, stresses, warnings).

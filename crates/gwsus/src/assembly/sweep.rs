@@ -753,7 +753,8 @@ mod tests {
         // the direct path evaluates every member with complex moduli
         // E (1 + i phi) at every frequency; the first-order form differs at
         // relative order phi^2. The largest angle here is the steel wires'
-        // thermoelastic peak, Delta / 2 = 1.2e-3 (phi^2 = 1.4e-6), so 1e-5
+        // thermoelastic peak, Delta / 2 = 1.3e-3 at the top wires' 710 MPa
+        // (the example's stress-dependent strength; phi^2 = 1.8e-6), so 1e-5
         // allows the bound with a margin; anything structurally wrong (a
         // missing channel, a wrong sign, a dropped coupling) is O(1).
         let a = quad();

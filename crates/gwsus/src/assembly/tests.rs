@@ -1019,3 +1019,61 @@ fn point_drives_and_probes_are_rigid_body_combinations() {
         assert!(e.contains(bad), "{e}");
     }
 }
+
+#[test]
+fn stress_thermoelastic_gives_each_wire_its_equilibrium_stress() {
+    // Four niobium ribbons under a 5 kg mass with `[model] thermoelastic =
+    // "stress"`: every massless wire's bending channels carry the
+    // Cagnoli-Willems strength at its own equilibrium stress, written out
+    // here from the material constants and the tension of the equilibrium
+    // (Delta = E T / (rho C) (alpha - sigma dlnE/dT)^2, sigma = T / A).
+    let text = stage("5 kg", 5.0, 75.0, 0.0, 25.0, 3.0, 300.0);
+    let lin = load(&text);
+    let stressed = load(&text.replace("[model]\n", "[model]\nthermoelastic = \"stress\"\n"));
+    assert_eq!(lin.thermoelastic(), Thermoelastic::Linear);
+    assert_eq!(stressed.thermoelastic(), Thermoelastic::Stress);
+    let m = MaterialDb::embedded().get("niobium").unwrap().clone();
+    let p = crate::section::Profile::Rectangle {
+        thickness: 25e-6,
+        width: 3e-3,
+    };
+    let te = LossSelect {
+        bulk: false,
+        surface: false,
+        ..LossSelect::ALL
+    };
+    let f = 10.0;
+    for (e, t) in stressed.tensions().iter().enumerate() {
+        let sigma = t / p.area();
+        let c = m.thermal_expansion_per_k - sigma * m.dlne_dt_per_k / m.youngs_modulus_pa;
+        let k = |c: f64| {
+            m.youngs_modulus_pa * 300.0 * c * c / (m.density_kg_m3 * m.specific_heat_j_per_kg_k)
+        };
+        let motion = crate::section::Motion::Bending(crate::section::BendDir::AcrossThickness);
+        let tau = crate::material::loss::thermoelastic_tau(&m, &p, motion).unwrap();
+        let wt = 2.0 * PI * f * tau;
+        let shape = wt / (1.0 + wt * wt);
+        let mut got = [0.0; 4];
+        stressed.members[e]
+            .element
+            .channel_loss_angles(2.0 * PI * f, te, &mut got);
+        assert!((got[0] / (k(c) * shape) - 1.0).abs() < 1e-12, "{got:?}");
+        let mut want_lin = [0.0; 4];
+        lin.members[e]
+            .element
+            .channel_loss_angles(2.0 * PI * f, te, &mut want_lin);
+        let c0 = m.thermal_expansion_per_k;
+        assert!((want_lin[0] / (k(c0) * shape) - 1.0).abs() < 1e-12);
+        // stretch and torsion: no thermoelastic loss either way
+        assert_eq!((got[2], got[3]), (0.0, 0.0));
+    }
+    // the mechanism changes the loss, not the statics
+    assert_eq!(lin.tensions(), stressed.tensions());
+    let e = load_model(&text.replace("[model]\n", "[model]\nthermoelastic = \"cubic\"\n"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("model.thermoelastic") && e.contains("stress"),
+        "{e}"
+    );
+}

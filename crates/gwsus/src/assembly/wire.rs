@@ -86,6 +86,9 @@ pub struct MasslessWire {
     /// per section: the loss laws of bending along a, bending along b,
     /// stretch and torsion (the section's four loss channels)
     laws: Vec<[LossLaw; 4]>,
+    /// The tension, N, whose section stresses set the thermoelastic
+    /// strength (Cagnoli and Willems 2002); `None`: the linear strength.
+    stress_tension: Option<f64>,
 }
 
 /// The motions of a section's loss channels, in channel order.
@@ -177,6 +180,7 @@ impl MasslessWire {
             props,
             loss_options: LossOptions::default(),
             laws: Vec::new(),
+            stress_tension: None,
         };
         w.laws = w.loss_laws();
         Ok(w)
@@ -212,9 +216,16 @@ impl MasslessWire {
     fn loss_laws(&self) -> Vec<[LossLaw; 4]> {
         self.sections
             .iter()
-            .map(|s| {
-                CHANNEL_MOTIONS
-                    .map(|m| LossLaw::new(&s.material, &s.profile, m, &self.loss_options))
+            .zip(&self.props)
+            .map(|(s, p)| {
+                let opts = LossOptions {
+                    nonlinear_stress_pa: self
+                        .stress_tension
+                        .map(|t| t / p.area)
+                        .or(self.loss_options.nonlinear_stress_pa),
+                    ..self.loss_options
+                };
+                CHANNEL_MOTIONS.map(|m| LossLaw::new(&s.material, &s.profile, m, &opts))
             })
             .collect()
     }
@@ -406,6 +417,14 @@ impl EndStiffness for MasslessWire {
 
     fn bulk_loss_angle(&self) -> Option<f64> {
         crate::material::loss::common_bulk_loss(self.sections.iter().map(|s| &s.material))
+    }
+
+    /// The tension-dependent thermoelastic strength at `tension_n` (its
+    /// loss angles do not depend on the tension otherwise, so the laws are
+    /// fixed here, once), or the linear one.
+    fn set_thermoelastic_stress(&mut self, tension_n: Option<f64>) {
+        self.stress_tension = tension_n;
+        self.laws = self.loss_laws();
     }
 
     fn end_dynamic_stiffness(

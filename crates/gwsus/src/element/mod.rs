@@ -168,9 +168,14 @@ pub struct Element {
     /// loss options `laws_opts` (those of construction): every end
     /// stiffness evaluates four loss angles per section, and the laws keep
     /// their frequency-independent parts. Used while `loss` still equals
-    /// `laws_opts` and the tension-dependent thermoelastic option is off.
+    /// `laws_opts` and the thermoelastic option is the one they were made
+    /// for: linear (`laws_tension` `None`, `nonlinear_thermoelastic` off)
+    /// or tension-dependent at the tension `laws_tension`.
     laws: Vec<[LossLaw; 4]>,
     laws_opts: LossOptions,
+    /// The tension, N, whose section stresses the laws' thermoelastic
+    /// strengths use (`None`: the linear strength).
+    laws_tension: Option<f64>,
 }
 
 /// The motions of a section with a loss law each.
@@ -359,7 +364,25 @@ impl Element {
             props,
             laws,
             laws_opts: loss,
+            laws_tension: None,
         })
+    }
+
+    /// The loss laws of every section with options `opts`, the
+    /// thermoelastic strength at section stress `tension` / area when
+    /// `tension` is given (Cagnoli and Willems 2002), linear otherwise.
+    fn loss_laws(&self, opts: LossOptions, tension: Option<f64>) -> Vec<[LossLaw; 4]> {
+        self.sections
+            .iter()
+            .zip(&self.props)
+            .map(|(s, p)| {
+                let o = LossOptions {
+                    nonlinear_stress_pa: tension.map(|t| t / p.area).or(opts.nonlinear_stress_pa),
+                    ..opts
+                };
+                MOTION_SLOTS.map(|m| LossLaw::new(&s.material, &s.profile, m, &o))
+            })
+            .collect()
     }
 
     /// Derived properties of each section.
@@ -412,7 +435,12 @@ impl Element {
         if !on || !sel.any() {
             return 0.0;
         }
-        let b = if !self.nonlinear_thermoelastic && self.loss == self.laws_opts {
+        let cached = self.loss == self.laws_opts
+            && match self.laws_tension {
+                None => !self.nonlinear_thermoelastic,
+                Some(t) => self.nonlinear_thermoelastic && t == tension,
+            };
+        let b = if cached {
             let slot = MOTION_SLOTS.iter().position(|m| *m == motion).unwrap_or(0);
             self.laws[i][slot].at(freq_hz)
         } else {
@@ -1197,6 +1225,15 @@ impl EndStiffness for Element {
 
     fn bulk_loss_angle(&self) -> Option<f64> {
         crate::material::loss::common_bulk_loss(self.sections.iter().map(|s| &s.material))
+    }
+
+    /// Turns [`Element::nonlinear_thermoelastic`] on (`Some`) or off
+    /// (`None`) and caches the loss laws at the tension given.
+    fn set_thermoelastic_stress(&mut self, tension_n: Option<f64>) {
+        self.nonlinear_thermoelastic = tension_n.is_some();
+        self.laws = self.loss_laws(self.loss, tension_n);
+        self.laws_opts = self.loss;
+        self.laws_tension = tension_n;
     }
 
     fn clamped_mode_loss(&self, omega: f64, tension_n: f64, motion: usize) -> Option<(f64, f64)> {

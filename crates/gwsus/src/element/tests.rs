@@ -930,3 +930,78 @@ fn condensing_all_internal_nodes_at_once_matches_the_series_condensation() {
         }
     }
 }
+
+#[test]
+fn stress_thermoelastic_laws_are_cached_at_the_section_stresses() {
+    // A tapered fused-silica fibre (400 um ends, 205 um middle) at the
+    // aLIGO fibre tension: the ends sit near the stress that cancels the
+    // thermoelastic strength, the middle well above it. Cagnoli and Willems
+    // 2002: Delta = E T / (rho C) (alpha - sigma dlnE/dT)^2, sigma = T / A,
+    // written out here; the cached laws must give it and the per-call
+    // computation of the tension-dependent option must agree exactly.
+    let m = mat("fused-silica");
+    let sec = |l: f64, r: f64| Section {
+        length: l,
+        profile: Profile::Round { radius: r },
+        material: m.clone(),
+        angle: 0.0,
+    };
+    let sections = vec![sec(0.045, 400e-6), sec(0.5, 205e-6), sec(0.045, 400e-6)];
+    let tension = 39.6 * G_N / 4.0;
+    let mut el = Element::new("taper", sections, LossOptions::default()).unwrap();
+    let linear = el.section_loss(
+        0,
+        Motion::Bending(BendDir::AcrossThickness),
+        20.0,
+        tension,
+        LossSelect::ALL,
+    );
+    el.set_thermoelastic_stress(Some(tension));
+    assert!(el.nonlinear_thermoelastic);
+    let te_only = LossSelect {
+        bulk: false,
+        surface: false,
+        ..LossSelect::ALL
+    };
+    for (i, r) in [400e-6, 205e-6, 400e-6].iter().enumerate() {
+        let sigma = tension / (PI * r * r);
+        let t = m.temperature_k;
+        let c = m.thermal_expansion_per_k - sigma * m.dlne_dt_per_k / m.youngs_modulus_pa;
+        let delta =
+            m.youngs_modulus_pa * t * c * c / (m.density_kg_m3 * m.specific_heat_j_per_kg_k);
+        let p = Profile::Round { radius: *r };
+        let motion = Motion::Bending(BendDir::AcrossThickness);
+        let tau = crate::material::loss::thermoelastic_tau(&m, &p, motion).unwrap();
+        for f in [1.0, 20.0, 300.0] {
+            let wt = 2.0 * PI * f * tau;
+            let want = delta * wt / (1.0 + wt * wt);
+            let got = el.section_loss(i, motion, f, tension, te_only);
+            assert_relative_eq!(got, want, max_relative = 1e-12);
+            // a tension other than the cached one takes the per-call path
+            let other = el.section_loss(i, motion, f, 2.0 * tension, te_only);
+            let s2 = 2.0 * sigma;
+            let c2 = m.thermal_expansion_per_k - s2 * m.dlne_dt_per_k / m.youngs_modulus_pa;
+            assert_relative_eq!(other, want * (c2 / c).powi(2), max_relative = 1e-12);
+        }
+    }
+    // the ends' strength is nearly cancelled: far below the linear one
+    let stressed = el.section_loss(
+        0,
+        Motion::Bending(BendDir::AcrossThickness),
+        20.0,
+        tension,
+        LossSelect::ALL,
+    );
+    assert!(stressed < linear, "{stressed} vs {linear}");
+    // and back to linear
+    el.set_thermoelastic_stress(None);
+    assert!(!el.nonlinear_thermoelastic);
+    let back = el.section_loss(
+        0,
+        Motion::Bending(BendDir::AcrossThickness),
+        20.0,
+        tension,
+        LossSelect::ALL,
+    );
+    assert_eq!(back, linear);
+}

@@ -32,7 +32,7 @@ use crate::assembly::blade::BladeSpec;
 use crate::assembly::builder::{
     AssemblyBuilder, BodyDesc, ElementDesc, End, ReadoutDesc, SectionDesc, Shape, SpringDesc,
 };
-use crate::assembly::{invalid, Assembly, AssemblyError};
+use crate::assembly::{invalid, Assembly, AssemblyError, Thermoelastic};
 use crate::material::{MaterialDb, MaterialSpec};
 use crate::modes::Axis;
 use crate::units::{
@@ -85,6 +85,12 @@ pub struct ModelSection {
     /// torsion modes) or `"massless"` (the lumped model's massless wire).
     #[serde(default)]
     pub elements: Option<String>,
+    /// The members' thermoelastic strength: `"linear"` (the default, E
+    /// alpha^2 T / (rho C), thesis eq. 2.9) or `"stress"` (Cagnoli and
+    /// Willems 2002 with each section's equilibrium stress, as pygwinc and
+    /// the 1-D chain).
+    #[serde(default)]
+    pub thermoelastic: Option<String>,
 }
 
 pub use crate::assembly::builder::ElementKind;
@@ -407,8 +413,19 @@ impl ModelFile {
                 ))
             }
         };
+        let thermoelastic = match self.model.thermoelastic.as_deref().map(str::trim) {
+            None | Some("linear") => Thermoelastic::Linear,
+            Some("stress") => Thermoelastic::Stress,
+            Some(other) => {
+                return Err(invalid(
+                    "model.thermoelastic",
+                    format!("{other:?}: use \"linear\" or \"stress\""),
+                ))
+            }
+        };
         let mut b = Assembly::builder(self.model.name.clone())
             .element_kind(kind)
+            .thermoelastic(thermoelastic)
             .temperature(self.model.temperature.map(|t| t.si).unwrap_or(300.0))
             .gravity(
                 self.model
