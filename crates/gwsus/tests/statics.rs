@@ -24,7 +24,10 @@ fn without_blades(text: &str) -> String {
 /// here, and 52.12 N with blades acting along the wires).
 #[test]
 fn sloped_wires_carry_the_weight_along_their_chords() {
-    for (label, text) in [("blades", SLOPED.to_string()), ("no blades", without_blades(SLOPED))] {
+    for (label, text) in [
+        ("blades", SLOPED.to_string()),
+        ("no blades", without_blades(SLOPED)),
+    ] {
         let a = load_model(&text).unwrap().assembly;
         let eq = a.equilibrium();
         assert_eq!(eq.members.len(), 4);
@@ -43,7 +46,10 @@ fn sloped_wires_carry_the_weight_along_their_chords() {
             horizontal[1] += m.tension_n * m.direction[1];
         }
         assert!((vertical / (MASS * G) - 1.0).abs() < 1e-12, "{label}");
-        assert!(horizontal.iter().all(|h| h.abs() < 1e-9 * MASS * G), "{label}");
+        assert!(
+            horizontal.iter().all(|h| h.abs() < 1e-9 * MASS * G),
+            "{label}"
+        );
         // the chord's angle is the model's to the wire's strain (T / E A,
         // 1e-3 here), so the tension is the file-geometry statics to that
         let cos_file = 0.265329983228432 / 0.30;
@@ -145,9 +151,18 @@ section = [ { length = "0.4 m", material = "steel-c85", fibre = { radius = "200 
     assert!((upper / (25.0 * G) - 1.0).abs() < 1e-12, "{upper}");
     // the four wires of a stage share equally (mirror symmetry)
     for m in &eq.members {
-        let mg = if m.name.starts_with("top") { 25.0 } else { 15.0 } * G;
+        let mg = if m.name.starts_with("top") {
+            25.0
+        } else {
+            15.0
+        } * G;
         let want = mg / (4.0 * m.direction[2]);
-        assert!((m.tension_n / want - 1.0).abs() < 1e-9, "{}: {}", m.name, m.tension_n);
+        assert!(
+            (m.tension_n / want - 1.0).abs() < 1e-9,
+            "{}: {}",
+            m.name,
+            m.tension_n
+        );
     }
 }
 
@@ -182,8 +197,14 @@ section = [ { length = "0.5 m", material = "steel-c85", fibre = { radius = "100 
     let mg = 5.0 * G;
     // lever rule: exact at the model geometry; the pitch (1e-3 rad) moves
     // the arms by 1e-6 relative
-    assert!((t1 / (mg * arm2 / (arm1 + arm2)) - 1.0).abs() < 1e-5, "{t1}");
-    assert!((t2 / (mg * arm1 / (arm1 + arm2)) - 1.0).abs() < 1e-5, "{t2}");
+    assert!(
+        (t1 / (mg * arm2 / (arm1 + arm2)) - 1.0).abs() < 1e-5,
+        "{t1}"
+    );
+    assert!(
+        (t2 / (mg * arm1 / (arm1 + arm2)) - 1.0).abs() < 1e-5,
+        "{t2}"
+    );
     assert!(((t1 + t2) / mg - 1.0).abs() < 1e-6);
     let ka = 212e9 * std::f64::consts::PI * 1e-8 / 0.5;
     // the near end drops more: pitch about +y lifts the +x end
@@ -247,7 +268,9 @@ fn a_body_on_one_offset_wire_turns_until_it_hangs_below_it() {
 /// turn the statics found.
 #[test]
 fn a_body_turned_far_from_the_model_geometry_is_refused_by_name() {
-    let msg = load_model(&one_offset_wire("50 mm")).unwrap_err().to_string();
+    let msg = load_model(&one_offset_wire("50 mm"))
+        .unwrap_err()
+        .to_string();
     assert!(msg.contains("body.m") && msg.contains("element.w"), "{msg}");
     let turn: f64 = msg
         .split("turns the body by ")

@@ -83,7 +83,10 @@ pub(crate) fn rotation(phi: [f64; 3]) -> [[f64; 3]; 3] {
     // sin(t)/t and (1 - cos t)/t^2, by series below 1e-4 rad (exact to
     // rounding there)
     let (a, b) = if t2 < 1e-8 {
-        (1.0 - t2 / 6.0 + t2 * t2 / 120.0, 0.5 - t2 / 24.0 + t2 * t2 / 720.0)
+        (
+            1.0 - t2 / 6.0 + t2 * t2 / 120.0,
+            0.5 - t2 / 24.0 + t2 * t2 / 720.0,
+        )
     } else {
         let t = t2.sqrt();
         (t.sin() / t, (1.0 - t.cos()) / t2)
@@ -104,11 +107,7 @@ pub(crate) fn rotation(phi: [f64; 3]) -> [[f64; 3]; 3] {
 }
 
 fn mat_vec(r: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
-    [
-        dot(r[0], v),
-        dot(r[1], v),
-        dot(r[2], v),
-    ]
+    [dot(r[0], v), dot(r[1], v), dot(r[2], v)]
 }
 
 fn add3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
@@ -405,8 +404,8 @@ impl<'a> Statics<'a> {
         res.chunks(6)
             .map(|c| {
                 let f = c[..3].iter().map(|v| v.abs()).fold(0.0, f64::max) / self.weight;
-                let m = c[3..].iter().map(|v| v.abs()).fold(0.0, f64::max)
-                    / (self.weight * self.lref);
+                let m =
+                    c[3..].iter().map(|v| v.abs()).fold(0.0, f64::max) / (self.weight * self.lref);
                 f.max(m)
             })
             .fold(0.0, f64::max)
