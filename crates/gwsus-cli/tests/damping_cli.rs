@@ -52,6 +52,38 @@ fn aigo_damping_json_and_plots() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// The in-air test with the control mass free (thesis figs. 6.16-6.17):
+/// the plate on the CM, the sensitivity from the LRC circuit.
+#[test]
+fn control_mass_damping_json() {
+    let (ok, out, err) = run(&[
+        "damping",
+        "examples/electrostatic/aigo_damping_control_mass.toml",
+        "--json",
+    ]);
+    assert!(ok, "{err}");
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(j["stable"], true);
+    assert_eq!(j["cage"], "cm");
+    // From the LRC circuit: inside the measured 8000-20000 V/m (sec. 6.3.3).
+    let s = j["sensor_sensitivity_v_per_m"].as_f64().unwrap();
+    assert!((8000.0..=20000.0).contains(&s), "{s}");
+    // The 16 uV/sqrt(Hz) output noise over that sensitivity.
+    let n = j["sensor_noise_m_per_rthz"].as_f64().unwrap();
+    assert!((n * s - 16e-6).abs() < 1e-18, "{n}");
+    // The CM pitch mode (0.21 Hz, fig. 6.16) is seen and damped.
+    let modes = j["modes"].as_array().unwrap();
+    let p = modes.iter().find(|m| m["dof"] == "cm.P").unwrap();
+    assert!((p["frequency_open_hz"].as_f64().unwrap() - 0.21).abs() < 0.002);
+    assert!(p["q_closed"].as_f64().unwrap() < 10.0);
+    // The old example says where its plate is.
+    let (ok, out, err) = run(&["damping", EXAMPLE, "--json"]);
+    assert!(ok, "{err}");
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(j["cage"], "ground");
+    assert_eq!(j["sensor_sensitivity_v_per_m"], 8000.0);
+}
+
 #[test]
 fn damping_bad_input_errors() {
     let (ok, _, err) = run(&["damping", "examples/electrostatic/nope.toml"]);

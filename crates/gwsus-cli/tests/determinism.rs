@@ -116,6 +116,11 @@ const COMMANDS: &[&[&str]] = &[
         "examples/electrostatic/aigo_damping.toml",
         "--json",
     ],
+    &[
+        "damping",
+        "examples/electrostatic/aigo_damping_control_mass.toml",
+        "--json",
+    ],
     &["simulate", "examples/control/mirror_stop.toml", "--json"],
     &[
         "simulate",
@@ -127,8 +132,8 @@ const COMMANDS: &[&[&str]] = &[
 ];
 
 #[test]
-fn twenty_three_commands_give_the_same_json_on_1_2_and_8_threads() {
-    assert_eq!(COMMANDS.len(), 23);
+fn twenty_four_commands_give_the_same_json_on_1_2_and_8_threads() {
+    assert_eq!(COMMANDS.len(), 24);
     let out = temp_dir("determinism");
     for (i, args) in COMMANDS.iter().enumerate() {
         let dir = out.join(format!("c{i}"));

@@ -833,6 +833,8 @@ dims! {
     VoltageDim, Voltage, Dim::VOLTAGE;
     /// A capacitance in F.
     CapacitanceDim, Capacitance, Dim::CAPACITANCE;
+    /// A capacitance gradient dC/dx in F/m.
+    CapPerLengthDim, CapPerLength, Dim::CAPACITANCE_PER_LENGTH;
     /// An inductance in H.
     InductanceDim, Inductance, Dim::INDUCTANCE;
     /// A resistance in ohm.

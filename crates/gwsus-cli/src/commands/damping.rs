@@ -10,7 +10,9 @@
 //! `{sensor_gain, actuator_gain, sensing_matrix, pitch_per_x_first_order_rad_per_m,
 //! yaw_per_x_first_order_rad_per_m, actuation_matrix, rms_ideal,
 //! rms_open, rms_mismatched, quadrant_force_rms_n, leak_from_x_ideal,
-//! leak_from_x_mismatched, leak_ratio_at_x_mode_rad_per_m}`, `sensor_noise_m_per_rthz`, `decays` `[{dof,
+//! leak_from_x_mismatched, leak_ratio_at_x_mode_rad_per_m}`, `sensor_noise_m_per_rthz`,
+//! `sensor_sensitivity_v_per_m` (given, or from `[sensor.lrc]`), `cage`
+//! (the body carrying the quadrant plate, `"ground"` by default), `decays` `[{dof,
 //! t_1e_open_s, t_1e_closed_s}]`, `steps` `[{dof, setpoint, final_value,
 //! final_force_n}]` (position control, figs. 6.18, 6.21, 6.24). The
 //! spectra, quadrant-force ASDs and time traces go to CSV files with
@@ -58,6 +60,8 @@ struct Json<'a> {
     margins: &'a [gwsus::electrostatic::damping::LoopMargins],
     coupling: &'a gwsus::electrostatic::damping::Coupling,
     sensor_noise_m_per_rthz: f64,
+    sensor_sensitivity_v_per_m: f64,
+    cage: &'a str,
     decays: Vec<DecaySummary<'a>>,
     steps: Vec<StepSummary<'a>>,
 }
@@ -107,6 +111,8 @@ pub fn run(args: Args) -> Result<()> {
             margins: &report.margins,
             coupling: &report.coupling,
             sensor_noise_m_per_rthz: report.sensor_noise_m_per_rthz,
+            sensor_sensitivity_v_per_m: report.sensor_sensitivity_v_per_m,
+            cage: &report.cage,
             decays: report
                 .decays
                 .iter()
@@ -251,8 +257,10 @@ fn table(r: &DampingReport) -> String {
     );
     let _ = writeln!(
         s,
-        "sensor displacement noise {} m/sqrt(Hz)",
-        num(r.sensor_noise_m_per_rthz)
+        "sensor sensitivity {} V/m, displacement noise {} m/sqrt(Hz); quadrant plate on {}",
+        num(r.sensor_sensitivity_v_per_m),
+        num(r.sensor_noise_m_per_rthz),
+        r.cage
     );
     for d in &r.decays {
         let _ = writeln!(

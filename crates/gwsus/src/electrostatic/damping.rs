@@ -6,17 +6,21 @@
 //! transverse, z vertical up; pitch (P) is rotation about y, yaw (Y)
 //! rotation about z. The quadrants sit on the actuator plate facing the
 //! test-mass face, at `(y_i, z_i)` about the test-mass axis; the plate is
-//! fixed to the cage, here the ground of the suspension model (the AIGO
-//! control-mass cage, which this plant takes as rigid and infinitely heavy,
-//! so the reaction of sec. 6.3.2 is not modelled).
+//! fixed to the cage: the ground of the suspension model by default (the
+//! AIGO control-mass cage taken as rigid and infinitely heavy), or a body of
+//! the model named by `cage` (the control mass, free as in the thesis's
+//! in-air test, figs. 6.16-6.17), on which the actuator forces then react
+//! (sec. 6.3.2).
 //!
 //! The loop, per DOF j in (L, P, Y):
 //!
 //! - gap change of quadrant i: `u_i = (q_L + z_i q_P - y_i q_Y)` of the body
-//!   minus the same combination of the cage (ground) motion at the quadrant;
-//! - sensor output `v_i = S g_i u_i + n_i` (S the nominal LRC sensitivity of
-//!   sec. 6.3.1 in V/m, g_i the relative gain of quadrant i, n_i the output
-//!   voltage noise);
+//!   minus the cage motion at the quadrant (`x + z ry - y rz`, lever arms
+//!   from the cage body's centre of mass, or from the origin for ground);
+//! - sensor output `v_i = S g_i u_i + n_i` (S the nominal sensitivity in
+//!   V/m, given or computed from the LRC circuit of sec. 6.3.1 at the
+//!   operating gap, [`LrcSpec`]; g_i the relative gain of quadrant i, n_i
+//!   the output voltage noise);
 //! - estimate `e = E v / S`, `E = (G^T G)^-1 G^T` the sensing matrix (the
 //!   pseudo-inverse of the 4 x 3 quadrant geometry `G = [1, z_i, -y_i]`);
 //! - PID `c_j = -H_j(s) e_j`, `H = k_p + k_i / s + k_d s / (1 + s / w_d)`
@@ -26,7 +30,9 @@
 //! - actuator lag (the HV amplifier bandwidth): `df_i/dt = w_a (a_i f_cmd,i
 //!   - f_i)`, a_i the relative actuator gain;
 //! - generalised force on the body `F = G^T f` (force along x and the pitch
-//!   and yaw torques, [`Quadrants::actuation_matrix`]).
+//!   and yaw torques, [`Quadrants::actuation_matrix`]), and with a cage body
+//!   the opposite force at each quadrant point on it, `-Gc^T f`
+//!   ([`DampingSystem::cage_geometry`]).
 //!
 //! The plant is the lumped model of an assembly ([`LumpedModel`]: K, M and
 //! the ground coupling), with viscous modal damping of an assumed quality
@@ -37,7 +43,8 @@
 //! responses use the exact zero-order-hold discretisation of
 //! [`crate::control::sim`].
 
-use super::actuator::Quadrants;
+use super::actuator::{CapacitanceModel, Quadrants};
+use super::sensor::LrcSensor;
 use super::{invalid, positive, ElectrostaticError, Result};
 use crate::assembly::linalg::{CMat, Lu};
 use crate::assembly::{Assembly, LumpedModel};
@@ -47,7 +54,10 @@ use crate::control::margins::{analyse_sampled, nyquist};
 use crate::control::rms::{cumulative_rms, urban_seismic_asd};
 use crate::control::sim::discretise;
 use crate::control::{Response, StateSpace as SisoStateSpace, Zpk, C64};
-use crate::units::{Dim, Dimension, Frequency, Length, Quantity, Time};
+use crate::units::{
+    CapPerLength, Capacitance, Dim, Dimension, Frequency, Inductance, Length, Quantity, Resistance,
+    Time, Voltage,
+};
 use num_complex::Complex64;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -214,14 +224,163 @@ fn ones() -> [f64; 4] {
     [1.0; 4]
 }
 
-/// The capacitive sensor (sec. 6.3.1, 6.3.3).
+/// The capacitive sensor (sec. 6.3.1, 6.3.3): give exactly one of
+/// `sensitivity` (a calibration) and `lrc` (the circuit, from which the
+/// sensitivity is computed).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SensorSpec {
     /// Nominal sensitivity, V/m (the thesis calibrates 8000-20000 V/m).
-    pub sensitivity: VoltPerMetre,
+    #[serde(default)]
+    pub sensitivity: Option<VoltPerMetre>,
+    /// The LRC circuit of sec. 6.3.1 ([`LrcSpec`]).
+    #[serde(default)]
+    pub lrc: Option<LrcSpec>,
     /// Output voltage noise of each quadrant, V/sqrt(Hz), white.
     pub voltage_noise: f64,
+}
+
+impl SensorSpec {
+    /// The nominal sensitivity |dV/dx|, V/m: the given calibration, or
+    /// the LRC circuit's at its operating gap ([`LrcSpec::sensitivity`]).
+    /// Exactly one of the two must be given.
+    pub fn nominal_sensitivity(&self) -> Result<f64> {
+        match (&self.sensitivity, &self.lrc) {
+            (Some(s), None) => positive("sensor.sensitivity", s.si),
+            (None, Some(l)) => l.sensitivity(),
+            (Some(_), Some(_)) => Err(invalid(
+                "sensor.sensitivity",
+                "given with [sensor.lrc]",
+                "give either a calibration (sensitivity) or the circuit ([sensor.lrc]), not both",
+            )),
+            (None, None) => Err(invalid(
+                "sensor.sensitivity",
+                "missing",
+                "give a calibration (sensitivity = \"8000 V/m\") or the circuit ([sensor.lrc])",
+            )),
+        }
+    }
+}
+
+/// The LRC capacitive sensor circuit of thesis sec. 6.3.1 (fig. 6.7) at its
+/// operating gap: the quadrant capacitance is the quoted gradient model
+/// `C(x) = capacitance + dcdx (x - gap)` (sec. 6.3.4 quotes dC/dx), and
+/// the pump sits at the resonance of `C(gap)` (sec. 6.3.3: "each quadrant
+/// pump signal was adjusted in frequency such that resonance and hence
+/// maximum sensitivity would occur" at the nominal gap) unless
+/// `pump_frequency` is given. The circuit is [`LrcSensor`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LrcSpec {
+    /// Inductance (3, 2, 1 or 0.5 mH in the thesis, sec. 6.4.1).
+    pub inductance: Inductance,
+    /// Series loss resistance of the coil (not in the thesis).
+    pub series_resistance: Resistance,
+    /// Parallel load at the electrode node (the 5.4 Mohm coupling
+    /// resistor; absent: none).
+    #[serde(default)]
+    pub load_resistance: Option<Resistance>,
+    /// Stray capacitance in parallel (absent: 0).
+    #[serde(default)]
+    pub stray_capacitance: Option<Capacitance>,
+    /// Pump amplitude, peak (5 Vpp: 2.5 V).
+    pub pump_amplitude: Voltage,
+    /// Mixer scale, 1/V (default 0.1: the MPY634, XY/10 V).
+    #[serde(default = "mixer_scale")]
+    pub mixer_scale: f64,
+    /// Gain after the mixer (default 1).
+    #[serde(default = "unity")]
+    pub gain: f64,
+    /// Operating gap between electrode and test mass.
+    pub gap: Length,
+    /// Quadrant capacitance at the operating gap (20-30 pF, fig. 6.6).
+    pub capacitance: Capacitance,
+    /// dC/dx at the operating gap (-6e-10 F/m at 3 mm, sec. 6.3.4).
+    pub dcdx: CapPerLength,
+    /// Pump frequency (absent: the resonance at the operating gap).
+    #[serde(default)]
+    pub pump_frequency: Option<Frequency>,
+}
+
+fn mixer_scale() -> f64 {
+    0.1
+}
+
+fn unity() -> f64 {
+    1.0
+}
+
+impl LrcSpec {
+    /// The circuit.
+    pub fn circuit(&self) -> LrcSensor {
+        LrcSensor {
+            inductance: self.inductance.si,
+            series_resistance: self.series_resistance.si,
+            load_resistance: self.load_resistance.map_or(f64::INFINITY, |r| r.si),
+            stray_capacitance: self.stray_capacitance.map_or(0.0, |c| c.si),
+            pump_amplitude: self.pump_amplitude.si,
+            mixer_scale: self.mixer_scale,
+            gain: self.gain,
+        }
+    }
+
+    /// The capacitance about the operating gap.
+    pub fn capacitance_model(&self) -> CapacitanceModel {
+        CapacitanceModel::Gradient {
+            x0: self.gap.si,
+            c0: self.capacitance.si,
+            dcdx: self.dcdx.si,
+        }
+    }
+
+    /// The pump frequency, Hz: given, or the resonance of `C(gap)`.
+    pub fn pump_hz(&self) -> f64 {
+        self.pump_frequency
+            .map_or_else(|| self.circuit().resonance(self.capacitance.si), |f| f.si)
+    }
+
+    /// |dV_out/dx| at the operating gap and pump frequency, V/m
+    /// ([`LrcSensor::sensitivity`]; the sign is the readout's convention
+    /// and cancels in the loop, which divides by the same nominal value).
+    pub fn sensitivity(&self) -> Result<f64> {
+        let lrc = |e: ElectrostaticError| match e {
+            ElectrostaticError::Invalid {
+                field,
+                value,
+                reason,
+            } => ElectrostaticError::Invalid {
+                field: field.replacen("sensor.", "sensor.lrc.", 1),
+                value,
+                reason,
+            },
+            other => other,
+        };
+        let circuit = self.circuit();
+        circuit.validate().map_err(lrc)?;
+        positive("sensor.lrc.gap", self.gap.si)?;
+        positive("sensor.lrc.capacitance", self.capacitance.si)?;
+        if !(self.dcdx.si.is_finite() && self.dcdx.si != 0.0) {
+            return Err(invalid(
+                "sensor.lrc.dcdx",
+                self.dcdx.si,
+                "must be finite and non-zero (F/m)",
+            ));
+        }
+        if let Some(f) = self.pump_frequency {
+            positive("sensor.lrc.pump_frequency", f.si)?;
+        }
+        let s = circuit
+            .sensitivity(&self.capacitance_model(), self.gap.si, self.pump_hz())
+            .abs();
+        if !(s.is_finite() && s > 0.0) {
+            return Err(invalid(
+                "sensor.lrc",
+                s,
+                "the circuit gives no finite, non-zero sensitivity at the operating gap",
+            ));
+        }
+        Ok(s)
+    }
 }
 
 /// The electrostatic actuator chain.
@@ -237,12 +396,21 @@ pub struct ActuatorSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct NoiseSpec {
-    /// Cage (ground) translation in x, y and z as a multiple of the urban
-    /// seismic spectrum of thesis sec. 5.2
-    /// ([`urban_seismic_asd`]).
+    /// Ground translation in x, y and z (the cage's, with the plate on the
+    /// ground) as a multiple of the urban seismic spectrum of thesis
+    /// sec. 5.2 ([`urban_seismic_asd`]).
     pub seismic_scale: f64,
-    /// Cage rotation in rad/sqrt(Hz) taken as translation / lever.
+    /// Ground rotation in rad/sqrt(Hz) taken as translation / lever.
     pub rotation_lever: Length,
+    /// With a cage body only: a white force on it along each of x, y and z
+    /// (independent), N/sqrt(Hz) — the air currents of the thesis's in-air
+    /// test (sec. 6.4.1). Absent: none.
+    #[serde(default)]
+    pub cage_force: Option<f64>,
+    /// With a cage body only: a white torque on it about each of x, y and
+    /// z (independent), N m/sqrt(Hz). Absent: none.
+    #[serde(default)]
+    pub cage_torque: Option<f64>,
 }
 
 /// Frequency grid of the spectra.
@@ -310,6 +478,13 @@ pub struct DampingSpec {
     pub model: String,
     /// The damped body.
     pub body: String,
+    /// The body the quadrant plate (sensors and actuators) is fixed to
+    /// (absent or `"ground"`: the ground of the model). With a body, the
+    /// sensed gap is the damped body minus this body at each quadrant and
+    /// the actuator forces react on it (thesis sec. 6.3.2: the plate sits
+    /// in the control-mass cage).
+    #[serde(default)]
+    pub cage: Option<String>,
     /// Plant damping.
     pub plant: PlantSpec,
     /// Quadrants.
@@ -359,7 +534,7 @@ impl DampingSpec {
                 }
             }
         }
-        positive("sensor.sensitivity", self.sensor.sensitivity.si)?;
+        self.sensor.nominal_sensitivity()?;
         // A white voltage noise from 0 to 1 V/sqrt(Hz): real readouts are
         // nV to uV/sqrt(Hz) (the thesis's is 1e-6).
         if !(self.sensor.voltage_noise.is_finite()
@@ -382,6 +557,23 @@ impl DampingSpec {
             ));
         }
         positive("noise.rotation_lever", self.noise.rotation_lever.si)?;
+        for (name, v) in [
+            ("noise.cage_force", self.noise.cage_force),
+            ("noise.cage_torque", self.noise.cage_torque),
+        ] {
+            if let Some(v) = v {
+                if !(v.is_finite() && (0.0..=1e3).contains(&v)) {
+                    return Err(invalid(name, v, "must be 0 to 1e3 (SI per sqrt(Hz))"));
+                }
+                if self.cage.as_deref().is_none_or(|c| c == "ground") {
+                    return Err(invalid(
+                        name,
+                        v,
+                        "a force on the cage needs a cage body (cage = \"NAME\")",
+                    ));
+                }
+            }
+        }
         let f0 = positive("spectrum.fmin", self.spectrum.fmin.si)?;
         let f1 = positive("spectrum.fmax", self.spectrum.fmax.si)?;
         if f1 <= f0 {
@@ -443,8 +635,9 @@ impl DampingSpec {
 pub struct Lti {
     /// State matrix.
     pub a: Matrix,
-    /// Input matrix; inputs are the 6 cage (ground) coordinates
-    /// `[x, y, z, rx, ry, rz]` (m, rad), then the 4 sensor voltage noises (V).
+    /// Input matrix; inputs are the 6 ground coordinates
+    /// `[x, y, z, rx, ry, rz]` (m, rad), then the 4 sensor voltage noises (V),
+    /// then with a cage body its 6 generalised forces (N, N m).
     pub b: Matrix,
     /// Output matrix; outputs are the body's L, P, Y relative to the cage,
     /// then the four quadrant forces (N).
@@ -510,8 +703,22 @@ pub struct DampingSystem {
     pub filters: [Option<Zpk>; 3],
     /// Modal quality factor of the plant.
     pub plant_q: f64,
+    /// The body the quadrant plate is fixed to (None: ground).
+    pub cage: Option<Cage>,
     damping: Vec<f64>,
     modes: Vec<(f64, String)>,
+}
+
+/// A suspended body carrying the quadrant plate (the AIGO control-mass
+/// cage, thesis sec. 6.3.2).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cage {
+    /// Body name.
+    pub name: String,
+    /// First body coordinate of the cage body in the lumped model.
+    pub offset: usize,
+    /// Its centre of mass, m.
+    pub position_m: [f64; 3],
 }
 
 /// One open-loop mode followed into the closed loop.
@@ -594,9 +801,11 @@ pub struct Coupling {
 pub struct Spectra {
     /// Frequencies, Hz.
     pub freq_hz: Vec<f64>,
-    /// Open loop (seismic only), per DOF L, P, Y (m or rad per sqrt(Hz)).
+    /// Open loop (ground motion, and the forces on a cage body), per DOF L,
+    /// P, Y (m or rad per sqrt(Hz)).
     pub open: [Vec<f64>; 3],
-    /// Closed loop, ideal gains, seismic part.
+    /// Closed loop, ideal gains, seismic part (with the forces on a cage
+    /// body).
     pub closed_seismic: [Vec<f64>; 3],
     /// Closed loop, ideal gains, sensor-noise part.
     pub closed_sensor_noise: [Vec<f64>; 3],
@@ -662,6 +871,11 @@ pub struct DampingReport {
     pub coupling: Coupling,
     /// Sensor displacement noise, m/sqrt(Hz) (noise / sensitivity).
     pub sensor_noise_m_per_rthz: f64,
+    /// Nominal sensor sensitivity used, V/m (given, or from the LRC
+    /// circuit).
+    pub sensor_sensitivity_v_per_m: f64,
+    /// The body the quadrant plate is fixed to (`"ground"` by default).
+    pub cage: String,
     /// Spectra.
     pub spectra: Spectra,
     /// Time responses.
@@ -695,22 +909,85 @@ impl DampingSystem {
                 ),
             )
         })?;
+        let cage = match spec.cage.as_deref() {
+            None | Some("ground") => None,
+            Some(name) => {
+                let c = asm.body_index(name).ok_or_else(|| {
+                    invalid(
+                        "cage",
+                        name,
+                        &format!(
+                            "no such body in the model (bodies: {}; or \"ground\")",
+                            asm.bodies
+                                .iter()
+                                .map(|b| b.name.as_str())
+                                .collect::<Vec<_>>()
+                                .join(", ")
+                        ),
+                    )
+                })?;
+                Some(Cage {
+                    name: name.to_string(),
+                    offset: 6 * c,
+                    position_m: asm.bodies[c].position_m,
+                })
+            }
+        };
         let lumped = asm.lumped().map_err(plant_err)?;
-        DampingSystem::new(lumped, b, asm.bodies[b].position_m, spec)
+        DampingSystem::new_with_cage(lumped, b, asm.bodies[b].position_m, cage, spec)
     }
 
     /// Build from a lumped plant, the index of the damped body and its
-    /// centre of mass.
+    /// centre of mass, with the quadrant plate on the ground (a `cage`
+    /// naming a body needs [`DampingSystem::from_assembly`] or
+    /// [`DampingSystem::new_with_cage`]).
     pub fn new(
         lumped: LumpedModel,
         body: usize,
         body_position_m: [f64; 3],
         spec: &DampingSpec,
     ) -> Result<DampingSystem> {
+        if let Some(c) = spec.cage.as_deref().filter(|c| *c != "ground") {
+            return Err(invalid(
+                "cage",
+                c,
+                "a cage body needs the assembly (DampingSystem::from_assembly) or new_with_cage",
+            ));
+        }
+        DampingSystem::new_with_cage(lumped, body, body_position_m, None, spec)
+    }
+
+    /// Build from a lumped plant, the index of the damped body, its centre
+    /// of mass, and the body carrying the quadrant plate (None: ground).
+    pub fn new_with_cage(
+        lumped: LumpedModel,
+        body: usize,
+        body_position_m: [f64; 3],
+        cage: Option<Cage>,
+        spec: &DampingSpec,
+    ) -> Result<DampingSystem> {
         spec.validate()?;
         if 6 * body + 6 > lumped.n {
             return Err(invalid("body", body, "body index outside the model"));
         }
+        if let Some(c) = &cage {
+            if c.offset % 6 != 0 || c.offset + 6 > lumped.n {
+                return Err(invalid("cage", &c.name, "body index outside the model"));
+            }
+            if c.offset == 6 * body {
+                return Err(invalid(
+                    "cage",
+                    &c.name,
+                    "the cage must be another body than the damped body",
+                ));
+            }
+            if !c.position_m.iter().all(|v| v.is_finite()) {
+                return Err(invalid("cage", &c.name, "position must be finite"));
+            }
+        }
+        let body_name = lumped.dof_names[6 * body]
+            .rsplit_once('.')
+            .map(|(b, _)| b.to_string());
         let mut filters: [Option<Zpk>; 3] = [None, None, None];
         for (j, (name, pid)) in [
             ("L", &spec.loops.l),
@@ -749,15 +1026,26 @@ impl DampingSystem {
             offset: 6 * body,
             body_position_m,
             quadrants: Quadrants::diagonal(spec.quadrants.radius.si),
-            sensitivity: spec.sensor.sensitivity.si,
+            sensitivity: spec.sensor.nominal_sensitivity()?,
             voltage_noise: spec.sensor.voltage_noise,
             actuator_omega: TWO_PI * spec.actuator.bandwidth.si,
             filters,
             plant_q: spec.plant.q,
+            cage,
             damping,
+            // Modes of another body than the damped one carry its name
+            // (`cm.P`); the damped body's are plain L, T, V, R, P, Y.
             modes: modes
                 .iter()
-                .map(|m| (m.frequency_hz, m.dof.clone()))
+                .map(|m| {
+                    let own = body_name.as_deref().is_none_or(|b| b == m.body);
+                    let name = if own {
+                        m.dof.clone()
+                    } else {
+                        format!("{}.{}", m.body, m.dof)
+                    };
+                    (m.frequency_hz, name)
+                })
                 .collect(),
         })
     }
@@ -770,6 +1058,23 @@ impl DampingSystem {
             g[i] = [1.0, p[1], -p[0]];
         }
         g
+    }
+
+    /// Gap change of quadrant q per cage-body coordinate (x, y, z, rx, ry,
+    /// rz about the cage centre of mass): `[1, 0, 0, 0, z, -y]`, (y, z) the
+    /// quadrant centre relative to the cage's centre of mass (a rotation
+    /// `theta` moves a point r by `theta x r`, whose x part is
+    /// `ry z - rz y`). None with the plate on the ground.
+    pub fn cage_geometry(&self) -> Option<[[f64; 6]; 4]> {
+        let c = self.cage.as_ref()?;
+        let p = self.body_position_m;
+        let mut g = [[0.0; 6]; 4];
+        for (q, row) in g.iter_mut().enumerate() {
+            let y = p[1] + self.quadrants.positions[q][0] - c.position_m[1];
+            let z = p[2] + self.quadrants.positions[q][1] - c.position_m[2];
+            *row = [1.0, 0.0, 0.0, 0.0, z, -y];
+        }
+        Some(g)
     }
 
     /// Sensing matrix `E = (G^T G)^-1 G^T` (3 x 4): quadrant gaps to
@@ -814,8 +1119,12 @@ impl DampingSystem {
             .sum();
         let ns = 2 * n + nc + 4;
         let lag0 = 2 * n + nc;
+        let gcage = self.cage_geometry();
         let mut a = Matrix::zeros(ns, ns);
-        let mut b = Matrix::zeros(ns, 10);
+        // Inputs: 6 ground coordinates, 4 sensor noises, and with a cage
+        // body its 6 generalised forces (x, y, z forces; rx, ry, rz torques).
+        let ni = if self.cage.is_some() { 16 } else { 10 };
+        let mut b = Matrix::zeros(ns, ni);
         let minv = Matrix {
             rows: n,
             cols: n,
@@ -844,8 +1153,21 @@ impl DampingSystem {
             }
             // Quadrant forces: F = G^T f on the body coordinates L, P, Y.
             for q in 0..4 {
-                let s: f64 = (0..3).map(|d| minv[(i, o + DOF_INDEX[d])] * g[q][d]).sum();
+                let mut s: f64 = (0..3).map(|d| minv[(i, o + DOF_INDEX[d])] * g[q][d]).sum();
+                // The reaction on the cage body, equal and opposite at the
+                // quadrant point (thesis sec. 6.3.2): -f along x there, so
+                // -Gc^T f on the cage coordinates.
+                if let (Some(gc), Some(cg)) = (&gcage, &self.cage) {
+                    s -= (0..6)
+                        .map(|k| minv[(i, cg.offset + k)] * gc[q][k])
+                        .sum::<f64>();
+                }
                 a[(n + i, lag0 + q)] = s;
+            }
+            if let Some(cg) = &self.cage {
+                for k in 0..6 {
+                    b[(n + i, 10 + k)] = minv[(i, cg.offset + k)];
+                }
             }
         }
         // Gap of quadrant q: body part row over states, cage part over the
@@ -869,9 +1191,17 @@ impl DampingSystem {
                 for d in 0..3 {
                     est_x[o + DOF_INDEX[d]][j] += w * g[q][d];
                 }
-                let gg = gap_ground(q);
-                for k in 0..6 {
-                    est_g[k][j] -= w * gg[k];
+                if let (Some(gc), Some(cg)) = (&gcage, &self.cage) {
+                    // The cage is a body: its motion at the quadrant is
+                    // part of the state.
+                    for k in 0..6 {
+                        est_x[cg.offset + k][j] -= w * gc[q][k];
+                    }
+                } else {
+                    let gg = gap_ground(q);
+                    for k in 0..6 {
+                        est_g[k][j] -= w * gg[k];
+                    }
                 }
                 est_n[q][j] += e[j][q] / self.sensitivity;
             }
@@ -937,7 +1267,7 @@ impl DampingSystem {
         }
         // Outputs: body L, P, Y relative to the cage at the body centre.
         let mut c = Matrix::zeros(7, ns);
-        let mut d = Matrix::zeros(7, 10);
+        let mut d = Matrix::zeros(7, ni);
         for j in 0..3 {
             c[(j, o + DOF_INDEX[j])] = 1.0;
         }
@@ -945,11 +1275,20 @@ impl DampingSystem {
             c[(3 + q, lag0 + q)] = 1.0;
         }
         // Cage motion at the body centre: translation x + ry z - rz y.
-        d[(0, 0)] = -1.0;
-        d[(0, 4)] = -p[2];
-        d[(0, 5)] = p[1];
-        d[(1, 4)] = -1.0;
-        d[(2, 5)] = -1.0;
+        if let Some(cg) = &self.cage {
+            let (y, z) = (p[1] - cg.position_m[1], p[2] - cg.position_m[2]);
+            c[(0, cg.offset)] = -1.0;
+            c[(0, cg.offset + 4)] = -z;
+            c[(0, cg.offset + 5)] = y;
+            c[(1, cg.offset + 4)] = -1.0;
+            c[(2, cg.offset + 5)] = -1.0;
+        } else {
+            d[(0, 0)] = -1.0;
+            d[(0, 4)] = -p[2];
+            d[(0, 5)] = p[1];
+            d[(1, 4)] = -1.0;
+            d[(2, 5)] = -1.0;
+        }
         Ok(Lti { a, b, c, d })
     }
 
@@ -1074,8 +1413,37 @@ impl DampingSystem {
         let lu = Lu::new(m)
             .map_err(|_| ElectrostaticError::Solver(format!("plant singular at {f} Hz")))?;
         let mut rhs = vec![Complex64::new(0.0, 0.0); n];
-        rhs[self.offset + DOF_INDEX[j]] = Complex64::new(1.0, 0.0);
-        Ok(lu.solve(&rhs)[self.offset + DOF_INDEX[j]])
+        let (Some(gc), Some(cg)) = (self.cage_geometry(), &self.cage) else {
+            rhs[self.offset + DOF_INDEX[j]] = Complex64::new(1.0, 0.0);
+            return Ok(lu.solve(&rhs)[self.offset + DOF_INDEX[j]]);
+        };
+        // With a cage body: the quadrant forces f = D e_j push the body
+        // (G^T f = e_j) and react on the cage (-Gc^T f); the loop reads the
+        // relative gaps through E.
+        let g = self.geometry();
+        let dmat = self.quadrants.drive_matrix()?;
+        let e = self.sensing_matrix()?;
+        for q in 0..4 {
+            let fq = dmat[q][j];
+            for d in 0..3 {
+                rhs[self.offset + DOF_INDEX[d]] += g[q][d] * fq;
+            }
+            for k in 0..6 {
+                rhs[cg.offset + k] -= gc[q][k] * fq;
+            }
+        }
+        let x = lu.solve(&rhs);
+        let mut out = Complex64::new(0.0, 0.0);
+        for q in 0..4 {
+            let gap: Complex64 = (0..3)
+                .map(|d| g[q][d] * x[self.offset + DOF_INDEX[d]])
+                .sum::<Complex64>()
+                - (0..6)
+                    .map(|k| gc[q][k] * x[cg.offset + k])
+                    .sum::<Complex64>();
+            out += e[j][q] * gap;
+        }
+        Ok(out)
     }
 
     /// Cage (ground) motion ASD of coordinate k (x, y, z, rx, ry, rz).
@@ -1088,7 +1456,21 @@ impl DampingSystem {
         }
     }
 
-    /// Spectra of L, P, Y relative to the cage.
+    /// ASDs of the forces and torques on the cage body (x, y, z; rx, ry,
+    /// rz), empty with the plate on the ground.
+    fn cage_force_asd(&self, noise: &NoiseSpec) -> Vec<f64> {
+        if self.cage.is_none() {
+            return Vec::new();
+        }
+        let (f, t) = (
+            noise.cage_force.unwrap_or(0.0),
+            noise.cage_torque.unwrap_or(0.0),
+        );
+        vec![f, f, f, t, t, t]
+    }
+
+    /// Spectra of L, P, Y relative to the cage (ground motion, sensor
+    /// noise and, with a cage body, the forces on it).
     pub fn spectra(&self, spec: &DampingSpec, freq_hz: &[f64]) -> Result<Spectra> {
         let ones = [1.0; 4];
         let open = self.closed_loop(0.0, &ones, &ones)?;
@@ -1112,9 +1494,15 @@ impl DampingSystem {
             let ri = ideal.response(f)?;
             let rm = mism.response(f)?;
             let g: Vec<f64> = (0..6).map(|k| self.ground_asd(&spec.noise, k, f)).collect();
+            let air = self.cage_force_asd(&spec.noise);
             for j in 0..3 {
                 let seis = |r: &Vec<Vec<Complex64>>| -> f64 {
                     (0..6).map(|k| (r[j][k].norm() * g[k]).powi(2)).sum::<f64>()
+                        + air
+                            .iter()
+                            .enumerate()
+                            .map(|(k, a)| (r[j][10 + k].norm() * a).powi(2))
+                            .sum::<f64>()
                 };
                 let sens = |r: &Vec<Vec<Complex64>>| -> f64 {
                     (0..4)
@@ -1133,6 +1521,11 @@ impl DampingSystem {
                 let p: f64 = (0..6)
                     .map(|k| (rm[o][k].norm() * g[k]).powi(2))
                     .sum::<f64>()
+                    + air
+                        .iter()
+                        .enumerate()
+                        .map(|(k, a)| (rm[o][10 + k].norm() * a).powi(2))
+                        .sum::<f64>()
                     + (0..4)
                         .map(|n| (rm[o][6 + n].norm() * self.voltage_noise).powi(2))
                         .sum::<f64>();
@@ -1406,6 +1799,11 @@ impl DampingSystem {
             margins,
             coupling,
             sensor_noise_m_per_rthz: self.voltage_noise / self.sensitivity,
+            sensor_sensitivity_v_per_m: self.sensitivity,
+            cage: self
+                .cage
+                .as_ref()
+                .map_or_else(|| "ground".to_string(), |c| c.name.clone()),
             spectra,
             decays,
             steps,

@@ -32,8 +32,7 @@ use crate::electrostatic::geometry::{check_distances, distance_sweep};
 use crate::electrostatic::sensor::{displacement_noise, LrcSensor};
 use crate::electrostatic::{invalid, positive, ElectrostaticError};
 use crate::units::{
-    Angle, Area, Capacitance, Dim, Dimension, Frequency, Inductance, Inertia, Length, Mass,
-    Quantity, Resistance, Voltage,
+    Angle, Area, Capacitance, Frequency, Inductance, Inertia, Length, Mass, Resistance, Voltage,
 };
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -65,21 +64,8 @@ pub enum EsdFileError {
     },
 }
 
-/// Marker for F/m.
-#[derive(Clone, Copy, Debug, PartialEq, PartialOrd)]
-pub struct CapPerLengthDim;
-impl Dimension for CapPerLengthDim {
-    const DIM: Dim = Dim {
-        m: -3,
-        kg: -1,
-        s: 4,
-        k: 0,
-        a: 2,
-        rad: 0,
-    };
-}
-/// A capacitance gradient, F/m.
-pub type CapPerLength = Quantity<CapPerLengthDim>;
+/// A capacitance gradient, F/m (defined with the other units).
+pub use crate::units::{CapPerLength, CapPerLengthDim};
 
 /// `[capacitance.*]`: how C(x) is known.
 #[derive(Debug, Clone, Deserialize)]

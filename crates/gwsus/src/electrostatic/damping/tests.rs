@@ -388,3 +388,316 @@ fn position_step_settles_at_the_pd_static_gain() {
     );
     assert!(system(&s).position_step(&s, 3, 1e-6).is_err());
 }
+
+const CM_MODEL: &str = include_str!("../../../../../examples/assembly/aigo-control-mass.toml");
+const CM_DAMPING: &str =
+    include_str!("../../../../../examples/electrostatic/aigo_damping_control_mass.toml");
+const G: f64 = 9.81;
+
+fn cm_system() -> (
+    DampingSpec,
+    DampingSystem,
+    crate::model::assembly::LoadedModel,
+) {
+    let s = DampingSpec::parse(CM_DAMPING).unwrap();
+    let loaded = crate::model::assembly::load_model(CM_MODEL).unwrap();
+    let sys = DampingSystem::from_assembly(&loaded.assembly, &s).unwrap();
+    (s, sys, loaded)
+}
+
+/// Lower root of the compound pendulum of the pitch plane: a rigid body
+/// (mass `m`, inertia `i` about its centre of mass) hung by a wire of
+/// length `l` whose effective pivot is `d` above the centre of mass:
+/// `w^4 I l - w^2 g (I + m d (d + l)) + m g^2 d = 0` (Lagrangian of the
+/// wire angle and the body angle).
+fn compound_pendulum_hz(m: f64, i: f64, d: f64, l: f64) -> f64 {
+    let (a, b, c) = (i * l, -G * (i + m * d * (d + l)), m * G * G * d);
+    let w2 = (-b - (b * b - 4.0 * a * c).sqrt()) / (2.0 * a);
+    w2.sqrt() / TWO_PI
+}
+
+/// The flexure length `sqrt(E I_w / T)` of the example's wire (0.6 mm
+/// C85 steel, E = 212 GPa in data/materials.toml) under tension `t`.
+fn wire_lambda(t: f64) -> f64 {
+    let iw = PI * 0.6e-3_f64.powi(4) / 64.0;
+    (212e9 * iw / t).sqrt()
+}
+
+/// The control mass of examples/assembly/aigo-control-mass.toml is a
+/// compound pendulum (the example's comment derives its 4.81 mm suspension
+/// height from this closed form).
+///
+/// - The CM alone (the example's CM and wire, the TM removed): the model's
+///   pitch mode equals the two-DOF closed form with the pivot at the
+///   wire's flexure point, lambda = sqrt(E I_w / T) above the clamp, and the
+///   wire shortened by 2 lambda. That picture of a tensioned clamped wire is
+///   exact to O(lambda / l) = 2e-3 in the bending share (~30 %) of the
+///   pitch stiffness: below 1e-3 in w^2; tolerance 1e-3 on the frequency.
+/// - With the TM hung from the CM: the closed form with the TM as a point
+///   load at the clamp height plus its own pitch inertia (it follows the
+///   slow CM quasi-statically). The TM's relative pendulum (~1 Hz) lags by
+///   (0.21 / 1)^2 ~ 4 % of its 12 % share of the mass, so about 0.5 % in
+///   w^2: tolerance 1 % on the frequency. And the tuned mode is the
+///   thesis's 0.21 Hz (sec. 6.4.3) to 1 %.
+#[test]
+fn control_mass_pitch_is_the_compound_pendulum() {
+    let lumped_pitch = |text: &str| -> (f64, crate::assembly::Assembly) {
+        let asm = crate::model::assembly::load_model(text).unwrap().assembly;
+        let modes = asm.lumped().unwrap().modes().unwrap();
+        let p = modes
+            .iter()
+            .find(|m| m.body == "cm" && m.dof == "P")
+            .unwrap()
+            .frequency_hz;
+        (p, asm)
+    };
+    // The CM alone: drop the TM body, the ribbons and the readout.
+    let section = |name: &str| -> &str {
+        let i = CM_MODEL.find(name).unwrap();
+        let j = CM_MODEL[i + 1..]
+            .find("\n[")
+            .map_or(CM_MODEL.len(), |j| i + 1 + j);
+        &CM_MODEL[i..j]
+    };
+    let alone = format!(
+        "{}\n{}\n{}\n",
+        section("[model]"),
+        section("[[body]]\nname = \"cm\""),
+        section("[[element]]\nname = \"wire\"")
+    );
+    let (f_alone, asm) = lumped_pitch(&alone);
+    let cm = &asm.bodies[asm.body_index("cm").unwrap()];
+    let (m, i_y) = (cm.mass_kg, cm.inertia_kg_m2[1][1]);
+    assert_relative_eq!(m, 30.0, max_relative = 1e-12);
+    assert_relative_eq!(i_y, 1.2, max_relative = 1e-12);
+    // Clamp 4.81 mm above the centre of mass; wire 1 m.
+    let (d, l) = (0.3 - cm.position_m[2], 1.0);
+    assert_relative_eq!(d, 4.81e-3, max_relative = 1e-9);
+    let lam = wire_lambda(m * G);
+    let want = compound_pendulum_hz(m, i_y, d + lam, l - 2.0 * lam);
+    assert_relative_eq!(f_alone, want, max_relative = 1e-3);
+    // The same CM with a rigid pivot (no flexure, lambda = 0) is 10 %
+    // lower: the closed form is not blind to the wire's bending.
+    assert!(compound_pendulum_hz(m, i_y, d, l) < 0.9 * f_alone);
+
+    // With the TM.
+    let (f_full, asm) = lumped_pitch(CM_MODEL);
+    let tm = &asm.bodies[asm.body_index("tm").unwrap()];
+    let (mt, it) = (tm.mass_kg, tm.inertia_kg_m2[1][1]);
+    let mm = m + mt;
+    let lam = wire_lambda(mm * G);
+    let dp = (m * (d + lam) + mt * lam) / mm;
+    let inertia = i_y + it + m * (d + lam - dp).powi(2) + mt * (lam - dp).powi(2);
+    let want = compound_pendulum_hz(mm, inertia, dp, l - 2.0 * lam);
+    assert_relative_eq!(f_full, want, max_relative = 0.01);
+    assert_relative_eq!(f_full, 0.21, max_relative = 0.01);
+}
+
+/// With the plate on the CM, a pure CM motion (x a, pitch theta, yaw psi
+/// about its centre of mass) changes the gap of quadrant q by
+/// -(a + (z_q - z_cm) theta - (y_q - y_cm) psi): the lever arms from the
+/// CM centre (0.29519 m above the TM centre) to the quadrant centres
+/// (+-38.9 mm about the TM centre). The relative x output of the loop's
+/// state space reads the same combination at the TM centre.
+#[test]
+fn cage_gap_is_the_lever_arm_combination() {
+    let (_, sys, _) = cm_system();
+    let cage = sys.cage.as_ref().unwrap();
+    assert_eq!(cage.name, "cm");
+    let z_cm = 0.3 - 4.81e-3;
+    let a_q = 0.055 / 2f64.sqrt();
+    // Quadrant order (+y +z), (-y +z), (-y -z), (+y -z).
+    let yz = [(a_q, a_q), (-a_q, a_q), (-a_q, -a_q), (a_q, -a_q)];
+    let (a, theta, psi) = (1e-6, 2e-6, -3e-6);
+    let gc = sys.cage_geometry().unwrap();
+    for (q, (y, z)) in yz.iter().enumerate() {
+        let x_cm = [a, 0.0, 0.0, 0.0, theta, psi];
+        let gap: f64 = -(0..6).map(|k| gc[q][k] * x_cm[k]).sum::<f64>();
+        let want = -(a + (z - z_cm) * theta - y * psi);
+        assert_relative_eq!(gap, want, max_relative = 1e-9);
+    }
+    // The relative L output for the same CM state (TM at rest).
+    let lti = sys.closed_loop(0.0, &[1.0; 4], &[1.0; 4]).unwrap();
+    let mut x = vec![0.0; lti.a.rows];
+    x[cage.offset] = a;
+    x[cage.offset + 4] = theta;
+    x[cage.offset + 5] = psi;
+    let out = |o: usize| (0..x.len()).map(|i| lti.c[(o, i)] * x[i]).sum::<f64>();
+    assert_relative_eq!(out(0), -(a - z_cm * theta), max_relative = 1e-9);
+    assert_relative_eq!(out(1), -theta, max_relative = 1e-12);
+    assert_relative_eq!(out(2), -psi, max_relative = 1e-12);
+    // The example's air forces act on the cage body: with the plate on
+    // the ground they are refused, naming the field.
+    let ground =
+        DampingSpec::parse(&CM_DAMPING.replace("cage = \"cm\"", "cage = \"ground\"")).unwrap();
+    let loaded = crate::model::assembly::load_model(CM_MODEL).unwrap();
+    let e = DampingSystem::from_assembly(&loaded.assembly, &ground).unwrap_err();
+    assert!(e.to_string().contains("noise.cage_force"), "{e}");
+}
+
+/// The actuator force reacts on the cage: for a unit force of each
+/// quadrant the generalised forces on TM and CM (M times the accelerations
+/// the closed-loop A gives per lag state) carry no net momentum: the x
+/// forces cancel, and so do the pitch and yaw moments about a common point
+/// (each body's torque plus its centre's lever times its force).
+#[test]
+fn actuator_reaction_conserves_momentum() {
+    let (_, sys, _) = cm_system();
+    let n = sys.lumped.n;
+    let lti = sys.closed_loop(1.0, &[1.0; 4], &[1.0; 4]).unwrap();
+    let lag0 = lti.a.rows - 4;
+    let (o, c) = (sys.offset, sys.cage.as_ref().unwrap().offset);
+    let (pt, pc) = (sys.body_position_m, sys.cage.as_ref().unwrap().position_m);
+    for q in 0..4 {
+        let force: Vec<f64> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|k| sys.lumped.m[i * n + k] * lti.a[(n + k, lag0 + q)])
+                    .sum()
+            })
+            .collect();
+        // A unit quadrant force pushes the TM by +1 N along x.
+        assert_relative_eq!(force[o], 1.0, max_relative = 1e-9);
+        assert!((force[o] + force[c]).abs() < 1e-9, "{q}: {force:?}");
+        // Moments about the origin: tau_y + z F_x, tau_z - y F_x.
+        let my = force[o + 4] + pt[2] * force[o] + force[c + 4] + pc[2] * force[c];
+        let mz = force[o + 5] - pt[1] * force[o] + force[c + 5] - pc[1] * force[c];
+        assert!(my.abs() < 1e-9 && mz.abs() < 1e-9, "{q}: {my} {mz}");
+        // The CM does feel a torque (the plate is 0.3 m below its centre).
+        assert!(force[c + 4].abs() > 0.25);
+        // No other coordinate is pushed.
+        for (i, f) in force.iter().enumerate() {
+            if ![o, o + 4, o + 5, c, c + 4, c + 5].contains(&i) {
+                assert!(f.abs() < 1e-9, "{q}: coordinate {i}: {f}");
+            }
+        }
+    }
+}
+
+/// Fig. 6.16: with the CM free, the largest peak of the undamped TM x
+/// spectrum (relative to the CM) is the CM pitch mode, here 0.210 Hz, to
+/// 2 % (the grid resolves each peak to a quarter of its bandwidth,
+/// f / (4 Q) = 0.25 %). The closed loop is stable, damps every mode the
+/// sensors see (CM pitch, TM x, pitch and yaw) to under a tenth of its Q,
+/// and lowers the spectrum at the CM pitch peak by over 10x.
+#[test]
+fn control_mass_example_peaks_at_cm_pitch_and_is_damped() {
+    let (s, sys, _) = cm_system();
+    let modes = sys
+        .mode_q(&s.quadrants.sensor_gain, &s.quadrants.actuator_gain, 200)
+        .unwrap();
+    let cm_p = modes.iter().find(|m| m.dof == "cm.P").unwrap();
+    let freq = sys.grid(&s.spectrum);
+    let sp = sys.spectra(&s, &freq).unwrap();
+    let (k, _) = sp.open[0]
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .unwrap();
+    assert_relative_eq!(freq[k], cm_p.frequency_open_hz, max_relative = 0.02);
+    assert!(sp.closed[0][k] < 0.1 * sp.open[0][k]);
+    for m in &modes {
+        if ["cm.P", "L", "P", "Y"].contains(&m.dof.as_str()) {
+            assert!(m.q_closed < 0.1 * m.q_open, "{m:?}");
+        }
+    }
+    let eig = sys
+        .closed_loop(1.0, &s.quadrants.sensor_gain, &s.quadrants.actuator_gain)
+        .unwrap()
+        .a
+        .eigenvalues()
+        .unwrap();
+    assert!(eig.iter().all(|z| z.re < 0.0));
+    for m in sys.margins(&freq).unwrap() {
+        assert_eq!(m.stable, Some(true), "{m:?}");
+    }
+}
+
+/// The LRC circuit of thesis sec. 6.3.1 at resonance with series loss only
+/// gives S = g k V^2 Q^2 |C'| / (2 C) (the closed form of sensor.rs's
+/// `sensitivity_at_resonance_matches_closed_form`, to the same 1e-4 of its
+/// numeric dV/dC); with the thesis's circuit (3 mH, 5 Vpp, MPY634,
+/// 5.4 Mohm, 25 pF, -6e-10 F/m at 3 mm) and the example's assumed coil
+/// loss, S lies in the measured 8000-20000 V/m (sec. 6.3.3), and the damping
+/// system uses it.
+#[test]
+fn lrc_sensitivity_matches_closed_form_and_thesis_range() {
+    let (s, sys, _) = cm_system();
+    let lrc = s.sensor.lrc.clone().unwrap();
+    let s_ex = lrc.sensitivity().unwrap();
+    assert!((8000.0..=20000.0).contains(&s_ex), "{s_ex}");
+    assert_eq!(sys.sensitivity, s_ex);
+    let mut bare = lrc.clone();
+    bare.load_resistance = None;
+    let c: f64 = 25e-12;
+    let w0 = 1.0 / (3e-3 * c).sqrt();
+    let q = 1.0 / (w0 * 250.0 * c);
+    let want = 0.1 * 2.5 * 2.5 * q * q / (2.0 * c) * 6e-10;
+    assert_relative_eq!(bare.sensitivity().unwrap(), want, max_relative = 1e-4);
+    // Detuned by 1 % the sensitivity drops (the pump sits at resonance).
+    bare.pump_frequency = Some(Frequency::new(1.01 * w0 / TWO_PI));
+    assert!(bare.sensitivity().unwrap() < 0.5 * want);
+    // Exactly one of sensitivity and [sensor.lrc].
+    let both = CM_DAMPING.replace("[sensor]\n", "[sensor]\nsensitivity = \"8000 V/m\"\n");
+    let e = DampingSpec::parse(&both)
+        .unwrap()
+        .sensor
+        .nominal_sensitivity()
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("sensor.sensitivity") && e.contains("lrc"), "{e}");
+    let i = CM_DAMPING.find("\n[sensor.lrc]\n").unwrap();
+    let j = CM_DAMPING.find("\n[actuator]\n").unwrap();
+    let neither = format!("{}{}", &CM_DAMPING[..i], &CM_DAMPING[j..]);
+    let e = DampingSpec::parse(&neither)
+        .unwrap()
+        .sensor
+        .nominal_sensitivity()
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("sensor.sensitivity"), "{e}");
+    let bad = CM_DAMPING.replace("inductance = \"3 mH\"", "inductance = \"0 mH\"");
+    let e = DampingSpec::parse(&bad)
+        .unwrap()
+        .sensor
+        .nominal_sensitivity()
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("sensor.lrc.inductance"), "{e}");
+}
+
+/// `cage = "ground"` is the default: the AIGO example gives the same
+/// report, bit for bit, with it and without it; an unknown cage body or the
+/// damped body itself is an error naming `cage`.
+#[test]
+fn cage_ground_is_the_default_and_bad_cages_are_errors() {
+    let text = include_str!("../../../../../examples/electrostatic/aigo_damping.toml");
+    let model = include_str!("../../../../../examples/assembly/aigo.toml");
+    let asm = crate::model::assembly::load_model(model).unwrap().assembly;
+    let run = |t: &str| {
+        let s = DampingSpec::parse(t).unwrap();
+        DampingSystem::from_assembly(&asm, &s)
+            .unwrap()
+            .analyse(&s)
+            .unwrap()
+    };
+    let with = text.replace("body = \"tm\"", "body = \"tm\"\ncage = \"ground\"");
+    assert!(with.contains("cage = \"ground\""));
+    assert_eq!(run(text), run(&with));
+    let (_, _, loaded) = cm_system();
+    for (cage, msg) in [("nope", "no such body"), ("tm", "another body")] {
+        let s =
+            DampingSpec::parse(&CM_DAMPING.replace("cage = \"cm\"", &format!("cage = \"{cage}\"")))
+                .unwrap();
+        let e = DampingSystem::from_assembly(&loaded.assembly, &s)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("cage") && e.contains(msg), "{e}");
+    }
+    // A cage body needs the assembly (or new_with_cage).
+    let s = DampingSpec::parse(&CM_DAMPING).unwrap();
+    assert!(DampingSystem::new(toy_plant(), 0, [0.0; 3], &s)
+        .unwrap_err()
+        .to_string()
+        .contains("cage"));
+}
