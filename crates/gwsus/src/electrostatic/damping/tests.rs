@@ -695,7 +695,7 @@ fn cage_ground_is_the_default_and_bad_cages_are_errors() {
         assert!(e.contains("cage") && e.contains(msg), "{e}");
     }
     // A cage body needs the assembly (or new_with_cage).
-    let s = DampingSpec::parse(&CM_DAMPING).unwrap();
+    let s = DampingSpec::parse(CM_DAMPING).unwrap();
     assert!(DampingSystem::new(toy_plant(), 0, [0.0; 3], &s)
         .unwrap_err()
         .to_string()
