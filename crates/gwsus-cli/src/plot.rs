@@ -34,6 +34,30 @@ pub(crate) fn register_font() {
     });
 }
 
+/// Draw with `draw` on an RGB bitmap of `size` pixels and write it to `path`
+/// as a PNG with the encoder's fast compression and adaptive filtering:
+/// the same pixels as plotters' own `BitMapBackend::new(path, ..)` (whose
+/// default zlib level took most of the time of a `gwsus report`), in files
+/// about 1.3x larger.
+pub(crate) fn write_png_fast<F>(path: &Path, size: (u32, u32), draw: F) -> Result<()>
+where
+    F: FnOnce(DrawingArea<BitMapBackend<'_>, Shift>) -> Result<()>,
+{
+    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
+    use image::ImageEncoder;
+    let mut pixels = vec![0u8; size.0 as usize * size.1 as usize * 3];
+    draw(BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area())?;
+    let file =
+        std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
+    PngEncoder::new_with_quality(
+        std::io::BufWriter::new(file),
+        CompressionType::Fast,
+        FilterType::Adaptive,
+    )
+    .write_image(&pixels, size.0, size.1, image::ColorType::Rgb8)
+    .with_context(|| format!("writing {}", path.display()))
+}
+
 /// Pixel size of the PNG (and the SVG view box).
 const SIZE: (u32, u32) = (1000, 700);
 
@@ -137,8 +161,7 @@ impl LogLogPlot {
     /// Write a PNG file.
     pub fn write_png(&self, path: &Path) -> Result<()> {
         register_font();
-        let root = BitMapBackend::new(path, SIZE).into_drawing_area();
-        self.draw(root)
+        write_png_fast(path, SIZE, |root| self.draw(root))
             .with_context(|| format!("drawing {}", path.display()))
     }
 

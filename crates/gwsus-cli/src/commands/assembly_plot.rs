@@ -21,11 +21,7 @@ pub fn noise_plot(path: &Path, title: &str, s: &NoiseSpectrum) -> Result<()> {
         .unwrap_or("svg")
         .to_ascii_lowercase();
     match ext.as_str() {
-        "png" => draw(
-            BitMapBackend::new(path, (1000, 700)).into_drawing_area(),
-            title,
-            s,
-        ),
+        "png" => crate::plot::write_png_fast(path, (1000, 700), |root| draw(root, title, s)),
         _ => draw(
             SVGBackend::new(path, (1000, 700)).into_drawing_area(),
             title,

@@ -192,6 +192,6 @@ impl Grid2 {
     /// Write PNG.
     pub fn write_png(&self, path: &Path) -> Result<()> {
         crate::plot::register_font();
-        self.draw(BitMapBackend::new(path, (1000, 700)).into_drawing_area())
+        crate::plot::write_png_fast(path, (1000, 700), |root| self.draw(root))
     }
 }

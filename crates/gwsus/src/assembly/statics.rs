@@ -138,6 +138,10 @@ pub(crate) struct Statics<'a> {
     /// force and moment scales of the convergence test
     weight: f64,
     lref: f64,
+    /// The residual rounding alone leaves (over the weight): a tension
+    /// k_a (l - L0) carries an error of about k_a l times the machine
+    /// epsilon, which a member of tiny strain magnifies.
+    floor: f64,
 }
 
 /// Newton steps allowed.
@@ -147,7 +151,8 @@ const TOLERANCE: f64 = 1e-13;
 /// The largest turn of a body in one Newton step, rad (and translation, as
 /// a fraction of the longest member).
 const MAX_TURN_STEP: f64 = 0.05;
-/// Accepted where the iteration stops improving (rounding).
+/// Accepted where the iteration stops improving (rounding; raised to the
+/// rounding floor of stiff members, [`Statics::new`]).
 const ACCEPT: f64 = 1e-10;
 
 impl<'a> Statics<'a> {
@@ -176,11 +181,15 @@ impl<'a> Statics<'a> {
         let weight = asm.bodies.iter().map(|b| b.mass_kg * g).sum::<f64>()
             + members.iter().map(|m| 2.0 * m.half_weight).sum::<f64>();
         let lref = members.iter().map(|m| m.l0).fold(1e-3, f64::max);
+        let weight = weight.max(f64::MIN_POSITIVE);
+        let floor =
+            64.0 * f64::EPSILON * members.iter().map(|m| m.k_axial * m.l0).sum::<f64>() / weight;
         Ok(Statics {
             asm,
             members,
-            weight: weight.max(f64::MIN_POSITIVE),
+            weight,
             lref,
+            floor,
         })
     }
 
@@ -453,7 +462,8 @@ impl<'a> Statics<'a> {
         let mut err = self.size(&forces.residual);
         let mut iterations = 0;
         let mut stalls = 0;
-        while err > TOLERANCE && iterations < MAX_STEPS {
+        let (tolerance, accept) = (TOLERANCE.max(self.floor), ACCEPT.max(self.floor));
+        while err > tolerance && iterations < MAX_STEPS {
             iterations += 1;
             // chord step with the linear stiffness
             let rhs: Vec<Complex64> = forces
@@ -498,7 +508,7 @@ impl<'a> Statics<'a> {
                 }
             }
         }
-        if err > ACCEPT {
+        if err > accept {
             let (b, _) = forces
                 .residual
                 .chunks(6)
