@@ -462,8 +462,10 @@ impl<'a> Statics<'a> {
         let mut err = self.size(&forces.residual);
         let mut iterations = 0;
         let mut stalls = 0;
-        let (tolerance, accept) = (TOLERANCE.max(self.floor), ACCEPT.max(self.floor));
-        while err > tolerance && iterations < MAX_STEPS {
+        // aim at TOLERANCE; where rounding stalls the iteration above it,
+        // accept up to the rounding floor of stiff members
+        let accept = ACCEPT.max(self.floor);
+        while err > TOLERANCE && iterations < MAX_STEPS {
             iterations += 1;
             // chord step with the linear stiffness
             let rhs: Vec<Complex64> = forces
