@@ -204,17 +204,23 @@ def section_props(w):
     return area, inertia, polar
 
 
-def coefficients(w, tension):
-    """k_a, k22, k24, k_t of a wire at tension T (held fixed)."""
+def coefficients(w, tension, length=None):
+    """k_a, k22, k24, k_t of a wire at tension T and length L (both held
+    fixed). L is the beam's length: the equilibrium chord length l of the
+    stretched wire (`length`; the reference), or the unstretched L0 when
+    `length` is None (a diagnostic: the difference is of the order of the
+    strain times the bending's share of the stiffness, lambda / L).
+    k_a = E A / L0 always: the slope of T = E A (l - L0) / L0."""
     area, inertia, polar = section_props(w)
     l0, ei = w["L0"], w["E"] * inertia
+    length = l0 if length is None else length
     k_a = w["E"] * area / l0
     lam = math.sqrt(ei / tension)
-    p = l0 / lam
+    p = length / lam
     delta = p * math.sinh(p) - 2.0 * (math.cosh(p) - 1.0)
-    k22 = ei / l0 * p * (p * math.cosh(p) - math.sinh(p)) / delta
-    k24 = ei / l0 * p * (math.sinh(p) - p) / delta
-    k_t = (w["G"] * polar + tension * polar / area) / l0
+    k22 = ei / length * p * (p * math.cosh(p) - math.sinh(p)) / delta
+    k24 = ei / length * p * (math.sinh(p) - p) / delta
+    k_t = (w["G"] * polar + tension * polar / area) / length
     return k_a, k22, k24, k_t
 
 
@@ -293,10 +299,16 @@ def tensions(q, bodies, wires):
     return np.array([w["E"] * section_props(w)[0] / w["L0"] * chord(q, w)[2] for w in wires])
 
 
-def solve(bodies, wires, gravity, step, bending=True):
-    """Equilibrium (Newton, T fixed point) and the Hessian there. With
-    bending=False the statics leaves the bending and torsion out (each wire
-    pulls along its chord), a diagnostic only."""
+def lengths(q, wires):
+    return np.array([chord(q, w)[1] for w in wires])
+
+
+def solve(bodies, wires, gravity, step, bending=True, stretched=True):
+    """Equilibrium (Newton, fixed point on T and the chord lengths l) and the
+    Hessian there. With bending=False the statics leaves the bending and
+    torsion out (each wire pulls along its chord), a diagnostic only; with
+    stretched=False the bending and torsion coefficients use L0 (the
+    earlier reference, a diagnostic)."""
     n = 6 * len(bodies)
     q = np.zeros(n)
     weight = sum(b["m"] for b in bodies) * gravity
@@ -304,7 +316,8 @@ def solve(bodies, wires, gravity, step, bending=True):
     t = np.full(len(wires), weight / 4.0)
     history = []
     for outer in range(20):
-        coeffs = [coefficients(w, ti) for w, ti in zip(wires, t)]
+        ls = lengths(q, wires) if stretched else [None] * len(wires)
+        coeffs = [coefficients(w, ti, li) for w, ti, li in zip(wires, t, ls)]
         if not bending:
             coeffs = [(c[0], 0.0, 0.0, 0.0) for c in coeffs]
         args = (bodies, wires, coeffs, gravity)
@@ -320,7 +333,8 @@ def solve(bodies, wires, gravity, step, bending=True):
         t = t_new
         if change < 1e-14:
             break
-    coeffs = [coefficients(w, ti) for w, ti in zip(wires, t)]
+    ls = lengths(q, wires) if stretched else [None] * len(wires)
+    coeffs = [coefficients(w, ti, li) for w, ti, li in zip(wires, t, ls)]
     args = (bodies, wires, coeffs, gravity)
     g = gradient(q, *args)
     return q, t, hessian(q, step, *args), np.max(np.abs(g)) / weight, coeffs, history
@@ -360,9 +374,15 @@ def run(path, step=1e-5):
     k_half = hessian(q, step / 2, *args)
     f = np.array([m["frequency_hz"] for m in modes(k, bodies)])
     # diagnostic: the same energy linearised at the model geometry (q = 0)
-    # with the equilibrium tensions as constant pulls along the chords
-    k_model = hessian(np.zeros(len(q)), step, *args, list(t))
+    # with the equilibrium tensions as constant pulls along the chords (the
+    # coefficients at the unstretched length: nothing is stretched there)
+    args_model = (bodies, wires, [coefficients(w, ti) for w, ti in zip(wires, t)], gravity)
+    k_model = hessian(np.zeros(len(q)), step, *args_model, list(t))
     modes_model = modes(k_model, bodies)
+    # diagnostic: the earlier reference, the Hessian at the equilibrium with
+    # the bending and torsion coefficients at L0
+    k_l0 = solve(bodies, wires, gravity, step, stretched=False)[2]
+    modes_l0 = modes(k_l0, bodies)
     # diagnostic: the tensions of a statics without bending (chord pulls only),
     # and the model-geometry linearisation with them
     t_chord = solve(bodies, wires, gravity, step, bending=False)[1]
@@ -398,6 +418,7 @@ def run(path, step=1e-5):
         "rotation_max_rad": float(max(np.max(np.abs(q[6 * i + 3:6 * i + 6])) for i in range(len(bodies)))),
         "modes": modes(k, bodies),
         "modes_model_geometry": modes_model,
+        "modes_unstretched_coefficients": modes_l0,
         "modes_model_geometry_chord_tensions": modes_chord,
     }
 
@@ -409,23 +430,27 @@ def gwsus_json(binary, args):
 
 def compare(binary, name, path, result):
     rel = os.path.relpath(path, os.getcwd())
-    g = gwsus_json(binary, ["modes", rel, "--fmax", "1000", "--json"])
+    eq = ["--set", "model.linearise=equilibrium"]
+    g = gwsus_json(binary, ["modes", rel, "--fmax", "1000", "--json"] + eq)
     fg = sorted(m["frequency_hz"] for m in g["modes"])
-    print(f"\n{name}: gwsus modes {rel} --fmax 1000 --json ({len(fg)} modes)")
-    print(f"{'equilibrium Hz':>16} {'model-geom Hz':>16} {'gwsus Hz':>16} "
-          f"{'gwsus/eq-1':>11} {'gwsus/mg-1':>11}  dominant")
+    g = gwsus_json(binary, ["modes", rel, "--fmax", "1000", "--json"])
+    fm = sorted(m["frequency_hz"] for m in g["modes"])
+    print(f"\n{name}: gwsus modes {rel} --fmax 1000 --json [{' '.join(eq)}] ({len(fg)} modes)")
+    print(f"{'equilibrium Hz':>16} {'gwsus eq. Hz':>16} {'gwsus/eq-1':>11} "
+          f"{'model-geom Hz':>16} {'gwsus mg. Hz':>16} {'gwsus/mg-1':>11}  dominant")
     worst, worst_model = 0.0, 0.0
     worst_chord = max(abs(b / m["frequency_hz"] - 1.0)
-                      for m, b in zip(result["modes_model_geometry_chord_tensions"], fg))
-    for m, mm, b in zip(result["modes"], result["modes_model_geometry"], fg):
+                      for m, b in zip(result["modes_model_geometry_chord_tensions"], fm))
+    for m, mm, b, bm in zip(result["modes"], result["modes_model_geometry"], fg, fm):
         d = b / m["frequency_hz"] - 1.0
-        dm = b / mm["frequency_hz"] - 1.0
+        dm = bm / mm["frequency_hz"] - 1.0
         worst, worst_model = max(worst, abs(d)), max(worst_model, abs(dm))
-        print(f"{m['frequency_hz']:16.10f} {mm['frequency_hz']:16.10f} {b:16.10f} "
-              f"{d:11.2e} {dm:11.2e}  {m['dominant']}")
-    print(f"worst relative frequency difference: {worst:.3e} against the Hessian at equilibrium, "
-          f"{worst_model:.3e} against the linearisation at the model geometry, "
-          f"{worst_chord:.3e} against that with the tensions of a statics without bending")
+        print(f"{m['frequency_hz']:16.10f} {b:16.10f} {d:11.2e} "
+              f"{mm['frequency_hz']:16.10f} {bm:16.10f} {dm:11.2e}  {m['dominant']}")
+    print(f"worst relative frequency difference: {worst:.3e} (linearise = equilibrium) against the "
+          f"Hessian at equilibrium, {worst_model:.3e} (the default, model geometry) against the "
+          f"linearisation at the model geometry, {worst_chord:.3e} against that with the tensions "
+          f"of a statics without bending")
     s = gwsus_json(binary, ["statespace", rel, "--json"])
     members = {m["name"]: m for m in s["equilibrium"]["members"]}
     worst_t = max(abs(members[m["name"]]["tension_n"] / m["tension_n"] - 1.0)
@@ -436,9 +461,20 @@ def compare(binary, name, path, result):
     worst_sag = max(abs(sag[i][2] / v - 1.0) for i, v in enumerate(result["sag_m"].values()))
     print(f"worst relative tension difference (statespace --json equilibrium): {worst_t:.3e}; "
           f"sag: {worst_sag:.3e}; against the script's statics without bending: {worst_tc:.3e}")
+    # with linearise = equilibrium the statics also has the clamps' bending
+    s_eq = gwsus_json(binary, ["statespace", rel, "--json"] + eq)
+    members_eq = {m["name"]: m for m in s_eq["equilibrium"]["members"]}
+    worst_t_eq = max(abs(members_eq[m["name"]]["tension_n"] / m["tension_n"] - 1.0)
+                     for m in result["members"])
+    sag_eq = s_eq["equilibrium"]["sag"]
+    worst_sag_eq = max(abs(sag_eq[i][2] / v - 1.0) for i, v in enumerate(result["sag_m"].values()))
+    print(f"with {' '.join(eq)} (statics with the clamps' bending): tensions {worst_t_eq:.3e}, "
+          f"sag {worst_sag_eq:.3e}")
     return {"worst_frequency": worst, "worst_frequency_model_geometry": worst_model,
             "worst_frequency_model_geometry_chord_tensions": worst_chord,
-            "worst_tension": worst_t, "worst_tension_without_bending": worst_tc, "worst_sag": worst_sag, "gwsus_frequency_hz": fg}
+            "worst_tension": worst_t, "worst_tension_without_bending": worst_tc, "worst_sag": worst_sag,
+            "worst_tension_linearise_equilibrium": worst_t_eq, "worst_sag_linearise_equilibrium": worst_sag_eq,
+            "gwsus_frequency_hz": fg, "gwsus_model_geometry_frequency_hz": fm}
 
 
 def main():

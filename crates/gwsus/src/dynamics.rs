@@ -250,6 +250,23 @@ pub trait EndStiffness {
         self.end_dynamic_stiffness(0.0, tension_n, LossSelect::NONE)
     }
 
+    /// Linearise the member about a deformed pose (`[model] linearise =
+    /// "equilibrium"`): its end points are now `stretch` times its model
+    /// length apart (the equilibrium chord over the unstretched length), and
+    /// the body its top end is fixed to has turned by `top_rotation` (global
+    /// axes; the identity on ground). The member keeps its mass (the linear
+    /// density falls by `stretch`), its bending and torsion moduli, and the
+    /// axial stiffness of its unstretched length, E A / L0 (the slope of T =
+    /// E A (l - L0) / L0); a blade's tip direction turns with its body.
+    /// [`length`](EndStiffness::length) then returns the stretched length.
+    /// An assembly calls this once, after the static equilibrium and before
+    /// [`set_frame`](EndStiffness::set_frame) with the chord's frame.
+    /// Returns `false` if the member cannot be re-linearised (the default),
+    /// and the assembly refuses the option naming it.
+    fn set_pose(&mut self, _stretch: f64, _top_rotation: &[[f64; 3]; 3]) -> bool {
+        false
+    }
+
     /// Tell the member its frame: `r` rotates the member's own axes (z
     /// along its axis, top above bottom) to the global axes, `global = r
     /// local` (the columns of `r` are the member's x, y, z in global axes).

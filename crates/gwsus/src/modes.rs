@@ -1031,7 +1031,7 @@ impl ElementProblem {
             match g {
                 Group::Axial => {
                     kinetic += q.weight * p.rho_l * q.disp[0].powi(2);
-                    let v = 0.5 * q.weight * p.e * p.area * q.slope[0].powi(2);
+                    let v = 0.5 * q.weight * p.e * p.area * p.stretch * q.slope[0].powi(2);
                     e_el += v;
                     push(&mut by, q.section, Motion::Stretch, v);
                 }
@@ -1097,7 +1097,7 @@ impl ElementProblem {
             let [u2, du2] = rod_integrals(s, mu, l, w, [nodal[e + 1][0], nodal[e][0]])?;
             let (v, m) = if g == Group::Axial {
                 out.kinetic += p.rho_l * u2;
-                (0.5 * p.e * p.area * du2, Motion::Stretch)
+                (0.5 * p.e * p.area * p.stretch * du2, Motion::Stretch)
             } else {
                 out.kinetic += p.rho * p.i_p * u2;
                 out.e_t += 0.5 * self.tension * p.i_p / p.area * du2;

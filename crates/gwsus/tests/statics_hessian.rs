@@ -73,6 +73,13 @@ fn reference() -> Reference {
     serde_json::from_str(JSON).unwrap()
 }
 
+/// The model with `[model] linearise = "equilibrium"`: the statics with
+/// the clamps' bending and the dynamics linearised about the equilibrium.
+fn about_equilibrium(text: &str) -> String {
+    assert!(text.contains("[model]\n"));
+    text.replacen("[model]\n", "[model]\nlinearise = \"equilibrium\"\n", 1)
+}
+
 /// gwsus's 12 lumped-model frequencies (Cholesky eigenvalues of K, M),
 /// checked against the Wittrick-Williams search on D(w) to 1e-9.
 fn gwsus_modes(text: &str) -> Vec<f64> {
@@ -136,6 +143,16 @@ fn check(text: &str, v: &Variant) {
     // strain)
     let model = worst(&f, &v.modes_model_geometry);
     assert!(model < 1e-6, "model geometry: {model:e}");
+    // linearise = "equilibrium": every mode to 1e-6 (issue 12's check).
+    // What is left is the clamps' pre-bend at the equilibrium (the chord
+    // turned by the sag against clamps fixed to the bodies), whose
+    // second-order energy the reference has and a linearisation about an
+    // unbent member does not: of the order (lambda / L) x the chord's turn
+    // (measured 4.3e-7 steel, 1.2e-8 low strain; it was 2.19e-3 and 2.33e-6
+    // at the model geometry).
+    let f = gwsus_modes(&about_equilibrium(text));
+    let eq = worst(&f, &v.modes);
+    assert!(eq < 1e-6, "linearised about the equilibrium: {eq:e}");
 }
 
 #[test]
@@ -175,6 +192,18 @@ fn chain_tensions_match_the_energy_statics() {
             assert!(full < bound, "{}: {full:e} (bound {bound:e})", m.name);
             let chord = (g.tension_n / m.tension_without_bending_n - 1.0).abs();
             assert!(chord < 1e-9, "{}: {chord:e}", m.name);
+        }
+        // with the clamps' bending in the statics (linearise =
+        // "equilibrium"): the script's full statics to 1e-9 (measured 6e-11
+        // steel, 2e-11 low strain; the script's bending coefficients are at
+        // the stretched length, gwsus's statics at the unstretched one, a
+        // difference of the strain times the bending's 2e-6 share)
+        let a = load_model(&about_equilibrium(text)).unwrap().assembly;
+        let eq = a.equilibrium();
+        for m in &v.members {
+            let g = eq.members.iter().find(|x| x.name == m.name).unwrap();
+            let full = (g.tension_n / m.tension_n - 1.0).abs();
+            assert!(full < 1e-9, "{} (bending in the statics): {full:e}", m.name);
         }
     }
 }

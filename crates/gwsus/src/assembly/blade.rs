@@ -250,6 +250,9 @@ pub struct BladedMember {
     law: LossLaw,
     /// the tip direction in the member's frame, `R^T d`
     d_local: [f64; 3],
+    /// the tip direction of the model geometry (`blade.direction` before
+    /// [`EndStiffness::set_pose`] turned it)
+    model_direction: [f64; 3],
 }
 
 /// Index of the top end's axial displacement in the 12 end DOFs.
@@ -273,6 +276,7 @@ impl BladedMember {
         let d_local = blade.direction;
         BladedMember {
             inner,
+            model_direction: blade.direction,
             blade,
             law,
             d_local,
@@ -642,13 +646,24 @@ impl EndStiffness for BladedMember {
     fn top_spring(&self) -> Option<TipSpring> {
         Some(TipSpring {
             stiffness_n_per_m: self.blade.stiffness_n_per_m,
-            direction: self.blade.direction,
+            direction: self.model_direction,
             across_stiffness_n_per_m: self.blade.across_stiffness_n_per_m,
         })
     }
 
     fn static_end_stiffness(&self, tension_n: f64) -> Result<M12, DynamicsError> {
         self.inner.static_end_stiffness(tension_n)
+    }
+
+    /// The wire stretched (forwarded to it) and the tip direction turned
+    /// with the body the blade is fixed to: `d = R d_model`. The blade
+    /// stays a linear spring at its deflected tip (its preload's turn with
+    /// the root, of order the deflection over the arm, is left out).
+    fn set_pose(&mut self, stretch: f64, top_rotation: &[[f64; 3]; 3]) -> bool {
+        let d = self.model_direction;
+        self.blade.direction =
+            std::array::from_fn(|i| (0..3).map(|j| top_rotation[i][j] * d[j]).sum());
+        self.inner.set_pose(stretch, top_rotation)
     }
 
     /// The tip direction in the member's frame is `R^T d`.

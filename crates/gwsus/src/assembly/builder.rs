@@ -43,8 +43,8 @@ use super::blade::{Blade, BladeLoss, BladedMember};
 use super::spring_loss::SpringLoss;
 use super::wire::{MasslessWire, WireSection};
 use super::{
-    invalid, Anchor, Assembly, AssemblyError, AssemblyParts, Attachment, Body, Member, Readout,
-    SectionRating, Spring, Thermoelastic,
+    invalid, Anchor, Assembly, AssemblyError, AssemblyParts, Attachment, Body, Linearise, Member,
+    Readout, SectionRating, Spring, Thermoelastic,
 };
 use crate::dynamics::EndStiffness;
 use crate::element::{Element, Section};
@@ -719,6 +719,7 @@ pub struct AssemblyBuilder {
     gravity_m_s2: f64,
     kind: ElementKind,
     thermoelastic: Thermoelastic,
+    linearise: Linearise,
     materials: Option<MaterialDb>,
     bodies: Vec<BodyDesc>,
     ground_points: BTreeMap<String, [f64; 3]>,
@@ -737,6 +738,7 @@ impl Assembly {
             gravity_m_s2: crate::constants::G_N,
             kind: ElementKind::Exact,
             thermoelastic: Thermoelastic::Linear,
+            linearise: Linearise::Model,
             materials: None,
             bodies: Vec::new(),
             ground_points: BTreeMap::new(),
@@ -773,6 +775,14 @@ impl AssemblyBuilder {
     /// section's equilibrium stress, Cagnoli and Willems 2002).
     pub fn thermoelastic(mut self, t: Thermoelastic) -> AssemblyBuilder {
         self.thermoelastic = t;
+        self
+    }
+
+    /// Where the dynamics is linearised (default [`Linearise::Model`], the
+    /// model geometry; [`Linearise::Equilibrium`] about the exact static
+    /// equilibrium, members stretched and bodies turned).
+    pub fn linearise(mut self, l: Linearise) -> AssemblyBuilder {
+        self.linearise = l;
         self
     }
 
@@ -1123,6 +1133,7 @@ impl AssemblyBuilder {
             springs,
             readout,
             thermoelastic: self.thermoelastic,
+            linearise: self.linearise,
         })
     }
 }

@@ -193,6 +193,34 @@ pub enum Thermoelastic {
     Stress,
 }
 
+/// Where an assembly's dynamics is linearised (`[model] linearise` in a
+/// model file).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Linearise {
+    /// At the model geometry (the file's positions, unstretched members)
+    /// with the equilibrium forces: the default, and every model's meaning
+    /// before this option. The sag changes the geometry by the members'
+    /// strain (1e-3 for steel wires, 1e-2 for fused-silica fibres), so mode
+    /// frequencies differ from [`Linearise::Equilibrium`]'s by about that
+    /// fraction times the share of the geometry in each mode.
+    #[default]
+    Model,
+    /// About the exact static equilibrium (issue 12 item 2): the statics
+    /// includes the bending moments of the members' clamps (each clamp fixed
+    /// to its body along the model chord), then bodies are moved and turned
+    /// to their equilibrium poses (attachment offsets and inertia tensors
+    /// turned with them), members lie along their equilibrium chords,
+    /// stretched to their chord lengths (mass and E A / L0 kept). Blades
+    /// are preloaded: each tip holds its model position under the
+    /// equilibrium load (as a blade built flat at its working load; the
+    /// file's geometry is the loaded one), with its tip direction turned
+    /// with its body; `blade_deflection_m` is then the deflection its
+    /// preload takes. Springs keep their stiffness matrices in global axes
+    /// (their ends move and their arms turn).
+    Equilibrium,
+}
+
 /// Everything that defines an assembly, before the equilibrium is solved.
 #[derive(Debug)]
 pub struct AssemblyParts {
@@ -212,6 +240,8 @@ pub struct AssemblyParts {
     pub readout: Option<Readout>,
     /// Thermoelastic strength of the members.
     pub thermoelastic: Thermoelastic,
+    /// Where the dynamics is linearised.
+    pub linearise: Linearise,
 }
 
 /// Errors of assemblies.
@@ -387,6 +417,7 @@ pub struct Assembly {
     tensions: Vec<f64>,
     k_geo: Vec<[[f64; 3]; 3]>,
     thermoelastic: Thermoelastic,
+    linearise: Linearise,
 }
 
 /// The end stiffnesses of the members then the springs, in global axes,
@@ -430,6 +461,31 @@ fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
+const IDENTITY: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+/// The Rodrigues rotation taking z to the unit member axis `e` (its columns
+/// are the member's x, y, z in global axes); `None` for a vertical member.
+fn member_frame(e: [f64; 3]) -> Option<[[f64; 3]; 3]> {
+    if e[0].abs() < 1e-12 && e[1].abs() < 1e-12 {
+        return None;
+    }
+    let vx = cross([0.0, 0.0, 1.0], e);
+    let c = e[2];
+    let k = [
+        [0.0, -vx[2], vx[1]],
+        [vx[2], 0.0, -vx[0]],
+        [-vx[1], vx[0], 0.0],
+    ];
+    let mut r = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            let kk: f64 = (0..3).map(|l| k[i][l] * k[l][j]).sum();
+            r[i][j] = if i == j { 1.0 } else { 0.0 } + k[i][j] + kk / (1.0 + c);
+        }
+    }
+    Some(r)
+}
+
 /// The 6 x 6 map from body coordinates to the motion of a point at offset r:
 /// [[I, -[r]x], [0, I]] (u_p = u_c + theta x r).
 fn rigid_map(r: [f64; 3]) -> [[f64; 6]; 6] {
@@ -466,6 +522,7 @@ impl Assembly {
             springs,
             readout,
             thermoelastic,
+            linearise,
         } = parts;
         if !(temperature_k.is_finite() && temperature_k > 0.0) {
             return Err(invalid(
@@ -579,33 +636,10 @@ impl Assembly {
                 ));
             }
             axes.push(e);
-            // Rodrigues rotation taking z to e (None: vertical).
-            if e[0].abs() < 1e-12 && e[1].abs() < 1e-12 {
-                frames.push(None);
-            } else {
-                let vx = cross([0.0, 0.0, 1.0], e);
-                let c = e[2];
-                let k = [
-                    [0.0, -vx[2], vx[1]],
-                    [vx[2], 0.0, -vx[0]],
-                    [-vx[1], vx[0], 0.0],
-                ];
-                let mut r = [[0.0; 3]; 3];
-                for i in 0..3 {
-                    for j in 0..3 {
-                        let mut kk = 0.0;
-                        for l in 0..3 {
-                            kk += k[i][l] * k[l][j];
-                        }
-                        r[i][j] = if i == j { 1.0 } else { 0.0 } + k[i][j] + kk / (1.0 + c);
-                    }
-                }
-                frames.push(Some(r));
-            }
+            frames.push(member_frame(e));
             // members that need the global axes (a blade's tip direction)
-            let identity = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
             m.element
-                .set_frame(frames.last().and_then(|f| f.as_ref()).unwrap_or(&identity));
+                .set_frame(frames.last().and_then(|f| f.as_ref()).unwrap_or(&IDENTITY));
         }
         for s in &springs {
             if !names.insert(s.name.clone()) {
@@ -668,6 +702,7 @@ impl Assembly {
             tensions: vec![],
             k_geo: vec![],
             thermoelastic,
+            linearise,
         };
         a.solve_equilibrium()?;
         a.apply_thermoelastic();
@@ -690,6 +725,11 @@ impl Assembly {
     /// The members' thermoelastic strength.
     pub fn thermoelastic(&self) -> Thermoelastic {
         self.thermoelastic
+    }
+
+    /// Where the dynamics is linearised.
+    pub fn linearise(&self) -> Linearise {
+        self.linearise
     }
 
     /// The static equilibrium (tensions, stresses, warnings).
@@ -853,6 +893,8 @@ impl Assembly {
         m[e].same_as.filter(|&i| {
             i < e
                 && (t[i] - t[e]).abs() <= 1e-12 * t[i].abs()
+                && (m[i].element.length() - m[e].element.length()).abs()
+                    <= 1e-12 * m[i].element.length()
                 // a blade tipped off the axes differs between frames
                 && m[e].element.frame_independent()
                 && m[i].element.frame_independent()
@@ -1097,10 +1139,28 @@ impl Assembly {
         let start: Vec<[f64; 6]> = (0..nb)
             .map(|b| std::array::from_fn(|i| q[6 * b + i].re))
             .collect();
-        let solution = match &lu {
-            Some(lu) => statics::Statics::new(self, &tensions)?.solve(start, lu)?,
-            None => unreachable!("the fixed point runs at least once"),
+        let Some(lu) = &lu else {
+            unreachable!("the fixed point runs at least once")
         };
+        let mut solution = statics::Statics::new(self, &tensions)?.solve(start, lu)?;
+        if self.linearise == Linearise::Equilibrium {
+            // the clamps' bending stiffness depends on the tension: solve
+            // again at the tensions found until they stay (fixed point; the
+            // bending moves a tension by ~1e-6, so one pass settles it)
+            for _ in 0..4 {
+                let t0 = solution.forces.tensions.clone();
+                let poses = solution.poses.clone();
+                solution = statics::Statics::new(self, &t0)?.solve(poses, lu)?;
+                let change = t0
+                    .iter()
+                    .zip(&solution.forces.tensions)
+                    .map(|(a, b)| (b - a).abs() / a.abs().max(f64::MIN_POSITIVE))
+                    .fold(0.0, f64::max);
+                if change <= 1e-13 {
+                    break;
+                }
+            }
+        }
         let tensions = solution.forces.tensions.clone();
         let mut loads = Vec::new();
         let mut warnings = Vec::new();
@@ -1140,7 +1200,25 @@ impl Assembly {
                 sections,
                 length_m: solution.forces.lengths[e],
                 direction: solution.forces.chords[e],
-                blade_deflection_m: m.element.top_spring().map(|_| solution.tips[e]),
+                blade_deflection_m: m.element.top_spring().map(|tip| {
+                    if self.linearise == Linearise::Equilibrium {
+                        // preloaded: the deflection its load needs, taken
+                        // by the preload (the tip stays at the model point)
+                        let r = match m.top.anchor {
+                            Anchor::Body(b) => {
+                                let p = &solution.poses[b];
+                                statics::rotation([p[3], p[4], p[5]])
+                            }
+                            Anchor::Ground => IDENTITY,
+                        };
+                        let d: [f64; 3] = std::array::from_fn(|i| dot(r[i], tip.direction));
+                        let n = solution.forces.chords[e];
+                        let hw = 0.5 * m.element.mass() * self.gravity_m_s2;
+                        statics::tip_deflection(&tip, d, [-t * n[0], -t * n[1], -t * n[2] - hw])
+                    } else {
+                        solution.tips[e]
+                    }
+                }),
             });
         }
         let spring_forces = solution.forces.spring_forces.clone();
@@ -1182,6 +1260,9 @@ impl Assembly {
                 ));
             }
         }
+        if self.linearise == Linearise::Equilibrium {
+            self.move_to_equilibrium(&solution)?;
+        }
         // geometric stiffness of the static forces at offsets
         let mut kg = vec![[[0.0; 3]; 3]; nb];
         let mut add = |att: &Attachment, force: [f64; 3]| {
@@ -1217,6 +1298,76 @@ impl Assembly {
             residual: solution.residual,
             warnings,
         };
+        Ok(())
+    }
+
+    /// Move the model to the static equilibrium `solution` for
+    /// [`Linearise::Equilibrium`]: bodies to their poses (positions, inertia
+    /// tensors and attachment offsets turned), each member's top end to its
+    /// blade tip, members along their chords and stretched to their lengths.
+    fn move_to_equilibrium(
+        &mut self,
+        solution: &statics::StaticSolution,
+    ) -> Result<(), AssemblyError> {
+        let turns: Vec<[[f64; 3]; 3]> = solution
+            .poses
+            .iter()
+            .map(|p| statics::rotation([p[3], p[4], p[5]]))
+            .collect();
+        let turn =
+            |r: &[[f64; 3]; 3], v: [f64; 3]| -> [f64; 3] { std::array::from_fn(|i| dot(r[i], v)) };
+        let turn_att = |a: &mut Attachment| {
+            if let Anchor::Body(b) = a.anchor {
+                a.offset_m = turn(&turns[b], a.offset_m);
+            }
+        };
+        for (e, m) in self.members.iter_mut().enumerate() {
+            turn_att(&mut m.top);
+            turn_att(&mut m.bottom);
+            // the top end hangs from the blade tip
+            let tip = solution.tips[e];
+            for (o, t) in m.top.offset_m.iter_mut().zip(tip) {
+                *o += t;
+            }
+            let l0 = m.element.length();
+            let stretch = solution.forces.lengths[e] / l0;
+            let top_turn = match m.top.anchor {
+                Anchor::Body(b) => turns[b],
+                Anchor::Ground => IDENTITY,
+            };
+            if !m.element.set_pose(stretch, &top_turn) {
+                return Err(invalid(
+                    format!("element.{}", m.name),
+                    "this member cannot be linearised about the equilibrium (model.linearise = \"equilibrium\"); use \"model\"",
+                ));
+            }
+            let chord = solution.forces.chords[e];
+            self.axes[e] = chord;
+            self.frames[e] = member_frame(chord);
+            m.element
+                .set_frame(self.frames[e].as_ref().unwrap_or(&IDENTITY));
+        }
+        for s in &mut self.springs {
+            turn_att(&mut s.from);
+            turn_att(&mut s.to);
+        }
+        if let Some(r) = &mut self.readout {
+            r.spot_m = turn(&turns[r.body], r.spot_m);
+        }
+        for ((b, p), r) in self.bodies.iter_mut().zip(&solution.poses).zip(&turns) {
+            for i in 0..3 {
+                b.position_m[i] += p[i];
+            }
+            // I' = R I R^T
+            let i0 = b.inertia_kg_m2;
+            b.inertia_kg_m2 = std::array::from_fn(|i| {
+                std::array::from_fn(|j| {
+                    (0..3)
+                        .map(|k| (0..3).map(|l| r[i][k] * i0[k][l] * r[j][l]).sum::<f64>())
+                        .sum()
+                })
+            });
+        }
         Ok(())
     }
 

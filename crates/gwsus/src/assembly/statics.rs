@@ -77,6 +77,18 @@ pub(crate) struct StaticSolution {
     pub residual: f64,
 }
 
+/// The deflection of a blade's tip spring under the force `f` (global
+/// axes) with its tip direction `d` (turned with its body): `(d . f) / k_b`
+/// along `d`, and across it `f / k_c` (nothing if rigid across).
+pub(crate) fn tip_deflection(tip: &TipSpring, d: [f64; 3], f: [f64; 3]) -> [f64; 3] {
+    let along = dot(d, f);
+    let mut s = scale3(along / tip.stiffness_n_per_m, d);
+    if let Some(kc) = tip.across_stiffness_n_per_m {
+        s = add3(s, scale3(1.0 / kc, sub3(f, scale3(along, d))));
+    }
+    s
+}
+
 /// The rotation matrix of the rotation vector `phi` (Rodrigues).
 pub(crate) fn rotation(phi: [f64; 3]) -> [[f64; 3]; 3] {
     let t2 = dot(phi, phi);
@@ -106,6 +118,10 @@ pub(crate) fn rotation(phi: [f64; 3]) -> [[f64; 3]; 3] {
     r
 }
 
+fn dot4(a: &[f64; 4], b: &[f64; 4]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
+}
+
 fn mat_vec(r: &[[f64; 3]; 3], v: [f64; 3]) -> [f64; 3] {
     [dot(r[0], v), dot(r[1], v), dot(r[2], v)]
 }
@@ -129,6 +145,19 @@ struct StaticMember {
     l0: f64,
     half_weight: f64,
     tip: Option<TipSpring>,
+    /// With the clamps' bending (`Linearise::Equilibrium`): the member's
+    /// static bending stiffness on the clamp rotations relative to the
+    /// chord, `[top rx, top ry, bottom rx, bottom ry]` in its model frame,
+    /// and that frame's x, y and z (the model chord) in global axes.
+    bending: Option<Bending>,
+}
+
+/// The clamps' bending of one member, for the statics.
+struct Bending {
+    k: [[f64; 4]; 4],
+    x: [f64; 3],
+    y: [f64; 3],
+    z: [f64; 3],
 }
 
 /// The static model of an assembly.
@@ -161,7 +190,7 @@ impl<'a> Statics<'a> {
     pub fn new(asm: &'a Assembly, tensions: &[f64]) -> Result<Statics<'a>, AssemblyError> {
         let g = asm.gravity_m_s2;
         let mut members = Vec::with_capacity(asm.members.len());
-        for (m, t) in asm.members.iter().zip(tensions) {
+        for (e, (m, t)) in asm.members.iter().zip(tensions).enumerate() {
             let d0 = m.element.static_end_stiffness(t.max(0.0))?;
             let (k_axial, k_torsion) = (d0[2][2].re, d0[5][5].re.max(0.0));
             if !(k_axial.is_finite() && k_axial > 0.0) {
@@ -170,12 +199,32 @@ impl<'a> Statics<'a> {
                     format!("its static axial stiffness is {k_axial} N/m; it must be positive"),
                 ));
             }
+            // the rotation block (translations held: the chord fixed) of
+            // the static end stiffness: the clamps' bending about the chord
+            let bending = (asm.linearise == super::Linearise::Equilibrium).then(|| {
+                let idx = [3, 4, 9, 10];
+                let r = asm.frames[e].unwrap_or(super::IDENTITY);
+                Bending {
+                    k: std::array::from_fn(|i| std::array::from_fn(|j| d0[idx[i]][idx[j]].re)),
+                    x: [r[0][0], r[1][0], r[2][0]],
+                    y: [r[0][1], r[1][1], r[2][1]],
+                    z: asm.axes[e],
+                }
+            });
             members.push(StaticMember {
                 k_axial,
                 k_torsion,
                 l0: m.element.length(),
                 half_weight: 0.5 * m.element.mass() * g,
-                tip: m.element.top_spring(),
+                // about the equilibrium, blades are preloaded: their tips
+                // hold the model positions under load (a blade is set flat
+                // at its working load), so the statics sees a fixed tip
+                tip: if bending.is_some() {
+                    None
+                } else {
+                    m.element.top_spring()
+                },
+                bending,
             });
         }
         let weight = asm.bodies.iter().map(|b| b.mass_kg * g).sum::<f64>()
@@ -359,6 +408,36 @@ impl<'a> Statics<'a> {
                         res[6 * b + 3 + i] += sign * tau * n[i];
                     }
                 }
+            }
+            if let Some(bd) = &self.members[e].bending {
+                let rot = |a: Anchor| match a {
+                    Anchor::Ground => super::IDENTITY,
+                    Anchor::Body(b) => rotation([poses[b][3], poses[b][4], poses[b][5]]),
+                };
+                // the clamps' directions: the model chord turned with each
+                // end's body; their turns from the chord b = n x c
+                let ct = mat_vec(&rot(mem.top.anchor), bd.z);
+                let cb = mat_vec(&rot(mem.bottom.anchor), bd.z);
+                let (bt, bb) = (cross(n, ct), cross(n, cb));
+                let beta = [dot(bd.x, bt), dot(bd.y, bt), dot(bd.x, bb), dot(bd.y, bb)];
+                let kb: [f64; 4] = std::array::from_fn(|i| dot4(&bd.k[i], &beta));
+                // dE/db at each end, global axes
+                let gt = add3(scale3(kb[0], bd.x), scale3(kb[1], bd.y));
+                let gb = add3(scale3(kb[2], bd.x), scale3(kb[3], bd.y));
+                // moments -c x (g x n) on the ends' bodies
+                for (anchor, c, gv) in [(mem.top.anchor, ct, gt), (mem.bottom.anchor, cb, gb)] {
+                    if let Anchor::Body(b) = anchor {
+                        let m = cross(c, cross(gv, n));
+                        for i in 0..3 {
+                            res[6 * b + 3 + i] -= m[i];
+                        }
+                    }
+                }
+                // the chord's turn: dE = h . dn, dn = (I - n n^T) d(top - bottom) / l
+                let h = add3(cross(ct, gt), cross(cb, gb));
+                let hp = scale3(1.0 / l, sub3(h, scale3(dot(h, n), n)));
+                add(&mut res, mem.top.anchor, arm_a, scale3(-1.0, hp));
+                add(&mut res, mem.bottom.anchor, arm_b, hp);
             }
             tensions.push(t);
             lengths.push(l);

@@ -89,6 +89,10 @@ pub struct MasslessWire {
     /// The tension, N, whose section stresses set the thermoelastic
     /// strength (Cagnoli and Willems 2002); `None`: the linear strength.
     stress_tension: Option<f64>,
+    /// The length between the end points over the sections' (unstretched)
+    /// length: 1 until [`EndStiffness::set_pose`] re-linearises the wire
+    /// about its stretched equilibrium.
+    stretch: f64,
 }
 
 /// The motions of a section's loss channels, in channel order.
@@ -181,6 +185,7 @@ impl MasslessWire {
             loss_options: LossOptions::default(),
             laws: Vec::new(),
             stress_tension: None,
+            stretch: 1.0,
         };
         w.laws = w.loss_laws();
         Ok(w)
@@ -278,10 +283,11 @@ impl MasslessWire {
         let e = s.material.youngs_modulus_pa;
         let g = s.material.shear_modulus_pa();
         let p = &self.props[i];
-        let l = s.length_m;
+        // the stretched length (set_pose); the axial stiffness stays E A / L0
+        let l = s.length_m * self.stretch;
         let ei_a = C::new(e * p.i_a, 0.0) * C::new(1.0, phi.bending_a);
         let ei_b = C::new(e * p.i_b, 0.0) * C::new(1.0, phi.bending_b);
-        let ka = C::new(e * p.area / l, 0.0) * C::new(1.0, phi.stretch);
+        let ka = C::new(e * p.area / s.length_m, 0.0) * C::new(1.0, phi.stretch);
         let kt = C::new(g * p.torsion_constant / l, 0.0) * C::new(1.0, phi.torsion)
             + C::new(tension * p.polar_moment / p.area / l, 0.0);
         let mut k = [[Z; 12]; 12];
@@ -399,7 +405,14 @@ impl EndStiffness for MasslessWire {
     }
 
     fn length(&self) -> f64 {
-        self.sections.iter().map(|s| s.length_m).sum()
+        self.sections.iter().map(|s| s.length_m).sum::<f64>() * self.stretch
+    }
+
+    /// Sections stretched uniformly by `stretch` (the lengths scale, the
+    /// moduli stay; E A / L0 axially); a wire has no direction to turn.
+    fn set_pose(&mut self, stretch: f64, _top_rotation: &[[f64; 3]; 3]) -> bool {
+        self.stretch = stretch;
+        true
     }
 
     /// Zero: the wire is massless (see [`MasslessWire::physical_mass`]).

@@ -109,6 +109,10 @@ pub struct SectionProps {
     /// whether the principal axes are the global x and y (angle a multiple
     /// of 90 degrees, or an isotropic profile)
     pub aligned: bool,
+    /// the section's length over its unstretched length (1, or the
+    /// member's stretch after [`EndStiffness::set_pose`]): the axial
+    /// stiffness is E A `stretch` / `length` = E A / L0
+    pub stretch: f64,
 }
 
 impl Section {
@@ -146,6 +150,7 @@ impl Section {
             c,
             s,
             aligned: c == 0.0 || s == 0.0,
+            stretch: 1.0,
         }
     }
 }
@@ -525,7 +530,7 @@ impl Element {
         loss: LossSelect,
     ) -> (F, f64) {
         let p = &self.props[i];
-        let ea = p.e * p.area;
+        let ea = p.e * p.area * p.stretch;
         let phi = self.section_loss(
             i,
             Motion::Stretch,
@@ -1234,6 +1239,25 @@ impl EndStiffness for Element {
         self.laws = self.loss_laws(self.loss, tension_n);
         self.laws_opts = self.loss;
         self.laws_tension = tension_n;
+    }
+
+    /// Every section stretched by `stretch`: lengths times it, linear
+    /// density (and polar inertia per length) divided by it, moduli kept,
+    /// the axial E A / L0 kept. Idempotent (from the unstretched sections).
+    fn set_pose(&mut self, stretch: f64, _top_rotation: &[[f64; 3]; 3]) -> bool {
+        self.props = self
+            .sections
+            .iter()
+            .map(|s| {
+                let mut p = s.props();
+                p.length *= stretch;
+                p.rho_l /= stretch;
+                p.rho /= stretch;
+                p.stretch = stretch;
+                p
+            })
+            .collect();
+        true
     }
 
     fn clamped_mode_loss(&self, omega: f64, tension_n: f64, motion: usize) -> Option<(f64, f64)> {

@@ -32,7 +32,7 @@ use crate::assembly::blade::BladeSpec;
 use crate::assembly::builder::{
     AssemblyBuilder, BodyDesc, ElementDesc, End, ReadoutDesc, SectionDesc, Shape, SpringDesc,
 };
-use crate::assembly::{invalid, Assembly, AssemblyError, Thermoelastic};
+use crate::assembly::{invalid, Assembly, AssemblyError, Linearise, Thermoelastic};
 use crate::material::{MaterialDb, MaterialSpec};
 use crate::modes::Axis;
 use crate::units::{
@@ -91,6 +91,12 @@ pub struct ModelSection {
     /// the 1-D chain).
     #[serde(default)]
     pub thermoelastic: Option<String>,
+    /// Where the dynamics is linearised: `"model"` (the default, the file's
+    /// geometry with the equilibrium forces) or `"equilibrium"` (about the
+    /// exact static equilibrium: bodies moved and turned, members along
+    /// their chords and stretched, blade tips deflected).
+    #[serde(default)]
+    pub linearise: Option<String>,
 }
 
 pub use crate::assembly::builder::ElementKind;
@@ -423,9 +429,20 @@ impl ModelFile {
                 ))
             }
         };
+        let linearise = match self.model.linearise.as_deref().map(str::trim) {
+            None | Some("model") => Linearise::Model,
+            Some("equilibrium") => Linearise::Equilibrium,
+            Some(other) => {
+                return Err(invalid(
+                    "model.linearise",
+                    format!("{other:?}: use \"model\" or \"equilibrium\""),
+                ))
+            }
+        };
         let mut b = Assembly::builder(self.model.name.clone())
             .element_kind(kind)
             .thermoelastic(thermoelastic)
+            .linearise(linearise)
             .temperature(self.model.temperature.map(|t| t.si).unwrap_or(300.0))
             .gravity(
                 self.model
