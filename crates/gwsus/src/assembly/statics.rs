@@ -34,10 +34,19 @@
 //! stiffness (1e-2 for wires), to rounding in a few steps. Where it stalls
 //! (a pose far from the model geometry), each step uses the
 //! finite-difference Jacobian of the nonlinear forces instead, with a
-//! backtracking line search. The members' bending stiffness at their
-//! clamps is not part of these statics (a wire pulls along its chord): for
-//! wires it would move a tension by about `2 (lambda / L) alpha` (lambda =
-//! sqrt(E I / T), alpha the chord's turn), below 1e-5 in every example.
+//! backtracking line search. By default the members' bending stiffness at
+//! their clamps is not part of these statics (a wire pulls along its
+//! chord): for wires it would move a tension by about `2 (lambda / L)
+//! alpha` (lambda = sqrt(E I / T), alpha the chord's turn), below 1e-5 in
+//! every example. With `Linearise::Equilibrium` it is: each clamp is fixed
+//! to its body along the member's model chord, its turn from the current
+//! chord `b = n x c` per end, the energy `1/2 beta^T K_rr beta` with
+//! `K_rr` the rotation block of the member's static end stiffness (chord
+//! held) and `beta` the turns in the member's model frame; its gradient
+//! gives a moment `-c x (g x n)` on each end's body (`g = dE/db`) and a
+//! force `-(I - n n^T) h / l` on the top point (`h = c_t x g_t + c_b x
+//! g_b`), the opposite on the bottom. Blades are then preloaded (a fixed
+//! tip: their deflection is taken by the preload).
 //!
 //! This replaces the linear load-sharing solve, where the members' string
 //! stiffness took part of the weight of a body on sloped wires (issue 12:
