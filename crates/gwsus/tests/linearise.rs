@@ -82,7 +82,10 @@ fn a_stretched_wire_keeps_its_mass_and_axial_stiffness() {
     let want = (l0 / l).sqrt() * (1.0 + 2.0 * lambda / l) / (1.0 + 2.0 * lambda / l0);
     for (x, y) in va.iter().zip(&vb).take(2) {
         let r = y / x;
-        eprintln!("violin {x} -> {y} Hz: ratio / closed form - 1 = {:e}", r / want - 1.0);
+        eprintln!(
+            "violin {x} -> {y} Hz: ratio / closed form - 1 = {:e}",
+            r / want - 1.0
+        );
         assert!((r / want - 1.0).abs() < tol, "{y} / {x} = {r} vs {want}");
     }
     // a violin frequency moves by about -strain / 2 (1.5e-3 here): far
@@ -149,7 +152,10 @@ fn every_example_about_its_equilibrium_moves_by_the_strain() {
             "{}: modes moved by {worst:e}, strain {strain:e}",
             path.display()
         );
-        eprintln!("{}: strain {strain:.3e}, modes moved by {worst:.3e}", path.display());
+        eprintln!(
+            "{}: strain {strain:.3e}, modes moved by {worst:.3e}",
+            path.display()
+        );
         checked += 1;
     }
     assert!(checked >= 12, "{checked}");
