@@ -39,8 +39,14 @@ fixed when differentiating (a fixed point: solve, update T, solve again).
 Equilibrium: Newton on grad V = 0 from the model geometry. grad V by complex
 step (exact to rounding; V is analytic: rotations by their power series,
 lengths by sqrt of a sum of squares); the Hessian by a fourth-order central
-difference of that gradient. Modes: K x = w^2 M x with M = diag(m, m, m,
-Ixx, Iyy, Izz) per body (uniform boxes, I = m (b^2 + c^2) / 12).
+difference of that gradient. Modes: K x = w^2 M x with, per body, diag(m,
+m, m) and for the rotation J^T (R0 I R0^T) J, I = diag(Ixx, Iyy, Izz) of a
+uniform box (m (b^2 + c^2) / 12), R0 = R(phi0) the equilibrium turn, J the
+left Jacobian of SO(3) at phi0 (R(phi0 + dphi) = exp([J dphi]x) R0; checked
+by finite differences of R): the kinetic energy in the script's
+coordinates, rotation vectors about the MODEL orientation. The Hessian at
+the critical point transforms the same way, so the frequencies do not
+depend on the coordinates; at phi0 = 0 (below 1e-12 rad) M = diag(m, I).
 
 Diagnostics (to locate a difference, not to replace the reference): the
 same energy linearised at the model geometry with the equilibrium tensions
@@ -48,9 +54,17 @@ as constant pulls along the chords (`modes_model_geometry`), and the
 tensions of a statics without bending or torsion, with that linearisation
 (`tension_without_bending_n`, `modes_model_geometry_chord_tensions`):
 docs/model.md describes gwsus's statics and linearisation that way.
+For a model whose equilibrium turns a body (tilted.toml): the Hessian with
+M = diag(m, I) (`modes_mass_not_turned`), the clamps' pre-bend at the
+equilibrium (`prebend_rad`), the modes with the clamps along the
+equilibrium chords (`modes_aligned_clamps`, its own equilibrium), and the
+linearisation about UNBENT members at the same turned pose in space-frame
+rotation coordinates (`modes_unbent_space_frame`: what gwsus's
+`linearise = "equilibrium"` does).
 
 Usage:
-    python3 hessian.py                   # both variants, writes hessian_modes.json
+    python3 hessian.py                   # all variants, writes hessian_modes.json
+    HV_ONLY="tilted" python3 hessian.py --out /tmp/x.json   # only some variants
     python3 hessian.py --gwsus PATH      # also runs PATH (the gwsus binary) and compares
 
 numpy only; the model files are read with tomllib (Python >= 3.11).
@@ -69,7 +83,12 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 MATERIALS = os.path.join(ROOT, "crates", "gwsus", "data", "materials.toml")
-VARIANTS = [("steel", "two_stage.toml"), ("stiff", "two_stage_stiff.toml")]
+ALL_VARIANTS = [("steel", "two_stage.toml"), ("stiff", "two_stage_stiff.toml"),
+                ("tilted", "tilted.toml"), ("tilted_stiff", "tilted_stiff.toml")]
+# HV_ONLY="tilted tilted_stiff": run only those (a quick look; the committed
+# JSON has them all)
+VARIANTS = [(n, f) for n, f in ALL_VARIANTS
+            if n in os.environ.get("HV_ONLY", " ".join(n for n, _ in ALL_VARIANTS)).split()]
 DOF = ["L", "T", "V", "R", "P", "Y"]
 
 # ---------------------------------------------------------------- input ----
@@ -146,8 +165,21 @@ def load(path):
             wire["d0sq"] = d0 @ d0
             wire["mismatch"] = d0 @ d0 - wire["L0"] ** 2  # the file's points to rounding
             wire["n0"] = d0 / math.sqrt(d0 @ d0)
+            set_clamps(wire, wire["n0"], wire["n0"])
             wires.append(wire)
     return bodies, wires, gravity
+
+
+def set_clamps(wire, top, bottom):
+    """The clamp directions of a wire: unit vectors fixed to the top and
+    bottom bodies (given at the model orientation; fixed at the ground).
+    The reference has both along the model chord n0 (then d0 x c = 0
+    exactly); the diagnostic `modes_aligned_clamps` has them along the
+    equilibrium chord. `d0xc_*` = d0 x c, kept to form e x c precisely."""
+    wire["c_top"], wire["c_bot"] = np.array(top, dtype=float), np.array(bottom, dtype=float)
+    same = top is wire["n0"] and bottom is wire["n0"]
+    wire["d0xc_top"] = np.zeros(3) if same else np.cross(wire["d0"], wire["c_top"])
+    wire["d0xc_bot"] = np.zeros(3) if same else np.cross(wire["d0"], wire["c_bot"])
 
 
 # ----------------------------------------------------------- kinematics ----
@@ -251,17 +283,23 @@ def energy(q, bodies, wires, coeffs, gravity, preload=None):
         if preload is not None:
             v = v + preload[i] * stretch
         e = (w["d0"] + delta) / length
-        # clamp directions: the model-geometry chord n0 carried by each end's
-        # body, R n0; b = e x (R n0) = e x n0 + e x ((R - I) n0), where
-        # e x n0 = delta x n0 / l because d0 is along n0
-        n0 = w["n0"]
-        en0 = np.cross(delta, n0) / length
-        b_top = en0 + np.cross(e, r_top @ n0)
-        b_bot = en0 + np.cross(e, r_bot @ n0)
+        # clamp directions: c (the model-geometry chord n0 for the reference)
+        # carried by each end's body, R c; b = e x (R c) = e x c + e x ((R - I) c),
+        # e x c = (d0 x c + delta x c) / l (d0 x n0 = 0: delta x n0 / l)
+        c_top, c_bot = w["c_top"], w["c_bot"]
+        b_top = (w["d0xc_top"] + np.cross(delta, c_top)) / length + np.cross(e, r_top @ c_top)
+        b_bot = (w["d0xc_bot"] + np.cross(delta, c_bot)) / length + np.cross(e, r_bot @ c_bot)
         v = v + 0.5 * k22 * (b_top @ b_top + b_bot @ b_bot) + k24 * (b_top @ b_bot)
         # twist: R_top R_bot^T - I = r_top + r_bot^T + r_top r_bot^T
         # (R_bot^T = I + r_bot^T), its rotation vector projected on the chord
-        tau = e @ vee_asym(r_top + r_bot.T + r_top @ r_bot.T)
+        rel = r_top + r_bot.T + r_top @ r_bot.T
+        if "twist_ref_t" in w:
+            # twist from a reference relative rotation Ref (R_top R_bot^T =
+            # Ref at rest): vee_asym of R_top R_bot^T Ref^T - I
+            # = vee_asym(Ref^T) + vee_asym(rel Ref^T) (diagnostic (4) only)
+            tau = e @ (vee_asym(w["twist_ref_t"]) + vee_asym(rel @ w["twist_ref_t"]))
+        else:
+            tau = e @ vee_asym(rel)
         v = v + 0.5 * k_t * tau**2
     return v
 
@@ -303,14 +341,15 @@ def lengths(q, wires):
     return np.array([chord(q, w)[1] for w in wires])
 
 
-def solve(bodies, wires, gravity, step, bending=True, stretched=True):
+def solve(bodies, wires, gravity, step, bending=True, stretched=True, start=None):
     """Equilibrium (Newton, fixed point on T and the chord lengths l) and the
     Hessian there. With bending=False the statics leaves the bending and
     torsion out (each wire pulls along its chord), a diagnostic only; with
     stretched=False the bending and torsion coefficients use L0 (the
-    earlier reference, a diagnostic)."""
+    earlier reference, a diagnostic). `start`: the Newton start (default
+    the model geometry, q = 0)."""
     n = 6 * len(bodies)
-    q = np.zeros(n)
+    q = np.zeros(n) if start is None else np.array(start, dtype=float)
     weight = sum(b["m"] for b in bodies) * gravity
     # starting tensions: each stage's weight shared by its four wires, vertical
     t = np.full(len(wires), weight / 4.0)
@@ -324,7 +363,12 @@ def solve(bodies, wires, gravity, step, bending=True, stretched=True):
         for it in range(30):
             g = gradient(q, *args)
             dq = np.linalg.solve(hessian(q, step, *args, order=2), g)
-            q = q - dq
+            # a step limit (10 mm, 10 mrad): at the unloaded model geometry the
+            # wires are slack, so a body that must swing and turn (tilted.toml)
+            # has almost no stiffness there; the symmetric models never reach it
+            rot = np.arange(n) % 6 >= 3
+            scale = max(np.max(np.abs(dq[~rot])) / 1e-2, np.max(np.abs(dq[rot])) / 1e-2, 1.0)
+            q = q - dq / scale
             if np.max(np.abs(dq)) < 1e-17:  # m, rad: at rounding
                 break
         t_new = tensions(q, bodies, wires)
@@ -340,10 +384,78 @@ def solve(bodies, wires, gravity, step, bending=True, stretched=True):
     return q, t, hessian(q, step, *args), np.max(np.abs(g)) / weight, coeffs, history
 
 
-def modes(k, bodies):
-    mdiag = np.concatenate([np.concatenate([[b["m"]] * 3, b["I"]]) for b in bodies])
-    s = 1.0 / np.sqrt(mdiag)
-    lam, vec = np.linalg.eigh(k * np.outer(s, s))
+def rotation(phi):
+    """exp([phi]x) (real)."""
+    return np.eye(3) + rotation_minus_identity(np.asarray(phi, dtype=float))
+
+
+def left_jacobian(phi):
+    """J_left of SO(3) at phi: R(phi + dphi) = exp([J dphi]x) R(phi) to first
+    order; J = I + (1 - cos t) / t^2 K + (t - sin t) / t^3 K^2, K = [phi]x,
+    t = |phi| (by its series: (1 - cos t) / t^2 and (t - sin t) / t^3)."""
+    phi = np.asarray(phi, dtype=float)
+    s = phi @ phi
+    a = sum((-1) ** n / math.factorial(2 * n + 2) * s**n for n in range(10))
+    b = sum((-1) ** n / math.factorial(2 * n + 3) * s**n for n in range(10))
+    k = skew(phi)
+    return np.eye(3) + a * k + b * (k @ k)
+
+
+def left_jacobian_check(phi, h=1e-6):
+    """|J_left(phi) - J_fd| / |J|, J_fd e_i = vee((R(phi + h e_i) - R(phi - h e_i))
+    R(phi)^T) / (2 h): the convention checked by finite differences of R
+    (the central difference is exact to h^2 ~ 1e-12 plus rounding / h)."""
+    r0 = rotation(phi)
+    fd = np.empty((3, 3))
+    for i in range(3):
+        d = np.zeros(3)
+        d[i] = h
+        w = (rotation(np.asarray(phi) + d) - rotation(np.asarray(phi) - d)) @ r0.T / (2 * h)
+        fd[:, i] = [w[2, 1], w[0, 2], w[1, 0]]
+    j = left_jacobian(phi)
+    return float(np.max(np.abs(j - fd)) / np.max(np.abs(j)))
+
+
+def mass_matrix(bodies, q, turned=True):
+    """M in the script's coordinates (u, phi about the MODEL orientation,
+    points c + R(phi) r) at q: per body diag(m, m, m) and, for the rotation,
+    J^T (R0 I R0^T) J with R0 = R(phi0), J = J_left(phi0) (the kinetic energy
+    1/2 w^T (R0 I R0^T) w, w = J dphi the angular velocity in the space frame);
+    diag(m, I) at phi0 = 0. turned=False: diag(m, I) at any q (a diagnostic:
+    the inertia left at the model orientation and the coordinates' Jacobian
+    ignored)."""
+    n = 6 * len(bodies)
+    m = np.zeros((n, n))
+    for b, body in enumerate(bodies):
+        m[6 * b:6 * b + 3, 6 * b:6 * b + 3] = body["m"] * np.eye(3)
+        inertia = np.diag(body["I"])
+        phi0 = q[6 * b + 3:6 * b + 6]
+        # below 1e-12 rad (the rounding of a symmetric model's equilibrium)
+        # the turn changes M by less than 1e-12: diag(m, I) is kept, so such
+        # models' numbers are those of the diagonal mass matrix exactly
+        if turned and np.max(np.abs(phi0)) > 1e-12:
+            r0, j = rotation(phi0), left_jacobian(phi0)
+            inertia = j.T @ (r0 @ inertia @ r0.T) @ j
+        m[6 * b + 3:6 * b + 6, 6 * b + 3:6 * b + 6] = inertia
+    return m
+
+
+def modes(k, bodies, q=None, turned=True):
+    """Modes of K x = w^2 M x, M = mass_matrix(bodies, q) (q = None: the
+    model geometry, M = diag(m, I)). The dominant coordinate and its energy
+    fraction are read off the mass-normalised vector L^T x (M = L L^T)."""
+    q = np.zeros(k.shape[0]) if q is None else q
+    mm = mass_matrix(bodies, q, turned)
+    if np.count_nonzero(mm - np.diag(np.diag(mm))) == 0:
+        # diagonal: scale by 1 / sqrt(m) (the same numbers as before the
+        # turned mass matrix came in)
+        s = 1.0 / np.sqrt(np.diag(mm))
+        lam, vec = np.linalg.eigh(k * np.outer(s, s))
+    else:
+        low = np.linalg.cholesky(mm)
+        inv = np.linalg.inv(low)
+        a = inv @ k @ inv.T
+        lam, vec = np.linalg.eigh(0.5 * (a + a.T))
     out = []
     for j in np.argsort(lam):
         x = vec[:, j]
@@ -372,7 +484,7 @@ def run(path, step=1e-5):
     # the difference step's effect: the same Hessian with the step halved
     args = (bodies, wires, coeffs, gravity)
     k_half = hessian(q, step / 2, *args)
-    f = np.array([m["frequency_hz"] for m in modes(k, bodies)])
+    f = np.array([m["frequency_hz"] for m in modes(k, bodies, q)])
     # diagnostic: the same energy linearised at the model geometry (q = 0)
     # with the equilibrium tensions as constant pulls along the chords (the
     # coefficients at the unstretched length: nothing is stretched there)
@@ -381,16 +493,19 @@ def run(path, step=1e-5):
     modes_model = modes(k_model, bodies)
     # diagnostic: the earlier reference, the Hessian at the equilibrium with
     # the bending and torsion coefficients at L0
-    k_l0 = solve(bodies, wires, gravity, step, stretched=False)[2]
-    modes_l0 = modes(k_l0, bodies)
+    q_l0, _, k_l0 = solve(bodies, wires, gravity, step, stretched=False)[:3]
+    modes_l0 = modes(k_l0, bodies, q_l0)
     # diagnostic: the tensions of a statics without bending (chord pulls only),
     # and the model-geometry linearisation with them
     t_chord = solve(bodies, wires, gravity, step, bending=False)[1]
     args_chord = (bodies, wires, [coefficients(w, ti) for w, ti in zip(wires, t_chord)], gravity)
     modes_chord = modes(hessian(np.zeros(len(q)), step, *args_chord, list(t_chord)), bodies)
-    f_half = np.array([m["frequency_hz"] for m in modes(k_half, bodies)])
+    f_half = np.array([m["frequency_hz"] for m in modes(k_half, bodies, q)])
     zero = np.zeros(len(q))
     area = section_props(wires[0])[0]
+    turned = {}
+    if result_rotation(q, bodies) > 1e-6:
+        turned = turned_diagnostics(bodies, wires, gravity, step, q, k, coeffs)
     return {
         "model": os.path.relpath(path, ROOT),
         "gravity_m_s2": gravity,
@@ -416,11 +531,146 @@ def run(path, step=1e-5):
         ],
         "sag_m": {b["name"]: float(q[6 * i + 2]) for i, b in enumerate(bodies)},
         "rotation_max_rad": float(max(np.max(np.abs(q[6 * i + 3:6 * i + 6])) for i in range(len(bodies)))),
-        "modes": modes(k, bodies),
+        "modes": modes(k, bodies, q),
         "modes_model_geometry": modes_model,
         "modes_unstretched_coefficients": modes_l0,
         "modes_model_geometry_chord_tensions": modes_chord,
+        **turned,
     }
+
+
+def result_rotation(q, bodies):
+    return float(max(np.linalg.norm(q[6 * i + 3:6 * i + 6]) for i in range(len(bodies))))
+
+
+def prebend(q, wires):
+    """|b| of each clamp (top, bottom) at q: the clamp's angle from the chord."""
+    out = []
+    for w in wires:
+        delta, length, _, r_top, r_bot = chord(q, w)
+        e = (w["d0"] + delta) / length
+        out.append([float(np.linalg.norm(np.cross(e, (np.eye(3) + r) @ c)))
+                    for r, c in ((r_top, w["c_top"]), (r_bot, w["c_bot"]))])
+    return out
+
+
+def turned_diagnostics(bodies, wires, gravity, step, q, k, coeffs):
+    """For a model whose equilibrium turns a body: (1) the left Jacobian's
+    convention checked by finite differences of R at each body's phi0; (2)
+    the same Hessian with M = diag(m, I) (the inertia not turned, the
+    coordinates' Jacobian ignored: how much the turned mass matrix matters);
+    (3) the clamps' pre-bend at the equilibrium (angle from the chord) and the
+    modes with the clamps set along the equilibrium chords (no pre-bend: the
+    statics solved again with each clamp direction the body-fixed direction
+    of its chord at the previous equilibrium; the first pass from the
+    equilibrium of the statics without bending, where clamps along the
+    chords are at rest but for the small pre-twist; three passes), which
+    separates the pre-bend's second-order energy from the turned offsets
+    and inertia."""
+    phis = [q[6 * i + 3:6 * i + 6] for i in range(len(bodies))]
+    out = {
+        "rotation_vector_rad": {b["name"]: [float(v) for v in p] for b, p in zip(bodies, phis)},
+        "left_jacobian_check": max(left_jacobian_check(p) for p in phis),
+        "prebend_rad": {w["name"]: pb for w, pb in zip(wires, prebend(q, wires))},
+        "modes_mass_not_turned": modes(k, bodies, q, turned=False),
+    }
+    aligned = [dict(w) for w in wires]
+    qa = solve(bodies, wires, gravity, step, bending=False)[0]
+    passes = []
+    for _ in range(3):
+        for w in aligned:
+            delta, length, _, r_top, r_bot = chord(qa, w)
+            e = (w["d0"] + delta) / length
+            set_clamps(w, (np.eye(3) + r_top).T @ e, (np.eye(3) + r_bot).T @ e)
+        qa, _, ka = solve(bodies, aligned, gravity, step, start=qa)[:3]
+        passes.append(float(np.max(prebend(qa, aligned))))
+    out["aligned_clamps_prebend_rad"] = passes
+    out["modes_aligned_clamps"] = modes(ka, bodies, qa)
+    # (4) the linearisation about UNBENT members at the same equilibrium q:
+    # the clamps reset along the chords at q (same coefficients, so the
+    # bending energy and its gradient vanish there and only its quadratic
+    # part about the straight member is left: the pre-bend's second-order
+    # energy is what this drops; likewise the twist measured from the
+    # relative turn of the ends at q, dropping the small pre-twist), the Hessian taken in the space-frame
+    # rotation coordinates psi about the turned pose (R = exp([psi]x) R0, the
+    # coordinates in which a constant force at a turned offset has the
+    # geometric stiffness (f.r) I - sym(f r^T)), M = diag(m, R0 I R0^T). q is
+    # not a critical point of this energy (the gradient is minus the
+    # dropped bending moments), so the coordinates matter at first order in
+    # that moment: these are the coordinates of a linearisation about the
+    # turned pose.
+    unbent = [dict(w) for w in wires]
+    for w in unbent:
+        delta, length, _, r_top, r_bot = chord(q, w)
+        e = (w["d0"] + delta) / length
+        set_clamps(w, (np.eye(3) + r_top).T @ e, (np.eye(3) + r_bot).T @ e)
+        w["twist_ref_t"] = ((np.eye(3) + r_top) @ (np.eye(3) + r_bot).T).T
+    args = (bodies, unbent, coeffs, gravity)
+    k_w = hessian_space_frame(q, step, *args)
+    m_w = mass_matrix(bodies, np.zeros(len(q)))
+    for b, body in enumerate(bodies):
+        r0 = rotation(q[6 * b + 3:6 * b + 6])
+        m_w[6 * b + 3:6 * b + 6, 6 * b + 3:6 * b + 6] = r0 @ np.diag(body["I"]) @ r0.T
+    out["modes_unbent_space_frame"] = modes_with_mass(k_w, m_w, bodies)
+    return out
+
+
+def so3_log(r):
+    """The rotation vector of a rotation matrix (angles well below pi)."""
+    w = vee_asym(r)
+    s = np.linalg.norm(w)
+    t = math.atan2(s, 0.5 * (np.trace(r) - 1.0))
+    return w * (t / s if s > 0 else 1.0)
+
+
+def hessian_space_frame(q, step, *args):
+    """The Hessian of V in the coordinates (u, psi) about q, psi the
+    space-frame rotation of each body from its pose R0 = R(phi0):
+    R(phi(psi)) = exp([psi]x) R0. The gradient in them is (u part)
+    g_u, (psi part) J_left(phi)^-T g_phi (dphi / dpsi = J_left(phi)^-1);
+    fourth-order central differences of it in psi."""
+    n = len(q)
+    nb = n // 6
+
+    def coords(dpsi):
+        qq = np.array(q, dtype=float)
+        qq[np.arange(n) % 6 < 3] += dpsi[np.arange(n) % 6 < 3]
+        for b in range(nb):
+            phi0 = q[6 * b + 3:6 * b + 6]
+            qq[6 * b + 3:6 * b + 6] = so3_log(rotation(dpsi[6 * b + 3:6 * b + 6]) @ rotation(phi0))
+        return qq
+
+    def grad(dpsi):
+        qq = coords(dpsi)
+        g = gradient(qq, *args)
+        for b in range(nb):
+            j = left_jacobian(qq[6 * b + 3:6 * b + 6])
+            g[6 * b + 3:6 * b + 6] = np.linalg.solve(j.T, g[6 * b + 3:6 * b + 6])
+        return g
+
+    hm = np.empty((n, n))
+    for j in range(n):
+        d = np.zeros(n)
+        d[j] = step
+        hm[:, j] = (8.0 * (grad(d) - grad(-d)) - (grad(2 * d) - grad(-2 * d))) / (12.0 * step)
+    return 0.5 * (hm + hm.T)
+
+
+def modes_with_mass(k, mm, bodies):
+    low = np.linalg.cholesky(mm)
+    inv = np.linalg.inv(low)
+    a = inv @ k @ inv.T
+    lam, vec = np.linalg.eigh(0.5 * (a + a.T))
+    out = []
+    for j in np.argsort(lam):
+        x = vec[:, j]
+        i = int(np.argmax(x**2))
+        out.append({
+            "frequency_hz": math.sqrt(lam[j]) / (2 * math.pi),
+            "dominant": f"{bodies[i // 6]['name']}.{DOF[i % 6]}",
+            "energy_fraction": float(x[i] ** 2),
+        })
+    return out
 
 
 def gwsus_json(binary, args):

@@ -17,7 +17,16 @@
 //!
 //! Two models: `two_stage.toml` (steel-c85, wire strain up to 2.4e-3) and
 //! `two_stage_stiff.toml` (gravity / 1000, exactly the model with E and G
-//! x 1000: strain up to 2.4e-6).
+//! x 1000: strain up to 2.4e-6). Two more whose equilibrium TURNS the body
+//! (-6.5 mrad and -3.4 mrad in pitch): `tilted.toml` (one 4 kg box on a
+//! pair of steel wires 0.2 mm off its centre of mass in x) and
+//! `tilted_stiff.toml` (the same with gravity / 1000); for these the
+//! script's mass matrix is J^T (R0 I R0^T) J in its coordinates (J the left
+//! Jacobian of SO(3) at the turn), and it also gives the linearisation about
+//! UNBENT members at the same turned pose (`modes_unbent_space_frame`: the
+//! clamps' pre-bend and pre-twist at the equilibrium dropped, in space-frame
+//! rotation coordinates), which is what `linearise = "equilibrium"` claims
+//! to be.
 
 use gwsus::model::assembly::load_model;
 use serde::Deserialize;
@@ -26,11 +35,16 @@ use std::f64::consts::PI;
 const JSON: &str = include_str!("../../../validation/statics/hessian_modes.json");
 const STEEL: &str = include_str!("../../../validation/statics/two_stage.toml");
 const STIFF: &str = include_str!("../../../validation/statics/two_stage_stiff.toml");
+const TILTED: &str = include_str!("../../../validation/statics/tilted.toml");
+const TILTED_STIFF: &str = include_str!("../../../validation/statics/tilted_stiff.toml");
 
 /// steel-c85 Young's modulus (crates/gwsus/data/materials.toml) and the fibre
-/// radius of the two models, SI.
+/// radius of the two-stage models, SI.
 const E: f64 = 212e9;
 const RADIUS: f64 = 200e-6;
+/// The wire radius and length of the tilted models, SI.
+const TILTED_RADIUS: f64 = 100e-6;
+const TILTED_LENGTH: f64 = 0.3;
 
 #[derive(Deserialize)]
 struct Reference {
@@ -41,6 +55,8 @@ struct Reference {
 struct Variants {
     steel: Variant,
     stiff: Variant,
+    tilted: Variant,
+    tilted_stiff: Variant,
 }
 
 #[derive(Deserialize)]
@@ -52,6 +68,20 @@ struct Variant {
     modes_model_geometry: Vec<Mode>,
     /// the same with the tensions of a statics without bending
     modes_model_geometry_chord_tensions: Vec<Mode>,
+    /// turned models only: each body's rotation vector at the equilibrium
+    #[serde(default)]
+    rotation_vector_rad: std::collections::BTreeMap<String, [f64; 3]>,
+    /// turned models only: |J_left - finite differences of R| / |J|
+    #[serde(default)]
+    left_jacobian_check: f64,
+    /// turned models only: the linearisation about unbent members at the
+    /// turned pose (space-frame rotation coordinates)
+    #[serde(default)]
+    modes_unbent_space_frame: Vec<Mode>,
+    /// turned models only: the Hessian with M = diag(m, I) (inertia not
+    /// turned)
+    #[serde(default)]
+    modes_mass_not_turned: Vec<Mode>,
 }
 
 #[derive(Deserialize)]
@@ -80,8 +110,8 @@ fn about_equilibrium(text: &str) -> String {
     text.replacen("[model]\n", "[model]\nlinearise = \"equilibrium\"\n", 1)
 }
 
-/// gwsus's 12 lumped-model frequencies (Cholesky eigenvalues of K, M),
-/// checked against the Wittrick-Williams search on D(w) to 1e-9.
+/// gwsus's 6 per body lumped-model frequencies (Cholesky eigenvalues of K,
+/// M), checked against the Wittrick-Williams search on D(w) to 1e-9.
 fn gwsus_modes(text: &str) -> Vec<f64> {
     let a = load_model(text).unwrap().assembly;
     let lumped: Vec<f64> = a
@@ -93,8 +123,8 @@ fn gwsus_modes(text: &str) -> Vec<f64> {
         .map(|m| m.frequency_hz)
         .collect();
     let ww = a.modes(1000.0).unwrap();
-    assert_eq!(lumped.len(), 12);
-    assert_eq!(ww.len(), 12);
+    assert_eq!(lumped.len(), 6 * a.bodies.len());
+    assert_eq!(ww.len(), lumped.len());
     for (l, w) in lumped.iter().zip(&ww) {
         assert!(
             (w.frequency_hz / l - 1.0).abs() < 1e-9,
@@ -205,5 +235,96 @@ fn chain_tensions_match_the_energy_statics() {
             let full = (g.tension_n / m.tension_n - 1.0).abs();
             assert!(full < 1e-9, "{} (bending in the statics): {full:e}", m.name);
         }
+    }
+}
+
+/// A body that turns at its equilibrium (`tilted.toml`, `tilted_stiff.toml`):
+/// gwsus's `linearise = "equilibrium"` (offsets and inertia turned, members
+/// along their chords, stretched) against the Hessian.
+///
+/// - The statics: the turn (-6.5 mrad, -3.4 mrad) against the script's
+///   within the wire strain (both include the clamps' bending, gwsus's
+///   coefficients at L0, the script's at the stretched length; measured
+///   2.7e-7 at strain 2.9e-3, 1.4e-7 at strain 2.9e-6), and the turn
+///   warning is gwsus's only complaint.
+/// - Against the linearisation about unbent members at the same pose, which
+///   is what gwsus claims to do: 2e-8 (steel; measured 4.5e-9, the script's
+///   differences and gwsus's statics residual give 1e-10 elsewhere) and 2e-6
+///   (low strain; measured 6.2e-7, in the near-degenerate T / Y pair, 0.034
+///   and 0.037 Hz, not accounted for, 5 % of the pre-bend's effect below).
+/// - Against the full Hessian: what is left is the clamps' pre-bend at the
+///   turned pose (the bottom clamps, fixed to the body along the model
+///   chord, are bent by the body's turn), whose second-order energy the
+///   reference has: below (lambda / L) x turn (2.0e-5 steel, 3.3e-4 low
+///   strain; measured 1.4e-6 and 1.2e-5); it scales with lambda (a 70 um
+///   steel wire: 7.4e-7).
+/// - The turn matters: the default (model geometry) is off the unbent
+///   linearisation by more than 10 x the tolerance above (measured 1.6e-3
+///   steel, mostly the strain 2.9e-3; 3.1e-5 low strain, where the strain
+///   is 2.9e-6, so more than 5 x the strain is asserted there: the turn,
+///   not the stretch); the reference with the inertia left unturned is off
+///   gwsus by more than 1e-6 (measured 1.1e-5 steel, 1.4e-5 low strain).
+#[test]
+fn turned_body_modes_match_the_energy_hessian_about_the_turned_pose() {
+    let r = reference();
+    for (name, text, v, unbent_tol) in [
+        ("steel", TILTED, &r.variants.tilted, 2e-8),
+        ("low strain", TILTED_STIFF, &r.variants.tilted_stiff, 2e-6),
+    ] {
+        // the script's left-Jacobian convention, by finite differences of R
+        // (central, step 1e-6: exact to 1e-12)
+        assert!(
+            v.left_jacobian_check < 1e-10,
+            "{name}: {}",
+            v.left_jacobian_check
+        );
+        let turn_ref = v.rotation_vector_rad["mass"];
+        let text_eq = about_equilibrium(text);
+        let loaded = load_model(&text_eq).unwrap();
+        let eq = loaded.assembly.equilibrium();
+        assert_eq!(eq.warnings.len(), 1, "{name}: {:?}", eq.warnings);
+        assert!(eq.warnings[0].contains("turns it by"), "{}", eq.warnings[0]);
+        let pose = eq.sag[0];
+        let turn = (pose[3] * pose[3] + pose[4] * pose[4] + pose[5] * pose[5]).sqrt();
+        assert!(turn > 1e-3 && turn < 0.1, "{name}: {turn}");
+        // gwsus's statics takes the bending coefficients at L0, the script
+        // at the stretched length: a difference of the strain in the bending
+        // moments, which hold only part of the pitch
+        let strain = max_strain(v);
+        assert!(
+            (pose[4] / turn_ref[1] - 1.0).abs() < strain,
+            "{name}: pitch {} against {}",
+            pose[4],
+            turn_ref[1]
+        );
+        let f_eq = gwsus_modes(&text_eq);
+        let f_model = gwsus_modes(text);
+        let unbent = worst(&f_eq, &v.modes_unbent_space_frame);
+        assert!(unbent < unbent_tol, "{name}: unbent members: {unbent:e}");
+        let m = &v.members[0];
+        let lambda = (E * PI * TILTED_RADIUS.powi(4) / 4.0 / m.tension_n).sqrt();
+        let prebend = lambda / TILTED_LENGTH * turn;
+        let full = worst(&f_eq, &v.modes);
+        assert!(
+            full < prebend,
+            "{name}: Hessian {full:e} (pre-bend {prebend:e})"
+        );
+        let default = worst(&f_model, &v.modes_unbent_space_frame);
+        assert!(
+            default > 10.0 * unbent_tol,
+            "{name}: default {default:e}, equilibrium {unbent:e}"
+        );
+        if strain < 1e-5 {
+            // at low strain the stretch cannot make the difference
+            assert!(
+                default > 5.0 * strain,
+                "{name}: default {default:e}, strain {strain:e}"
+            );
+        }
+        let not_turned = worst(&f_eq, &v.modes_mass_not_turned);
+        assert!(
+            not_turned > 1e-6,
+            "{name}: inertia not turned {not_turned:e}"
+        );
     }
 }
