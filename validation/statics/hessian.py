@@ -84,7 +84,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))
 MATERIALS = os.path.join(ROOT, "crates", "gwsus", "data", "materials.toml")
 ALL_VARIANTS = [("steel", "two_stage.toml"), ("stiff", "two_stage_stiff.toml"),
-                ("tilted", "tilted.toml"), ("tilted_stiff", "tilted_stiff.toml")]
+                ("tilted", "tilted.toml"), ("tilted_stiff", "tilted_stiff.toml"),
+                ("tilted_two_stage", "tilted_two_stage.toml")]
 # HV_ONLY="tilted tilted_stiff": run only those (a quick look; the committed
 # JSON has them all)
 VARIANTS = [(n, f) for n, f in ALL_VARIANTS

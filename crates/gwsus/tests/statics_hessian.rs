@@ -20,7 +20,9 @@
 //! x 1000: strain up to 2.4e-6). Two more whose equilibrium TURNS the body
 //! (-6.5 mrad and -3.4 mrad in pitch): `tilted.toml` (one 4 kg box on a
 //! pair of steel wires 0.2 mm off its centre of mass in x) and
-//! `tilted_stiff.toml` (the same with gravity / 1000); for these the
+//! `tilted_stiff.toml` (the same with gravity / 1000), and
+//! `tilted_two_stage.toml` (a 3 kg box hung below it the same way, both
+//! pitched, -6.5 and +7.7 mrad); for these the
 //! script's mass matrix is J^T (R0 I R0^T) J in its coordinates (J the left
 //! Jacobian of SO(3) at the turn), and it also gives the linearisation about
 //! UNBENT members at the same turned pose (`modes_unbent_space_frame`: the
@@ -37,6 +39,7 @@ const STEEL: &str = include_str!("../../../validation/statics/two_stage.toml");
 const STIFF: &str = include_str!("../../../validation/statics/two_stage_stiff.toml");
 const TILTED: &str = include_str!("../../../validation/statics/tilted.toml");
 const TILTED_STIFF: &str = include_str!("../../../validation/statics/tilted_stiff.toml");
+const TILTED_TWO: &str = include_str!("../../../validation/statics/tilted_two_stage.toml");
 
 /// steel-c85 Young's modulus (crates/gwsus/data/materials.toml) and the fibre
 /// radius of the two-stage models, SI.
@@ -57,6 +60,7 @@ struct Variants {
     stiff: Variant,
     tilted: Variant,
     tilted_stiff: Variant,
+    tilted_two_stage: Variant,
 }
 
 #[derive(Deserialize)]
@@ -238,7 +242,8 @@ fn chain_tensions_match_the_energy_statics() {
     }
 }
 
-/// A body that turns at its equilibrium (`tilted.toml`, `tilted_stiff.toml`):
+/// Bodies that turn at their equilibrium (`tilted.toml`, `tilted_stiff.toml`,
+/// `tilted_two_stage.toml`):
 /// gwsus's `linearise = "equilibrium"` (offsets and inertia turned, members
 /// along their chords, stretched) against the Hessian.
 ///
@@ -248,28 +253,32 @@ fn chain_tensions_match_the_energy_statics() {
 ///   2.7e-7 at strain 2.9e-3, 1.4e-7 at strain 2.9e-6), and the turn
 ///   warning is gwsus's only complaint.
 /// - Against the linearisation about unbent members at the same pose, which
-///   is what gwsus claims to do: 2e-8 (steel; measured 4.5e-9, the script's
-///   differences and gwsus's statics residual give 1e-10 elsewhere) and 2e-6
-///   (low strain; measured 6.2e-7, in the near-degenerate T / Y pair, 0.034
-///   and 0.037 Hz, not accounted for, 5 % of the pre-bend's effect below).
+///   is what gwsus claims to do: 2e-8 (steel; measured 4.5e-9 in yaw, the
+///   script's differences and gwsus's statics residual give 1e-10
+///   elsewhere), 2e-6 (low strain; measured 6.2e-7, in the near-degenerate
+///   T / Y pair, 0.034 and 0.037 Hz, not accounted for, 5 % of the
+///   pre-bend's effect below) and 2e-7 (two stages; measured 4.9e-8, lower
+///   yaw).
 /// - Against the full Hessian: what is left is the clamps' pre-bend at the
 ///   turned pose (the bottom clamps, fixed to the body along the model
 ///   chord, are bent by the body's turn), whose second-order energy the
-///   reference has: below (lambda / L) x turn (2.0e-5 steel, 3.3e-4 low
-///   strain; measured 1.4e-6 and 1.2e-5); it scales with lambda (a 70 um
-///   steel wire: 7.4e-7).
+///   reference has: below (lambda / L) x turn, the largest of each (2.0e-5
+///   steel, 3.3e-4 low strain, 2.7e-5 two stages; measured 1.4e-6, 1.2e-5,
+///   2.5e-6); it scales with lambda (a 70 um steel wire: 7.4e-7).
 /// - The turn matters: the default (model geometry) is off the unbent
 ///   linearisation by more than 10 x the tolerance above (measured 1.6e-3
 ///   steel, mostly the strain 2.9e-3; 3.1e-5 low strain, where the strain
 ///   is 2.9e-6, so more than 5 x the strain is asserted there: the turn,
 ///   not the stretch); the reference with the inertia left unturned is off
-///   gwsus by more than 1e-6 (measured 1.1e-5 steel, 1.4e-5 low strain).
+///   gwsus by more than 1e-6 (measured 1.1e-5 steel, 1.4e-5 low strain,
+///   1.5e-5 two stages).
 #[test]
 fn turned_body_modes_match_the_energy_hessian_about_the_turned_pose() {
     let r = reference();
     for (name, text, v, unbent_tol) in [
         ("steel", TILTED, &r.variants.tilted, 2e-8),
         ("low strain", TILTED_STIFF, &r.variants.tilted_stiff, 2e-6),
+        ("two stages", TILTED_TWO, &r.variants.tilted_two_stage, 2e-7),
     ] {
         // the script's left-Jacobian convention, by finite differences of R
         // (central, step 1e-6: exact to 1e-12)
@@ -278,31 +287,48 @@ fn turned_body_modes_match_the_energy_hessian_about_the_turned_pose() {
             "{name}: {}",
             v.left_jacobian_check
         );
-        let turn_ref = v.rotation_vector_rad["mass"];
         let text_eq = about_equilibrium(text);
         let loaded = load_model(&text_eq).unwrap();
-        let eq = loaded.assembly.equilibrium();
-        assert_eq!(eq.warnings.len(), 1, "{name}: {:?}", eq.warnings);
-        assert!(eq.warnings[0].contains("turns it by"), "{}", eq.warnings[0]);
-        let pose = eq.sag[0];
-        let turn = (pose[3] * pose[3] + pose[4] * pose[4] + pose[5] * pose[5]).sqrt();
-        assert!(turn > 1e-3 && turn < 0.1, "{name}: {turn}");
-        // gwsus's statics takes the bending coefficients at L0, the script
-        // at the stretched length: a difference of the strain in the bending
-        // moments, which hold only part of the pitch
-        let strain = max_strain(v);
-        assert!(
-            (pose[4] / turn_ref[1] - 1.0).abs() < strain,
-            "{name}: pitch {} against {}",
-            pose[4],
-            turn_ref[1]
+        let a = &loaded.assembly;
+        let eq = a.equilibrium();
+        // one warning per body, the turn, and nothing else
+        assert_eq!(
+            eq.warnings.len(),
+            a.bodies.len(),
+            "{name}: {:?}",
+            eq.warnings
         );
+        assert!(
+            eq.warnings.iter().all(|w| w.contains("turns it by")),
+            "{:?}",
+            eq.warnings
+        );
+        let strain = max_strain(v);
+        let mut turn: f64 = 0.0;
+        for (b, pose) in a.bodies.iter().zip(&eq.sag) {
+            let turn_ref = v.rotation_vector_rad[&b.name];
+            let t = (pose[3] * pose[3] + pose[4] * pose[4] + pose[5] * pose[5]).sqrt();
+            assert!(t > 1e-3 && t < 0.1, "{name}: {t}");
+            turn = turn.max(t);
+            // gwsus's statics takes the bending coefficients at L0, the
+            // script at the stretched length: a difference of the strain in
+            // the bending moments, which hold only part of the pitch
+            assert!(
+                (pose[4] / turn_ref[1] - 1.0).abs() < strain,
+                "{name}: pitch {} against {}",
+                pose[4],
+                turn_ref[1]
+            );
+        }
         let f_eq = gwsus_modes(&text_eq);
         let f_model = gwsus_modes(text);
         let unbent = worst(&f_eq, &v.modes_unbent_space_frame);
         assert!(unbent < unbent_tol, "{name}: unbent members: {unbent:e}");
-        let m = &v.members[0];
-        let lambda = (E * PI * TILTED_RADIUS.powi(4) / 4.0 / m.tension_n).sqrt();
+        let lambda = v
+            .members
+            .iter()
+            .map(|m| (E * PI * TILTED_RADIUS.powi(4) / 4.0 / m.tension_n).sqrt())
+            .fold(0.0, f64::max);
         let prebend = lambda / TILTED_LENGTH * turn;
         let full = worst(&f_eq, &v.modes);
         assert!(
