@@ -234,6 +234,16 @@ pub trait EndStiffness {
         false
     }
 
+    /// Whether the member-frame end stiffness is block diagonal in the
+    /// motions, bending (ux, uy, rx, ry at both ends), stretch (uz) and
+    /// torsion (rz), each block depending on that motion's moduli only, so
+    /// that a motion's loss enters its own block alone. Then the thermal
+    /// noise breakdown by motion comes from one evaluation with every loss
+    /// (`Assembly::thermal_noise`). The default, `false`, is always safe.
+    fn motions_decouple(&self) -> bool {
+        false
+    }
+
     /// The spring at the member's top end that the member's tension acts
     /// through (a blade), for the static equilibrium: `None` (the default)
     /// for a member attached directly.

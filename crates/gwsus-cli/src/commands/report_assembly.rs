@@ -34,7 +34,7 @@ use crate::output::OutDir;
 use crate::plot::{LogLogPlot, Scale};
 use anyhow::{Context, Result};
 use gwsus::assembly::response::log_space;
-use gwsus::assembly::{Anchor, Assembly, Mode, NoiseSpectrum};
+use gwsus::assembly::{Anchor, Assembly, Mode, NoiseSpectrum, Readout};
 use gwsus::model::assembly::{apply_overrides, load_model_with_sets, ModelFile, AIGO_TOML};
 use gwsus::noise::pendulum::SimpleSuspension;
 use gwsus::section::Profile;
@@ -471,36 +471,29 @@ fn noise_at(
     }
 }
 
-/// Noise at one frequency with the readout spot moved by `delta` (m).
-fn noise_with_spot(asm: &mut Assembly, delta: [f64; 3], freqs: &[f64]) -> Result<Vec<f64>> {
-    let r = asm
-        .readout
-        .as_mut()
-        .context("the spot study needs a [readout]")?;
-    let base = r.spot_m;
-    r.spot_m = [base[0] + delta[0], base[1] + delta[1], base[2] + delta[2]];
-    let out = asm.thermal_noise_total(freqs);
-    if let Some(r) = asm.readout.as_mut() {
-        r.spot_m = base;
+/// The model's readout with the spot moved by `delta` (m).
+fn spot_moved(r: &Readout, delta: [f64; 3]) -> Readout {
+    Readout {
+        spot_m: std::array::from_fn(|i| r.spot_m[i] + delta[i]),
+        ..r.clone()
     }
-    Ok(out?)
 }
 
-/// Noise with the readout beam tilted by `tilt` rad towards +z.
-fn noise_with_tilt(asm: &mut Assembly, tilt: f64, freqs: &[f64]) -> Result<Vec<f64>> {
-    let r = asm
-        .readout
-        .as_mut()
-        .context("the beam tilt needs a [readout]")?;
+/// The model's readout with the beam tilted by `tilt` rad towards +z.
+fn beam_tilted(r: &Readout, tilt: f64) -> Readout {
     let base = r.beam;
     let b = [base[0], base[1], base[2] + tilt * base[0].hypot(base[1])];
     let norm = (b[0] * b[0] + b[1] * b[1] + b[2] * b[2]).sqrt();
-    r.beam = [b[0] / norm, b[1] / norm, b[2] / norm];
-    let out = asm.thermal_noise_total(freqs);
-    if let Some(r) = asm.readout.as_mut() {
-        r.beam = base;
+    Readout {
+        beam: b.map(|v| v / norm),
+        ..r.clone()
     }
-    Ok(out?)
+}
+
+/// Total noise with the beam tilted by `tilt` rad towards +z.
+fn noise_with_tilt(asm: &Assembly, r: &Readout, tilt: f64, freqs: &[f64]) -> Result<Vec<f64>> {
+    let mut out = asm.thermal_noise_total_for(&[beam_tilted(r, tilt)], freqs)?;
+    Ok(out.remove(0))
 }
 
 /// Spectra and tables that go to files but not into report.json.
@@ -601,7 +594,7 @@ pub fn compute(
             && r.beam[1].abs() < 1e-9
             && r.beam[2].abs() < 1e-9;
         let simple = simple.as_ref().filter(|_| on_axis);
-        let tilted = noise_with_tilt(asm, BEAM_TILT_RAD, &NOISE_TABLE_HZ)?;
+        let tilted = noise_with_tilt(asm, &r, BEAM_TILT_RAD, &NOISE_TABLE_HZ)?;
         noise = Some(
             (0..NOISE_TABLE_HZ.len())
                 .map(|i| NoiseRow {
@@ -619,26 +612,29 @@ pub fn compute(
                 .map(|&f| (2.0 * s.x_psd_high_frequency(f)).sqrt())
                 .collect()
         });
-        curves.tilted = Some(noise_with_tilt(asm, BEAM_TILT_RAD, &grid)?);
+        curves.tilted = Some(noise_with_tilt(asm, &r, BEAM_TILT_RAD, &grid)?);
         curves.noise = Some(spec);
         // transfer functions
         let body = asm.bodies[r.body].name.clone();
         let force = asm.parse_drive(&format!("{body}.L"))?;
         let probe = asm.parse_probe("readout")?;
         curves.tf_freqs = log_space(0.1, FMAX_HZ, 2000);
-        curves.tf_force = asm
-            .transfer(&force, &probe, &curves.tf_freqs)
-            .with_context(|| ctx("transfer function"))?;
-        let tf_f = asm.transfer(&force, &probe, &NOISE_TABLE_HZ)?;
-        let mut tf_g = None;
+        // the force and the ground drive from one factorisation per frequency
+        let mut drives = vec![force];
         if asm.touches_ground() {
-            let ground = asm.parse_drive("ground.L")?;
-            curves.tf_ground = Some(
-                asm.transfer(&ground, &probe, &curves.tf_freqs)
-                    .with_context(|| ctx("transfer function"))?,
-            );
-            tf_g = Some(asm.transfer(&ground, &probe, &NOISE_TABLE_HZ)?);
+            drives.push(asm.parse_drive("ground.L")?);
         }
+        let mut on_grid = asm
+            .transfer_many(&drives, &probe, &curves.tf_freqs)
+            .with_context(|| ctx("transfer function"))?
+            .into_iter();
+        let mut on_table = asm
+            .transfer_many(&drives, &probe, &NOISE_TABLE_HZ)?
+            .into_iter();
+        curves.tf_force = on_grid.next().unwrap_or_default();
+        curves.tf_ground = on_grid.next();
+        let tf_f = on_table.next().unwrap_or_default();
+        let tf_g = on_table.next();
         transfer = Some(
             NOISE_TABLE_HZ
                 .iter()
@@ -652,36 +648,48 @@ pub fn compute(
         );
         // spot study (thesis figs. 6.4-6.5): offsets along z and y
         let f0 = [SPOT_FREQUENCY_HZ];
-        let centred = asm.thermal_noise_total(&f0)?[0];
         let n = 41;
         let offsets: Vec<f64> = (0..n)
             .map(|i| -SPOT_RANGE_M + 2.0 * SPOT_RANGE_M * i as f64 / (n - 1) as f64)
             .collect();
-        let study = |axis: usize, asm: &mut Assembly| -> Result<Vec<SpotPoint>> {
+        let d5 = SPOT_SPECTRA_OFFSET_M;
+        let (v5r, h5r) = (
+            spot_moved(&r, [0.0, 0.0, d5]),
+            spot_moved(&r, [0.0, d5, 0.0]),
+        );
+        // every spot of the study at f0 from one factorisation: the model's,
+        // the vertical then the horizontal offsets, the two 5 mm ones
+        let mut spots = vec![r.clone()];
+        for axis in [2, 1] {
+            spots.extend(offsets.iter().map(|&d| {
+                let mut delta = [0.0; 3];
+                delta[axis] = d;
+                spot_moved(&r, delta)
+            }));
+        }
+        spots.extend([v5r.clone(), h5r.clone()]);
+        let at = asm.thermal_noise_total_for(&spots, &f0)?;
+        let points = |k0: usize| -> Vec<SpotPoint> {
             offsets
                 .iter()
-                .map(|&d| {
-                    let mut delta = [0.0; 3];
-                    delta[axis] = d;
-                    Ok(SpotPoint {
-                        offset_m: d,
-                        asd: noise_with_spot(asm, delta, &f0)?[0],
-                    })
+                .enumerate()
+                .map(|(i, &d)| SpotPoint {
+                    offset_m: d,
+                    asd: at[k0 + i][0],
                 })
                 .collect()
         };
-        let vertical = study(2, asm)?;
-        let horizontal = study(1, asm)?;
-        let d5 = SPOT_SPECTRA_OFFSET_M;
-        let v5 = noise_with_spot(asm, [0.0, 0.0, d5], &f0)?[0];
-        let h5 = noise_with_spot(asm, [0.0, d5, 0.0], &f0)?[0];
+        let centred = at[0][0];
+        let vertical = points(1);
+        let horizontal = points(1 + n);
+        let (v5, h5) = (at[1 + 2 * n][0], at[2 + 2 * n][0]);
         curves.spot_freqs = log_space(1.0, 1000.0, 600);
         let sf = curves.spot_freqs.clone();
-        curves.spot_spectra = Some([
-            asm.thermal_noise_total(&sf)?,
-            noise_with_spot(asm, [0.0, 0.0, d5], &sf)?,
-            noise_with_spot(asm, [0.0, d5, 0.0], &sf)?,
-        ]);
+        let [c, v, h]: [Vec<f64>; 3] = asm
+            .thermal_noise_total_for(&[r.clone(), v5r, h5r], &sf)?
+            .try_into()
+            .map_err(|_| anyhow::anyhow!("three spot spectra"))?;
+        curves.spot_spectra = Some([c, v, h]);
         spot_study = Some(SpotStudy {
             frequency_hz: SPOT_FREQUENCY_HZ,
             centred_asd: centred,

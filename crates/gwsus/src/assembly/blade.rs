@@ -716,6 +716,15 @@ impl EndStiffness for BladedMember {
             .ok_or_else(|| self.singular(Some(omega)))
     }
 
+    /// A blade along the axis, rigid across it, is in series with the
+    /// stretch alone (its loss counts as stretch): the member's motions stay
+    /// apart.
+    fn motions_decouple(&self) -> bool {
+        self.on_axis()
+            && self.blade.across_stiffness_n_per_m.is_none()
+            && self.inner.motions_decouple()
+    }
+
     /// The member's: the blade adds no section of the member's material.
     fn bulk_loss_angle(&self) -> Option<f64> {
         self.inner.bulk_loss_angle()

@@ -965,6 +965,74 @@ impl Assembly {
         Ok(Parts { mats, which })
     }
 
+    /// Whether every member's motions decouple
+    /// ([`EndStiffness::motions_decouple`]), so that
+    /// [`Assembly::parts_global_by_motion`] is exact.
+    pub(crate) fn motions_decouple(&self) -> bool {
+        self.members.iter().all(|m| m.element.motions_decouple())
+    }
+
+    /// [`Assembly::parts_global_masked`] with every loss, and the same parts
+    /// with each member's loss kept in one motion only, `[bending, stretch,
+    /// torsion]`: the imaginary parts outside that motion's rows and columns
+    /// (member frame) dropped; springs as in the first. When every member's
+    /// motions decouple ([`Assembly::motions_decouple`]) these are exactly
+    /// the imaginary parts of evaluations with the loss of that motion alone
+    /// (the real parts differ at second order in the loss, which the
+    /// dissipation does not see): the breakdown by motion from one member
+    /// evaluation instead of four.
+    pub(crate) fn parts_global_by_motion(
+        &self,
+        omega: f64,
+        motions: Option<&[[bool; 4]]>,
+    ) -> Result<(Parts, [Parts; 3]), AssemblyError> {
+        const KEEP: [&[usize]; 3] = [&[0, 1, 3, 4, 6, 7, 9, 10], &[2, 8], &[5, 11]];
+        let ne = self.members.len();
+        let mut local: Vec<M12> = Vec::with_capacity(ne);
+        let mut which: Vec<usize> = Vec::with_capacity(ne);
+        for e in 0..ne {
+            match self.twin(e) {
+                Some(i) => which.push(which[i]),
+                None => {
+                    let el = &self.members[e].element;
+                    let t = self.tensions[e];
+                    local.push(match motions {
+                        None => el.end_dynamic_stiffness(omega, t, LossSelect::ALL)?,
+                        Some(m) => {
+                            el.end_dynamic_stiffness_masked(omega, t, LossSelect::ALL, m[e])?
+                        }
+                    });
+                    which.push(local.len() - 1);
+                }
+            }
+        }
+        let springs: Vec<M12> = (0..self.springs.len())
+            .map(|s| self.spring_global(s, omega, LossSelect::ALL))
+            .collect();
+        let build = |keep: Option<&[usize]>| -> Parts {
+            let mut mats: Vec<M12> = Vec::with_capacity(ne + springs.len());
+            for e in 0..ne {
+                let mut m = local[which[e]];
+                if let Some(k) = keep {
+                    for (i, row) in m.iter_mut().enumerate() {
+                        for (j, v) in row.iter_mut().enumerate() {
+                            if !(k.contains(&i) && k.contains(&j)) {
+                                v.im = 0.0;
+                            }
+                        }
+                    }
+                }
+                mats.push(match &self.frames[e] {
+                    None => m,
+                    Some(r) => wire::rotate12(&m, r),
+                });
+            }
+            mats.extend(springs.iter().copied());
+            Parts::from(mats)
+        };
+        Ok((build(None), KEEP.map(|k| build(Some(k)))))
+    }
+
     fn part_ends(&self, p: usize) -> [&Attachment; 2] {
         let ne = self.members.len();
         if p < ne {

@@ -19,7 +19,7 @@
 use super::linalg::{CMat, Lu};
 use super::symmetry::Subspace;
 use super::{
-    invalid, point_vector, Anchor, Assembly, AssemblyError, Parts, DOF_AXES, DOF_NAMES,
+    invalid, point_vector, Anchor, Assembly, AssemblyError, Parts, Readout, DOF_AXES, DOF_NAMES,
     MAX_SWEEP_WORK,
 };
 use crate::constants::K_B;
@@ -284,6 +284,72 @@ impl Assembly {
         }
     }
 
+    /// [`Assembly::transfer`] for several drives to one probe,
+    /// `[drive][frequency]`: the members are evaluated and the dynamic
+    /// stiffness factored once per frequency for all of them (the force and
+    /// ground transfer functions of a report). The same numbers as
+    /// [`Assembly::transfer`] with each drive in turn.
+    pub fn transfer_many(
+        &self,
+        drives: &[Drive],
+        probe: &Probe,
+        freqs_hz: &[f64],
+    ) -> Result<Vec<Vec<C>>, AssemblyError> {
+        self.check_freqs(freqs_hz)?;
+        if self.linear_model()?.is_some() || drives.len() < 2 {
+            return drives
+                .iter()
+                .map(|d| self.transfer(d, probe, freqs_hz))
+                .collect();
+        }
+        let n = self.n_dof();
+        let c = self.probe_vector(probe)?;
+        let vectors: Vec<(Vec<f64>, Option<usize>)> =
+            drives.iter().map(|d| self.drive_vector(d)).collect();
+        // a ground coordinate has the parity of the same body coordinate
+        let seeds: Vec<Vec<f64>> = vectors
+            .iter()
+            .map(|(rhs, ground)| match ground {
+                Some(dof) => (0..n).map(|i| f64::from(u8::from(i == *dof))).collect(),
+                None => rhs.clone(),
+            })
+            .collect();
+        let refs: Vec<&[f64]> = seeds.iter().map(|v| v.as_slice()).collect();
+        let sub = self.subspace(&refs);
+        let masks = sub.masks(n);
+        let idx = &sub.idx;
+        let any_ground = vectors.iter().any(|v| v.1.is_some());
+        let rows: Vec<Vec<C>> = freqs_hz
+            .par_iter()
+            .map(|&f| {
+                let w = 2.0 * PI * f;
+                let parts = self.parts_global_masked(w, LossSelect::ALL, masks)?;
+                let full = any_ground.then(|| self.assemble(&parts, w, false));
+                let d = match &full {
+                    Some(full) => full.select(idx),
+                    None => sub.assemble(&parts, w),
+                };
+                let lu = Lu::new(d).map_err(|_| AssemblyError::Singular { frequency_hz: f })?;
+                Ok(vectors
+                    .iter()
+                    .map(|(rhs, ground)| {
+                        let b: Vec<C> = match (ground, &full) {
+                            (Some(dof), Some(full)) => {
+                                idx.iter().map(|&i| -full.get(i, n + dof)).collect()
+                            }
+                            _ => idx.iter().map(|&i| C::new(rhs[i], 0.0)).collect(),
+                        };
+                        let x = lu.solve(&b);
+                        idx.iter().zip(&x).map(|(&i, x)| x * c[i]).sum()
+                    })
+                    .collect())
+            })
+            .collect::<Result<_, AssemblyError>>()?;
+        Ok((0..drives.len())
+            .map(|k| rows.iter().map(|r| r[k]).collect())
+            .collect())
+    }
+
     /// The drive as generalised forces on the body coordinates (zero for a
     /// ground drive), and the ground coordinate of a ground drive.
     fn drive_vector(&self, drive: &Drive) -> (Vec<f64>, Option<usize>) {
@@ -463,6 +529,69 @@ impl Assembly {
         }
     }
 
+    /// Total thermal noise ASD, m/sqrt(Hz), at each of several readouts
+    /// (spots and beam directions; the model's own [`Readout`] is not
+    /// used), `[readout][frequency]`: the members are evaluated and the
+    /// dynamic stiffness factored once per frequency for all of them. The
+    /// same numbers as [`Assembly::thermal_noise_total`] with each readout
+    /// in turn (spot-offset and beam-tilt studies, thesis figs. 6.4-6.5).
+    pub fn thermal_noise_total_for(
+        &self,
+        readouts: &[Readout],
+        freqs_hz: &[f64],
+    ) -> Result<Vec<Vec<f64>>, AssemblyError> {
+        self.check_freqs(freqs_hz)?;
+        let mut vectors = Vec::with_capacity(readouts.len());
+        for (k, r) in readouts.iter().enumerate() {
+            if r.body >= self.bodies.len() {
+                return Err(invalid(format!("readout[{k}].body"), "unknown body"));
+            }
+            let norm = r.beam.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if !(norm.is_finite() && norm > 0.0) || !r.spot_m.iter().all(|v| v.is_finite()) {
+                return Err(invalid(
+                    format!("readout[{k}]"),
+                    "needs a finite spot and a non-zero beam direction",
+                ));
+            }
+            let beam = r.beam.map(|v| v / norm);
+            let mut n = vec![0.0; self.n_dof()];
+            n[6 * r.body..6 * r.body + 6].copy_from_slice(&point_vector(r.spot_m, beam));
+            vectors.push(n);
+        }
+        let asd = |psd: f64| psd.max(0.0).sqrt();
+        if let Some(lm) = self.linear_model()? {
+            return vectors
+                .iter()
+                .map(|n| {
+                    Ok(self
+                        .noise_linear(&lm, n, freqs_hz, &[])?
+                        .into_iter()
+                        .map(|(psd, _)| asd(psd))
+                        .collect())
+                })
+                .collect();
+        }
+        let refs: Vec<&[f64]> = vectors.iter().map(|v| v.as_slice()).collect();
+        let sub = self.subspace(&refs);
+        let rows: Vec<Vec<f64>> = freqs_hz
+            .par_iter()
+            .map(|&f| {
+                let (parts, lu) = self.factor_on(f, &sub)?;
+                Ok(vectors
+                    .iter()
+                    .map(|n| {
+                        let rhs: Vec<C> = sub.idx.iter().map(|&i| C::new(n[i], 0.0)).collect();
+                        let x = lu.solve(&rhs);
+                        asd(self.part_psd(&parts, &sub, 2.0 * PI * f, &x).iter().sum())
+                    })
+                    .collect())
+            })
+            .collect::<Result<_, AssemblyError>>()?;
+        Ok((0..readouts.len())
+            .map(|k| rows.iter().map(|r| r[k]).collect())
+            .collect())
+    }
+
     /// [`Assembly::thermal_noise_total`] evaluating every member at every
     /// frequency.
     pub(crate) fn thermal_noise_total_direct(
@@ -581,21 +710,36 @@ impl Assembly {
         }
         let sub = self.subspace(&[&n]);
         let masks = sub.masks(n.len());
+        let split = self.motions_decouple();
         let rows: Vec<Row> = freqs_hz
             .par_iter()
             .map(|&f| -> Result<Row, AssemblyError> {
                 let w = 2.0 * PI * f;
-                let (psd, u) = self.noise_point(f, &n, &sub)?;
-                let mut m3 = [0.0; 3];
                 let mut t3 = [0.0; 4];
+                let (psd, u) = if split {
+                    // the motions' dissipation from the one evaluation
+                    let (parts, by_motion) = self.parts_global_by_motion(w, masks)?;
+                    let lu = Lu::new(sub.assemble(&parts, w))
+                        .map_err(|_| AssemblyError::Singular { frequency_hz: f })?;
+                    let rhs: Vec<C> = sub.idx.iter().map(|&i| C::new(n[i], 0.0)).collect();
+                    let u = lu.solve(&rhs);
+                    for (k, p) in by_motion.iter().enumerate() {
+                        t3[k] = self.part_psd(p, &sub, w, &u)[..ne].iter().sum();
+                    }
+                    (self.part_psd(&parts, &sub, w, &u), u)
+                } else {
+                    let (psd, u) = self.noise_point(f, &n, &sub)?;
+                    // motions of the members; spring loss is a motion of its own
+                    for (k, (_, sel)) in motion.iter().enumerate() {
+                        let parts = self.parts_global_masked(w, *sel, masks)?;
+                        t3[k] = self.part_psd(&parts, &sub, w, &u)[..ne].iter().sum();
+                    }
+                    (psd, u)
+                };
+                let mut m3 = [0.0; 3];
                 for (k, (_, sel)) in mech.iter().enumerate() {
                     let parts = self.parts_global_masked(w, *sel, masks)?;
                     m3[k] = self.part_psd(&parts, &sub, w, &u).iter().sum();
-                }
-                // motions of the members; spring loss is a motion of its own
-                for (k, (_, sel)) in motion.iter().enumerate() {
-                    let parts = self.parts_global_masked(w, *sel, masks)?;
-                    t3[k] = self.part_psd(&parts, &sub, w, &u)[..ne].iter().sum();
                 }
                 t3[3] = psd[ne..].iter().sum();
                 Ok((psd, m3, t3))

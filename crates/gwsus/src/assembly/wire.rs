@@ -420,6 +420,13 @@ impl EndStiffness for MasslessWire {
         0.0
     }
 
+    /// Bending (both planes), stretch and torsion are separate terms of
+    /// each section's stiffness; a section turned by a multiple of 90
+    /// degrees (or isotropic) keeps the planes on the axes.
+    fn motions_decouple(&self) -> bool {
+        self.reflection_symmetric()
+    }
+
     /// Round and tubular sections, and ribbons whose axes are x and y.
     fn reflection_symmetric(&self) -> bool {
         self.sections.iter().all(|s| {

@@ -1187,6 +1187,12 @@ impl EndStiffness for Element {
         self.end_dynamic_stiffness_masked(omega, tension_n, loss, [true; 4])
     }
 
+    /// Sections whose principal axes are x and y ([`Element::aligned`]):
+    /// the groups BendX, BendY, Axial and Torsion decouple.
+    fn motions_decouple(&self) -> bool {
+        self.aligned()
+    }
+
     fn reflection_symmetric(&self) -> bool {
         self.aligned()
     }
