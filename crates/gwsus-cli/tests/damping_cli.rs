@@ -102,3 +102,34 @@ fn damping_bad_input_errors() {
     let _ = std::fs::remove_file(&p);
     assert!(!ok && err.contains("missing.toml"), "{err}");
 }
+
+/// `[sensor.lrc]` errors name the file and the field: a misspelt key is
+/// the TOML reader's unknown field (with its line), a negative inductance
+/// the circuit's check, as `sensor.lrc.inductance` (the schema moved to the
+/// model layer, issue 11; the errors did not change).
+#[test]
+fn lrc_table_errors_name_the_file_and_the_field() {
+    let text = std::fs::read_to_string(
+        root().join("examples/electrostatic/aigo_damping_control_mass.toml"),
+    )
+    .unwrap();
+    let key = "inductance = \"3 mH\"";
+    assert!(text.contains(key));
+    for (i, (bad, want)) in [
+        ("inductanse = \"3 mH\"", "unknown field `inductanse`"),
+        ("inductance = \"-3 mH\"", "sensor.lrc.inductance"),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let p = root().join(format!(
+            "examples/electrostatic/.bad_lrc_{i}_{}.toml",
+            std::process::id()
+        ));
+        std::fs::write(&p, text.replace(key, bad)).unwrap();
+        let (ok, _, err) = run(&["damping", p.to_str().unwrap()]);
+        let _ = std::fs::remove_file(&p);
+        let name = p.file_name().unwrap().to_str().unwrap();
+        assert!(!ok && err.contains(name) && err.contains(want), "{err}");
+    }
+}

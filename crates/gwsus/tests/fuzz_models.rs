@@ -465,8 +465,8 @@ fn run(kind: Kind, file: &Path, text: &str) -> Result<Numbers, String> {
             n.extend(report_numbers(&r));
         }
         Kind::Damping => {
-            use gwsus::electrostatic::damping::{DampingSpec, DampingSystem};
-            let spec = DampingSpec::parse(text).map_err(|e| e.to_string())?;
+            use gwsus::electrostatic::damping::DampingSystem;
+            let spec = gwsus::model::damping::parse(text).map_err(|e| e.to_string())?;
             let model = std::fs::read_to_string(file.parent().unwrap().join(&spec.model))
                 .map_err(|e| format!("model: {e}"))?;
             let asm = load_model(&model).map_err(|e| e.to_string())?.assembly;

@@ -119,10 +119,9 @@ fn file_schemas_leave_the_physics_modules_and_do_not_come_back() {
         ("control", 0),
         ("assembly", 1),
         ("isolation", 11),
-        // 19: the damping file's `[sensor.lrc]` table (LrcSpec, issue 12
-        // item 10) joined DampingSpec, which still lives in
-        // electrostatic::damping; both move to the model layer with issue 11
-        ("electrostatic", 19),
+        // the damping, field and mesh schemas are in model/damping.rs and
+        // model/field.rs (issue 11 item 1)
+        ("electrostatic", 0),
         ("material", 7),
         ("noise", 6),
     ] {

@@ -20,8 +20,9 @@
 
 use crate::plot::{LogLogPlot, Scale};
 use anyhow::{Context, Result};
-use gwsus::electrostatic::damping::{DampingReport, DampingSpec, DampingSystem, DOFS};
+use gwsus::electrostatic::damping::{DampingReport, DampingSystem, DOFS};
 use gwsus::model::assembly::load_model;
+use gwsus::model::damping::DampingFile;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -77,8 +78,9 @@ struct StepSummary<'a> {
 /// Run the command.
 pub fn run(args: Args) -> Result<()> {
     let path = &args.file;
-    let text = super::read_with_sets::<DampingSpec>(path, &args.set)?;
-    let spec = DampingSpec::parse(&text).with_context(|| format!("{}", path.display()))?;
+    let text = super::read_with_sets::<DampingFile>(path, &args.set)?;
+    let spec =
+        gwsus::model::damping::parse(&text).with_context(|| format!("{}", path.display()))?;
     let model_path = path
         .parent()
         .unwrap_or_else(|| Path::new("."))

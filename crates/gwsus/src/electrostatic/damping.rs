@@ -59,7 +59,7 @@ use crate::units::{
     Time, Voltage,
 };
 use num_complex::Complex64;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use std::f64::consts::PI;
 
 const TWO_PI: f64 = 2.0 * PI;
@@ -89,33 +89,20 @@ const DOF_INDEX: [usize; 3] = [0, 4, 5];
 ///
 /// Units: for L, `kp` N/m, `kd` N s/m, `ki` N/(m s); for P and Y, N m/rad,
 /// N m s/rad, N m/(rad s).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Pid {
     /// Proportional gain.
-    #[serde(default)]
     pub kp: f64,
     /// Integral gain (0: none; the thesis used none, sec. 6.4.3).
-    #[serde(default)]
     pub ki: f64,
     /// Derivative gain.
-    #[serde(default)]
     pub kd: f64,
     /// Corner of the derivative roll-off `1 / (1 + s / w_d)`.
     pub derivative_pole: Frequency,
     /// Corner of an optional Butterworth low-pass.
-    #[serde(default)]
     pub lowpass: Option<Frequency>,
     /// Order of the low-pass (default 2).
-    #[serde(
-        default = "two",
-        deserialize_with = "crate::units::count::range::<1, 40, _>"
-    )]
     pub lowpass_order: usize,
-}
-
-fn two() -> usize {
-    2
 }
 
 /// The largest PID gain a damping file may give, SI.
@@ -196,8 +183,7 @@ fn quadratic_roots(a: f64, b: f64, c: f64) -> Vec<C64> {
 }
 
 /// The mechanical plant around the loops.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct PlantSpec {
     /// Quality factor of every mode without control (viscous modal
     /// damping). An assumption: the thesis tested in air and gives no Q.
@@ -205,36 +191,26 @@ pub struct PlantSpec {
 }
 
 /// Quadrant layout and per-quadrant gain errors.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct QuadrantSpec {
     /// Radius of the quadrant force and sensing centres, on the diagonals
     /// ([`Quadrants::diagonal`]).
     pub radius: Length,
     /// Relative sensitivity of each quadrant sensor (1 = nominal); order
     /// (+y +z), (-y +z), (-y -z), (+y -z).
-    #[serde(default = "ones", deserialize_with = "crate::units::exact::array")]
     pub sensor_gain: [f64; 4],
     /// Relative force per command of each quadrant actuator.
-    #[serde(default = "ones", deserialize_with = "crate::units::exact::array")]
     pub actuator_gain: [f64; 4],
-}
-
-fn ones() -> [f64; 4] {
-    [1.0; 4]
 }
 
 /// The capacitive sensor (sec. 6.3.1, 6.3.3): give exactly one of
 /// `sensitivity` (a calibration) and `lrc` (the circuit, from which the
 /// sensitivity is computed).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SensorSpec {
     /// Nominal sensitivity, V/m (the thesis calibrates 8000-20000 V/m).
-    #[serde(default)]
     pub sensitivity: Option<VoltPerMetre>,
     /// The LRC circuit of sec. 6.3.1 ([`LrcSpec`]).
-    #[serde(default)]
     pub lrc: Option<LrcSpec>,
     /// Output voltage noise of each quadrant, V/sqrt(Hz), white.
     pub voltage_noise: f64,
@@ -269,8 +245,7 @@ impl SensorSpec {
 /// pump signal was adjusted in frequency such that resonance and hence
 /// maximum sensitivity would occur" at the nominal gap) unless
 /// `pump_frequency` is given. The circuit is [`LrcSensor`].
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct LrcSpec {
     /// Inductance (3, 2, 1 or 0.5 mH in the thesis, sec. 6.4.1).
     pub inductance: Inductance,
@@ -278,18 +253,14 @@ pub struct LrcSpec {
     pub series_resistance: Resistance,
     /// Parallel load at the electrode node (the 5.4 Mohm coupling
     /// resistor; absent: none).
-    #[serde(default)]
     pub load_resistance: Option<Resistance>,
     /// Stray capacitance in parallel (absent: 0).
-    #[serde(default)]
     pub stray_capacitance: Option<Capacitance>,
     /// Pump amplitude, peak (5 Vpp: 2.5 V).
     pub pump_amplitude: Voltage,
     /// Mixer scale, 1/V (default 0.1: the MPY634, XY/10 V).
-    #[serde(default = "mixer_scale")]
     pub mixer_scale: f64,
     /// Gain after the mixer (default 1).
-    #[serde(default = "unity")]
     pub gain: f64,
     /// Operating gap between electrode and test mass.
     pub gap: Length,
@@ -298,16 +269,7 @@ pub struct LrcSpec {
     /// dC/dx at the operating gap (-6e-10 F/m at 3 mm, sec. 6.3.4).
     pub dcdx: CapPerLength,
     /// Pump frequency (absent: the resonance at the operating gap).
-    #[serde(default)]
     pub pump_frequency: Option<Frequency>,
-}
-
-fn mixer_scale() -> f64 {
-    0.1
-}
-
-fn unity() -> f64 {
-    1.0
 }
 
 impl LrcSpec {
@@ -384,8 +346,7 @@ impl LrcSpec {
 }
 
 /// The electrostatic actuator chain.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ActuatorSpec {
     /// Bandwidth of the high-voltage drive (first-order lag): 50 Hz for
     /// the EMCO G25 converters of sec. 6.4.1, 3 kHz for the PA85 amplifier.
@@ -393,8 +354,7 @@ pub struct ActuatorSpec {
 }
 
 /// The disturbance driving the spectra.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct NoiseSpec {
     /// Ground translation in x, y and z (the cage's, with the plate on the
     /// ground) as a multiple of the urban seismic spectrum of thesis
@@ -405,17 +365,14 @@ pub struct NoiseSpec {
     /// With a cage body only: a white force on it along each of x, y and z
     /// (independent), N/sqrt(Hz) — the air currents of the thesis's in-air
     /// test (sec. 6.4.1). Absent: none.
-    #[serde(default)]
     pub cage_force: Option<f64>,
     /// With a cage body only: a white torque on it about each of x, y and
     /// z (independent), N m/sqrt(Hz). Absent: none.
-    #[serde(default)]
     pub cage_torque: Option<f64>,
 }
 
 /// Frequency grid of the spectra.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct GridSpec {
     /// Lowest frequency.
     pub fmin: Frequency,
@@ -423,13 +380,11 @@ pub struct GridSpec {
     pub fmax: Frequency,
     /// Number of log-spaced points (the open-loop mode peaks are added),
     /// 2 to 100000.
-    #[serde(deserialize_with = "crate::units::count::range::<2, 100000, _>")]
     pub points: usize,
 }
 
 /// Initial-offset decays.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TimeSpec {
     /// Time step (exact zero-order-hold discretisation).
     pub step: Time,
@@ -443,34 +398,32 @@ pub struct TimeSpec {
     pub offset_y: f64,
     /// Set-point step of x for the position-control run (fig. 6.18; 0 or
     /// absent: none).
-    #[serde(default)]
     pub setpoint_l: Option<Length>,
     /// Set-point step of pitch, rad (fig. 6.24).
-    #[serde(default)]
     pub setpoint_p: Option<f64>,
     /// Set-point step of yaw, rad (fig. 6.21).
-    #[serde(default)]
     pub setpoint_y: Option<f64>,
 }
 
 /// The PID loops; an absent loop stays open.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize, Default)]
 pub struct Loops {
     /// x (longitudinal).
-    #[serde(rename = "L", default)]
+    #[serde(rename = "L")]
     pub l: Option<Pid>,
     /// Pitch.
-    #[serde(rename = "P", default)]
+    #[serde(rename = "P")]
     pub p: Option<Pid>,
     /// Yaw.
-    #[serde(rename = "Y", default)]
+    #[serde(rename = "Y")]
     pub y: Option<Pid>,
 }
 
-/// A local-damping description (`examples/electrostatic/aigo_damping.toml`).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// A local-damping description (`examples/electrostatic/aigo_damping.toml`),
+/// typed: the damping file's schema, defaults and units are
+/// `model::damping::DampingFile`, which builds this; the values are
+/// checked when the [`DampingSystem`] is built.
+#[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct DampingSpec {
     /// Name.
     pub name: String,
@@ -483,7 +436,6 @@ pub struct DampingSpec {
     /// sensed gap is the damped body minus this body at each quadrant and
     /// the actuator forces react on it (thesis sec. 6.3.2: the plate sits
     /// in the control-mass cage).
-    #[serde(default)]
     pub cage: Option<String>,
     /// Plant damping.
     pub plant: PlantSpec,
@@ -494,7 +446,7 @@ pub struct DampingSpec {
     /// Actuator.
     pub actuator: ActuatorSpec,
     /// PID loops.
-    #[serde(rename = "loop", default)]
+    #[serde(rename = "loop")]
     pub loops: Loops,
     /// Disturbances.
     pub noise: NoiseSpec,
@@ -505,11 +457,6 @@ pub struct DampingSpec {
 }
 
 impl DampingSpec {
-    /// Parse the TOML text of a damping file.
-    pub fn parse(text: &str) -> Result<DampingSpec> {
-        toml::from_str(text).map_err(|e| invalid("damping file", "TOML", &e.to_string()))
-    }
-
     fn validate(&self) -> Result<()> {
         let q = self.plant.q;
         if !(q.is_finite() && (1e-3..=1e12).contains(&q)) {

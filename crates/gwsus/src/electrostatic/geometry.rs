@@ -24,19 +24,13 @@ use super::fem::{
 use super::mesh::MeshControls;
 use super::{invalid, positive, ElectrostaticError, Result};
 use crate::units::{Length, Voltage};
-use serde::{Deserialize, Serialize};
-
-fn zero_length() -> Length {
-    Length::new(0.0)
-}
+use serde::Serialize;
 
 /// A comb of parallel strip electrodes (thesis fig. A.1).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CombSpec {
     /// Number of electrodes (alternating polarity), 2 to 10^5 (the mesh
     /// estimate bounds it further).
-    #[serde(deserialize_with = "crate::units::count::range::<2, 100000, _>")]
     pub count: usize,
     /// Electrode width a, m.
     pub width: Length,
@@ -45,13 +39,11 @@ pub struct CombSpec {
     /// Electrode length along z, m (the 2-D result is multiplied by it).
     pub length: Length,
     /// Electrode (copper) thickness, m; 0 for thin electrodes.
-    #[serde(default = "zero_length")]
     pub thickness: Length,
 }
 
 /// Concentric ring electrodes of equal width and spacing (thesis fig. 6.6).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct RingSpec {
     /// Inner diameter of the innermost ring, m.
     pub inner_diameter: Length,
@@ -60,27 +52,17 @@ pub struct RingSpec {
     /// Radial gap between rings, m.
     pub gap: Length,
     /// Number of rings (alternating polarity), 2 to 10^5.
-    #[serde(deserialize_with = "crate::units::count::range::<2, 100000, _>")]
     pub count: usize,
     /// Number of equal sectors the rings are cut into (4 for the AIGO
     /// quadrants); capacitance and force are reported per sector.
-    #[serde(
-        default = "one",
-        deserialize_with = "crate::units::count::range::<1, 360, _>"
-    )]
     pub quadrants: usize,
     /// Electrode thickness, m; 0 for thin electrodes.
-    #[serde(default = "zero_length")]
     pub thickness: Length,
 }
 
-fn one() -> usize {
-    1
-}
-
-/// The electrode layout (model-file table `[electrodes.comb]` or
-/// `[electrodes.rings]`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// The electrode layout (field-file table `[electrodes.comb]` or
+/// `[electrodes.rings]`, read by `model::field`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Electrodes {
     /// A 2-D comb.
@@ -90,8 +72,7 @@ pub enum Electrodes {
 }
 
 /// The substrate (PCB) under the electrodes.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct Substrate {
     /// Thickness, m.
     pub thickness: Length,
@@ -100,8 +81,7 @@ pub struct Substrate {
 }
 
 /// The test mass facing the electrodes.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct TestMass {
     /// Gap d from the electrode surface to the test-mass face, m.
     pub distance: Length,
@@ -113,20 +93,17 @@ pub struct TestMass {
     /// Relative permittivity of a dielectric test mass (sapphire 9.4).
     pub eps_r: Option<f64>,
     /// A conducting (floating) test mass instead of a dielectric one.
-    #[serde(default)]
     pub conductor: bool,
 }
 
 /// The outer box (thesis fig. A.3).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct BoxSpec {
     /// The box is `size` actuator widths wide and high (comb: width
     /// `n a + (n - 1) b`; rings: the outer diameter), centred on the
     /// electrodes.
     pub size: f64,
     /// `true`: the box is a grounded shield; `false` (default): Neumann.
-    #[serde(default)]
     pub grounded: bool,
 }
 
@@ -140,8 +117,7 @@ impl Default for BoxSpec {
 }
 
 /// A complete electrode field problem.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ElectrodeProblem {
     /// Potential difference between the two electrode sets, V.
     pub voltage: Voltage,
@@ -152,7 +128,7 @@ pub struct ElectrodeProblem {
     /// Test mass, if any.
     pub test_mass: Option<TestMass>,
     /// Outer box.
-    #[serde(default, rename = "box")]
+    #[serde(rename = "box")]
     pub box_: BoxSpec,
 }
 

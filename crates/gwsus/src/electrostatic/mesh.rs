@@ -16,11 +16,10 @@
 //! extrapolation.
 
 use super::{invalid, positive, ElectrostaticError, Result};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
-/// Mesh controls (model-file table `[mesh]`).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// Mesh controls (field-file table `[mesh]`, read by `model::field`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct MeshControls {
     /// Element size at electrode edges, m.
     pub min_size: crate::units::Length,
@@ -29,17 +28,14 @@ pub struct MeshControls {
     /// Geometric growth ratio of element sizes away from edges (> 1).
     pub growth: f64,
     /// Number of uniform bisections of the graded base mesh.
-    #[serde(default)]
     pub subdivide: u32,
     /// At least this many elements across the gap layer (the field there
     /// sets the force and the Maxwell-stress cross-check); 0: no cap.
-    #[serde(default = "default_gap_elements")]
     pub gap_elements: u32,
 }
 
-fn default_gap_elements() -> u32 {
-    6
-}
+/// The default of [`MeshControls::gap_elements`].
+pub const DEFAULT_GAP_ELEMENTS: u32 = 6;
 
 impl MeshControls {
     /// Controls from SI values.
@@ -49,7 +45,7 @@ impl MeshControls {
             max_size: crate::units::Length::new(max_size),
             growth,
             subdivide,
-            gap_elements: default_gap_elements(),
+            gap_elements: DEFAULT_GAP_ELEMENTS,
         }
     }
 

@@ -28,6 +28,7 @@ use super::field::{FieldFile, FieldFileError};
 use crate::electrostatic::actuator::{
     self, BiasDrive, CapacitanceModel, PitchCoupling, Quadrants, ResistiveDamping,
 };
+use crate::electrostatic::damping::LrcSpec as DampingLrc;
 use crate::electrostatic::geometry::{check_distances, distance_sweep};
 use crate::electrostatic::sensor::{displacement_noise, LrcSensor};
 use crate::electrostatic::{invalid, positive, ElectrostaticError};
@@ -172,34 +173,72 @@ pub struct PitchSpec {
     pub frequencies: Vec<Frequency>,
 }
 
-/// `[sensor]`: the LRC bridge sensor (thesis ch. 6).
-#[derive(Debug, Clone, Deserialize)]
+/// The one schema of the LRC capacitive-sensor circuit of thesis sec. 6.3.1
+/// (fig. 6.7, [`LrcSensor`]) in the model layer: the `[sensor]` table of the
+/// actuator file and the `[sensor.lrc]` table of the damping file
+/// ([`crate::model::damping`]).
+///
+/// Both files give the circuit (`inductance` to `gain`). Then:
+///
+/// - the damping file gives its operating point: `gap`, `capacitance` and
+///   `dcdx` (the gradient model `C(x) = capacitance + dcdx (x - gap)`) and
+///   optionally `pump_frequency` (absent: the resonance at `gap`);
+///   [`LrcSensorSpec::damping_circuit`];
+/// - the actuator file takes C(x) from `[capacitance]` and the operating gap
+///   from `[operating]`, and gives the `gaps` to report at, optionally
+///   `pump_frequencies` (absent: resonance at the operating gap) and
+///   `voltage_noise`; [`LrcSensorSpec::esd_points`].
+///
+/// A field of the other file's form is an error naming it. The pump is
+/// spelt either way in both files: `pump_frequency = "600 kHz"` is
+/// `pump_frequencies = ["600 kHz"]` (the damping loop takes exactly one).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct SensorSpec {
-    /// Coil inductance.
+pub struct LrcSensorSpec {
+    /// Coil inductance (3, 2, 1 or 0.5 mH in the thesis, sec. 6.4.1).
     pub inductance: Inductance,
-    /// Coil series resistance.
+    /// Coil series (loss) resistance.
     pub series_resistance: Resistance,
-    /// Load resistance (default open).
+    /// Parallel load at the electrode node (the 5.4 Mohm coupling
+    /// resistor; absent: open).
+    #[serde(default)]
     pub load_resistance: Option<Resistance>,
-    /// Stray capacitance in parallel.
+    /// Stray capacitance in parallel (absent: 0).
     #[serde(default)]
     pub stray_capacitance: Option<Capacitance>,
-    /// Pump amplitude.
+    /// Pump amplitude, peak (5 Vpp: 2.5 V).
     pub pump_amplitude: Voltage,
-    /// Mixer scale (default 0.1).
+    /// Mixer scale, 1/V (default 0.1: the MPY634, XY/10 V).
     #[serde(default = "mixer")]
     pub mixer_scale: f64,
-    /// Amplifier gain (default 1).
+    /// Gain after the mixer (default 1).
     #[serde(default = "unity")]
     pub gain: f64,
-    /// Output voltage noise, V/sqrt(Hz) (plain number).
-    pub voltage_noise: Option<f64>,
-    /// Gaps at which to report the sensitivity; the pump is tuned to
-    /// resonance at `[operating] gap` unless `pump_frequencies` is given.
-    pub gaps: Vec<Length>,
-    /// Pump frequencies.
+    /// Damping file: the operating gap between electrode and test mass.
+    #[serde(default)]
+    pub gap: Option<Length>,
+    /// Damping file: the quadrant capacitance at `gap` (20-30 pF, fig. 6.6).
+    #[serde(default)]
+    pub capacitance: Option<Capacitance>,
+    /// Damping file: dC/dx at `gap` (-6e-10 F/m at 3 mm, sec. 6.3.4).
+    #[serde(default)]
+    pub dcdx: Option<CapPerLength>,
+    /// The pump frequency (damping file; in the actuator file the same as
+    /// a one-entry `pump_frequencies`).
+    #[serde(default)]
+    pub pump_frequency: Option<Frequency>,
+    /// Actuator file: the gaps at which to report the sensitivity; the
+    /// pump is tuned to resonance at `[operating] gap` unless
+    /// `pump_frequencies` is given.
+    #[serde(default)]
+    pub gaps: Option<Vec<Length>>,
+    /// Actuator file: the pump frequencies (a damping file may give one).
+    #[serde(default)]
     pub pump_frequencies: Option<Vec<Frequency>>,
+    /// Actuator file: the output voltage noise, V/sqrt(Hz) (plain number;
+    /// the damping file gives it in `[sensor]`).
+    #[serde(default)]
+    pub voltage_noise: Option<f64>,
 }
 
 fn mixer() -> f64 {
@@ -207,6 +246,128 @@ fn mixer() -> f64 {
 }
 fn unity() -> f64 {
     1.0
+}
+
+impl LrcSensorSpec {
+    /// The circuit (absent load: open; absent stray: 0).
+    pub fn circuit(&self) -> LrcSensor {
+        LrcSensor {
+            inductance: self.inductance.si,
+            series_resistance: self.series_resistance.si,
+            load_resistance: self.load_resistance.map_or(f64::INFINITY, |v| v.si),
+            stray_capacitance: self.stray_capacitance.map_or(0.0, |v| v.si),
+            pump_amplitude: self.pump_amplitude.si,
+            mixer_scale: self.mixer_scale,
+            gain: self.gain,
+        }
+    }
+
+    /// The one pump frequency given, either spelling (`table` names the
+    /// table in errors).
+    fn one_pump(&self, table: &str) -> Result<Option<Frequency>, ElectrostaticError> {
+        match (&self.pump_frequency, &self.pump_frequencies) {
+            (Some(_), Some(_)) => Err(invalid(
+                &format!("{table}.pump_frequency"),
+                "given with pump_frequencies",
+                "give one of pump_frequency and pump_frequencies",
+            )),
+            (f, None) => Ok(*f),
+            (None, Some(v)) if v.len() == 1 => Ok(Some(v[0])),
+            (None, Some(v)) => Err(invalid(
+                &format!("{table}.pump_frequencies"),
+                format!("{} entries", v.len()),
+                "the damping loop pumps at one frequency: give one (or pump_frequency)",
+            )),
+        }
+    }
+
+    /// The damping file's `[sensor.lrc]` (`table` is its path, for
+    /// errors): the circuit at its operating gap, typed. `gap`,
+    /// `capacitance` and `dcdx` are needed; the actuator file's `gaps` and
+    /// `voltage_noise` are errors. The values are checked by
+    /// [`DampingLrc::sensitivity`] when the damping system is built.
+    pub fn damping_circuit(self, table: &str) -> Result<DampingLrc, ElectrostaticError> {
+        if self.gaps.is_some() {
+            return Err(invalid(
+                &format!("{table}.gaps"),
+                "given",
+                "an actuator-file ([sensor]) field: the damping file's circuit works at one operating gap (gap)",
+            ));
+        }
+        if let Some(v) = self.voltage_noise {
+            return Err(invalid(
+                &format!("{table}.voltage_noise"),
+                v,
+                "the damping file gives voltage_noise in [sensor], not in [sensor.lrc]",
+            ));
+        }
+        let need = |name: &str, what: &str| {
+            invalid(
+                &format!("{table}.{name}"),
+                "missing",
+                &format!("missing field `{name}`: {what}"),
+            )
+        };
+        let pump_frequency = self.one_pump(table)?;
+        Ok(DampingLrc {
+            inductance: self.inductance,
+            series_resistance: self.series_resistance,
+            load_resistance: self.load_resistance,
+            stray_capacitance: self.stray_capacitance,
+            pump_amplitude: self.pump_amplitude,
+            mixer_scale: self.mixer_scale,
+            gain: self.gain,
+            gap: self
+                .gap
+                .ok_or_else(|| need("gap", "the operating gap, e.g. gap = \"3 mm\""))?,
+            capacitance: self.capacitance.ok_or_else(|| {
+                need(
+                    "capacitance",
+                    "the quadrant capacitance at the gap, e.g. capacitance = \"25 pF\"",
+                )
+            })?,
+            dcdx: self
+                .dcdx
+                .ok_or_else(|| need("dcdx", "dC/dx at the gap, e.g. dcdx = \"-6e-10 F/m\""))?,
+            pump_frequency,
+        })
+    }
+
+    /// The actuator file's `[sensor]`: the gaps to report at and the pump
+    /// frequencies (`None`: resonance at the operating gap). `gaps` is
+    /// needed; the damping file's `gap`, `capacitance` and `dcdx` are
+    /// errors (C(x) comes from `[capacitance]`, the gap from `[operating]`).
+    pub fn esd_points(&self) -> Result<(&[Length], Option<Vec<Frequency>>), EsdFileError> {
+        for (name, given, instead) in [
+            ("gap", self.gap.is_some(), "[operating] gap"),
+            ("capacitance", self.capacitance.is_some(), "[capacitance]"),
+            ("dcdx", self.dcdx.is_some(), "[capacitance]"),
+        ] {
+            if given {
+                return Err(EsdFileError::Field {
+                    field: format!("sensor.{name}"),
+                    reason: format!(
+                        "a damping-file ([sensor.lrc]) field: the actuator file takes it from {instead}"
+                    ),
+                });
+            }
+        }
+        let gaps = self.gaps.as_deref().ok_or_else(|| EsdFileError::Field {
+            field: "sensor.gaps".into(),
+            reason: "missing field `gaps`: the gaps at which to report the sensitivity, e.g. gaps = [\"3 mm\"]".into(),
+        })?;
+        let pumps = match (&self.pump_frequency, &self.pump_frequencies) {
+            (Some(_), Some(_)) => {
+                return Err(EsdFileError::Field {
+                    field: "sensor.pump_frequency".into(),
+                    reason: "give one of pump_frequency and pump_frequencies".into(),
+                })
+            }
+            (Some(f), None) => Some(vec![*f]),
+            (None, v) => v.clone(),
+        };
+        Ok((gaps, pumps))
+    }
 }
 
 /// `[operating]`: the working gap.
@@ -237,8 +398,8 @@ pub struct EsdFile {
     pub damping: Option<DampingSpec>,
     /// Pitch coupling.
     pub pitch_coupling: Option<PitchSpec>,
-    /// The capacitive sensor.
-    pub sensor: Option<SensorSpec>,
+    /// The capacitive sensor ([`LrcSensorSpec`]).
+    pub sensor: Option<LrcSensorSpec>,
 }
 
 /// A force at a frequency.
@@ -369,7 +530,11 @@ fn need(field: &str, v: f64, ok: bool, reason: &str) -> Result<f64, EsdFileError
 impl EsdFile {
     /// Parse an actuator file.
     pub fn parse(text: &str) -> Result<Self, EsdFileError> {
-        Ok(toml::from_str(text)?)
+        let f: EsdFile = toml::from_str(text)?;
+        if let Some(s) = &f.sensor {
+            s.esd_points()?;
+        }
+        Ok(f)
     }
 
     /// The field file of `[capacitance.field]`, if any (relative to the
@@ -635,17 +800,10 @@ impl EsdFile {
             });
         }
         if let Some(s) = &self.sensor {
-            let sensor = LrcSensor {
-                inductance: s.inductance.si,
-                series_resistance: s.series_resistance.si,
-                load_resistance: s.load_resistance.map_or(f64::INFINITY, |v| v.si),
-                stray_capacitance: s.stray_capacitance.map_or(0.0, |v| v.si),
-                pump_amplitude: s.pump_amplitude.si,
-                mixer_scale: s.mixer_scale,
-                gain: s.gain,
-            };
+            let (gaps, pump_frequencies) = s.esd_points()?;
+            let sensor = s.circuit();
             sensor.validate()?;
-            for (i, g) in s.gaps.iter().enumerate() {
+            for (i, g) in gaps.iter().enumerate() {
                 positive(&format!("sensor.gaps[{i}]"), g.si)?;
             }
             if let Some(v) = s.voltage_noise {
@@ -657,7 +815,7 @@ impl EsdFile {
                 )?;
             }
             let f_res = sensor.resonance(c);
-            let pumps: Vec<f64> = match &s.pump_frequencies {
+            let pumps: Vec<f64> = match &pump_frequencies {
                 None => vec![f_res],
                 Some(v) => v
                     .iter()
@@ -667,7 +825,7 @@ impl EsdFile {
             };
             let mut sens = vec![];
             for &fp in &pumps {
-                for g in &s.gaps {
+                for g in gaps {
                     sens.push(Sensitivity {
                         gap_m: g.si,
                         pump_hz: fp,

@@ -26,10 +26,10 @@
 
 use crate::electrostatic::geometry::{
     box_size_study, check_box_sizes, check_distances, check_width_sweep, distance_sweep,
-    error_bound, width_sweep, BoxPoint, BoxSpec, ElectrodeProblem, ElectrodeResult, Electrodes,
-    Substrate, TestMass, WidthPoint,
+    error_bound, width_sweep, BoxPoint, BoxSpec, CombSpec, ElectrodeProblem, ElectrodeResult,
+    Electrodes, RingSpec, Substrate, TestMass, WidthPoint,
 };
-use crate::electrostatic::mesh::MeshControls;
+use crate::electrostatic::mesh::{MeshControls, DEFAULT_GAP_ELEMENTS};
 use crate::electrostatic::ElectrostaticError;
 use crate::units::{Length, Voltage};
 use serde::{Deserialize, Serialize};
@@ -70,6 +70,205 @@ pub struct WidthSweepSpec {
     pub distances: Vec<Length>,
 }
 
+/// `[electrodes.comb]`: a comb of parallel strip electrodes (thesis
+/// fig. A.1), [`CombSpec`].
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "struct CombSpec")]
+pub struct CombTable {
+    /// Number of electrodes (alternating polarity), 2 to 10^5.
+    #[serde(deserialize_with = "crate::units::count::range::<2, 100000, _>")]
+    pub count: usize,
+    /// Electrode width a.
+    pub width: Length,
+    /// Gap b between neighbouring electrodes.
+    pub gap: Length,
+    /// Electrode length along z.
+    pub length: Length,
+    /// Electrode thickness (default 0: thin electrodes).
+    #[serde(default = "zero_length")]
+    pub thickness: Length,
+}
+
+fn zero_length() -> Length {
+    Length::new(0.0)
+}
+
+/// `[electrodes.rings]`: concentric ring electrodes of equal width and
+/// spacing (thesis fig. 6.6), [`RingSpec`].
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "struct RingSpec")]
+pub struct RingsTable {
+    /// Inner diameter of the innermost ring.
+    pub inner_diameter: Length,
+    /// Radial width of each ring.
+    pub width: Length,
+    /// Radial gap between rings.
+    pub gap: Length,
+    /// Number of rings (alternating polarity), 2 to 10^5.
+    #[serde(deserialize_with = "crate::units::count::range::<2, 100000, _>")]
+    pub count: usize,
+    /// Number of equal sectors the rings are cut into (default 1), 1 to 360.
+    #[serde(
+        default = "one",
+        deserialize_with = "crate::units::count::range::<1, 360, _>"
+    )]
+    pub quadrants: usize,
+    /// Electrode thickness (default 0: thin electrodes).
+    #[serde(default = "zero_length")]
+    pub thickness: Length,
+}
+
+fn one() -> usize {
+    1
+}
+
+/// `[electrodes.comb]` or `[electrodes.rings]` ([`Electrodes`]).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(rename_all = "snake_case", expecting = "enum Electrodes")]
+pub enum ElectrodesTable {
+    /// A 2-D comb.
+    Comb(CombTable),
+    /// Axisymmetric rings.
+    Rings(RingsTable),
+}
+
+impl From<ElectrodesTable> for Electrodes {
+    fn from(t: ElectrodesTable) -> Electrodes {
+        match t {
+            ElectrodesTable::Comb(c) => Electrodes::Comb(CombSpec {
+                count: c.count,
+                width: c.width,
+                gap: c.gap,
+                length: c.length,
+                thickness: c.thickness,
+            }),
+            ElectrodesTable::Rings(r) => Electrodes::Rings(RingSpec {
+                inner_diameter: r.inner_diameter,
+                width: r.width,
+                gap: r.gap,
+                count: r.count,
+                quadrants: r.quadrants,
+                thickness: r.thickness,
+            }),
+        }
+    }
+}
+
+/// `[substrate]`: the substrate (PCB) under the electrodes ([`Substrate`]).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "struct Substrate")]
+pub struct SubstrateTable {
+    /// Thickness.
+    pub thickness: Length,
+    /// Relative permittivity (FR4: 4.5 in app. A).
+    pub eps_r: f64,
+}
+
+impl From<SubstrateTable> for Substrate {
+    fn from(t: SubstrateTable) -> Substrate {
+        Substrate {
+            thickness: t.thickness,
+            eps_r: t.eps_r,
+        }
+    }
+}
+
+/// `[test_mass]`: the test mass facing the electrodes ([`TestMass`]).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "struct TestMass")]
+pub struct TestMassTable {
+    /// Gap d from the electrode surface to the test-mass face.
+    pub distance: Length,
+    /// Thickness along x; absent: it fills the box beyond the face.
+    pub thickness: Option<Length>,
+    /// Full width (comb) or diameter (rings); absent: the whole box.
+    pub width: Option<Length>,
+    /// Relative permittivity of a dielectric test mass (sapphire 9.4).
+    pub eps_r: Option<f64>,
+    /// A conducting (floating) test mass instead of a dielectric one
+    /// (default false).
+    #[serde(default)]
+    pub conductor: bool,
+}
+
+impl From<TestMassTable> for TestMass {
+    fn from(t: TestMassTable) -> TestMass {
+        TestMass {
+            distance: t.distance,
+            thickness: t.thickness,
+            width: t.width,
+            eps_r: t.eps_r,
+            conductor: t.conductor,
+        }
+    }
+}
+
+/// `[box]`: the outer box (thesis fig. A.3), [`BoxSpec`]; absent: 20
+/// actuator widths, Neumann.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "struct BoxSpec")]
+pub struct BoxTable {
+    /// The box is `size` actuator widths wide and high.
+    pub size: f64,
+    /// `true`: a grounded shield; `false` (default): Neumann.
+    #[serde(default)]
+    pub grounded: bool,
+}
+
+impl Default for BoxTable {
+    fn default() -> Self {
+        let b = BoxSpec::default();
+        BoxTable {
+            size: b.size,
+            grounded: b.grounded,
+        }
+    }
+}
+
+impl From<BoxTable> for BoxSpec {
+    fn from(t: BoxTable) -> BoxSpec {
+        BoxSpec {
+            size: t.size,
+            grounded: t.grounded,
+        }
+    }
+}
+
+/// `[mesh]`: the mesh controls ([`MeshControls`]).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, expecting = "struct MeshControls")]
+pub struct MeshTable {
+    /// Element size at electrode edges.
+    pub min_size: Length,
+    /// Largest element size.
+    pub max_size: Length,
+    /// Geometric growth ratio of element sizes away from edges (> 1).
+    pub growth: f64,
+    /// Number of uniform bisections of the graded base mesh (default 0).
+    #[serde(default)]
+    pub subdivide: u32,
+    /// At least this many elements across the gap layer (default
+    /// [`DEFAULT_GAP_ELEMENTS`]); 0: no cap.
+    #[serde(default = "gap_elements")]
+    pub gap_elements: u32,
+}
+
+fn gap_elements() -> u32 {
+    DEFAULT_GAP_ELEMENTS
+}
+
+impl From<MeshTable> for MeshControls {
+    fn from(t: MeshTable) -> MeshControls {
+        MeshControls {
+            min_size: t.min_size,
+            max_size: t.max_size,
+            growth: t.growth,
+            subdivide: t.subdivide,
+            gap_elements: t.gap_elements,
+        }
+    }
+}
+
 /// A field problem file.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -79,16 +278,16 @@ pub struct FieldFile {
     /// Potential difference between the two electrode sets.
     pub voltage: Voltage,
     /// `[electrodes.comb]` or `[electrodes.rings]`.
-    pub electrodes: Electrodes,
+    pub electrodes: ElectrodesTable,
     /// Substrate.
-    pub substrate: Option<Substrate>,
+    pub substrate: Option<SubstrateTable>,
     /// Test mass.
-    pub test_mass: Option<TestMass>,
+    pub test_mass: Option<TestMassTable>,
     /// Outer box.
     #[serde(rename = "box", default)]
-    pub box_: BoxSpec,
+    pub box_: BoxTable,
     /// Mesh controls (default [`default_mesh`]).
-    pub mesh: Option<MeshControls>,
+    pub mesh: Option<MeshTable>,
     /// Relative tolerance for `converged` (default 1e-3).
     pub tolerance: Option<f64>,
     /// Optional studies.
@@ -194,16 +393,16 @@ impl FieldFile {
     pub fn problem(&self) -> ElectrodeProblem {
         ElectrodeProblem {
             voltage: self.voltage,
-            electrodes: self.electrodes,
-            substrate: self.substrate,
-            test_mass: self.test_mass,
-            box_: self.box_,
+            electrodes: self.electrodes.into(),
+            substrate: self.substrate.map(Substrate::from),
+            test_mass: self.test_mass.map(TestMass::from),
+            box_: self.box_.into(),
         }
     }
 
     /// The mesh of the base solve.
     pub fn mesh(&self) -> MeshControls {
-        self.mesh.unwrap_or_else(default_mesh)
+        self.mesh.map_or_else(default_mesh, MeshControls::from)
     }
 
     /// The number of solves [`FieldFile::evaluate`] does (base, refined

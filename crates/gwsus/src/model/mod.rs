@@ -13,17 +13,19 @@
 //! - [`loopfile`]: the control-loop file (docs/control.md), whose plants may
 //!   be isolation chains or suspension models;
 //! - [`pin`]: the contact-pin file of `gwsus pin` (docs/pin.md);
-//! - [`field`]: the field-problem file of `gwsus field`, and [`esd`]: the
-//!   actuator file of `gwsus esd` (docs/electrostatic.md);
+//! - [`field`]: the field-problem file of `gwsus field`, [`esd`]: the
+//!   actuator file of `gwsus esd`, and [`damping`]: the local-damping file
+//!   of `gwsus damping`, whose `[sensor.lrc]` is the actuator file's
+//!   `[sensor]` schema, [`esd::LrcSensorSpec`] (docs/electrostatic.md);
 //! - [`simulate`]: the mirror-stop file of `gwsus simulate`, and the
 //!   closed-loop responses of loop files (docs/control.md);
 //! - [`overrides`]: `--set PATH=VALUE` on any of them (docs/conventions.md).
 //!
-//! Still to move here (issue 11): the damping and 1-D chain
-//! schemas, the chapter-2 suspension file (in the CLI today) and the
+//! Still to move here (issue 11): the 1-D chain schemas, the chapter-2 suspension file (in the CLI today) and the
 //! `Deserialize` derives that remain on physics types.
 
 pub mod assembly;
+pub mod damping;
 pub mod element;
 pub mod esd;
 pub mod field;

@@ -36,7 +36,7 @@ fn toy_plant() -> LumpedModel {
 }
 
 fn spec(loops: &str, extra_quadrants: &str, q: f64, bandwidth: &str) -> DampingSpec {
-    DampingSpec::parse(&format!(
+    crate::model::damping::parse(&format!(
         r#"
 name = "toy"
 model = "none"
@@ -269,7 +269,7 @@ fn pid_zpk_matches_formula() {
 #[test]
 fn aigo_example_is_stable_and_damped() {
     let text = include_str!("../../../../../examples/electrostatic/aigo_damping.toml");
-    let s = DampingSpec::parse(text).unwrap();
+    let s = crate::model::damping::parse(text).unwrap();
     let model = include_str!("../../../../../examples/assembly/aigo.toml");
     let loaded = crate::model::assembly::load_model(model).unwrap();
     let sys = DampingSystem::from_assembly(&loaded.assembly, &s).unwrap();
@@ -307,7 +307,7 @@ fn bad_input_is_an_error_naming_the_field() {
              [noise]\nseismic_scale = 1\nrotation_lever = \"1 m\"\n[spectrum]\nfmin = \"0.1 Hz\"\nfmax = \"10 Hz\"\npoints = 10\n\
              [time]\nstep = \"1 ms\"\nduration = \"1 s\"\noffset_l = \"1 um\"\noffset_p = 0\noffset_y = 0\n{loops}"
         );
-        let s = DampingSpec::parse(&text).map_err(|e| e.to_string())?;
+        let s = crate::model::damping::parse(&text).map_err(|e| e.to_string())?;
         DampingSystem::new(toy_plant(), 0, [0.0; 3], &s).map_err(|e| e.to_string())
     };
     let ok = "[loop.L]\nkd = 1\nderivative_pole = \"5 Hz\"";
@@ -337,7 +337,7 @@ fn bad_input_is_an_error_naming_the_field() {
     let loaded = crate::model::assembly::load_model(model).unwrap();
     let text = include_str!("../../../../../examples/electrostatic/aigo_damping.toml")
         .replace("body = \"tm\"", "body = \"nope\"");
-    let s = DampingSpec::parse(&text).unwrap();
+    let s = crate::model::damping::parse(&text).unwrap();
     let e = DampingSystem::from_assembly(&loaded.assembly, &s)
         .unwrap_err()
         .to_string();
@@ -399,7 +399,7 @@ fn cm_system() -> (
     DampingSystem,
     crate::model::assembly::LoadedModel,
 ) {
-    let s = DampingSpec::parse(CM_DAMPING).unwrap();
+    let s = crate::model::damping::parse(CM_DAMPING).unwrap();
     let loaded = crate::model::assembly::load_model(CM_MODEL).unwrap();
     let sys = DampingSystem::from_assembly(&loaded.assembly, &s).unwrap();
     (s, sys, loaded)
@@ -529,7 +529,8 @@ fn cage_gap_is_the_lever_arm_combination() {
     // The example's air forces act on the cage body: with the plate on
     // the ground they are refused, naming the field.
     let ground =
-        DampingSpec::parse(&CM_DAMPING.replace("cage = \"cm\"", "cage = \"ground\"")).unwrap();
+        crate::model::damping::parse(&CM_DAMPING.replace("cage = \"cm\"", "cage = \"ground\""))
+            .unwrap();
     let loaded = crate::model::assembly::load_model(CM_MODEL).unwrap();
     let e = DampingSystem::from_assembly(&loaded.assembly, &ground).unwrap_err();
     assert!(e.to_string().contains("noise.cage_force"), "{e}");
@@ -639,7 +640,7 @@ fn lrc_sensitivity_matches_closed_form_and_thesis_range() {
     assert!(bare.sensitivity().unwrap() < 0.5 * want);
     // Exactly one of sensitivity and [sensor.lrc].
     let both = CM_DAMPING.replace("[sensor]\n", "[sensor]\nsensitivity = \"8000 V/m\"\n");
-    let e = DampingSpec::parse(&both)
+    let e = crate::model::damping::parse(&both)
         .unwrap()
         .sensor
         .nominal_sensitivity()
@@ -649,7 +650,7 @@ fn lrc_sensitivity_matches_closed_form_and_thesis_range() {
     let i = CM_DAMPING.find("\n[sensor.lrc]\n").unwrap();
     let j = CM_DAMPING.find("\n[actuator]\n").unwrap();
     let neither = format!("{}{}", &CM_DAMPING[..i], &CM_DAMPING[j..]);
-    let e = DampingSpec::parse(&neither)
+    let e = crate::model::damping::parse(&neither)
         .unwrap()
         .sensor
         .nominal_sensitivity()
@@ -657,7 +658,7 @@ fn lrc_sensitivity_matches_closed_form_and_thesis_range() {
         .to_string();
     assert!(e.contains("sensor.sensitivity"), "{e}");
     let bad = CM_DAMPING.replace("inductance = \"3 mH\"", "inductance = \"0 mH\"");
-    let e = DampingSpec::parse(&bad)
+    let e = crate::model::damping::parse(&bad)
         .unwrap()
         .sensor
         .nominal_sensitivity()
@@ -675,7 +676,7 @@ fn cage_ground_is_the_default_and_bad_cages_are_errors() {
     let model = include_str!("../../../../../examples/assembly/aigo.toml");
     let asm = crate::model::assembly::load_model(model).unwrap().assembly;
     let run = |t: &str| {
-        let s = DampingSpec::parse(t).unwrap();
+        let s = crate::model::damping::parse(t).unwrap();
         DampingSystem::from_assembly(&asm, &s)
             .unwrap()
             .analyse(&s)
@@ -686,16 +687,17 @@ fn cage_ground_is_the_default_and_bad_cages_are_errors() {
     assert_eq!(run(text), run(&with));
     let (_, _, loaded) = cm_system();
     for (cage, msg) in [("nope", "no such body"), ("tm", "another body")] {
-        let s =
-            DampingSpec::parse(&CM_DAMPING.replace("cage = \"cm\"", &format!("cage = \"{cage}\"")))
-                .unwrap();
+        let s = crate::model::damping::parse(
+            &CM_DAMPING.replace("cage = \"cm\"", &format!("cage = \"{cage}\"")),
+        )
+        .unwrap();
         let e = DampingSystem::from_assembly(&loaded.assembly, &s)
             .unwrap_err()
             .to_string();
         assert!(e.contains("cage") && e.contains(msg), "{e}");
     }
     // A cage body needs the assembly (or new_with_cage).
-    let s = DampingSpec::parse(CM_DAMPING).unwrap();
+    let s = crate::model::damping::parse(CM_DAMPING).unwrap();
     assert!(DampingSystem::new(toy_plant(), 0, [0.0; 3], &s)
         .unwrap_err()
         .to_string()
