@@ -58,6 +58,8 @@ pub use lumped::{LumpedModel, Mode, StateSpace};
 pub use response::{Drive, NoiseSpectrum, NoiseTerm, Probe};
 pub use wire::{MasslessWire, WireSection};
 
+use crate::constants::K_B;
+
 type C = Complex64;
 
 /// Names of the 6 coordinates of a body (LIGO convention).
@@ -928,6 +930,17 @@ impl Assembly {
         loss: LossSelect,
         motions: Option<&[[bool; 4]]>,
     ) -> Result<Parts, AssemblyError> {
+        Ok(self.parts_global_inner(omega, loss, motions)?.0)
+    }
+
+    /// [`Assembly::parts_global_masked`], and each member's index of its
+    /// member-frame matrix in the parts' storage.
+    fn parts_global_inner(
+        &self,
+        omega: f64,
+        loss: LossSelect,
+        motions: Option<&[[bool; 4]]>,
+    ) -> Result<(Parts, Vec<usize>), AssemblyError> {
         let tensions = &self.tensions;
         let ne = self.members.len();
         // each distinct matrix is stored once: `which[p]` indexes part p's
@@ -962,7 +975,7 @@ impl Assembly {
             mats.push(self.spring_global(s, omega, loss));
             which.push(mats.len() - 1);
         }
-        Ok(Parts { mats, which })
+        Ok((Parts { mats, which }, local))
     }
 
     /// Whether every member's motions decouple
@@ -972,65 +985,71 @@ impl Assembly {
         self.members.iter().all(|m| m.element.motions_decouple())
     }
 
-    /// [`Assembly::parts_global_masked`] with every loss, and the same parts
-    /// with each member's loss kept in one motion only, `[bending, stretch,
-    /// torsion]`: the imaginary parts outside that motion's rows and columns
-    /// (member frame) dropped; springs as in the first. When every member's
-    /// motions decouple ([`Assembly::motions_decouple`]) these are exactly
-    /// the imaginary parts of evaluations with the loss of that motion alone
-    /// (the real parts differ at second order in the loss, which the
-    /// dissipation does not see): the breakdown by motion from one member
-    /// evaluation instead of four.
-    pub(crate) fn parts_global_by_motion(
+    /// The thermal noise PSD of the members by motion, `[bending, stretch,
+    /// torsion]`, for the displacement `x` on the subspace's coordinates,
+    /// from the parts with every loss (`parts`, with `local[e]` the index of
+    /// member `e`'s member-frame matrix, [`Assembly::parts_global_local`]):
+    /// each member's dissipation restricted to one motion's rows and
+    /// columns in its own frame. When every member's motions decouple
+    /// ([`Assembly::motions_decouple`]) that block's imaginary part is
+    /// exactly the one of an evaluation with that motion's loss alone: the
+    /// breakdown by motion from one member evaluation instead of four.
+    pub(crate) fn psd_by_motion(
+        &self,
+        parts: &Parts,
+        local: &[usize],
+        sub: &symmetry::Subspace,
+        omega: f64,
+        x: &[C],
+    ) -> [f64; 3] {
+        const KEEP: [[bool; 12]; 3] = {
+            let mut k = [[false; 12]; 3];
+            let mut i = 0;
+            while i < 12 {
+                let d = i % 6;
+                k[0][i] = d == 0 || d == 1 || d == 3 || d == 4;
+                k[1][i] = d == 2;
+                k[2][i] = d == 5;
+                i += 1;
+            }
+            k
+        };
+        let mut out = [0.0; 3];
+        for (e, &l) in local.iter().enumerate() {
+            let eg = sub.end_motion(e, x);
+            // to the member's frame: e_local = blockdiag(R^T) e_global
+            let el: [C; 12] = match &self.frames[e] {
+                None => eg,
+                Some(r) => std::array::from_fn(|i| {
+                    let (b, c) = (i / 3, i % 3);
+                    (0..3).map(|k| eg[3 * b + k] * r[k][c]).sum()
+                }),
+            };
+            let d = &parts.mats[l];
+            let scale = 4.0 * K_B * self.part_temperature(e) / omega;
+            for (o, keep) in out.iter_mut().zip(&KEEP) {
+                let mut s = C::new(0.0, 0.0);
+                for i in (0..12).filter(|&i| keep[i]) {
+                    let mut acc = C::new(0.0, 0.0);
+                    for j in (0..12).filter(|&j| keep[j]) {
+                        acc += el[j] * d[i][j].im;
+                    }
+                    s += el[i].conj() * acc;
+                }
+                *o += scale * s.re;
+            }
+        }
+        out
+    }
+
+    /// [`Assembly::parts_global_masked`] with every loss, and for each
+    /// member the index in the parts' storage of its member-frame matrix.
+    pub(crate) fn parts_global_local(
         &self,
         omega: f64,
         motions: Option<&[[bool; 4]]>,
-    ) -> Result<(Parts, [Parts; 3]), AssemblyError> {
-        const KEEP: [&[usize]; 3] = [&[0, 1, 3, 4, 6, 7, 9, 10], &[2, 8], &[5, 11]];
-        let ne = self.members.len();
-        let mut local: Vec<M12> = Vec::with_capacity(ne);
-        let mut which: Vec<usize> = Vec::with_capacity(ne);
-        for e in 0..ne {
-            match self.twin(e) {
-                Some(i) => which.push(which[i]),
-                None => {
-                    let el = &self.members[e].element;
-                    let t = self.tensions[e];
-                    local.push(match motions {
-                        None => el.end_dynamic_stiffness(omega, t, LossSelect::ALL)?,
-                        Some(m) => {
-                            el.end_dynamic_stiffness_masked(omega, t, LossSelect::ALL, m[e])?
-                        }
-                    });
-                    which.push(local.len() - 1);
-                }
-            }
-        }
-        let springs: Vec<M12> = (0..self.springs.len())
-            .map(|s| self.spring_global(s, omega, LossSelect::ALL))
-            .collect();
-        let build = |keep: Option<&[usize]>| -> Parts {
-            let mut mats: Vec<M12> = Vec::with_capacity(ne + springs.len());
-            for e in 0..ne {
-                let mut m = local[which[e]];
-                if let Some(k) = keep {
-                    for (i, row) in m.iter_mut().enumerate() {
-                        for (j, v) in row.iter_mut().enumerate() {
-                            if !(k.contains(&i) && k.contains(&j)) {
-                                v.im = 0.0;
-                            }
-                        }
-                    }
-                }
-                mats.push(match &self.frames[e] {
-                    None => m,
-                    Some(r) => wire::rotate12(&m, r),
-                });
-            }
-            mats.extend(springs.iter().copied());
-            Parts::from(mats)
-        };
-        Ok((build(None), KEEP.map(|k| build(Some(k)))))
+    ) -> Result<(Parts, Vec<usize>), AssemblyError> {
+        self.parts_global_inner(omega, LossSelect::ALL, motions)
     }
 
     fn part_ends(&self, p: usize) -> [&Attachment; 2] {

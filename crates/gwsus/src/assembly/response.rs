@@ -631,6 +631,19 @@ impl Assembly {
         freqs_hz: &[f64],
         linear: bool,
     ) -> Result<NoiseSpectrum, AssemblyError> {
+        self.thermal_noise_split(freqs_hz, linear, self.motions_decouple())
+    }
+
+    /// [`Assembly::thermal_noise_with`]; `split`: the breakdown by motion
+    /// from the one evaluation with every loss
+    /// ([`Assembly::psd_by_motion`], only valid when the members' motions
+    /// decouple), otherwise from one evaluation per motion.
+    pub(crate) fn thermal_noise_split(
+        &self,
+        freqs_hz: &[f64],
+        linear: bool,
+        split: bool,
+    ) -> Result<NoiseSpectrum, AssemblyError> {
         self.check_freqs(freqs_hz)?;
         let n = self.readout_vector()?;
         let mech = [
@@ -710,7 +723,6 @@ impl Assembly {
         }
         let sub = self.subspace(&[&n]);
         let masks = sub.masks(n.len());
-        let split = self.motions_decouple();
         let rows: Vec<Row> = freqs_hz
             .par_iter()
             .map(|&f| -> Result<Row, AssemblyError> {
@@ -718,14 +730,12 @@ impl Assembly {
                 let mut t3 = [0.0; 4];
                 let (psd, u) = if split {
                     // the motions' dissipation from the one evaluation
-                    let (parts, by_motion) = self.parts_global_by_motion(w, masks)?;
+                    let (parts, local) = self.parts_global_local(w, masks)?;
                     let lu = Lu::new(sub.assemble(&parts, w))
                         .map_err(|_| AssemblyError::Singular { frequency_hz: f })?;
                     let rhs: Vec<C> = sub.idx.iter().map(|&i| C::new(n[i], 0.0)).collect();
                     let u = lu.solve(&rhs);
-                    for (k, p) in by_motion.iter().enumerate() {
-                        t3[k] = self.part_psd(p, &sub, w, &u)[..ne].iter().sum();
-                    }
+                    t3[..3].copy_from_slice(&self.psd_by_motion(&parts, &local, &sub, w, &u));
                     (self.part_psd(&parts, &sub, w, &u), u)
                 } else {
                     let (psd, u) = self.noise_point(f, &n, &sub)?;

@@ -94,6 +94,16 @@ impl Subspace {
         d
     }
 
+    /// The 12 end motions G_p x of part `p` (global axes) for `x` on the
+    /// kept coordinates.
+    pub(crate) fn end_motion(&self, p: usize, x: &[C]) -> [C; 12] {
+        let mut e = [C::new(0.0, 0.0); 12];
+        for &(u, a, ga) in &self.maps[p] {
+            e[u] += x[a] * ga;
+        }
+        e
+    }
+
     /// x^H G_p^T Im(D_p) G_p x for part `p` with end stiffness `mat` and
     /// `x` on the kept coordinates: the part's dissipation.
     pub(crate) fn dissipation(&self, p: usize, mat: &M12, x: &[C]) -> f64 {

@@ -1078,3 +1078,70 @@ fn stress_thermoelastic_gives_each_wire_its_equilibrium_stress() {
         "{e}"
     );
 }
+
+/// The report's fast paths give the numbers of the plain ones (issue 14):
+/// the breakdown by motion from one evaluation (members whose motions
+/// decouple) against one evaluation per motion; the noise of several
+/// readouts from one factorisation against each readout in turn; several
+/// drives against each drive in turn. Rounding only: 1e-12.
+#[test]
+fn report_fast_paths_equal_the_plain_evaluations() {
+    let text = include_str!("../../../../examples/assembly/30kg-niobium-orthogonal-ribbons.toml");
+    let mut a = load(text);
+    assert!(a.motions_decouple());
+    let f = [3.0, 17.0, 101.0, 333.3, 1234.5];
+    let fast = a.thermal_noise_split(&f, false, true).unwrap();
+    let slow = a.thermal_noise_split(&f, false, false).unwrap();
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-12 * x.abs().max(y.abs());
+    for (p, q) in fast.by_motion.iter().zip(&slow.by_motion) {
+        assert_eq!(p.name, q.name);
+        for (x, y) in p.asd.iter().zip(&q.asd) {
+            assert!(close(*x, *y), "{}: {x} {y}", p.name);
+        }
+    }
+    for (x, y) in fast.total.iter().zip(&slow.total) {
+        assert!(close(*x, *y), "{x} {y}");
+    }
+    // the motions add up to the total (no loss lost or counted twice)
+    for (i, t) in fast.total.iter().enumerate() {
+        let sum: f64 = fast.by_motion.iter().map(|m| m.asd[i].powi(2)).sum();
+        assert!(close(sum.sqrt(), *t), "{} {t}", sum.sqrt());
+    }
+    // several readouts
+    let r0 = a.readout.clone().unwrap();
+    let moved = |dz: f64, tilt: f64| Readout {
+        spot_m: [r0.spot_m[0], r0.spot_m[1] + 0.5 * dz, r0.spot_m[2] + dz],
+        beam: [r0.beam[0], r0.beam[1], r0.beam[2] + tilt],
+        ..r0.clone()
+    };
+    let readouts = [moved(0.0, 0.0), moved(5e-3, 0.0), moved(-2e-3, 1e-3)];
+    let many = a.thermal_noise_total_for(&readouts, &f).unwrap();
+    for (r, got) in readouts.iter().zip(&many) {
+        a.readout = Some(Readout {
+            beam: {
+                let n = r.beam.iter().map(|v| v * v).sum::<f64>().sqrt();
+                r.beam.map(|v| v / n)
+            },
+            ..r.clone()
+        });
+        let one = a.thermal_noise_total(&f).unwrap();
+        for (x, y) in got.iter().zip(&one) {
+            assert!(close(*x, *y), "{x} {y}");
+        }
+    }
+    a.readout = Some(r0);
+    // several drives
+    let probe = a.parse_probe("readout").unwrap();
+    let drives = [
+        a.parse_drive("tm.L").unwrap(),
+        a.parse_drive("ground.L").unwrap(),
+        a.parse_drive("tm.P").unwrap(),
+    ];
+    let many = a.transfer_many(&drives, &probe, &f).unwrap();
+    for (d, got) in drives.iter().zip(&many) {
+        let one = a.transfer(d, &probe, &f).unwrap();
+        for (x, y) in got.iter().zip(&one) {
+            assert!((x - y).norm() <= 1e-12 * x.norm().max(y.norm()), "{x} {y}");
+        }
+    }
+}
