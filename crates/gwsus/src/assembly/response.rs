@@ -547,7 +547,8 @@ impl Assembly {
                 return Err(invalid(format!("readout[{k}].body"), "unknown body"));
             }
             let norm = r.beam.iter().map(|v| v * v).sum::<f64>().sqrt();
-            if !(norm.is_finite() && norm > 0.0) || !r.spot_m.iter().all(|v| v.is_finite()) {
+            let spot_finite = r.spot_m.iter().all(|v| v.is_finite());
+            if !(norm.is_finite() && norm > 0.0 && spot_finite) {
                 return Err(invalid(
                     format!("readout[{k}]"),
                     "needs a finite spot and a non-zero beam direction",
