@@ -443,30 +443,9 @@ def mass_matrix(bodies, q, turned=True):
 
 def modes(k, bodies, q=None, turned=True):
     """Modes of K x = w^2 M x, M = mass_matrix(bodies, q) (q = None: the
-    model geometry, M = diag(m, I)). The dominant coordinate and its energy
-    fraction are read off the mass-normalised vector L^T x (M = L L^T)."""
+    model geometry, M = diag(m, I))."""
     q = np.zeros(k.shape[0]) if q is None else q
-    mm = mass_matrix(bodies, q, turned)
-    if np.count_nonzero(mm - np.diag(np.diag(mm))) == 0:
-        # diagonal: scale by 1 / sqrt(m) (the same numbers as before the
-        # turned mass matrix came in)
-        s = 1.0 / np.sqrt(np.diag(mm))
-        lam, vec = np.linalg.eigh(k * np.outer(s, s))
-    else:
-        low = np.linalg.cholesky(mm)
-        inv = np.linalg.inv(low)
-        a = inv @ k @ inv.T
-        lam, vec = np.linalg.eigh(0.5 * (a + a.T))
-    out = []
-    for j in np.argsort(lam):
-        x = vec[:, j]
-        i = int(np.argmax(x**2))
-        out.append({
-            "frequency_hz": math.sqrt(lam[j]) / (2 * math.pi),
-            "dominant": f"{bodies[i // 6]['name']}.{DOF[i % 6]}",
-            "energy_fraction": float(x[i] ** 2),
-        })
-    return out
+    return modes_with_mass(k, mass_matrix(bodies, q, turned), bodies)
 
 
 def chord_angles(q, bodies, wires):
@@ -658,10 +637,18 @@ def hessian_space_frame(q, step, *args):
 
 
 def modes_with_mass(k, mm, bodies):
-    low = np.linalg.cholesky(mm)
-    inv = np.linalg.inv(low)
-    a = inv @ k @ inv.T
-    lam, vec = np.linalg.eigh(0.5 * (a + a.T))
+    """Modes of K x = w^2 M x. The dominant coordinate and its energy
+    fraction are read off the mass-normalised vector L^T x (M = L L^T)."""
+    if np.count_nonzero(mm - np.diag(np.diag(mm))) == 0:
+        # diagonal: scale by 1 / sqrt(m) (the same numbers as before the
+        # turned mass matrix came in)
+        s = 1.0 / np.sqrt(np.diag(mm))
+        lam, vec = np.linalg.eigh(k * np.outer(s, s))
+    else:
+        low = np.linalg.cholesky(mm)
+        inv = np.linalg.inv(low)
+        a = inv @ k @ inv.T
+        lam, vec = np.linalg.eigh(0.5 * (a + a.T))
     out = []
     for j in np.argsort(lam):
         x = vec[:, j]

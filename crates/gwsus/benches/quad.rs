@@ -6,8 +6,8 @@
 //! `cargo bench -p gwsus --bench quad`
 
 use gwsus::assembly::response::log_space;
-use gwsus::isolation::chain1d::load_chain;
 use gwsus::model::assembly::{apply_overrides, load_model};
+use gwsus::model::chain::load_chain;
 
 const QUAD1: &str = include_str!("../../../examples/assembly/quad-1d.toml");
 const QUAD6: &str = include_str!("../../../examples/assembly/aligo-quad.toml");

@@ -6,8 +6,8 @@
 
 mod common;
 
-use gwsus::isolation::chain1d::load_chain;
 use gwsus::model::assembly::{apply_overrides, load_model};
+use gwsus::model::chain::load_chain;
 use std::f64::consts::PI;
 
 const SLOPED: &str = include_str!("../../../examples/assembly/sloped-blades.toml");

@@ -24,9 +24,9 @@
 //!
 //! Regressions it found are kept as named tests at the end of this file.
 
-use gwsus::isolation::chain1d::ChainFile;
 use gwsus::material::MaterialDb;
 use gwsus::model::assembly::load_model;
+use gwsus::model::chain::ChainFile;
 use gwsus::model::element::ElementFile;
 use gwsus::model::esd::EsdFile;
 use gwsus::model::field::FieldFile;

@@ -117,8 +117,10 @@ fn file_schemas_leave_the_physics_modules_and_do_not_come_back() {
     for (m, most) in [
         ("element", 0),
         ("control", 0),
-        ("assembly", 1),
-        ("isolation", 11),
+        ("assembly", 0),
+        // the chain, stage and blade schemas are in model/chain.rs,
+        // model/isolation.rs and model/assembly.rs
+        ("isolation", 0),
         // the damping, field and mesh schemas are in model/damping.rs and
         // model/field.rs (issue 11 item 1)
         ("electrostatic", 0),

@@ -5,8 +5,8 @@
 
 mod common;
 
-use gwsus::isolation::chain1d::load_chain;
 use gwsus::model::assembly::{apply_overrides, load_model};
+use gwsus::model::chain::load_chain;
 use num_complex::Complex64 as C;
 use serde::Deserialize;
 use std::f64::consts::PI;

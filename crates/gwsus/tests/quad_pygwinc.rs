@@ -9,7 +9,7 @@
 //! noise) found in pygwinc's own output; the violin modes of the fibres
 //! (near 500 Hz and its multiples) and the bounce modes are such maxima.
 
-use gwsus::isolation::chain1d::load_chain;
+use gwsus::model::chain::load_chain;
 use num_complex::Complex64 as C;
 use serde::Deserialize;
 

@@ -11,7 +11,8 @@
 
 use super::num;
 use anyhow::{Context, Result};
-use gwsus::isolation::chain1d::{ChainFile, ChainResponse};
+use gwsus::isolation::chain1d::ChainResponse;
+use gwsus::model::chain::ChainFile;
 use num_complex::Complex64;
 use serde::Serialize;
 use std::path::PathBuf;

@@ -70,52 +70,10 @@ use crate::dynamics::{DynamicsError, EndStiffness, LossSelect, TipSpring};
 use crate::material::loss::{LossLaw, LossOptions};
 use crate::material::Material;
 use crate::section::{BendDir, Motion, Profile};
-use crate::units::{Length, Stiffness};
 use num_complex::Complex64;
-use serde::Deserialize;
 use std::f64::consts::PI;
 
 type C = Complex64;
-
-/// `blade = { ... }` on an `[[element]]` or a 1-D chain stage.
-#[derive(Clone, Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BladeSpec {
-    /// Vertical stiffness of the blade (the blades of all the copies of a
-    /// mirrored element each have this stiffness), N/m.
-    pub stiffness: Stiffness,
-    /// Constant structural loss angle (instead of `material`).
-    #[serde(default)]
-    pub loss: Option<f64>,
-    /// Blade material: its bulk loss plus thermoelastic loss (needs
-    /// `thickness`).
-    #[serde(default)]
-    pub material: Option<String>,
-    /// Blade thickness (for the thermoelastic loss), m.
-    #[serde(default)]
-    pub thickness: Option<Length>,
-    /// Tip direction in global axes, `[x, y, z]` (normalised; default
-    /// `[0, 0, 1]`, vertical): the blade is soft along it.
-    #[serde(default)]
-    pub direction: Option<[f64; 3]>,
-    /// Stiffness across the tip direction, N/m (default: rigid).
-    #[serde(default)]
-    pub across_stiffness: Option<Stiffness>,
-}
-
-impl BladeSpec {
-    /// The typed description (SI values) of this file entry.
-    pub fn desc(&self) -> crate::assembly::builder::BladeDesc {
-        crate::assembly::builder::BladeDesc {
-            stiffness_n_per_m: self.stiffness.si,
-            loss: self.loss,
-            material: self.material.clone(),
-            thickness_m: self.thickness.map(|t| t.si),
-            direction: self.direction,
-            across_stiffness_n_per_m: self.across_stiffness.map(|k| k.si),
-        }
-    }
-}
 
 /// How a blade dissipates.
 #[derive(Clone, Debug, PartialEq)]
@@ -162,16 +120,6 @@ impl Blade {
             direction: Self::VERTICAL,
             across_stiffness_n_per_m: None,
         }
-    }
-
-    /// Resolve a spec; `material` looks a material name up (the caller's
-    /// database at its temperature). Errors are `(sub-field, message)`.
-    pub fn from_spec(
-        spec: &BladeSpec,
-        temperature_k: f64,
-        material: impl Fn(&str) -> Result<Material, String>,
-    ) -> Result<Blade, (String, String)> {
-        spec.desc().resolve(temperature_k, material)
     }
 
     /// Loss angle at angular frequency `omega` with the selected mechanisms
@@ -1031,20 +979,29 @@ mod tests {
         assert_eq!(b.loss_angle(10.0, LossSelect::NONE), 0.0);
     }
 
+    /// A file entry resolved as the model layer does.
+    fn from_spec(
+        spec: &crate::model::assembly::BladeSpec,
+        temperature_k: f64,
+        material: impl Fn(&str) -> Result<Material, String>,
+    ) -> Result<Blade, (String, String)> {
+        spec.desc().resolve(temperature_k, material)
+    }
+
     #[test]
     fn bad_blade_specs_name_the_field() {
-        let spec = |s: &str| -> BladeSpec { toml::from_str(s).unwrap() };
+        let spec = |s: &str| -> crate::model::assembly::BladeSpec { toml::from_str(s).unwrap() };
         let mat = |_: &str| -> Result<Material, String> { Err("unknown material".into()) };
-        let e = Blade::from_spec(&spec("stiffness = -1"), 300.0, mat).unwrap_err();
+        let e = from_spec(&spec("stiffness = -1"), 300.0, mat).unwrap_err();
         assert_eq!(e.0, "stiffness");
-        let e = Blade::from_spec(
+        let e = from_spec(
             &spec("stiffness = \"3000 N/m\"\nmaterial = \"x\""),
             300.0,
             mat,
         )
         .unwrap_err();
         assert_eq!(e.0, "thickness");
-        let e = Blade::from_spec(
+        let e = from_spec(
             &spec("stiffness = 1\nloss = 1e-4\nmaterial = \"x\""),
             300.0,
             mat,
@@ -1056,15 +1013,13 @@ mod tests {
             "direction = [0, nan, 1]",
             "direction = [0, 0, -inf]",
         ] {
-            let e =
-                Blade::from_spec(&spec(&format!("stiffness = 1\n{bad}")), 300.0, mat).unwrap_err();
+            let e = from_spec(&spec(&format!("stiffness = 1\n{bad}")), 300.0, mat).unwrap_err();
             assert_eq!(e.0, "direction", "{bad}");
         }
-        let e = Blade::from_spec(&spec("stiffness = 1\nacross_stiffness = -2"), 300.0, mat)
-            .unwrap_err();
+        let e = from_spec(&spec("stiffness = 1\nacross_stiffness = -2"), 300.0, mat).unwrap_err();
         assert_eq!(e.0, "across_stiffness");
         // any finite length is a direction
-        let b = Blade::from_spec(
+        let b = from_spec(
             &spec("stiffness = 1\ndirection = [3e300, 0, 4e300]"),
             300.0,
             mat,

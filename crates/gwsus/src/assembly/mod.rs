@@ -473,19 +473,7 @@ fn member_frame(e: [f64; 3]) -> Option<[[f64; 3]; 3]> {
     }
     let vx = cross([0.0, 0.0, 1.0], e);
     let c = e[2];
-    let k = [
-        [0.0, -vx[2], vx[1]],
-        [vx[2], 0.0, -vx[0]],
-        [-vx[1], vx[0], 0.0],
-    ];
-    let mut r = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            let kk: f64 = (0..3).map(|l| k[i][l] * k[l][j]).sum();
-            r[i][j] = if i == j { 1.0 } else { 0.0 } + k[i][j] + kk / (1.0 + c);
-        }
-    }
-    Some(r)
+    Some(statics::rodrigues(vx, 1.0, |kk| kk / (1.0 + c)))
 }
 
 /// The 6 x 6 map from body coordinates to the motion of a point at offset r:

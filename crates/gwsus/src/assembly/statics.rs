@@ -112,16 +112,21 @@ pub(crate) fn rotation(phi: [f64; 3]) -> [[f64; 3]; 3] {
         let t = t2.sqrt();
         (t.sin() / t, (1.0 - t.cos()) / t2)
     };
-    let k = [
-        [0.0, -phi[2], phi[1]],
-        [phi[2], 0.0, -phi[0]],
-        [-phi[1], phi[0], 0.0],
-    ];
+    rodrigues(phi, a, |kk| b * kk)
+}
+
+/// I + a [v]x + q([v]x^2): Rodrigues' form of a rotation, shared by the
+/// rotation vector above (a = sin t / t, q(x) = x (1 - cos t) / t^2) and
+/// the turn of the member axis onto a chord (`member_frame`: v = z x e,
+/// a = 1, q(x) = x / (1 + cos t)). `q` scales each entry of [v]x^2, so each
+/// caller keeps its own rounding.
+pub(crate) fn rodrigues(v: [f64; 3], a: f64, q: impl Fn(f64) -> f64) -> [[f64; 3]; 3] {
+    let k = [[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]];
     let mut r = [[0.0; 3]; 3];
     for i in 0..3 {
         for j in 0..3 {
             let kk: f64 = (0..3).map(|l| k[i][l] * k[l][j]).sum();
-            r[i][j] = if i == j { 1.0 } else { 0.0 } + a * k[i][j] + b * kk;
+            r[i][j] = if i == j { 1.0 } else { 0.0 } + a * k[i][j] + q(kk);
         }
     }
     r

@@ -25,43 +25,10 @@ pub mod stages;
 
 use crate::constants::G_N;
 use crate::control::{ControlError, Response, C64, TWO_PI};
-use serde::Deserialize;
 pub use stages::{ColumnEnds, TwoPort};
 
-/// Deserialisers that accept an SI number or a string with a unit and give
-/// the SI value.
-mod si {
-    use crate::units::{
-        Frequency, Inertia, Length, Mass, Pressure, RotationalStiffness, Stiffness, Time,
-    };
-    use serde::{Deserialize, Deserializer};
-    macro_rules! si_fns {
-        ($($name:ident, $opt:ident, $ty:ty;)*) => {$(
-            #[allow(dead_code)]
-            pub fn $name<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
-                <$ty>::deserialize(d).map(|q| q.si)
-            }
-            #[allow(dead_code)]
-            pub fn $opt<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
-                Option::<$ty>::deserialize(d).map(|q| q.map(|q| q.si))
-            }
-        )*};
-    }
-    si_fns! {
-        length, opt_length, Length;
-        mass, opt_mass, Mass;
-        pressure, opt_pressure, Pressure;
-        stiffness, opt_stiffness, Stiffness;
-        rot_stiffness, opt_rot_stiffness, RotationalStiffness;
-        time, opt_time, Time;
-        frequency, opt_frequency, Frequency;
-        inertia, opt_inertia, Inertia;
-    }
-}
-
 /// How a stage dissipates (the extra loss given by the stage's `q`).
-#[derive(Clone, Copy, Debug, PartialEq, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub enum Damping {
     /// Frequency-independent loss angle 1/Q: `k (1 + i/Q)`.
     #[default]
@@ -72,20 +39,15 @@ pub enum Damping {
 
 /// The wires of a simple pendulum, for its elastic stiffness and diluted
 /// loss (thesis eqs. 2.12-2.14).
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Wires {
     /// Number of wires sharing the load, 1 to 10000.
-    #[serde(deserialize_with = "crate::units::count::range::<1, 10000, _>")]
     pub count: usize,
     /// Wire diameter, m (round wire).
-    #[serde(deserialize_with = "si::length")]
     pub diameter: f64,
     /// Young's modulus, Pa.
-    #[serde(deserialize_with = "si::pressure")]
     pub youngs_modulus: f64,
     /// Loss angle of the wire material.
-    #[serde(default)]
     pub loss_angle: f64,
 }
 
@@ -93,8 +55,7 @@ pub struct Wires {
 /// the stage mass. Every length and stiffness takes an SI number or a unit
 /// string (`"0.5 m"`, `"120 N/m"`). "Load" below is the mass the element
 /// carries: its stage mass and every stage below.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum Restoring {
     /// A simple pendulum: `k = M g / L`, plus with `wires` the bending
     /// stiffness `k_el = N sqrt(T E I)/(2 L^2)` carrying the wire loss,
@@ -102,10 +63,8 @@ pub enum Restoring {
     /// pendulum Q is `1/(phi k_el / k)`, the diluted wire loss.
     Pendulum {
         /// Length, m.
-        #[serde(alias = "length", deserialize_with = "si::length")]
         length_m: f64,
         /// Wires (elastic stiffness and loss); none: an ideal string.
-        #[serde(default)]
         wires: Option<Wires>,
     },
     /// An inverted pendulum (Saulson; Losurdo et al. 1999; see
@@ -114,41 +73,32 @@ pub enum Restoring {
     /// inertia giving the high-frequency plateau.
     InvertedPendulum {
         /// Leg length, m.
-        #[serde(alias = "length", deserialize_with = "si::length")]
         length_m: f64,
         /// Flexure stiffness referred to the top, N/m (or give
         /// `flexure_angular`).
-        #[serde(default, alias = "flexure", deserialize_with = "si::opt_stiffness")]
         flexure_n_per_m: Option<f64>,
         /// Total angular flexure stiffness, N m/rad: `k = kappa / L^2`.
-        #[serde(default, deserialize_with = "si::opt_rot_stiffness")]
         flexure_angular: Option<f64>,
         /// Loss angle of the flexure.
-        #[serde(default)]
         flexure_loss_angle: f64,
         /// Mass of the legs, kg (0: massless legs, no plateau).
-        #[serde(default, deserialize_with = "si::opt_mass")]
         leg_mass: Option<f64>,
         /// Height of the legs' centre of mass above the flexure, m (default
         /// half the length: a uniform leg).
-        #[serde(default, deserialize_with = "si::opt_length")]
         leg_cm: Option<f64>,
         /// Moment of inertia of the legs about the flexure, kg m^2 (default
         /// a uniform rod, `m L^2 / 3`). A counterweight below the flexure
         /// moves the centre of percussion `J / (m h_c)` to the top.
-        #[serde(default, deserialize_with = "si::opt_inertia")]
         leg_inertia: Option<f64>,
     },
     /// A spring of given stiffness (a blade, or any measured stage).
     Spring {
         /// Stiffness, N/m.
-        #[serde(alias = "stiffness", deserialize_with = "si::stiffness")]
         stiffness_n_per_m: f64,
     },
     /// A stage given by its resonance frequency with the load it carries.
     Resonance {
         /// Resonance, Hz.
-        #[serde(alias = "f0", deserialize_with = "si::frequency")]
         f0_hz: f64,
     },
     /// A Roberts linkage (horizontal pre-isolator, thesis sec. 5.3):
@@ -156,35 +106,26 @@ pub enum Restoring {
     /// ([`stages::roberts_effective_length`]).
     RobertsLinkage {
         /// Arm length, m.
-        #[serde(deserialize_with = "si::length")]
         arm_length: f64,
         /// Distance between the frame pivots of the arms, m.
-        #[serde(deserialize_with = "si::length")]
         top_separation: f64,
         /// Distance between the arm joints on the bar, m.
-        #[serde(deserialize_with = "si::length")]
         bottom_separation: f64,
         /// Load point below the bar centre, m (negative: above).
-        #[serde(default, deserialize_with = "si::opt_length")]
         drop: Option<f64>,
     },
     /// A LaCoste (zero-length-spring) vertical stage
     /// ([`stages::lacoste_stiffness`]), spring tuned for a horizontal boom.
     Lacoste {
         /// Boom length, pivot to load, m.
-        #[serde(deserialize_with = "si::length")]
         boom_length: f64,
         /// Spring attachment along the boom from the pivot, m.
-        #[serde(deserialize_with = "si::length")]
         spring_attach: f64,
         /// Spring anchor height above the pivot, m.
-        #[serde(deserialize_with = "si::length")]
         spring_anchor_height: f64,
         /// Residual natural length of the (nearly zero-length) spring, m.
-        #[serde(deserialize_with = "si::length")]
         spring_natural_length: f64,
         /// Loss angle of the spring.
-        #[serde(default)]
         spring_loss_angle: f64,
     },
     /// Euler springs: `count` buckled columns (rectangular strips) sharing
@@ -193,22 +134,16 @@ pub enum Restoring {
         /// Number of columns.
         count: usize,
         /// Column length, m.
-        #[serde(deserialize_with = "si::length")]
         length: f64,
         /// Strip width, m.
-        #[serde(deserialize_with = "si::length")]
         width: f64,
         /// Strip thickness (bending direction), m.
-        #[serde(deserialize_with = "si::length")]
         thickness: f64,
         /// Young's modulus, Pa.
-        #[serde(deserialize_with = "si::pressure")]
         youngs_modulus: f64,
         /// End conditions (default clamped).
-        #[serde(default)]
         ends: ColumnEnds,
         /// Loss angle of the strip.
-        #[serde(default)]
         loss_angle: f64,
     },
     /// A self-damped pendulum (thesis sec. 5.3, ref. [117]): the pendulum
@@ -221,42 +156,33 @@ pub enum Restoring {
     /// give `f^-1`).
     SelfDamped {
         /// Pendulum length, m.
-        #[serde(alias = "length", deserialize_with = "si::length")]
         length_m: f64,
         /// Coupling stiffness of the lossy path, N/m.
-        #[serde(deserialize_with = "si::stiffness")]
         coupling_stiffness: f64,
         /// Relaxation time `c / k_c` of the lossy path, s.
-        #[serde(deserialize_with = "si::time")]
         relaxation_time: f64,
     },
 }
 
 /// One stage: a restoring element from the stage above (or ground) to a
 /// mass.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Stage {
     /// Name.
-    #[serde(default)]
     pub name: String,
     /// Mass of this stage, kg.
-    #[serde(alias = "mass", deserialize_with = "si::mass")]
     pub mass_kg: f64,
     /// The restoring element above the mass.
     pub restoring: Restoring,
     /// Extra loss as a quality factor of the net stiffness (optional when
     /// the element has its own loss).
-    #[serde(default)]
     pub q: Option<f64>,
     /// How the `q` loss acts.
-    #[serde(default)]
     pub damping: Damping,
 }
 
 /// A chain of stages from ground (first) to the last mass.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Chain {
     /// Stages, ground side first.
     pub stages: Vec<Stage>,
@@ -744,6 +670,13 @@ impl Chain {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::isolation::StageSpec;
+    use serde::Deserialize;
+
+    /// A stage from its file text, as the model layer reads it.
+    fn stage(text: &str) -> Result<Stage, toml::de::Error> {
+        toml::from_str::<StageSpec>(text).map(Stage::from)
+    }
 
     fn pend(m: f64, l: f64, q: f64) -> Stage {
         Stage {
@@ -869,7 +802,7 @@ mod tests {
     }
 
     fn one(text: &str) -> Chain {
-        let stage: Stage = toml::from_str(text).unwrap();
+        let stage = stage(text).unwrap();
         Chain {
             stages: vec![stage],
         }
@@ -1017,7 +950,7 @@ mod tests {
         // a dense 2x2 solve.
         let c = Chain {
             stages: vec![
-                toml::from_str(
+                stage(
                     r#"mass = 100
                        q = 20
                        damping = "viscous"
@@ -1049,14 +982,14 @@ mod tests {
 
     #[test]
     fn unknown_stage_field_is_an_error() {
-        let e = toml::from_str::<Stage>(
+        let e = stage(
             r#"mass = 1
                restoring = { kind = "pendulum", lenght = 0.3 }"#,
         )
         .unwrap_err()
         .to_string();
         assert!(e.contains("lenght") || e.contains("length"), "{e}");
-        let e = toml::from_str::<Stage>(
+        let e = stage(
             r#"mass = "1 m"
                restoring = { kind = "pendulum", length = 0.3 }"#,
         )
@@ -1070,7 +1003,7 @@ mod tests {
         // The chain shown in docs/control.md.
         #[derive(Deserialize)]
         struct F {
-            chain: Vec<Stage>,
+            chain: Vec<StageSpec>,
         }
         let f: F = toml::from_str(
             r#"chain = [
@@ -1080,7 +1013,9 @@ mod tests {
 ]"#,
         )
         .unwrap();
-        let c = Chain { stages: f.chain };
+        let c = Chain {
+            stages: f.chain.into_iter().map(Stage::from).collect(),
+        };
         let fr = c.stage_frequencies_hz().unwrap();
         // IP: K = k_flex - (M + m/2) g / L with M = 1074.2 kg carried.
         let k = 24117.0 - (1074.2 + 3.0) * G_N / 0.5;

@@ -196,8 +196,7 @@ pub fn ellip_ke(m: f64) -> (f64, f64) {
 }
 
 /// How the ends of an Euler column are held.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum ColumnEnds {
     /// Clamped at both ends: `P_c = 4 pi^2 E I / L^2`.
     #[default]

@@ -28,9 +28,9 @@
 //! (for ground, from the global origin), in global axes. Every error names
 //! the field (`element.ribbon.bottom.body`, `body.tm.inertia`).
 
-use crate::assembly::blade::BladeSpec;
 use crate::assembly::builder::{
-    AssemblyBuilder, BodyDesc, ElementDesc, End, ReadoutDesc, SectionDesc, Shape, SpringDesc,
+    AssemblyBuilder, BladeDesc, BodyDesc, ElementDesc, End, ReadoutDesc, SectionDesc, Shape,
+    SpringDesc,
 };
 use crate::assembly::{invalid, Assembly, AssemblyError, Linearise, Thermoelastic};
 use crate::material::{MaterialDb, MaterialSpec};
@@ -691,6 +691,46 @@ pub fn load_model(text: &str) -> Result<LoadedModel, AssemblyError> {
 
 /// The embedded AIGO model (`data/models/aigo.toml`, copied to `examples/assembly/aigo.toml`).
 pub const AIGO_TOML: &str = include_str!("../../data/models/aigo.toml");
+
+/// `blade = { ... }` on an `[[element]]` or a 1-D chain stage.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BladeSpec {
+    /// Vertical stiffness of the blade (the blades of all the copies of a
+    /// mirrored element each have this stiffness), N/m.
+    pub stiffness: Stiffness,
+    /// Constant structural loss angle (instead of `material`).
+    #[serde(default)]
+    pub loss: Option<f64>,
+    /// Blade material: its bulk loss plus thermoelastic loss (needs
+    /// `thickness`).
+    #[serde(default)]
+    pub material: Option<String>,
+    /// Blade thickness (for the thermoelastic loss), m.
+    #[serde(default)]
+    pub thickness: Option<Length>,
+    /// Tip direction in global axes, `[x, y, z]` (normalised; default
+    /// `[0, 0, 1]`, vertical): the blade is soft along it.
+    #[serde(default)]
+    pub direction: Option<[f64; 3]>,
+    /// Stiffness across the tip direction, N/m (default: rigid).
+    #[serde(default)]
+    pub across_stiffness: Option<Stiffness>,
+}
+
+impl BladeSpec {
+    /// The typed description (SI values) of this file entry.
+    pub fn desc(&self) -> BladeDesc {
+        BladeDesc {
+            stiffness_n_per_m: self.stiffness.si,
+            loss: self.loss,
+            material: self.material.clone(),
+            thickness_m: self.thickness.map(|t| t.si),
+            direction: self.direction,
+            across_stiffness_n_per_m: self.across_stiffness.map(|k| k.si),
+        }
+    }
+}
 
 #[cfg(test)]
 mod override_tests {

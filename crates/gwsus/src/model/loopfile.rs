@@ -168,7 +168,7 @@ pub struct PlantSpec {
     pub csv: Option<String>,
     /// Isolation chain (transfer-matrix method), ground to last mass,
     /// sampled on the `[analysis] freq` grid.
-    pub chain: Option<Vec<crate::isolation::Stage>>,
+    pub chain: Option<Vec<crate::model::isolation::StageSpec>>,
     /// A suspension model (assembly file) with a named drive and response.
     pub suspension: Option<SuspensionSpec>,
 }
@@ -985,7 +985,7 @@ pub fn build_plant(
             what: "a chain plant is sampled: give [analysis] freq = { start, stop, points }".into(),
         })?;
         let chain = crate::isolation::Chain {
-            stages: stages.clone(),
+            stages: stages.iter().cloned().map(Into::into).collect(),
         };
         return Ok(Plant::Sampled(chain.transmission(grid)?.map(|v| v * dc)));
     }
@@ -1014,7 +1014,7 @@ pub fn plant_at(
     let dc = plant_form_dc(p)?;
     if let Some(stages) = &p.chain {
         let chain = crate::isolation::Chain {
-            stages: stages.clone(),
+            stages: stages.iter().cloned().map(Into::into).collect(),
         };
         return Ok(chain
             .transmission_values(freq_hz)?

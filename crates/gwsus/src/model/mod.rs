@@ -8,10 +8,12 @@
 //! isolation, control, electrostatic) -> model (files) -> CLI and Python;
 //! the physics modules do not import this one.
 //!
-//! - [`assembly`]: the 6-DOF assembly model file (docs/model.md);
+//! - [`assembly`]: the 6-DOF assembly model file (docs/model.md), and
+//!   [`chain`]: the 1-D chain file of `gwsus chain`;
 //! - [`element`]: the element-problem file (docs/elements.md);
 //! - [`loopfile`]: the control-loop file (docs/control.md), whose plants may
-//!   be isolation chains or suspension models;
+//!   be isolation chains ([`isolation`]: the stages' schema) or suspension
+//!   models;
 //! - [`pin`]: the contact-pin file of `gwsus pin` (docs/pin.md);
 //! - [`field`]: the field-problem file of `gwsus field`, [`esd`]: the
 //!   actuator file of `gwsus esd`, and [`damping`]: the local-damping file
@@ -21,14 +23,16 @@
 //!   closed-loop responses of loop files (docs/control.md);
 //! - [`overrides`]: `--set PATH=VALUE` on any of them (docs/conventions.md).
 //!
-//! Still to move here (issue 11): the 1-D chain schemas, the chapter-2 suspension file (in the CLI today) and the
+//! Still to move here (issue 11): the chapter-2 suspension file (in the CLI today) and the
 //! `Deserialize` derives that remain on physics types.
 
 pub mod assembly;
+pub mod chain;
 pub mod damping;
 pub mod element;
 pub mod esd;
 pub mod field;
+pub mod isolation;
 pub mod loopfile;
 pub mod overrides;
 pub mod pin;

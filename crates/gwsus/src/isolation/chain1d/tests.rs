@@ -1,4 +1,6 @@
 use super::*;
+use crate::constants::G_N;
+use crate::model::chain::load_chain;
 
 const QUAD: &str = include_str!("../../../../../examples/assembly/quad-1d.toml");
 
