@@ -47,14 +47,7 @@ pub fn apply_sets<T: serde::de::DeserializeOwned>(
     text: &str,
     sets: &[String],
 ) -> anyhow::Result<String> {
-    let pairs = gwsus::model::overrides::parse_sets(sets)?;
-    let out = gwsus::model::overrides::apply(text, &pairs)?;
-    if !pairs.is_empty() && toml::from_str::<T>(&out).is_err() {
-        if let Some(e) = gwsus::model::overrides::blame::<T>(text, &pairs) {
-            return Err(e.into());
-        }
-    }
-    Ok(out)
+    Ok(gwsus::model::overrides::apply_checked::<T>(text, sets)?)
 }
 
 /// Print a warning on stderr (results stay on stdout, so `--json` output

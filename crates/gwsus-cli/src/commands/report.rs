@@ -529,8 +529,8 @@ pub fn run(args: Args) -> Result<()> {
         return super::report_assembly::run(&text, &source, &args.sets, &args.out, args.json);
     }
     let model = match &args.model {
-        Some(p) => Model::from_path(p, &args.sets)?,
-        None => Model::embedded(&args.sets)?,
+        Some(p) => crate::model::from_path(p, &args.sets)?,
+        None => crate::model::embedded(&args.sets)?,
     };
     for w in &model.warnings {
         warn(w);

@@ -21,10 +21,12 @@
 //!   `[sensor]` schema, [`esd::LrcSensorSpec`] (docs/electrostatic.md);
 //! - [`simulate`]: the mirror-stop file of `gwsus simulate`, and the
 //!   closed-loop responses of loop files (docs/control.md);
+//! - [`suspension`]: the chapter-2 suspension file of `gwsus report`
+//!   (one mass on N identical elements);
 //! - [`overrides`]: `--set PATH=VALUE` on any of them (docs/conventions.md).
 //!
-//! Still to move here (issue 11): the chapter-2 suspension file (in the CLI today) and the
-//! `Deserialize` derives that remain on physics types.
+//! Still to move here (issue 11): the `Deserialize` derives that remain on
+//! the material and noise types.
 
 pub mod assembly;
 pub mod chain;
@@ -37,3 +39,4 @@ pub mod loopfile;
 pub mod overrides;
 pub mod pin;
 pub mod simulate;
+pub mod suspension;

@@ -134,6 +134,24 @@ pub fn apply_values(
     Ok(())
 }
 
+/// `--set PATH=VALUE` arguments applied to the text of a file of schema
+/// `T`: [`parse_sets`], then [`apply`]; where the result no longer reads as
+/// a `T` but the file itself did, the error is [`blame`]'s, naming the
+/// `--set` that broke it (not a line of the rewritten text).
+pub fn apply_checked<T: serde::de::DeserializeOwned>(
+    text: &str,
+    sets: &[String],
+) -> Result<String, OverrideError> {
+    let pairs = parse_sets(sets)?;
+    let out = apply(text, &pairs)?;
+    if !pairs.is_empty() && toml::from_str::<T>(&out).is_err() {
+        if let Some(e) = blame::<T>(text, &pairs) {
+            return Err(e);
+        }
+    }
+    Ok(out)
+}
+
 /// Which `--set` makes `text` stop deserialising as a `T`: the first one
 /// that breaks it, as an error naming that `--set` and the schema's
 /// complaint without a position in the rewritten text (which the user never
