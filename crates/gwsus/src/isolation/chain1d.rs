@@ -59,10 +59,11 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::assembly::blade::Blade;
-use crate::constants::K_B;
+use crate::assembly::builder::BladeDesc;
+use crate::constants::{G_N, K_B};
 use crate::dynamics::LossSelect;
 use crate::material::loss::{surface_loss, thermoelastic_strength, thermoelastic_tau};
-use crate::material::Material;
+use crate::material::{Material, MaterialDb};
 use crate::section::{BendDir, Motion, Profile};
 use num_complex::Complex64;
 use serde::Serialize;
@@ -136,6 +137,332 @@ pub struct Chain1d {
     pub theta: f64,
     /// Stages, top first.
     pub stages: Vec<Stage>,
+}
+
+/// One stage of a 1-D chain as a designer describes it, in SI values
+/// (what a `[[stage]]` of a chain file gives; [`Chain1dBuilder::stage`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct StageDesc {
+    /// Name (error messages say `stage.NAME.FIELD`).
+    pub name: String,
+    /// Mass of the stage's body, kg.
+    pub mass_kg: f64,
+    /// Wire length (the pendulum length), m.
+    pub length_m: f64,
+    /// Number of wires, 1 to 10000.
+    pub wires: usize,
+    /// Wire material (a name in the builder's database).
+    pub material: String,
+    /// Wire radius (a tapered fibre's middle radius), m.
+    pub radius_m: f64,
+    /// Tapered fibre ends: (end radius, length of each end), m.
+    pub taper: Option<(f64, f64)>,
+    /// Dilution factor of the horizontal loss (`None`: `L / d_bend`).
+    pub dilution: Option<f64>,
+    /// Blade spring at the top of the wires (vertical, in series; a 1-D
+    /// chain's blades have no tip direction or stiffness across).
+    pub blade: Option<BladeDesc>,
+    /// Temperature, K (`None`: the chain's).
+    pub temperature_k: Option<f64>,
+    /// The continuum wire model (violin and bounce modes) instead of the
+    /// lumped one.
+    pub continuum: bool,
+    /// The wires' axial compliance in a lumped stage's vertical spring
+    /// (pygwinc's upper stages use the blade alone: `false`).
+    pub wire_vertical: bool,
+}
+
+impl StageDesc {
+    /// A lumped stage of `wires` round wires of `material`, radius
+    /// `radius_m`, length `length_m`, carrying a body of `mass_kg`; no
+    /// taper, blade or dilution override, at the chain's temperature.
+    #[must_use]
+    pub fn new(
+        name: &str,
+        mass_kg: f64,
+        length_m: f64,
+        wires: usize,
+        material: &str,
+        radius_m: f64,
+    ) -> StageDesc {
+        StageDesc {
+            name: name.to_string(),
+            mass_kg,
+            length_m,
+            wires,
+            material: material.to_string(),
+            radius_m,
+            taper: None,
+            dilution: None,
+            blade: None,
+            temperature_k: None,
+            continuum: false,
+            wire_vertical: true,
+        }
+    }
+
+    /// Tapered fibre ends of radius `radius_m`, each `length_m` long.
+    #[must_use]
+    pub fn taper(mut self, radius_m: f64, length_m: f64) -> StageDesc {
+        self.taper = Some((radius_m, length_m));
+        self
+    }
+
+    /// A blade spring above the wires.
+    #[must_use]
+    pub fn blade(mut self, blade: BladeDesc) -> StageDesc {
+        self.blade = Some(blade);
+        self
+    }
+
+    /// The continuum (violin and bounce) wire model.
+    #[must_use]
+    pub fn continuum(mut self) -> StageDesc {
+        self.continuum = true;
+        self
+    }
+
+    /// Leave the wires' axial compliance out of the lumped vertical spring.
+    #[must_use]
+    pub fn without_wire_vertical(mut self) -> StageDesc {
+        self.wire_vertical = false;
+        self
+    }
+
+    /// The stage's own temperature, K.
+    #[must_use]
+    pub fn temperature(mut self, temperature_k: f64) -> StageDesc {
+        self.temperature_k = Some(temperature_k);
+        self
+    }
+
+    /// A given dilution factor of the horizontal loss.
+    #[must_use]
+    pub fn dilution(mut self, dilution: f64) -> StageDesc {
+        self.dilution = Some(dilution);
+        self
+    }
+}
+
+/// Typed builder of a [`Chain1d`]: stages top first, materials from a
+/// database (the embedded one unless [`Chain1dBuilder::materials`] gives
+/// another). The chain file loader ([`crate::model::chain`]) calls it, so a
+/// chain built in code and one loaded from a file are the same chain, and
+/// errors name the field as the file spells it (`stage.tm.radius`,
+/// `chain.gravity`).
+///
+/// ```
+/// use gwsus::isolation::chain1d::{Chain1d, StageDesc};
+///
+/// // One 40 kg test mass on four 0.6 m fused-silica fibres of 200 um radius.
+/// let chain = Chain1d::builder("single")
+///     .stage(StageDesc::new("tm", 40.0, 0.6, 4, "fused-silica", 200e-6))
+///     .build()
+///     .unwrap();
+/// // the lumped pendulum: x/F -> -1/(m w^2) far above sqrt(g/L) / 2 pi = 0.64 Hz
+/// let r = chain.response(&[100.0]).unwrap();
+/// let w = 2.0 * std::f64::consts::PI * 100.0;
+/// assert!((r.h_tf[0].re * 40.0 * w * w + 1.0).abs() < 1e-3);
+/// ```
+#[derive(Clone, Debug)]
+pub struct Chain1dBuilder {
+    name: String,
+    temperature_k: f64,
+    gravity: f64,
+    vh_coupling: f64,
+    te_stress: bool,
+    materials: MaterialDb,
+    stages: Vec<StageDesc>,
+}
+
+impl Chain1d {
+    /// A builder for a chain named `name`: 300 K, standard gravity, no
+    /// vertical-to-beam coupling, the stress-dependent thermoelastic
+    /// strength, the embedded material database.
+    pub fn builder(name: &str) -> Chain1dBuilder {
+        Chain1dBuilder {
+            name: name.to_string(),
+            temperature_k: 300.0,
+            gravity: G_N,
+            vh_coupling: 0.0,
+            te_stress: true,
+            materials: MaterialDb::embedded(),
+            stages: Vec::new(),
+        }
+    }
+}
+
+impl Chain1dBuilder {
+    /// The temperature of every stage without its own, K.
+    #[must_use]
+    pub fn temperature(mut self, temperature_k: f64) -> Self {
+        self.temperature_k = temperature_k;
+        self
+    }
+
+    /// Gravity, m/s^2.
+    #[must_use]
+    pub fn gravity(mut self, g: f64) -> Self {
+        self.gravity = g;
+        self
+    }
+
+    /// Vertical-to-beam coupling angle theta, rad (-0.1 to 0.1).
+    #[must_use]
+    pub fn vh_coupling(mut self, theta: f64) -> Self {
+        self.vh_coupling = theta;
+        self
+    }
+
+    /// The wires' thermoelastic strength: stress-dependent (`true`, Cagnoli
+    /// and Willems 2002, as pygwinc) or linear (thesis eq. 2.9).
+    #[must_use]
+    pub fn stress_thermoelastic(mut self, stress: bool) -> Self {
+        self.te_stress = stress;
+        self
+    }
+
+    /// The material database the stages' names are looked up in.
+    #[must_use]
+    pub fn materials(mut self, db: MaterialDb) -> Self {
+        self.materials = db;
+        self
+    }
+
+    /// Add a stage below the ones already added.
+    #[must_use]
+    pub fn stage(mut self, stage: StageDesc) -> Self {
+        self.stages.push(stage);
+        self
+    }
+
+    /// Check every value, resolve the materials at each stage's temperature
+    /// and the tensions from the loads below.
+    pub fn build(self) -> Result<Chain1d, ChainError> {
+        let db = &self.materials;
+        let t0 = self.temperature_k;
+        let g = self.gravity;
+        let theta = self.vh_coupling;
+        if !(t0.is_finite() && t0 > 0.0) {
+            return Err(invalid(
+                "chain.temperature",
+                format!("{t0} K: must be positive"),
+            ));
+        }
+        // a coupling angle, rad: the small-angle form holds to 0.1 rad
+        // (pygwinc's is 1e-3); 1e300 overflowed the noise to infinity
+        if !(theta.is_finite() && theta.abs() <= 0.1) {
+            return Err(invalid(
+                "chain.vh_coupling",
+                format!("{theta}: must be -0.1 to 0.1 rad (a small angle)"),
+            ));
+        }
+        // the pendulum restoring force needs gravity pointing down: 0 or a
+        // negative value gave NaN transfer functions
+        if !(g.is_finite() && g > 0.0) {
+            return Err(invalid(
+                "chain.gravity",
+                format!("{g} m/s^2: must be positive (9.80665 on Earth)"),
+            ));
+        }
+        if self.stages.is_empty() {
+            return Err(invalid("stage", "a chain needs at least one stage"));
+        }
+        let lookup = |name: &str, t: f64| -> Result<Material, String> {
+            db.get_at(name, t).cloned().map_err(|e| match e {
+                // the temperature is at fault, not the material (issue 15
+                // item 5): say which one set it
+                crate::material::MaterialError::NotAtTemperature { .. } => format!(
+                    "{e}; set chain.temperature (default 300 K) or the stage's temperature to a tabulated one"
+                ),
+                e => e.to_string(),
+            })
+        };
+        let mut stages = Vec::new();
+        for (i, s) in self.stages.iter().enumerate() {
+            let f = |x: &str| format!("stage.{}.{x}", s.name);
+            let temperature_k = s.temperature_k.unwrap_or(t0);
+            let positive = [
+                ("mass", s.mass_kg),
+                ("length", s.length_m),
+                ("radius", s.radius_m),
+                ("temperature", temperature_k),
+            ];
+            for (k, v) in positive {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(invalid(f(k), format!("{v}: must be positive")));
+                }
+            }
+            if s.wires == 0 {
+                return Err(invalid(f("wires"), "must be at least 1"));
+            }
+            let material =
+                lookup(&s.material, temperature_k).map_err(|e| invalid(f("material"), e))?;
+            if let Some((radius, length)) = s.taper {
+                if !(radius > 0.0) {
+                    return Err(invalid(f("taper.radius"), "must be positive"));
+                }
+                if !(length > 0.0 && 2.0 * length < s.length_m) {
+                    return Err(invalid(
+                        f("taper.length"),
+                        "must be positive and less than half the fibre length",
+                    ));
+                }
+            }
+            if let Some(d) = s.dilution {
+                if !(d.is_finite() && d > 0.0) {
+                    return Err(invalid(f("dilution"), format!("{d}: must be positive")));
+                }
+            }
+            let blade = match &s.blade {
+                None => None,
+                // the chain is 1-D: its blades act along the vertical alone
+                Some(b) if b.direction.is_some() || b.across_stiffness_n_per_m.is_some() => {
+                    let sub = if b.direction.is_some() {
+                        "direction"
+                    } else {
+                        "across_stiffness"
+                    };
+                    return Err(invalid(
+                        f(&format!("blade.{sub}")),
+                        "a 1-D chain's blades are vertical: give the tip direction and the stiffness across it in a 6-DOF assembly file",
+                    ));
+                }
+                Some(b) => Some(
+                    b.resolve(temperature_k, |m| lookup(m, temperature_k))
+                        .map_err(|(sub, msg)| invalid(f(&format!("blade.{sub}")), msg))?,
+                ),
+            };
+            if !s.continuum && !s.wire_vertical && blade.is_none() {
+                return Err(invalid(
+                    f("wire_vertical"),
+                    "without the wire and without a blade the stage has no vertical spring",
+                ));
+            }
+            let load: f64 = self.stages[i..].iter().map(|t| t.mass_kg).sum();
+            stages.push(Stage {
+                name: s.name.clone(),
+                mass_kg: s.mass_kg,
+                length_m: s.length_m,
+                n_wires: s.wires,
+                material,
+                radius_m: s.radius_m,
+                taper: s.taper,
+                dilution: s.dilution,
+                blade,
+                temperature_k,
+                continuum: s.continuum,
+                wire_vertical: s.wire_vertical,
+                te_stress: self.te_stress,
+                tension_n: load * g / s.wires as f64,
+            });
+        }
+        Ok(Chain1d {
+            name: self.name,
+            theta,
+            stages,
+        })
+    }
 }
 
 /// The chain's outputs on a frequency vector.

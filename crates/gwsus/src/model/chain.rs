@@ -7,8 +7,8 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::constants::G_N;
-use crate::isolation::chain1d::{Chain1d, ChainError, Stage};
-use crate::material::{Material, MaterialDb, MaterialSpec};
+use crate::isolation::chain1d::{Chain1d, ChainError, StageDesc};
+use crate::material::{MaterialDb, MaterialSpec};
 use crate::model::assembly::BladeSpec;
 use crate::units::{Acceleration, Length, Mass, Temperature};
 use serde::Deserialize;
@@ -110,30 +110,12 @@ impl ChainFile {
         toml::from_str(text).map_err(|e| ChainError::Parse(e.to_string()))
     }
 
-    /// Resolve materials (embedded database plus the file's) and loads.
+    /// Resolve materials (embedded database plus the file's) and loads,
+    /// through [`Chain1d::builder`].
     pub fn build(&self) -> Result<Chain1d, ChainError> {
         let db = MaterialDb::embedded()
             .with_overrides(&self.material)
             .map_err(|e| invalid("material", e.to_string()))?;
-        let t0 = self.chain.temperature.map(|t| t.si).unwrap_or(300.0);
-        let g = self.chain.gravity.map(|g| g.si).unwrap_or(G_N);
-        let theta = self.chain.vh_coupling.unwrap_or(0.0);
-        // a coupling angle, rad: the small-angle form holds to 0.1 rad
-        // (pygwinc's is 1e-3); 1e300 overflowed the noise to infinity
-        if !(theta.is_finite() && theta.abs() <= 0.1) {
-            return Err(invalid(
-                "chain.vh_coupling",
-                format!("{theta}: must be -0.1 to 0.1 rad (a small angle)"),
-            ));
-        }
-        // the pendulum restoring force needs gravity pointing down: 0 or a
-        // negative value gave NaN transfer functions
-        if !(g.is_finite() && g > 0.0) {
-            return Err(invalid(
-                "chain.gravity",
-                format!("{g} m/s^2: must be positive (9.80665 on Earth)"),
-            ));
-        }
         let te_stress = match self.chain.thermoelastic.as_deref() {
             None | Some("stress") => true,
             Some("linear") => false,
@@ -144,119 +126,39 @@ impl ChainFile {
                 ))
             }
         };
-        if self.stage.is_empty() {
-            return Err(invalid("stage", "a chain needs at least one stage"));
-        }
-        let lookup = |name: &str, t: f64| -> Result<Material, String> {
-            db.get_at(name, t).cloned().map_err(|e| match e {
-                // the temperature is at fault, not the material (issue 15
-                // item 5): say which one set it
-                crate::material::MaterialError::NotAtTemperature { .. } => format!(
-                    "{e}; set chain.temperature (default 300 K) or the stage's temperature to a tabulated one"
-                ),
-                e => e.to_string(),
-            })
-        };
-        let mut stages = Vec::new();
-        for (i, s) in self.stage.iter().enumerate() {
-            let f = |x: &str| format!("stage.{}.{x}", s.name);
-            let temperature_k = s.temperature.map(|t| t.si).unwrap_or(t0);
-            let positive = [
-                ("mass", s.mass.si),
-                ("length", s.length.si),
-                ("radius", s.radius.si),
-                ("temperature", temperature_k),
-            ];
-            for (k, v) in positive {
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(invalid(f(k), format!("{v}: must be positive")));
-                }
-            }
-            if s.wires == 0 {
-                return Err(invalid(f("wires"), "must be at least 1"));
-            }
-            let material =
-                lookup(&s.material, temperature_k).map_err(|e| invalid(f("material"), e))?;
-            let taper = match &s.taper {
-                None => None,
-                Some(t) => {
-                    if !(t.radius.si > 0.0) {
-                        return Err(invalid(f("taper.radius"), "must be positive"));
-                    }
-                    if !(t.length.si > 0.0 && 2.0 * t.length.si < s.length.si) {
-                        return Err(invalid(
-                            f("taper.length"),
-                            "must be positive and less than half the fibre length",
-                        ));
-                    }
-                    Some((t.radius.si, t.length.si))
-                }
-            };
-            if let Some(d) = s.dilution {
-                if !(d.is_finite() && d > 0.0) {
-                    return Err(invalid(f("dilution"), format!("{d}: must be positive")));
-                }
-            }
-            let blade = match &s.blade {
-                None => None,
-                // the chain is 1-D: its blades act along the vertical alone
-                Some(b) if b.direction.is_some() || b.across_stiffness.is_some() => {
-                    let sub = if b.direction.is_some() {
-                        "direction"
-                    } else {
-                        "across_stiffness"
-                    };
-                    return Err(invalid(
-                        f(&format!("blade.{sub}")),
-                        "a 1-D chain's blades are vertical: give the tip direction and the stiffness across it in a 6-DOF assembly file",
-                    ));
-                }
-                Some(b) => Some(
-                    b.desc()
-                        .resolve(temperature_k, |m| lookup(m, temperature_k))
-                        .map_err(|(sub, msg)| invalid(f(&format!("blade.{sub}")), msg))?,
-                ),
-            };
+        let mut b = Chain1d::builder(&self.chain.name)
+            .materials(db)
+            .temperature(self.chain.temperature.map(|t| t.si).unwrap_or(300.0))
+            .gravity(self.chain.gravity.map(|g| g.si).unwrap_or(G_N))
+            .vh_coupling(self.chain.vh_coupling.unwrap_or(0.0))
+            .stress_thermoelastic(te_stress);
+        for s in &self.stage {
             let continuum = match s.model.as_deref() {
                 None | Some("lumped") => false,
                 Some("continuum") => true,
                 Some(o) => {
                     return Err(invalid(
-                        f("model"),
+                        format!("stage.{}.model", s.name),
                         format!("{o:?}: use \"lumped\" or \"continuum\""),
                     ))
                 }
             };
-            let wire_vertical = s.wire_vertical.unwrap_or(true);
-            if !continuum && !wire_vertical && blade.is_none() {
-                return Err(invalid(
-                    f("wire_vertical"),
-                    "without the wire and without a blade the stage has no vertical spring",
-                ));
-            }
-            let load: f64 = self.stage[i..].iter().map(|t| t.mass.si).sum();
-            stages.push(Stage {
+            b = b.stage(StageDesc {
                 name: s.name.clone(),
                 mass_kg: s.mass.si,
                 length_m: s.length.si,
-                n_wires: s.wires,
-                material,
+                wires: s.wires,
+                material: s.material.clone(),
                 radius_m: s.radius.si,
-                taper,
+                taper: s.taper.as_ref().map(|t| (t.radius.si, t.length.si)),
                 dilution: s.dilution,
-                blade,
-                temperature_k,
+                blade: s.blade.as_ref().map(BladeSpec::desc),
+                temperature_k: s.temperature.map(|t| t.si),
                 continuum,
-                wire_vertical,
-                te_stress,
-                tension_n: load * g / s.wires as f64,
+                wire_vertical: s.wire_vertical.unwrap_or(true),
             });
         }
-        Ok(Chain1d {
-            name: self.chain.name.clone(),
-            theta,
-            stages,
-        })
+        b.build()
     }
 }
 

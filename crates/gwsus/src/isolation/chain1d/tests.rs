@@ -260,3 +260,69 @@ fn small_loss_sqrt_series_is_the_square_root() {
         assert!((got.im - want.im).abs() <= 3e-16 * want.im.abs(), "{phi}");
     }
 }
+
+/// The typed builder and the chain file give the same chain (issue 11
+/// item 2), and its errors name the field as the file spells it.
+#[test]
+fn builder_chain_is_the_file_chain() {
+    use crate::assembly::builder::BladeDesc;
+    let text = r#"
+[chain]
+name = "two stages"
+temperature = "300 K"
+vh_coupling = 1e-3
+
+[[stage]]
+name = "pum"
+mass = "40 kg"
+length = "0.34 m"
+wires = 4
+material = "steel-c85"
+radius = "300 um"
+blade = { stiffness = "5000 N/m", loss = 1e-4 }
+
+[[stage]]
+name = "tm"
+mass = "40 kg"
+length = "0.6 m"
+wires = 4
+material = "fused-silica"
+radius = "200 um"
+taper = { radius = "400 um", length = "20 mm" }
+model = "continuum"
+temperature = "300 K"
+"#;
+    let from_file = load_chain(text).unwrap();
+    let mut blade = BladeDesc::new(5000.0);
+    blade.loss = Some(1e-4);
+    let built = Chain1d::builder("two stages")
+        .temperature(300.0)
+        .vh_coupling(1e-3)
+        .stage(StageDesc::new("pum", 40.0, 0.34, 4, "steel-c85", 300e-6).blade(blade))
+        .stage(
+            StageDesc::new("tm", 40.0, 0.6, 4, "fused-silica", 200e-6)
+                .taper(400e-6, 0.02)
+                .continuum()
+                .temperature(300.0),
+        )
+        .build()
+        .unwrap();
+    assert_eq!(built, from_file);
+    // tensions from the loads below: 80 kg on the upper four wires
+    assert!((built.stages[0].tension_n - 80.0 * G_N / 4.0).abs() < 1e-12);
+    let e = Chain1d::builder("x")
+        .stage(StageDesc::new("tm", 40.0, -0.6, 4, "fused-silica", 200e-6))
+        .build()
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("stage.tm.length: -0.6"), "{e}");
+    let e = Chain1d::builder("x")
+        .temperature(0.0)
+        .stage(StageDesc::new("tm", 40.0, 0.6, 4, "fused-silica", 200e-6))
+        .build()
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("chain.temperature"), "{e}");
+    let e = Chain1d::builder("x").build().unwrap_err().to_string();
+    assert!(e.contains("at least one stage"), "{e}");
+}
