@@ -140,3 +140,27 @@ fn file_schemas_leave_the_physics_modules_and_do_not_come_back() {
         count("model")
     );
 }
+
+/// Physics takes typed values (issue 11 item 1): no TOML reading outside
+/// tests in the physics modules the issue names.
+#[test]
+fn physics_modules_read_no_toml() {
+    let mut bad = Vec::new();
+    for m in [
+        "element",
+        "assembly",
+        "control",
+        "isolation",
+        "electrostatic",
+    ] {
+        for (p, c) in sources(m) {
+            if c.lines()
+                .filter(|l| !l.trim_start().starts_with("//"))
+                .any(|l| l.contains("toml::"))
+            {
+                bad.push(p);
+            }
+        }
+    }
+    assert!(bad.is_empty(), "physics code reads TOML: {bad:?}");
+}
