@@ -31,6 +31,7 @@ pub mod modes;
 pub mod noise;
 pub mod numerics;
 pub mod pin;
+pub mod report;
 pub mod section;
 pub mod study;
 pub mod units;

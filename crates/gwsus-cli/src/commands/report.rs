@@ -10,30 +10,17 @@
 //! `noise.csv`, `loss.svg/png`, `noise.svg/png`, `summary.md` and
 //! `report.json`.
 //!
-//! The work is split in three steps: [`compute`] builds a [`Report`],
+//! The report itself is the library's [`gwsus::report::suspension`]
+//! (`compute` builds a [`Report`], whose doc gives the JSON);
 //! [`print_table`] and [`write_files`] present it.
-//!
-//! JSON schema (`--json`, and `report.json`): the [`Report`] struct, i.e.
-//! `{model: {name, description, source}, suspension: {material, n_elements,
-//! mass_kg, length_m, temperature_k, profile}, test_mass_kg, load: {tension_n,
-//! area_m2, stress_pa, breaking_strength_pa, working_stress_pa,
-//! safety_factor, fraction_of_breaking, above_working_stress}, modes:
-//! {pendulum_hz, bounce_hz, first_violin_hz}, dilution: {x, y,
-//! x_eq_2_15_as_printed}, coupling: {y_to_x, z_to_x}, loss: [{frequency_hz,
-//! x, y, z}] (each a `{frequency_hz, bulk, surface, thermoelastic, total}`
-//! loss breakdown), noise: [{frequency_hz, x, y, z, y_coupled, z_coupled,
-//! total, x_eq_2_18}] (amplitude spectral densities in m/sqrt(Hz)), files}`.
 
 use super::{num, warn};
 use crate::model::Model;
 use crate::output::OutDir;
 use crate::plot::LogLogPlot;
 use anyhow::{Context, Result};
-use gwsus::material::loss::LossBreakdown;
-use gwsus::noise::load::ElementLoad;
-use gwsus::noise::pendulum::{dilution_eq_2_15_as_printed, Coupling, Direction};
-use gwsus::section::{BendDir, Profile};
-use serde::{Deserialize, Serialize};
+use gwsus::report::suspension::{loss_row, noise_row};
+pub use gwsus::report::suspension::{LossRow, NoiseRow, Report};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -56,199 +43,6 @@ pub struct Args {
     /// (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
-}
-
-/// Names of the model.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
-pub struct ModelId {
-    /// Name.
-    pub name: String,
-    /// Description.
-    pub description: String,
-    /// Embedded or the file path.
-    pub source: String,
-}
-
-/// The suspension in SI.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
-pub struct SuspensionSummary {
-    /// Element material.
-    pub material: String,
-    /// Number of elements.
-    pub n_elements: usize,
-    /// Suspended mass, kg.
-    pub mass_kg: f64,
-    /// Element length, m.
-    pub length_m: f64,
-    /// Temperature, K.
-    pub temperature_k: f64,
-    /// Cross-section.
-    pub profile: Profile,
-}
-
-/// Mode frequencies of the simple model, Hz.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
-pub struct Modes {
-    /// Pendulum along x.
-    pub pendulum_hz: f64,
-    /// Bounce along z.
-    pub bounce_hz: f64,
-    /// First violin mode (eq. 2.3).
-    pub first_violin_hz: f64,
-}
-
-/// Dilution factors k_el / k_grav.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
-pub struct Dilution {
-    /// x pendulum (eq. 2.13, per-element tension).
-    pub x: f64,
-    /// y pendulum.
-    pub y: f64,
-    /// Eq. 2.15 as printed (ribbons only), for comparison.
-    pub x_eq_2_15_as_printed: Option<f64>,
-}
-
-/// Loss angles of the three motions at one frequency.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
-pub struct LossRow {
-    /// Frequency, Hz.
-    pub frequency_hz: f64,
-    /// Bending across the thickness (x pendulum).
-    pub x: LossBreakdown,
-    /// Bending across the width (y pendulum).
-    pub y: LossBreakdown,
-    /// Stretch (z bounce).
-    pub z: LossBreakdown,
-}
-
-/// Thermal noise along x at one frequency, amplitude spectral densities in
-/// m/sqrt(Hz).
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
-pub struct NoiseRow {
-    /// Frequency, Hz.
-    pub frequency_hz: f64,
-    /// x pendulum noise (eq. 2.1 oscillator).
-    pub x: f64,
-    /// y pendulum noise, uncoupled.
-    pub y: f64,
-    /// z bounce noise, uncoupled.
-    pub z: f64,
-    /// c y.
-    pub y_coupled: f64,
-    /// c z.
-    pub z_coupled: f64,
-    /// sqrt(x^2 + (c y)^2 + (c z)^2).
-    pub total: f64,
-    /// x from the high-frequency form, eq. 2.18.
-    pub x_eq_2_18: f64,
-}
-
-/// Everything the report shows.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
-pub struct Report {
-    /// The model.
-    pub model: ModelId,
-    /// The suspension.
-    pub suspension: SuspensionSummary,
-    /// Mass of the `[test_mass]` cylinder, kg.
-    pub test_mass_kg: Option<f64>,
-    /// Element load.
-    pub load: ElementLoad,
-    /// Modes.
-    pub modes: Modes,
-    /// Dilution.
-    pub dilution: Dilution,
-    /// Coupling (amplitude).
-    pub coupling: Coupling,
-    /// Loss table.
-    pub loss: Vec<LossRow>,
-    /// Noise table.
-    pub noise: Vec<NoiseRow>,
-    /// Files written.
-    pub files: Vec<String>,
-}
-
-fn noise_row(model: &Model, f: f64) -> NoiseRow {
-    let s = &model.suspension;
-    let n = s.coupled_noise(f, model.coupling);
-    NoiseRow {
-        frequency_hz: f,
-        x: n.x.sqrt(),
-        y: n.y.sqrt(),
-        z: n.z.sqrt(),
-        y_coupled: n.y_coupled.sqrt(),
-        z_coupled: n.z_coupled.sqrt(),
-        total: n.total.sqrt(),
-        x_eq_2_18: s.x_psd_high_frequency(f).sqrt(),
-    }
-}
-
-fn loss_row(model: &Model, f: f64) -> LossRow {
-    let s = &model.suspension;
-    LossRow {
-        frequency_hz: f,
-        x: s.loss(Direction::X, f),
-        y: s.loss(Direction::Y, f),
-        z: s.loss(Direction::Z, f),
-    }
-}
-
-/// Compute the report (no output).
-pub fn compute(model: &Model) -> Result<Report> {
-    let s = &model.suspension;
-    let load = s
-        .load()
-        .with_context(|| format!("model {}: suspension", model.source))?;
-    let printed = match s.profile {
-        Profile::Rectangle { thickness, width } => Some(dilution_eq_2_15_as_printed(
-            s.material.youngs_modulus_pa,
-            width,
-            thickness,
-            s.mass_kg,
-            s.length_m,
-            s.n_elements,
-        )),
-        _ => None,
-    };
-    Ok(Report {
-        model: ModelId {
-            name: model.name.clone(),
-            description: model.description.clone(),
-            source: model.source.clone(),
-        },
-        suspension: SuspensionSummary {
-            material: s.material.name.clone(),
-            n_elements: s.n_elements,
-            mass_kg: s.mass_kg,
-            length_m: s.length_m,
-            temperature_k: s.temperature_k,
-            profile: s.profile,
-        },
-        test_mass_kg: model.test_mass_kg,
-        load,
-        modes: Modes {
-            pendulum_hz: s.pendulum_frequency_hz(),
-            bounce_hz: s.bounce_frequency_hz(),
-            first_violin_hz: s.violin_frequency_hz(1),
-        },
-        dilution: Dilution {
-            x: s.dilution(BendDir::AcrossThickness),
-            y: s.dilution(BendDir::AcrossWidth),
-            x_eq_2_15_as_printed: printed,
-        },
-        coupling: model.coupling,
-        loss: model
-            .loss_frequencies
-            .iter()
-            .map(|&f| loss_row(model, f))
-            .collect(),
-        noise: model
-            .noise_frequencies
-            .iter()
-            .map(|&f| noise_row(model, f))
-            .collect(),
-        files: Vec::new(),
-    })
 }
 
 /// Log-spaced frequencies, `per_decade` points per decade from `f0` to `f1`.
@@ -535,7 +329,8 @@ pub fn run(args: Args) -> Result<()> {
     for w in &model.warnings {
         warn(w);
     }
-    let mut report = compute(&model)?;
+    let mut report = gwsus::report::suspension::compute(&model)
+        .with_context(|| format!("model {}: suspension", model.source))?;
     if report.load.above_working_stress {
         warn(&format!(
             "stress {} MPa is above the working stress of {} ({} MPa; thesis sec. 2.3.1)",
