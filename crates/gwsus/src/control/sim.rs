@@ -70,16 +70,48 @@ pub fn discretise(a: &Matrix, b: &Matrix, dt_s: f64) -> Result<Discretised, Cont
 
 impl Discretised {
     /// One step from state `x` with input `u`.
+    ///
+    /// Row i is `sum_j Phi_ij x_j + sum_j Gamma_ij u_j`, each sum taken term
+    /// by term in order from -0.0 (as `Iterator::sum`); four rows advance
+    /// together so their chains of additions overlap, which leaves every
+    /// row's rounding as it is.
     pub fn step(&self, x: &[f64], u: &[f64]) -> Vec<f64> {
         let n = self.phi.rows;
-        (0..n)
-            .map(|i| {
-                (0..n).map(|j| self.phi[(i, j)] * x[j]).sum::<f64>()
-                    + (0..self.gamma.cols)
-                        .map(|j| self.gamma[(i, j)] * u[j])
-                        .sum::<f64>()
-            })
-            .collect()
+        if n == 0 {
+            return Vec::new();
+        }
+        let x = &x[..n];
+        let input = |i: usize| -> f64 {
+            (0..self.gamma.cols)
+                .map(|j| self.gamma[(i, j)] * u[j])
+                .sum::<f64>()
+        };
+        let mut out = vec![0.0; n];
+        let blocks = self.phi.data.chunks_exact(4 * n);
+        let rest = blocks.remainder();
+        for (b, rows) in blocks.enumerate() {
+            let (r0, r) = rows.split_at(n);
+            let (r1, r) = r.split_at(n);
+            let (r2, r3) = r.split_at(n);
+            let mut s = [-0.0_f64; 4];
+            for j in 0..n {
+                let xj = x[j];
+                s[0] += r0[j] * xj;
+                s[1] += r1[j] * xj;
+                s[2] += r2[j] * xj;
+                s[3] += r3[j] * xj;
+            }
+            for (k, sk) in s.into_iter().enumerate() {
+                let i = 4 * b + k;
+                out[i] = sk + input(i);
+            }
+        }
+        let done = n - rest.len() / n;
+        for (k, row) in rest.chunks_exact(n).enumerate() {
+            let i = done + k;
+            out[i] = row.iter().zip(x).map(|(p, xj)| p * xj).sum::<f64>() + input(i);
+        }
+        out
     }
 }
 
@@ -618,6 +650,42 @@ pub fn simulate_response(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The blocked step is the plain row-by-row sum, bit for bit (every
+    /// row's additions in the same order), for sizes with and without a
+    /// remainder block, and for no states at all.
+    #[test]
+    fn step_is_the_plain_sum_bit_for_bit() {
+        for n in [0usize, 1, 3, 4, 7, 8, 13] {
+            let mut phi = Matrix::zeros(n, n);
+            let mut gamma = Matrix::zeros(n, 2);
+            for i in 0..n {
+                for j in 0..n {
+                    phi[(i, j)] = ((i * 7 + j * 3) % 11) as f64 / 3.0 - 1.6 + 1e-9 * j as f64;
+                }
+                gamma[(i, 0)] = 0.1 * i as f64 - 0.3;
+                gamma[(i, 1)] = -1.0 / (1.0 + i as f64);
+            }
+            let d = Discretised {
+                phi: phi.clone(),
+                gamma: gamma.clone(),
+                dt: 1e-3,
+            };
+            let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin() * 1e3).collect();
+            let u = [0.25, -3.0];
+            let got = d.step(&x, &u);
+            let want: Vec<f64> = (0..n)
+                .map(|i| {
+                    (0..n).map(|j| phi[(i, j)] * x[j]).sum::<f64>()
+                        + (0..2).map(|j| gamma[(i, j)] * u[j]).sum::<f64>()
+                })
+                .collect();
+            assert_eq!(got.len(), n);
+            for (g, w) in got.iter().zip(&want) {
+                assert_eq!(g.to_bits(), w.to_bits(), "n = {n}");
+            }
+        }
+    }
 
     #[test]
     fn bang_stop_matches_closed_form() {

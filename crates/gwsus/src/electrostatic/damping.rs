@@ -59,6 +59,7 @@ use crate::units::{
     Time, Voltage,
 };
 use num_complex::Complex64;
+use rayon::prelude::*;
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -626,6 +627,12 @@ impl Lti {
             }
         }
         Ok(out)
+    }
+
+    /// The response at each of `freq_hz` (in parallel; each frequency is
+    /// independent, so the numbers do not depend on the thread count).
+    pub fn responses(&self, freq_hz: &[f64]) -> Result<Vec<Vec<Vec<Complex64>>>> {
+        freq_hz.par_iter().map(|&f| self.response(f)).collect()
     }
 }
 
@@ -1249,11 +1256,17 @@ impl DampingSystem {
                 .eigenvalues()
                 .map_err(|e| ElectrostaticError::Solver(e.to_string()))
         };
-        let start = eig(0.0)?;
+        // The eigenvalues of every step in parallel (independent), then the
+        // matching in order.
+        let all: Vec<Result<Vec<C64>>> = (0..=steps)
+            .into_par_iter()
+            .map(|k| eig(k as f64 / steps as f64))
+            .collect();
+        let mut all = all.into_iter();
+        let start = all.next().expect("step 0")?;
         let mut track = start.clone();
-        for k in 1..=steps {
-            let next = eig(k as f64 / steps as f64)?;
-            track = match_nearest(&track, &next);
+        for next in all {
+            track = match_nearest(&track, &next?);
         }
         let mut out = Vec::new();
         for (f, dof) in &self.modes {
@@ -1436,10 +1449,13 @@ impl DampingSystem {
             closed_mismatched: Default::default(),
             quadrant_force: Default::default(),
         };
-        for &f in freq_hz {
-            let ro = open.response(f)?;
-            let ri = ideal.response(f)?;
-            let rm = mism.response(f)?;
+        let (ro_all, (ri_all, rm_all)) = rayon::join(
+            || open.responses(freq_hz),
+            || rayon::join(|| ideal.responses(freq_hz), || mism.responses(freq_hz)),
+        );
+        let (ro_all, ri_all, rm_all) = (ro_all?, ri_all?, rm_all?);
+        for (i, &f) in freq_hz.iter().enumerate() {
+            let (ro, ri, rm) = (&ro_all[i], &ri_all[i], &rm_all[i]);
             let g: Vec<f64> = (0..6).map(|k| self.ground_asd(&spec.noise, k, f)).collect();
             let air = self.cage_force_asd(&spec.noise);
             for j in 0..3 {
@@ -1456,12 +1472,12 @@ impl DampingSystem {
                         .map(|q| (r[j][6 + q].norm() * self.voltage_noise).powi(2))
                         .sum::<f64>()
                 };
-                s.open[j].push(seis(&ro).sqrt());
-                let (a, b) = (seis(&ri), sens(&ri));
+                s.open[j].push(seis(ro).sqrt());
+                let (a, b) = (seis(ri), sens(ri));
                 s.closed_seismic[j].push(a.sqrt());
                 s.closed_sensor_noise[j].push(b.sqrt());
                 s.closed[j].push((a + b).sqrt());
-                s.closed_mismatched[j].push((seis(&rm) + sens(&rm)).sqrt());
+                s.closed_mismatched[j].push((seis(rm) + sens(rm)).sqrt());
             }
             for q in 0..4 {
                 let o = 3 + q;
@@ -1600,8 +1616,8 @@ impl DampingSystem {
         let f_x = self.modes.iter().find(|m| m.1 == "L").map_or(1.0, |m| m.0);
         let leak = |lti: &Lti| -> Result<[f64; 2]> {
             let mut asd = [Vec::new(), Vec::new()];
-            for &f in &spectra.freq_hz {
-                let r = lti.response(f)?;
+            let all = lti.responses(&spectra.freq_hz)?;
+            for (&f, r) in spectra.freq_hz.iter().zip(&all) {
                 let g = self.ground_asd(&spec.noise, 0, f);
                 asd[0].push(r[1][0].norm() * g);
                 asd[1].push(r[2][0].norm() * g);
@@ -1701,43 +1717,73 @@ impl DampingSystem {
     pub fn analyse(&self, spec: &DampingSpec) -> Result<DampingReport> {
         let gs = spec.quadrants.sensor_gain;
         let ga = spec.quadrants.actuator_gain;
-        let modes = self.mode_q(&gs, &ga, 200)?;
-        let eigs = self
-            .closed_loop(1.0, &gs, &ga)?
-            .a
-            .eigenvalues()
-            .map_err(|e| ElectrostaticError::Solver(e.to_string()))?;
-        let max_re = eigs.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+        // The parts are independent: computed in parallel, each with the
+        // same arithmetic as alone (the numbers do not depend on the thread
+        // count); errors are reported in the order of the parts.
         let freq = self.grid(&spec.spectrum);
-        let margins = self.margins(&freq)?;
-        let spectra = self.spectra(spec, &freq)?;
-        let coupling = self.coupling(spec, &spectra)?;
-        let mut decays = Vec::new();
-        for (j, x0) in [
+        let offsets: Vec<(usize, f64)> = [
             spec.time.offset_l.si,
             spec.time.offset_p,
             spec.time.offset_y,
         ]
         .into_iter()
         .enumerate()
-        {
-            if x0 != 0.0 {
-                decays.push(self.decay(spec, j, x0)?);
-            }
-        }
-        let mut steps = Vec::new();
-        for (j, r) in [
+        .filter(|(_, x0)| *x0 != 0.0)
+        .collect();
+        let setpoints: Vec<(usize, f64)> = [
             spec.time.setpoint_l.map(|v| v.si),
             spec.time.setpoint_p,
             spec.time.setpoint_y,
         ]
         .into_iter()
         .enumerate()
-        {
-            if let Some(r) = r.filter(|r| *r != 0.0) {
-                steps.push(self.position_step(spec, j, r)?);
-            }
-        }
+        .filter_map(|(j, r)| r.filter(|r| *r != 0.0).map(|r| (j, r)))
+        .collect();
+        let ((modes, eigs, margins), (spectra_coupling, (decays, steps))) = rayon::join(
+            || {
+                (
+                    self.mode_q(&gs, &ga, 200),
+                    self.closed_loop(1.0, &gs, &ga).and_then(|l| {
+                        l.a.eigenvalues()
+                            .map_err(|e| ElectrostaticError::Solver(e.to_string()))
+                    }),
+                    self.margins(&freq),
+                )
+            },
+            || {
+                rayon::join(
+                    || {
+                        self.spectra(spec, &freq).and_then(|s| {
+                            let c = self.coupling(spec, &s)?;
+                            Ok((s, c))
+                        })
+                    },
+                    || {
+                        rayon::join(
+                            || {
+                                offsets
+                                    .par_iter()
+                                    .map(|&(j, x0)| self.decay(spec, j, x0))
+                                    .collect::<Vec<_>>()
+                            },
+                            || {
+                                setpoints
+                                    .par_iter()
+                                    .map(|&(j, r)| self.position_step(spec, j, r))
+                                    .collect::<Vec<_>>()
+                            },
+                        )
+                    },
+                )
+            },
+        );
+        let modes = modes?;
+        let eigs = eigs?;
+        let max_re = eigs.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+        let margins = margins?;
+        let (spectra, coupling) = spectra_coupling?;
+        let decays = decays.into_iter().collect::<Result<Vec<_>>>()?;
+        let steps = steps.into_iter().collect::<Result<Vec<_>>>()?;
         Ok(DampingReport {
             name: spec.name.clone(),
             modes,
