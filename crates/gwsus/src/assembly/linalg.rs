@@ -178,6 +178,45 @@ impl Lu {
     }
 }
 
+impl Lu {
+    /// Solve `A X = B` for the `m` columns of `b` (row-major n x m): the
+    /// same arithmetic as [`Lu::solve`] on each column, in the same order
+    /// (so the same rounding), with the columns advanced together so their
+    /// chains of operations overlap.
+    pub fn solve_many(&self, b: &[Complex64], m: usize) -> Vec<Complex64> {
+        let n = self.n;
+        let mut x = vec![Complex64::new(0.0, 0.0); n * m];
+        for (i, &p) in self.piv.iter().enumerate() {
+            x[i * m..(i + 1) * m].copy_from_slice(&b[p * m..(p + 1) * m]);
+        }
+        let mut s = vec![Complex64::new(0.0, 0.0); m];
+        for i in 0..n {
+            s.copy_from_slice(&x[i * m..(i + 1) * m]);
+            for j in 0..i {
+                let l = self.lu[i * n + j];
+                for (sr, xr) in s.iter_mut().zip(&x[j * m..(j + 1) * m]) {
+                    *sr -= l * xr;
+                }
+            }
+            x[i * m..(i + 1) * m].copy_from_slice(&s);
+        }
+        for i in (0..n).rev() {
+            s.copy_from_slice(&x[i * m..(i + 1) * m]);
+            for j in i + 1..n {
+                let u = self.lu[i * n + j];
+                for (sr, xr) in s.iter_mut().zip(&x[j * m..(j + 1) * m]) {
+                    *sr -= u * xr;
+                }
+            }
+            let d = self.lu[i * n + i];
+            for (xr, sr) in x[i * m..(i + 1) * m].iter_mut().zip(&s) {
+                *xr = sr / d;
+            }
+        }
+        x
+    }
+}
+
 /// Solve A x = b in place by Gaussian elimination with partial pivoting
 /// (pivots on |re| + |im|, as [`Lu`]): `a` is the augmented n x (n + 1)
 /// matrix [A | b], row-major; on return its last column holds x. For the
@@ -389,6 +428,34 @@ pub fn generalized_sym_eigen(n: usize, k: &[f64], m: &[f64]) -> Option<(Vec<f64>
 
 #[cfg(test)]
 mod tests {
+    /// Every column of `solve_many` is `solve` of that column, bit for bit.
+    #[test]
+    fn solve_many_is_solve_per_column_bit_for_bit() {
+        let n = 9;
+        let mut m = CMat::zeros(n);
+        for i in 0..n {
+            for j in 0..n {
+                let v = ((i * 5 + j * 3) % 7) as f64 - 3.0;
+                m.add(i, j, Complex64::new(v, 0.1 * (i as f64 - j as f64)));
+            }
+            m.add(i, i, Complex64::new(0.0, 4.0));
+        }
+        let lu = Lu::new(m).unwrap();
+        let k = 5;
+        let b: Vec<Complex64> = (0..n * k)
+            .map(|t| Complex64::new((t as f64 * 0.37).sin(), (t as f64 * 0.11).cos()))
+            .collect();
+        let x = lu.solve_many(&b, k);
+        for c in 0..k {
+            let col: Vec<Complex64> = (0..n).map(|i| b[i * k + c]).collect();
+            let want = lu.solve(&col);
+            for i in 0..n {
+                assert_eq!(x[i * k + c].re.to_bits(), want[i].re.to_bits());
+                assert_eq!(x[i * k + c].im.to_bits(), want[i].im.to_bits());
+            }
+        }
+    }
+
     use super::*;
 
     #[test]

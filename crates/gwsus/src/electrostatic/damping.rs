@@ -613,15 +613,20 @@ impl Lti {
         })?;
         let (no, ni) = (self.c.rows, self.b.cols);
         let mut out = vec![vec![Complex64::new(0.0, 0.0); ni]; no];
+        // Every input in one pass ([`Lu::solve_many`]: each column as
+        // `Lu::solve` alone).
+        let rhs: Vec<Complex64> = self
+            .b
+            .data
+            .iter()
+            .map(|&v| Complex64::new(v, 0.0))
+            .collect();
+        let x = lu.solve_many(&rhs, ni);
         for k in 0..ni {
-            let rhs: Vec<Complex64> = (0..n)
-                .map(|i| Complex64::new(self.b[(i, k)], 0.0))
-                .collect();
-            let x = lu.solve(&rhs);
             for (o, row) in out.iter_mut().enumerate() {
                 let mut s = Complex64::new(self.d[(o, k)], 0.0);
                 for i in 0..n {
-                    s += self.c[(o, i)] * x[i];
+                    s += self.c[(o, i)] * x[i * ni + k];
                 }
                 row[k] = s;
             }
