@@ -24,7 +24,9 @@
 //! bound of the exact one, as on the tensor mesh.
 
 use super::{ElectrostaticError, Result};
-use std::collections::HashMap;
+// Fx hashing: the keys are small integers made by the mesher itself (no
+// adversarial input), and SipHash was a tenth of a width-sweep solve.
+use rustc_hash::FxHashMap as HashMap;
 
 /// Bits of the in-base-cell node offset in a node key.
 const KB: u32 = 24;
@@ -203,7 +205,7 @@ impl QuadMesh {
             nodes: vec![],
             hanging: vec![],
             keys: vec![],
-            cells: HashMap::new(),
+            cells: HashMap::default(),
         };
         let too_large = |leaves: usize| {
             // A leaf brings about 4 P2 nodes of its own.
@@ -299,7 +301,8 @@ impl QuadMesh {
             let s = MAX_LEVEL - k.l;
             (k.bj, k.bi, interleave(k.li << s, k.lj << s))
         });
-        let mut node_ids: HashMap<(u64, u64), usize> = HashMap::with_capacity(4 * keys.len());
+        let mut node_ids: HashMap<(u64, u64), usize> =
+            HashMap::with_capacity_and_hasher(4 * keys.len(), Default::default());
         let mut nodes = vec![];
         let mut nkeys = vec![];
         let mut leaves = Vec::with_capacity(keys.len());
