@@ -583,17 +583,18 @@ pub fn box_size_study(
 ) -> Result<Vec<BoxPoint>> {
     use rayon::prelude::*;
     check_box_sizes(p, mesh, sizes)?;
-    sizes
-        .par_iter()
-        .map(|&s| {
-            let mut q = *p;
-            q.box_.size = s;
-            Ok(BoxPoint {
-                size: s,
-                capacitance_f: q.solve_light(mesh)?.capacitance,
-            })
-        })
-        .collect()
+    sizes.par_iter().map(|&s| box_point(p, mesh, s)).collect()
+}
+
+/// One point of a [`box_size_study`]: the problem in a box of `size`
+/// actuator widths (not checked first: see [`check_box_sizes`]).
+pub fn box_point(p: &ElectrodeProblem, mesh: &MeshControls, size: f64) -> Result<BoxPoint> {
+    let mut q = *p;
+    q.box_.size = size;
+    Ok(BoxPoint {
+        size,
+        capacitance_f: q.solve_light(mesh)?.capacitance,
+    })
 }
 
 /// The problem solved at each of `distances` (test-mass gaps, m), in
@@ -749,21 +750,34 @@ pub fn width_sweep(
     let done = std::sync::atomic::AtomicUsize::new(0);
     jobs.par_iter()
         .map(|&(d, a)| {
-            let (q, m, n) = width_point(p, mesh, aperture, a, d)?;
-            let r = q.solve_light(&m)?;
+            let pt = width_sweep_point(p, mesh, aperture, a, d)?;
             progress(
                 done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1,
                 total,
             );
-            Ok(WidthPoint {
-                width_m: a,
-                count: n,
-                distance_m: d,
-                force_n: r.force.unwrap_or(f64::NAN),
-                capacitance_f: r.capacitance,
-            })
+            Ok(pt)
         })
         .collect()
+}
+
+/// One point of a [`width_sweep`]: the comb of [`width_point`] solved
+/// (not checked first: see [`check_width_sweep`]).
+pub fn width_sweep_point(
+    p: &ElectrodeProblem,
+    mesh: &MeshControls,
+    aperture: f64,
+    a: f64,
+    d: f64,
+) -> Result<WidthPoint> {
+    let (q, m, n) = width_point(p, mesh, aperture, a, d)?;
+    let r = q.solve_light(&m)?;
+    Ok(WidthPoint {
+        width_m: a,
+        count: n,
+        distance_m: d,
+        force_n: r.force.unwrap_or(f64::NAN),
+        capacitance_f: r.capacitance,
+    })
 }
 
 /// The AIGO four-quadrant electrode plate of thesis sec. 6.3.1 (fig. 6.6),

@@ -25,9 +25,9 @@
 //! [`FieldReport`]; the CLI only prints it.
 
 use crate::electrostatic::geometry::{
-    box_size_study, check_box_sizes, check_distances, check_width_sweep, distance_sweep,
-    error_bound, width_sweep, BoxPoint, BoxSpec, CombSpec, ElectrodeProblem, ElectrodeResult,
-    Electrodes, RingSpec, Substrate, TestMass, WidthPoint,
+    box_point, check_box_sizes, check_distances, check_width_sweep, error_bound, width_sweep_point,
+    BoxPoint, BoxSpec, CombSpec, ElectrodeProblem, ElectrodeResult, Electrodes, RingSpec,
+    Substrate, TestMass, WidthPoint,
 };
 use crate::electrostatic::mesh::{MeshControls, DEFAULT_GAP_ELEMENTS};
 use crate::electrostatic::ElectrostaticError;
@@ -490,15 +490,88 @@ impl FieldFile {
         let problem = self.problem();
         let mesh = self.mesh();
         let tol = self.tolerance.unwrap_or(1e-3);
-        let (res, fine) = rayon::join(
-            || problem.solve(&mesh).inspect(|_| progress(1)),
-            || {
-                problem
-                    .solve_light(&refined_mesh(&mesh))
-                    .inspect(|_| progress(1))
-            },
-        );
-        let (res, fine) = (res?, fine?);
+        // Every solve of the file (base, refined, each study point) in one
+        // parallel job list, the largest (the refined mesh) first: with
+        // the base and refined solves joined before the studies, the
+        // refined solve alone set the wall time of that first stage while
+        // the other core idled. Each solve is sequential and its result
+        // lands in its own slot, so the numbers do not depend on the
+        // thread count or the scheduling; the first error in job order is
+        // returned.
+        enum Job {
+            Refined,
+            Base,
+            Box(f64),
+            Distance(f64),
+            Width(f64, f64),
+        }
+        enum Solved {
+            Result(Box<ElectrodeResult>),
+            Box(BoxPoint),
+            Width(WidthPoint),
+        }
+        let st = self.study.as_ref();
+        // The file's own gap is the base solve: not solved again.
+        let base_d = problem.test_mass.map(|m| m.distance.si);
+        let mut jobs = vec![Job::Refined, Job::Base];
+        let mut shared = 0usize;
+        if let Some(sizes) = st.and_then(|s| s.box_sizes.as_ref()) {
+            jobs.extend(sizes.iter().map(|&s| Job::Box(s)));
+        }
+        if let Some(ds) = st.and_then(|s| s.distances.as_ref()) {
+            for d in ds {
+                if Some(d.si) == base_d {
+                    shared += 1;
+                } else {
+                    jobs.push(Job::Distance(d.si));
+                }
+            }
+        }
+        let fine_mesh = refined_mesh(&mesh);
+        if let Some(ws) = st.and_then(|s| s.width_sweep.as_ref()) {
+            for d in &ws.distances {
+                jobs.extend(ws.widths.iter().map(|a| Job::Width(d.si, a.si)));
+            }
+        }
+        progress(shared);
+        let aperture = st
+            .and_then(|s| s.width_sweep.as_ref())
+            .map_or(0.0, |w| w.aperture.si);
+        let solved: Vec<Result<Solved, ElectrostaticError>> = {
+            use rayon::prelude::*;
+            jobs.par_iter()
+                .with_max_len(1)
+                .map(|job| {
+                    let r = match *job {
+                        Job::Refined => problem
+                            .solve_light(&fine_mesh)
+                            .map(|r| Solved::Result(Box::new(r))),
+                        Job::Base => problem.solve(&mesh).map(|r| Solved::Result(Box::new(r))),
+                        Job::Box(size) => box_point(&problem, &mesh, size).map(Solved::Box),
+                        Job::Distance(d) => problem
+                            .with_distance(d)
+                            .and_then(|q| q.solve_light(&mesh))
+                            .map(|r| Solved::Result(Box::new(r))),
+                        Job::Width(d, a) => {
+                            width_sweep_point(&problem, &mesh, aperture, a, d).map(Solved::Width)
+                        }
+                    };
+                    progress(1);
+                    r
+                })
+                .collect()
+        };
+        let mut results = Vec::with_capacity(solved.len());
+        for r in solved {
+            results.push(r?);
+        }
+        let missing = || ElectrostaticError::Solver("field file: a solve is missing".into());
+        let mut rest = results.into_iter();
+        let (Some(Solved::Result(fine)), Some(Solved::Result(res))) = (rest.next(), rest.next())
+        else {
+            return Err(missing().into());
+        };
+        let (fine, res) = (*fine, *res);
         let err = ((res.capacitance - fine.capacitance) / fine.capacitance).abs();
         let bound = error_bound(err);
         let mut box_study = None;
@@ -506,28 +579,29 @@ impl FieldFile {
         let mut widths = None;
         if let Some(st) = &self.study {
             if let Some(sizes) = &st.box_sizes {
-                box_study = Some(box_size_study(&problem, &mesh, sizes)?);
-                progress(sizes.len());
+                let mut pts = vec![];
+                for _ in sizes {
+                    match rest.next() {
+                        Some(Solved::Box(b)) => pts.push(b),
+                        _ => return Err(missing().into()),
+                    }
+                }
+                box_study = Some(pts);
             }
             if let Some(ds) = &st.distances {
-                // The file's own gap is the base solve: not solved again.
-                let base_d = problem.test_mass.map(|m| m.distance.si);
-                let todo: Vec<f64> = ds
-                    .iter()
-                    .map(|d| d.si)
-                    .filter(|&d| Some(d) != base_d)
-                    .collect();
-                progress(ds.len() - todo.len());
-                let solved = distance_sweep(&problem, &mesh, &todo, |_, _| progress(1))?;
-                let mut it = solved.iter();
                 let mut pts = vec![];
                 for d in ds {
+                    let solved;
                     let r = if Some(d.si) == base_d {
                         &res
                     } else {
-                        it.next().ok_or_else(|| {
-                            ElectrostaticError::Solver("distance sweep: a solve is missing".into())
-                        })?
+                        match rest.next() {
+                            Some(Solved::Result(r)) => {
+                                solved = r;
+                                &*solved
+                            }
+                            _ => return Err(missing().into()),
+                        }
                     };
                     let f = r.force.unwrap_or(f64::NAN);
                     pts.push(DistancePoint {
@@ -540,16 +614,14 @@ impl FieldFile {
                 distances = Some(pts);
             }
             if let Some(ws) = &st.width_sweep {
-                let w: Vec<f64> = ws.widths.iter().map(|w| w.si).collect();
-                let ds: Vec<f64> = ws.distances.iter().map(|w| w.si).collect();
-                widths = Some(width_sweep(
-                    &problem,
-                    &mesh,
-                    ws.aperture.si,
-                    &w,
-                    &ds,
-                    |_, _| progress(1),
-                )?);
+                let mut pts = vec![];
+                for _ in 0..ws.widths.len() * ws.distances.len() {
+                    match rest.next() {
+                        Some(Solved::Width(w)) => pts.push(w),
+                        _ => return Err(missing().into()),
+                    }
+                }
+                widths = Some(pts);
             }
         }
         let report = FieldReport {
