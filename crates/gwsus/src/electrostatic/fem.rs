@@ -1003,60 +1003,54 @@ fn solve_spd(
 }
 
 /// Compressed sparse columns from (row, column, value) triplets with
-/// duplicates summed, in O(nnz): two stable counting sorts (by row, then by
-/// column) leave each column's rows sorted, and adjacent duplicates are
-/// merged. (faer's general `try_new_from_triplets` sorts, which was about
-/// a sixth of a comb solve.)
+/// duplicates summed, in O(nnz): one stable counting sort by column that
+/// moves (row, value) pairs into the column's slice, then a stable
+/// insertion sort of each short column by row, and adjacent duplicates
+/// merged in their original order (so the sums are the same, bit for bit,
+/// as with the former two indirect counting sorts, which missed the cache
+/// on every triplet and were about a tenth of a solve; faer's general
+/// `try_new_from_triplets` sorts, which was a sixth).
 fn csc_from_triplets(n: usize, trips: &[Triplet<usize, usize, f64>]) -> SparseColMat<usize, f64> {
     let m = trips.len();
-    // Pass 1: by row.
     let mut start = vec![0usize; n + 1];
-    for t in trips {
-        start[t.row + 1] += 1;
-    }
-    for i in 0..n {
-        start[i + 1] += start[i];
-    }
-    let mut by_row = vec![0u32; m];
-    {
-        let mut next = start.clone();
-        for (k, t) in trips.iter().enumerate() {
-            by_row[next[t.row]] = k as u32;
-            next[t.row] += 1;
-        }
-    }
-    // Pass 2: stable by column.
-    start.iter_mut().for_each(|v| *v = 0);
     for t in trips {
         start[t.col + 1] += 1;
     }
     for i in 0..n {
         start[i + 1] += start[i];
     }
-    let mut sorted = vec![0u32; m];
+    let mut buf: Vec<(u32, f64)> = vec![(0, 0.0); m];
     {
         let mut next = start.clone();
-        for &k in &by_row {
-            let c = trips[k as usize].col;
-            sorted[next[c]] = k;
-            next[c] += 1;
+        for t in trips {
+            buf[next[t.col]] = (t.row as u32, t.val);
+            next[t.col] += 1;
         }
     }
-    // Merge duplicates.
     let mut col_ptr = Vec::with_capacity(n + 1);
     let mut row_idx = Vec::with_capacity(m / 3);
     let mut vals: Vec<f64> = Vec::with_capacity(m / 3);
     col_ptr.push(0usize);
     for c in 0..n {
-        let mut last = usize::MAX;
-        for &k in &sorted[start[c]..start[c + 1]] {
-            let t = &trips[k as usize];
-            if t.row == last {
-                *vals.last_mut().unwrap_or(&mut 0.0) += t.val;
+        let seg = &mut buf[start[c]..start[c + 1]];
+        // Stable insertion sort by row (columns hold a few dozen entries).
+        for i in 1..seg.len() {
+            let e = seg[i];
+            let mut j = i;
+            while j > 0 && seg[j - 1].0 > e.0 {
+                seg[j] = seg[j - 1];
+                j -= 1;
+            }
+            seg[j] = e;
+        }
+        let mut last = u32::MAX;
+        for &(r, v) in seg.iter() {
+            if r == last {
+                *vals.last_mut().unwrap_or(&mut 0.0) += v;
             } else {
-                row_idx.push(t.row);
-                vals.push(t.val);
-                last = t.row;
+                row_idx.push(r as usize);
+                vals.push(v);
+                last = r;
             }
         }
         col_ptr.push(row_idx.len());
