@@ -26,12 +26,8 @@ pub fn from_path(path: &Path, sets: &[String]) -> Result<Model> {
 /// (`warning: model file SOURCE: ...`) as it reads.
 pub fn from_toml(text: &str, source: &str, sets: &[String]) -> Result<Model> {
     let m = Model::from_toml(text, source, sets)?;
-    let source = if sets.is_empty() {
-        source.to_string()
-    } else {
-        format!("{source} with --set {}", sets.join(" "))
-    };
-    crate::output::print_warnings(&format!("model file {source}"), &m.material_warnings);
+    // `m.source` names the text with its overrides, as the messages do
+    crate::output::print_warnings(&format!("model file {}", m.source), &m.material_warnings);
     Ok(m)
 }
 

@@ -88,7 +88,8 @@ pub enum ChainError {
     Parse(String),
 }
 
-fn invalid(field: impl Into<String>, reason: impl Into<String>) -> ChainError {
+/// A [`ChainError::Invalid`] naming `field`.
+pub(crate) fn invalid(field: impl Into<String>, reason: impl Into<String>) -> ChainError {
     ChainError::Invalid {
         field: field.into(),
         reason: reason.into(),

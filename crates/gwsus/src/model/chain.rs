@@ -7,18 +7,11 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use crate::constants::G_N;
-use crate::isolation::chain1d::{Chain1d, ChainError, StageDesc};
+use crate::isolation::chain1d::{invalid, Chain1d, ChainError, StageDesc};
 use crate::material::{MaterialDb, MaterialSpec};
 use crate::model::assembly::BladeSpec;
 use crate::units::{Acceleration, Length, Mass, Temperature};
 use serde::Deserialize;
-
-fn invalid(field: impl Into<String>, reason: impl Into<String>) -> ChainError {
-    ChainError::Invalid {
-        field: field.into(),
-        reason: reason.into(),
-    }
-}
 
 /// A chain file (`examples/assembly/quad-1d.toml`).
 #[derive(Clone, Debug, Deserialize)]

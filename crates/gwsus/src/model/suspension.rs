@@ -392,10 +392,12 @@ impl SuspensionFile {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    const AIGO: &str = r#"
+    /// The AIGO chapter-2 file (thesis sec. 6.2), shared with the report's
+    /// tests.
+    pub(crate) const AIGO: &str = r#"
 [model]
 name = "AIGO test mass on four niobium ribbons"
 

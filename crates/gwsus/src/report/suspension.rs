@@ -226,16 +226,7 @@ mod tests {
 
     #[test]
     fn the_aigo_report_has_the_closed_form_load_and_modes() {
-        let text = r#"
-[model]
-name = "AIGO"
-[suspension]
-mass = "4.2 kg"
-n_elements = 4
-length = "300 mm"
-material = "niobium"
-profile = { ribbon = { thickness = "25 um", width = "3 mm" } }
-"#;
+        let text = crate::model::suspension::tests::AIGO;
         let m = SuspensionModel::from_toml(text, "aigo", &[]).unwrap();
         let r = compute(&m).unwrap();
         // each ribbon carries a quarter of the weight
