@@ -145,8 +145,11 @@ impl LogLogPlot {
     /// paths.
     pub fn write_all(&self, out: &mut OutDir, stem: &str) -> Result<Vec<PathBuf>> {
         let (svg, png) = (format!("{stem}.svg"), format!("{stem}.png"));
-        self.write_svg(&out.path(&svg)?)?;
-        self.write_png(&out.path(&png)?)?;
+        let (svg_path, png_path) = (out.path(&svg)?, out.path(&png)?);
+        // the two renderings are independent: one on each core
+        let (a, b) = rayon::join(|| self.write_svg(&svg_path), || self.write_png(&png_path));
+        a?;
+        b?;
         Ok(vec![out.final_path(&svg), out.final_path(&png)])
     }
 
@@ -203,7 +206,7 @@ impl LogLogPlot {
             .into_iter()
             .map(|(l, p)| {
                 let p = p.into_iter().map(|(x, y)| (x / xa.s, y / ya.s)).collect();
-                (l, p)
+                (l, decimate(p, &xa, DECIMATE_BINS))
             })
             .collect();
         let corner = legend_corner(&series, &xa, &ya);
@@ -376,6 +379,54 @@ impl Axis {
     }
 }
 
+/// Columns per plot width in [`decimate`]: about 1.4 pixels each on the
+/// 1000-pixel PNG (plot area about 850 pixels).
+const DECIMATE_BINS: usize = 600;
+
+/// Thin a curve to what the plot can show: with x increasing and more than
+/// two points per column of `bins` equal columns across the x axis, keep in
+/// each column only its first, lowest, highest and last points (in their
+/// order). Every drawn column then spans the same y range as the full
+/// curve's, so resonance peaks and notches keep their exact heights; the
+/// line within a column (under 1.5 pixels wide) is all that is simplified.
+/// Curves with a decreasing x (a Nyquist-like path) are kept whole.
+fn decimate(points: Vec<(f64, f64)>, xa: &Axis, bins: usize) -> Vec<(f64, f64)> {
+    if points.len() <= 2 * bins || points.windows(2).any(|w| w[1].0 < w[0].0) {
+        return points;
+    }
+    let column = |x: f64| ((xa.frac(x) * bins as f64).floor().max(-1.0) as i64).min(bins as i64);
+    let mut kept = Vec::with_capacity(4 * bins + 4);
+    let mut start = 0;
+    while start < points.len() {
+        let c = column(points[start].0);
+        let mut end = start + 1;
+        while end < points.len() && column(points[end].0) == c {
+            end += 1;
+        }
+        let run = &points[start..end];
+        let (mut lo, mut hi) = (0, 0);
+        for (i, p) in run.iter().enumerate() {
+            if p.1 < run[lo].1 {
+                lo = i;
+            }
+            if p.1 > run[hi].1 {
+                hi = i;
+            }
+        }
+        let mut idx = [0, lo.min(hi), lo.max(hi), run.len() - 1];
+        idx.sort_unstable();
+        let mut last = usize::MAX;
+        for i in idx {
+            if i != last {
+                kept.push(run[i]);
+                last = i;
+            }
+        }
+        start = end;
+    }
+    kept
+}
+
 /// The corner of the plot whose box (40 % of each axis) holds the fewest
 /// points, so the legend hides little.
 fn legend_corner(
@@ -508,6 +559,53 @@ mod tests {
         if std::env::var_os("GWSUS_KEEP_PLOTS").is_none() {
             std::fs::remove_dir_all(&dir).unwrap();
         }
+    }
+
+    #[test]
+    fn decimation_keeps_every_peak_and_the_ends() {
+        // a Q = 1e4 resonance at 37 Hz on a 1/f^2 slope, 20 000 log points
+        let n = 20_000;
+        let pts: Vec<(f64, f64)> = (0..n)
+            .map(|i| {
+                let f = 10f64.powf(4.0 * i as f64 / (n - 1) as f64);
+                let (r, q) = (f / 37.0, 1e4);
+                let y = 1.0 / (f * f) / ((1.0 - r * r).powi(2) + (r / q).powi(2)).sqrt();
+                (f, y)
+            })
+            .collect();
+        let xa = Axis::new(Scale::Log, 1.0, 1e4, 0.0);
+        let thin = decimate(pts.clone(), &xa, 600);
+        assert!(
+            thin.len() <= 4 * 601 && thin.len() < n / 5,
+            "{}",
+            thin.len()
+        );
+        assert_eq!(thin[0], pts[0]);
+        assert_eq!(thin[thin.len() - 1], pts[n - 1]);
+        // every kept point is one of the curve's, in order
+        assert!(thin.windows(2).all(|w| w[0].0 < w[1].0));
+        let max = |v: &[(f64, f64)]| v.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+        let min = |v: &[(f64, f64)]| v.iter().map(|p| p.1).fold(f64::MAX, f64::min);
+        assert_eq!(max(&thin), max(&pts));
+        assert_eq!(min(&thin), min(&pts));
+        // in every column the thinned curve spans the full curve's y range
+        for c in 0..600 {
+            let col = |v: &[(f64, f64)]| -> Vec<(f64, f64)> {
+                v.iter()
+                    .copied()
+                    .filter(|p| (xa.frac(p.0) * 600.0).floor() as usize == c)
+                    .collect()
+            };
+            let (a, b) = (col(&pts), col(&thin));
+            if !a.is_empty() {
+                assert_eq!((min(&a), max(&a)), (min(&b), max(&b)), "column {c}");
+            }
+        }
+        // short curves and curves going back in x are drawn whole
+        assert_eq!(decimate(pts[..1000].to_vec(), &xa, 600).len(), 1000);
+        let mut back = pts.clone();
+        back.swap(10, 11);
+        assert_eq!(decimate(back, &xa, 600).len(), n);
     }
 
     #[test]

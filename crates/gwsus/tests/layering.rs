@@ -72,6 +72,26 @@ fn control_takes_its_plant_as_data_not_from_assemblies_or_chains() {
 }
 
 #[test]
+fn isolation_reports_its_own_errors() {
+    // issue 11 item 3: an isolation chain's errors are its own type
+    // (`isolation::IsolationError`), not the control module's
+    let bad: Vec<String> = sources("isolation")
+        .into_iter()
+        .filter(|(p, c)| {
+            !p.ends_with("error.rs")
+                && c.lines()
+                    .filter(|l| !l.trim_start().starts_with("//"))
+                    .any(|l| l.contains("ControlError"))
+        })
+        .map(|(p, _)| p)
+        .collect();
+    assert!(
+        bad.is_empty(),
+        "isolation returns ControlError in {bad:?}; use isolation::IsolationError"
+    );
+}
+
+#[test]
 fn physics_modules_do_not_import_the_model_layer() {
     let mut bad = Vec::new();
     for m in [

@@ -24,7 +24,10 @@ pub mod chain1d;
 pub mod stages;
 
 use crate::constants::G_N;
-use crate::control::{ControlError, Response, C64, TWO_PI};
+use crate::control::{Response, C64, TWO_PI};
+pub use error::IsolationError;
+
+mod error;
 pub use stages::{ColumnEnds, TwoPort};
 
 /// How a stage dissipates (the extra loss given by the stage's `q`).
@@ -193,13 +196,13 @@ pub use crate::control::rms::interpolate_asd_csv as seismic_asd_from_csv;
 /// The worst-case (urban) seismic spectrum of thesis sec. 5.2.
 pub use crate::control::rms::urban_seismic_asd;
 
-fn stage_err(i: usize, s: &Stage, e: ControlError) -> ControlError {
+fn stage_err(i: usize, s: &Stage, e: IsolationError) -> IsolationError {
     match e {
-        ControlError::Parameter {
+        IsolationError::Parameter {
             name,
             value,
             expected,
-        } => ControlError::Parameter {
+        } => IsolationError::Parameter {
             name: format!("stage {} ({}) {name}", i + 1, s.name),
             value,
             expected,
@@ -231,7 +234,7 @@ impl Stage {
 
     /// The element's two-port at angular frequency `omega` for `load_kg`
     /// carried, without the `q` loss.
-    fn element(&self, load_kg: f64, omega: f64) -> Result<TwoPort, ControlError> {
+    fn element(&self, load_kg: f64, omega: f64) -> Result<TwoPort, IsolationError> {
         use crate::control::filters::positive;
         let r = |k: f64| C64::new(k, 0.0);
         Ok(match &self.restoring {
@@ -240,7 +243,7 @@ impl Stage {
                 let mut k = r(load_kg * G_N / l);
                 if let Some(w) = wires {
                     if w.count == 0 {
-                        return Err(ControlError::Parameter {
+                        return Err(IsolationError::Parameter {
                             name: "pendulum wires.count".into(),
                             value: 0.0,
                             expected: "at least one wire".into(),
@@ -269,7 +272,7 @@ impl Stage {
                     (Some(k), None) => *k,
                     (None, Some(kappa)) => kappa / (l * l),
                     _ => {
-                        return Err(ControlError::Parameter {
+                        return Err(IsolationError::Parameter {
                             name: "inverted_pendulum flexure_n_per_m / flexure_angular".into(),
                             value: f64::NAN,
                             expected: "exactly one of the two".into(),
@@ -332,7 +335,7 @@ impl Stage {
                 loss_angle,
             } => {
                 if *count == 0 {
-                    return Err(ControlError::Parameter {
+                    return Err(IsolationError::Parameter {
                         name: "euler_spring count".into(),
                         value: 0.0,
                         expected: "at least one column".into(),
@@ -381,11 +384,11 @@ impl Chain {
 
     /// Static stiffness of each stage (N/m, real part of the element at
     /// zero frequency, with the loads).
-    pub fn stiffnesses(&self) -> Result<Vec<f64>, ControlError> {
+    pub fn stiffnesses(&self) -> Result<Vec<f64>, IsolationError> {
         let mut out = Vec::with_capacity(self.stages.len());
         for (i, s) in self.stages.iter().enumerate() {
             if !(s.mass_kg > 0.0 && s.mass_kg.is_finite()) {
-                return Err(ControlError::Parameter {
+                return Err(IsolationError::Parameter {
                     name: format!("stage {} ({}) mass_kg", i + 1, s.name),
                     value: s.mass_kg,
                     expected: "a positive mass".into(),
@@ -393,7 +396,7 @@ impl Chain {
             }
             if let Some(q) = s.q {
                 if !(q > 0.0) {
-                    return Err(ControlError::Parameter {
+                    return Err(IsolationError::Parameter {
                         name: format!("stage {} ({}) q", i + 1, s.name),
                         value: q,
                         expected: "a positive Q".into(),
@@ -401,7 +404,7 @@ impl Chain {
                 }
             }
             if s.damping == Damping::Viscous && s.q.is_none() {
-                return Err(ControlError::Parameter {
+                return Err(IsolationError::Parameter {
                     name: format!("stage {} ({}) q", i + 1, s.name),
                     value: f64::NAN,
                     expected: "a Q for viscous damping".into(),
@@ -412,7 +415,7 @@ impl Chain {
                 .map_err(|e| stage_err(i, s, e))?;
             let k = z.zbb.re;
             if !(k > 0.0) {
-                return Err(ControlError::Parameter {
+                return Err(IsolationError::Parameter {
                     name: format!("stage {} ({}) stiffness", i + 1, s.name),
                     value: k,
                     expected:
@@ -426,7 +429,7 @@ impl Chain {
     }
 
     /// The element of stage `i` at `omega` with its `q` loss.
-    fn port(&self, i: usize, omega: f64, k_static: f64) -> Result<TwoPort, ControlError> {
+    fn port(&self, i: usize, omega: f64, k_static: f64) -> Result<TwoPort, IsolationError> {
         let s = &self.stages[i];
         let load = self.load(i);
         let z = s.element(load, omega).map_err(|e| stage_err(i, s, e))?;
@@ -447,7 +450,7 @@ impl Chain {
             .unwrap_or_else(|_| vec![C64::new(f64::NAN, f64::NAN); self.stages.len()])
     }
 
-    fn try_transmissions_at(&self, freq_hz: f64, k: &[f64]) -> Result<Vec<C64>, ControlError> {
+    fn try_transmissions_at(&self, freq_hz: f64, k: &[f64]) -> Result<Vec<C64>, IsolationError> {
         let w = TWO_PI * freq_hz;
         // Propagate from the free end (x = 1, F = 0) up to the ground: F is
         // the force the element above pushes into the node below. At node
@@ -489,11 +492,11 @@ impl Chain {
         &self,
         input: usize,
         output: usize,
-    ) -> Result<crate::control::StateSpace, ControlError> {
+    ) -> Result<crate::control::StateSpace, IsolationError> {
         use crate::control::linalg::Matrix;
         let n = self.stages.len();
         if input >= n || output >= n {
-            return Err(ControlError::Parameter {
+            return Err(IsolationError::Parameter {
                 name: "stage index".into(),
                 value: input.max(output) as f64,
                 expected: format!("a stage index below {n}"),
@@ -550,7 +553,7 @@ impl Chain {
         }
         let minv = mm
             .solve(&Matrix::identity(n))
-            .ok_or_else(|| ControlError::Parameter {
+            .ok_or_else(|| IsolationError::Parameter {
                 name: "stage masses".into(),
                 value: f64::NAN,
                 expected: "a non-singular mass matrix".into(),
@@ -629,16 +632,19 @@ impl Chain {
     }
 
     /// Ground-to-last-mass transmission on a grid (Hz), a sampled plant.
-    pub fn transmission(&self, freq_hz: &[f64]) -> Result<Response, ControlError> {
-        Response::new(freq_hz.to_vec(), self.transmission_values(freq_hz)?)
+    pub fn transmission(&self, freq_hz: &[f64]) -> Result<Response, IsolationError> {
+        Ok(Response::new(
+            freq_hz.to_vec(),
+            self.transmission_values(freq_hz)?,
+        )?)
     }
 
     /// Ground-to-last-mass transmission at any frequencies (Hz, in any
     /// order, one or more): the values of [`Chain::transmission`] without
     /// the grid's ordering rules.
-    pub fn transmission_values(&self, freq_hz: &[f64]) -> Result<Vec<C64>, ControlError> {
+    pub fn transmission_values(&self, freq_hz: &[f64]) -> Result<Vec<C64>, IsolationError> {
         if self.stages.is_empty() {
-            return Err(ControlError::Data {
+            return Err(IsolationError::Data {
                 what: "an isolation chain needs at least one stage".into(),
             });
         }
@@ -653,7 +659,7 @@ impl Chain {
     /// Resonance estimate of each stage alone, Hz: `sqrt(k / M_eff) / 2 pi`
     /// with `k` the static stiffness and `M_eff` the load carried (plus the
     /// leg inertia `J/L^2` of an inverted pendulum).
-    pub fn stage_frequencies_hz(&self) -> Result<Vec<f64>, ControlError> {
+    pub fn stage_frequencies_hz(&self) -> Result<Vec<f64>, IsolationError> {
         let k = self.stiffnesses()?;
         Ok((0..self.stages.len())
             .map(|i| {

@@ -9,9 +9,10 @@
 //! `k` has `Z = k [[1, -1], [-1, 1]]`; the inverted-pendulum leg adds its
 //! own inertia.
 
+use super::IsolationError;
 use crate::constants::G_N;
 use crate::control::filters::positive;
-use crate::control::{ControlError, C64};
+use crate::control::C64;
 use std::f64::consts::PI;
 
 /// A two-port element `[f_a, f_b] = [[zaa, zab], [zab, zbb]] [x_a, x_b]`
@@ -46,11 +47,11 @@ impl TwoPort {
     }
 }
 
-fn non_negative(name: &str, v: f64) -> Result<f64, ControlError> {
+fn non_negative(name: &str, v: f64) -> Result<f64, IsolationError> {
     if v >= 0.0 && v.is_finite() {
         Ok(v)
     } else {
-        Err(ControlError::Parameter {
+        Err(IsolationError::Parameter {
             name: name.into(),
             value: v,
             expected: "a non-negative finite value".into(),
@@ -96,12 +97,12 @@ pub fn roberts_effective_length(
     top_sep_m: f64,
     bottom_sep_m: f64,
     drop_m: f64,
-) -> Result<f64, ControlError> {
+) -> Result<f64, IsolationError> {
     let l = positive("roberts_linkage arm_length", arm_m)?;
     let a = positive("roberts_linkage top_separation", top_sep_m)? / 2.0;
     let b = positive("roberts_linkage bottom_separation", bottom_sep_m)? / 2.0;
     if !drop_m.is_finite() {
-        return Err(ControlError::Parameter {
+        return Err(IsolationError::Parameter {
             name: "roberts_linkage drop".into(),
             value: drop_m,
             expected: "a finite length".into(),
@@ -109,7 +110,7 @@ pub fn roberts_effective_length(
     }
     let h2 = l * l - (a - b) * (a - b);
     if !(h2 > 0.0) {
-        return Err(ControlError::Parameter {
+        return Err(IsolationError::Parameter {
             name: "roberts_linkage arm_length".into(),
             value: l,
             expected: format!(
@@ -123,7 +124,7 @@ pub fn roberts_effective_length(
     let curvature = (1.0 + a * b * kappa * kappa) / h + drop_m * kappa * kappa;
     let leff = (1.0 - drop_m * kappa).powi(2) / curvature;
     if !(leff > 0.0 && leff.is_finite()) {
-        return Err(ControlError::Parameter {
+        return Err(IsolationError::Parameter {
             name: "roberts_linkage geometry".into(),
             value: leff,
             expected: "a load point below the centre of curvature of its path (positive effective length); reduce `drop` above the bar".into(),
@@ -154,7 +155,7 @@ pub fn lacoste_stiffness(
     anchor_m: f64,
     natural_length_m: f64,
     loss_angle: f64,
-) -> Result<(f64, f64), ControlError> {
+) -> Result<(f64, f64), IsolationError> {
     let r = positive("lacoste boom_length", boom_m)?;
     let rs = positive("lacoste spring_attach", attach_m)?;
     let hh = positive("lacoste spring_anchor_height", anchor_m)?;
@@ -162,7 +163,7 @@ pub fn lacoste_stiffness(
     let phi = non_negative("lacoste spring_loss_angle", loss_angle)?;
     let s0 = (hh * hh + rs * rs).sqrt();
     if !(s0 > l0) {
-        return Err(ControlError::Parameter {
+        return Err(IsolationError::Parameter {
             name: "lacoste spring_natural_length".into(),
             value: l0,
             expected: format!("shorter than the stretched spring ({s0} m)"),

@@ -987,7 +987,12 @@ pub fn build_plant(
         let chain = crate::isolation::Chain {
             stages: stages.iter().cloned().map(Into::into).collect(),
         };
-        return Ok(Plant::Sampled(chain.transmission(grid)?.map(|v| v * dc)));
+        return Ok(Plant::Sampled(
+            chain
+                .transmission(grid)
+                .map_err(chain_error)?
+                .map(|v| v * dc),
+        ));
     }
     let path = p.csv.as_ref().expect("one form present");
     Ok(Plant::Sampled(Response::from_csv(&read(path)?).map_err(
@@ -995,6 +1000,25 @@ pub fn build_plant(
             what: format!("plant csv {path}: {e}"),
         },
     )?))
+}
+
+/// A loop file's chain plant error as the loop's own: the same message
+/// (isolation has its own error type; the loop speaks [`ControlError`]).
+fn chain_error(e: crate::isolation::IsolationError) -> ControlError {
+    use crate::isolation::IsolationError as E;
+    match e {
+        E::Parameter {
+            name,
+            value,
+            expected,
+        } => ControlError::Parameter {
+            name,
+            value,
+            expected,
+        },
+        E::Data { what } => ControlError::Data { what },
+        E::Response(e) => e,
+    }
 }
 
 /// The plant's values at any frequencies `freq_hz` (Hz, positive, in any
@@ -1017,7 +1041,8 @@ pub fn plant_at(
             stages: stages.iter().cloned().map(Into::into).collect(),
         };
         return Ok(chain
-            .transmission_values(freq_hz)?
+            .transmission_values(freq_hz)
+            .map_err(chain_error)?
             .into_iter()
             .map(|v| v * dc)
             .collect());
