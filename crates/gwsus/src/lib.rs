@@ -25,6 +25,7 @@ pub mod electrostatic;
 pub mod element;
 pub mod freq;
 pub mod isolation;
+pub mod linalg;
 pub mod material;
 pub mod model;
 pub mod modes;

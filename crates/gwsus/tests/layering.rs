@@ -91,6 +91,40 @@ fn isolation_reports_its_own_errors() {
     );
 }
 
+/// The small-matrix module is the bottom layer (issue 11 item 4): every
+/// view may use it, it uses none of them.
+#[test]
+fn linalg_is_the_bottom_layer() {
+    let lower = sources("linalg");
+    assert!(lower.len() >= 3, "linalg has {} files", lower.len());
+    let bad: Vec<String> = lower
+        .into_iter()
+        .filter(|(_, c)| {
+            [
+                "element",
+                "assembly",
+                "control",
+                "isolation",
+                "electrostatic",
+                "noise",
+                "model",
+                "study",
+                "report",
+            ]
+            .iter()
+            .any(|m| uses(c, m))
+        })
+        .map(|(p, _)| p)
+        .collect();
+    assert!(bad.is_empty(), "linalg imports a higher layer in {bad:?}");
+    // and the assembly's small solvers live there, not in assembly/
+    assert!(!std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/src/assembly/linalg.rs"
+    ))
+    .exists());
+}
+
 #[test]
 fn physics_modules_do_not_import_the_model_layer() {
     let mut bad = Vec::new();
@@ -107,6 +141,7 @@ fn physics_modules_do_not_import_the_model_layer() {
         "control",
         "electrostatic",
         "freq",
+        "linalg",
     ] {
         for (p, c) in sources(m) {
             if uses(&c, "model") {

@@ -67,6 +67,7 @@
 //! Delta = E alpha^2 T / (rho C)).
 
 use crate::dynamics::{DynamicsError, EndStiffness, LossSelect, TipSpring};
+use crate::linalg::inverse3;
 use crate::material::loss::{LossLaw, LossOptions};
 use crate::material::Material;
 use crate::section::{BendDir, Motion, Profile};
@@ -360,7 +361,7 @@ impl BladedMember {
             m[0][0] = c[0][0].inv();
             m
         } else {
-            inverse3(&c)?
+            inverse3(&c, 0.0)?
         };
         // B: columns T^T v_k, the tip's own column less kb d
         let mut bm = vec![[Z; 12]; n];
@@ -507,16 +508,15 @@ impl BladedMember {
                 c[0] += self.blade.stiffness_n_per_m;
                 c[4] += kc;
                 c[8] += kc;
-                let ev =
-                    crate::assembly::linalg::small_sym_eigenvalues(3, &c).ok_or_else(|| {
-                        DynamicsError::Invalid {
-                            member: self.name().to_string(),
-                            reason: format!(
-                                "the member's end stiffness is not finite at {} Hz",
-                                omega / (2.0 * PI)
-                            ),
-                        }
-                    })?;
+                let ev = crate::linalg::small_sym_eigenvalues(3, &c).ok_or_else(|| {
+                    DynamicsError::Invalid {
+                        member: self.name().to_string(),
+                        reason: format!(
+                            "the member's end stiffness is not finite at {} Hz",
+                            omega / (2.0 * PI)
+                        ),
+                    }
+                })?;
                 Ok((
                     ev.iter().filter(|&&x| x < 0.0).count(),
                     motion(&d, [1.0; 3]),
@@ -546,27 +546,6 @@ fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 fn unit3(a: [f64; 3]) -> [f64; 3] {
     let n = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
     a.map(|x| x / n)
-}
-
-/// The inverse of a complex 3 x 3 matrix (cofactors), `None` if singular.
-fn inverse3(m: &[[C; 3]; 3]) -> Option<[[C; 3]; 3]> {
-    let cof = |i: usize, j: usize| {
-        let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
-        let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
-        m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0]
-    };
-    let det = m[0][0] * cof(0, 0) + m[0][1] * cof(0, 1) + m[0][2] * cof(0, 2);
-    if det.norm() == 0.0 || !det.is_finite() {
-        return None;
-    }
-    let mut inv = [[Z; 3]; 3];
-    for (i, row) in inv.iter_mut().enumerate() {
-        for (j, v) in row.iter_mut().enumerate() {
-            // (adj M)_ij = cofactor_ji
-            *v = cof(j, i) / det;
-        }
-    }
-    Some(inv)
 }
 
 impl EndStiffness for BladedMember {

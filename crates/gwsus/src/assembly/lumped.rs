@@ -14,10 +14,10 @@
 //! With massless members J0 = 0 and D(w) = K - w^2 M, and the count is the
 //! number of lumped eigenvalues below w^2 (Sylvester's law of inertia).
 
-use super::linalg::{generalized_sym_eigen, sym_eigen};
 use super::wire::M12;
 use super::{Assembly, AssemblyError, C, DOF_AXES, DOF_NAMES};
 use crate::dynamics::LossSelect;
+use crate::linalg::{generalized_sym_eigen, invert_spd, sym_eigen};
 use crate::modes::MAX_MODES;
 use rayon::prelude::*;
 use serde::Serialize;
@@ -240,22 +240,6 @@ impl LumpedModel {
             d,
         })
     }
-}
-
-fn invert_spd(n: usize, m: &[f64]) -> Option<Vec<f64>> {
-    let (vals, vecs) = sym_eigen(n, m)?;
-    if vals.iter().any(|v| *v <= 0.0) {
-        return None;
-    }
-    let mut o = vec![0.0; n * n];
-    for i in 0..n {
-        for j in 0..n {
-            o[i * n + j] = (0..n)
-                .map(|k| vecs[i * n + k] * vecs[j * n + k] / vals[k])
-                .sum();
-        }
-    }
-    Some(o)
 }
 
 /// Relative spread of a group of members' own modes (the violin modes of

@@ -38,7 +38,6 @@
 
 pub mod blade;
 pub mod builder;
-pub mod linalg;
 pub mod lumped;
 pub mod response;
 pub mod spring_loss;
@@ -48,8 +47,8 @@ mod symmetry;
 pub mod wire;
 
 use crate::dynamics::{DynamicsError, EndStiffness, LossSelect};
+use crate::linalg::{CMat, Lu};
 use crate::material::MaterialError;
-use linalg::{CMat, Lu};
 use num_complex::Complex64;
 use serde::Serialize;
 use wire::M12;
@@ -549,7 +548,7 @@ impl Assembly {
             if !flat.iter().all(|v| v.is_finite()) || asym > 1e-12 * scale {
                 return Err(invalid(f("inertia"), "must be a finite symmetric tensor"));
             }
-            if linalg::cholesky(3, &flat).is_none() {
+            if crate::linalg::cholesky(3, &flat).is_none() {
                 return Err(invalid(
                     f("inertia"),
                     format!("{i:?} kg m^2 is not positive definite"),
@@ -1471,7 +1470,7 @@ impl Assembly {
     fn check_stability(&self) -> Result<(), AssemblyError> {
         let lumped = self.lumped()?;
         let n = lumped.n;
-        let (vals, vecs) = linalg::generalized_sym_eigen(n, &lumped.k, &lumped.m)
+        let (vals, vecs) = crate::linalg::generalized_sym_eigen(n, &lumped.k, &lumped.m)
             .ok_or_else(|| invalid("body", "the mass matrix is not positive definite"))?;
         let scale = vals.iter().map(|v| v.abs()).fold(0.0, f64::max);
         if vals[0] <= 1e-12 * scale {

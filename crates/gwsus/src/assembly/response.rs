@@ -16,7 +16,6 @@
 //! mechanism (bulk, surface, thermoelastic) and motion (bending, stretch,
 //! torsion); the parts add to the total to first order in the loss angles.
 
-use super::linalg::{CMat, Lu};
 use super::symmetry::Subspace;
 use super::{
     invalid, point_vector, Anchor, Assembly, AssemblyError, Parts, Readout, DOF_AXES, DOF_NAMES,
@@ -24,6 +23,7 @@ use super::{
 };
 use crate::constants::K_B;
 use crate::dynamics::LossSelect;
+use crate::linalg::{CMat, Lu};
 use num_complex::Complex64;
 use rayon::prelude::*;
 use serde::Serialize;

@@ -47,10 +47,10 @@
 //! Test `coupled_subsystem_matches_the_full_solve` compares with the full
 //! 24-coordinate solve (1e-12).
 
-use super::linalg::{solve_augmented, CMat};
 use super::{Assembly, AssemblyError};
 use crate::constants::K_B;
 use crate::dynamics::LossSelect;
+use crate::linalg::{solve_augmented, CMat};
 use num_complex::Complex64;
 use rayon::prelude::*;
 use std::f64::consts::PI;

@@ -25,9 +25,9 @@
 //! must mirror to 1e-12 m and 1e-12; anything else means no symmetry, and
 //! the full system is solved.
 
-use super::linalg::CMat;
 use super::wire::M12;
 use super::{Anchor, Assembly, Attachment, Parts};
+use crate::linalg::CMat;
 use num_complex::Complex64;
 
 type C = Complex64;
@@ -336,11 +336,11 @@ impl Assembly {
 
 #[cfg(test)]
 mod tests {
-    use crate::assembly::linalg::Lu;
     use crate::assembly::response::log_space;
     use crate::assembly::Assembly;
     use crate::constants::K_B;
     use crate::dynamics::LossSelect;
+    use crate::linalg::Lu;
     use crate::model::assembly::{apply_overrides, load_model, AIGO_TOML};
     use num_complex::Complex64 as C;
 

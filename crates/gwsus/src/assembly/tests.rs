@@ -522,7 +522,7 @@ fn pendulum_thermal_noise_matches_eq_2_18() {
             .iter()
             .map(|v| num_complex::Complex64::new(*v, 0.0))
             .collect();
-        let u = linalg::Lu::new(d).unwrap().solve(&rhs);
+        let u = crate::linalg::Lu::new(d).unwrap().solve(&rhs);
         let g: num_complex::Complex64 = nvec.iter().zip(&u).map(|(a, b)| b * *a).sum();
         let psd = 4.0 * K_B * 300.0 / w * g.im.abs();
         assert!((psd / s.total[i].powi(2) - 1.0).abs() < 1e-9);
@@ -640,7 +640,7 @@ fn state_space_matches_the_loss_free_response() {
     // C (s I - A)^-1 B at s = i w against (K - w^2 M)^-1 for input tm.L -> tm.L
     let w = 2.0 * PI * 10.0;
     let n = ss.a.len();
-    let mut m = linalg::CMat::zeros(n);
+    let mut m = crate::linalg::CMat::zeros(n);
     for i in 0..n {
         for j in 0..n {
             let s = if i == j {
@@ -654,7 +654,7 @@ fn state_space_matches_the_loss_free_response() {
     let b: Vec<_> = (0..n)
         .map(|i| num_complex::Complex64::new(ss.b[i][0], 0.0))
         .collect();
-    let x = linalg::Lu::new(m).unwrap().solve(&b);
+    let x = crate::linalg::Lu::new(m).unwrap().solve(&b);
     let y: num_complex::Complex64 = (0..n).map(|j| x[j] * ss.c[0][j]).sum();
     let h = a
         .transfer(

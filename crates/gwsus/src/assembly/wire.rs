@@ -43,8 +43,8 @@ use num_complex::Complex64;
 use std::f64::consts::PI;
 
 #[cfg(test)]
-use super::linalg::CMat;
-use super::linalg::Lu;
+use crate::linalg::CMat;
+use crate::linalg::Lu;
 
 type C = Complex64;
 
@@ -501,9 +501,9 @@ impl EndStiffness for MasslessWire {
 
 /// Series connection: `upper` over (top, middle), `lower` over (middle,
 /// bottom); the middle node is condensed out (static condensation).
-fn chain(upper: &M12, lower: &M12) -> Result<M12, super::linalg::Singular> {
+fn chain(upper: &M12, lower: &M12) -> Result<M12, crate::linalg::Singular> {
     // K_mm = upper[bottom,bottom] + lower[top,top]
-    let mut kmm = super::linalg::CMat::zeros(6);
+    let mut kmm = crate::linalg::CMat::zeros(6);
     for i in 0..6 {
         for j in 0..6 {
             kmm.a[i * 6 + j] = upper[6 + i][6 + j] + lower[i][j];

@@ -10,6 +10,7 @@
 
 use super::{invalid, positive, Result};
 use crate::constants::EPSILON_0;
+use crate::linalg::inverse3;
 use serde::Serialize;
 use std::f64::consts::PI;
 
@@ -292,7 +293,7 @@ impl Quadrants {
                 m[i][j] = (0..4).map(|k| a[i][k] * a[j][k]).sum();
             }
         }
-        let inv = inverse3(&m).ok_or_else(|| {
+        let inv = inverse3(&m, 1e-12).ok_or_else(|| {
             invalid(
                 "quadrants.positions",
                 format!("{:?}", self.positions),
@@ -307,31 +308,6 @@ impl Quadrants {
         }
         Ok(d)
     }
-}
-
-fn inverse3(m: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
-    let c = |i: usize, j: usize| {
-        let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
-        let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
-        m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0]
-    };
-    let det = m[0][0] * c(0, 0) + m[0][1] * c(0, 1) + m[0][2] * c(0, 2);
-    let scale = m
-        .iter()
-        .flatten()
-        .map(|v| v.abs())
-        .fold(0.0, f64::max)
-        .powi(3);
-    if !(det.abs() > 1e-12 * scale) {
-        return None;
-    }
-    let mut inv = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            inv[j][i] = c(i, j) / det;
-        }
-    }
-    Some(inv)
 }
 
 /// Damping of the test mass by the output resistance of a bias supply

@@ -46,7 +46,6 @@
 use super::actuator::{CapacitanceModel, Quadrants};
 use super::sensor::LrcSensor;
 use super::{invalid, positive, ElectrostaticError, Result};
-use crate::assembly::linalg::{CMat, Lu};
 use crate::assembly::{Assembly, LumpedModel};
 use crate::control::filters::butterworth_lowpass;
 use crate::control::linalg::Matrix;
@@ -54,6 +53,7 @@ use crate::control::margins::{analyse_sampled, nyquist};
 use crate::control::rms::{cumulative_rms, urban_seismic_asd};
 use crate::control::sim::discretise;
 use crate::control::{Response, StateSpace as SisoStateSpace, Zpk, C64};
+use crate::linalg::{CMat, Lu};
 use crate::units::{
     CapPerLength, Capacitance, Dim, Dimension, Frequency, Inductance, Length, Quantity, Resistance,
     Time, Voltage,

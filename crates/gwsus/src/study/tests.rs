@@ -565,30 +565,15 @@ fn string_suspension_yaw_per_l(points: &[[f64; 3]], lengths: &[f64], ea: f64, we
     (c[5] / c[0]).abs()
 }
 
-/// Gaussian elimination with partial pivoting (a test's own small solver).
-fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
+/// `a x = b` for a small dense system (the crate's one small solver).
+fn solve_dense(a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
     let n = b.len();
-    for col in 0..n {
-        let piv = (col..n)
-            .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
-            .unwrap();
-        a.swap(col, piv);
-        b.swap(col, piv);
-        let prow = a[col].clone();
-        for row in col + 1..n {
-            let f = a[row][col] / prow[col];
-            for (x, p) in a[row][col..].iter_mut().zip(&prow[col..]) {
-                *x -= f * p;
-            }
-            b[row] -= f * b[col];
-        }
-    }
-    let mut x = vec![0.0; n];
-    for row in (0..n).rev() {
-        let s: f64 = (row + 1..n).map(|c| a[row][c] * x[c]).sum();
-        x[row] = (b[row] - s) / a[row][row];
-    }
-    x
+    let mut flat: Vec<f64> = a.into_iter().flatten().collect();
+    assert!(
+        crate::linalg::solve_dense(&mut flat, n, &mut b, 1),
+        "singular"
+    );
+    b
 }
 
 #[test]

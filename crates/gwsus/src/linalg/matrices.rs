@@ -1,9 +1,12 @@
-//! Small dense linear algebra for assembly matrices.
+//! Small dense matrices of assemblies (complex dynamic stiffness, real
+//! symmetric mass and stiffness).
 //!
 //! Assembly matrices have 6 x (number of bodies) rows: a few to a few tens.
 //! For per-frequency solves (thousands of frequencies in a noise spectrum)
 //! an allocation-light Gaussian elimination with partial pivoting is faster
 //! than a general library call; symmetric eigenproblems go to faer.
+
+#![allow(clippy::needless_range_loop)]
 
 use faer::{Mat, Side};
 use num_complex::Complex64;
@@ -424,6 +427,24 @@ pub fn generalized_sym_eigen(n: usize, k: &[f64], m: &[f64]) -> Option<(Vec<f64>
         }
     }
     Some((vals, x))
+}
+
+/// The inverse of a symmetric positive-definite `n x n` matrix (row-major)
+/// from its eigen-decomposition, `None` if an eigenvalue is not positive.
+pub fn invert_spd(n: usize, m: &[f64]) -> Option<Vec<f64>> {
+    let (vals, vecs) = sym_eigen(n, m)?;
+    if vals.iter().any(|v| *v <= 0.0) {
+        return None;
+    }
+    let mut o = vec![0.0; n * n];
+    for i in 0..n {
+        for j in 0..n {
+            o[i * n + j] = (0..n)
+                .map(|k| vecs[i * n + k] * vecs[j * n + k] / vals[k])
+                .sum();
+        }
+    }
+    Some(o)
 }
 
 #[cfg(test)]
