@@ -57,15 +57,7 @@ pub fn warn(msg: &str) {
 }
 
 /// Format a number for tables: 4 significant digits, scientific when far
-/// from 1.
+/// from 1 ([`gwsus::report::format_number`]).
 pub fn num(v: f64) -> String {
-    let a = v.abs();
-    if v == 0.0 {
-        "0".to_string()
-    } else if (1e-3..1e5).contains(&a) {
-        let digits = (3 - a.log10().floor() as i32).max(0) as usize;
-        format!("{v:.digits$}")
-    } else {
-        format!("{v:.3e}")
-    }
+    gwsus::report::format_number(v)
 }

@@ -1069,7 +1069,7 @@ impl AssemblyBuilder {
                     _ => None,
                 };
                 if c == 0 {
-                    first_secs = Some(secs);
+                    first_secs = Some(secs.clone());
                 }
                 members.push(Member {
                     name,
@@ -1079,6 +1079,7 @@ impl AssemblyBuilder {
                     temperature_k: temp,
                     ratings: ratings.clone(),
                     same_as,
+                    sections: secs,
                 });
             }
         }

@@ -131,6 +131,10 @@ pub struct Member {
     /// reused whenever the two tensions agree, which makes a symmetric
     /// N-wire stage cost one element evaluation per frequency.
     pub same_as: Option<usize>,
+    /// The member's uniform sections as built, top first (profile angles
+    /// as mirrored): what the reports compare with the chapter-2 closed
+    /// forms. Empty for a member not built from section descriptions.
+    pub sections: Vec<WireSection>,
 }
 
 impl std::fmt::Debug for Member {
