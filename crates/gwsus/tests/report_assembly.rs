@@ -194,9 +194,11 @@ fn the_exact_modes_agree_with_the_corrected_closed_forms() {
 /// violin mode of the inputs, (kL)^2 (1 + cos^2 kL) / (2 sin^2 kL) with kL
 /// = pi f / f_1. Above 0.9 f_1 (1 kHz here) there is no closed form.
 /// The exact FDT total at 100 Hz, between the pendulum and the violin
-/// modes, is within 1 % of the wire-mass column: what is left is the
-/// readout 30 mm in front of the centre of mass (pitch) and the stretch
-/// and torsion terms, each under 1 % of the bending noise there.
+/// modes, is within 1 % of the wire-mass column (0.11 %, docs/report.md):
+/// what eq. 2.18 leaves out there (stretch and torsion loss, the shape of
+/// the bending near the clamps beyond the string factor) is small but not
+/// rounding, so the tolerance is 1 %, against the 6 % by which the exact
+/// noise exceeds `eq_2_18_both_ends` without the factor.
 #[test]
 fn the_noise_cross_checks_follow_the_string_factor() {
     let r = report();
