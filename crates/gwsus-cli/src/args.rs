@@ -80,3 +80,28 @@ mod tests {
         assert!(frequency_list("10 rad/s").is_err());
     }
 }
+
+/// The model arguments shared by the commands on an assembly model
+/// (`gwsus tf`, `gwsus noise`, `gwsus statespace`): the model file (the
+/// embedded AIGO model without it), `--set` overrides and `--json`. Each
+/// command `#[command(flatten)]`s it and keeps its own help order with
+/// `mut_arg("json", ..)` (display order) where `--json` comes later.
+///
+/// Not flattened into `gwsus report` (its `MODEL` also takes chapter-2
+/// files, its `--set` says `KEY=VALUE` and names chapter-2 paths, and its
+/// `--out` has a default, `gwsus-report`), nor into the commands whose
+/// model file is required (`modes`, `sweep`, `montecarlo`, `optimize`) or
+/// another kind of file (`loop`, `damping`, `field`, `esd`, `pin`,
+/// `simulate`, `chain`): their help texts would change.
+#[derive(clap::Args, Debug, Clone)]
+pub struct ModelArgs {
+    /// Model file (TOML). Without it, the embedded AIGO model.
+    pub model: Option<std::path::PathBuf>,
+    /// Override a model value: `--set element.ribbon.thickness="50 um"`
+    /// (repeatable; see docs/model.md).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}

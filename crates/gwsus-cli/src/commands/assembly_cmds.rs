@@ -15,6 +15,7 @@
 //!   "readout_effective_mass_kg" }], "equilibrium": {..} }`
 
 use super::mode_rows::{mode_row, ModeRow};
+use crate::args::ModelArgs;
 use anyhow::{Context, Result};
 use gwsus::assembly::response::parse_freq_spec;
 use gwsus::assembly::Assembly;
@@ -39,13 +40,11 @@ pub fn load(model: &Option<PathBuf>, sets: &[String]) -> Result<Assembly> {
 
 /// Arguments of `gwsus tf`.
 #[derive(clap::Args, Debug)]
+#[command(mut_arg("json", |a| a.display_order(4)))]
 pub struct TfArgs {
-    /// Model file (TOML). Without it, the embedded AIGO model.
-    pub model: Option<PathBuf>,
-    /// Override a model value: `--set element.ribbon.thickness="50 um"`
-    /// (repeatable; see docs/model.md).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub common: ModelArgs,
     /// Excitation: BODY.DOF (force or torque; DOF in L T V R P Y),
     /// BODY@X,Y,Z.DIR (a force along x, y or z at a point offset from the
     /// centre of mass, e.g. tm@0,0,30mm.x) or ground.DOF (ground
@@ -59,9 +58,6 @@ pub struct TfArgs {
     /// Frequencies START:POINTS:STOP in Hz, log-spaced.
     #[arg(long, default_value = "0.1:500:1000")]
     pub freq: String,
-    /// Print JSON instead of a table.
-    #[arg(long)]
-    pub json: bool,
 }
 
 #[derive(Serialize)]
@@ -78,7 +74,7 @@ struct TfOut<'a> {
 
 /// Run `gwsus tf`.
 pub fn run_tf(a: TfArgs) -> Result<()> {
-    let asm = load(&a.model, &a.set)?;
+    let asm = load(&a.common.model, &a.common.set)?;
     let freqs = parse_freq_spec(&a.freq).with_context(|| format!("--freq {:?}", a.freq))?;
     let drive = asm.parse_drive(&a.from)?;
     let probe = asm.parse_probe(&a.to)?;
@@ -95,7 +91,7 @@ pub fn run_tf(a: TfArgs) -> Result<()> {
     };
     // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
     crate::output::check_finite(&out)?;
-    if a.json {
+    if a.common.json {
         println!("{}", crate::output::json_pretty(&out)?);
     } else {
         println!("# {}: {} -> {}", asm.name, a.from, a.to);
@@ -115,22 +111,17 @@ pub fn run_tf(a: TfArgs) -> Result<()> {
 
 /// Arguments of `gwsus noise`.
 #[derive(clap::Args, Debug)]
+#[command(mut_arg("json", |a| a.display_order(4)))]
 pub struct NoiseArgs {
-    /// Model file (TOML). Without it, the embedded AIGO model.
-    pub model: Option<PathBuf>,
-    /// Override a model value: `--set element.ribbon.thickness="50 um"`
-    /// (repeatable; see docs/model.md).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub common: ModelArgs,
     /// Frequencies START:POINTS:STOP in Hz, log-spaced.
     #[arg(long, default_value = "1:1000:5000")]
     pub freq: String,
     /// Write a plot of the spectrum and its breakdown (.svg or .png).
     #[arg(long)]
     pub plot: Option<PathBuf>,
-    /// Print JSON instead of a table.
-    #[arg(long)]
-    pub json: bool,
     /// Add the modal estimate (thesis eqs. 2.1 and 3.9: a sum of damped
     /// oscillators over the modes below this frequency, e.g. "5 kHz") as a
     /// cross-check column (`modal` in JSON); see docs/model.md for where it
@@ -153,7 +144,7 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
             );
         }
     }
-    let asm = load(&a.model, &a.set)?;
+    let asm = load(&a.common.model, &a.common.set)?;
     let freqs = parse_freq_spec(&a.freq).with_context(|| format!("--freq {:?}", a.freq))?;
     let s = asm.thermal_noise(&freqs)?;
     let modal = match &a.modal {
@@ -173,7 +164,7 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
             super::assembly_plot::noise_plot(tmp, &asm.name, &s)
         })?;
     }
-    if a.json {
+    if a.common.json {
         #[derive(Serialize)]
         struct Out<'a> {
             model: &'a str,
@@ -223,16 +214,11 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
 
 /// Arguments of `gwsus statespace`.
 #[derive(clap::Args, Debug)]
+#[command(mut_arg("json", |a| a.help("Print JSON (matrices, names, modes, equilibrium)")))]
 pub struct StateSpaceArgs {
-    /// Model file (TOML). Without it, the embedded AIGO model.
-    pub model: Option<PathBuf>,
-    /// Override a model value: `--set element.ribbon.thickness="50 um"`
-    /// (repeatable; see docs/model.md).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
-    /// Print JSON (matrices, names, modes, equilibrium).
-    #[arg(long)]
-    pub json: bool,
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub common: ModelArgs,
     /// Also write A.csv, B.csv, C.csv, D.csv (with row and column names)
     /// into this folder.
     #[arg(long)]
@@ -267,9 +253,9 @@ pub fn run_statespace(a: StateSpaceArgs) -> Result<()> {
     // the lumped model is the massless-wire model: K and M of
     // `--set model.elements=massless` (with exact elements D(0) would hold
     // the members' weight in their tension while M leaves out their mass)
-    let mut sets = a.set.clone();
+    let mut sets = a.common.set.clone();
     sets.push("model.elements=massless".into());
-    let asm = load(&a.model, &sets)?;
+    let asm = load(&a.common.model, &sets)?;
     let lumped = asm.lumped()?;
     let ss = lumped.state_space()?;
     // modes with losses (Wittrick-Williams on D(w)), up to just above the
@@ -295,7 +281,7 @@ pub fn run_statespace(a: StateSpaceArgs) -> Result<()> {
         write_csv(&mut out, "D.csv", &ss.outputs, &ss.inputs, &ss.d)?;
         out.commit()?;
     }
-    if a.json {
+    if a.common.json {
         #[derive(Serialize)]
         struct Out<'a> {
             model: &'a str,
