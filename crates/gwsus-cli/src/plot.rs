@@ -144,13 +144,10 @@ impl LogLogPlot {
     /// (through its temporaries, see [`crate::output`]); returns both final
     /// paths.
     pub fn write_all(&self, out: &mut OutDir, stem: &str) -> Result<Vec<PathBuf>> {
-        let (svg, png) = (format!("{stem}.svg"), format!("{stem}.png"));
-        let (svg_path, png_path) = (out.path(&svg)?, out.path(&png)?);
-        // the two renderings are independent: one on each core
-        let (a, b) = rayon::join(|| self.write_svg(&svg_path), || self.write_png(&png_path));
-        a?;
-        b?;
-        Ok(vec![out.final_path(&svg), out.final_path(&png)])
+        let mut batch = PlotBatch::default();
+        let files = batch.queue(self.clone(), out, stem)?;
+        batch.draw()?;
+        Ok(files)
     }
 
     /// Write an SVG file.
@@ -299,6 +296,50 @@ impl LogLogPlot {
             .map_err(err)?;
         root.present().map_err(err)?;
         Ok(())
+    }
+}
+
+/// Plots named now and drawn later, all together: a command queues each
+/// plot where it writes its other files (so the list of files keeps its
+/// order) and [`PlotBatch::draw`] renders every SVG and PNG in parallel.
+#[derive(Default)]
+pub struct PlotBatch {
+    /// (plot, SVG temporary path, PNG temporary path)
+    jobs: Vec<(LogLogPlot, PathBuf, PathBuf)>,
+}
+
+impl PlotBatch {
+    /// Queue `plot` as `STEM.svg` and `STEM.png` in `out` (through its
+    /// temporaries, see [`crate::output`]); returns both final paths.
+    pub fn queue(
+        &mut self,
+        plot: LogLogPlot,
+        out: &mut OutDir,
+        stem: &str,
+    ) -> Result<Vec<PathBuf>> {
+        let (svg, png) = (format!("{stem}.svg"), format!("{stem}.png"));
+        let (svg_path, png_path) = (out.path(&svg)?, out.path(&png)?);
+        self.jobs.push((plot, svg_path, png_path));
+        Ok(vec![out.final_path(&svg), out.final_path(&png)])
+    }
+
+    /// Draw every queued plot (each SVG and each PNG one job, on rayon);
+    /// the first error in queue order is returned.
+    pub fn draw(self) -> Result<()> {
+        use rayon::prelude::*;
+        let results: Vec<Result<()>> = self
+            .jobs
+            .par_iter()
+            .flat_map_iter(|(plot, svg, png)| [(plot, svg, false), (plot, png, true)])
+            .map(|(plot, path, is_png)| {
+                if is_png {
+                    plot.write_png(path)
+                } else {
+                    plot.write_svg(path)
+                }
+            })
+            .collect();
+        results.into_iter().collect()
     }
 }
 

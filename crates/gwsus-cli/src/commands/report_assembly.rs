@@ -35,7 +35,7 @@
 
 use super::{num, warn};
 use crate::output::OutDir;
-use crate::plot::{LogLogPlot, Scale};
+use crate::plot::{LogLogPlot, PlotBatch, Scale};
 use anyhow::{Context, Result};
 use gwsus::assembly::Assembly;
 use gwsus::model::assembly::{load_model_with_sets, AIGO_TOML};
@@ -212,6 +212,8 @@ pub fn write_files(
     out: &mut OutDir,
 ) -> Result<Vec<PathBuf>> {
     let mut files = Vec::new();
+    // every plot drawn at the end, in parallel
+    let mut plots = PlotBatch::default();
     let write =
         |name: &str, text: &str, files: &mut Vec<PathBuf>, out: &mut OutDir| -> Result<()> {
             files.push(out.write(name, text)?);
@@ -316,7 +318,7 @@ pub fn write_files(
             "total, beam tilted 1 mrad (0.1 % vertical, fig. 6.3)",
             pts(&c.tilted),
         );
-        files.extend(plot.write_all(out, "noise")?);
+        files.extend(plots.queue(plot, out, "noise")?);
         let mut plot = LogLogPlot::new(
             format!("Thermal noise by element: {}", r.model.name),
             "frequency (Hz)",
@@ -326,7 +328,7 @@ pub fn write_files(
         for t in s.by_element.iter().take(7) {
             plot = plot.series(t.name.clone(), pts(&t.asd));
         }
-        files.extend(plot.write_all(out, "noise_by_element")?);
+        files.extend(plots.queue(plot, out, "noise_by_element")?);
     }
     // transfer functions
     if let Some(c) = curves.filter(|c| !c.tf_force.is_empty()) {
@@ -375,7 +377,7 @@ pub fn write_files(
                     .collect(),
             );
         }
-        files.extend(plot.write_all(out, "transfer")?);
+        files.extend(plots.queue(plot, out, "transfer")?);
     }
     // spot study
     if let (Some(s), Some(c)) = (&r.spot_study, curves) {
@@ -386,30 +388,33 @@ pub fn write_files(
         }
         write("spot_offset.csv", &csv, &mut files, out)?;
         files.extend(
-            LogLogPlot::new(
-                format!(
-                    "Thermal noise at {} Hz vs spot offset (thesis fig. 6.4)",
-                    num(s.frequency_hz)
+            plots.queue(
+                LogLogPlot::new(
+                    format!(
+                        "Thermal noise at {} Hz vs spot offset (thesis fig. 6.4)",
+                        num(s.frequency_hz)
+                    ),
+                    "spot offset (mm)",
+                    "displacement along the beam (m/sqrt(Hz))",
+                )
+                .x_scale(Scale::Linear)
+                .series(
+                    "vertical offset (z): pitch",
+                    s.vertical
+                        .iter()
+                        .map(|p| (p.offset_m * 1e3, p.asd))
+                        .collect(),
+                )
+                .series(
+                    "horizontal offset (y): yaw",
+                    s.horizontal
+                        .iter()
+                        .map(|p| (p.offset_m * 1e3, p.asd))
+                        .collect(),
                 ),
-                "spot offset (mm)",
-                "displacement along the beam (m/sqrt(Hz))",
-            )
-            .x_scale(Scale::Linear)
-            .series(
-                "vertical offset (z): pitch",
-                s.vertical
-                    .iter()
-                    .map(|p| (p.offset_m * 1e3, p.asd))
-                    .collect(),
-            )
-            .series(
-                "horizontal offset (y): yaw",
-                s.horizontal
-                    .iter()
-                    .map(|p| (p.offset_m * 1e3, p.asd))
-                    .collect(),
-            )
-            .write_all(out, "spot_offset")?,
+                out,
+                "spot_offset",
+            )?,
         );
         let mm = format!("{}", SPOT_SPECTRA_OFFSET_M * 1e3);
         let mut csv = format!(
@@ -431,18 +436,22 @@ pub fn write_files(
                 .collect()
         };
         files.extend(
-            LogLogPlot::new(
-                "Thermal noise, centred and offset spot (thesis fig. 6.5)",
-                "frequency (Hz)",
-                "displacement along the beam (m/sqrt(Hz))",
-            )
-            .series("centred", pts(&sp[0]))
-            .series(format!("{mm} mm vertical (z)"), pts(&sp[1]))
-            .series(format!("{mm} mm horizontal (y)"), pts(&sp[2]))
-            .write_all(out, "spot_spectra")?,
+            plots.queue(
+                LogLogPlot::new(
+                    "Thermal noise, centred and offset spot (thesis fig. 6.5)",
+                    "frequency (Hz)",
+                    "displacement along the beam (m/sqrt(Hz))",
+                )
+                .series("centred", pts(&sp[0]))
+                .series(format!("{mm} mm vertical (z)"), pts(&sp[1]))
+                .series(format!("{mm} mm horizontal (y)"), pts(&sp[2])),
+                out,
+                "spot_spectra",
+            )?,
         );
     }
     write("summary.md", &summary(r)?, &mut files, out)?;
+    plots.draw()?;
     Ok(files)
 }
 
