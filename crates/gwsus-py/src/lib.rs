@@ -767,7 +767,7 @@ impl PyAssembly {
     /// The model's name.
     #[getter]
     fn name(&self) -> &str {
-        &self.asm.name
+        self.asm.name()
     }
 
     /// The number of body coordinates (6 per body).
@@ -889,9 +889,9 @@ impl PyAssembly {
     fn __repr__(&self) -> String {
         format!(
             "<gwsus.Assembly {:?}: {} bodies, {} members>",
-            self.asm.name,
-            self.asm.bodies.len(),
-            self.asm.members.len()
+            self.asm.name(),
+            self.asm.bodies().len(),
+            self.asm.members().len()
         )
     }
 }

@@ -61,7 +61,7 @@ fn aigo_tf_1e4(b: divan::Bencher) {
 fn aigo_ribbon_end_stiffness(b: divan::Bencher) {
     let a = aigo();
     let t = a.tensions()[0];
-    let el = &a.members[0].element;
+    let el = &a.members()[0].element;
     let w = 2.0 * std::f64::consts::PI * 300.0;
     b.bench(|| {
         el.end_dynamic_stiffness(divan::black_box(w), t, LossSelect::ALL)
@@ -74,7 +74,7 @@ fn aigo_ribbon_end_stiffness(b: divan::Bencher) {
 fn aigo_ribbon_end_stiffness_lossless(b: divan::Bencher) {
     let a = aigo();
     let t = a.tensions()[0];
-    let el = &a.members[0].element;
+    let el = &a.members()[0].element;
     let w = 2.0 * std::f64::consts::PI * 300.0;
     b.bench(|| {
         el.end_dynamic_stiffness(divan::black_box(w), t, LossSelect::NONE)

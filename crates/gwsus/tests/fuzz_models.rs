@@ -359,7 +359,7 @@ fn run(kind: Kind, file: &Path, text: &str) -> Result<Numbers, String> {
                     }
                 }
             }
-            if asm.readout.is_some() {
+            if asm.readout().is_some() {
                 let noise = asm
                     .thermal_noise_total(&[1.0, 10.0, 100.0])
                     .map_err(|e| e.to_string())?;

@@ -219,3 +219,23 @@ fn physics_modules_read_no_toml() {
     }
     assert!(bad.is_empty(), "physics code reads TOML: {bad:?}");
 }
+
+/// An `Assembly` is changed only through its builder (issue 11 item 2): its
+/// fields are private, read through accessors (`bodies()`, `members()`,
+/// `readout()`, ...); studies of other spots take a readout as an argument.
+#[test]
+fn assembly_fields_are_private() {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/src/assembly/mod.rs"))
+        .unwrap();
+    let start = text
+        .find("pub struct Assembly {")
+        .expect("struct Assembly in assembly/mod.rs");
+    let body = &text[start..start + text[start..].find("\n}").unwrap()];
+    let public: Vec<&str> = body
+        .lines()
+        .skip(1)
+        .filter(|l| l.trim_start().starts_with("pub "))
+        .collect();
+    assert!(public.is_empty(), "public fields of Assembly: {public:?}");
+    assert!(body.lines().count() > 8, "struct Assembly not found whole");
+}

@@ -60,8 +60,8 @@ fn a_stretched_wire_keeps_its_mass_and_axial_stiffness() {
     let l = stretched.equilibrium().members[0].length_m;
     assert!((l / (0.5 * (1.0 + strain)) - 1.0).abs() < 1e-12, "{l}");
     // the member's length is now the chord's
-    assert!((stretched.members[0].element.length() / l - 1.0).abs() < 1e-14);
-    assert!((stretched.members[0].element.mass() / (RHO * area * 0.5) - 1.0).abs() < 1e-12);
+    assert!((stretched.members()[0].element.length() / l - 1.0).abs() < 1e-14);
+    assert!((stretched.members()[0].element.mass() / (RHO * area * 0.5) - 1.0).abs() < 1e-12);
     let (a, b) = (modes(&pendulum("model")), modes(&pendulum("equilibrium")));
     assert_eq!(a.len(), b.len());
     let pick = |m: &[gwsus::assembly::Mode], motion: &str| -> Vec<f64> {
@@ -131,7 +131,7 @@ fn every_example_about_its_equilibrium_moves_by_the_strain() {
             .equilibrium()
             .members
             .iter()
-            .zip(&a.members)
+            .zip(a.members())
             .map(|(load, m)| load.length_m / m.element.length() - 1.0)
             .fold(0.0, f64::max);
         assert!(strain > 1e-4, "{}: {strain:e}", path.display());

@@ -272,10 +272,10 @@ fn a_model_built_in_code_gets_the_same_report() {
     for (a, b) in r.modes.list.iter().zip(&file.modes.list) {
         assert!(rel(a.frequency_hz, b.frequency_hz) < 1e-12);
     }
-    let before = asm.readout.clone().unwrap();
+    let before = asm.readout().cloned().unwrap();
     let moved = gwsus::report::assembly::spot_moved(&before, [0.0, 0.0, 0.005]);
     let s = spot_study(&asm, &moved).unwrap();
-    assert_eq!(asm.readout.as_ref(), Some(&before));
+    assert_eq!(asm.readout(), Some(&before));
     // the study about a spot 5 mm up sees at its own centre what the
     // model's study saw at +5 mm
     let at5 = file

@@ -127,7 +127,7 @@ fn gwsus_modes(text: &str) -> Vec<f64> {
         .map(|m| m.frequency_hz)
         .collect();
     let ww = a.modes(1000.0).unwrap();
-    assert_eq!(lumped.len(), 6 * a.bodies.len());
+    assert_eq!(lumped.len(), 6 * a.bodies().len());
     assert_eq!(ww.len(), lumped.len());
     for (l, w) in lumped.iter().zip(&ww) {
         assert!(
@@ -294,7 +294,7 @@ fn turned_body_modes_match_the_energy_hessian_about_the_turned_pose() {
         // one warning per body, the turn, and nothing else
         assert_eq!(
             eq.warnings.len(),
-            a.bodies.len(),
+            a.bodies().len(),
             "{name}: {:?}",
             eq.warnings
         );
@@ -305,7 +305,7 @@ fn turned_body_modes_match_the_energy_hessian_about_the_turned_pose() {
         );
         let strain = max_strain(v);
         let mut turn: f64 = 0.0;
-        for (b, pose) in a.bodies.iter().zip(&eq.sag) {
+        for (b, pose) in a.bodies().iter().zip(&eq.sag) {
             let turn_ref = v.rotation_vector_rad[&b.name];
             let t = (pose[3] * pose[3] + pose[4] * pose[4] + pose[5] * pose[5]).sqrt();
             assert!(t > 1e-3 && t < 0.1, "{name}: {t}");

@@ -80,7 +80,7 @@ pub fn run_tf(a: TfArgs) -> Result<()> {
     let probe = asm.parse_probe(&a.to)?;
     let h = asm.transfer(&drive, &probe, &freqs)?;
     let out = TfOut {
-        model: &asm.name,
+        model: asm.name(),
         from: &a.from,
         to: &a.to,
         re: h.iter().map(|z| z.re).collect(),
@@ -94,7 +94,7 @@ pub fn run_tf(a: TfArgs) -> Result<()> {
     if a.common.json {
         println!("{}", crate::output::json_pretty(&out)?);
     } else {
-        println!("# {}: {} -> {}", asm.name, a.from, a.to);
+        println!("# {}: {} -> {}", asm.name(), a.from, a.to);
         println!(
             "{:>14} {:>14} {:>10}",
             "frequency_Hz", "magnitude", "phase_deg"
@@ -161,7 +161,7 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
     crate::output::check_finite(&(&s, &modal))?;
     if let Some(p) = &a.plot {
         crate::output::OutDir::write_file_with(p, |tmp| {
-            super::assembly_plot::noise_plot(tmp, &asm.name, &s)
+            super::assembly_plot::noise_plot(tmp, asm.name(), &s)
         })?;
     }
     if a.common.json {
@@ -176,7 +176,7 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
         println!(
             "{}",
             crate::output::json_pretty(&Out {
-                model: &asm.name,
+                model: asm.name(),
                 spectrum: &s,
                 modal: modal.as_ref(),
             })?
@@ -184,7 +184,7 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
     } else {
         println!(
             "# {}: suspension thermal noise at the readout, m/sqrt(Hz)",
-            asm.name
+            asm.name()
         );
         print!("{:>12} {:>11}", "freq_Hz", "total");
         for t in s.by_mechanism.iter().chain(&s.by_motion) {
@@ -293,7 +293,7 @@ pub fn run_statespace(a: StateSpaceArgs) -> Result<()> {
         println!(
             "{}",
             crate::output::json_pretty(&Out {
-                model: &asm.name,
+                model: asm.name(),
                 ss: &ss,
                 modes: modes.iter().map(mode_row).collect(),
                 equilibrium: asm.equilibrium(),
@@ -301,7 +301,7 @@ pub fn run_statespace(a: StateSpaceArgs) -> Result<()> {
         );
         return Ok(());
     }
-    println!("# {}: lumped model (massless wires)", asm.name);
+    println!("# {}: lumped model (massless wires)", asm.name());
     println!(
         "{} states, {} inputs ({}), {} outputs",
         ss.states.len(),

@@ -164,7 +164,7 @@ fn run_assembly(a: &Args) -> Result<()> {
             groups: &'a [ModeGroup],
         }
         let doc = Doc {
-            model: &asm.name,
+            model: asm.name(),
             fmax_hz: fmax,
             modes: &rows,
             groups: &groups,
@@ -174,9 +174,9 @@ fn run_assembly(a: &Args) -> Result<()> {
     }
     println!(
         "{}: {} bodies, {} members; {} modes below {} Hz",
-        asm.name,
-        asm.bodies.len(),
-        asm.members.len(),
+        asm.name(),
+        asm.bodies().len(),
+        asm.members().len(),
         modes.len(),
         fmax
     );

@@ -36,7 +36,7 @@
 //!     .readout(ReadoutDesc::new("tm").spot([-0.03, 0.0, 0.0]))
 //!     .build()
 //!     .unwrap();
-//! assert_eq!(asm.members.len(), 4);
+//! assert_eq!(asm.members().len(), 4);
 //! ```
 
 use super::blade::{Blade, BladeLoss, BladedMember};

@@ -401,20 +401,13 @@ pub const TURN_LIMIT_RAD: f64 = 0.1;
 /// A suspension assembly with its equilibrium solved.
 #[derive(Debug)]
 pub struct Assembly {
-    /// Model name.
-    pub name: String,
-    /// Temperature, K.
-    pub temperature_k: f64,
-    /// Acceleration of gravity, m/s^2.
-    pub gravity_m_s2: f64,
-    /// Bodies.
-    pub bodies: Vec<Body>,
-    /// Members.
-    pub members: Vec<Member>,
-    /// Springs.
-    pub springs: Vec<Spring>,
-    /// Readout.
-    pub readout: Option<Readout>,
+    name: String,
+    temperature_k: f64,
+    gravity_m_s2: f64,
+    bodies: Vec<Body>,
+    members: Vec<Member>,
+    springs: Vec<Spring>,
+    readout: Option<Readout>,
     frames: Vec<Option<[[f64; 3]; 3]>>,
     axes: Vec<[f64; 3]>,
     equilibrium: Equilibrium,
@@ -713,6 +706,44 @@ impl Assembly {
                 m.element.set_thermoelastic_stress(Some(*t));
             }
         }
+    }
+
+    /// Model name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// Temperature, K.
+    pub fn temperature_k(&self) -> f64 {
+        self.temperature_k
+    }
+
+    /// Acceleration of gravity, m/s^2.
+    pub fn gravity_m_s2(&self) -> f64 {
+        self.gravity_m_s2
+    }
+
+    /// The bodies, in model order.
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+
+    /// The members (wires, fibres, ribbons, exact elements), in model order,
+    /// each with its typed description.
+    pub fn members(&self) -> &[Member] {
+        &self.members
+    }
+
+    /// The springs, in model order.
+    pub fn springs(&self) -> &[Spring] {
+        &self.springs
+    }
+
+    /// The model's readout (where noise and transfer functions are read),
+    /// if it has one. Studies of other spots take a [`Readout`] as an
+    /// argument ([`Assembly::thermal_noise_total_for`]).
+    pub fn readout(&self) -> Option<&Readout> {
+        self.readout.as_ref()
     }
 
     /// The members' thermoelastic strength.

@@ -860,7 +860,7 @@ impl DampingSystem {
                 &spec.body,
                 &format!(
                     "no such body in the model (bodies: {})",
-                    asm.bodies
+                    asm.bodies()
                         .iter()
                         .map(|b| b.name.as_str())
                         .collect::<Vec<_>>()
@@ -877,7 +877,7 @@ impl DampingSystem {
                         name,
                         &format!(
                             "no such body in the model (bodies: {}; or \"ground\")",
-                            asm.bodies
+                            asm.bodies()
                                 .iter()
                                 .map(|b| b.name.as_str())
                                 .collect::<Vec<_>>()
@@ -888,12 +888,12 @@ impl DampingSystem {
                 Some(Cage {
                     name: name.to_string(),
                     offset: 6 * c,
-                    position_m: asm.bodies[c].position_m,
+                    position_m: asm.bodies()[c].position_m,
                 })
             }
         };
         let lumped = asm.lumped().map_err(plant_err)?;
-        DampingSystem::new_with_cage(lumped, b, asm.bodies[b].position_m, cage, spec)
+        DampingSystem::new_with_cage(lumped, b, asm.bodies()[b].position_m, cage, spec)
     }
 
     /// Build from a lumped plant, the index of the damped body and its

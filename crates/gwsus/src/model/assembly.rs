@@ -748,8 +748,8 @@ mod override_tests {
         )
         .unwrap();
         let a = load_model(&t).unwrap().assembly;
-        assert!((a.bodies[0].mass_kg - 5.0).abs() < 1e-12);
-        assert!((a.readout.as_ref().unwrap().spot_m[2] - 5e-3).abs() < 1e-15);
+        assert!((a.bodies()[0].mass_kg - 5.0).abs() < 1e-12);
+        assert!((a.readout().unwrap().spot_m[2] - 5e-3).abs() < 1e-15);
         // 50 um ribbons: twice the area, the bounce rises by sqrt(2 * 4.2 / 5)
         let modes = a.lumped().unwrap().modes().unwrap();
         let v = modes.iter().find(|m| m.dof == "V").unwrap().frequency_hz;

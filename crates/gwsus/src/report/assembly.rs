@@ -345,7 +345,7 @@ pub struct Curves {
 /// `"exact"` if any member has mass (distributed-mass elements), else
 /// `"massless"`.
 pub fn element_kind(asm: &Assembly) -> &'static str {
-    if asm.members.iter().any(|m| m.element.mass() > 0.0) {
+    if asm.members().iter().any(|m| m.element.mass() > 0.0) {
         "exact"
     } else {
         "massless"
@@ -398,15 +398,15 @@ pub fn modes_section(modes: &[Mode]) -> ModesSection {
 /// built from section descriptions ([`crate::assembly::Member::sections`]
 /// empty). Blades are not looked at.
 pub fn simple_suspension(asm: &Assembly) -> Option<SimpleSuspension> {
-    if asm.bodies.len() != 1 || asm.members.is_empty() || !asm.springs.is_empty() {
+    if asm.bodies().len() != 1 || asm.members().is_empty() || !asm.springs().is_empty() {
         return None;
     }
-    if asm.members.iter().any(|m| m.sections.len() != 1) {
+    if asm.members().iter().any(|m| m.sections.len() != 1) {
         return None;
     }
-    let sec = &asm.members[0].sections[0];
+    let sec = &asm.members()[0].sections[0];
     let axisymmetric = !matches!(sec.profile, Profile::Rectangle { .. });
-    for m in &asm.members {
+    for m in asm.members() {
         let s = &m.sections[0];
         if s.profile != sec.profile
             || (!axisymmetric && s.orientation_rad.abs() > 1e-12)
@@ -417,11 +417,11 @@ pub fn simple_suspension(asm: &Assembly) -> Option<SimpleSuspension> {
         }
     }
     // vertical members of the section length
-    let body = &asm.bodies[0];
+    let body = &asm.bodies()[0];
     let global = |a: &Attachment| match a.anchor {
         Anchor::Ground => Some(a.offset_m),
         Anchor::Body(b) => {
-            let p = asm.bodies.get(b)?.position_m;
+            let p = asm.bodies().get(b)?.position_m;
             Some([
                 p[0] + a.offset_m[0],
                 p[1] + a.offset_m[1],
@@ -429,8 +429,8 @@ pub fn simple_suspension(asm: &Assembly) -> Option<SimpleSuspension> {
             ])
         }
     };
-    let temp = asm.temperature_k;
-    for m in &asm.members {
+    let temp = asm.temperature_k();
+    for m in asm.members() {
         let (t, b) = (global(&m.top)?, global(&m.bottom)?);
         let len = t[2] - b[2];
         if (t[0] - b[0]).abs() > 1e-9
@@ -444,7 +444,7 @@ pub fn simple_suspension(asm: &Assembly) -> Option<SimpleSuspension> {
     Some(SimpleSuspension {
         material: sec.material.clone(),
         profile: sec.profile,
-        n_elements: asm.members.len(),
+        n_elements: asm.members().len(),
         mass_kg: body.mass_kg,
         length_m: sec.length_m,
         temperature_k: temp,
@@ -639,7 +639,7 @@ fn drives(
     r: &Readout,
 ) -> Result<(Vec<crate::assembly::Drive>, crate::assembly::Probe), AssemblyError> {
     let body = asm
-        .bodies
+        .bodies()
         .get(r.body)
         .map(|b| b.name.clone())
         .unwrap_or_default();
@@ -691,7 +691,7 @@ pub fn compute(asm: &Assembly, source: &str) -> Result<AssemblyReport, ReportErr
     };
     let eq = asm.equilibrium();
     let mut equilibrium = Vec::new();
-    for (m, load) in asm.members.iter().zip(&eq.members) {
+    for (m, load) in asm.members().iter().zip(&eq.members) {
         for (k, (s, r)) in load.sections.iter().zip(&m.ratings).enumerate() {
             equilibrium.push(SectionLoad {
                 element: load.name.clone(),
@@ -714,9 +714,9 @@ pub fn compute(asm: &Assembly, source: &str) -> Result<AssemblyReport, ReportErr
     // the string factor uses the eq. 2.3 violin frequency (independent of
     // the exact modes)
     let violin = closed_form.as_ref().map(|c| c.first_violin_hz);
-    let readout = asm.readout.as_ref().map(|r| ReadoutInfo {
+    let readout = asm.readout().map(|r| ReadoutInfo {
         body: asm
-            .bodies
+            .bodies()
             .get(r.body)
             .map(|b| b.name.clone())
             .unwrap_or_default(),
@@ -724,12 +724,12 @@ pub fn compute(asm: &Assembly, source: &str) -> Result<AssemblyReport, ReportErr
         beam: r.beam,
     });
     let model = ModelInfo {
-        name: asm.name.clone(),
+        name: asm.name().to_string(),
         source: source.to_string(),
         elements: element_kind(asm).to_string(),
-        temperature_k: asm.temperature_k,
+        temperature_k: asm.temperature_k(),
         bodies: asm
-            .bodies
+            .bodies()
             .iter()
             .map(|b| BodyInfo {
                 name: b.name.clone(),
@@ -740,7 +740,7 @@ pub fn compute(asm: &Assembly, source: &str) -> Result<AssemblyReport, ReportErr
     };
     let mut warnings = eq.warnings.clone();
     let (mut noise, mut transfer, mut spot) = (None, None, None);
-    if let Some(r) = &asm.readout {
+    if let Some(r) = asm.readout() {
         let table = asm
             .thermal_noise(&NOISE_TABLE_HZ)
             .map_err(step("thermal noise"))?;
@@ -834,7 +834,7 @@ pub fn curves(asm: &Assembly, source: &str) -> Result<Option<Curves>, ReportErro
             source: e,
         }
     };
-    let Some(r) = &asm.readout else {
+    let Some(r) = asm.readout() else {
         return Ok(None);
     };
     let simple = simple_suspension(asm).filter(|_| on_axis(r));

@@ -818,7 +818,7 @@ impl<'a> Evaluator<'a> {
                 let Built::Assembly(a) = self.built else {
                     return Err(e("violin_split is a metric of assemblies".into()));
                 };
-                let k = a.members.len();
+                let k = a.members().len();
                 let set = self.mode_set().map_err(e)?;
                 let f: Vec<f64> = set
                     .views()

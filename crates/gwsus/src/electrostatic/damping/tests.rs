@@ -466,7 +466,7 @@ fn control_mass_pitch_is_the_compound_pendulum() {
         section("[[element]]\nname = \"wire\"")
     );
     let (f_alone, asm) = lumped_pitch(&alone);
-    let cm = &asm.bodies[asm.body_index("cm").unwrap()];
+    let cm = &asm.bodies()[asm.body_index("cm").unwrap()];
     let (m, i_y) = (cm.mass_kg, cm.inertia_kg_m2[1][1]);
     assert_relative_eq!(m, 30.0, max_relative = 1e-12);
     assert_relative_eq!(i_y, 1.2, max_relative = 1e-12);
@@ -482,7 +482,7 @@ fn control_mass_pitch_is_the_compound_pendulum() {
 
     // With the TM.
     let (f_full, asm) = lumped_pitch(CM_MODEL);
-    let tm = &asm.bodies[asm.body_index("tm").unwrap()];
+    let tm = &asm.bodies()[asm.body_index("tm").unwrap()];
     let (mt, it) = (tm.mass_kg, tm.inertia_kg_m2[1][1]);
     let mm = m + mt;
     let lam = wire_lambda(mm * G);
