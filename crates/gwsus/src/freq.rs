@@ -127,10 +127,41 @@ pub fn log_space(lo_hz: f64, hi_hz: f64, n: usize) -> Vec<f64> {
     v
 }
 
+/// Log-spaced values `x0 10^(k / per_decade)`, k = 0, 1, ..., round(
+/// per_decade log10(x1 / x0)): a fixed number of points per decade from
+/// `x0` (the plots' grids; `x1` is reached when the span is a whole number
+/// of steps). Empty unless `0 < x0 <= x1` are finite and `per_decade > 0`.
+pub fn log_per_decade(x0: f64, x1: f64, per_decade: usize) -> Vec<f64> {
+    if !(x0 > 0.0 && x1 >= x0 && x1.is_finite()) || per_decade == 0 {
+        return Vec::new();
+    }
+    let n = ((x1 / x0).log10() * per_decade as f64).round() as usize;
+    (0..=n)
+        .map(|i| x0 * 10f64.powf(i as f64 / per_decade as f64))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    #[test]
+    fn per_decade_grid_has_its_decades_exactly() {
+        let g = log_per_decade(0.1, 1e4, 20);
+        assert_eq!(g.len(), 5 * 20 + 1);
+        for (k, v) in g.iter().enumerate().step_by(20) {
+            let want = 0.1 * 10f64.powi(k as i32 / 20);
+            assert!((v / want - 1.0).abs() < 1e-15, "{v} vs {want}");
+        }
+        // ratio between neighbours is 10^(1/20)
+        assert!(g
+            .windows(2)
+            .all(|w| (w[1] / w[0] / 10f64.powf(0.05) - 1.0).abs() < 1e-13));
+        assert!(log_per_decade(1.0, 0.5, 10).is_empty());
+        assert!(log_per_decade(-1.0, 10.0, 10).is_empty());
+        assert!(log_per_decade(1.0, 10.0, 0).is_empty());
+    }
 
     #[test]
     fn every_form_reads() {

@@ -45,13 +45,7 @@ pub struct Args {
     pub sets: Vec<String>,
 }
 
-/// Log-spaced frequencies, `per_decade` points per decade from `f0` to `f1`.
-pub fn log_space(f0: f64, f1: f64, per_decade: usize) -> Vec<f64> {
-    let n = ((f1 / f0).log10() * per_decade as f64).round() as usize;
-    (0..=n)
-        .map(|i| f0 * 10f64.powf(i as f64 / per_decade as f64))
-        .collect()
-}
+pub use gwsus::freq::log_per_decade as log_space;
 
 /// Print the human tables.
 pub fn print_table(r: &Report) {

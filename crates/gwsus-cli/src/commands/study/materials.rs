@@ -82,9 +82,7 @@ const ROOM: [&str; 5] = [
 ];
 const RIBBONS: [&str; 4] = ["fused-silica", "silicon", "sapphire", "niobium"];
 
-fn log_space(x0: f64, x1: f64, per_decade: usize) -> Vec<f64> {
-    crate::commands::report::log_space(x0, x1, per_decade)
-}
+use gwsus::freq::log_per_decade as log_space;
 
 /// One curve of a loss-vs-frequency figure.
 struct Case {
