@@ -81,3 +81,21 @@ fn aigo_ribbon_end_stiffness_lossless(b: divan::Bencher) {
             .unwrap()
     });
 }
+
+/// The tables of the default `gwsus report` (equilibrium, the 218 modes to
+/// 5 kHz with losses, noise and transfer tables, spot and tilt studies):
+/// `gwsus::report::assembly::compute` on the embedded AIGO model.
+#[divan::bench(sample_count = 20)]
+fn aigo_report_compute(b: divan::Bencher) {
+    let a = aigo();
+    b.bench(|| gwsus::report::assembly::compute(&a, "embedded").unwrap());
+}
+
+/// The spectra of the default `gwsus report` (2000-point noise with its
+/// breakdown and the tilted beam, two 2000-point transfer functions, three
+/// 600-point spot spectra): `gwsus::report::assembly::curves`.
+#[divan::bench(sample_count = 20)]
+fn aigo_report_curves(b: divan::Bencher) {
+    let a = aigo();
+    b.bench(|| gwsus::report::assembly::curves(&a, "embedded").unwrap());
+}
