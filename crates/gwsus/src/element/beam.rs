@@ -32,8 +32,8 @@
 
 /// pi rounded down, for strict lower bounds.
 pub(crate) const PI_LOW: f64 = std::f64::consts::PI * (1.0 - 1e-5);
-use crate::linalg::solve4;
-pub use crate::linalg::{solve_dense, Field};
+pub use crate::linalg::Field;
+use crate::linalg::{solve4, solve_dense};
 use std::ops::{Add, AddAssign, Div, Mul, Neg, Sub, SubAssign};
 
 /// sin(x)/x, regular at 0.

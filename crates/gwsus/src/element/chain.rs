@@ -9,7 +9,7 @@
 //! sum over the pivot blocks, and det D = prod det S_j.
 #![allow(clippy::needless_range_loop)]
 
-use super::beam::{solve_dense, Field};
+use crate::linalg::{solve_dense, Field};
 
 /// Largest number of degrees of freedom per node.
 pub(crate) const MAXB: usize = 4;

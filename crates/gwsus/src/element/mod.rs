@@ -1112,7 +1112,7 @@ impl Element {
             }
         }
         let mut x = die.clone();
-        if !beam::solve_dense(&mut dii, ni, &mut x, 12) {
+        if !crate::linalg::solve_dense(&mut dii, ni, &mut x, 12) {
             return None;
         }
         for r in 0..12 {
@@ -1141,7 +1141,7 @@ fn condense_series<F: Field>(a: &[[F; 12]; 12], b: &[[F; 12]; 12]) -> Option<[[F
             x[r * 12 + 6 + c] = b[r][6 + c];
         }
     }
-    if !beam::solve_dense(&mut m, 6, &mut x, 12) {
+    if !crate::linalg::solve_dense(&mut m, 6, &mut x, 12) {
         return None;
     }
     let mut out = [[F::zero(); 12]; 12];
@@ -1546,7 +1546,7 @@ impl ElementProblem {
             }
             id[r * n + r] = Complex64::new(1.0, 0.0);
         }
-        if n > 0 && !beam::solve_dense(&mut a, n, &mut id, n) {
+        if n > 0 && !crate::linalg::solve_dense(&mut a, n, &mut id, n) {
             return Err(err());
         }
         let mut out = [[Complex64::new(0.0, 0.0); MAXB]; MAXB];

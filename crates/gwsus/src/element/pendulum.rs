@@ -2,10 +2,10 @@
 //! eqs. 3.14-3.15): the static bending shape for given end slopes and the
 //! split of its potential energy into elastic bending and tension.
 
-use super::beam::solve_dense;
 use super::{ElementError, ElementProblem, Group};
 use crate::dynamics::LossSelect;
 use crate::element::chain::MAXB;
+use crate::linalg::solve_dense;
 
 /// Energies of the static pendulum bending shape, per unit chord angle^2.
 #[derive(Clone, Copy, Debug, PartialEq)]
