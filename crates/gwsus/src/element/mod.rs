@@ -19,6 +19,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod beam;
+mod builder;
 pub(crate) mod chain;
 pub mod noise;
 pub mod pendulum;
@@ -34,6 +35,7 @@ use beam::{rod_clamped_count, rod_stiffness, BeamBasis, Field};
 use chain::{zero_blk, Active, Blk, Chain, Inertia, Member, MAXB};
 use num_complex::Complex64;
 
+pub use builder::{poisson_correct, ElementProblemBuilder};
 pub use chain::sym_inertia;
 
 /// Errors of elements and element problems.

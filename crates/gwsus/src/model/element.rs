@@ -16,9 +16,7 @@
 //! or, instead of sections, `preset = "orthogonal-ribbon"` with its named
 //! parameters in `[element]` (see [`PresetParams`]).
 
-use crate::constants::G_N;
-use crate::element::{presets, Element, ElementError, ElementProblem, EndCondition, Section};
-use crate::material::loss::LossOptions;
+use crate::element::{presets, ElementError, ElementProblem, EndCondition, Section};
 use crate::material::{MaterialDb, MaterialSpec};
 use crate::section::Profile;
 use crate::units::{
@@ -423,31 +421,6 @@ impl ElementFile {
                 });
             }
         }
-        let tension = match (e.load, e.tension) {
-            (Some(_), Some(_)) => {
-                return Err(ElementError::File(
-                    "element: give `load` or `tension`, not both".into(),
-                ))
-            }
-            (Some(l), None) => l.get() * G_N,
-            (None, Some(t)) => t.get(),
-            (None, None) => {
-                return Err(ElementError::File(
-                    "element.tension: missing (give tension = \"72.6 N\" or load = \"7.4 kg\")"
-                        .into(),
-                ))
-            }
-        };
-        if e.poisson {
-            poisson_correct(&mut sections, tension);
-        }
-        let loss = LossOptions {
-            n_elements: e.n_elements.unwrap_or(1),
-            temperature_k: temp,
-            nonlinear_stress_pa: None,
-        };
-        let mut el = Element::with_thin_sections(name, sections, loss, e.allow_thin_sections)?;
-        el.nonlinear_thermoelastic = e.nonlinear_thermoelastic;
         let end = |s: &Option<EndSpec>, f: &str| -> Result<EndCondition, ElementError> {
             Ok(match s {
                 None => EndCondition::clamped(),
@@ -469,40 +442,25 @@ impl ElementFile {
                 ),
             })
         };
-        let top = end(&e.top, "top")?;
-        let bottom = end(&e.bottom, "bottom")?;
-        if tension == 0.0 && !top.fixed_translation && !bottom.fixed_translation {
-            return Err(ElementError::Invalid {
-                element: el.name.clone(),
-                field: "tension".into(),
-                value: 0.0,
-                reason: "N: an element free at both ends needs tension (or springs); give tension or load".into(),
-            });
+        let mut b = ElementProblem::builder(name)
+            .sections(sections)
+            .poisson(e.poisson)
+            .n_elements(e.n_elements.unwrap_or(1))
+            .allow_thin_sections(e.allow_thin_sections)
+            .nonlinear_thermoelastic(e.nonlinear_thermoelastic);
+        if let Some(t) = temp {
+            b = b.temperature_k(t);
         }
-        ElementProblem::new(el, tension, top, bottom)
+        if let Some(l) = e.load {
+            b = b.load_kg(l.get());
+        }
+        if let Some(t) = e.tension {
+            b = b.tension_n(t.get());
+        }
+        b.top(end(&e.top, "top")?)
+            .bottom(end(&e.bottom, "bottom")?)
+            .build()
     }
 }
 
-/// Poisson correction of loaded dimensions (thesis sec. 3.3): the given
-/// dimensions are unloaded, the given lengths loaded; under the axial strain
-/// eps = F_T / (E A) the lateral dimensions shrink by (1 - nu eps) and the
-/// volume density becomes rho / ((1 + eps)(1 - nu eps)^2), so that the mass
-/// per loaded length is rho A_0 / (1 + eps).
-pub fn poisson_correct(sections: &mut [Section], tension: f64) {
-    for s in sections {
-        let eps = tension / (s.material.youngs_modulus_pa * s.profile.area());
-        let f = 1.0 - s.material.poisson_ratio * eps;
-        s.profile = match s.profile {
-            Profile::Round { radius } => Profile::Round { radius: radius * f },
-            Profile::Rectangle { thickness, width } => Profile::Rectangle {
-                thickness: thickness * f,
-                width: width * f,
-            },
-            Profile::Tube { outer_radius, wall } => Profile::Tube {
-                outer_radius: outer_radius * f,
-                wall: wall * f,
-            },
-        };
-        s.material.density_kg_m3 /= (1.0 + eps) * f * f;
-    }
-}
+pub use crate::element::poisson_correct;
