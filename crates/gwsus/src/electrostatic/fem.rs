@@ -711,8 +711,12 @@ impl Layout {
             .collect();
 
         // Assembly.
-        let mut trips: Vec<Triplet<usize, usize, f64>> =
-            Vec::with_capacity(mesh.leaves.len() * 2 * 24);
+        // The large buffers of a solve come from this thread's scratch
+        // (see [`Scratch`]).
+        let mut scratch = Scratch::take();
+        let mut trips = std::mem::take(&mut scratch.trips);
+        trips.clear();
+        trips.reserve(mesh.leaves.len() * 2 * 24);
         let mut rhs = vec![0.0; n];
         let mut elements = 0usize;
         let interior: Vec<&Rect> = self
@@ -774,7 +778,10 @@ impl Layout {
             .collect();
         let mut order = mesh.dissection_order(&unknown);
         order.extend(nfree..n); // floating conductors last
-        let u = solve_spd(n, &trips, &rhs, &order)?;
+        let solved = solve_spd(n, &trips, &rhs, &order, &mut scratch);
+        scratch.trips = trips;
+        scratch.put_back();
+        let u = solved?;
         let value = |e: &[(NodeKind, f64); 3]| -> f64 {
             e.iter()
                 .map(|&(k, w)| match k {
@@ -941,6 +948,40 @@ fn maxwell_line(
     total
 }
 
+/// The large buffers of a solve, kept per thread and reused by the next
+/// solve on the same thread: the element triplets, the (row, value) pairs
+/// of the CSC build, the values of the Cholesky factor L (up to 60 MB on
+/// the refined AIGO mesh) and faer's scratch. Freshly allocated, these came
+/// from new pages for every solve (the allocator returns large blocks to the
+/// system when they are freed), and the page faults on first touch plus the
+/// unmapping took about a fifth of a width-sweep solve (`perf`). Each
+/// buffer is fully written before it is read, so the results do not depend
+/// on what an earlier solve left in it. The memory stays with the thread
+/// (the largest solve's size) until it exits.
+#[derive(Default)]
+struct Scratch {
+    trips: Vec<Triplet<usize, usize, f64>>,
+    pairs: Vec<(u32, f64)>,
+    l_values: Vec<f64>,
+    mem: Option<MemBuffer>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::Cell<Scratch> = std::cell::Cell::new(Scratch::default());
+}
+
+impl Scratch {
+    /// This thread's buffers (empty ones if a solve on this thread holds
+    /// them already).
+    fn take() -> Scratch {
+        SCRATCH.with(|c| c.take())
+    }
+    /// Return the buffers for the next solve on this thread.
+    fn put_back(self) {
+        SCRATCH.with(|c| c.set(self));
+    }
+}
+
 /// Solve the SPD system given by its lower-triangle triplets with a sparse
 /// Cholesky factorisation in the given elimination order, sequentially (the
 /// result must not depend on the thread count).
@@ -949,6 +990,7 @@ fn solve_spd(
     trips: &[Triplet<usize, usize, f64>],
     rhs: &[f64],
     order: &[usize],
+    scratch: &mut Scratch,
 ) -> Result<Vec<f64>> {
     if n == 0 {
         return Ok(vec![]);
@@ -958,7 +1000,7 @@ fn solve_spd(
             "{e:?} (is every region connected to a fixed potential?)"
         ))
     };
-    let mat = csc_from_triplets(n, trips);
+    let mat = csc_from_triplets(n, trips, &mut scratch.pairs);
     let mut inv = vec![0usize; n];
     for (k, &r) in order.iter().enumerate() {
         inv[r] = k;
@@ -980,25 +1022,36 @@ fn solve_spd(
         },
     )
     .map_err(|e| err(&e))?;
-    let mut l_values = vec![0.0f64; sym.len_val()];
+    // faer sets every entry of L itself (it zeroes the storage first), so
+    // the reused buffer's old contents do not matter.
+    let l_values = &mut scratch.l_values;
+    l_values.resize(sym.len_val(), 0.0);
+    l_values.truncate(sym.len_val());
     let par = Par::Seq;
     let req = sym
         .factorize_numeric_llt_scratch::<f64>(par, Default::default())
         .or(sym.solve_in_place_scratch::<f64>(1, par));
-    let mut mem = MemBuffer::new(req);
+    if !scratch
+        .mem
+        .as_mut()
+        .is_some_and(|m| MemStack::new(m).can_hold(req))
+    {
+        scratch.mem = None;
+    }
+    let mem = scratch.mem.get_or_insert_with(|| MemBuffer::new(req));
     let llt = sym
         .factorize_numeric_llt(
-            &mut l_values,
+            l_values,
             mat.as_ref(),
             Side::Lower,
             Default::default(),
             par,
-            MemStack::new(&mut mem),
+            MemStack::new(mem),
             Default::default(),
         )
         .map_err(|e| err(&e))?;
     let mut b = Mat::<f64>::from_fn(n, 1, |i, _| rhs[i]);
-    llt.solve_in_place_with_conj(Conj::No, b.as_mut(), par, MemStack::new(&mut mem));
+    llt.solve_in_place_with_conj(Conj::No, b.as_mut(), par, MemStack::new(mem));
     Ok((0..n).map(|i| b[(i, 0)]).collect())
 }
 
@@ -1010,7 +1063,11 @@ fn solve_spd(
 /// as with the former two indirect counting sorts, which missed the cache
 /// on every triplet and were about a tenth of a solve; faer's general
 /// `try_new_from_triplets` sorts, which was a sixth).
-fn csc_from_triplets(n: usize, trips: &[Triplet<usize, usize, f64>]) -> SparseColMat<usize, f64> {
+fn csc_from_triplets(
+    n: usize,
+    trips: &[Triplet<usize, usize, f64>],
+    buf: &mut Vec<(u32, f64)>,
+) -> SparseColMat<usize, f64> {
     let m = trips.len();
     let mut start = vec![0usize; n + 1];
     for t in trips {
@@ -1019,7 +1076,9 @@ fn csc_from_triplets(n: usize, trips: &[Triplet<usize, usize, f64>]) -> SparseCo
     for i in 0..n {
         start[i + 1] += start[i];
     }
-    let mut buf: Vec<(u32, f64)> = vec![(0, 0.0); m];
+    // Every slot is written below before it is read.
+    buf.clear();
+    buf.resize(m, (0, 0.0));
     {
         let mut next = start.clone();
         for t in trips {
