@@ -30,6 +30,9 @@ use rustc_hash::FxHashMap as HashMap;
 
 /// Bits of the in-base-cell node offset in a node key.
 const KB: u32 = 24;
+/// Least fraction of a set's unknowns on each side of a dissection line.
+const BALANCE: f64 = 0.2;
+
 /// Deepest refinement level below a base cell (node offsets need one more
 /// bit than the level).
 pub(crate) const MAX_LEVEL: u32 = 20;
@@ -386,8 +389,15 @@ impl QuadMesh {
     /// for nodes that are not unknowns): nested dissection along base-grid
     /// lines, which no cell crosses, so the unknowns on a line separate the
     /// two sides (a hanging node's constraining nodes lie on the same coarse
-    /// edge as it). The line is chosen to halve the unknowns. Returns the
-    /// unknowns in elimination order (each once).
+    /// edge as it). The line is chosen to halve the unknowns. A set that no
+    /// base-grid line splits (the refined neighbourhood of a corner inside
+    /// one base cell) is split further along quadtree lines inside the cell:
+    /// the coarsest dyadic line between the quartiles of the set's node
+    /// positions, which only cells coarser than that line can cross (an
+    /// imperfect separator costs fill, never correctness). Before, such a
+    /// set was eliminated in node order as one block, the largest source of
+    /// fill on the refined meshes. Returns the unknowns in elimination
+    /// order (each once).
     pub fn dissection_order(&self, unknown: &[Option<usize>]) -> Vec<usize> {
         // Base position of a node along an axis: 2 b on base line b,
         // 2 b + 1 inside base cell b.
@@ -399,11 +409,14 @@ impl QuadMesh {
                 2 * b + 1
             }
         };
-        let items: Vec<(u32, u32, usize)> = self
+        // (y position, x position, unknown, y key, x key): a node key is
+        // its position at the finest level, monotone along the axis.
+        type Item = (u32, u32, usize, u64, u64);
+        let items: Vec<Item> = self
             .keys
             .iter()
             .enumerate()
-            .filter_map(|(id, k)| unknown[id].map(|r| (pos(k.0), pos(k.1), r)))
+            .filter_map(|(id, k)| unknown[id].map(|r| (pos(k.0), pos(k.1), r, k.0, k.1)))
             .collect();
         let mut out = Vec::with_capacity(items.len());
         let mut stack = vec![(items, false)];
@@ -420,8 +433,42 @@ impl QuadMesh {
             let (xlo, xhi) = set
                 .iter()
                 .fold((u32::MAX, 0), |a, t| (a.0.min(t.1), a.1.max(t.1)));
-            // Candidate lines: even positions strictly inside the range.
-            let pick = |coord: &dyn Fn(&(u32, u32, usize)) -> u32, lo: u32, hi: u32| {
+            // Candidate lines: even positions (base-grid lines) strictly
+            // inside the range that leave at least `BALANCE` of the set on
+            // each side; the one with the fewest unknowns (the smallest
+            // separator) on either axis, ties to the better balance.
+            let n_set = set.len();
+            let min_side = (BALANCE * n_set as f64).ceil() as usize;
+            let best_line = |coord: &dyn Fn(&Item) -> u32, lo: u32, hi: u32| {
+                let mut count = vec![0usize; (hi - lo + 1) as usize];
+                for t in &set {
+                    count[(coord(t) - lo) as usize] += 1;
+                }
+                let mut below = 0usize;
+                let mut best: Option<(usize, usize, u32)> = None;
+                for (i, &c) in count.iter().enumerate() {
+                    let p = lo + i as u32;
+                    let above = n_set - below - c;
+                    if p % 2 == 0 && p > lo && p < hi && below >= min_side && above >= min_side {
+                        let key = (c, below.abs_diff(above), p);
+                        if best.is_none_or(|b| (key.0, key.1) < (b.0, b.1)) {
+                            best = Some(key);
+                        }
+                    }
+                    below += c;
+                }
+                best
+            };
+            let by = best_line(&|t| t.0, ylo, yhi);
+            let bx = best_line(&|t| t.1, xlo, xhi);
+            let balanced = match (by, bx) {
+                (Some(a), Some(b)) if (b.0, b.1) < (a.0, a.1) => Some((1, b.2)),
+                (Some(a), _) => Some((0, a.2)),
+                (None, Some(b)) => Some((1, b.2)),
+                (None, None) => None,
+            };
+            // Otherwise the base-grid line nearest the median.
+            let pick = |coord: &dyn Fn(&Item) -> u32, lo: u32, hi: u32| {
                 let mut c: Vec<u32> = set.iter().map(coord).collect();
                 let mid = c.len() / 2;
                 let med = *c.select_nth_unstable(mid).1;
@@ -434,18 +481,63 @@ impl QuadMesh {
                 }
                 best
             };
-            let line = if yhi - ylo >= xhi - xlo {
-                pick(&|t| t.0, ylo, yhi).map(|l| (0, l))
-            } else {
-                pick(&|t| t.1, xlo, xhi).map(|l| (1, l))
+            let line = balanced.or_else(|| {
+                if yhi - ylo >= xhi - xlo {
+                    pick(&|t| t.0, ylo, yhi).map(|l| (0, l))
+                } else {
+                    pick(&|t| t.1, xlo, xhi).map(|l| (1, l))
+                }
+                .or_else(|| pick(&|t| t.0, ylo, yhi).map(|l| (0, l)))
+                .or_else(|| pick(&|t| t.1, xlo, xhi).map(|l| (1, l)))
+            });
+            if let Some((axis, l)) = line {
+                let c = |t: &Item| if axis == 0 { t.0 } else { t.1 };
+                let (mut a, mut b, mut s) = (vec![], vec![], vec![]);
+                for t in set {
+                    match c(&t).cmp(&l) {
+                        std::cmp::Ordering::Less => a.push(t),
+                        std::cmp::Ordering::Greater => b.push(t),
+                        std::cmp::Ordering::Equal => s.push(t),
+                    }
+                }
+                stack.push((s, true));
+                stack.push((b, false));
+                stack.push((a, false));
+                continue;
             }
-            .or_else(|| pick(&|t| t.0, ylo, yhi).map(|l| (0, l)))
-            .or_else(|| pick(&|t| t.1, xlo, xhi).map(|l| (1, l)));
-            let Some((axis, l)) = line else {
+            // No base-grid line inside: a quadtree line, along the axis
+            // of the longer key range.
+            let range = |coord: &dyn Fn(&Item) -> u64| {
+                set.iter()
+                    .fold((u64::MAX, 0), |a, t| (a.0.min(coord(t)), a.1.max(coord(t))))
+            };
+            let (ky, kx) = (range(&|t| t.3), range(&|t| t.4));
+            let dyadic = |coord: &dyn Fn(&Item) -> u64, lo: u64, hi: u64| {
+                let mut c: Vec<u64> = set.iter().map(coord).collect();
+                let n = c.len();
+                let q1 = *c.select_nth_unstable(n / 4).1;
+                let q3 = *c.select_nth_unstable(3 * n / 4).1;
+                // The value with the most trailing zero bits in q1..=q3.
+                let v = if q1 == q3 {
+                    q1
+                } else {
+                    let hb = 63 - (q1 ^ q3).leading_zeros();
+                    q3 & !((1u64 << hb) - 1)
+                };
+                (v > lo && v < hi).then_some(v)
+            };
+            let fine = if ky.1 - ky.0 >= kx.1 - kx.0 {
+                dyadic(&|t| t.3, ky.0, ky.1).map(|l| (0, l))
+            } else {
+                dyadic(&|t| t.4, kx.0, kx.1).map(|l| (1, l))
+            }
+            .or_else(|| dyadic(&|t| t.3, ky.0, ky.1).map(|l| (0, l)))
+            .or_else(|| dyadic(&|t| t.4, kx.0, kx.1).map(|l| (1, l)));
+            let Some((axis, l)) = fine else {
                 out.extend(set.iter().map(|t| t.2));
                 continue;
             };
-            let c = |t: &(u32, u32, usize)| if axis == 0 { t.0 } else { t.1 };
+            let c = |t: &Item| if axis == 0 { t.3 } else { t.4 };
             let (mut a, mut b, mut s) = (vec![], vec![], vec![]);
             for t in set {
                 match c(&t).cmp(&l) {
