@@ -38,7 +38,6 @@ use super::quadtree::QuadMesh;
 use super::{invalid, ElectrostaticError, Result};
 use crate::constants::EPSILON_0;
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, SymmetricOrdering,
 };
@@ -710,6 +709,28 @@ impl Layout {
             .map(|e| if e[1].1 == 0.0 && e[2].1 == 0.0 { 1 } else { 3 })
             .collect();
 
+        let unknown: Vec<Option<usize>> = kind
+            .iter()
+            .enumerate()
+            .map(|(id, k)| match *k {
+                NodeKind::Free(r) if r < nfree && !is_hanging_free(id) => Some(r),
+                _ => None,
+            })
+            .collect();
+        let mut order = mesh.dissection_order(&unknown);
+        order.extend(nfree..n); // floating conductors last
+                                // The elimination order is applied while assembling: the matrix is
+                                // built in eliminated order, so faer neither permutes it in the
+                                // symbolic analysis nor again in the numeric factorisation.
+        let mut inv = vec![usize::MAX; n];
+        for (k, &r) in order.iter().enumerate() {
+            inv[r] = k;
+        }
+        if order.len() != n || inv.contains(&usize::MAX) {
+            return Err(ElectrostaticError::Solver(
+                "mesh: the elimination order is not a permutation of the unknowns".into(),
+            ));
+        }
         // Assembly.
         // The large buffers of a solve come from this thread's scratch
         // (see [`Scratch`]).
@@ -757,7 +778,8 @@ impl Layout {
                                 match kb {
                                     NodeKind::Free(rb) => {
                                         if rb <= ra {
-                                            trips.push(Triplet::new(ra, rb, v));
+                                            let (pa, pb) = (inv[ra], inv[rb]);
+                                            trips.push(Triplet::new(pa.max(pb), pa.min(pb), v));
                                         }
                                     }
                                     NodeKind::Fixed(val) => rhs[ra] -= v * val,
@@ -768,16 +790,6 @@ impl Layout {
                 }
             }
         }
-        let unknown: Vec<Option<usize>> = kind
-            .iter()
-            .enumerate()
-            .map(|(id, k)| match *k {
-                NodeKind::Free(r) if r < nfree && !is_hanging_free(id) => Some(r),
-                _ => None,
-            })
-            .collect();
-        let mut order = mesh.dissection_order(&unknown);
-        order.extend(nfree..n); // floating conductors last
         let solved = solve_spd(n, &trips, &rhs, &order, &mut scratch);
         scratch.trips = trips;
         scratch.put_back();
@@ -982,9 +994,15 @@ impl Scratch {
     }
 }
 
-/// Solve the SPD system given by its lower-triangle triplets with a sparse
-/// Cholesky factorisation in the given elimination order, sequentially (the
-/// result must not depend on the thread count).
+/// Solve the SPD system `K u = rhs` given by the lower-triangle triplets of
+/// `K` already in elimination order (`trips` index the permuted matrix
+/// `P K P^T`, `order[k]` the unknown eliminated `k`-th; `rhs` and the
+/// result are in the original numbering) with a sparse Cholesky
+/// factorisation, sequentially (the result must not depend on the thread
+/// count). Handing faer the permuted matrix with the identity ordering
+/// spares it permuting the matrix in the symbolic analysis and again in
+/// the numeric factorisation (a twentieth of a width-sweep solve); the
+/// factor is the same, entry for entry.
 fn solve_spd(
     n: usize,
     trips: &[Triplet<usize, usize, f64>],
@@ -1001,18 +1019,17 @@ fn solve_spd(
         ))
     };
     let mat = csc_from_triplets(n, trips, &mut scratch.pairs);
-    let mut inv = vec![0usize; n];
-    for (k, &r) in order.iter().enumerate() {
-        inv[r] = k;
-    }
-    let perm = PermRef::new_checked(order, &inv, n);
+    // faer's symbolic analysis reads the upper triangle: the pattern of
+    // the transpose (sorted rows, by one counting pass).
+    let upper = upper_pattern(&mat);
     let sym = factorize_symbolic_cholesky(
-        mat.symbolic(),
-        Side::Lower,
-        // Nested dissection (QuadMesh::dissection_order), floating
-        // conductors last: less fill and much less ordering time than
-        // approximate minimum degree on these meshes.
-        SymmetricOrdering::Custom(perm),
+        upper.as_ref(),
+        Side::Upper,
+        // The matrix is already in nested-dissection order
+        // (QuadMesh::dissection_order, floating conductors last): less fill
+        // and much less ordering time than approximate minimum degree on
+        // these meshes.
+        SymmetricOrdering::Identity,
         // Supernodal: the separators of a 2-D mesh fill into dense blocks,
         // which the supernodal kernels factor with dense (BLAS-3 style)
         // updates.
@@ -1050,9 +1067,36 @@ fn solve_spd(
             Default::default(),
         )
         .map_err(|e| err(&e))?;
-    let mut b = Mat::<f64>::from_fn(n, 1, |i, _| rhs[i]);
+    let mut b = Mat::<f64>::from_fn(n, 1, |k, _| rhs[order[k]]);
     llt.solve_in_place_with_conj(Conj::No, b.as_mut(), par, MemStack::new(mem));
-    Ok((0..n).map(|i| b[(i, 0)]).collect())
+    let mut u = vec![0.0; n];
+    for (k, &r) in order.iter().enumerate() {
+        u[r] = b[(k, 0)];
+    }
+    Ok(u)
+}
+
+/// The sparsity pattern of the transpose of a lower-triangle CSC matrix
+/// (its upper triangle), rows sorted within each column.
+fn upper_pattern(mat: &SparseColMat<usize, f64>) -> faer::sparse::SymbolicSparseColMat<usize> {
+    let n = mat.ncols();
+    let (cp, ri) = (mat.symbolic().col_ptr(), mat.symbolic().row_idx());
+    let mut start = vec![0usize; n + 1];
+    for &r in ri {
+        start[r + 1] += 1;
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut next = start.clone();
+    let mut rows = vec![0usize; ri.len()];
+    for c in 0..n {
+        for &r in &ri[cp[c]..cp[c + 1]] {
+            rows[next[r]] = c;
+            next[r] += 1;
+        }
+    }
+    faer::sparse::SymbolicSparseColMat::new_checked(n, n, start, None, rows)
 }
 
 /// Compressed sparse columns from (row, column, value) triplets with
