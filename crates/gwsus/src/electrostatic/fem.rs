@@ -962,7 +962,7 @@ fn maxwell_line(
 
 /// The large buffers of a solve, kept per thread and reused by the next
 /// solve on the same thread: the element triplets, the (row, value) pairs
-/// of the CSC build, the values of the Cholesky factor L (up to 60 MB on
+/// and the row map of the CSC build, the values of the Cholesky factor L (up to 60 MB on
 /// the refined AIGO mesh) and faer's scratch. Freshly allocated, these came
 /// from new pages for every solve (the allocator returns large blocks to the
 /// system when they are freed), and the page faults on first touch plus the
@@ -974,6 +974,7 @@ fn maxwell_line(
 struct Scratch {
     trips: Vec<Triplet<usize, usize, f64>>,
     pairs: Vec<(u32, f64)>,
+    slots: Vec<usize>,
     l_values: Vec<f64>,
     mem: Option<MemBuffer>,
 }
@@ -1018,7 +1019,7 @@ fn solve_spd(
             "{e:?} (is every region connected to a fixed potential?)"
         ))
     };
-    let mat = csc_from_triplets(n, trips, &mut scratch.pairs);
+    let mat = csc_from_triplets(n, trips, scratch);
     // faer's symbolic analysis reads the upper triangle: the pattern of
     // the transpose (sorted rows, by one counting pass).
     let upper = upper_pattern(&mat);
@@ -1101,16 +1102,17 @@ fn upper_pattern(mat: &SparseColMat<usize, f64>) -> faer::sparse::SymbolicSparse
 
 /// Compressed sparse columns from (row, column, value) triplets with
 /// duplicates summed, in O(nnz): one stable counting sort by column that
-/// moves (row, value) pairs into the column's slice, then a stable
-/// insertion sort of each short column by row, and adjacent duplicates
-/// merged in their original order (so the sums are the same, bit for bit,
-/// as with the former two indirect counting sorts, which missed the cache
-/// on every triplet and were about a tenth of a solve; faer's general
-/// `try_new_from_triplets` sorts, which was a sixth).
+/// moves (row, value) pairs into the column's slice, then in each column
+/// the duplicates summed in their original order through a row -> slot map
+/// (so the sums are the same, bit for bit, as with the former stable
+/// insertion sort by row, which was about a twelfth of a width-sweep
+/// solve). The rows of a column stay in order of first appearance
+/// (unsorted): faer's numeric factorisation scatters them into the factor,
+/// and the symbolic analysis gets the sorted [`upper_pattern`].
 fn csc_from_triplets(
     n: usize,
     trips: &[Triplet<usize, usize, f64>],
-    buf: &mut Vec<(u32, f64)>,
+    scratch: &mut Scratch,
 ) -> SparseColMat<usize, f64> {
     let m = trips.len();
     let mut start = vec![0usize; n + 1];
@@ -1121,6 +1123,7 @@ fn csc_from_triplets(
         start[i + 1] += start[i];
     }
     // Every slot is written below before it is read.
+    let buf = &mut scratch.pairs;
     buf.clear();
     buf.resize(m, (0, 0.0));
     {
@@ -1130,35 +1133,33 @@ fn csc_from_triplets(
             next[t.col] += 1;
         }
     }
+    // slot[row]: the entry of that row in the current column if it is at
+    // or after the column's start (older values belong to earlier
+    // columns), so the map needs no clearing between columns.
+    let slot = &mut scratch.slots;
+    slot.clear();
+    slot.resize(n, usize::MAX);
     let mut col_ptr = Vec::with_capacity(n + 1);
     let mut row_idx = Vec::with_capacity(m / 3);
     let mut vals: Vec<f64> = Vec::with_capacity(m / 3);
     col_ptr.push(0usize);
     for c in 0..n {
-        let seg = &mut buf[start[c]..start[c + 1]];
-        // Stable insertion sort by row (columns hold a few dozen entries).
-        for i in 1..seg.len() {
-            let e = seg[i];
-            let mut j = i;
-            while j > 0 && seg[j - 1].0 > e.0 {
-                seg[j] = seg[j - 1];
-                j -= 1;
-            }
-            seg[j] = e;
-        }
-        let mut last = u32::MAX;
-        for &(r, v) in seg.iter() {
-            if r == last {
-                *vals.last_mut().unwrap_or(&mut 0.0) += v;
+        let first = row_idx.len();
+        for &(r, v) in &buf[start[c]..start[c + 1]] {
+            let r = r as usize;
+            let k = slot[r];
+            if k != usize::MAX && k >= first {
+                vals[k] += v;
             } else {
-                row_idx.push(r as usize);
+                slot[r] = row_idx.len();
+                row_idx.push(r);
                 vals.push(v);
-                last = r;
             }
         }
         col_ptr.push(row_idx.len());
     }
-    let sym = faer::sparse::SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+    let sym =
+        faer::sparse::SymbolicSparseColMat::new_unsorted_checked(n, n, col_ptr, None, row_idx);
     SparseColMat::new(sym, vals)
 }
 
@@ -1204,6 +1205,56 @@ mod tests {
     use super::super::closed_form as cf;
     use super::*;
     use approx::assert_relative_eq;
+
+    /// The CSC build sums duplicates exactly as a dense accumulation in
+    /// triplet order does, keeps one entry per (row, column), and its
+    /// upper pattern is the transpose; the reused scratch of a larger
+    /// earlier call does not leak into a smaller one.
+    #[test]
+    fn csc_from_triplets_matches_a_dense_sum() {
+        let mut scratch = Scratch::default();
+        for n in [40usize, 7] {
+            let mut trips = vec![];
+            let mut dense = vec![vec![0.0f64; n]; n];
+            // A deterministic scramble with many repeated positions.
+            let mut s = 12345u64;
+            for _ in 0..40 * n {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let (a, b) = ((s >> 33) as usize % n, (s >> 13) as usize % n);
+                let v = ((s >> 40) as f64 / (1u64 << 24) as f64) - 0.3;
+                let (r, c) = (a.max(b), a.min(b));
+                trips.push(Triplet::new(r, c, v));
+                dense[r][c] += v;
+            }
+            let m = csc_from_triplets(n, &trips, &mut scratch);
+            let (cp, ri) = (m.symbolic().col_ptr(), m.symbolic().row_idx());
+            let mut seen = vec![vec![false; n]; n];
+            for c in 0..n {
+                for k in cp[c]..cp[c + 1] {
+                    let r = ri[k];
+                    assert!(!seen[r][c], "duplicate entry ({r}, {c})");
+                    seen[r][c] = true;
+                    assert_eq!(m.val()[k], dense[r][c], "({r}, {c})");
+                }
+            }
+            for r in 0..n {
+                for c in 0..n {
+                    assert_eq!(seen[r][c], dense[r][c] != 0.0 || seen[r][c]);
+                }
+            }
+            let up = upper_pattern(&m);
+            for c in 0..n {
+                let rows = &up.row_idx()[up.col_ptr()[c]..up.col_ptr()[c + 1]];
+                assert!(rows.windows(2).all(|w| w[0] < w[1]));
+                for &r in rows {
+                    assert!(seen[c][r], "upper ({r}, {c}) not in the lower pattern");
+                }
+            }
+            assert_eq!(up.row_idx().len(), ri.len());
+        }
+    }
 
     fn plate(name: &str, y0: f64, y1: f64, x: f64, v: f64) -> Conductor {
         Conductor {

@@ -641,4 +641,63 @@ mod tests {
         let leaf = m.locate(1.0 + 1e-9, 1.0 - 1e-9).unwrap();
         assert!(leaf.y1 - leaf.y0 <= 0.01);
     }
+
+    /// The nested-dissection order of a mesh refined towards a corner
+    /// inside one base cell eliminates every unknown exactly once, and
+    /// splits the refined block along quadtree lines (before, the whole
+    /// base cell was one block in node order, which breaks the cell's
+    /// unknowns into about 20 runs here; now there are hundreds).
+    #[test]
+    fn dissection_order_is_a_permutation_and_splits_refined_cells() {
+        let yb = [0.0, 1.0, 2.0];
+        let xb = [0.0, 1.0, 2.0];
+        let m = QuadMesh::build(
+            &yb,
+            &xb,
+            |y0, y1, x0, x1| {
+                let d =
+                    ((y0.max(0.5f64.min(y1)) - 0.5).hypot(x0.max(0.5f64.min(x1)) - 0.5)).max(0.0);
+                (y1 - y0) > 0.002 + 0.3 * d
+            },
+            1_000_000,
+        )
+        .unwrap();
+        // Every other node an unknown, numbered in node order.
+        let mut next = 0;
+        let unknown: Vec<Option<usize>> = (0..m.nodes.len())
+            .map(|i| {
+                (i % 2 == 0).then(|| {
+                    next += 1;
+                    next - 1
+                })
+            })
+            .collect();
+        let order = m.dissection_order(&unknown);
+        assert_eq!(order.len(), next);
+        let mut seen = vec![false; next];
+        for &r in &order {
+            assert!(!seen[r], "unknown {r} twice");
+            seen[r] = true;
+        }
+        // The unknowns strictly inside base cell (0, 0) (position 1 on
+        // both axes) number far more than 64: they must not be one block
+        // in node order.
+        let inside: Vec<usize> = m
+            .keys
+            .iter()
+            .enumerate()
+            .filter(|(_, k)| k.0 >> KB == 0 && k.1 >> KB == 0 && k.0 != 0 && k.1 != 0)
+            .filter_map(|(id, _)| unknown[id])
+            .collect();
+        assert!(inside.len() > 1000, "{}", inside.len());
+        let pos: Vec<usize> = {
+            let mut p = vec![0; next];
+            for (k, &r) in order.iter().enumerate() {
+                p[r] = k;
+            }
+            inside.iter().map(|&r| p[r]).collect()
+        };
+        let ascending_runs = pos.windows(2).filter(|w| w[1] != w[0] + 1).count();
+        assert!(ascending_runs > inside.len() / 16, "{ascending_runs}");
+    }
 }
