@@ -38,7 +38,6 @@ use super::quadtree::QuadMesh;
 use super::{invalid, ElectrostaticError, Result};
 use crate::constants::EPSILON_0;
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, SymmetricOrdering,
 };
@@ -710,9 +709,35 @@ impl Layout {
             .map(|e| if e[1].1 == 0.0 && e[2].1 == 0.0 { 1 } else { 3 })
             .collect();
 
+        let unknown: Vec<Option<usize>> = kind
+            .iter()
+            .enumerate()
+            .map(|(id, k)| match *k {
+                NodeKind::Free(r) if r < nfree && !is_hanging_free(id) => Some(r),
+                _ => None,
+            })
+            .collect();
+        let mut order = mesh.dissection_order(&unknown);
+        order.extend(nfree..n); // floating conductors last
+                                // The elimination order is applied while assembling: the matrix is
+                                // built in eliminated order, so faer neither permutes it in the
+                                // symbolic analysis nor again in the numeric factorisation.
+        let mut inv = vec![usize::MAX; n];
+        for (k, &r) in order.iter().enumerate() {
+            inv[r] = k;
+        }
+        if order.len() != n || inv.contains(&usize::MAX) {
+            return Err(ElectrostaticError::Solver(
+                "mesh: the elimination order is not a permutation of the unknowns".into(),
+            ));
+        }
         // Assembly.
-        let mut trips: Vec<Triplet<usize, usize, f64>> =
-            Vec::with_capacity(mesh.leaves.len() * 2 * 24);
+        // The large buffers of a solve come from this thread's scratch
+        // (see [`Scratch`]).
+        let mut scratch = Scratch::take();
+        let mut trips = std::mem::take(&mut scratch.trips);
+        trips.clear();
+        trips.reserve(mesh.leaves.len() * 2 * 24);
         let mut rhs = vec![0.0; n];
         let mut elements = 0usize;
         let interior: Vec<&Rect> = self
@@ -753,7 +778,8 @@ impl Layout {
                                 match kb {
                                     NodeKind::Free(rb) => {
                                         if rb <= ra {
-                                            trips.push(Triplet::new(ra, rb, v));
+                                            let (pa, pb) = (inv[ra], inv[rb]);
+                                            trips.push(Triplet::new(pa.max(pb), pa.min(pb), v));
                                         }
                                     }
                                     NodeKind::Fixed(val) => rhs[ra] -= v * val,
@@ -764,17 +790,10 @@ impl Layout {
                 }
             }
         }
-        let unknown: Vec<Option<usize>> = kind
-            .iter()
-            .enumerate()
-            .map(|(id, k)| match *k {
-                NodeKind::Free(r) if r < nfree && !is_hanging_free(id) => Some(r),
-                _ => None,
-            })
-            .collect();
-        let mut order = mesh.dissection_order(&unknown);
-        order.extend(nfree..n); // floating conductors last
-        let u = solve_spd(n, &trips, &rhs, &order)?;
+        let solved = solve_spd(n, &trips, &rhs, &order, &mut scratch);
+        scratch.trips = trips;
+        scratch.put_back();
+        let u = solved?;
         let value = |e: &[(NodeKind, f64); 3]| -> f64 {
             e.iter()
                 .map(|&(k, w)| match k {
@@ -941,14 +960,56 @@ fn maxwell_line(
     total
 }
 
-/// Solve the SPD system given by its lower-triangle triplets with a sparse
-/// Cholesky factorisation in the given elimination order, sequentially (the
-/// result must not depend on the thread count).
+/// The large buffers of a solve, kept per thread and reused by the next
+/// solve on the same thread: the element triplets, the (row, value) pairs
+/// and the row map of the CSC build, the values of the Cholesky factor L (up to 60 MB on
+/// the refined AIGO mesh) and faer's scratch. Freshly allocated, these came
+/// from new pages for every solve (the allocator returns large blocks to the
+/// system when they are freed), and the page faults on first touch plus the
+/// unmapping took about a fifth of a width-sweep solve (`perf`). Each
+/// buffer is fully written before it is read, so the results do not depend
+/// on what an earlier solve left in it. The memory stays with the thread
+/// (the largest solve's size) until it exits.
+#[derive(Default)]
+struct Scratch {
+    trips: Vec<Triplet<usize, usize, f64>>,
+    pairs: Vec<(u32, f64)>,
+    slots: Vec<usize>,
+    l_values: Vec<f64>,
+    mem: Option<MemBuffer>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::Cell<Scratch> = std::cell::Cell::new(Scratch::default());
+}
+
+impl Scratch {
+    /// This thread's buffers (empty ones if a solve on this thread holds
+    /// them already).
+    fn take() -> Scratch {
+        SCRATCH.with(|c| c.take())
+    }
+    /// Return the buffers for the next solve on this thread.
+    fn put_back(self) {
+        SCRATCH.with(|c| c.set(self));
+    }
+}
+
+/// Solve the SPD system `K u = rhs` given by the lower-triangle triplets of
+/// `K` already in elimination order (`trips` index the permuted matrix
+/// `P K P^T`, `order[k]` the unknown eliminated `k`-th; `rhs` and the
+/// result are in the original numbering) with a sparse Cholesky
+/// factorisation, sequentially (the result must not depend on the thread
+/// count). Handing faer the permuted matrix with the identity ordering
+/// spares it permuting the matrix in the symbolic analysis and again in
+/// the numeric factorisation (a twentieth of a width-sweep solve); the
+/// factor is the same, entry for entry.
 fn solve_spd(
     n: usize,
     trips: &[Triplet<usize, usize, f64>],
     rhs: &[f64],
     order: &[usize],
+    scratch: &mut Scratch,
 ) -> Result<Vec<f64>> {
     if n == 0 {
         return Ok(vec![]);
@@ -958,19 +1019,18 @@ fn solve_spd(
             "{e:?} (is every region connected to a fixed potential?)"
         ))
     };
-    let mat = csc_from_triplets(n, trips);
-    let mut inv = vec![0usize; n];
-    for (k, &r) in order.iter().enumerate() {
-        inv[r] = k;
-    }
-    let perm = PermRef::new_checked(order, &inv, n);
+    let mat = csc_from_triplets(n, trips, scratch);
+    // faer's symbolic analysis reads the upper triangle: the pattern of
+    // the transpose (sorted rows, by one counting pass).
+    let upper = upper_pattern(&mat);
     let sym = factorize_symbolic_cholesky(
-        mat.symbolic(),
-        Side::Lower,
-        // Nested dissection (QuadMesh::dissection_order), floating
-        // conductors last: less fill and much less ordering time than
-        // approximate minimum degree on these meshes.
-        SymmetricOrdering::Custom(perm),
+        upper.as_ref(),
+        Side::Upper,
+        // The matrix is already in nested-dissection order
+        // (QuadMesh::dissection_order, floating conductors last): less fill
+        // and much less ordering time than approximate minimum degree on
+        // these meshes.
+        SymmetricOrdering::Identity,
         // Supernodal: the separators of a 2-D mesh fill into dense blocks,
         // which the supernodal kernels factor with dense (BLAS-3 style)
         // updates.
@@ -980,37 +1040,80 @@ fn solve_spd(
         },
     )
     .map_err(|e| err(&e))?;
-    let mut l_values = vec![0.0f64; sym.len_val()];
+    // faer sets every entry of L itself (it zeroes the storage first), so
+    // the reused buffer's old contents do not matter.
+    let l_values = &mut scratch.l_values;
+    l_values.resize(sym.len_val(), 0.0);
+    l_values.truncate(sym.len_val());
     let par = Par::Seq;
     let req = sym
         .factorize_numeric_llt_scratch::<f64>(par, Default::default())
         .or(sym.solve_in_place_scratch::<f64>(1, par));
-    let mut mem = MemBuffer::new(req);
+    if !scratch
+        .mem
+        .as_mut()
+        .is_some_and(|m| MemStack::new(m).can_hold(req))
+    {
+        scratch.mem = None;
+    }
+    let mem = scratch.mem.get_or_insert_with(|| MemBuffer::new(req));
     let llt = sym
         .factorize_numeric_llt(
-            &mut l_values,
+            l_values,
             mat.as_ref(),
             Side::Lower,
             Default::default(),
             par,
-            MemStack::new(&mut mem),
+            MemStack::new(mem),
             Default::default(),
         )
         .map_err(|e| err(&e))?;
-    let mut b = Mat::<f64>::from_fn(n, 1, |i, _| rhs[i]);
-    llt.solve_in_place_with_conj(Conj::No, b.as_mut(), par, MemStack::new(&mut mem));
-    Ok((0..n).map(|i| b[(i, 0)]).collect())
+    let mut b = Mat::<f64>::from_fn(n, 1, |k, _| rhs[order[k]]);
+    llt.solve_in_place_with_conj(Conj::No, b.as_mut(), par, MemStack::new(mem));
+    let mut u = vec![0.0; n];
+    for (k, &r) in order.iter().enumerate() {
+        u[r] = b[(k, 0)];
+    }
+    Ok(u)
+}
+
+/// The sparsity pattern of the transpose of a lower-triangle CSC matrix
+/// (its upper triangle), rows sorted within each column.
+fn upper_pattern(mat: &SparseColMat<usize, f64>) -> faer::sparse::SymbolicSparseColMat<usize> {
+    let n = mat.ncols();
+    let (cp, ri) = (mat.symbolic().col_ptr(), mat.symbolic().row_idx());
+    let mut start = vec![0usize; n + 1];
+    for &r in ri {
+        start[r + 1] += 1;
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut next = start.clone();
+    let mut rows = vec![0usize; ri.len()];
+    for c in 0..n {
+        for &r in &ri[cp[c]..cp[c + 1]] {
+            rows[next[r]] = c;
+            next[r] += 1;
+        }
+    }
+    faer::sparse::SymbolicSparseColMat::new_checked(n, n, start, None, rows)
 }
 
 /// Compressed sparse columns from (row, column, value) triplets with
 /// duplicates summed, in O(nnz): one stable counting sort by column that
-/// moves (row, value) pairs into the column's slice, then a stable
-/// insertion sort of each short column by row, and adjacent duplicates
-/// merged in their original order (so the sums are the same, bit for bit,
-/// as with the former two indirect counting sorts, which missed the cache
-/// on every triplet and were about a tenth of a solve; faer's general
-/// `try_new_from_triplets` sorts, which was a sixth).
-fn csc_from_triplets(n: usize, trips: &[Triplet<usize, usize, f64>]) -> SparseColMat<usize, f64> {
+/// moves (row, value) pairs into the column's slice, then in each column
+/// the duplicates summed in their original order through a row -> slot map
+/// (so the sums are the same, bit for bit, as with the former stable
+/// insertion sort by row, which was about a twelfth of a width-sweep
+/// solve). The rows of a column stay in order of first appearance
+/// (unsorted): faer's numeric factorisation scatters them into the factor,
+/// and the symbolic analysis gets the sorted [`upper_pattern`].
+fn csc_from_triplets(
+    n: usize,
+    trips: &[Triplet<usize, usize, f64>],
+    scratch: &mut Scratch,
+) -> SparseColMat<usize, f64> {
     let m = trips.len();
     let mut start = vec![0usize; n + 1];
     for t in trips {
@@ -1019,7 +1122,10 @@ fn csc_from_triplets(n: usize, trips: &[Triplet<usize, usize, f64>]) -> SparseCo
     for i in 0..n {
         start[i + 1] += start[i];
     }
-    let mut buf: Vec<(u32, f64)> = vec![(0, 0.0); m];
+    // Every slot is written below before it is read.
+    let buf = &mut scratch.pairs;
+    buf.clear();
+    buf.resize(m, (0, 0.0));
     {
         let mut next = start.clone();
         for t in trips {
@@ -1027,35 +1133,33 @@ fn csc_from_triplets(n: usize, trips: &[Triplet<usize, usize, f64>]) -> SparseCo
             next[t.col] += 1;
         }
     }
+    // slot[row]: the entry of that row in the current column if it is at
+    // or after the column's start (older values belong to earlier
+    // columns), so the map needs no clearing between columns.
+    let slot = &mut scratch.slots;
+    slot.clear();
+    slot.resize(n, usize::MAX);
     let mut col_ptr = Vec::with_capacity(n + 1);
     let mut row_idx = Vec::with_capacity(m / 3);
     let mut vals: Vec<f64> = Vec::with_capacity(m / 3);
     col_ptr.push(0usize);
     for c in 0..n {
-        let seg = &mut buf[start[c]..start[c + 1]];
-        // Stable insertion sort by row (columns hold a few dozen entries).
-        for i in 1..seg.len() {
-            let e = seg[i];
-            let mut j = i;
-            while j > 0 && seg[j - 1].0 > e.0 {
-                seg[j] = seg[j - 1];
-                j -= 1;
-            }
-            seg[j] = e;
-        }
-        let mut last = u32::MAX;
-        for &(r, v) in seg.iter() {
-            if r == last {
-                *vals.last_mut().unwrap_or(&mut 0.0) += v;
+        let first = row_idx.len();
+        for &(r, v) in &buf[start[c]..start[c + 1]] {
+            let r = r as usize;
+            let k = slot[r];
+            if k != usize::MAX && k >= first {
+                vals[k] += v;
             } else {
-                row_idx.push(r as usize);
+                slot[r] = row_idx.len();
+                row_idx.push(r);
                 vals.push(v);
-                last = r;
             }
         }
         col_ptr.push(row_idx.len());
     }
-    let sym = faer::sparse::SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+    let sym =
+        faer::sparse::SymbolicSparseColMat::new_unsorted_checked(n, n, col_ptr, None, row_idx);
     SparseColMat::new(sym, vals)
 }
 
@@ -1101,6 +1205,56 @@ mod tests {
     use super::super::closed_form as cf;
     use super::*;
     use approx::assert_relative_eq;
+
+    /// The CSC build sums duplicates exactly as a dense accumulation in
+    /// triplet order does, keeps one entry per (row, column), and its
+    /// upper pattern is the transpose; the reused scratch of a larger
+    /// earlier call does not leak into a smaller one.
+    #[test]
+    fn csc_from_triplets_matches_a_dense_sum() {
+        let mut scratch = Scratch::default();
+        for n in [40usize, 7] {
+            let mut trips = vec![];
+            let mut dense = vec![vec![0.0f64; n]; n];
+            // A deterministic scramble with many repeated positions.
+            let mut s = 12345u64;
+            for _ in 0..40 * n {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let (a, b) = ((s >> 33) as usize % n, (s >> 13) as usize % n);
+                let v = ((s >> 40) as f64 / (1u64 << 24) as f64) - 0.3;
+                let (r, c) = (a.max(b), a.min(b));
+                trips.push(Triplet::new(r, c, v));
+                dense[r][c] += v;
+            }
+            let m = csc_from_triplets(n, &trips, &mut scratch);
+            let (cp, ri) = (m.symbolic().col_ptr(), m.symbolic().row_idx());
+            let mut seen = vec![vec![false; n]; n];
+            for c in 0..n {
+                for k in cp[c]..cp[c + 1] {
+                    let r = ri[k];
+                    assert!(!seen[r][c], "duplicate entry ({r}, {c})");
+                    seen[r][c] = true;
+                    assert_eq!(m.val()[k], dense[r][c], "({r}, {c})");
+                }
+            }
+            for r in 0..n {
+                for c in 0..n {
+                    assert_eq!(seen[r][c], dense[r][c] != 0.0 || seen[r][c]);
+                }
+            }
+            let up = upper_pattern(&m);
+            for c in 0..n {
+                let rows = &up.row_idx()[up.col_ptr()[c]..up.col_ptr()[c + 1]];
+                assert!(rows.windows(2).all(|w| w[0] < w[1]));
+                for &r in rows {
+                    assert!(seen[c][r], "upper ({r}, {c}) not in the lower pattern");
+                }
+            }
+            assert_eq!(up.row_idx().len(), ri.len());
+        }
+    }
 
     fn plate(name: &str, y0: f64, y1: f64, x: f64, v: f64) -> Conductor {
         Conductor {
