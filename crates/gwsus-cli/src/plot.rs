@@ -80,6 +80,18 @@ pub struct Series {
     pub label: String,
     /// The points, in plot order.
     pub points: Vec<(f64, f64)>,
+    /// The total of the other curves ([`LogLogPlot::total`]): drawn last,
+    /// thickest and in black, so that no other curve hides it.
+    pub total: bool,
+}
+
+/// A curve as drawn: its legend, points (scaled), palette slot and whether
+/// it is the total.
+struct Trace {
+    label: String,
+    pts: Vec<(f64, f64)>,
+    colour: usize,
+    total: bool,
 }
 
 /// A log-log line plot.
@@ -136,6 +148,18 @@ impl LogLogPlot {
         self.series.push(Series {
             label: label.into(),
             points,
+            total: false,
+        });
+        self
+    }
+
+    /// Add the total of the other curves: drawn after every other curve,
+    /// thicker and in black, so it is never hidden under a part.
+    pub fn total(mut self, label: impl Into<String>, points: Vec<(f64, f64)>) -> Self {
+        self.series.push(Series {
+            label: label.into(),
+            points,
+            total: true,
         });
         self
     }
@@ -165,18 +189,48 @@ impl LogLogPlot {
             .with_context(|| format!("drawing {}", path.display()))
     }
 
-    fn clean(&self) -> Vec<(String, Vec<(f64, f64)>)> {
+    /// The curves to draw: points with no place on the axes dropped, and
+    /// curves identical to an earlier one (same points, y within 1e-12
+    /// relative) drawn once under one label that names them all.
+    fn clean(&self) -> Vec<Trace> {
         let ok = |v: f64, sc: Scale| v.is_finite() && (sc == Scale::Linear || v > 0.0);
-        self.series
-            .iter()
-            .map(|s| {
-                let pts = s
-                    .points
-                    .iter()
-                    .copied()
-                    .filter(|&(x, y)| ok(x, self.x_scale) && ok(y, self.y_scale))
-                    .collect();
-                (s.label.clone(), pts)
+        let mut out: Vec<(Trace, Vec<String>)> = Vec::new();
+        for s in &self.series {
+            let pts: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .copied()
+                .filter(|&(x, y)| ok(x, self.x_scale) && ok(y, self.y_scale))
+                .collect();
+            let same = |t: &Trace| {
+                t.total == s.total
+                    && t.pts.len() == pts.len()
+                    && t.pts.iter().zip(&pts).all(|(a, b)| {
+                        a.0 == b.0 && (a.1 - b.1).abs() <= 1e-12 * a.1.abs().max(b.1.abs())
+                    })
+            };
+            match out.iter_mut().find(|(t, _)| !pts.is_empty() && same(t)) {
+                Some((_, twins)) => twins.push(s.label.clone()),
+                None => {
+                    let colour = out.iter().filter(|(t, _)| !t.total).count();
+                    out.push((
+                        Trace {
+                            label: s.label.clone(),
+                            pts,
+                            colour,
+                            total: s.total,
+                        },
+                        Vec::new(),
+                    ))
+                }
+            }
+        }
+        out.into_iter()
+            .map(|(mut t, twins)| {
+                if !twins.is_empty() {
+                    t.label = identical_label(&t.label, &twins);
+                }
+                t
             })
             .collect()
     }
@@ -186,7 +240,7 @@ impl LogLogPlot {
         DB::ErrorType: 'static,
     {
         let series = self.clean();
-        let all = series.iter().flat_map(|(_, p)| p.iter().copied());
+        let all = series.iter().flat_map(|t| t.pts.iter().copied());
         let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         for (x, y) in all {
             x0 = x0.min(x);
@@ -199,11 +253,18 @@ impl LogLogPlot {
         }
         let xa = Axis::new(self.x_scale, x0, x1, 0.0);
         let ya = Axis::new(self.y_scale, y0, y1, 0.05);
-        let series: Vec<(String, Vec<(f64, f64)>)> = series
+        let series: Vec<Trace> = series
             .into_iter()
-            .map(|(l, p)| {
-                let p = p.into_iter().map(|(x, y)| (x / xa.s, y / ya.s)).collect();
-                (l, decimate(p, &xa, DECIMATE_BINS))
+            .map(|t| {
+                let p = t
+                    .pts
+                    .into_iter()
+                    .map(|(x, y)| (x / xa.s, y / ya.s))
+                    .collect();
+                Trace {
+                    pts: decimate(p, &xa, DECIMATE_BINS),
+                    ..t
+                }
             })
             .collect();
         let corner = legend_corner(&series, &xa, &ya);
@@ -234,7 +295,7 @@ impl LogLogPlot {
         root: &DrawingArea<DB, Shift>,
         xspec: X,
         yspec: Y,
-        series: Vec<(String, Vec<(f64, f64)>)>,
+        series: Vec<Trace>,
         xa: &Axis,
         ya: &Axis,
         corner: SeriesLabelPosition,
@@ -276,14 +337,20 @@ impl LogLogPlot {
             .light_line_style(RGBColor(235, 235, 235))
             .draw()
             .map_err(err)?;
-        for (i, (label, pts)) in series.into_iter().enumerate() {
-            let color = PALETTE[i % PALETTE.len()];
+        // the parts first, the totals last (on top), thicker and in black
+        let (totals, parts): (Vec<Trace>, Vec<Trace>) = series.into_iter().partition(|t| t.total);
+        for t in parts.into_iter().chain(totals) {
+            let (color, width) = if t.total {
+                (BLACK, 3)
+            } else {
+                (PALETTE[t.colour % PALETTE.len()], 2)
+            };
             chart
-                .draw_series(LineSeries::new(pts, color.stroke_width(2)))
+                .draw_series(LineSeries::new(t.pts, color.stroke_width(width)))
                 .map_err(err)?
-                .label(label)
+                .label(t.label)
                 .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(3))
+                    PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(width + 1))
                 });
         }
         chart
@@ -470,11 +537,7 @@ fn decimate(points: Vec<(f64, f64)>, xa: &Axis, bins: usize) -> Vec<(f64, f64)> 
 
 /// The corner of the plot whose box (40 % of each axis) holds the fewest
 /// points, so the legend hides little.
-fn legend_corner(
-    series: &[(String, Vec<(f64, f64)>)],
-    xa: &Axis,
-    ya: &Axis,
-) -> SeriesLabelPosition {
+fn legend_corner(series: &[Trace], xa: &Axis, ya: &Axis) -> SeriesLabelPosition {
     // (position, x range, y range) in fractions of the axes
     let corners = [
         (SeriesLabelPosition::UpperRight, (0.6, 1.0), (0.6, 1.0)),
@@ -485,7 +548,7 @@ fn legend_corner(
     let count = |(xlo, xhi): (f64, f64), (ylo, yhi): (f64, f64)| {
         series
             .iter()
-            .flat_map(|(_, p)| p.iter())
+            .flat_map(|t| t.pts.iter())
             .filter(|&&(x, y)| {
                 let (u, v) = (xa.frac(x), ya.frac(y));
                 u >= xlo && u <= xhi && v >= ylo && v <= yhi
@@ -500,6 +563,24 @@ fn legend_corner(
         }
     }
     best.1
+}
+
+/// The legend of a curve drawn once for several identical ones:
+/// `a = b` for two, `a and 3 identical (b, c, d)` for more (the first three
+/// named, then "...").
+fn identical_label(first: &str, twins: &[String]) -> String {
+    if twins.len() == 1 {
+        return format!("{first} = {}", twins[0]);
+    }
+    let mut names: Vec<&str> = twins.iter().take(3).map(String::as_str).collect();
+    if twins.len() > 3 {
+        names.push("...");
+    }
+    format!(
+        "{first} and {} identical ({})",
+        twins.len(),
+        names.join(", ")
+    )
 }
 
 /// Tick label: plain numbers for 0.01..10000, otherwise `1e-7` style.
@@ -647,6 +728,54 @@ mod tests {
         let mut back = pts.clone();
         back.swap(10, 11);
         assert_eq!(decimate(back, &xa, 600).len(), n);
+    }
+
+    #[test]
+    fn identical_curves_drawn_once_and_the_total_last() {
+        let pts =
+            |k: f64| -> Vec<(f64, f64)> { (1..200).map(|i| (i as f64, k / (i as f64))).collect() };
+        let p = LogLogPlot::new("t", "x", "y")
+            .total("the total", pts(4.0))
+            .series("ribbon-1", pts(1.0))
+            .series("ribbon-2", pts(1.0))
+            .series("ribbon-3", pts(1.0 + 1e-14))
+            .series("ribbon-4", pts(1.0))
+            .series("clamp", pts(0.5));
+        let t = p.clean();
+        assert_eq!(
+            t.len(),
+            3,
+            "{:?}",
+            t.iter().map(|t| &t.label).collect::<Vec<_>>()
+        );
+        assert_eq!(
+            t[1].label,
+            "ribbon-1 and 3 identical (ribbon-2, ribbon-3, ribbon-4)"
+        );
+        assert_eq!(t[2].label, "clamp");
+        // the parts take the palette in order, the total none
+        assert!(t[0].total && !t[1].total && (t[1].colour, t[2].colour) == (0, 1));
+        // two identical: a = b; a curve differing by 1e-9 stays its own
+        let q = LogLogPlot::new("t", "x", "y")
+            .series("a", pts(1.0))
+            .series("b", pts(1.0))
+            .series("c", pts(1.0 + 1e-9));
+        let labels: Vec<String> = q.clean().into_iter().map(|t| t.label).collect();
+        assert_eq!(labels, ["a = b", "c"]);
+        // in the SVG the total is the last curve drawn, 3 px wide, black
+        let dir = std::env::temp_dir().join(format!("gwsus-total-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("t.svg");
+        p.write_svg(&path).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        let last = svg.rfind("<polyline").unwrap();
+        let tail = &svg[last..];
+        assert!(
+            tail.contains("stroke=\"#000000\"") && tail.contains("stroke-width=\"4\""),
+            "the last polyline is the total's legend mark: {}",
+            &tail[..tail.len().min(200)]
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

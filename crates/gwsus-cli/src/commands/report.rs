@@ -214,7 +214,7 @@ pub fn write_files(r: &Report, model: &Model, out: &mut OutDir) -> Result<Vec<Pa
             "frequency (Hz)",
             "displacement (m/sqrt(Hz))",
         )
-        .series("total", npts(&|n| n.total))
+        .total("total", npts(&|n| n.total))
         .series("x (pendulum)", npts(&|n| n.x))
         .series(format!("{c} of y"), npts(&|n| n.y_coupled))
         .series(format!("{c} of z (bounce)"), npts(&|n| n.z_coupled))

@@ -305,7 +305,7 @@ pub fn write_files(
             "frequency (Hz)",
             "displacement along the beam (m/sqrt(Hz))",
         )
-        .series("total (FDT, exact elements)", pts(&s.total));
+        .total("total (FDT, exact elements)", pts(&s.total));
         for t in s.by_mechanism.iter().chain(&s.by_motion) {
             if t.asd.iter().any(|v| *v > 0.0) {
                 plot = plot.series(t.name.clone(), pts(&t.asd));
@@ -324,8 +324,8 @@ pub fn write_files(
             "frequency (Hz)",
             "displacement along the beam (m/sqrt(Hz))",
         )
-        .series("total", pts(&s.total));
-        for t in s.by_element.iter().take(7) {
+        .total("total", pts(&s.total));
+        for t in &s.by_element {
             plot = plot.series(t.name.clone(), pts(&t.asd));
         }
         files.extend(plots.queue(plot, out, "noise_by_element")?);
