@@ -251,6 +251,20 @@ impl LogLogPlot {
         if x0 > x1 {
             return Err(anyhow!("plot {:?} has no points to draw", self.title));
         }
+        // on a log y axis with a total, the range is set by what matters:
+        // parts more than TOTAL_DECADES below the total's lowest point are
+        // cut at the axis (a negligible trace must not stretch it to 1e-32)
+        if self.y_scale == Scale::Log {
+            let floor = series
+                .iter()
+                .filter(|t| t.total)
+                .flat_map(|t| t.pts.iter().map(|p| p.1))
+                .fold(f64::INFINITY, f64::min)
+                * 10f64.powi(-TOTAL_DECADES);
+            if floor.is_finite() {
+                y0 = y0.max(floor);
+            }
+        }
         let xa = Axis::new(self.x_scale, x0, x1, 0.0);
         let ya = Axis::new(self.y_scale, y0, y1, 0.05);
         let series: Vec<Trace> = series
@@ -486,6 +500,9 @@ impl Axis {
         }
     }
 }
+
+/// How far below a total's lowest point a log y axis reaches, decades.
+const TOTAL_DECADES: i32 = 4;
 
 /// Columns per plot width in [`decimate`]: about 1.4 pixels each on the
 /// 1000-pixel PNG (plot area about 850 pixels).
@@ -774,6 +791,21 @@ mod tests {
             tail.contains("stroke=\"#000000\"") && tail.contains("stroke-width=\"4\""),
             "the last polyline is the total's legend mark: {}",
             &tail[..tail.len().min(200)]
+        );
+        // a negligible part does not stretch a log axis under a total: the
+        // axis stops 4 decades below the total's lowest point
+        let tiny = LogLogPlot::new("t", "x", "y")
+            .total(
+                "total",
+                (1..50).map(|i| (i as f64, 1e-18 / i as f64)).collect(),
+            )
+            .series("stretch", (1..50).map(|i| (i as f64, 1e-32)).collect());
+        tiny.write_svg(&path).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert!(svg.contains("\n1e-20\n"), "no 1e-20 tick");
+        assert!(
+            !svg.contains("\n1e-30\n") && !svg.contains("\n1e-32\n"),
+            "axis stretched"
         );
         std::fs::remove_dir_all(&dir).unwrap();
     }

@@ -312,7 +312,18 @@ pub fn write_files(
             }
         }
         if let Some(cf) = &c.closed_form {
-            plot = plot.series("eq. 2.18, both ends bending (ch. 2)", pts(cf));
+            // eq. 2.18 is the low-frequency form: drawn below 0.9 x the
+            // first violin mode only (the CSV keeps every frequency)
+            let valid = r
+                .closed_form
+                .as_ref()
+                .map_or(f64::INFINITY, |k| 0.9 * k.first_violin_hz);
+            let mut p = pts(cf);
+            p.retain(|&(f, _)| f < valid);
+            plot = plot.series(
+                "eq. 2.18, both ends bending (ch. 2, below 0.9 x the first violin mode)",
+                p,
+            );
         }
         plot = plot.series(
             "total, beam tilted 1 mrad (0.1 % vertical, fig. 6.3)",
