@@ -601,7 +601,7 @@ fn identical_label(first: &str, twins: &[String]) -> String {
 }
 
 /// Tick label: plain numbers for 0.01..10000, otherwise `1e-7` style.
-fn tick(v: f64) -> String {
+pub(crate) fn tick(v: f64) -> String {
     if v == 0.0 {
         return "0".into();
     }

@@ -82,7 +82,18 @@ fn plots_are_written() {
     for f in ["bode.svg", "nyquist.svg", "closed_loop.svg"] {
         let t = std::fs::read_to_string(dir.join(f)).unwrap();
         assert!(t.starts_with("<svg") && t.contains("<text"), "{f}");
+        // every plot also as PNG
+        let png = std::fs::read(dir.join(f.replace(".svg", ".png"))).unwrap();
+        assert_eq!(&png[1..4], b"PNG", "{f}");
     }
+    // the open-loop Bode plot marks each unity-gain frequency with its
+    // phase margin, and its phase axis is unwrapped
+    let bode = std::fs::read_to_string(dir.join("bode.svg")).unwrap();
+    assert!(
+        bode.contains("UGF ") && bode.contains("phase margin"),
+        "no UGF marker"
+    );
+    assert!(bode.contains("phase (deg, unwrapped)"));
 }
 
 #[test]

@@ -273,8 +273,23 @@ pub fn run(args: Args) -> Result<()> {
     }
     if let Some(d) = &args.plot {
         let mut out = crate::output::OutDir::create(d, "loop")?;
+        // the unity-gain frequencies and their phase margins, as the
+        // analysis printed them
+        let ugf: Vec<control_plot::Marker> = a
+            .crossings
+            .iter()
+            .map(|c| control_plot::Marker {
+                frequency_hz: c.ugf_hz,
+                label: format!(
+                    "UGF {} Hz, phase margin {:.1} deg",
+                    crate::commands::num(c.ugf_hz),
+                    c.phase_margin_deg
+                ),
+            })
+            .collect();
         control_plot::bode(
-            &out.path("bode.svg")?,
+            &mut out,
+            "bode",
             &format!("{}: open loop", spec.name),
             &r.freq_hz,
             &[
@@ -282,23 +297,28 @@ pub fn run(args: Args) -> Result<()> {
                 ("plant", &r.plant),
                 ("controller", &r.controller),
             ],
+            &ugf,
         )?;
-        control_plot::nyquist(&out.path("nyquist.svg")?, &spec.name, &r.open_loop)?;
+        control_plot::nyquist(&mut out, "nyquist", &spec.name, &r.open_loop)?;
         let s: Vec<_> = r.open_loop.iter().map(|l| 1.0 / (1.0 + l)).collect();
         let t: Vec<_> = r.open_loop.iter().map(|l| l / (1.0 + l)).collect();
         control_plot::bode(
-            &out.path("closed_loop.svg")?,
+            &mut out,
+            "closed_loop",
             &format!("{}: closed loop", spec.name),
             &r.freq_hz,
             &[("sensitivity 1/(1+L)", &s), ("closed loop L/(1+L)", &t)],
+            &ugf,
         )?;
         let grid = r.closed_loop();
         let ps: Vec<_> = grid.iter().map(|p| p.closed_plant).collect();
         control_plot::bode(
-            &out.path("closed_loop_plant.svg")?,
+            &mut out,
+            "closed_loop_plant",
             &format!("{}: plant, open and closed loop", spec.name),
             &r.freq_hz,
             &[("plant P", &r.plant), ("closed-loop plant P/(1+L)", &ps)],
+            &[],
         )?;
         // the --freq rows when given, else the analysis grid of the plots
         out.write(
@@ -307,7 +327,8 @@ pub fn run(args: Args) -> Result<()> {
         )?;
         for n in &r.noises {
             control_plot::spectra(
-                &out.path(&format!("noise_{}.svg", n.name))?,
+                &mut out,
+                &format!("noise_{}", n.name),
                 &format!("{}: {} and cumulative RMS (eq. 5.4)", spec.name, n.name),
                 "ASD (unit/sqrt(Hz)), RMS (unit)",
                 &r.freq_hz,
