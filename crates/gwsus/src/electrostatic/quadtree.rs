@@ -412,6 +412,26 @@ impl QuadMesh {
         // (y position, x position, unknown, y key, x key): a node key is
         // its position at the finest level, monotone along the axis.
         type Item = (u32, u32, usize, u64, u64);
+        /// Split `set` at `line` of `coord`: the items below and above it
+        /// are ordered first (pushed last), the separator on the line last.
+        fn split_at<K: Ord>(
+            set: Vec<Item>,
+            coord: impl Fn(&Item) -> K,
+            line: K,
+            stack: &mut Vec<(Vec<Item>, bool)>,
+        ) {
+            let (mut a, mut b, mut s) = (vec![], vec![], vec![]);
+            for t in set {
+                match coord(&t).cmp(&line) {
+                    std::cmp::Ordering::Less => a.push(t),
+                    std::cmp::Ordering::Greater => b.push(t),
+                    std::cmp::Ordering::Equal => s.push(t),
+                }
+            }
+            stack.push((s, true));
+            stack.push((b, false));
+            stack.push((a, false));
+        }
         let items: Vec<Item> = self
             .keys
             .iter()
@@ -491,18 +511,7 @@ impl QuadMesh {
                 .or_else(|| pick(&|t| t.1, xlo, xhi).map(|l| (1, l)))
             });
             if let Some((axis, l)) = line {
-                let c = |t: &Item| if axis == 0 { t.0 } else { t.1 };
-                let (mut a, mut b, mut s) = (vec![], vec![], vec![]);
-                for t in set {
-                    match c(&t).cmp(&l) {
-                        std::cmp::Ordering::Less => a.push(t),
-                        std::cmp::Ordering::Greater => b.push(t),
-                        std::cmp::Ordering::Equal => s.push(t),
-                    }
-                }
-                stack.push((s, true));
-                stack.push((b, false));
-                stack.push((a, false));
+                split_at(set, |t| if axis == 0 { t.0 } else { t.1 }, l, &mut stack);
                 continue;
             }
             // No base-grid line inside: a quadtree line, along the axis
@@ -537,18 +546,7 @@ impl QuadMesh {
                 out.extend(set.iter().map(|t| t.2));
                 continue;
             };
-            let c = |t: &Item| if axis == 0 { t.3 } else { t.4 };
-            let (mut a, mut b, mut s) = (vec![], vec![], vec![]);
-            for t in set {
-                match c(&t).cmp(&l) {
-                    std::cmp::Ordering::Less => a.push(t),
-                    std::cmp::Ordering::Greater => b.push(t),
-                    std::cmp::Ordering::Equal => s.push(t),
-                }
-            }
-            stack.push((s, true));
-            stack.push((b, false));
-            stack.push((a, false));
+            split_at(set, |t| if axis == 0 { t.3 } else { t.4 }, l, &mut stack);
         }
         out
     }
