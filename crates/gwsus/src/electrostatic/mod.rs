@@ -30,6 +30,7 @@
 )]
 
 pub mod actuator;
+mod builder;
 pub mod closed_form;
 pub mod damping;
 pub mod fem;
@@ -37,6 +38,7 @@ pub mod geometry;
 pub mod mesh;
 pub mod quadtree;
 pub mod sensor;
+pub use builder::ElectrodeProblemBuilder;
 
 /// Errors of the electrostatic models and the field solver. Each names the
 /// input field at fault and says what would be valid.
