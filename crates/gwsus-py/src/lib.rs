@@ -792,11 +792,11 @@ impl PyAssembly {
             let kw = PyDict::new(py);
             kw.set_item("index", m.index)?;
             kw.set_item("frequency_hz", m.frequency_hz)?;
-            kw.set_item("motion", &m.motion)?;
-            kw.set_item("direction", &m.direction)?;
+            kw.set_item("motion", m.motion.as_str())?;
+            kw.set_item("direction", m.direction.as_str())?;
             kw.set_item("body", &m.body)?;
             kw.set_item("element", &m.element)?;
-            kw.set_item("dof", &m.dof)?;
+            kw.set_item("dof", m.dof.as_str())?;
             kw.set_item("group", m.group)?;
             kw.set_item("energy_fraction", m.energy_fraction)?;
             kw.set_item("loss_angle", m.loss_angle)?;

@@ -40,10 +40,17 @@ use crate::section::{BendDir, Motion};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// The kind of motion of a mode.
+/// The kind of motion of a mode: one vocabulary for the element modes
+/// ([`Mode`]) and the assembly modes ([`crate::assembly::lumped::Mode`]).
+///
+/// [`ModeMotion::as_str`], `Display` and the serde form are the strings of
+/// the JSON and CSV outputs: `body`, `bending`, `axial`, `torsion`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ModeMotion {
+    /// a rigid-body mode of an assembly (the members' stiffness and the
+    /// bodies' inertia); never a mode of an element problem
+    Body,
     /// transverse bending (pendulum and violin modes)
     Bending,
     /// axial stretch (bounce modes)
@@ -52,7 +59,37 @@ pub enum ModeMotion {
     Torsion,
 }
 
-/// A global axis.
+impl ModeMotion {
+    /// Every motion, in the order above.
+    pub const ALL: [ModeMotion; 4] = [
+        ModeMotion::Body,
+        ModeMotion::Bending,
+        ModeMotion::Axial,
+        ModeMotion::Torsion,
+    ];
+
+    /// The name in the outputs: `body`, `bending`, `axial` or `torsion`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ModeMotion::Body => "body",
+            ModeMotion::Bending => "bending",
+            ModeMotion::Axial => "axial",
+            ModeMotion::Torsion => "torsion",
+        }
+    }
+}
+
+impl std::fmt::Display for ModeMotion {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(self.as_str())
+    }
+}
+
+/// A global axis of translation.
+///
+/// Frame: x along the laser beam (L), y horizontal transverse (T), z
+/// vertical up (V). [`Axis::as_str`], `Display` and the serde form are `x`,
+/// `y`, `z`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Axis {
@@ -60,8 +97,161 @@ pub enum Axis {
     X,
     /// y, horizontal transverse
     Y,
-    /// z, vertical
+    /// z, vertical up
     Z,
+}
+
+impl Axis {
+    /// Every axis, x, y, z.
+    pub const ALL: [Axis; 3] = [Axis::X, Axis::Y, Axis::Z];
+
+    /// The name in the outputs: `x`, `y` or `z`.
+    pub fn as_str(self) -> &'static str {
+        Direction::from(self).as_str()
+    }
+}
+
+impl std::fmt::Display for Axis {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(self.as_str())
+    }
+}
+
+/// A direction of motion in the global frame: a translation along an axis
+/// or a rotation about it (right-handed).
+///
+/// Frame: x along the laser beam (L), y horizontal transverse (T), z
+/// vertical up (V); rx roll about x (R), ry pitch about y (P), rz yaw about
+/// z (Y). [`Direction::as_str`], `Display` and the serde form are `x`, `y`,
+/// `z`, `rx`, `ry`, `rz`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Direction {
+    /// translation along x, the laser beam
+    X,
+    /// translation along y, horizontal transverse
+    Y,
+    /// translation along z, vertical up
+    Z,
+    /// rotation about x (roll)
+    Rx,
+    /// rotation about y (pitch)
+    Ry,
+    /// rotation about z (yaw)
+    Rz,
+}
+
+impl Direction {
+    /// Every direction, in body-coordinate order (that of [`Dof::ALL`]).
+    pub const ALL: [Direction; 6] = [
+        Direction::X,
+        Direction::Y,
+        Direction::Z,
+        Direction::Rx,
+        Direction::Ry,
+        Direction::Rz,
+    ];
+
+    /// The name in the outputs: `x`, `y`, `z`, `rx`, `ry` or `rz`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Direction::X => "x",
+            Direction::Y => "y",
+            Direction::Z => "z",
+            Direction::Rx => "rx",
+            Direction::Ry => "ry",
+            Direction::Rz => "rz",
+        }
+    }
+
+    /// The body coordinate that moves in this direction.
+    pub fn dof(self) -> Dof {
+        Dof::ALL[self as usize]
+    }
+}
+
+impl From<Axis> for Direction {
+    fn from(a: Axis) -> Direction {
+        match a {
+            Axis::X => Direction::X,
+            Axis::Y => Direction::Y,
+            Axis::Z => Direction::Z,
+        }
+    }
+}
+
+impl PartialEq<Axis> for Direction {
+    fn eq(&self, other: &Axis) -> bool {
+        *self == Direction::from(*other)
+    }
+}
+
+impl std::fmt::Display for Direction {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(self.as_str())
+    }
+}
+
+/// One of the six coordinates of a body (LIGO convention), in the global
+/// frame: L along x (the laser beam), T along y (horizontal transverse), V
+/// along z (vertical up); R roll about x, P pitch about y, Y yaw about z.
+///
+/// [`Dof::as_str`], `Display` and the serde form are `L`, `T`, `V`, `R`,
+/// `P`, `Y`; the order of [`Dof::ALL`] is that of the body coordinates
+/// (`body.L` ... `body.Y`, [`crate::assembly::DOF_NAMES`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Dof {
+    /// longitudinal: along x, the laser beam
+    L,
+    /// transverse: along y, horizontal
+    T,
+    /// vertical: along z, up
+    V,
+    /// roll: about x
+    R,
+    /// pitch: about y
+    P,
+    /// yaw: about z
+    Y,
+}
+
+impl Dof {
+    /// Every coordinate, in body-coordinate order.
+    pub const ALL: [Dof; 6] = [Dof::L, Dof::T, Dof::V, Dof::R, Dof::P, Dof::Y];
+
+    /// The coordinate of index `i` within a body (0..6; `i % 6` of an
+    /// assembly coordinate index).
+    pub fn from_index(i: usize) -> Dof {
+        Dof::ALL[i % 6]
+    }
+
+    /// The index within a body, 0 (L) to 5 (Y).
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The name in the outputs: `L`, `T`, `V`, `R`, `P` or `Y`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Dof::L => "L",
+            Dof::T => "T",
+            Dof::V => "V",
+            Dof::R => "R",
+            Dof::P => "P",
+            Dof::Y => "Y",
+        }
+    }
+
+    /// The direction of the coordinate: L x, T y, V z, R rx, P ry, Y rz.
+    pub fn direction(self) -> Direction {
+        Direction::ALL[self as usize]
+    }
+}
+
+impl std::fmt::Display for Dof {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.pad(self.as_str())
+    }
 }
 
 impl Group {
@@ -1313,5 +1503,113 @@ mod exact_energy_tests {
             }
         }
         assert!(compared > 200, "{compared} modes compared");
+    }
+}
+
+#[cfg(test)]
+mod vocabulary_tests {
+    use super::*;
+
+    /// The strings of the outputs before the enums (the assembly mode's
+    /// `String` fields, `assembly::DOF_NAMES`, `assembly::DOF_AXES`, the
+    /// element modes' serde names and docs/model.md, "Modes with exact
+    /// elements": motion `body | bending | axial | torsion`, direction `x |
+    /// y | z | rx | ry | rz`, dof L T V R P Y), written out here: each
+    /// enum value gives exactly that string from `as_str`, `Display` and
+    /// serde JSON, and parses back from it.
+    #[test]
+    fn every_value_prints_and_serialises_as_the_old_string() {
+        fn check<T>(v: T, s: &str, as_str: fn(T) -> &'static str)
+        where
+            T: Copy + std::fmt::Display + std::fmt::Debug + PartialEq,
+            T: Serialize + for<'de> Deserialize<'de>,
+        {
+            assert_eq!(as_str(v), s, "{v:?}");
+            assert_eq!(v.to_string(), s, "{v:?}");
+            // width and alignment as a String's (the text tables pad them)
+            assert_eq!(format!("[{v:>4}|{v:<4}]"), format!("[{s:>4}|{s:<4}]"));
+            let json = serde_json::to_string(&v).unwrap();
+            assert_eq!(json, format!("\"{s}\""), "{v:?}");
+            assert_eq!(serde_json::from_str::<T>(&json).unwrap(), v);
+        }
+        let motions = [
+            (ModeMotion::Body, "body"),
+            (ModeMotion::Bending, "bending"),
+            (ModeMotion::Axial, "axial"),
+            (ModeMotion::Torsion, "torsion"),
+        ];
+        let axes = [(Axis::X, "x"), (Axis::Y, "y"), (Axis::Z, "z")];
+        let directions = [
+            (Direction::X, "x"),
+            (Direction::Y, "y"),
+            (Direction::Z, "z"),
+            (Direction::Rx, "rx"),
+            (Direction::Ry, "ry"),
+            (Direction::Rz, "rz"),
+        ];
+        let dofs = [
+            (Dof::L, "L"),
+            (Dof::T, "T"),
+            (Dof::V, "V"),
+            (Dof::R, "R"),
+            (Dof::P, "P"),
+            (Dof::Y, "Y"),
+        ];
+        for (v, s) in motions {
+            check(v, s, ModeMotion::as_str);
+        }
+        for (v, s) in axes {
+            check(v, s, Axis::as_str);
+        }
+        for (v, s) in directions {
+            check(v, s, Direction::as_str);
+        }
+        for (v, s) in dofs {
+            check(v, s, Dof::as_str);
+        }
+        // the lists are complete and in the order of ALL
+        assert_eq!(ModeMotion::ALL.to_vec(), motions.map(|p| p.0).to_vec());
+        assert_eq!(Axis::ALL.to_vec(), axes.map(|p| p.0).to_vec());
+        assert_eq!(Direction::ALL.to_vec(), directions.map(|p| p.0).to_vec());
+        assert_eq!(Dof::ALL.to_vec(), dofs.map(|p| p.0).to_vec());
+        // an unknown string is an error, not a default
+        assert!(serde_json::from_str::<Dof>("\"l\"").is_err());
+        assert!(serde_json::from_str::<Direction>("\"RX\"").is_err());
+        assert!(serde_json::from_str::<ModeMotion>("\"stretch\"").is_err());
+    }
+
+    /// The body-coordinate order: Dof index i is the i-th of the body's
+    /// coordinates `[x, y, z, rx, ry, rz]` (docs/model.md), L along x ...
+    /// Y about z, the same as the assembly's name tables, and the frame
+    /// pairs L-x, T-y, V-z, R-rx, P-ry, Y-rz.
+    #[test]
+    fn coordinates_directions_and_the_assembly_tables_agree() {
+        let pairs = [
+            (Dof::L, Direction::X),
+            (Dof::T, Direction::Y),
+            (Dof::V, Direction::Z),
+            (Dof::R, Direction::Rx),
+            (Dof::P, Direction::Ry),
+            (Dof::Y, Direction::Rz),
+        ];
+        for (i, (d, dir)) in pairs.into_iter().enumerate() {
+            assert_eq!(d.index(), i);
+            assert_eq!(Dof::from_index(i), d);
+            assert_eq!(Dof::from_index(i + 6), d, "second body");
+            assert_eq!(d.direction(), dir);
+            assert_eq!(dir.dof(), d);
+            assert_eq!(crate::assembly::DOF_NAMES[i], d.as_str());
+            assert_eq!(crate::assembly::DOF_AXES[i], dir.as_str());
+        }
+        for (a, dir) in [
+            (Axis::X, Direction::X),
+            (Axis::Y, Direction::Y),
+            (Axis::Z, Direction::Z),
+        ] {
+            assert_eq!(Direction::from(a), dir);
+            assert!(dir == a);
+            assert_eq!(a.as_str(), dir.as_str());
+        }
+        assert!(Direction::Rx != Axis::X);
     }
 }

@@ -12,6 +12,7 @@
 
 use gwsus::assembly::Assembly;
 use gwsus::model::assembly::load_model;
+use gwsus::modes::{Direction, ModeMotion};
 
 fn model(name: &str) -> Assembly {
     let path = format!(
@@ -23,13 +24,13 @@ fn model(name: &str) -> Assembly {
 }
 
 /// Lowest frequency of each bending group in `dir`, ascending.
-fn bending_groups(a: &Assembly, dir: &str, fmax: f64) -> Vec<f64> {
+fn bending_groups(a: &Assembly, dir: Direction, fmax: f64) -> Vec<f64> {
     let modes = a.modes(fmax).unwrap();
     let mut out: Vec<f64> = Vec::new();
     let mut seen = std::collections::BTreeMap::new();
     for m in modes
         .iter()
-        .filter(|m| m.motion == "bending" && m.direction == dir)
+        .filter(|m| m.motion == ModeMotion::Bending && m.direction == dir)
     {
         let g = m
             .group
@@ -66,7 +67,7 @@ fn niobium_suspensions_match_table_4_3() {
     ];
     for (file, tx, ty) in cases {
         let a = model(file);
-        for (dir, table) in [("x", tx), ("y", ty)] {
+        for (dir, table) in [(Direction::X, tx), (Direction::Y, ty)] {
             let f = bending_groups(&a, dir, table[4] * 1.03);
             assert!(f.len() >= 5, "{file} {dir}: {f:?}");
             for (i, (got, want)) in f.iter().zip(table).enumerate() {
@@ -88,16 +89,18 @@ fn fused_silica_suspensions_match_fig_4_7() {
         ("30kg-fused-silica-ribbons.toml", 413.0),
         ("30kg-fused-silica-orthogonal-ribbons.toml", 442.0),
     ] {
-        let f = bending_groups(&model(file), "x", 500.0)[0];
+        let f = bending_groups(&model(file), Direction::X, 500.0)[0];
         assert!((f / thesis - 1.0).abs() < 0.01, "{file}: {f} vs {thesis}");
     }
     // the tube: stiffer in both planes than the ribbons (sec. 4.4.9)
     let t = model("30kg-fused-silica-tubes.toml");
     let r = model("30kg-fused-silica-ribbons.toml");
-    assert!(bending_groups(&t, "x", 800.0)[0] > bending_groups(&r, "x", 800.0)[0]);
+    assert!(
+        bending_groups(&t, Direction::X, 800.0)[0] > bending_groups(&r, Direction::X, 800.0)[0]
+    );
     let (ty, ry) = (
-        bending_groups(&t, "y", 800.0),
-        bending_groups(&r, "y", 800.0),
+        bending_groups(&t, Direction::Y, 800.0),
+        bending_groups(&r, Direction::Y, 800.0),
     );
     assert!(ty[0] > ry[0], "{ty:?} {ry:?}");
 }

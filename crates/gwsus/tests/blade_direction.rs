@@ -8,6 +8,7 @@ mod common;
 
 use gwsus::model::assembly::{apply_overrides, load_model};
 use gwsus::model::chain::load_chain;
+use gwsus::modes::{Dof, ModeMotion};
 use std::f64::consts::PI;
 
 const SLOPED: &str = include_str!("../../../examples/assembly/sloped-blades.toml");
@@ -51,9 +52,13 @@ fn bounce_hz(k_leg: f64) -> f64 {
 fn vertical_modes(text: &str) -> (f64, f64) {
     let a = load_model(text).unwrap().assembly;
     let lumped = a.lumped().unwrap().modes().unwrap();
-    let l = lumped.iter().find(|m| m.dof == "V").unwrap().frequency_hz;
+    let l = lumped
+        .iter()
+        .find(|m| m.dof == Dof::V)
+        .unwrap()
+        .frequency_hz;
     let ww = a.modes(5.0).unwrap();
-    let w = ww.iter().find(|m| m.dof == "V").unwrap().frequency_hz;
+    let w = ww.iter().find(|m| m.dof == Dof::V).unwrap().frequency_hz;
     (l, w)
 }
 
@@ -108,7 +113,7 @@ fn sloped_wires_on_vertical_blades_bounce_is_the_vertical_series() {
         .modes(5.0)
         .unwrap()
         .iter()
-        .find(|m| m.dof == "V")
+        .find(|m| m.dof == Dof::V)
         .unwrap()
         .frequency_hz;
     eprintln!("exact wires: bounce {v} Hz, closed form {want} Hz");
@@ -122,7 +127,7 @@ fn sloped_wires_on_vertical_blades_bounce_is_the_vertical_series() {
         .modes(600.0)
         .unwrap()
         .into_iter()
-        .filter(|m| m.motion != "body")
+        .filter(|m| m.motion != ModeMotion::Body)
         .collect();
     assert_eq!(own.len(), 16, "{own:?}");
     // string estimate n / (2 L) sqrt(T / mu), within the bending stiffening
@@ -267,7 +272,7 @@ fn across_stiffness_leaves_the_vertical_bounce_of_vertical_wires() {
             .modes()
             .unwrap()
             .iter()
-            .find(|m| m.dof == "L")
+            .find(|m| m.dof == Dof::L)
             .unwrap()
             .frequency_hz
     };

@@ -7,6 +7,7 @@
 
 use gwsus::assembly::Linearise;
 use gwsus::model::assembly::load_model;
+use gwsus::modes::{Dof, ModeMotion};
 
 /// crates/gwsus/data/materials.toml steel-c85: Young's modulus, Pa, and
 /// density, kg/m^3; the model default gravity, m/s^2.
@@ -64,7 +65,7 @@ fn a_stretched_wire_keeps_its_mass_and_axial_stiffness() {
     assert!((stretched.members()[0].element.mass() / (RHO * area * 0.5) - 1.0).abs() < 1e-12);
     let (a, b) = (modes(&pendulum("model")), modes(&pendulum("equilibrium")));
     assert_eq!(a.len(), b.len());
-    let pick = |m: &[gwsus::assembly::Mode], motion: &str| -> Vec<f64> {
+    let pick = |m: &[gwsus::assembly::Mode], motion: ModeMotion| -> Vec<f64> {
         m.iter()
             .filter(|x| x.motion == motion)
             .map(|x| x.frequency_hz)
@@ -75,7 +76,7 @@ fn a_stretched_wire_keeps_its_mass_and_axial_stiffness() {
     // length (lambda = sqrt(E I / T) = 0.92 mm: 2 lambda / L x strain =
     // 1.1e-5); left: the next order (2 lambda / L)^2 strain = 4e-8 and the
     // body's participation; 1e-6
-    let (va, vb) = (pick(&a, "bending"), pick(&b, "bending"));
+    let (va, vb) = (pick(&a, ModeMotion::Bending), pick(&b, ModeMotion::Bending));
     assert!(va.len() >= 2 && va.len() == vb.len(), "{va:?} {vb:?}");
     let lambda = (E * std::f64::consts::PI * 1e-16 / 4.0 / t).sqrt();
     let (l0, tol) = (0.5, 1e-6);
@@ -95,7 +96,7 @@ fn a_stretched_wire_keeps_its_mass_and_axial_stiffness() {
     // same wire mass (rounding; measured below 1e-12)
     let bounce = |m: &[gwsus::assembly::Mode]| {
         m.iter()
-            .find(|x| x.motion == "body" && x.dof == "V")
+            .find(|x| x.motion == ModeMotion::Body && x.dof == Dof::V)
             .map(|x| x.frequency_hz)
             .unwrap()
     };

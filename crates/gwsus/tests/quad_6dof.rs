@@ -7,6 +7,7 @@ mod common;
 
 use gwsus::model::assembly::{apply_overrides, load_model};
 use gwsus::model::chain::load_chain;
+use gwsus::modes::{Direction, Dof, ModeMotion};
 use num_complex::Complex64 as C;
 use serde::Deserialize;
 use std::f64::consts::PI;
@@ -36,7 +37,7 @@ fn blade_stage_bounce_is_blade_and_wire_in_series() {
     let want = (4.0 * ks / 10.0).sqrt() / (2.0 * PI);
     let a = load_model(&one_stage("massless")).unwrap().assembly;
     let modes = a.lumped().unwrap().modes().unwrap();
-    let v = modes.iter().find(|m| m.dof == "V").unwrap().frequency_hz;
+    let v = modes.iter().find(|m| m.dof == Dof::V).unwrap().frequency_hz;
     assert!((v / want - 1.0).abs() < 1e-6, "lumped bounce {v} vs {want}");
     // exact elements: the same to the order of the wire mass (0.2 g of 10 kg)
     let a = load_model(&one_stage("exact")).unwrap().assembly;
@@ -356,7 +357,7 @@ fn blade_wire_internal_mode_is_counted() {
         near.iter().map(|m| m.frequency_hz).collect::<Vec<_>>()
     );
     for m in near {
-        assert_eq!(m.motion, "axial", "{m:?}");
+        assert_eq!(m.motion, ModeMotion::Axial, "{m:?}");
     }
     // and the count agrees with the list
     let n = a.count_modes_below(2.0 * PI * want * 1.05).unwrap();
@@ -394,7 +395,8 @@ fn aligo_20mm_necks_violin_harmonics_match_the_measured_ones() {
     let violin: Vec<f64> = modes
         .iter()
         .filter(|m| {
-            m.motion == "bending" && m.element.as_deref().is_some_and(|e| e.starts_with("fibre"))
+            m.motion == ModeMotion::Bending
+                && m.element.as_deref().is_some_and(|e| e.starts_with("fibre"))
         })
         .map(|m| m.frequency_hz)
         .collect();
@@ -468,22 +470,23 @@ fn bladed_member_modes_report_the_dilution_of_the_member() {
         let m0 = load_model(&without).unwrap().assembly.modes(fmax).unwrap();
         // a body mode by its dominant coordinate, a member's own mode by
         // its direction (bending plane)
-        let pick = |ms: &[gwsus::assembly::Mode], motion: &str, dof: &str| {
+        let pick = |ms: &[gwsus::assembly::Mode], motion: ModeMotion, dir: Direction| {
             ms.iter()
                 .find(|m| {
                     m.motion == motion
-                        && if motion == "body" {
-                            m.dof == dof
+                        && if motion == ModeMotion::Body {
+                            m.dof == dir.dof()
                         } else {
-                            m.direction == dof
+                            m.direction == dir
                         }
                 })
                 .cloned()
-                .unwrap_or_else(|| panic!("{kind}: no {motion} {dof} mode"))
+                .unwrap_or_else(|| panic!("{kind}: no {motion} {dir} mode"))
         };
-        let mut cases = vec![("body", "Y")];
+        // yaw (rz, coordinate Y) and the x violin mode
+        let mut cases = vec![(ModeMotion::Body, Direction::Rz)];
         if kind == "exact" {
-            cases.push(("bending", "x"));
+            cases.push((ModeMotion::Bending, Direction::X));
         }
         for (motion, dof) in cases {
             let (b, n) = (pick(&mb, motion, dof), pick(&m0, motion, dof));

@@ -180,7 +180,7 @@ fn the_exact_modes_agree_with_the_corrected_closed_forms() {
         rel(f_violin, string) > 1e-3,
         "the bending correction is seen"
     );
-    assert_eq!(k.first_violin_direction.as_deref(), Some("x"));
+    assert_eq!(k.first_violin_direction, Some(gwsus::modes::Direction::X));
     assert_eq!(k.first_violin_group_size, Some(4));
     // the equilibrium carries the mean tension computed here
     for s in &r.equilibrium {

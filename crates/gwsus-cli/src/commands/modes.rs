@@ -148,9 +148,9 @@ fn run_assembly(a: &Args) -> Result<()> {
         .into_iter()
         .filter(|m| match a.motion {
             None => true,
-            Some(MotionArg::Bending) => m.motion == "bending",
-            Some(MotionArg::Axial) => m.motion == "axial",
-            Some(MotionArg::Torsion) => m.motion == "torsion",
+            Some(MotionArg::Bending) => m.motion == ModeMotion::Bending,
+            Some(MotionArg::Axial) => m.motion == ModeMotion::Axial,
+            Some(MotionArg::Torsion) => m.motion == ModeMotion::Torsion,
         })
         .collect();
     let rows: Vec<ModeRow> = modes.iter().map(mode_row).collect();
@@ -271,12 +271,8 @@ pub fn run(a: Args) -> Result<()> {
             "psi^2 bot"
         );
         for m in &modes.modes {
-            let motion = match m.motion {
-                ModeMotion::Bending => "bending",
-                ModeMotion::Axial => "axial",
-                ModeMotion::Torsion => "torsion",
-            };
-            let dir = format!("{:?}", m.direction).to_lowercase();
+            let motion = m.motion.as_str();
+            let dir = m.direction.as_str();
             println!(
                 "{:>5} {:>12.4} {:>8} {:>4} {:>11.4e} {:>11.4e} {:>11} {:>11.4e} {:>11.4e}",
                 m.index,

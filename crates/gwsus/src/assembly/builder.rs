@@ -1166,6 +1166,7 @@ fn exact_element(
 mod tests {
     use super::*;
     use crate::model::assembly::{load_model, AIGO_TOML};
+    use crate::modes::Dof;
 
     /// The builder's AIGO (as in the module doc) against the embedded file:
     /// the same model, so modes and noise agree to rounding (issue 11:
@@ -1296,14 +1297,22 @@ mod tests {
         let modes = asm.lumped().unwrap().modes().unwrap();
         let g = crate::constants::G_N;
         let pend = (g / l).sqrt() / (2.0 * PI);
-        let x = modes.iter().find(|md| md.dof == "L").unwrap().frequency_hz;
+        let x = modes
+            .iter()
+            .find(|md| md.dof == Dof::L)
+            .unwrap()
+            .frequency_hz;
         assert!((x / pend - 1.0).abs() < 1e-2, "{x} vs {pend}");
         let e = MaterialDb::embedded()
             .get("steel-c85")
             .unwrap()
             .youngs_modulus_pa;
         let bounce = (e * PI * r * r / (l * m)).sqrt() / (2.0 * PI);
-        let v = modes.iter().find(|md| md.dof == "V").unwrap().frequency_hz;
+        let v = modes
+            .iter()
+            .find(|md| md.dof == Dof::V)
+            .unwrap()
+            .frequency_hz;
         assert!((v / bounce - 1.0).abs() < 1e-3, "{v} vs {bounce}");
     }
 }

@@ -3,6 +3,7 @@
 use super::response::{Drive, Probe};
 use super::{Assembly, Mode};
 use crate::model::assembly::{load_model, AIGO_TOML};
+use crate::modes::{Direction, Dof, ModeMotion};
 
 fn aigo(kind: &str) -> Assembly {
     let t = AIGO_TOML.replacen("[model]\n", &format!("[model]\nelements = {kind:?}\n"), 1);
@@ -27,7 +28,7 @@ fn exact_and_massless_agree_on_rigid_body_modes_to_wire_mass_order() {
     assert_eq!(e.len(), 6, "no member mode below 150 Hz");
     let mut worst: f64 = 0.0;
     for (a, b) in e.iter().zip(&l) {
-        assert_eq!(a.motion, "body");
+        assert_eq!(a.motion, ModeMotion::Body);
         assert_eq!(a.dof, b.dof);
         let rel = (a.frequency_hz / b.frequency_hz - 1.0).abs();
         worst = worst.max(rel);
@@ -52,8 +53,8 @@ fn exact_aigo_has_a_violin_group_of_four_just_above_200_hz() {
     let g = first[0].group.expect("grouped");
     let mut names = Vec::new();
     for x in &first {
-        assert_eq!(x.motion, "bending");
-        assert_eq!(x.direction, "x");
+        assert_eq!(x.motion, ModeMotion::Bending);
+        assert_eq!(x.direction, Direction::X);
         assert_eq!(x.group, Some(g));
         assert!(
             x.frequency_hz > 205.0 && x.frequency_hz < 215.0,
@@ -229,7 +230,7 @@ fn mode_dilution_matches_the_ribbon_closed_forms() {
     let lam = (ei / tension).sqrt();
     let pend = modes
         .iter()
-        .find(|m| m.dof == "L" && m.motion == "body")
+        .find(|m| m.dof == Dof::L && m.motion == ModeMotion::Body)
         .unwrap();
     let d = pend.dilution.unwrap();
     assert!(
@@ -239,14 +240,14 @@ fn mode_dilution_matches_the_ribbon_closed_forms() {
     );
     let bounce = modes
         .iter()
-        .find(|m| m.dof == "V" && m.motion == "body")
+        .find(|m| m.dof == Dof::V && m.motion == ModeMotion::Body)
         .unwrap();
     assert!((bounce.dilution.unwrap() - 1.0).abs() < 1e-3, "{bounce:?}");
     // violin groups in x (thin direction): every mode of a group has the
     // same dilution and loss, whether the mirror sees it or not
     let violins: Vec<&Mode> = modes
         .iter()
-        .filter(|m| m.motion == "bending" && m.direction == "x")
+        .filter(|m| m.motion == ModeMotion::Bending && m.direction == Direction::X)
         .collect();
     assert_eq!(violins.len() % 4, 0);
     for (n, group) in violins.chunks(4).enumerate() {
@@ -279,7 +280,10 @@ fn round_fibre_violin_modes_form_one_group_of_eight() {
     assert!(t.contains("fused-silica"));
     let a = load_model(&t).unwrap().assembly;
     let modes = a.modes(800.0).unwrap();
-    let v: Vec<&Mode> = modes.iter().filter(|m| m.motion == "bending").collect();
+    let v: Vec<&Mode> = modes
+        .iter()
+        .filter(|m| m.motion == ModeMotion::Bending)
+        .collect();
     assert_eq!(v.len(), 8);
     assert!(v.iter().all(|m| m.group.is_some() && m.group == v[0].group));
     let fs = crate::material::MaterialDb::embedded()

@@ -15,10 +15,10 @@
 //! number of lumped eigenvalues below w^2 (Sylvester's law of inertia).
 
 use super::wire::M12;
-use super::{Assembly, AssemblyError, C, DOF_AXES, DOF_NAMES};
+use super::{Assembly, AssemblyError, C, DOF_NAMES};
 use crate::dynamics::LossSelect;
 use crate::linalg::{generalized_sym_eigen, invert_spd, sym_eigen};
-use crate::modes::MAX_MODES;
+use crate::modes::{Direction, Dof, ModeMotion, MAX_MODES};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -48,9 +48,11 @@ pub struct Mode {
     pub index: usize,
     /// Frequency, Hz.
     pub frequency_hz: f64,
-    /// `"body"` (a rigid-body mode), or with exact elements a member's own
-    /// mode: `"bending"` (violin), `"axial"` (bounce) or `"torsion"`.
-    pub motion: String,
+    /// [`ModeMotion::Body`] (a rigid-body mode), or with exact elements a
+    /// member's own mode: [`ModeMotion::Bending`] (violin),
+    /// [`ModeMotion::Axial`] (bounce) or [`ModeMotion::Torsion`]; in JSON
+    /// `"body"`, `"bending"`, `"axial"`, `"torsion"`.
+    pub motion: ModeMotion,
     /// Dominant body (for a member's own mode: the body coordinate it
     /// moves most).
     pub body: String,
@@ -59,11 +61,12 @@ pub struct Mode {
     /// the shapes are combinations of all of them.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub element: Option<String>,
-    /// Dominant coordinate: L, T, V, R, P or Y.
-    pub dof: String,
-    /// Dominant axis: x, y, z, rx, ry or rz (for a member's own mode: the
-    /// bending plane x or y, z for axial, rz for torsion).
-    pub direction: String,
+    /// Dominant coordinate: L, T, V, R, P or Y (frame in [`Dof`]).
+    pub dof: Dof,
+    /// Dominant direction: x, y, z, rx, ry or rz (for a member's own mode:
+    /// the bending plane x or y, z for axial, rz for torsion; frame in
+    /// [`Direction`]).
+    pub direction: Direction,
     /// Fraction of the kinetic energy in the dominant coordinate.
     pub energy_fraction: f64,
     /// Group number shared by near-degenerate modes (relative spacing
@@ -153,11 +156,11 @@ impl LumpedModel {
         Mode {
             index,
             frequency_hz,
-            motion: "body".into(),
+            motion: ModeMotion::Body,
             body,
             element: None,
-            dof: DOF_NAMES[d % 6].into(),
-            direction: DOF_AXES[d % 6].into(),
+            dof: Dof::from_index(d),
+            direction: Dof::from_index(d).direction(),
             energy_fraction: shares[d],
             group: None,
             loss_angle: None,
@@ -857,8 +860,7 @@ impl Assembly {
             pure = info.pure;
             info_member = info.member;
             if let Some((e, k)) = info.member {
-                mode.motion = MEMBER_MOTIONS[k].0.into();
-                mode.direction = MEMBER_MOTIONS[k].1.into();
+                (mode.motion, mode.direction) = MEMBER_MOTIONS[k];
                 mode.element = Some(self.members[e].name.clone());
                 mode.energy_fraction = info.fraction;
             }
@@ -1047,11 +1049,11 @@ fn first_jump(
 
 /// Motion and direction of a member's own mode, by the index of
 /// [`EndStiffness::clamped_modes_below_by_motion`](crate::dynamics::EndStiffness::clamped_modes_below_by_motion).
-const MEMBER_MOTIONS: [(&str, &str); 4] = [
-    ("bending", "x"),
-    ("bending", "y"),
-    ("axial", "z"),
-    ("torsion", "rz"),
+const MEMBER_MOTIONS: [(ModeMotion, Direction); 4] = [
+    (ModeMotion::Bending, Direction::X),
+    (ModeMotion::Bending, Direction::Y),
+    (ModeMotion::Axial, Direction::Z),
+    (ModeMotion::Torsion, Direction::Rz),
 ];
 
 /// End degrees of freedom (global axes) of each motion of a vertical

@@ -8,6 +8,7 @@ use super::*;
 use crate::constants::{G_N, K_B};
 use crate::material::MaterialDb;
 use crate::model::assembly::{self as model, AIGO_TOML};
+use crate::modes::Dof;
 use std::f64::consts::PI;
 
 /// A four-ribbon stage: wires at (+-sx, +-sy, d) from the centre of mass.
@@ -77,7 +78,7 @@ fn two_by_two(kxx: f64, kxt: f64, ktt: f64, m: f64, i: f64) -> (f64, f64) {
     (lo.sqrt() / (2.0 * PI), hi.sqrt() / (2.0 * PI))
 }
 
-fn freq_of(modes: &[Mode], dof: &str) -> Vec<f64> {
+fn freq_of(modes: &[Mode], dof: Dof) -> Vec<f64> {
     modes
         .iter()
         .filter(|m| m.dof == dof)
@@ -133,14 +134,14 @@ fn symmetric_four_wire_stage_matches_closed_forms() {
         let modes = a.modes(100.0).unwrap();
         assert_eq!(modes.len(), 6);
         // bounce: sqrt(N k_axial / m)
-        let fv = freq_of(&modes, "V")[0];
+        let fv = freq_of(&modes, Dof::V)[0];
         let want = (4.0 * s.ka / s.m).sqrt() / (2.0 * PI);
         assert!((fv / want - 1.0).abs() < 1e-9, "bounce {fv} vs {want}");
         // yaw: string stiffness at radius, both planes, plus torsion
         let (kx, _, _) = beam(s.ei_t, s.t, s.l);
         let (ky, _, _) = beam(s.ei_w, s.t, s.l);
         let kyaw = 4.0 * (kx * sy * sy + ky * sx * sx + s.kt);
-        let fy = freq_of(&modes, "Y")[0];
+        let fy = freq_of(&modes, Dof::Y)[0];
         let want = (kyaw / s.izz).sqrt() / (2.0 * PI);
         assert!((fy / want - 1.0).abs() < 1e-9, "yaw {fy} vs {want}");
         // and the standard formula sqrt(m g rho^2 / (L I)) to the bending order
@@ -152,8 +153,8 @@ fn symmetric_four_wire_stage_matches_closed_forms() {
         let kxt = 4.0 * (k11 * d + k12);
         let ktt = 4.0 * (k11 * d * d + 2.0 * k12 * d + k22 + s.ka * sx * sx) + 4.0 * s.t * d;
         let (fl, fp) = two_by_two(kxx, kxt, ktt, s.m, s.iyy);
-        let got_l = freq_of(&modes, "L")[0];
-        let got_p = freq_of(&modes, "P")[0];
+        let got_l = freq_of(&modes, Dof::L)[0];
+        let got_p = freq_of(&modes, Dof::P)[0];
         assert!((got_l / fl - 1.0).abs() < 1e-9, "L {got_l} vs {fl}");
         assert!((got_p / fp - 1.0).abs() < 1e-9, "P {got_p} vs {fp}");
         // pendulum: sqrt(g/L) (1 + lambda/L) to O(lambda/L)^2 and the coupling
@@ -170,8 +171,8 @@ fn symmetric_four_wire_stage_matches_closed_forms() {
         let kyr = -4.0 * (k11 * d + k12);
         let krr = 4.0 * (k11 * d * d + 2.0 * k12 * d + k22 + s.ka * sy * sy) + 4.0 * s.t * d;
         let (ft, fr) = two_by_two(kyy, kyr, krr, s.m, s.ixx);
-        let got_t = freq_of(&modes, "T")[0];
-        let got_r = freq_of(&modes, "R")[0];
+        let got_t = freq_of(&modes, Dof::T)[0];
+        let got_r = freq_of(&modes, Dof::R)[0];
         assert!((got_t / ft - 1.0).abs() < 1e-9, "T {got_t} vs {ft}");
         assert!((got_r / fr - 1.0).abs() < 1e-9, "R {got_r} vs {fr}");
         let phi = s.l / (s.ei_w / s.t).sqrt();
@@ -187,13 +188,13 @@ fn aigo_modes_match_the_thesis() {
     assert_eq!(modes.len(), 6);
     let f = |d| freq_of(&modes, d)[0];
     // thesis sec. 6.2: bounce peak at 25 Hz; pitch ~3 Hz; yaw ~1.7 Hz
-    assert!((f("V") - 25.0).abs() < 0.5, "bounce {}", f("V"));
-    assert!((f("P") - 3.0).abs() < 0.2, "pitch {}", f("P"));
-    assert!((f("Y") - 1.7).abs() < 0.1, "yaw {}", f("Y"));
+    assert!((f(Dof::V) - 25.0).abs() < 0.5, "bounce {}", f(Dof::V));
+    assert!((f(Dof::P) - 3.0).abs() < 0.2, "pitch {}", f(Dof::P));
+    assert!((f(Dof::Y) - 1.7).abs() < 0.1, "yaw {}", f(Dof::Y));
     assert!(
-        (f("L") - (G_N / 0.3).sqrt() / (2.0 * PI)).abs() < 0.01,
+        (f(Dof::L) - (G_N / 0.3).sqrt() / (2.0 * PI)).abs() < 0.01,
         "L {}",
-        f("L")
+        f(Dof::L)
     );
     // mode losses: the pendulum is diluted by lambda/L, the bounce is not
     let nb = MaterialDb::embedded().get("niobium").unwrap().clone();
@@ -201,7 +202,7 @@ fn aigo_modes_match_the_thesis() {
         thickness: 25e-6,
         width: 3e-3,
     };
-    let l_mode = modes.iter().find(|m| m.dof == "L").unwrap();
+    let l_mode = modes.iter().find(|m| m.dof == Dof::L).unwrap();
     let phi_b = crate::material::loss::total_loss(
         &nb,
         &prof,
@@ -218,7 +219,7 @@ fn aigo_modes_match_the_thesis() {
         "pendulum dilution {dil} vs {}",
         lam / 0.3
     );
-    let v_mode = modes.iter().find(|m| m.dof == "V").unwrap();
+    let v_mode = modes.iter().find(|m| m.dof == Dof::V).unwrap();
     let phi_s = crate::material::loss::total_loss(
         &nb,
         &prof,
@@ -968,7 +969,7 @@ fn spring_loss_laws_enter_the_noise_and_the_mode_q() {
     }
     let a = load(&model(r#"{ debye = { peak = 1e-3, at = "10 Hz" } }"#));
     let x = a.modes(5.0).unwrap();
-    let mode = x.iter().find(|md| md.dof == "L").unwrap();
+    let mode = x.iter().find(|md| md.dof == Dof::L).unwrap();
     let f0 = mode.frequency_hz;
     let law = 2e-3 * (f0 / 10.0) / (1.0 + (f0 / 10.0).powi(2));
     assert!(

@@ -999,7 +999,7 @@ impl DampingSystem {
                 .map(|m| {
                     let own = body_name.as_deref().is_none_or(|b| b == m.body);
                     let name = if own {
-                        m.dof.clone()
+                        m.dof.to_string()
                     } else {
                         format!("{}.{}", m.body, m.dof)
                     };

@@ -735,6 +735,7 @@ impl BladeSpec {
 #[cfg(test)]
 mod override_tests {
     use super::*;
+    use crate::modes::Dof;
 
     #[test]
     fn set_overrides_reach_nested_fields() {
@@ -752,7 +753,7 @@ mod override_tests {
         assert!((a.readout().unwrap().spot_m[2] - 5e-3).abs() < 1e-15);
         // 50 um ribbons: twice the area, the bounce rises by sqrt(2 * 4.2 / 5)
         let modes = a.lumped().unwrap().modes().unwrap();
-        let v = modes.iter().find(|m| m.dof == "V").unwrap().frequency_hz;
+        let v = modes.iter().find(|m| m.dof == Dof::V).unwrap().frequency_hz;
         let v0 = load_model(AIGO_TOML)
             .unwrap()
             .assembly

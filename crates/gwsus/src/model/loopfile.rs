@@ -24,6 +24,7 @@ use crate::control::rms::{
 };
 use crate::control::zpk::Zpk;
 use crate::control::{logspace_hz, ControlError, C64, TWO_PI};
+use crate::modes::ModeMotion;
 use crate::units::{Frequency, Time};
 use serde::Deserialize;
 
@@ -1216,7 +1217,7 @@ impl LoopSpec {
             .modes(fmax)
             .map_err(|e| named(format!("fmax = {fmax} Hz: {e}")))?;
         let mut groups: Vec<(Option<usize>, ModeGroup)> = Vec::new();
-        for m in modes.iter().filter(|m| m.motion != "body") {
+        for m in modes.iter().filter(|m| m.motion != ModeMotion::Body) {
             let Some(q) = m.q else { continue };
             let mode = ResonantMode {
                 frequency_hz: m.frequency_hz,
@@ -2048,7 +2049,7 @@ mod tests {
             .modes(1000.0)
             .unwrap()
             .iter()
-            .filter(|m| m.motion != "body")
+            .filter(|m| m.motion != ModeMotion::Body)
             .map(|m| m.frequency_hz)
             .collect();
         assert!(modes.len() >= 40);
@@ -2141,7 +2142,7 @@ mod tests {
             .modes(1000.0)
             .unwrap()
             .iter()
-            .filter(|m| m.motion != "body")
+            .filter(|m| m.motion != ModeMotion::Body)
             .map(|m| (m.frequency_hz, m.q.unwrap()))
             .collect();
         let f: Vec<f64> = modes.iter().map(|m| m.0).collect();

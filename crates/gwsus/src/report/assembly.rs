@@ -27,6 +27,7 @@
 
 use crate::assembly::response::log_space;
 use crate::assembly::{Anchor, Assembly, AssemblyError, Attachment, Mode, NoiseSpectrum, Readout};
+use crate::modes::{Direction, ModeMotion};
 use crate::noise::pendulum::SimpleSuspension;
 use crate::report::format_number as num;
 use crate::report::mode_table::{mode_groups, mode_row, ModeGroup, ModeRow};
@@ -168,7 +169,7 @@ pub struct KeyModes {
     /// First bending (violin) mode of a member, Hz.
     pub first_violin_hz: Option<f64>,
     /// Its direction (bending plane x or y).
-    pub first_violin_direction: Option<String>,
+    pub first_violin_direction: Option<Direction>,
     /// Modes in the first violin group.
     pub first_violin_group_size: Option<usize>,
     /// First torsion mode of a member, Hz.
@@ -357,28 +358,28 @@ pub fn element_kind(asm: &Assembly) -> &'static str {
 pub fn modes_section(modes: &[Mode]) -> ModesSection {
     let list: Vec<ModeRow> = modes.iter().map(mode_row).collect();
     let groups = mode_groups(&list);
-    let body_mode = |dir: &str| {
+    let body_mode = |dir: Direction| {
         list.iter()
-            .find(|m| m.motion == "body" && m.direction == dir)
+            .find(|m| m.motion == ModeMotion::Body && m.direction == dir)
             .map(|m| m.frequency_hz)
     };
-    let violin = list.iter().find(|m| m.motion == "bending");
+    let violin = list.iter().find(|m| m.motion == ModeMotion::Bending);
     let key = KeyModes {
-        pendulum_x_hz: body_mode("x"),
-        pendulum_y_hz: body_mode("y"),
-        bounce_hz: body_mode("z"),
-        roll_hz: body_mode("rx"),
-        pitch_hz: body_mode("ry"),
-        yaw_hz: body_mode("rz"),
+        pendulum_x_hz: body_mode(Direction::X),
+        pendulum_y_hz: body_mode(Direction::Y),
+        bounce_hz: body_mode(Direction::Z),
+        roll_hz: body_mode(Direction::Rx),
+        pitch_hz: body_mode(Direction::Ry),
+        yaw_hz: body_mode(Direction::Rz),
         first_violin_hz: violin.map(|m| m.frequency_hz),
-        first_violin_direction: violin.map(|m| m.direction.clone()),
+        first_violin_direction: violin.map(|m| m.direction),
         first_violin_group_size: violin.map(|v| match v.group {
             Some(g) => groups.iter().find(|x| x.group == g).map_or(1, |x| x.count),
             None => 1,
         }),
         first_torsion_hz: list
             .iter()
-            .find(|m| m.motion == "torsion")
+            .find(|m| m.motion == ModeMotion::Torsion)
             .map(|m| m.frequency_hz),
     };
     ModesSection {

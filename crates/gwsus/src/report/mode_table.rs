@@ -8,6 +8,7 @@
 //! frequency_min_hz, frequency_max_hz, motion, direction}`.
 
 use crate::assembly::Mode;
+use crate::modes::{Direction, Dof, ModeMotion};
 use serde::{Deserialize, Serialize};
 
 /// One row of the mode table.
@@ -18,15 +19,15 @@ pub struct ModeRow {
     /// Frequency, Hz.
     pub frequency_hz: f64,
     /// `body`, `bending`, `axial` or `torsion`.
-    pub motion: String,
+    pub motion: ModeMotion,
     /// `x`, `y`, `z`, `rx`, `ry` or `rz`.
-    pub direction: String,
+    pub direction: Direction,
     /// Dominant body.
     pub body: String,
     /// Member whose own mode this is (nominal inside a group).
     pub element: Option<String>,
     /// Dominant body coordinate (L T V R P Y).
-    pub dof: String,
+    pub dof: Dof,
     /// Near-degenerate group, if any.
     pub group: Option<usize>,
     /// Kinetic-energy share of the dominant coordinate or member motion.
@@ -55,9 +56,9 @@ pub struct ModeGroup {
     /// Highest frequency, Hz.
     pub frequency_max_hz: f64,
     /// Motion of the first mode.
-    pub motion: String,
+    pub motion: ModeMotion,
     /// Direction of the first mode.
-    pub direction: String,
+    pub direction: Direction,
 }
 
 /// The row of a mode.
@@ -65,11 +66,11 @@ pub fn mode_row(m: &Mode) -> ModeRow {
     ModeRow {
         index: m.index,
         frequency_hz: m.frequency_hz,
-        motion: m.motion.clone(),
-        direction: m.direction.clone(),
+        motion: m.motion,
+        direction: m.direction,
         body: m.body.clone(),
         element: m.element.clone(),
-        dof: m.dof.clone(),
+        dof: m.dof,
         group: m.group,
         energy_fraction: m.energy_fraction,
         loss_angle: m.loss_angle,
@@ -97,8 +98,8 @@ pub fn mode_groups(rows: &[ModeRow]) -> Vec<ModeGroup> {
                 count: 1,
                 frequency_min_hz: m.frequency_hz,
                 frequency_max_hz: m.frequency_hz,
-                motion: m.motion.clone(),
-                direction: m.direction.clone(),
+                motion: m.motion,
+                direction: m.direction,
             }),
         }
     }

@@ -29,7 +29,7 @@ use crate::element::{
 };
 use crate::material::loss::LossOptions;
 use crate::material::{Material, MaterialDb, MaterialError};
-use crate::modes::{Axis, ModeMotion, ModeOptions};
+use crate::modes::{Axis, Direction, Dof, ModeMotion, ModeOptions};
 
 /// An error of the chapter-4 study.
 #[derive(Debug, thiserror::Error)]
@@ -414,19 +414,19 @@ pub fn noise_summary(id: &str, text: &str, points: usize) -> Result<NoiseSummary
         .assembly;
     let modes = a.modes(5000.0).map_err(ae)?;
     let mut pend = [f64::NAN; 2];
-    for (k, dof) in ["L", "T"].iter().enumerate() {
+    for (k, dof) in [Dof::L, Dof::T].into_iter().enumerate() {
         pend[k] = modes
             .iter()
-            .filter(|m| m.motion == "body" && m.dof == *dof)
+            .filter(|m| m.motion == ModeMotion::Body && m.dof == dof)
             .map(|m| m.frequency_hz)
             .fold(f64::INFINITY, f64::min);
     }
     // violin groups: per (direction, group) the frequencies of its modes
     let mut groups: Vec<(usize, usize, Vec<f64>)> = Vec::new();
-    for m in modes.iter().filter(|m| m.motion == "bending") {
-        let d = match m.direction.as_str() {
-            "x" => 0,
-            "y" => 1,
+    for m in modes.iter().filter(|m| m.motion == ModeMotion::Bending) {
+        let d = match m.direction {
+            Direction::X => 0,
+            Direction::Y => 1,
             _ => continue,
         };
         let g = m.group.unwrap_or(usize::MAX - m.index);

@@ -35,7 +35,7 @@ use crate::assembly::Assembly;
 use crate::dynamics::LossSelect;
 use crate::element::noise::End;
 use crate::element::{ElementProblem, Group};
-use crate::modes::{Axis, ModeMotion, ModeOptions, Modes};
+use crate::modes::{Axis, Direction, ModeMotion, ModeOptions, Modes};
 use std::sync::OnceLock;
 
 /// A mode selector.
@@ -572,18 +572,12 @@ impl<'a> Evaluator<'a> {
                     let views = modes
                         .iter()
                         .map(|m| {
-                            let class = match m.motion.as_str() {
-                                "body" => {
-                                    let d = crate::assembly::DOF_NAMES
-                                        .iter()
-                                        .position(|n| *n == m.dof)
-                                        .unwrap_or(0);
-                                    Class::Body(d)
-                                }
-                                "bending" if m.direction == "x" => Class::Violin('x'),
-                                "bending" if m.direction == "y" => Class::Violin('y'),
-                                "axial" => Class::Axial,
-                                "torsion" => Class::Torsion,
+                            let class = match (m.motion, m.direction) {
+                                (ModeMotion::Body, _) => Class::Body(m.dof.index()),
+                                (ModeMotion::Bending, Direction::X) => Class::Violin('x'),
+                                (ModeMotion::Bending, Direction::Y) => Class::Violin('y'),
+                                (ModeMotion::Axial, _) => Class::Axial,
+                                (ModeMotion::Torsion, _) => Class::Torsion,
                                 _ => Class::Other,
                             };
                             ModeView {

@@ -446,7 +446,7 @@ fn control_mass_pitch_is_the_compound_pendulum() {
         let modes = asm.lumped().unwrap().modes().unwrap();
         let p = modes
             .iter()
-            .find(|m| m.body == "cm" && m.dof == "P")
+            .find(|m| m.body == "cm" && m.dof == crate::modes::Dof::P)
             .unwrap()
             .frequency_hz;
         (p, asm)
