@@ -2,6 +2,10 @@
 //! (Wittrick & Williams 1971), their mass-normalised shapes, energies,
 //! dilution factors and losses (thesis secs. 3.2, 3.4).
 //!
+//! One vocabulary for every mode of gwsus: [`ModeMotion`], [`Axis`],
+//! [`Direction`] and [`Dof`] describe the element modes ([`Mode`]) and the
+//! assembly modes ([`assembly::Mode`]) alike.
+//!
 //! ## Why no mode can be missed
 //! For each decoupled group of motions (bending in x, bending in y, or
 //! coupled bending for turned sections; axial; torsion), the number of
@@ -31,6 +35,8 @@
 //! (4.73/l)^2 sqrt(EI/rho)) for beams), so that a mode's nodal vector lives
 //! on interior nodes; there the pieces' J0 is zero.
 #![allow(clippy::needless_range_loop)]
+
+pub mod assembly;
 
 use crate::dynamics::LossSelect;
 use crate::element::beam::{rod_integrals, shape_integrals, static_shape_integrals, BeamBasis};
@@ -69,7 +75,7 @@ impl ModeMotion {
     ];
 
     /// The name in the outputs: `body`, `bending`, `axial` or `torsion`.
-    pub fn as_str(self) -> &'static str {
+    pub const fn as_str(self) -> &'static str {
         match self {
             ModeMotion::Body => "body",
             ModeMotion::Bending => "bending",
@@ -106,8 +112,12 @@ impl Axis {
     pub const ALL: [Axis; 3] = [Axis::X, Axis::Y, Axis::Z];
 
     /// The name in the outputs: `x`, `y` or `z`.
-    pub fn as_str(self) -> &'static str {
-        Direction::from(self).as_str()
+    pub const fn as_str(self) -> &'static str {
+        match self {
+            Axis::X => "x",
+            Axis::Y => "y",
+            Axis::Z => "z",
+        }
     }
 }
 
@@ -153,7 +163,7 @@ impl Direction {
     ];
 
     /// The name in the outputs: `x`, `y`, `z`, `rx`, `ry` or `rz`.
-    pub fn as_str(self) -> &'static str {
+    pub const fn as_str(self) -> &'static str {
         match self {
             Direction::X => "x",
             Direction::Y => "y",
@@ -231,7 +241,7 @@ impl Dof {
     }
 
     /// The name in the outputs: `L`, `T`, `V`, `R`, `P` or `Y`.
-    pub fn as_str(self) -> &'static str {
+    pub const fn as_str(self) -> &'static str {
         match self {
             Dof::L => "L",
             Dof::T => "T",
@@ -1598,9 +1608,12 @@ mod vocabulary_tests {
             assert_eq!(Dof::from_index(i + 6), d, "second body");
             assert_eq!(d.direction(), dir);
             assert_eq!(dir.dof(), d);
-            assert_eq!(crate::assembly::DOF_NAMES[i], d.as_str());
-            assert_eq!(crate::assembly::DOF_AXES[i], dir.as_str());
         }
+        // the assembly's name tables (now built from the enums) keep their
+        // old contents: the coordinate names of `dof_names()` and of the
+        // state-space inputs
+        assert_eq!(crate::assembly::DOF_NAMES, ["L", "T", "V", "R", "P", "Y"]);
+        assert_eq!(crate::assembly::DOF_AXES, ["x", "y", "z", "rx", "ry", "rz"]);
         for (a, dir) in [
             (Axis::X, Direction::X),
             (Axis::Y, Direction::Y),

@@ -41,61 +41,9 @@ pub struct LumpedModel {
     pub readout: Option<Vec<f64>>,
 }
 
-/// A mode of the assembly.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Mode {
-    /// Index, from 1, in order of frequency.
-    pub index: usize,
-    /// Frequency, Hz.
-    pub frequency_hz: f64,
-    /// [`ModeMotion::Body`] (a rigid-body mode), or with exact elements a
-    /// member's own mode: [`ModeMotion::Bending`] (violin),
-    /// [`ModeMotion::Axial`] (bounce) or [`ModeMotion::Torsion`]; in JSON
-    /// `"body"`, `"bending"`, `"axial"`, `"torsion"`.
-    pub motion: ModeMotion,
-    /// Dominant body (for a member's own mode: the body coordinate it
-    /// moves most).
-    pub body: String,
-    /// The member whose own mode this is (`None` for body modes). In a
-    /// near-degenerate group of identical members the assignment is nominal:
-    /// the shapes are combinations of all of them.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub element: Option<String>,
-    /// Dominant coordinate: L, T, V, R, P or Y (frame in [`Dof`]).
-    pub dof: Dof,
-    /// Dominant direction: x, y, z, rx, ry or rz (for a member's own mode:
-    /// the bending plane x or y, z for axial, rz for torsion; frame in
-    /// [`Direction`]).
-    pub direction: Direction,
-    /// Fraction of the kinetic energy in the dominant coordinate.
-    pub energy_fraction: f64,
-    /// Group number shared by near-degenerate modes (relative spacing
-    /// below 1e-6; for members' own modes of the same motion, within 1e-3
-    /// of the group's lowest: the x and y violin modes of round fibres are
-    /// one group), or `None`.
-    pub group: Option<usize>,
-    /// Loss angle of the mode, x^T Im D(w_n) x / (w_n^2 x^T M x): the
-    /// energy-weighted sum of every loss in the model at the mode frequency
-    /// (dilution included). `None` from [`LumpedModel::modes`], which has no
-    /// losses.
-    pub loss_angle: Option<f64>,
-    /// Quality factor 1 / loss angle.
-    pub q: Option<f64>,
-    /// Dilution factor: the fraction of the mode's potential energy that is
-    /// elastic energy of the members, E_el / (E_el + E_grav) (thesis eq. 3.6
-    /// generalised to the assembly), from each member's bulk dissipation
-    /// divided by its bulk loss angle. A member mode's loss is that of its
-    /// material times this factor plus the surface and thermoelastic terms.
-    /// `None` from [`LumpedModel::modes`], or when a member's sections have
-    /// different bulk losses.
-    pub dilution: Option<f64>,
-    /// Effective mass at the readout, 1 / (n . x)^2 for the mass-normalised
-    /// shape, kg (`None` without a readout or for a mode the readout does
-    /// not see).
-    pub readout_effective_mass_kg: Option<f64>,
-    /// Mass-normalised shape on body coordinates (x^T M x = 1).
-    pub shape: Vec<f64>,
-}
+/// The assembly's mode type lives with the element modes in
+/// [`crate::modes::assembly`]; this path keeps working.
+pub use crate::modes::assembly::Mode;
 
 impl LumpedModel {
     /// Index of the coordinate with the largest kinetic-energy share

@@ -61,10 +61,32 @@ use crate::constants::K_B;
 
 type C = Complex64;
 
-/// Names of the 6 coordinates of a body (LIGO convention).
-pub const DOF_NAMES: [&str; 6] = ["L", "T", "V", "R", "P", "Y"];
-/// Axes of the 6 coordinates of a body.
-pub const DOF_AXES: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
+/// Names of the 6 coordinates of a body (LIGO convention):
+/// [`Dof::as_str`](crate::modes::Dof::as_str) of [`Dof::ALL`](crate::modes::Dof::ALL).
+pub const DOF_NAMES: [&str; 6] = {
+    use crate::modes::Dof;
+    [
+        Dof::L.as_str(),
+        Dof::T.as_str(),
+        Dof::V.as_str(),
+        Dof::R.as_str(),
+        Dof::P.as_str(),
+        Dof::Y.as_str(),
+    ]
+};
+/// Axes of the 6 coordinates of a body: [`Direction::as_str`](crate::modes::Direction::as_str)
+/// of [`Direction::ALL`](crate::modes::Direction::ALL).
+pub const DOF_AXES: [&str; 6] = {
+    use crate::modes::Direction;
+    [
+        Direction::X.as_str(),
+        Direction::Y.as_str(),
+        Direction::Z.as_str(),
+        Direction::Rx.as_str(),
+        Direction::Ry.as_str(),
+        Direction::Rz.as_str(),
+    ]
+};
 
 /// What an attachment point is fixed to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
