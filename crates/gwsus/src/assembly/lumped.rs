@@ -15,10 +15,10 @@
 //! number of lumped eigenvalues below w^2 (Sylvester's law of inertia).
 
 use super::wire::M12;
-use super::{Assembly, AssemblyError, C, DOF_AXES, DOF_NAMES};
+use super::{Assembly, AssemblyError, C, DOF_NAMES};
 use crate::dynamics::LossSelect;
 use crate::linalg::{generalized_sym_eigen, invert_spd, sym_eigen};
-use crate::modes::MAX_MODES;
+use crate::modes::{Direction, Dof, ModeMotion, MAX_MODES};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -41,58 +41,9 @@ pub struct LumpedModel {
     pub readout: Option<Vec<f64>>,
 }
 
-/// A mode of the assembly.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Mode {
-    /// Index, from 1, in order of frequency.
-    pub index: usize,
-    /// Frequency, Hz.
-    pub frequency_hz: f64,
-    /// `"body"` (a rigid-body mode), or with exact elements a member's own
-    /// mode: `"bending"` (violin), `"axial"` (bounce) or `"torsion"`.
-    pub motion: String,
-    /// Dominant body (for a member's own mode: the body coordinate it
-    /// moves most).
-    pub body: String,
-    /// The member whose own mode this is (`None` for body modes). In a
-    /// near-degenerate group of identical members the assignment is nominal:
-    /// the shapes are combinations of all of them.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub element: Option<String>,
-    /// Dominant coordinate: L, T, V, R, P or Y.
-    pub dof: String,
-    /// Dominant axis: x, y, z, rx, ry or rz (for a member's own mode: the
-    /// bending plane x or y, z for axial, rz for torsion).
-    pub direction: String,
-    /// Fraction of the kinetic energy in the dominant coordinate.
-    pub energy_fraction: f64,
-    /// Group number shared by near-degenerate modes (relative spacing
-    /// below 1e-6; for members' own modes of the same motion, within 1e-3
-    /// of the group's lowest: the x and y violin modes of round fibres are
-    /// one group), or `None`.
-    pub group: Option<usize>,
-    /// Loss angle of the mode, x^T Im D(w_n) x / (w_n^2 x^T M x): the
-    /// energy-weighted sum of every loss in the model at the mode frequency
-    /// (dilution included). `None` from [`LumpedModel::modes`], which has no
-    /// losses.
-    pub loss_angle: Option<f64>,
-    /// Quality factor 1 / loss angle.
-    pub q: Option<f64>,
-    /// Dilution factor: the fraction of the mode's potential energy that is
-    /// elastic energy of the members, E_el / (E_el + E_grav) (thesis eq. 3.6
-    /// generalised to the assembly), from each member's bulk dissipation
-    /// divided by its bulk loss angle. A member mode's loss is that of its
-    /// material times this factor plus the surface and thermoelastic terms.
-    /// `None` from [`LumpedModel::modes`], or when a member's sections have
-    /// different bulk losses.
-    pub dilution: Option<f64>,
-    /// Effective mass at the readout, 1 / (n . x)^2 for the mass-normalised
-    /// shape, kg (`None` without a readout or for a mode the readout does
-    /// not see).
-    pub readout_effective_mass_kg: Option<f64>,
-    /// Mass-normalised shape on body coordinates (x^T M x = 1).
-    pub shape: Vec<f64>,
-}
+/// The assembly's mode type lives with the element modes in
+/// [`crate::modes::assembly`]; this path keeps working.
+pub use crate::modes::assembly::Mode;
 
 impl LumpedModel {
     /// Index of the coordinate with the largest kinetic-energy share
@@ -153,11 +104,11 @@ impl LumpedModel {
         Mode {
             index,
             frequency_hz,
-            motion: "body".into(),
+            motion: ModeMotion::Body,
             body,
             element: None,
-            dof: DOF_NAMES[d % 6].into(),
-            direction: DOF_AXES[d % 6].into(),
+            dof: Dof::from_index(d),
+            direction: Dof::from_index(d).direction(),
             energy_fraction: shares[d],
             group: None,
             loss_angle: None,
@@ -857,8 +808,7 @@ impl Assembly {
             pure = info.pure;
             info_member = info.member;
             if let Some((e, k)) = info.member {
-                mode.motion = MEMBER_MOTIONS[k].0.into();
-                mode.direction = MEMBER_MOTIONS[k].1.into();
+                (mode.motion, mode.direction) = MEMBER_MOTIONS[k];
                 mode.element = Some(self.members[e].name.clone());
                 mode.energy_fraction = info.fraction;
             }
@@ -1047,11 +997,11 @@ fn first_jump(
 
 /// Motion and direction of a member's own mode, by the index of
 /// [`EndStiffness::clamped_modes_below_by_motion`](crate::dynamics::EndStiffness::clamped_modes_below_by_motion).
-const MEMBER_MOTIONS: [(&str, &str); 4] = [
-    ("bending", "x"),
-    ("bending", "y"),
-    ("axial", "z"),
-    ("torsion", "rz"),
+const MEMBER_MOTIONS: [(ModeMotion, Direction); 4] = [
+    (ModeMotion::Bending, Direction::X),
+    (ModeMotion::Bending, Direction::Y),
+    (ModeMotion::Axial, Direction::Z),
+    (ModeMotion::Torsion, Direction::Rz),
 ];
 
 /// End degrees of freedom (global axes) of each motion of a vertical
