@@ -17,7 +17,7 @@ pub struct Args {
     /// Print machine-readable JSON instead of tables.
     #[arg(long)]
     pub json: bool,
-    /// Write Bode, Nyquist and noise/RMS plots (SVG) into this folder.
+    /// Write Bode, Nyquist and noise/RMS plots (SVG and PNG) into this folder.
     #[arg(long, visible_alias = "out", value_name = "DIR")]
     pub plot: Option<PathBuf>,
     /// Override a value of the loop file: `--set plant.dc_gain=0.01`

@@ -45,7 +45,7 @@ pub struct Args {
     pub sets: Vec<String>,
 }
 
-pub use gwsus::freq::log_per_decade as log_space;
+use gwsus::freq::log_per_decade;
 
 /// Print the human tables.
 pub fn print_table(r: &Report) {
@@ -146,7 +146,7 @@ pub fn write_files(r: &Report, model: &Model, out: &mut OutDir) -> Result<Vec<Pa
             Ok(())
         };
     // Loss spectra.
-    let freqs = log_space(0.1, 1e4, 20);
+    let freqs = log_per_decade(0.1, 1e4, 20);
     let rows: Vec<LossRow> = freqs.iter().map(|&f| loss_row(model, f)).collect();
     let mut csv = String::from(
         "frequency_hz,x_bulk,x_surface,x_thermoelastic,x_total,x_pendulum,y_total,z_total\n",
@@ -191,7 +191,7 @@ pub fn write_files(r: &Report, model: &Model, out: &mut OutDir) -> Result<Vec<Pa
         .write_all(out, "loss")?,
     );
     // Noise spectra.
-    let nf = log_space(1.0, 1e3, 50);
+    let nf = log_per_decade(1.0, 1e3, 50);
     let nrows: Vec<NoiseRow> = nf.iter().map(|&f| noise_row(model, f)).collect();
     let mut csv = String::from(
         "frequency_hz,x_m_per_rthz,y_m_per_rthz,z_m_per_rthz,y_coupled_m_per_rthz,z_coupled_m_per_rthz,total_m_per_rthz,x_eq_2_18_m_per_rthz\n",

@@ -82,8 +82,15 @@ impl ElectrodeProblemBuilder {
     /// dimension positive and finite, a non-zero voltage, a test mass
     /// inside the box, ...); an error names the field as a file would.
     pub fn build(self) -> Result<ElectrodeProblem> {
+        let Some(v) = self.voltage_v else {
+            return Err(super::invalid(
+                "voltage",
+                "none",
+                "missing: give the voltage between the electrode sets (voltage_v)",
+            ));
+        };
         let p = ElectrodeProblem {
-            voltage: Voltage::new(self.voltage_v.unwrap_or(f64::NAN)),
+            voltage: Voltage::new(v),
             electrodes: self.electrodes,
             substrate: self.substrate,
             test_mass: self.test_mass,

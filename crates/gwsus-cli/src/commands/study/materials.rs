@@ -82,7 +82,7 @@ const ROOM: [&str; 5] = [
 ];
 const RIBBONS: [&str; 4] = ["fused-silica", "silicon", "sapphire", "niobium"];
 
-use gwsus::freq::log_per_decade as log_space;
+use gwsus::freq::log_per_decade;
 
 /// One curve of a loss-vs-frequency figure.
 struct Case {
@@ -179,7 +179,7 @@ impl Ctx<'_> {
 
     /// Loss vs frequency of labelled suspensions: CSV and plot.
     fn loss_vs_frequency(&mut self, stem: &str, title: &str, cases: &[Case]) -> Result<()> {
-        let freqs = log_space(0.1, 1e5, 10);
+        let freqs = log_per_decade(0.1, 1e5, 10);
         let mut header = vec!["frequency_hz".to_string()];
         header.extend(cases.iter().map(|c| c.column.clone()));
         let rows: Vec<Vec<f64>> = freqs
@@ -309,7 +309,7 @@ pub fn run(args: Args) -> Result<()> {
     cx.files.push(p);
 
     // Figs. 2.5-2.7: ribbons vs thickness, constant area.
-    let thick = log_space(1e-5, 1e-3, 20);
+    let thick = log_per_decade(1e-5, 1e-3, 20);
     let freqs = [10.0, 100.0];
     let c = coupling;
     let mut h5 = vec!["thickness_m".to_string()];
@@ -392,7 +392,7 @@ pub fn run(args: Args) -> Result<()> {
     }
 
     // Where the coupled z noise overtakes x (thesis sec. 2.5 discussion).
-    let fine = log_space(1e-6, 1e-3, 200);
+    let fine = log_per_decade(1e-6, 1e-3, 200);
     let mut crossovers = Vec::new();
     let mut cross_csv = String::from("material,frequency_hz,thickness_m,regime\n");
     for m in &mats {
