@@ -17,6 +17,7 @@
 pub mod coupling;
 pub mod crossings;
 pub mod elliptic;
+pub mod feedback;
 pub mod filters;
 pub mod foton;
 pub mod hierarchy;

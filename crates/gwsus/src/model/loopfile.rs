@@ -14,14 +14,14 @@
 //! freq = { start = "1 mHz", stop = "1 kHz", points = 3000 }
 //! ```
 
+use crate::control::feedback::{Asd, FeedbackLoop, NoiseSource};
+pub use crate::control::feedback::{
+    ClosedLoopPoint, Integration, LoopResult, NoisePath, NoiseResult, Plant,
+};
 use crate::control::filters;
 use crate::control::foton;
-use crate::control::margins::{analyse_rational, analyse_sampled, LoopAnalysis};
 use crate::control::response::Response;
-use crate::control::rms::{
-    cumulative_rms, integrate_psd, parse_asd_csv, resonance_breaks_hz, urban_seismic_asd,
-    velocity_asd, Estimate, POWER_REL_TOL,
-};
+use crate::control::rms::parse_asd_csv;
 use crate::control::zpk::Zpk;
 use crate::control::{logspace_hz, ControlError, C64, TWO_PI};
 use crate::modes::ModeMotion;
@@ -624,23 +624,33 @@ pub struct AnalysisSpec {
     pub origin_poles: usize,
 }
 
-/// Which closed-loop transfer a noise passes through.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, serde::Serialize)]
+/// Which closed-loop transfer a noise passes through, as the file spells it
+/// (`path = "sensitivity"`): the schema of [`NoisePath`].
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
 #[serde(rename_all = "snake_case")]
-pub enum NoisePath {
-    /// Through the plant without control (`P`); closed: `P S`.
+pub enum NoisePathSpec {
+    /// [`NoisePath::Plant`].
     Plant,
-    /// Sensitivity `S = 1/(1+L)`: disturbances at the output.
+    /// [`NoisePath::Sensitivity`].
     Sensitivity,
-    /// Closed loop `T = L/(1+L)`: sensor noise to output (magnitude).
+    /// [`NoisePath::ClosedLoop`].
     ClosedLoop,
-    /// The controller output for a disturbance at the output, `H / (1 + L)`
-    /// (thesis fig. 5.25: closed-loop motion times H, the actuator force
-    /// spectrum when the plant input is a force). Open loop: 0.
+    /// [`NoisePath::Force`].
     Force,
-    /// Thesis fig. 5.5/5.11 form `G (1 + H) / (1 + G H)`: a ground input
-    /// with the compensation represented as an input displacement.
+    /// [`NoisePath::ThesisCompensated`].
     ThesisCompensated,
+}
+
+impl From<NoisePathSpec> for NoisePath {
+    fn from(p: NoisePathSpec) -> Self {
+        match p {
+            NoisePathSpec::Plant => NoisePath::Plant,
+            NoisePathSpec::Sensitivity => NoisePath::Sensitivity,
+            NoisePathSpec::ClosedLoop => NoisePath::ClosedLoop,
+            NoisePathSpec::Force => NoisePath::Force,
+            NoisePathSpec::ThesisCompensated => NoisePath::ThesisCompensated,
+        }
+    }
 }
 
 /// A noise source.
@@ -653,7 +663,7 @@ pub struct NoiseSpec {
     /// a CSV path (`freq_hz,asd`) relative to the loop file.
     pub asd: String,
     /// The transfer it passes through.
-    pub path: NoisePath,
+    pub path: NoisePathSpec,
     /// Extra rational transfer in series with the source, in any of the
     /// rational plant forms (zpk, foton, modes, poles_rad_s with dc_gain):
     /// e.g. the isolation chain that carries ground motion to the mirror.
@@ -679,202 +689,6 @@ pub struct LoopSpec {
     /// Noise sources.
     #[serde(default, rename = "noise")]
     pub noises: Vec<NoiseSpec>,
-}
-
-/// A plant: rational or sampled.
-#[derive(Clone, Debug)]
-pub enum Plant {
-    /// Rational.
-    Rational(Zpk),
-    /// Sampled frequency response.
-    Sampled(Response),
-}
-
-/// Propagated noise: spectra and cumulative RMS (thesis eq. 5.4).
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct NoiseResult {
-    /// Name.
-    pub name: String,
-    /// Path.
-    pub path: NoisePath,
-    /// Open-loop output ASD.
-    #[serde(skip)]
-    pub open_asd: Vec<f64>,
-    /// Closed-loop output ASD.
-    #[serde(skip)]
-    pub closed_asd: Vec<f64>,
-    /// Cumulative RMS from the top, open loop.
-    #[serde(skip)]
-    pub open_rms: Vec<f64>,
-    /// Cumulative RMS from the top, closed loop.
-    #[serde(skip)]
-    pub closed_rms: Vec<f64>,
-    /// Total RMS over the band, open loop.
-    pub rms_open: f64,
-    /// Total RMS over the band, closed loop.
-    pub rms_closed: f64,
-    /// Total RMS of the velocity (2 pi f x), open loop.
-    pub rms_velocity_open: f64,
-    /// Total RMS of the velocity, closed loop.
-    pub rms_velocity_closed: f64,
-    /// How the totals were integrated: `"adaptive"` (rational plant: the
-    /// loop's own model, to [`POWER_REL_TOL`], independent of the grid) or
-    /// `"grid"` (sampled plant: power-law segments between the samples,
-    /// grid-limited, no error estimate).
-    pub integration: Integration,
-    /// The band integrated over, Hz: the `[analysis] freq` range (or the
-    /// default grid's).
-    pub band_hz: [f64; 2],
-    /// Estimated integration error of `rms_open` (adaptive only).
-    pub rms_error_open: Option<f64>,
-    /// Estimated integration error of `rms_closed` (adaptive only).
-    pub rms_error_closed: Option<f64>,
-    /// Estimated integration error of `rms_velocity_open` (adaptive only).
-    pub rms_velocity_error_open: Option<f64>,
-    /// Estimated integration error of `rms_velocity_closed` (adaptive only).
-    pub rms_velocity_error_closed: Option<f64>,
-}
-
-/// How a noise's RMS totals were integrated.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Integration {
-    /// Adaptive Gauss-Kronrod on the rational model, with an error estimate.
-    Adaptive,
-    /// On the sampled grid only (the plant is known only there).
-    Grid,
-}
-
-/// A noise ASD as a function of frequency: the urban spectrum, or a table
-/// interpolated log-log (held constant outside).
-enum AsdSource {
-    Urban,
-    Table(Vec<f64>, Vec<f64>),
-}
-
-impl AsdSource {
-    fn at(&self, x: f64) -> f64 {
-        match self {
-            AsdSource::Urban => urban_seismic_asd(x),
-            AsdSource::Table(f, a) => crate::control::rms::loglog_interpolate(f, a, x),
-        }
-    }
-    /// Where the spectrum has kinks (knee, table nodes), Hz.
-    fn breaks_hz(&self) -> Vec<f64> {
-        match self {
-            AsdSource::Urban => vec![1.0],
-            AsdSource::Table(f, _) => f.clone(),
-        }
-    }
-}
-
-/// Magnitudes of the open-loop and closed-loop transfer of a noise path
-/// from the plant, controller and open-loop values at one frequency.
-fn path_gains(path: NoisePath, gk: C64, hk: C64, lk: C64) -> (f64, f64) {
-    match path {
-        NoisePath::Plant => (gk.norm(), (gk / (1.0 + lk)).norm()),
-        NoisePath::Sensitivity => (1.0, (1.0 / (1.0 + lk)).norm()),
-        NoisePath::ClosedLoop => (0.0, (lk / (1.0 + lk)).norm()),
-        NoisePath::Force => (0.0, (hk / (1.0 + lk)).norm()),
-        NoisePath::ThesisCompensated => (gk.norm(), (gk * (1.0 + hk) / (1.0 + lk)).norm()),
-    }
-}
-
-/// Everything computed for a loop file.
-#[derive(Clone, Debug)]
-pub struct LoopResult {
-    /// Margins and stability.
-    pub analysis: LoopAnalysis,
-    /// The grid, Hz.
-    pub freq_hz: Vec<f64>,
-    /// Plant on the grid.
-    pub plant: Vec<C64>,
-    /// Controller on the grid.
-    pub controller: Vec<C64>,
-    /// Open-loop gain on the grid.
-    pub open_loop: Vec<C64>,
-    /// The controller as one zpk.
-    pub controller_zpk: Zpk,
-    /// The open loop as one zpk (rational plants).
-    pub open_loop_zpk: Option<Zpk>,
-    /// Noise propagation.
-    pub noises: Vec<NoiseResult>,
-    /// The violin notches designed from the plant (a `violin_notches`
-    /// filter; empty without one): one entry per mode group.
-    pub violin_notches: Vec<crate::control::notches::GroupNotch>,
-}
-
-/// The closed-loop transfers of a negative-feedback loop at one frequency
-/// (the loop of thesis figs. 5.22 and 5.27, plant G = `P`, filter `H`):
-/// open loop `L = P H`, sensitivity `S = 1/(1 + L)` (output disturbance to
-/// output), complementary sensitivity `T = L/(1 + L)` (sensor noise or
-/// reference to output, sign aside), the closed-loop plant `P S` (a force
-/// at the plant input to the output: the controlled plant's response) and
-/// the closed-loop controller `H S` (an output disturbance to the actuator
-/// command: the lock force of fig. 5.25).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ClosedLoopPoint {
-    /// Frequency, Hz.
-    pub frequency_hz: f64,
-    /// Plant `P` (the plant's units).
-    pub plant: C64,
-    /// Controller `H` (the controller's units).
-    pub controller: C64,
-    /// Open loop `L = P H` (dimensionless).
-    pub open_loop: C64,
-    /// Sensitivity `S = 1/(1 + L)`.
-    pub sensitivity: C64,
-    /// Complementary sensitivity `T = L/(1 + L) = 1 - S`.
-    pub complementary: C64,
-    /// Closed-loop plant `P/(1 + L)` (the plant's units).
-    pub closed_plant: C64,
-    /// Closed-loop controller `H/(1 + L)` (the controller's units).
-    pub closed_controller: C64,
-}
-
-impl ClosedLoopPoint {
-    /// The transfers from the plant and controller values at `frequency_hz`.
-    pub fn new(frequency_hz: f64, plant: C64, controller: C64) -> Self {
-        let open_loop = plant * controller;
-        let sensitivity = 1.0 / (1.0 + open_loop);
-        ClosedLoopPoint {
-            frequency_hz,
-            plant,
-            controller,
-            open_loop,
-            sensitivity,
-            complementary: open_loop * sensitivity,
-            closed_plant: plant * sensitivity,
-            closed_controller: controller * sensitivity,
-        }
-    }
-
-    /// The values with their output names (the JSON and CSV key stems of
-    /// `gwsus loop`), in output order: `plant`, `controller`, `open_loop`,
-    /// `sensitivity`, `complementary_sensitivity`, `closed_loop_plant`,
-    /// `closed_loop_controller`.
-    pub fn named(&self) -> [(&'static str, C64); 7] {
-        [
-            ("plant", self.plant),
-            ("controller", self.controller),
-            ("open_loop", self.open_loop),
-            ("sensitivity", self.sensitivity),
-            ("complementary_sensitivity", self.complementary),
-            ("closed_loop_plant", self.closed_plant),
-            ("closed_loop_controller", self.closed_controller),
-        ]
-    }
-}
-
-impl LoopResult {
-    /// The closed-loop transfers on the result's grid.
-    pub fn closed_loop(&self) -> Vec<ClosedLoopPoint> {
-        self.freq_hz
-            .iter()
-            .zip(self.plant.iter().zip(&self.controller))
-            .map(|(&f, (&g, &h))| ClosedLoopPoint::new(f, g, h))
-            .collect()
-    }
 }
 
 impl LoopSpec {
@@ -1253,58 +1067,55 @@ impl LoopSpec {
         Ok((h, designs))
     }
 
-    /// Analyse the loop.
+    /// Analyse the loop: build the plant, the controller (violin notches
+    /// designed from the plant) and the noise sources from the file's
+    /// descriptions, and hand them to [`FeedbackLoop::analyse`].
     pub fn run(
         &self,
         read: &dyn Fn(&str) -> Result<String, ControlError>,
     ) -> Result<LoopResult, ControlError> {
+        self.feedback_loop(read)?.analyse()
+    }
+
+    /// The typed loop this file describes ([`FeedbackLoop`]): `read`
+    /// resolves the files it names (plant CSV, suspension model, ASD
+    /// tables).
+    pub fn feedback_loop(
+        &self,
+        read: &dyn Fn(&str) -> Result<String, ControlError>,
+    ) -> Result<FeedbackLoop, ControlError> {
         let plant = self.plant(read)?;
         let (h, notches) = self.controller_with(read)?;
-        let (freq_hz, analysis, open_loop_zpk, gv) = match &plant {
-            Plant::Rational(g) => {
-                let l = g.series(&h);
-                let analysis = analyse_rational(&l).map_err(|e| ControlError::Data {
-                    what: format!(
-                        "the open loop (the [plant] in series with the [[filter]] chain): {e}; check the filters (every one proper, gains and orders), plant.dc_gain and the plant's roots"
-                    ),
-                })?;
-                let freq_hz = match &self.analysis.freq {
-                    Some(gs) => gs.grid()?,
-                    None => {
-                        let w = crate::control::margins::rational_grid(&l);
-                        let lo = w.first().copied().unwrap_or(1e-3 * TWO_PI) / TWO_PI;
-                        let hi = w.last().copied().unwrap_or(1e3 * TWO_PI) / TWO_PI;
-                        logspace_hz(lo.max(1e-6), hi.min(1e6).max(lo.max(1e-6) * 10.0), 2000)?
-                    }
-                };
-                let gv = g.response_hz(&freq_hz);
-                (freq_hz, analysis, Some(l), gv)
+        let grid = match &self.analysis.freq {
+            Some(gs) => Some(gs.grid()?),
+            None => None,
+        };
+        let mut b = FeedbackLoop::builder(&self.name)
+            .controller(h)
+            .violin_notches(notches)
+            .origin_poles(self.analysis.origin_poles);
+        if let Some(n) = self.analysis.open_loop_unstable_poles {
+            b = b.open_loop_unstable_poles(n);
+        }
+        match &plant {
+            Plant::Rational(_) => {
+                if let Some(g) = grid {
+                    b = b.grid_hz(g);
+                }
             }
             Plant::Sampled(r) => {
                 // A CSV plant brings its own grid; chain and suspension
                 // plants are sampled on (a refinement of) the analysis grid.
-                if let (Some(gs), Some(_)) = (&self.analysis.freq, &self.plant.csv) {
-                    let want = gs.grid()?;
+                if let (Some(want), Some(_)) = (grid, &self.plant.csv) {
                     r.check_grid(&Response { freq_hz: want, value: vec![] }).map_err(|e| ControlError::GridMismatch {
                         what: format!("the [analysis] freq grid differs from the plant CSV grid ({e}); omit [analysis] freq for sampled plants"),
                     })?;
                 }
-                let l = r.times_zpk(&h);
-                let a = analyse_sampled(
-                    &l,
-                    self.analysis.open_loop_unstable_poles,
-                    self.analysis.origin_poles,
-                )?;
-                (r.freq_hz.clone(), a, None, r.value.clone())
             }
-        };
-        let hv = h.response_hz(&freq_hz);
-        let lv: Vec<C64> = gv.iter().zip(&hv).map(|(a, b)| a * b).collect();
-        let mut noises = Vec::new();
-        let band = [freq_hz[0], freq_hz[freq_hz.len() - 1]];
+        }
         for n in &self.noises {
-            let source = if n.asd == "urban" {
-                AsdSource::Urban
+            let asd = if n.asd == "urban" {
+                Asd::Urban
             } else {
                 let text = read(&n.asd).map_err(|e| ControlError::Data {
                     what: format!("noise {}: asd = {:?}: {e}", n.name, n.asd),
@@ -1312,132 +1123,43 @@ impl LoopSpec {
                 let (f, a) = parse_asd_csv(&text).map_err(|e| ControlError::Data {
                     what: format!("noise {} csv {}: {e}", n.name, n.asd),
                 })?;
-                AsdSource::Table(f, a)
+                Asd::Table(f, a)
             };
-            let asd: Vec<f64> = freq_hz.iter().map(|&f| source.at(f)).collect();
-            let shaping = match &n.shaping {
-                Some(s) => match build_plant(s, read, Some(&freq_hz))
-                    .map_err(|e| within(&format!("noise {}: shaping", n.name), e))?
-                {
-                    Plant::Rational(z) => Some(z),
-                    Plant::Sampled(_) => {
-                        return Err(ControlError::Data {
-                            what: format!(
-                            "noise {}: shaping must be rational (zpk, foton, modes or poles_rad_s)",
-                            n.name
-                        ),
-                        })
-                    }
-                },
-                None => None,
-            };
-            let mut open = Vec::with_capacity(freq_hz.len());
-            let mut closed = Vec::with_capacity(freq_hz.len());
-            for k in 0..freq_hz.len() {
-                let sh = shaping
-                    .as_ref()
-                    .map_or(1.0, |z| z.eval(C64::new(0.0, TWO_PI * freq_hz[k])).norm());
-                let (o, c) = path_gains(n.path, gv[k], hv[k], lv[k]);
-                open.push(o * sh * asd[k]);
-                closed.push(c * sh * asd[k]);
-            }
-            let open_rms = cumulative_rms(&freq_hz, &open)?;
-            let closed_rms = cumulative_rms(&freq_hz, &closed)?;
-            let vo = cumulative_rms(&freq_hz, &velocity_asd(&freq_hz, &open))?;
-            let vc = cumulative_rms(&freq_hz, &velocity_asd(&freq_hz, &closed))?;
-            let totals = match &plant {
-                Plant::Rational(g) => {
-                    // The loop's own model on any frequency: breakpoints at
-                    // every resonance of the plant, controller, shaping and
-                    // closed loop, and at the spectrum's kinks.
-                    let mut roots: Vec<C64> = Vec::new();
-                    for z in [Some(g), Some(&h), shaping.as_ref()].into_iter().flatten() {
-                        roots.extend(&z.poles);
-                        roots.extend(&z.zeros);
-                    }
-                    roots.extend(&analysis.closed_loop_poles);
-                    let mut breaks = resonance_breaks_hz(&roots);
-                    breaks.extend(source.breaks_hz());
-                    let psd = |f: f64| {
-                        let s = C64::new(0.0, TWO_PI * f);
-                        let (gk, hk) = (g.eval(s), h.eval(s));
-                        let sh = shaping.as_ref().map_or(1.0, |z| z.eval(s).norm());
-                        let (o, c) = path_gains(n.path, gk, hk, gk * hk);
-                        let (o2, c2) = (
-                            (o * sh * source.at(f)).powi(2),
-                            (c * sh * source.at(f)).powi(2),
-                        );
-                        let w2 = (TWO_PI * f).powi(2);
-                        [o2, c2, o2 * w2, c2 * w2]
-                    };
-                    let r = integrate_psd(&psd, band[0], band[1], &breaks, POWER_REL_TOL).map_err(
-                        |e| {
-                            // name the undamped poles, the usual cause
-                            let on_axis: Vec<String> = [("plant", Some(g)), ("noise shaping", shaping.as_ref())]
-                                .into_iter()
-                                .filter_map(|(w, z)| z.map(|z| (w, z)))
-                                .flat_map(|(w, z)| {
-                                    z.poles
-                                        .iter()
-                                        .filter(|p| p.re == 0.0 && p.im != 0.0)
-                                        .map(move |p| format!("{w} pole at {} rad/s (undamped: give it a negative real part)", p))
-                                })
-                                .collect();
-                            ControlError::Data {
-                                what: if on_axis.is_empty() {
-                                    format!("noise {}: {e}", n.name)
-                                } else {
-                                    format!("noise {}: {e}; {}", n.name, on_axis.join(", "))
-                                },
-                            }
-                        },
-                    )?;
-                    Some(r.map(Estimate::sqrt))
+            let mut source = NoiseSource::new(&n.name, asd, n.path.into());
+            if let Some(s) = &n.shaping {
+                let rational = |s: &PlantSpec| {
+                    s.csv.is_none()
+                        && s.chain.is_none()
+                        && s.suspension
+                            .as_ref()
+                            .is_none_or(|sp| sp.form == SuspensionForm::Lumped)
+                };
+                let within_shaping = |e| within(&format!("noise {}: shaping", n.name), e);
+                let not_rational = || ControlError::Data {
+                    what: format!(
+                        "noise {}: shaping must be rational (zpk, foton, modes or poles_rad_s)",
+                        n.name
+                    ),
+                };
+                plant_form_dc(s).map_err(within_shaping)?;
+                if !rational(s) {
+                    return Err(not_rational());
                 }
-                Plant::Sampled(_) => None,
-            };
-            let pick = |i: usize, grid: f64| totals.map_or(grid, |t| t[i].value);
-            let err = |i: usize| totals.map(|t| t[i].error);
-            noises.push(NoiseResult {
-                name: n.name.clone(),
-                path: n.path,
-                rms_open: pick(0, open_rms[0]),
-                rms_closed: pick(1, closed_rms[0]),
-                rms_velocity_open: pick(2, vo[0]),
-                rms_velocity_closed: pick(3, vc[0]),
-                integration: if totals.is_some() {
-                    Integration::Adaptive
-                } else {
-                    Integration::Grid
-                },
-                band_hz: band,
-                rms_error_open: err(0),
-                rms_error_closed: err(1),
-                rms_velocity_error_open: err(2),
-                rms_velocity_error_closed: err(3),
-                open_asd: open,
-                closed_asd: closed,
-                open_rms,
-                closed_rms,
-            });
+                match build_plant(s, read, None).map_err(within_shaping)? {
+                    Plant::Rational(z) => source = source.shaped(z),
+                    Plant::Sampled(_) => return Err(not_rational()),
+                }
+            }
+            b = b.noise(source);
         }
-        Ok(LoopResult {
-            analysis,
-            freq_hz,
-            plant: gv,
-            controller: hv,
-            open_loop: lv,
-            controller_zpk: h,
-            open_loop_zpk,
-            noises,
-            violin_notches: notches,
-        })
+        b.plant(plant).build()
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::control::rms::POWER_REL_TOL;
 
     fn no_files(_: &str) -> Result<String, ControlError> {
         Err(ControlError::Data {
