@@ -549,6 +549,67 @@ fn stress_above_working_stress_is_flagged() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
+/// The same limit, the same severity (issue 11 item 6): above the breaking
+/// strength is an error in the assembly report and in the chapter-2
+/// report, each naming the element, stress and strength and the opt-out
+/// `--allow-overstress`; with it both report, with a warning, a safety
+/// factor equal to the closed form `sigma_b / (m g / (N A))`.
+#[test]
+fn stress_above_breaking_is_an_error_in_both_report_formats_unless_allowed() {
+    let nb_breaking = 400e6; // Pa, niobium (docs/materials.md)
+                             // assembly: 5 um ribbons, T / A = 10.3 N / (3 mm x 5 um) = 686.5 MPa
+    let thin = ["--set", "element.ribbon.thickness=5 um"];
+    let out = temp_dir("asm-report-broken");
+    let o = out.to_str().unwrap();
+    let e = fails(&["report", "--out", o, thin[0], thin[1]]);
+    let stress = M * G / N / (WIDTH * 5e-6);
+    assert!((stress / 686.5e6 - 1.0).abs() < 1e-3);
+    for want in [
+        "element ribbon-1 section 1",
+        "686.5 MPa",
+        "breaking strength 400.0 MPa of niobium",
+        "--allow-overstress",
+    ] {
+        assert!(e.contains(want), "{want:?} not in {e}");
+    }
+    let (v, _) = report(
+        &[thin[0], thin[1], "--allow-overstress"],
+        "asm-report-broken",
+    );
+    for row in v["equilibrium"].as_array().unwrap() {
+        let sf = row["safety_factor"].as_f64().unwrap();
+        // the exact tension differs from m g / N by the ribbons' own weight
+        assert!((sf / (nb_breaking / stress) - 1.0).abs() < 2e-3, "{sf}");
+    }
+    let w = v["warnings"].as_array().unwrap();
+    assert!(w
+        .iter()
+        .any(|w| w.as_str().unwrap().contains("would break")));
+
+    // chapter 2: 4200 kg on the four 3 mm x 25 um ribbons
+    let heavy = ["--set", "suspension.mass=4200 kg"];
+    let aigo = common::root().join("examples/aigo.toml");
+    let aigo = aigo.to_str().unwrap();
+    let e = fails(&["report", aigo, "--out", o, heavy[0], heavy[1]]);
+    assert!(e.contains("exceeds its breaking strength"), "{e}");
+    assert!(e.contains("--allow-overstress"), "{e}");
+    let v: Value = serde_json::from_str(&ok(&[
+        "report",
+        aigo,
+        "--out",
+        o,
+        "--json",
+        heavy[0],
+        heavy[1],
+        "--allow-overstress",
+    ]))
+    .unwrap();
+    let sf = v["load"]["safety_factor"].as_f64().unwrap();
+    let want = nb_breaking / (4200.0 * G / N / (WIDTH * THICK));
+    assert!((sf / want - 1.0).abs() < 1e-12, "{sf} vs {want}");
+    let _ = std::fs::remove_dir_all(&out);
+}
+
 #[test]
 fn bad_input_is_a_clear_error() {
     let dir = temp_dir("asm-report-bad");

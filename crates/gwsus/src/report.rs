@@ -8,6 +8,20 @@ pub mod assembly;
 pub mod mode_table;
 pub mod suspension;
 
+/// What a report does with an element whose stress is above its
+/// material's breaking strength (thesis sec. 2.3.1): the same severity in
+/// both report formats. Above the working stress (25 % or 50 % of breaking)
+/// is a warning in both.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Overstress {
+    /// An error naming the element, its stress and the strength (default).
+    #[default]
+    Refuse,
+    /// Report it anyway (the design study of an element that would break);
+    /// the report's warnings say so.
+    Allow,
+}
+
 /// Format a number for tables and messages: 4 significant digits in fixed
 /// notation from 1e-3 to 1e5, otherwise scientific with 3 decimals
 /// (`"0"` for zero).

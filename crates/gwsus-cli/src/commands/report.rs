@@ -43,6 +43,11 @@ pub struct Args {
     /// (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
+    /// Report an element stressed above its material's breaking strength
+    /// (by default an error in both report formats; above the working
+    /// stress is always a warning).
+    #[arg(long)]
+    pub allow_overstress: bool,
 }
 
 use gwsus::freq::log_per_decade;
@@ -304,6 +309,11 @@ pub fn is_chapter2(text: &str) -> bool {
 /// Run `gwsus report`: the assembly report (the embedded AIGO assembly
 /// model without MODEL), or the chapter-2 report for a `[suspension]` file.
 pub fn run(args: Args) -> Result<()> {
+    let overstress = if args.allow_overstress {
+        gwsus::report::Overstress::Allow
+    } else {
+        gwsus::report::Overstress::Refuse
+    };
     let text = match &args.model {
         Some(p) => std::fs::read_to_string(p)
             .with_context(|| format!("cannot read model file {}", p.display()))?,
@@ -314,7 +324,9 @@ pub fn run(args: Args) -> Result<()> {
             Some(p) => p.display().to_string(),
             None => "embedded AIGO model".to_string(),
         };
-        return super::report_assembly::run(&text, &source, &args.sets, &args.out, args.json);
+        return super::report_assembly::run(
+            &text, &source, &args.sets, &args.out, args.json, overstress,
+        );
     }
     let model = match &args.model {
         Some(p) => crate::model::from_path(p, &args.sets)?,
@@ -323,9 +335,22 @@ pub fn run(args: Args) -> Result<()> {
     for w in &model.warnings {
         warn(w);
     }
-    let mut report = gwsus::report::suspension::compute(&model)
+    let mut report = gwsus::report::suspension::compute_with(&model, overstress)
+        .map_err(|e| match e {
+            e @ gwsus::noise::NoiseError::AboveBreakingStrength { .. } => {
+                anyhow::anyhow!("{e}; give --allow-overstress to report it anyway")
+            }
+            e => e.into(),
+        })
         .with_context(|| format!("model {}: suspension", model.source))?;
-    if report.load.above_working_stress {
+    if report.load.safety_factor < 1.0 {
+        warn(&format!(
+            "stress {} MPa is above the breaking strength {} MPa of {}: the element would break (reported with --allow-overstress)",
+            num(report.load.stress_pa / 1e6),
+            num(report.load.breaking_strength_pa / 1e6),
+            report.suspension.material
+        ));
+    } else if report.load.above_working_stress {
         warn(&format!(
             "stress {} MPa is above the working stress of {} ({} MPa; thesis sec. 2.3.1)",
             num(report.load.stress_pa / 1e6),

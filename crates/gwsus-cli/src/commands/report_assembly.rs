@@ -660,10 +660,24 @@ fn summary(r: &AssemblyReport) -> Result<String> {
     Ok(md)
 }
 
-/// Run the assembly report on model text.
-pub fn run(text: &str, source: &str, sets: &[String], out: &Path, json: bool) -> Result<()> {
+/// Run the assembly report on model text; `overstress` says what to do
+/// with an element above its breaking strength (`--allow-overstress`).
+pub fn run(
+    text: &str,
+    source: &str,
+    sets: &[String],
+    out: &Path,
+    json: bool,
+    overstress: gwsus::report::Overstress,
+) -> Result<()> {
     let (asm, source) = load(text, source, sets)?;
-    let mut report = gwsus::report::assembly::compute(&asm, &source)?;
+    let mut report =
+        gwsus::report::assembly::compute_with(&asm, &source, overstress).map_err(|e| match e {
+            e @ gwsus::report::assembly::ReportError::AboveBreakingStrength { .. } => {
+                anyhow::anyhow!("{e}; give --allow-overstress to report it anyway")
+            }
+            e => e.into(),
+        })?;
     let curves = gwsus::report::assembly::curves(&asm, &source)?;
     for w in &report.warnings {
         warn(w);

@@ -54,6 +54,28 @@ pub fn element_load(
     mass_kg: f64,
     n_elements: usize,
 ) -> Result<ElementLoad, NoiseError> {
+    let load = element_load_unchecked(material, profile, mass_kg, n_elements)?;
+    if load.stress_pa > load.breaking_strength_pa {
+        return Err(NoiseError::AboveBreakingStrength {
+            material: material.name.clone(),
+            stress_pa: load.stress_pa,
+            breaking_pa: load.breaking_strength_pa,
+            tension_n: load.tension_n,
+            area_m2: load.area_m2,
+        });
+    }
+    Ok(load)
+}
+
+/// [`element_load`] without the breaking-strength check: the load of an
+/// element that would break (safety factor below 1), for a report asked to
+/// show it ([`crate::report::Overstress::Allow`]). The other checks stay.
+pub fn element_load_unchecked(
+    material: &Material,
+    profile: &Profile,
+    mass_kg: f64,
+    n_elements: usize,
+) -> Result<ElementLoad, NoiseError> {
     positive("mass", mass_kg)?;
     positive("n_elements", n_elements as f64)?;
     profile.validate()?;
@@ -61,15 +83,6 @@ pub fn element_load(
     let area_m2 = profile.area();
     let stress_pa = tension_n / area_m2;
     let breaking = material.breaking_strength_pa;
-    if stress_pa > breaking {
-        return Err(NoiseError::AboveBreakingStrength {
-            material: material.name.clone(),
-            stress_pa,
-            breaking_pa: breaking,
-            tension_n,
-            area_m2,
-        });
-    }
     let working = material.working_stress_pa();
     Ok(ElementLoad {
         tension_n,

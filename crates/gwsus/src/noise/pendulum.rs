@@ -227,6 +227,18 @@ impl SimpleSuspension {
         element_load(&self.material, &self.profile, self.mass_kg, self.n_elements)
     }
 
+    /// [`SimpleSuspension::load`] without the breaking-strength check
+    /// ([`crate::noise::load::element_load_unchecked`]).
+    pub fn load_unchecked(&self) -> Result<ElementLoad, NoiseError> {
+        self.validate()?;
+        crate::noise::load::element_load_unchecked(
+            &self.material,
+            &self.profile,
+            self.mass_kg,
+            self.n_elements,
+        )
+    }
+
     /// Tension in each element, N.
     pub fn tension_n(&self) -> f64 {
         tension_per_element(self.mass_kg, self.n_elements)

@@ -71,6 +71,26 @@ pub enum ReportError {
         #[source]
         source: AssemblyError,
     },
+    /// An element's stress is above its material's breaking strength
+    /// (the report refuses it unless asked with
+    /// [`crate::report::Overstress::Allow`]).
+    #[error("model {model}: element {element} section {section}: stress {stress_mpa} MPa is above the breaking strength {breaking_mpa} MPa of {material}: the element would break (safety factor {safety_factor:.3})")]
+    AboveBreakingStrength {
+        /// the model's source name
+        model: String,
+        /// the element (member) name
+        element: String,
+        /// 1-based section index
+        section: usize,
+        /// the section's material
+        material: String,
+        /// the stress, MPa, formatted as the report prints it
+        stress_mpa: String,
+        /// the breaking strength, MPa, formatted as the report prints it
+        breaking_mpa: String,
+        /// breaking strength over stress (below 1)
+        safety_factor: f64,
+    },
     /// An assembly computation failed.
     #[error(transparent)]
     Assembly(#[from] AssemblyError),
@@ -681,7 +701,23 @@ fn drives(
 /// let corrected = ideal * (1.0 + c.bending_length_over_l);
 /// assert!((f / corrected - 1.0).abs() < 5e-5);
 /// ```
+///
+/// An element above its material's breaking strength is an error
+/// ([`ReportError::AboveBreakingStrength`]); [`compute_with`] with
+/// [`Overstress::Allow`](crate::report::Overstress::Allow) reports it with a
+/// warning instead.
 pub fn compute(asm: &Assembly, source: &str) -> Result<AssemblyReport, ReportError> {
+    compute_with(asm, source, crate::report::Overstress::Refuse)
+}
+
+/// [`compute`], with what to do with an element above its breaking
+/// strength: refuse (checked before any mode or noise is computed) or
+/// report it, with a warning.
+pub fn compute_with(
+    asm: &Assembly,
+    source: &str,
+    overstress: crate::report::Overstress,
+) -> Result<AssemblyReport, ReportError> {
     let step = |step: &'static str| {
         let model = source.to_string();
         move |e: AssemblyError| ReportError::Step {
@@ -705,6 +741,19 @@ pub fn compute(asm: &Assembly, source: &str) -> Result<AssemblyReport, ReportErr
                 working_stress_pa: r.working_stress_pa,
                 safety_factor: s.safety_factor,
                 above_working_stress: s.above_working_stress,
+            });
+        }
+    }
+    if overstress == crate::report::Overstress::Refuse {
+        if let Some(s) = equilibrium.iter().find(|s| s.safety_factor < 1.0) {
+            return Err(ReportError::AboveBreakingStrength {
+                model: source.to_string(),
+                element: s.element.clone(),
+                section: s.section,
+                material: s.material.clone(),
+                stress_mpa: num(s.stress_pa / 1e6),
+                breaking_mpa: num(s.breaking_strength_pa / 1e6),
+                safety_factor: s.safety_factor,
             });
         }
     }

@@ -163,10 +163,24 @@ pub fn loss_row(model: &SuspensionModel, f: f64) -> LossRow {
 }
 
 /// Compute the report at the model's loss and noise frequencies (`files`
-/// left empty for the caller that writes them).
+/// left empty for the caller that writes them). An element above its
+/// breaking strength is an error ([`compute_with`] to allow it).
 pub fn compute(model: &SuspensionModel) -> Result<Report, NoiseError> {
+    compute_with(model, crate::report::Overstress::Refuse)
+}
+
+/// [`compute`], with what to do above the breaking strength: refuse (the
+/// error [`NoiseError::AboveBreakingStrength`]) or report it (the load's
+/// safety factor is then below 1).
+pub fn compute_with(
+    model: &SuspensionModel,
+    overstress: crate::report::Overstress,
+) -> Result<Report, NoiseError> {
     let s = &model.suspension;
-    let load = s.load()?;
+    let load = match overstress {
+        crate::report::Overstress::Refuse => s.load()?,
+        crate::report::Overstress::Allow => s.load_unchecked()?,
+    };
     let printed = match s.profile {
         Profile::Rectangle { thickness, width } => Some(dilution_eq_2_15_as_printed(
             s.material.youngs_modulus_pa,
