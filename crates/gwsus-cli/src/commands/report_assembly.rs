@@ -673,7 +673,7 @@ pub fn run(
     let (asm, source) = load(text, source, sets)?;
     let mut report =
         gwsus::report::assembly::compute_with(&asm, &source, overstress).map_err(|e| match e {
-            e @ gwsus::report::assembly::ReportError::AboveBreakingStrength { .. } => {
+            e @ gwsus::report::assembly::ReportError::AboveBreakingStrength(_) => {
                 anyhow::anyhow!("{e}; give --allow-overstress to report it anyway")
             }
             e => e.into(),

@@ -74,23 +74,8 @@ pub enum ReportError {
     /// An element's stress is above its material's breaking strength
     /// (the report refuses it unless asked with
     /// [`crate::report::Overstress::Allow`]).
-    #[error("model {model}: element {element} section {section}: stress {stress_mpa} MPa is above the breaking strength {breaking_mpa} MPa of {material}: the element would break (safety factor {safety_factor:.3})")]
-    AboveBreakingStrength {
-        /// the model's source name
-        model: String,
-        /// the element (member) name
-        element: String,
-        /// 1-based section index
-        section: usize,
-        /// the section's material
-        material: String,
-        /// the stress, MPa, formatted as the report prints it
-        stress_mpa: String,
-        /// the breaking strength, MPa, formatted as the report prints it
-        breaking_mpa: String,
-        /// breaking strength over stress (below 1)
-        safety_factor: f64,
-    },
+    #[error("{0}")]
+    AboveBreakingStrength(Box<BrokenSection>),
     /// An assembly computation failed.
     #[error(transparent)]
     Assembly(#[from] AssemblyError),
@@ -104,6 +89,40 @@ pub enum ReportError {
         /// readouts asked for
         want: usize,
     },
+}
+
+/// A section stressed above its material's breaking strength
+/// ([`ReportError::AboveBreakingStrength`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BrokenSection {
+    /// The model's source name.
+    pub model: String,
+    /// The element (member) name.
+    pub element: String,
+    /// 1-based section index.
+    pub section: usize,
+    /// The section's material.
+    pub material: String,
+    /// The stress, Pa.
+    pub stress_pa: f64,
+    /// The material's breaking strength, Pa.
+    pub breaking_strength_pa: f64,
+}
+
+impl std::fmt::Display for BrokenSection {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "model {}: element {} section {}: stress {} MPa is above the breaking strength {} MPa of {}: the element would break (safety factor {:.3})",
+            self.model,
+            self.element,
+            self.section,
+            num(self.stress_pa / 1e6),
+            num(self.breaking_strength_pa / 1e6),
+            self.material,
+            self.breaking_strength_pa / self.stress_pa
+        )
+    }
 }
 
 /// The model, as the report saw it.
@@ -746,15 +765,16 @@ pub fn compute_with(
     }
     if overstress == crate::report::Overstress::Refuse {
         if let Some(s) = equilibrium.iter().find(|s| s.safety_factor < 1.0) {
-            return Err(ReportError::AboveBreakingStrength {
-                model: source.to_string(),
-                element: s.element.clone(),
-                section: s.section,
-                material: s.material.clone(),
-                stress_mpa: num(s.stress_pa / 1e6),
-                breaking_mpa: num(s.breaking_strength_pa / 1e6),
-                safety_factor: s.safety_factor,
-            });
+            return Err(ReportError::AboveBreakingStrength(Box::new(
+                BrokenSection {
+                    model: source.to_string(),
+                    element: s.element.clone(),
+                    section: s.section,
+                    material: s.material.clone(),
+                    stress_pa: s.stress_pa,
+                    breaking_strength_pa: s.breaking_strength_pa,
+                },
+            )));
         }
     }
     let modes = asm.modes(FMAX_HZ).map_err(step("modes"))?;
