@@ -4,7 +4,12 @@
 //!
 //! One vocabulary for every mode of gwsus: [`ModeMotion`], [`Axis`],
 //! [`Direction`] and [`Dof`] describe the element modes ([`Mode`]) and the
-//! assembly modes ([`assembly::Mode`]) alike.
+//! assembly modes ([`assembly::Mode`]) alike. The searches are here too:
+//! the element problems' ([`ElementProblem::modes`] and below) and the
+//! assembly's (`modes/assembly_search.rs`: [`crate::assembly::Assembly::modes`],
+//! Wittrick-Williams on the assembly's D(w), and the lumped model's
+//! eigenmodes [`crate::assembly::lumped::LumpedModel::modes`]); the
+//! assembly module builds D(w) and the lumped K, M.
 //!
 //! ## Why no mode can be missed
 //! For each decoupled group of motions (bending in x, bending in y, or
@@ -37,6 +42,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub mod assembly;
+mod assembly_search;
 
 use crate::dynamics::LossSelect;
 use crate::element::beam::{rod_integrals, shape_integrals, static_shape_integrals, BeamBasis};

@@ -239,3 +239,28 @@ fn assembly_fields_are_private() {
     assert!(public.is_empty(), "public fields of Assembly: {public:?}");
     assert!(body.lines().count() > 8, "struct Assembly not found whole");
 }
+
+/// One home for modes (issue 11 item 4): the element searches and the
+/// assembly's (exact Wittrick-Williams and lumped eigenmodes) are in
+/// `src/modes*`; `assembly/` builds D(w) and the lumped K, M but searches
+/// no modes itself.
+#[test]
+fn mode_searches_live_in_the_modes_module() {
+    let in_assembly: Vec<String> = sources("assembly")
+        .into_iter()
+        .filter(|(p, c)| {
+            !p.contains("tests")
+                && (c.contains("pub fn modes(") || c.contains("fn isolate_and_refine("))
+        })
+        .map(|(p, _)| p)
+        .collect();
+    assert!(
+        in_assembly.is_empty(),
+        "mode searches in assembly/: {in_assembly:?}"
+    );
+    let modes: String = sources("modes").into_iter().map(|(_, c)| c).collect();
+    assert!(
+        modes.matches("pub fn modes(").count() >= 2 && modes.contains("fn isolate_and_refine("),
+        "the assembly's exact and lumped searches are not in modes/"
+    );
+}

@@ -59,7 +59,7 @@ pub use wire::{MasslessWire, WireSection};
 
 use crate::constants::K_B;
 
-type C = Complex64;
+pub(crate) type C = Complex64;
 
 /// Names of the 6 coordinates of a body (LIGO convention):
 /// [`Dof::as_str`](crate::modes::Dof::as_str) of [`Dof::ALL`](crate::modes::Dof::ALL).
@@ -427,14 +427,14 @@ pub struct Assembly {
     temperature_k: f64,
     gravity_m_s2: f64,
     bodies: Vec<Body>,
-    members: Vec<Member>,
+    pub(crate) members: Vec<Member>,
     springs: Vec<Spring>,
     readout: Option<Readout>,
-    frames: Vec<Option<[[f64; 3]; 3]>>,
+    pub(crate) frames: Vec<Option<[[f64; 3]; 3]>>,
     axes: Vec<[f64; 3]>,
     equilibrium: Equilibrium,
     /// Member tensions, N (those of `equilibrium`, flat for the per-frequency loops).
-    tensions: Vec<f64>,
+    pub(crate) tensions: Vec<f64>,
     k_geo: Vec<[[f64; 3]; 3]>,
     thermoelastic: Thermoelastic,
     linearise: Linearise,
@@ -912,7 +912,7 @@ impl Assembly {
     }
 
     /// Motion (6) of an attachment point for body coordinates `q` (ground fixed).
-    fn end_motion(&self, a: &Attachment, q: &[C]) -> [C; 6] {
+    pub(crate) fn end_motion(&self, a: &Attachment, q: &[C]) -> [C; 6] {
         match a.anchor {
             Anchor::Ground => [C::new(0.0, 0.0); 6],
             Anchor::Body(b) => {

@@ -75,6 +75,10 @@ pub struct Mode {
     pub shape: Vec<f64>,
 }
 
+/// Relative spread of a group of members' own modes (the violin modes of
+/// identical wires, split by their coupling through the body).
+pub const MEMBER_GROUP_TOL: f64 = 1e-3;
+
 #[cfg(test)]
 mod tests {
     use super::*;
