@@ -14,7 +14,7 @@ use super::{Direction, Dof, ModeMotion};
 use serde::Serialize;
 
 /// A mode of the assembly, from [`Assembly::modes`] (exact members) or
-/// [`LumpedModel::modes`] (the lumped model).
+/// [`LumpedModel::modes`](crate::assembly::lumped::LumpedModel::modes) (the lumped model).
 ///
 /// Also at its old path `gwsus::assembly::lumped::Mode` (and
 /// `gwsus::assembly::Mode`).
