@@ -188,6 +188,16 @@ fn file_schemas_leave_the_physics_modules_and_do_not_come_back() {
             "{m} derives Deserialize {n} times (at most {most}): file schemas go in src/model/"
         );
     }
+    // the unit deserialisers are the model layer's too (model/de.rs)
+    for (p, c) in sources("units") {
+        assert!(
+            !c.contains("impl<'de") && !c.contains("Deserializer"),
+            "{p} deserialises: the unit deserialisers go in src/model/de.rs"
+        );
+    }
+    assert!(sources("model")
+        .iter()
+        .any(|(_, c)| c.contains("Deserialize<'de> for Quantity")));
     // the model layer does hold schemas: the count above is not vacuous
     assert!(
         count("model") >= 30,

@@ -155,10 +155,10 @@ pub struct BodySpec {
     #[serde(default)]
     pub shape: Option<ShapeSpec>,
     /// Centre of mass (default: the origin).
-    #[serde(default, deserialize_with = "crate::units::exact::option")]
+    #[serde(default, deserialize_with = "crate::model::de::exact::option")]
     pub position: Option<[Length; 3]>,
     /// Named attachment points, offsets from the centre of mass.
-    #[serde(default, deserialize_with = "crate::units::exact::map")]
+    #[serde(default, deserialize_with = "crate::model::de::exact::map")]
     pub points: BTreeMap<String, [Length; 3]>,
 }
 
@@ -167,7 +167,7 @@ pub struct BodySpec {
 #[serde(deny_unknown_fields)]
 pub struct GroundSpec {
     /// Named points on ground (global coordinates).
-    #[serde(default, deserialize_with = "crate::units::exact::map")]
+    #[serde(default, deserialize_with = "crate::model::de::exact::map")]
     pub points: BTreeMap<String, [Length; 3]>,
 }
 
@@ -178,7 +178,7 @@ pub struct EndSpec {
     /// Body name, or `"ground"`.
     pub body: String,
     /// Offset from the body's centre of mass (ground: global position).
-    #[serde(default, deserialize_with = "crate::units::exact::option")]
+    #[serde(default, deserialize_with = "crate::model::de::exact::option")]
     pub at: Option<[Length; 3]>,
     /// A named point of the body instead of `at`.
     #[serde(default)]
@@ -279,7 +279,7 @@ pub struct SpringSpec {
     #[serde(default)]
     pub stiffness: Option<SpringDiag>,
     /// Full 6 x 6 stiffness, SI numbers (added to `stiffness`).
-    #[serde(default, deserialize_with = "crate::units::exact::option_matrix")]
+    #[serde(default, deserialize_with = "crate::model::de::exact::option_matrix")]
     pub matrix: Option<[[f64; 6]; 6]>,
     /// Preload.
     #[serde(default)]
@@ -366,10 +366,10 @@ pub struct ReadoutSpec {
     /// Body name.
     pub body: String,
     /// Spot, offset from the centre of mass (default 0).
-    #[serde(default, deserialize_with = "crate::units::exact::option")]
+    #[serde(default, deserialize_with = "crate::model::de::exact::option")]
     pub spot: Option<[Length; 3]>,
     /// Beam direction (default [1, 0, 0]).
-    #[serde(default, deserialize_with = "crate::units::exact::option")]
+    #[serde(default, deserialize_with = "crate::model::de::exact::option")]
     pub beam: Option<[f64; 3]>,
 }
 

@@ -69,7 +69,7 @@ pub struct StageSpec {
     /// Wire length (the pendulum length).
     pub length: Length,
     /// Number of wires, 1 to 10000.
-    #[serde(deserialize_with = "crate::units::count::range::<1, 10000, _>")]
+    #[serde(deserialize_with = "crate::model::de::count::range::<1, 10000, _>")]
     pub wires: usize,
     /// Wire material.
     pub material: String,

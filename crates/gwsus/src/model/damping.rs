@@ -67,7 +67,7 @@ pub struct PidTable {
     /// Order of the low-pass (default 2), 1 to 40.
     #[serde(
         default = "two",
-        deserialize_with = "crate::units::count::range::<1, 40, _>"
+        deserialize_with = "crate::model::de::count::range::<1, 40, _>"
     )]
     pub lowpass_order: usize,
 }
@@ -107,10 +107,10 @@ pub struct QuadrantTable {
     pub radius: Length,
     /// Relative sensitivity of each quadrant sensor (default 1 = nominal);
     /// order (+y +z), (-y +z), (-y -z), (+y -z).
-    #[serde(default = "ones", deserialize_with = "crate::units::exact::array")]
+    #[serde(default = "ones", deserialize_with = "crate::model::de::exact::array")]
     pub sensor_gain: [f64; 4],
     /// Relative force per command of each quadrant actuator (default 1).
-    #[serde(default = "ones", deserialize_with = "crate::units::exact::array")]
+    #[serde(default = "ones", deserialize_with = "crate::model::de::exact::array")]
     pub actuator_gain: [f64; 4],
 }
 
@@ -167,7 +167,7 @@ pub struct GridTable {
     /// Highest frequency.
     pub fmax: Frequency,
     /// Number of log-spaced points, 2 to 100000.
-    #[serde(deserialize_with = "crate::units::count::range::<2, 100000, _>")]
+    #[serde(deserialize_with = "crate::model::de::count::range::<2, 100000, _>")]
     pub points: usize,
 }
 

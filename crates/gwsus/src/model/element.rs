@@ -253,7 +253,7 @@ pub struct PresetParams {
     /// number of sections of a taper
     #[serde(
         default,
-        deserialize_with = "crate::units::count::option::<1, 1000, _>"
+        deserialize_with = "crate::model::de::count::option::<1, 1000, _>"
     )]
     pub pieces: Option<usize>,
 }
@@ -277,7 +277,7 @@ pub struct ElementSpec {
     /// number of elements sharing the load (ribbon surface-loss factor)
     #[serde(
         default,
-        deserialize_with = "crate::units::count::option::<1, 10000, _>"
+        deserialize_with = "crate::model::de::count::option::<1, 10000, _>"
     )]
     pub n_elements: Option<usize>,
     /// apply the Poisson correction of loaded dimensions (sec. 3.3)

@@ -126,7 +126,7 @@ pub struct QuadrantSpec {
     /// Radius of the diagonal layout.
     pub radius: Option<Length>,
     /// Four positions `[[y, z], ...]`.
-    #[serde(default, deserialize_with = "crate::units::exact::option_vec")]
+    #[serde(default, deserialize_with = "crate::model::de::exact::option_vec")]
     pub positions: Option<Vec<[Length; 2]>>,
 }
 

@@ -76,7 +76,7 @@ pub struct WidthSweepSpec {
 #[serde(deny_unknown_fields, expecting = "struct CombSpec")]
 pub struct CombTable {
     /// Number of electrodes (alternating polarity), 2 to 10^5.
-    #[serde(deserialize_with = "crate::units::count::range::<2, 100000, _>")]
+    #[serde(deserialize_with = "crate::model::de::count::range::<2, 100000, _>")]
     pub count: usize,
     /// Electrode width a.
     pub width: Length,
@@ -105,12 +105,12 @@ pub struct RingsTable {
     /// Radial gap between rings.
     pub gap: Length,
     /// Number of rings (alternating polarity), 2 to 10^5.
-    #[serde(deserialize_with = "crate::units::count::range::<2, 100000, _>")]
+    #[serde(deserialize_with = "crate::model::de::count::range::<2, 100000, _>")]
     pub count: usize,
     /// Number of equal sectors the rings are cut into (default 1), 1 to 360.
     #[serde(
         default = "one",
-        deserialize_with = "crate::units::count::range::<1, 360, _>"
+        deserialize_with = "crate::model::de::count::range::<1, 360, _>"
     )]
     pub quadrants: usize,
     /// Electrode thickness (default 0: thin electrodes).

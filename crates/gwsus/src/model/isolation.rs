@@ -56,7 +56,7 @@ impl From<ColumnEndsSpec> for ColumnEnds {
 #[serde(deny_unknown_fields)]
 pub struct WiresSpec {
     /// Number of wires sharing the load, 1 to 10000.
-    #[serde(deserialize_with = "crate::units::count::range::<1, 10000, _>")]
+    #[serde(deserialize_with = "crate::model::de::count::range::<1, 10000, _>")]
     pub count: usize,
     /// Wire diameter (round wire).
     pub diameter: Length,

@@ -430,7 +430,7 @@ pub enum FilterSpec {
         /// Corner.
         f: Frequency,
         /// Order, 1 to 40.
-        #[serde(deserialize_with = "crate::units::count::range::<1, 40, _>")]
+        #[serde(deserialize_with = "crate::model::de::count::range::<1, 40, _>")]
         order: usize,
     },
     /// `((s+w)/w)^order` (thesis eq. 5.6).
@@ -438,7 +438,7 @@ pub enum FilterSpec {
         /// Corner.
         f: Frequency,
         /// Order, 1 to 40.
-        #[serde(deserialize_with = "crate::units::count::range::<1, 40, _>")]
+        #[serde(deserialize_with = "crate::model::de::count::range::<1, 40, _>")]
         order: usize,
     },
     /// Butterworth low-pass.
@@ -446,7 +446,7 @@ pub enum FilterSpec {
         /// -3 dB frequency.
         f: Frequency,
         /// Order, 1 to 40.
-        #[serde(deserialize_with = "crate::units::count::range::<1, 40, _>")]
+        #[serde(deserialize_with = "crate::model::de::count::range::<1, 40, _>")]
         order: usize,
     },
     /// Elliptic low-pass.
@@ -454,7 +454,7 @@ pub enum FilterSpec {
         /// Passband edge.
         f: Frequency,
         /// Order, 1 to 40.
-        #[serde(deserialize_with = "crate::units::count::range::<1, 40, _>")]
+        #[serde(deserialize_with = "crate::model::de::count::range::<1, 40, _>")]
         order: usize,
         /// Passband ripple, dB.
         rp_db: f64,
@@ -468,7 +468,7 @@ pub enum FilterSpec {
         /// Flattening frequency.
         flat: Frequency,
         /// Order, 1 to 40.
-        #[serde(deserialize_with = "crate::units::count::range::<1, 40, _>")]
+        #[serde(deserialize_with = "crate::model::de::count::range::<1, 40, _>")]
         order: usize,
     },
     /// Pre-emphasis, the inverse of the de-emphasis with the same fields.
@@ -478,7 +478,7 @@ pub enum FilterSpec {
         /// Flattening frequency.
         flat: Frequency,
         /// Order, 1 to 40.
-        #[serde(deserialize_with = "crate::units::count::range::<1, 40, _>")]
+        #[serde(deserialize_with = "crate::model::de::count::range::<1, 40, _>")]
         order: usize,
     },
     /// A Foton string.
@@ -616,11 +616,14 @@ pub struct AnalysisSpec {
     /// Open-loop right-half-plane poles, needed for sampled plants.
     #[serde(
         default,
-        deserialize_with = "crate::units::count::option::<0, 1000, _>"
+        deserialize_with = "crate::model::de::count::option::<0, 1000, _>"
     )]
     pub open_loop_unstable_poles: Option<usize>,
     /// Open-loop poles at the origin of a sampled plant (integrators).
-    #[serde(default, deserialize_with = "crate::units::count::range::<0, 100, _>")]
+    #[serde(
+        default,
+        deserialize_with = "crate::model::de::count::range::<0, 100, _>"
+    )]
     pub origin_poles: usize,
 }
 

@@ -31,6 +31,7 @@
 pub mod assembly;
 pub mod chain;
 pub mod damping;
+pub mod de;
 pub mod element;
 pub mod esd;
 pub mod field;

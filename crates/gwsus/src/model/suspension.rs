@@ -107,7 +107,7 @@ pub struct SuspensionSpec {
     /// Suspended mass.
     pub mass: Mass,
     /// Number of identical elements, 1 to 10000.
-    #[serde(deserialize_with = "crate::units::count::range::<1, 10000, _>")]
+    #[serde(deserialize_with = "crate::model::de::count::range::<1, 10000, _>")]
     pub n_elements: usize,
     /// Element length.
     pub length: Length,
