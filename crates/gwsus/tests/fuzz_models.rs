@@ -465,7 +465,7 @@ fn run(kind: Kind, file: &Path, text: &str) -> Result<Numbers, String> {
             n.extend(report_numbers(&r));
         }
         Kind::Damping => {
-            use gwsus::electrostatic::damping::DampingSystem;
+            use gwsus::study::damping::DampingSystem;
             let spec = gwsus::model::damping::parse(text).map_err(|e| e.to_string())?;
             let model = std::fs::read_to_string(file.parent().unwrap().join(&spec.model))
                 .map_err(|e| format!("model: {e}"))?;

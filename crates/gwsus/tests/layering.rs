@@ -71,6 +71,32 @@ fn control_takes_its_plant_as_data_not_from_assemblies_or_chains() {
     );
 }
 
+/// Electrostatics is a physics module (fields, actuators, sensors): the
+/// local-damping study, which closes loops on an assembly's lumped model,
+/// is in the studies layer (`study::damping`, issue 11 item 3).
+#[test]
+fn electrostatics_sits_below_assemblies_and_control() {
+    let bad: Vec<String> = sources("electrostatic")
+        .into_iter()
+        .filter(|(_, c)| {
+            ["assembly", "control", "isolation", "study", "report"]
+                .iter()
+                .any(|m| uses(c, m))
+        })
+        .map(|(p, _)| p)
+        .collect();
+    assert!(
+        bad.is_empty(),
+        "electrostatic imports a higher layer in {bad:?}"
+    );
+    assert!(
+        sources("study")
+            .iter()
+            .any(|(p, c)| p.ends_with("damping.rs") && uses(c, "electrostatic")),
+        "study::damping not found"
+    );
+}
+
 #[test]
 fn isolation_reports_its_own_errors() {
     // issue 11 item 3: an isolation chain's errors are its own type

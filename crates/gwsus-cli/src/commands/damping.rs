@@ -20,9 +20,9 @@
 
 use crate::plot::{LogLogPlot, Scale};
 use anyhow::{Context, Result};
-use gwsus::electrostatic::damping::{DampingReport, DampingSystem, DOFS};
 use gwsus::model::assembly::load_model;
 use gwsus::model::damping::DampingFile;
+use gwsus::study::damping::{DampingReport, DampingSystem, DOFS};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -57,9 +57,9 @@ struct Json<'a> {
     name: &'a str,
     stable: bool,
     max_real_part: f64,
-    modes: &'a [gwsus::electrostatic::damping::ModeQ],
-    margins: &'a [gwsus::electrostatic::damping::LoopMargins],
-    coupling: &'a gwsus::electrostatic::damping::Coupling,
+    modes: &'a [gwsus::study::damping::ModeQ],
+    margins: &'a [gwsus::study::damping::LoopMargins],
+    coupling: &'a gwsus::study::damping::Coupling,
     sensor_noise_m_per_rthz: f64,
     sensor_sensitivity_v_per_m: f64,
     cage: &'a str,

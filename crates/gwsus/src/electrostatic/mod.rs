@@ -32,7 +32,6 @@
 pub mod actuator;
 mod builder;
 pub mod closed_form;
-pub mod damping;
 pub mod fem;
 pub mod geometry;
 pub mod mesh;

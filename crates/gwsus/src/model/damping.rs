@@ -24,8 +24,8 @@
 //!
 //! [`DampingFile`] is the schema (field names, defaults, units); [`parse`]
 //! reads a file into the typed [`DampingSpec`] of
-//! [`crate::electrostatic::damping`], which validates it when the
-//! [`crate::electrostatic::damping::DampingSystem`] is built. The
+//! [`crate::study::damping`], which validates it when the
+//! [`crate::study::damping::DampingSystem`] is built. The
 //! `[sensor.lrc]` table is the one LRC-circuit schema of the model layer,
 //! [`LrcSensorSpec`], shared with the `[sensor]` table of the actuator
 //! file ([`crate::model::esd`]).
@@ -34,11 +34,11 @@
 //! structs' (`Pid`, `PlantSpec`, ...), as before the schema moved here.
 
 pub use super::esd::LrcSensorSpec;
-use crate::electrostatic::damping::{
+use crate::electrostatic::{invalid, ElectrostaticError};
+use crate::study::damping::{
     ActuatorSpec, DampingSpec, GridSpec, Loops, NoiseSpec, Pid, PlantSpec, QuadrantSpec,
     SensorSpec, TimeSpec, VoltPerMetre,
 };
-use crate::electrostatic::{invalid, ElectrostaticError};
 use crate::units::{Frequency, Length, Time};
 use serde::Deserialize;
 

@@ -28,10 +28,10 @@ use super::field::{FieldFile, FieldFileError};
 use crate::electrostatic::actuator::{
     self, BiasDrive, CapacitanceModel, PitchCoupling, Quadrants, ResistiveDamping,
 };
-use crate::electrostatic::damping::LrcSpec as DampingLrc;
 use crate::electrostatic::geometry::{check_distances, distance_sweep};
 use crate::electrostatic::sensor::{displacement_noise, LrcSensor};
 use crate::electrostatic::{invalid, positive, ElectrostaticError};
+use crate::study::damping::LrcSpec as DampingLrc;
 use crate::units::{
     Angle, Area, Capacitance, Frequency, Inductance, Inertia, Length, Mass, Resistance, Voltage,
 };

@@ -2,7 +2,10 @@
 //! Monte Carlo ([`MonteCarlo`]) and bounded optimisation ([`Optimize`]),
 //! evaluating named [`metric`]s of each variant (docs/studies.md); and the
 //! thesis's chapter studies regenerated ([`ch4`]: `gwsus study ch4`,
-//! docs/study-ch4.md).
+//! docs/study-ch4.md); and the local damping of the test mass with the
+//! capacitive sensors and electrostatic actuators ([`damping`], thesis
+//! sec. 6.4: `gwsus damping`), a study that closes loops on an assembly's
+//! lumped model.
 //!
 //! A study point is the model text plus a list of `(PATH, VALUE)` overrides,
 //! PATH spelled as `--set` spells it ([`crate::model::overrides`]); the
@@ -27,6 +30,7 @@
 //! ```
 
 pub mod ch4;
+pub mod damping;
 pub mod expr;
 pub mod metric;
 pub mod montecarlo;

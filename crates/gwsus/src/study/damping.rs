@@ -43,9 +43,14 @@
 //! responses use the exact zero-order-hold discretisation of
 //! [`crate::control::sim`].
 
-use super::actuator::{CapacitanceModel, Quadrants};
-use super::sensor::LrcSensor;
-use super::{invalid, positive, ElectrostaticError, Result};
+// Comparisons written `!(x > 0.0)` are deliberate: they also reject NaN.
+// The loops index several parallel arrays; indices read better there.
+#![allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    clippy::nonminimal_bool,
+    clippy::needless_range_loop,
+    clippy::too_many_arguments
+)]
 use crate::assembly::{Assembly, LumpedModel};
 use crate::control::filters::butterworth_lowpass;
 use crate::control::linalg::Matrix;
@@ -53,6 +58,9 @@ use crate::control::margins::{analyse_sampled, nyquist};
 use crate::control::rms::{cumulative_rms, urban_seismic_asd};
 use crate::control::sim::discretise;
 use crate::control::{Response, StateSpace as SisoStateSpace, Zpk, C64};
+use crate::electrostatic::actuator::{CapacitanceModel, Quadrants};
+use crate::electrostatic::sensor::LrcSensor;
+use crate::electrostatic::{invalid, positive, ElectrostaticError, Result};
 use crate::linalg::{CMat, Lu};
 use crate::units::{
     CapPerLength, Capacitance, Dim, Dimension, Frequency, Inductance, Length, Quantity, Resistance,
