@@ -879,6 +879,50 @@ impl PyAssembly {
         types(py)?.getattr("StateSpace")?.call((), Some(&kw))
     }
 
+    /// The exact complex response (violin modes included with exact
+    /// elements) from each of `inputs` to each of `outputs` at `freq_hz`,
+    /// as a python-control `FrequencyResponseData` (needs `pip install
+    /// control`) on omega = 2 pi f with the port names. Inputs are drives
+    /// (`BODY.DOF`, `BODY@X,Y,Z.DIR`, `ground.DOF`), outputs probes
+    /// (`BODY.DOF`, `BODY@X,Y,Z.DIR`, `readout`); by default the ports of
+    /// `statespace()`. One factorisation per frequency and output serves
+    /// every input.
+    #[pyo3(signature = (freq_hz, inputs=None, outputs=None))]
+    fn to_frd<'py>(
+        &self,
+        py: Python<'py>,
+        freq_hz: &Bound<'py, PyAny>,
+        inputs: Option<Vec<String>>,
+        outputs: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let f = freqs(py, freq_hz)?;
+        let (inputs, outputs) = match (inputs, outputs) {
+            (Some(i), Some(o)) => (i, o),
+            (i, o) => {
+                let b = self.builder.clone().element_kind(ElementKind::Massless);
+                let ss = run(py, move || Ok(b.build()?.lumped()?.state_space()?))?;
+                (i.unwrap_or(ss.inputs), o.unwrap_or(ss.outputs))
+            }
+        };
+        let (ni, no, nf) = (inputs.len(), outputs.len(), f.len());
+        let resp = run(py, || {
+            let drives = inputs
+                .iter()
+                .map(|d| self.asm.parse_drive(d))
+                .collect::<Result<Vec<_>, _>>()?;
+            let mut out = Vec::with_capacity(no);
+            for o in &outputs {
+                let p = self.asm.parse_probe(o)?;
+                out.push(self.asm.transfer_many(&drives, &p, &f)?);
+            }
+            Ok(out)
+        })?;
+        let arr = numpy::ndarray::Array3::from_shape_fn((no, ni, nf), |(o, i, k)| resp[o][i][k]);
+        py.import("gwsus.pycontrol")?
+            .getattr("frequency_response_data")?
+            .call1((arr.into_pyarray(py), f.into_pyarray(py), inputs, outputs))
+    }
+
     /// The static equilibrium: member tensions, section stresses and
     /// safety factors, spring loads and warnings (the `equilibrium` object
     /// of `gwsus statespace --json`), as plain dicts and lists.
@@ -967,6 +1011,17 @@ impl Zpk {
     fn to_foton(&self, py: Python<'_>, plane: &str) -> PyResult<String> {
         let p = self::plane(py, plane)?;
         run(py, || Ok(foton::format(&self.0, p)))
+    }
+    /// This system as a python-control `TransferFunction` (needs
+    /// `pip install control`): the same zeros, poles and leading gain.
+    fn to_control<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        py.import("gwsus.pycontrol")?
+            .getattr("zpk_to_control")?
+            .call1((
+                self.0.zeros.clone().into_pyarray(py),
+                self.0.poles.clone().into_pyarray(py),
+                self.0.gain,
+            ))
     }
     fn __repr__(&self) -> String {
         format!(

@@ -88,3 +88,13 @@ def at_repository_root(monkeypatch: pytest.MonkeyPatch) -> None:
     """Model paths are relative to the repository root, for the CLI and the
     package alike, wherever pytest is started from."""
     monkeypatch.chdir(ROOT)
+
+
+def optional(name: str) -> Any:
+    """Import an optional dependency of a bridge (python-control, pygwinc).
+    Without it the test is skipped, visibly; with GWSUS_PY_REQUIRE_OPTIONAL=1
+    (scripts/ci-python sets it, having installed them) a missing one fails,
+    so CI never skips a bridge silently."""
+    if os.environ.get("GWSUS_PY_REQUIRE_OPTIONAL") == "1":
+        return __import__(name)
+    return pytest.importorskip(name)

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional
+from typing import Any, Dict, List, Optional
 
 import numpy as np
 import numpy.typing as npt
@@ -79,3 +79,11 @@ class StateSpace:
     states: List[str]
     inputs: List[str]
     outputs: List[str]
+
+    def to_control(self, balanced: bool = True) -> Any:
+        """This model as a ``control.StateSpace`` (python-control), with the
+        port names; balanced by a diagonal similarity of powers of 2 unless
+        ``balanced=False`` (see ``gwsus.pycontrol``)."""
+        from .pycontrol import statespace_to_control
+
+        return statespace_to_control(self, balanced=balanced)
