@@ -105,3 +105,13 @@ pub struct ModelArgs {
     #[arg(long)]
     pub json: bool,
 }
+
+/// `--out DIR`: the folder a command writes its files into (CSV tables,
+/// plots as SVG and PNG), the same flag on every command that writes files
+/// (docs/conventions.md "Output").
+#[derive(clap::Args, Debug, Clone, Default)]
+pub struct OutArgs {
+    /// Write the files (CSV, plots as SVG and PNG) into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<std::path::PathBuf>,
+}

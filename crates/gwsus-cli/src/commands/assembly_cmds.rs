@@ -15,7 +15,8 @@
 //!   "readout_effective_mass_kg" }], "equilibrium": {..} }`
 
 use super::mode_rows::{mode_row, ModeRow};
-use crate::args::ModelArgs;
+use crate::args::{ModelArgs, OutArgs};
+use crate::plot::Figure;
 use anyhow::{Context, Result};
 use gwsus::assembly::response::parse_freq_spec;
 use gwsus::assembly::Assembly;
@@ -58,6 +59,9 @@ pub struct TfArgs {
     /// Frequencies START:POINTS:STOP in Hz, log-spaced.
     #[arg(long, default_value = "0.1:500:1000")]
     pub freq: String,
+    /// `--out DIR`: tf.csv and the Bode plot tf.svg / tf.png.
+    #[command(flatten)]
+    pub out: OutArgs,
 }
 
 #[derive(Serialize)]
@@ -91,6 +95,29 @@ pub fn run_tf(a: TfArgs) -> Result<()> {
     };
     // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
     crate::output::check_finite(&out)?;
+    if let Some(dir) = &a.out.out {
+        use std::fmt::Write;
+        let mut csv = String::from("frequency_hz,re,im,magnitude,phase_deg\n");
+        for i in 0..out.frequency_hz.len() {
+            writeln!(
+                csv,
+                "{:.9e},{:.9e},{:.9e},{:.9e},{:.9e}",
+                out.frequency_hz[i], out.re[i], out.im[i], out.magnitude[i], out.phase_deg[i]
+            )?;
+        }
+        let mut o = crate::output::OutDir::create(dir, "tf")?;
+        o.write("tf.csv", csv)?;
+        let label = format!("{} -> {}", a.from, a.to);
+        super::control_plot::bode(
+            &mut o,
+            "tf",
+            &format!("{}: {label}", asm.name()),
+            &out.frequency_hz,
+            &[(label.as_str(), &h)],
+            &[],
+        )?;
+        o.commit()?;
+    }
     if a.common.json {
         println!("{}", crate::output::json_pretty(&out)?);
     } else {
@@ -104,6 +131,9 @@ pub fn run_tf(a: TfArgs) -> Result<()> {
                 "{:>14.6e} {:>14.6e} {:>10.3}",
                 out.frequency_hz[i], out.magnitude[i], out.phase_deg[i]
             );
+        }
+        if let Some(dir) = &a.out.out {
+            println!("tf.csv and the Bode plot written to {}", dir.display());
         }
     }
     Ok(())
@@ -119,9 +149,14 @@ pub struct NoiseArgs {
     /// Frequencies START:POINTS:STOP in Hz, log-spaced.
     #[arg(long, default_value = "1:1000:5000")]
     pub freq: String,
-    /// Write a plot of the spectrum and its breakdown (.svg or .png).
-    #[arg(long)]
+    /// Older spelling: write the plot as one file, .svg or .png (prefer
+    /// `--out DIR`).
+    #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
+    /// `--out DIR`: noise.csv and the plot of the spectrum and its
+    /// breakdown, noise.svg and noise.png.
+    #[command(flatten)]
+    pub out: OutArgs,
     /// Add the modal estimate (thesis eqs. 2.1 and 3.9: a sum of damped
     /// oscillators over the modes below this frequency, e.g. "5 kHz") as a
     /// cross-check column (`modal` in JSON); see docs/model.md for where it
@@ -133,16 +168,7 @@ pub struct NoiseArgs {
 /// Run `gwsus noise`.
 pub fn run_noise(a: NoiseArgs) -> Result<()> {
     if let Some(p) = &a.plot {
-        let ext = p
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(|e| e.to_ascii_lowercase());
-        if !matches!(ext.as_deref(), Some("svg" | "png")) {
-            anyhow::bail!(
-                "--plot {}: the plot is written as SVG or PNG: name the file .svg or .png",
-                p.display()
-            );
-        }
+        crate::plot::style::plot_format(p)?;
     }
     let asm = load(&a.common.model, &a.common.set)?;
     let freqs = parse_freq_spec(&a.freq).with_context(|| format!("--freq {:?}", a.freq))?;
@@ -159,10 +185,34 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
     };
     // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
     crate::output::check_finite(&(&s, &modal))?;
+    let plot = super::assembly_plot::noise_plot(asm.name(), &s);
     if let Some(p) = &a.plot {
-        crate::output::OutDir::write_file_with(p, |tmp| {
-            super::assembly_plot::noise_plot(tmp, asm.name(), &s)
-        })?;
+        plot.write_by_extension(p)?;
+    }
+    if let Some(dir) = &a.out.out {
+        use std::fmt::Write;
+        // columns as in `report`'s noise.csv: KIND_NAME, m/sqrt(Hz)
+        let terms: Vec<(&str, &gwsus::assembly::NoiseTerm)> = (s.by_element.iter())
+            .map(|t| ("element", t))
+            .chain(s.by_mechanism.iter().map(|t| ("mechanism", t)))
+            .chain(s.by_motion.iter().map(|t| ("motion", t)))
+            .collect();
+        let mut csv = String::from("frequency_hz,total_m_per_rthz");
+        for (kind, t) in &terms {
+            write!(csv, ",{kind}_{}_m_per_rthz", t.name)?;
+        }
+        csv.push('\n');
+        for i in 0..freqs.len() {
+            write!(csv, "{:.9e},{:.9e}", freqs[i], s.total[i])?;
+            for (_, t) in &terms {
+                write!(csv, ",{:.9e}", t.asd[i])?;
+            }
+            csv.push('\n');
+        }
+        let mut o = crate::output::OutDir::create(dir, "noise")?;
+        o.write("noise.csv", csv)?;
+        plot.write_all(&mut o, "noise")?;
+        o.commit()?;
     }
     if a.common.json {
         #[derive(Serialize)]
@@ -208,6 +258,12 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
         if let Some(p) = &a.plot {
             println!("plot written to {}", p.display());
         }
+        if let Some(dir) = &a.out.out {
+            println!(
+                "noise.csv, noise.svg and noise.png written to {}",
+                dir.display()
+            );
+        }
     }
     Ok(())
 }
@@ -220,8 +276,8 @@ pub struct StateSpaceArgs {
     #[command(flatten)]
     pub common: ModelArgs,
     /// Also write A.csv, B.csv, C.csv, D.csv (with row and column names)
-    /// into this folder.
-    #[arg(long)]
+    /// into this folder (`--csv DIR` is the older spelling).
+    #[arg(long = "out", visible_alias = "csv", value_name = "DIR")]
     pub csv: Option<PathBuf>,
 }
 

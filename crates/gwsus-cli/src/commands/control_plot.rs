@@ -1,53 +1,48 @@
-//! SVG plots for the control commands (Bode, Nyquist, spectra with RMS).
-//! Self-contained so it does not collide with other plot helpers.
+//! Plots of the control commands (Bode, Nyquist, spectra with RMS), each
+//! as SVG and PNG, in the style of [`crate::plot::style`].
 
 use crate::output::OutDir;
-use anyhow::{anyhow, Result};
+use crate::plot::style::{self, Figure, Legend, FONT};
+use anyhow::Result;
 use gwsus::control::C64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::path::PathBuf;
-use std::sync::Once;
+use std::path::{Path, PathBuf};
 
-/// Draw one plot as `STEM.svg` and `STEM.png` in `out` (PNG through the
-/// shared fast encoder, [`crate::plot::write_png_fast`]); the final paths.
-/// `svg` and `png` are the same drawing on the two backends.
-fn write_both<S, P>(
-    out: &mut OutDir,
-    stem: &str,
+/// A control figure: drawn by `draw` on either backend at `size`.
+struct ControlFigure<'a> {
     size: (u32, u32),
-    svg: S,
-    png: P,
-) -> Result<Vec<PathBuf>>
-where
-    S: FnOnce(DrawingArea<SVGBackend<'_>, Shift>) -> Result<()>,
-    P: FnOnce(DrawingArea<BitMapBackend<'_>, Shift>) -> Result<()>,
-{
-    font();
-    let (svg_name, png_name) = (format!("{stem}.svg"), format!("{stem}.png"));
-    let svg_path = out.path(&svg_name)?;
-    svg(SVGBackend::new(&svg_path, size).into_drawing_area())?;
-    let png_path = out.path(&png_name)?;
-    crate::plot::write_png_fast(&png_path, size, png)?;
-    let (svg, png) = (svg_name, png_name);
-    Ok(vec![out.final_path(&svg), out.final_path(&png)])
+    draw: Box<dyn Fn(Canvas<'_>) -> Result<()> + Send + Sync + 'a>,
 }
 
-static FONT: Once = Once::new();
+/// The two backends a control figure is drawn on.
+enum Canvas<'b> {
+    Svg(DrawingArea<SVGBackend<'b>, Shift>),
+    Png(DrawingArea<BitMapBackend<'b>, Shift>),
+}
 
-fn font() {
-    FONT.call_once(|| {
-        // Embedded so text renders on headless machines.
-        let _ = plotters::style::register_font(
-            "sans-serif",
-            FontStyle::Normal,
-            include_bytes!("../../assets/DejaVuSans.ttf"),
-        );
-    });
+impl Figure for ControlFigure<'_> {
+    fn write_svg(&self, path: &Path) -> Result<()> {
+        style::write_svg(path, self.size, |root| (self.draw)(Canvas::Svg(root)))
+    }
+
+    fn write_png(&self, path: &Path) -> Result<()> {
+        style::write_png(path, self.size, |root| (self.draw)(Canvas::Png(root)))
+    }
+}
+
+/// Dispatch a generic drawing function over a [`Canvas`].
+macro_rules! on_canvas {
+    ($canvas:expr, $f:expr) => {
+        match $canvas {
+            Canvas::Svg(root) => $f(root),
+            Canvas::Png(root) => $f(root),
+        }
+    };
 }
 
 fn e<E: std::fmt::Debug>(err: E) -> anyhow::Error {
-    anyhow!("plot: {err:?}")
+    anyhow::anyhow!("plot: {err:?}")
 }
 
 fn range_log(v: impl Iterator<Item = f64>) -> (f64, f64) {
@@ -62,15 +57,6 @@ fn range_log(v: impl Iterator<Item = f64>) -> (f64, f64) {
         (lo / 2.0, hi * 2.0)
     }
 }
-
-const COLOURS: [RGBColor; 6] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-];
 
 /// Phase in degrees, unwrapped along the grid: each step is taken as the
 /// one within [-180, 180) degrees, so a response that turns through -180
@@ -107,13 +93,35 @@ pub fn bode(
     traces: &[(&str, &[C64])],
     markers: &[Marker],
 ) -> Result<Vec<PathBuf>> {
-    write_both(
-        out,
-        stem,
-        (900, 720),
-        |root| bode_on(root, title, freq_hz, traces, markers),
-        |root| bode_on(root, title, freq_hz, traces, markers),
-    )
+    let legend = bode_legend(freq_hz, traces, markers);
+    let h = legend.height(BODE_SIZE.0);
+    let fig = ControlFigure {
+        size: (BODE_SIZE.0, BODE_SIZE.1 + h),
+        draw: Box::new(|c| {
+            on_canvas!(c, |root| bode_on(
+                root, title, freq_hz, traces, markers, &legend
+            ))
+        }),
+    };
+    style::write_pair(out, stem, &fig)
+}
+
+/// Size of the axes of a Bode plot, px.
+const BODE_SIZE: (u32, u32) = (1000, 760);
+
+fn bode_legend(freq_hz: &[f64], traces: &[(&str, &[C64])], markers: &[Marker]) -> Legend {
+    let mut l = Legend::default();
+    for (i, (name, _)) in traces.iter().enumerate() {
+        l.push(*name, style::colour(i), style::LINE, false);
+    }
+    let (f0, f1) = (freq_hz[0], freq_hz[freq_hz.len() - 1]);
+    for m in markers
+        .iter()
+        .filter(|m| m.frequency_hz > f0 && m.frequency_hz < f1)
+    {
+        l.push(m.label.clone(), style::INK, style::THIN, true);
+    }
+    l
 }
 
 fn bode_on<DB: DrawingBackend>(
@@ -122,12 +130,14 @@ fn bode_on<DB: DrawingBackend>(
     freq_hz: &[f64],
     traces: &[(&str, &[C64])],
     markers: &[Marker],
+    legend: &Legend,
 ) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(e)?;
-    let (up, down) = root.split_vertically(400);
+    let (axes, strip) = style::with_legend(&root, legend);
+    let (up, down) = axes.split_vertically(400);
     let (f0, f1) = (freq_hz[0], freq_hz[freq_hz.len() - 1]);
     let (m0, m1) = range_log(traces.iter().flat_map(|(_, v)| v.iter().map(|x| x.norm())));
     // magnitudes are drawn divided by `s` and labelled multiplied back:
@@ -136,36 +146,34 @@ where
     let s = 10f64.powf(m0.log10().floor());
     let (m0, m1) = (m0 / s, m1 / s);
     let mut c = ChartBuilder::on(&up)
-        .caption(title, ("sans-serif", 20))
-        .margin(10)
+        .caption(title, (FONT, style::TITLE_PX))
+        .margin(style::MARGIN / 2)
         .x_label_area_size(30)
-        .y_label_area_size(70)
+        .y_label_area_size(style::Y_LABEL_AREA)
         .build_cartesian_2d((f0..f1).log_scale(), (m0..m1).log_scale())
         .map_err(e)?;
-    c.configure_mesh()
+    crate::styled_mesh!(c)
         .y_desc("magnitude")
-        .x_label_formatter(&|v| crate::plot::tick(*v))
-        .y_label_formatter(&|v| crate::plot::tick(*v * s))
+        .x_label_formatter(&|v| style::tick(*v))
+        .y_label_formatter(&|v| style::tick(*v * s))
         .draw()
         .map_err(e)?;
-    for (i, (name, v)) in traces.iter().enumerate() {
-        let col = COLOURS[i % COLOURS.len()];
+    // unity gain first, under the curves
+    c.draw_series(LineSeries::new(
+        [(f0, 1.0 / s), (f1, 1.0 / s)],
+        style::faded(style::INK),
+    ))
+    .map_err(e)?;
+    for (i, (_, v)) in traces.iter().enumerate() {
         c.draw_series(LineSeries::new(
             freq_hz
                 .iter()
                 .zip(v.iter())
                 .map(|(f, x)| (*f, (x.norm() / s).max(m0))),
-            &col,
+            style::colour(i).stroke_width(style::LINE),
         ))
-        .map_err(e)?
-        .label(*name)
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col));
+        .map_err(e)?;
     }
-    c.draw_series(LineSeries::new(
-        [(f0, 1.0 / s), (f1, 1.0 / s)],
-        BLACK.mix(0.4),
-    ))
-    .map_err(e)?;
     let inside: Vec<&Marker> = markers
         .iter()
         .filter(|m| m.frequency_hz > f0 && m.frequency_hz < f1)
@@ -176,17 +184,10 @@ where
             [(f, m0), (f, m1)],
             6,
             4,
-            BLACK.stroke_width(1),
+            style::INK.stroke_width(style::THIN),
         ))
-        .map_err(e)?
-        .label(m.label.clone())
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-    }
-    c.configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
         .map_err(e)?;
+    }
     let phases: Vec<Vec<f64>> = traces.iter().map(|(_, v)| unwrapped_phase_deg(v)).collect();
     let (mut p0, mut p1) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in phases.iter().flatten().filter(|v| v.is_finite()) {
@@ -203,23 +204,22 @@ where
         (-180.0, 180.0)
     };
     let mut p = ChartBuilder::on(&down)
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
+        .margin(style::MARGIN / 2)
+        .x_label_area_size(style::X_LABEL_AREA)
+        .y_label_area_size(style::Y_LABEL_AREA)
         .build_cartesian_2d((f0..f1).log_scale(), p0..p1)
         .map_err(e)?;
-    p.configure_mesh()
+    crate::styled_mesh!(p)
         .x_desc("frequency (Hz)")
         .y_desc("phase (deg, unwrapped)")
-        .x_label_formatter(&|v| crate::plot::tick(*v))
-        .y_label_formatter(&|v| crate::plot::tick(*v))
+        .x_label_formatter(&|v| style::tick(*v))
+        .y_label_formatter(&|v| style::tick(*v))
         .draw()
         .map_err(e)?;
     for (i, ph) in phases.iter().enumerate() {
-        let col = COLOURS[i % COLOURS.len()];
         p.draw_series(LineSeries::new(
             freq_hz.iter().copied().zip(ph.iter().copied()),
-            col.stroke_width(2),
+            style::colour(i).stroke_width(style::LINE),
         ))
         .map_err(e)?;
     }
@@ -229,10 +229,11 @@ where
             [(f, p0), (f, p1)],
             6,
             4,
-            BLACK.stroke_width(1),
+            style::INK.stroke_width(style::THIN),
         ))
         .map_err(e)?;
     }
+    legend.draw(&strip)?;
     root.present().map_err(e)?;
     Ok(())
 }
@@ -241,24 +242,44 @@ where
 /// compressed coordinates `L / (1 + |L|)^0.5 ...`: the plane is mapped by
 /// `z -> z ln(1 + |z|) / |z|` so large and small gains both show.
 pub fn nyquist(out: &mut OutDir, stem: &str, title: &str, l: &[C64]) -> Result<Vec<PathBuf>> {
-    write_both(
-        out,
-        stem,
-        (720, 720),
-        |root| nyquist_on(root, title, l),
-        |root| nyquist_on(root, title, l),
-    )
+    let legend = nyquist_legend();
+    let fig = ControlFigure {
+        size: (
+            NYQUIST_SIZE.0,
+            NYQUIST_SIZE.1 + legend.height(NYQUIST_SIZE.0),
+        ),
+        draw: Box::new(|c| on_canvas!(c, |root| nyquist_on(root, title, l, &legend))),
+    };
+    style::write_pair(out, stem, &fig)
+}
+
+/// Size of the axes of a Nyquist plot, px.
+const NYQUIST_SIZE: (u32, u32) = (760, 760);
+
+fn nyquist_legend() -> Legend {
+    let mut l = Legend::default();
+    l.push("L(f), f > 0", style::colour(0), style::LINE, false);
+    l.push(
+        "L(-f) (the mirror image)",
+        style::faded(style::colour(0)),
+        style::THIN,
+        false,
+    );
+    l.push("the -1 point", style::ALERT, style::LINE, false);
+    l
 }
 
 fn nyquist_on<DB: DrawingBackend>(
     root: DrawingArea<DB, Shift>,
     title: &str,
     l: &[C64],
+    legend: &Legend,
 ) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(e)?;
+    let (axes, strip) = style::with_legend(&root, legend);
     let squash = |z: C64| {
         let m = z.norm();
         if m == 0.0 {
@@ -273,31 +294,37 @@ where
         .map(|z| (1.0 + z.norm()).ln())
         .fold(1.0f64, f64::max)
         * 1.05;
-    let mut c = ChartBuilder::on(&root)
+    let mut c = ChartBuilder::on(&axes)
         .caption(
             format!("{title} (radius compressed as ln(1+|L|))"),
-            ("sans-serif", 18),
+            (FONT, style::TITLE_PX - 4),
         )
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(50)
+        .margin(style::MARGIN / 2)
+        .x_label_area_size(style::X_LABEL_AREA)
+        .y_label_area_size(style::Y_LABEL_AREA - 25)
         .build_cartesian_2d(-r..r, -r..r)
         .map_err(e)?;
-    c.configure_mesh()
+    crate::styled_mesh!(c)
         .x_desc("Re")
         .y_desc("Im")
+        .x_label_formatter(&|v| style::tick(*v))
+        .y_label_formatter(&|v| style::tick(*v))
         .draw()
-        .map_err(e)?;
-    c.draw_series(LineSeries::new(l.iter().map(|z| squash(*z)), &COLOURS[0]))
         .map_err(e)?;
     c.draw_series(LineSeries::new(
         l.iter().map(|z| squash(z.conj())),
-        COLOURS[0].mix(0.4),
+        style::faded(style::colour(0)).stroke_width(style::THIN),
+    ))
+    .map_err(e)?;
+    c.draw_series(LineSeries::new(
+        l.iter().map(|z| squash(*z)),
+        style::colour(0).stroke_width(style::LINE),
     ))
     .map_err(e)?;
     let m1 = squash(C64::new(-1.0, 0.0));
-    c.draw_series([Cross::new(m1, 6, RED.stroke_width(2))])
+    c.draw_series([Cross::new(m1, 6, style::ALERT.stroke_width(style::LINE))])
         .map_err(e)?;
+    legend.draw(&strip)?;
     root.present().map_err(e)?;
     Ok(())
 }
@@ -311,13 +338,19 @@ pub fn spectra(
     freq_hz: &[f64],
     traces: &[(String, Vec<f64>)],
 ) -> Result<Vec<PathBuf>> {
-    write_both(
-        out,
-        stem,
-        (900, 600),
-        |root| spectra_on(root, title, y_desc, freq_hz, traces),
-        |root| spectra_on(root, title, y_desc, freq_hz, traces),
-    )
+    let mut legend = Legend::default();
+    for (i, (name, _)) in traces.iter().enumerate() {
+        legend.push(name.clone(), style::colour(i), style::LINE, false);
+    }
+    let fig = ControlFigure {
+        size: (style::SIZE.0, style::SIZE.1 + legend.height(style::SIZE.0)),
+        draw: Box::new(|c| {
+            on_canvas!(c, |root| spectra_on(
+                root, title, y_desc, freq_hz, traces, &legend
+            ))
+        }),
+    };
+    style::write_pair(out, stem, &fig)
 }
 
 fn spectra_on<DB: DrawingBackend>(
@@ -326,41 +359,44 @@ fn spectra_on<DB: DrawingBackend>(
     y_desc: &str,
     freq_hz: &[f64],
     traces: &[(String, Vec<f64>)],
+    legend: &Legend,
 ) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
     root.fill(&WHITE).map_err(e)?;
+    let (axes, strip) = style::with_legend(&root, legend);
     let (f0, f1) = (freq_hz[0], freq_hz[freq_hz.len() - 1]);
     let (y0, y1) = range_log(traces.iter().flat_map(|(_, v)| v.iter().copied()));
     let y0 = y0.max(y1 * 1e-14);
-    let mut c = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 20))
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(80)
+    // divided by `s` and labelled multiplied back, as in Bode plots
+    let s = 10f64.powf(y0.log10().floor());
+    let (y0, y1) = (y0 / s, y1 / s);
+    let mut c = ChartBuilder::on(&axes)
+        .caption(title, (FONT, style::TITLE_PX))
+        .margin(style::MARGIN)
+        .x_label_area_size(style::X_LABEL_AREA)
+        .y_label_area_size(style::Y_LABEL_AREA)
         .build_cartesian_2d((f0..f1).log_scale(), (y0..y1).log_scale())
         .map_err(e)?;
-    c.configure_mesh()
+    crate::styled_mesh!(c)
         .x_desc("frequency (Hz)")
         .y_desc(y_desc)
+        .x_label_formatter(&|v| style::tick(*v))
+        .y_label_formatter(&|v| style::tick(*v * s))
         .draw()
         .map_err(e)?;
-    for (i, (name, v)) in traces.iter().enumerate() {
-        let col = COLOURS[i % COLOURS.len()];
+    for (i, (_, v)) in traces.iter().enumerate() {
         c.draw_series(LineSeries::new(
-            freq_hz.iter().zip(v.iter()).map(|(f, x)| (*f, x.max(y0))),
-            &col,
+            freq_hz
+                .iter()
+                .zip(v.iter())
+                .map(|(f, x)| (*f, (x / s).max(y0))),
+            style::colour(i).stroke_width(style::LINE),
         ))
-        .map_err(e)?
-        .label(name.as_str())
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col));
-    }
-    c.configure_series_labels()
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .draw()
         .map_err(e)?;
+    }
+    legend.draw(&strip)?;
     root.present().map_err(e)?;
     Ok(())
 }

@@ -21,8 +21,10 @@ pub struct Args {
     /// Print machine-readable JSON instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// Write plots (potential map, studies) into this folder.
-    #[arg(long, visible_alias = "out", value_name = "DIR")]
+    /// Write the plots (potential map with its colour bar and outlines,
+    /// studies), each as SVG and PNG, into this folder (`--plot DIR` is
+    /// the older spelling).
+    #[arg(long = "out", visible_alias = "plot", value_name = "DIR")]
     pub plot: Option<PathBuf>,
     /// Override a value of the file: `--set PATH=VALUE` (repeatable; see
     /// docs/model.md).
@@ -102,15 +104,23 @@ pub fn run(args: Args) -> Result<()> {
     );
     if let Some(dir) = &args.plot {
         let mut out = crate::output::OutDir::create(dir, "field")?;
-        super::esd_plot::potential_map(&res.solution, &problem, &out.path("potential.png")?)?;
+        let mut plots = crate::plot::PlotBatch::default();
+        plots.queue(
+            super::esd_plot::potential_map(&res.solution, &problem)?,
+            &mut out,
+            "potential",
+        )?;
         if let Some(b) = &report.box_study {
             let pts: Vec<(f64, f64)> = b.iter().map(|p| (p.size, p.capacitance_f * 1e12)).collect();
-            super::esd_plot::line_plot(
-                &out.path("box_study.svg")?,
-                "Box-size study (fig. A.4)",
-                "box size / actuator widths",
-                "capacitance (pF)",
-                &[("C".into(), pts)],
+            plots.queue(
+                super::esd_plot::line_plot(
+                    "Box-size study (fig. A.4)",
+                    "box size / actuator widths",
+                    "capacitance (pF)",
+                    vec![("C".into(), pts)],
+                ),
+                &mut out,
+                "box_study",
             )?;
         }
         if let Some(d) = &report.distance_sweep {
@@ -118,12 +128,15 @@ pub fn run(args: Args) -> Result<()> {
                 .iter()
                 .map(|p| (p.distance_m * 1e3, p.capacitance_f * 1e12))
                 .collect();
-            super::esd_plot::line_plot(
-                &out.path("capacitance_vs_distance.svg")?,
-                "Capacitance vs distance (fig. A.5)",
-                "distance (mm)",
-                "capacitance (pF)",
-                &[("C".into(), pts)],
+            plots.queue(
+                super::esd_plot::line_plot(
+                    "Capacitance vs distance (fig. A.5)",
+                    "distance (mm)",
+                    "capacitance (pF)",
+                    vec![("C".into(), pts)],
+                ),
+                &mut out,
+                "capacitance_vs_distance",
             )?;
         }
         if let Some(w) = &report.width_sweep {
@@ -135,14 +148,18 @@ pub fn run(args: Args) -> Result<()> {
                     None => series.push((label, vec![(p.width_m * 1e3, -p.force_n * 1e6)])),
                 }
             }
-            super::esd_plot::line_plot(
-                &out.path("width_sweep.svg")?,
-                "Attractive force vs electrode width (fig. A.8)",
-                "electrode width a = b (mm)",
-                "force (uN)",
-                &series,
+            plots.queue(
+                super::esd_plot::line_plot(
+                    "Attractive force vs electrode width (fig. A.8)",
+                    "electrode width a = b (mm)",
+                    "force (uN)",
+                    series,
+                ),
+                &mut out,
+                "width_sweep",
             )?;
         }
+        plots.draw()?;
         out.commit()?;
     }
     // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)

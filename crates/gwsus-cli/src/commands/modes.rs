@@ -12,7 +12,7 @@
 //! "q", "readout_effective_mass_kg" }], "groups": [{ "group", "motion",
 //! "direction", "count", "frequency_min_hz", "frequency_max_hz" }] }`.
 
-use super::element_plot::{shapes_svg, Curve};
+use super::element_plot::{shapes_plot, Curve};
 use super::mode_rows::{mode_groups, mode_row, ModeGroup, ModeRow};
 use anyhow::{Context, Result};
 use gwsus::element::ElementProblem;
@@ -44,8 +44,9 @@ pub struct Args {
     #[arg(long)]
     pub json: bool,
     /// Write each mode's mass-normalised shape (CSV) and a plot of the
-    /// first ones (SVG) into this folder.
-    #[arg(long)]
+    /// first ones (shapes.svg and shapes.png) into this folder (`--shapes
+    /// DIR` is the older spelling of the same flag).
+    #[arg(long = "out", visible_alias = "shapes", value_name = "DIR")]
     pub shapes: Option<PathBuf>,
 }
 
@@ -328,13 +329,8 @@ pub fn run(a: Args) -> Result<()> {
             }
         }
         if !curves.is_empty() {
-            let svg = out.path("shapes.svg")?;
-            shapes_svg(
-                &svg,
-                &format!("{}: bending mode shapes", p.element.name),
-                &curves,
-                p.element.total_length(),
-            )?;
+            shapes_plot(&format!("{}: bending mode shapes", p.element.name), curves)
+                .write_all(&mut out, "shapes")?;
         }
         out.commit()?;
         if !a.json {

@@ -21,7 +21,7 @@
 //!   `impulse_feedthrough` (impulse), and `series` rows `{time_s,
 //!   response}` (the transfer's unit; per second for an impulse).
 
-use crate::plot::{LogLogPlot, Scale};
+use crate::plot::{Figure, LogLogPlot, Panels};
 use anyhow::{bail, Context, Result};
 use gwsus::control::sim::{PoleVerdict, ResponseKind};
 use gwsus::control::{ControlError, TWO_PI};
@@ -73,10 +73,13 @@ pub struct Args {
     #[arg(long)]
     pub json: bool,
     /// Write the time series as CSV into this folder (`trajectory.csv`
-    /// for a mirror stop, `response.csv` for a loop).
+    /// for a mirror stop, `response.csv` for a loop) with its plot as SVG
+    /// and PNG (`trajectory.*`: position, velocity and force in three
+    /// panels; `response.*`).
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Write a plot of the time series (.svg or .png).
+    /// Older spelling: write the plot as one file (.svg or .png; prefer
+    /// `--out DIR`).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
 }
@@ -94,16 +97,7 @@ fn time_flag(flag: &str, text: &Option<String>) -> Result<Option<f64>> {
 /// Run `gwsus simulate`.
 pub fn run(args: Args) -> Result<()> {
     if let Some(p) = &args.plot {
-        let ext = p
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(|e| e.to_ascii_lowercase());
-        if !matches!(ext.as_deref(), Some("svg" | "png")) {
-            bail!(
-                "--plot {}: the plot is written as SVG or PNG: name the file .svg or .png",
-                p.display()
-            );
-        }
+        crate::plot::style::plot_format(p)?;
     }
     let times = TimeOverrides {
         dt_s: time_flag("--dt", &args.dt)?,
@@ -260,6 +254,24 @@ fn mirror_stop_output(args: &Args, r: &MirrorStopReport) -> Result<()> {
             tr.peak_force_n, tr.peak_force_time_s
         );
     }
+    // one quantity per panel, on a time axis in the unit of the span
+    let panel = |name: &str, unit: &str, v: &[f64]| {
+        LogLogPlot::new("", "time", format!("{name} ({unit})"))
+            .time_axis()
+            .y_scale(crate::plot::Scale::Linear)
+            .series(
+                name,
+                tr.t_s.iter().copied().zip(v.iter().copied()).collect(),
+            )
+    };
+    let plot = Panels::new(
+        format!("{}: mirror stop", r.name),
+        vec![
+            panel("position", "m", &tr.x_m),
+            panel("velocity", "m/s", &tr.v_m_s),
+            panel("force", "N", &tr.force_n),
+        ],
+    );
     if let Some(d) = &args.out {
         use std::fmt::Write;
         let mut csv = String::from("time_s,position_m,velocity_m_s,force_n\n");
@@ -272,32 +284,18 @@ fn mirror_stop_output(args: &Args, r: &MirrorStopReport) -> Result<()> {
         }
         let mut out = crate::output::OutDir::create(d, "simulate")?;
         out.write("trajectory.csv", csv)?;
+        let mut plots = crate::plot::PlotBatch::default();
+        plots.queue(plot.clone(), &mut out, "trajectory")?;
+        plots.draw()?;
         out.commit()?;
         if !args.json {
             println!(
-                "trajectory written to {}",
+                "trajectory written to {} (plots trajectory.svg, trajectory.png)",
                 d.join("trajectory.csv").display()
             );
         }
     }
     if let Some(p) = &args.plot {
-        // three quantities in three units: each normalised to its largest
-        // magnitude, named in the legend
-        let norm = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs())).max(1e-300);
-        let (xs, vs, fs) = (norm(&tr.x_m), norm(&tr.v_m_s), norm(&tr.force_n));
-        let pts = |v: &[f64], sc: f64| -> Vec<(f64, f64)> {
-            tr.t_s.iter().zip(v).map(|(&t, &y)| (t, y / sc)).collect()
-        };
-        let plot = LogLogPlot::new(
-            format!("{}: mirror stop", r.name),
-            "time (s)",
-            "normalised (see legend)",
-        )
-        .x_scale(Scale::Linear)
-        .y_scale(Scale::Linear)
-        .series(format!("position / {xs:.4e} m"), pts(&tr.x_m, xs))
-        .series(format!("velocity / {vs:.4e} m/s"), pts(&tr.v_m_s, vs))
-        .series(format!("force / {fs:.4e} N"), pts(&tr.force_n, fs));
         write_plot(p, &plot)?;
         if !args.json {
             println!("plot written to {}", p.display());
@@ -306,18 +304,9 @@ fn mirror_stop_output(args: &Args, r: &MirrorStopReport) -> Result<()> {
     Ok(())
 }
 
-fn write_plot(p: &Path, plot: &LogLogPlot) -> Result<()> {
-    let png = p
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    crate::output::OutDir::write_file_with(p, |tmp| {
-        if png {
-            plot.write_png(tmp)
-        } else {
-            plot.write_svg(tmp)
-        }
-    })
+/// The older `--plot FILE`: one file, SVG or PNG by its extension.
+fn write_plot(p: &Path, plot: &dyn Figure) -> Result<()> {
+    plot.write_by_extension(p)
 }
 
 fn loop_output(args: &Args, r: &LoopResponseReport) -> Result<()> {
@@ -411,6 +400,17 @@ fn loop_output(args: &Args, r: &LoopResponseReport) -> Result<()> {
             );
         }
     }
+    let plot = LogLogPlot::new(
+        format!("{}: closed-loop {kind} response", r.name),
+        "time",
+        format!("{} {formula}", r.transfer.name()),
+    )
+    .time_axis()
+    .y_scale(crate::plot::Scale::Linear)
+    .series(
+        format!("{kind} response"),
+        t.t_s.iter().copied().zip(t.y.iter().copied()).collect(),
+    );
     if let Some(d) = &args.out {
         use std::fmt::Write;
         let mut csv = String::from("time_s,response\n");
@@ -419,23 +419,16 @@ fn loop_output(args: &Args, r: &LoopResponseReport) -> Result<()> {
         }
         let mut out = crate::output::OutDir::create(d, "simulate")?;
         out.write("response.csv", csv)?;
+        plot.write_all(&mut out, "response")?;
         out.commit()?;
         if !args.json {
-            println!("response written to {}", d.join("response.csv").display());
+            println!(
+                "response written to {} (plots response.svg, response.png)",
+                d.join("response.csv").display()
+            );
         }
     }
     if let Some(p) = &args.plot {
-        let plot = LogLogPlot::new(
-            format!("{}: closed-loop {kind} response", r.name),
-            "time (s)",
-            format!("{} {formula}", r.transfer.name()),
-        )
-        .x_scale(Scale::Linear)
-        .y_scale(Scale::Linear)
-        .series(
-            format!("{kind} response"),
-            t.t_s.iter().copied().zip(t.y.iter().copied()).collect(),
-        );
         write_plot(p, &plot)?;
         if !args.json {
             println!("plot written to {}", p.display());

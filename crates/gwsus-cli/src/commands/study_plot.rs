@@ -4,6 +4,7 @@
 //! of the metric, infeasible or failed points grey, and contours at five
 //! levels by marching squares on the cell centres.
 
+use crate::plot::style::{self, Figure, FONT};
 use anyhow::{anyhow, Result};
 use plotters::prelude::*;
 use std::path::Path;
@@ -23,30 +24,6 @@ pub struct Grid2 {
     pub y: Vec<f64>,
     /// values.
     pub z: Vec<Vec<Option<f64>>>,
-}
-
-fn ramp(t: f64) -> RGBColor {
-    // a viridis-like ramp through five anchors
-    let a = [
-        (68.0, 1.0, 84.0),
-        (59.0, 82.0, 139.0),
-        (33.0, 145.0, 140.0),
-        (94.0, 201.0, 98.0),
-        (253.0, 231.0, 37.0),
-    ];
-    let t = t.clamp(0.0, 1.0) * 4.0;
-    let k = (t.floor() as usize).min(3);
-    let f = t - k as f64;
-    let c = |i: usize| -> u8 {
-        let (p, q) = (a[k], a[k + 1]);
-        let (u, v) = match i {
-            0 => (p.0, q.0),
-            1 => (p.1, q.1),
-            _ => (p.2, q.2),
-        };
-        (u + (v - u) * f).round() as u8
-    };
-    RGBColor(c(0), c(1), c(2))
 }
 
 impl Grid2 {
@@ -95,14 +72,13 @@ impl Grid2 {
             }
         };
         let mut chart = ChartBuilder::on(&root)
-            .caption(&self.title, ("sans-serif", 24))
-            .margin(20)
-            .x_label_area_size(50)
-            .y_label_area_size(90)
+            .caption(&self.title, (FONT, style::TITLE_PX))
+            .margin(style::MARGIN)
+            .x_label_area_size(style::X_LABEL_AREA)
+            .y_label_area_size(style::Y_LABEL_AREA)
             .build_cartesian_2d(-0.5..nx as f64 - 0.5, -0.5..ny as f64 - 0.5)
             .map_err(|x| e(&x))?;
-        chart
-            .configure_mesh()
+        crate::styled_mesh!(chart)
             .disable_mesh()
             .x_desc(self.x_label.as_str())
             .y_desc(self.y_label.as_str())
@@ -110,15 +86,14 @@ impl Grid2 {
             .y_labels(ny.min(10))
             .x_label_formatter(&fx)
             .y_label_formatter(&fy)
-            .label_style(("sans-serif", 14))
             .draw()
             .map_err(|x| e(&x))?;
         let mut cells = Vec::new();
         for i in 0..nx {
             for j in 0..ny {
                 let colour = match self.z[i][j] {
-                    Some(v) => ramp(norm(v)),
-                    None => RGBColor(200, 200, 200),
+                    Some(v) => style::sequential(norm(v)),
+                    None => style::NO_VALUE,
                 };
                 let (x, y) = (i as f64, j as f64);
                 cells.push(Rectangle::new(
@@ -164,8 +139,9 @@ impl Grid2 {
         }
         chart
             .draw_series(
-                segs.into_iter()
-                    .map(|s| PathElement::new(vec![s[0], s[1]], BLACK.stroke_width(1))),
+                segs.into_iter().map(|s| {
+                    PathElement::new(vec![s[0], s[1]], style::INK.stroke_width(style::THIN))
+                }),
             )
             .map_err(|x| e(&x))?;
         root.draw(&Text::new(
@@ -175,23 +151,24 @@ impl Grid2 {
                 lo,
                 hi
             ),
-            (20, 680),
-            ("sans-serif", 14),
+            (
+                style::MARGIN as i32,
+                style::SIZE.1 as i32 - style::MARGIN as i32,
+            ),
+            (FONT, style::LEGEND_PX),
         ))
         .map_err(|x| e(&x))?;
         root.present().map_err(|x| e(&x))?;
         Ok(())
     }
+}
 
-    /// Write SVG.
-    pub fn write_svg(&self, path: &Path) -> Result<()> {
-        crate::plot::register_font();
-        self.draw(SVGBackend::new(path, (1000, 700)).into_drawing_area())
+impl Figure for Grid2 {
+    fn write_svg(&self, path: &Path) -> Result<()> {
+        style::write_svg(path, style::SIZE, |root| self.draw(root))
     }
 
-    /// Write PNG.
-    pub fn write_png(&self, path: &Path) -> Result<()> {
-        crate::plot::register_font();
-        crate::plot::write_png_fast(path, (1000, 700), |root| self.draw(root))
+    fn write_png(&self, path: &Path) -> Result<()> {
+        style::write_png(path, style::SIZE, |root| self.draw(root))
     }
 }

@@ -14,6 +14,7 @@
 //!   for a 2-D product sweep heat maps with contours `map-K.svg` / `.png`.
 
 use crate::output::{json_compact, json_pretty, OutDir};
+use crate::plot::Figure;
 use anyhow::{bail, Context, Result};
 use gwsus::study::{Grid, PointResult, Sweep, Value};
 use serde::{Deserialize, Serialize};

@@ -2,8 +2,9 @@
 //! of an element problem, exact (fluctuation-dissipation from the end
 //! compliance) and as the modal sum of thesis eq. 3.9.
 
-use super::element_plot::{spectrum_svg, Curve};
+use super::element_plot::{spectrum_plot, Curve};
 use super::modes::{load, parse_freq};
+use crate::plot::Figure;
 use anyhow::{Context, Result};
 use gwsus::element::noise::End;
 use gwsus::modes::{Axis, ModeOptions};
@@ -28,13 +29,19 @@ pub struct Args {
     pub direction: DirArg,
     /// Modes up to this frequency enter the modal sum (default: 4 x the
     /// highest frequency asked, at least 5 kHz).
-    #[arg(long, visible_alias = "fmax", value_name = "F")]
+    /// (`--fmax-modes` is the older spelling.)
+    #[arg(long = "fmax", alias = "fmax-modes", value_name = "F")]
     pub fmax_modes: Option<String>,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,
-    /// Write an SVG plot of both spectra.
-    #[arg(long)]
+    /// Write the plot of both spectra as violin_noise.svg and
+    /// violin_noise.png into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Older spelling: write the plot as one file, PNG when it is named
+    /// .png, else SVG (prefer `--out DIR`).
+    #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
     /// Override a value of the file: `--set element.section.1.ribbon.thickness="50 um"`
     /// (repeatable; see docs/model.md).
@@ -162,17 +169,36 @@ pub fn run(a: Args) -> Result<()> {
             );
         }
     }
-    if let Some(path) = &a.plot {
+    if a.plot.is_some() || a.out.is_some() {
         let c = |label: &str, v: &[f64]| Curve {
             label: label.into(),
             points: f.iter().zip(v).map(|(x, y)| (*x, y.sqrt())).collect(),
         };
-        spectrum_svg(
-            path,
+        let plot = spectrum_plot(
             &format!("{}: thermal noise, {end_s} end, {dir_s}", p.element.name),
             "displacement (m/sqrt(Hz))",
-            &[c("exact (FDT)", &exact), c("modal sum, eq. 3.9", &modal)],
-        )?;
+            vec![c("exact (FDT)", &exact), c("modal sum, eq. 3.9", &modal)],
+        );
+        if let Some(path) = &a.plot {
+            // the older spelling wrote SVG under any name but .png
+            let png = crate::plot::style::plot_format(path).ok()
+                == Some(crate::plot::style::PlotFormat::Png);
+            crate::output::OutDir::write_file_with(path, |tmp| {
+                if png {
+                    plot.write_png(tmp)
+                } else {
+                    plot.write_svg(tmp)
+                }
+            })?;
+        }
+        if let Some(dir) = &a.out {
+            let mut out = crate::output::OutDir::create(dir, "violin-noise")?;
+            plot.write_all(&mut out, "violin_noise")?;
+            out.commit()?;
+            if !a.json {
+                println!("plots written to {}", dir.display());
+            }
+        }
     }
     Ok(())
 }

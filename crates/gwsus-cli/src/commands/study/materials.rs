@@ -193,7 +193,8 @@ impl Ctx<'_> {
         self.csv(&format!("{stem}.csv"), &header, &rows)?;
         let mut plot = LogLogPlot::new(title, "frequency (Hz)", "loss angle");
         for (i, c) in cases.iter().enumerate() {
-            plot = plot.series(
+            plot = plot.material(
+                &c.s.material.name,
                 c.label.clone(),
                 rows.iter().map(|r| (r[0], r[i + 1])).collect(),
             );
@@ -362,8 +363,8 @@ pub fn run(args: Args) -> Result<()> {
         );
         for (mi, name) in RIBBONS.iter().enumerate() {
             let col = 1 + mi * 2 + fi;
-            p5 = p5.series(*name, r5.iter().map(|r| (r[0], r[col])).collect());
-            p6 = p6.series(*name, r6.iter().map(|r| (r[0], r[col])).collect());
+            p5 = p5.material(name, *name, r5.iter().map(|r| (r[0], r[col])).collect());
+            p6 = p6.material(name, *name, r6.iter().map(|r| (r[0], r[col])).collect());
             let base = 1 + mi * 6 + fi * 3;
             let p7 = LogLogPlot::new(
                 format!(

@@ -3,9 +3,10 @@
 //! [`LogLogPlot::x_scale`] / [`LogLogPlot::y_scale`]), written headless to
 //! SVG and PNG.
 //!
-//! Text is laid out with the DejaVu Sans font embedded in the binary
-//! (`assets/DejaVuSans.ttf`, registered with plotters' `ab_glyph` backend),
-//! so plots look the same on every machine and need no system fonts.
+//! Every colour, width, font and backend comes from [`style`]; field maps
+//! with a colour bar and outlines are [`map::FieldMap`]; a figure of
+//! several quantities in separate panels on one time or frequency axis is
+//! [`Panels`].
 //!
 //! ```ignore
 //! LogLogPlot::new("Loss of niobium ribbons", "frequency (Hz)", "loss angle")
@@ -13,64 +14,18 @@
 //!     .write_all(out_dir, "loss")?; // loss.svg and loss.png
 //! ```
 
+pub mod map;
+pub mod style;
+
+pub use style::{tick, Figure};
+
 use crate::output::OutDir;
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, Result};
 use plotters::coord::ranged1d::{AsRangedCoord, Ranged, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
-use std::sync::Once;
-
-/// Font family name under which the embedded font is registered.
-const FONT: &str = "sans-serif";
-static FONT_BYTES: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
-static REGISTER: Once = Once::new();
-
-pub(crate) fn register_font() {
-    REGISTER.call_once(|| {
-        // The font is part of the binary; failure here is a build defect
-        // that the plot tests catch.
-        let _ = plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES);
-    });
-}
-
-/// Draw with `draw` on an RGB bitmap of `size` pixels and write it to `path`
-/// as a PNG with the encoder's fast compression and adaptive filtering:
-/// the same pixels as plotters' own `BitMapBackend::new(path, ..)` (whose
-/// default zlib level took most of the time of a `gwsus report`), in files
-/// about 1.3x larger.
-pub(crate) fn write_png_fast<F>(path: &Path, size: (u32, u32), draw: F) -> Result<()>
-where
-    F: FnOnce(DrawingArea<BitMapBackend<'_>, Shift>) -> Result<()>,
-{
-    use image::codecs::png::{CompressionType, FilterType, PngEncoder};
-    use image::ImageEncoder;
-    let mut pixels = vec![0u8; size.0 as usize * size.1 as usize * 3];
-    draw(BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area())?;
-    let file =
-        std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
-    PngEncoder::new_with_quality(
-        std::io::BufWriter::new(file),
-        CompressionType::Fast,
-        FilterType::Adaptive,
-    )
-    .write_image(&pixels, size.0, size.1, image::ColorType::Rgb8)
-    .with_context(|| format!("writing {}", path.display()))
-}
-
-/// Pixel size of the PNG (and the SVG view box).
-const SIZE: (u32, u32) = (1000, 700);
-
-const PALETTE: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(255, 127, 14),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(23, 190, 207),
-];
+use style::{Legend, FONT, SIZE};
 
 /// One curve: a legend label and (x, y) points. Points with a non-positive
 /// or non-finite coordinate are skipped (they have no place on log axes).
@@ -83,6 +38,9 @@ pub struct Series {
     /// The total of the other curves ([`LogLogPlot::total`]): drawn last,
     /// thickest and in black, so that no other curve hides it.
     pub total: bool,
+    /// A fixed colour (a material's, [`style::material_colour`]) instead
+    /// of the next one of the palette.
+    pub colour: Option<RGBColor>,
 }
 
 /// A curve as drawn: its legend, points (scaled), palette slot and whether
@@ -90,7 +48,7 @@ pub struct Series {
 struct Trace {
     label: String,
     pts: Vec<(f64, f64)>,
-    colour: usize,
+    colour: RGBColor,
     total: bool,
 }
 
@@ -109,6 +67,11 @@ pub struct LogLogPlot {
     pub x_scale: Scale,
     /// Scale of the y axis (log by default).
     pub y_scale: Scale,
+    /// Mark each data point with a dot (short measured-like series).
+    pub points: bool,
+    /// The x values are times in seconds, drawn in the unit their span
+    /// calls for ([`style::time_unit`]) and labelled `x_label (unit)`.
+    pub x_time: bool,
 }
 
 impl LogLogPlot {
@@ -125,7 +88,24 @@ impl LogLogPlot {
             series: Vec::new(),
             x_scale: Scale::Log,
             y_scale: Scale::Log,
+            points: false,
+            x_time: false,
         }
+    }
+
+    /// Mark each data point with a dot.
+    pub fn with_points(mut self) -> Self {
+        self.points = true;
+        self
+    }
+
+    /// A linear time axis: x values in seconds, drawn in s, ms, us or ns
+    /// as their span calls for; `x_label` is given without its unit
+    /// (`"time"` reads `time (ms)`).
+    pub fn time_axis(mut self) -> Self {
+        self.x_time = true;
+        self.x_scale = Scale::Linear;
+        self
     }
 
     /// Make the x axis linear (or log again): time series, spot positions.
@@ -149,6 +129,24 @@ impl LogLogPlot {
             label: label.into(),
             points,
             total: false,
+            colour: None,
+        });
+        self
+    }
+
+    /// Add the curve of one material, in that material's colour (the same
+    /// in every figure, [`style::material_colour`]).
+    pub fn material(
+        mut self,
+        material: &str,
+        label: impl Into<String>,
+        points: Vec<(f64, f64)>,
+    ) -> Self {
+        self.series.push(Series {
+            label: label.into(),
+            points,
+            total: false,
+            colour: Some(style::material_colour(material)),
         });
         self
     }
@@ -160,6 +158,7 @@ impl LogLogPlot {
             label: label.into(),
             points,
             total: true,
+            colour: None,
         });
         self
     }
@@ -174,19 +173,37 @@ impl LogLogPlot {
         Ok(files)
     }
 
-    /// Write an SVG file.
-    pub fn write_svg(&self, path: &Path) -> Result<()> {
-        register_font();
-        let root = SVGBackend::new(path, SIZE).into_drawing_area();
-        self.draw(root)
-            .with_context(|| format!("drawing {}", path.display()))
+    /// The legend of the curves (in drawing order: parts, then totals).
+    fn legend(&self, series: &[Trace]) -> Legend {
+        let mut l = Legend::default();
+        for t in series
+            .iter()
+            .filter(|t| !t.total)
+            .chain(series.iter().filter(|t| t.total))
+        {
+            let (c, w) = if t.total {
+                (style::TOTAL_COLOUR, style::TOTAL_LINE)
+            } else {
+                (t.colour, style::LINE)
+            };
+            l.push(t.label.clone(), c, w, false);
+        }
+        l
     }
 
-    /// Write a PNG file.
-    pub fn write_png(&self, path: &Path) -> Result<()> {
-        register_font();
-        write_png_fast(path, SIZE, |root| self.draw(root))
-            .with_context(|| format!("drawing {}", path.display()))
+    /// Pixel size of the figure `width` px wide with `height` px for the
+    /// axes (the legend strip added under them).
+    fn size_for(&self, (width, height): (u32, u32)) -> (u32, u32) {
+        (width, height + self.legend(&self.clean()).height(width))
+    }
+
+    /// The x label as drawn (with the time unit of a time axis).
+    fn x_label_drawn(&self, span: f64) -> String {
+        if self.x_time {
+            format!("{} ({})", self.x_label, style::time_unit(span).1)
+        } else {
+            self.x_label.clone()
+        }
     }
 
     /// The curves to draw: points with no place on the axes dropped, and
@@ -194,6 +211,11 @@ impl LogLogPlot {
     /// relative) drawn once under one label that names them all.
     fn clean(&self) -> Vec<Trace> {
         let ok = |v: f64, sc: Scale| v.is_finite() && (sc == Scale::Linear || v > 0.0);
+        let k = if self.x_time {
+            style::time_unit(self.time_span()).0
+        } else {
+            1.0
+        };
         let mut out: Vec<(Trace, Vec<String>)> = Vec::new();
         for s in &self.series {
             let pts: Vec<(f64, f64)> = s
@@ -201,6 +223,7 @@ impl LogLogPlot {
                 .iter()
                 .copied()
                 .filter(|&(x, y)| ok(x, self.x_scale) && ok(y, self.y_scale))
+                .map(|(x, y)| (x * k, y))
                 .collect();
             let same = |t: &Trace| {
                 t.total == s.total
@@ -212,7 +235,14 @@ impl LogLogPlot {
             match out.iter_mut().find(|(t, _)| !pts.is_empty() && same(t)) {
                 Some((_, twins)) => twins.push(s.label.clone()),
                 None => {
-                    let colour = out.iter().filter(|(t, _)| !t.total).count();
+                    let n = out.iter().filter(|(t, _)| !t.total).count();
+                    // a second curve of one material (a fibre and a
+                    // ribbon of it) is drawn in its colour faded
+                    let colour = match s.colour {
+                        Some(c) if out.iter().any(|(t, _)| t.colour == c) => style::faded(c),
+                        Some(c) => c,
+                        None => style::colour(n),
+                    };
                     out.push((
                         Trace {
                             label: s.label.clone(),
@@ -235,6 +265,26 @@ impl LogLogPlot {
             .collect()
     }
 
+    /// The span of the x values (times, s) of all curves.
+    fn time_span(&self) -> f64 {
+        let xs = self
+            .series
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.0));
+        let (lo, hi) = xs
+            .filter(|x| x.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(x), b.max(x))
+            });
+        if hi > lo {
+            hi - lo
+        } else {
+            hi.abs()
+        }
+    }
+
+    /// Draw the plot on `root`: the axes, then the legend in a strip
+    /// under them.
     fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()>
     where
         DB::ErrorType: 'static,
@@ -281,7 +331,7 @@ impl LogLogPlot {
                 }
             })
             .collect();
-        let corner = legend_corner(&series, &xa, &ya);
+        let legend = self.legend(&series);
         let (xr, yr) = (xa.lo..xa.hi, ya.lo..ya.hi);
         match (self.x_scale, self.y_scale) {
             (Scale::Log, Scale::Log) => self.render(
@@ -289,30 +339,29 @@ impl LogLogPlot {
                 xr.log_scale(),
                 yr.log_scale(),
                 series,
-                &xa,
-                &ya,
-                corner,
+                (&xa, &ya),
+                &legend,
             ),
             (Scale::Log, Scale::Linear) => {
-                self.render(&root, xr.log_scale(), yr, series, &xa, &ya, corner)
+                self.render(&root, xr.log_scale(), yr, series, (&xa, &ya), &legend)
             }
             (Scale::Linear, Scale::Log) => {
-                self.render(&root, xr, yr.log_scale(), series, &xa, &ya, corner)
+                self.render(&root, xr, yr.log_scale(), series, (&xa, &ya), &legend)
             }
-            (Scale::Linear, Scale::Linear) => self.render(&root, xr, yr, series, &xa, &ya, corner),
+            (Scale::Linear, Scale::Linear) => {
+                self.render(&root, xr, yr, series, (&xa, &ya), &legend)
+            }
         }
     }
 
-    #[allow(clippy::too_many_arguments)]
     fn render<DB, X, Y>(
         &self,
         root: &DrawingArea<DB, Shift>,
         xspec: X,
         yspec: Y,
         series: Vec<Trace>,
-        xa: &Axis,
-        ya: &Axis,
-        corner: SeriesLabelPosition,
+        (xa, ya): (&Axis, &Axis),
+        legend: &Legend,
     ) -> Result<()>
     where
         DB: DrawingBackend,
@@ -322,15 +371,19 @@ impl LogLogPlot {
         X::CoordDescType: Ranged<ValueType = f64> + ValueFormatter<f64>,
         Y::CoordDescType: Ranged<ValueType = f64> + ValueFormatter<f64>,
     {
-        let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("{e}");
-        root.fill(&WHITE).map_err(err)?;
-        let mut chart = ChartBuilder::on(root)
-            .caption(&self.title, (FONT, 26))
-            .margin(20)
-            .x_label_area_size(55)
-            .y_label_area_size(95)
+        let err = style::err(&self.title);
+        root.fill(&WHITE).map_err(&err)?;
+        let (axes, strip) = style::with_legend(root, legend);
+        let mut builder = ChartBuilder::on(&axes);
+        if !self.title.is_empty() {
+            builder.caption(&self.title, (FONT, style::TITLE_PX));
+        }
+        let mut chart = builder
+            .margin(style::MARGIN)
+            .x_label_area_size(style::X_LABEL_AREA)
+            .y_label_area_size(style::Y_LABEL_AREA)
             .build_cartesian_2d(xspec, yspec)
-            .map_err(err)?;
+            .map_err(&err)?;
         let (sx, sy) = (xa.s, ya.s);
         // a tick within rounding of zero on a linear axis is zero (a log
         // axis has no zero: its small ticks are real values)
@@ -340,43 +393,121 @@ impl LogLogPlot {
         };
         let (zx, zy) = (zero_band(xa, self.x_scale), zero_band(ya, self.y_scale));
         let snap = |v: f64, z: f64| if v.abs() <= z { 0.0 } else { v };
-        chart
-            .configure_mesh()
-            .x_desc(self.x_label.as_str())
+        let x_label = self.x_label_drawn(self.time_span());
+        crate::styled_mesh!(chart)
+            .x_desc(x_label.as_str())
             .y_desc(self.y_label.as_str())
-            .label_style((FONT, 16))
-            .axis_desc_style((FONT, 19))
             .x_label_formatter(&|v| tick(snap(*v, zx) * sx))
             .y_label_formatter(&|v| tick(snap(*v, zy) * sy))
-            .light_line_style(RGBColor(235, 235, 235))
             .draw()
-            .map_err(err)?;
+            .map_err(&err)?;
         // the parts first, the totals last (on top), thicker and in black
         let (totals, parts): (Vec<Trace>, Vec<Trace>) = series.into_iter().partition(|t| t.total);
         for t in parts.into_iter().chain(totals) {
             let (color, width) = if t.total {
-                (BLACK, 3)
+                (style::TOTAL_COLOUR, style::TOTAL_LINE)
             } else {
-                (PALETTE[t.colour % PALETTE.len()], 2)
+                (t.colour, style::LINE)
             };
+            if self.points {
+                chart
+                    .draw_series(
+                        t.pts
+                            .iter()
+                            .map(|&p| Circle::new(p, style::POINT_RADIUS, color.filled())),
+                    )
+                    .map_err(&err)?;
+            }
             chart
                 .draw_series(LineSeries::new(t.pts, color.stroke_width(width)))
-                .map_err(err)?
-                .label(t.label)
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 24, y)], color.stroke_width(width + 1))
-                });
+                .map_err(&err)?;
         }
-        chart
-            .configure_series_labels()
-            .label_font((FONT, 16))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(corner)
-            .draw()
-            .map_err(err)?;
-        root.present().map_err(err)?;
+        legend.draw(&strip)?;
+        root.present().map_err(&err)?;
         Ok(())
+    }
+}
+
+impl Figure for LogLogPlot {
+    fn write_svg(&self, path: &Path) -> Result<()> {
+        style::write_svg(path, self.size_for(SIZE), |root| self.draw(root))
+    }
+
+    fn write_png(&self, path: &Path) -> Result<()> {
+        style::write_png(path, self.size_for(SIZE), |root| self.draw(root))
+    }
+}
+
+/// Several plots stacked in panels under one title, one quantity (one
+/// unit) per panel: e.g. position, velocity and force of a simulation on
+/// the same time axis. Each panel has its own y axis, numbers and legend.
+#[derive(Clone, Debug)]
+pub struct Panels {
+    /// Title above the panels.
+    pub title: String,
+    /// The panels, top to bottom.
+    pub panels: Vec<LogLogPlot>,
+}
+
+/// Height of the axes of one panel, px.
+const PANEL_HEIGHT: u32 = 300;
+/// Height of the title strip of [`Panels`], px.
+const PANELS_TITLE: u32 = 50;
+
+impl Panels {
+    /// Panels under a title.
+    pub fn new(title: impl Into<String>, panels: Vec<LogLogPlot>) -> Self {
+        Panels {
+            title: title.into(),
+            panels,
+        }
+    }
+
+    fn heights(&self) -> Vec<u32> {
+        self.panels
+            .iter()
+            .map(|p| p.size_for((SIZE.0, PANEL_HEIGHT)).1)
+            .collect()
+    }
+
+    fn size(&self) -> (u32, u32) {
+        (SIZE.0, PANELS_TITLE + self.heights().iter().sum::<u32>())
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        let err = style::err(&self.title);
+        root.fill(&WHITE).map_err(&err)?;
+        let (head, mut rest) = root.split_vertically(PANELS_TITLE);
+        head.draw(&Text::new(
+            self.title.clone(),
+            (SIZE.0 as i32 / 2, PANELS_TITLE as i32 / 2),
+            (FONT, style::TITLE_PX).into_font().color(&BLACK).pos(
+                plotters::style::text_anchor::Pos::new(
+                    plotters::style::text_anchor::HPos::Center,
+                    plotters::style::text_anchor::VPos::Center,
+                ),
+            ),
+        ))
+        .map_err(&err)?;
+        for (p, h) in self.panels.iter().zip(self.heights()) {
+            let (this, below) = rest.split_vertically(h);
+            p.draw(this)?;
+            rest = below;
+        }
+        Ok(())
+    }
+}
+
+impl Figure for Panels {
+    fn write_svg(&self, path: &Path) -> Result<()> {
+        style::write_svg(path, self.size(), |root| self.draw(root))
+    }
+
+    fn write_png(&self, path: &Path) -> Result<()> {
+        style::write_png(path, self.size(), |root| self.draw(root))
     }
 }
 
@@ -385,8 +516,8 @@ impl LogLogPlot {
 /// order) and [`PlotBatch::draw`] renders every SVG and PNG in parallel.
 #[derive(Default)]
 pub struct PlotBatch {
-    /// (plot, SVG temporary path, PNG temporary path)
-    jobs: Vec<(LogLogPlot, PathBuf, PathBuf)>,
+    /// (figure, SVG temporary path, PNG temporary path)
+    jobs: Vec<(Box<dyn Figure>, PathBuf, PathBuf)>,
 }
 
 impl PlotBatch {
@@ -394,13 +525,13 @@ impl PlotBatch {
     /// temporaries, see [`crate::output`]); returns both final paths.
     pub fn queue(
         &mut self,
-        plot: LogLogPlot,
+        plot: impl Figure + 'static,
         out: &mut OutDir,
         stem: &str,
     ) -> Result<Vec<PathBuf>> {
         let (svg, png) = (format!("{stem}.svg"), format!("{stem}.png"));
         let (svg_path, png_path) = (out.path(&svg)?, out.path(&png)?);
-        self.jobs.push((plot, svg_path, png_path));
+        self.jobs.push((Box::new(plot), svg_path, png_path));
         Ok(vec![out.final_path(&svg), out.final_path(&png)])
     }
 
@@ -552,36 +683,6 @@ fn decimate(points: Vec<(f64, f64)>, xa: &Axis, bins: usize) -> Vec<(f64, f64)> 
     kept
 }
 
-/// The corner of the plot whose box (40 % of each axis) holds the fewest
-/// points, so the legend hides little.
-fn legend_corner(series: &[Trace], xa: &Axis, ya: &Axis) -> SeriesLabelPosition {
-    // (position, x range, y range) in fractions of the axes
-    let corners = [
-        (SeriesLabelPosition::UpperRight, (0.6, 1.0), (0.6, 1.0)),
-        (SeriesLabelPosition::UpperLeft, (0.0, 0.4), (0.6, 1.0)),
-        (SeriesLabelPosition::LowerLeft, (0.0, 0.4), (0.0, 0.4)),
-        (SeriesLabelPosition::LowerRight, (0.6, 1.0), (0.0, 0.4)),
-    ];
-    let count = |(xlo, xhi): (f64, f64), (ylo, yhi): (f64, f64)| {
-        series
-            .iter()
-            .flat_map(|t| t.pts.iter())
-            .filter(|&&(x, y)| {
-                let (u, v) = (xa.frac(x), ya.frac(y));
-                u >= xlo && u <= xhi && v >= ylo && v <= yhi
-            })
-            .count()
-    };
-    let mut best = (usize::MAX, SeriesLabelPosition::UpperRight);
-    for (pos, xr, yr) in corners {
-        let n = count(xr, yr);
-        if n < best.0 {
-            best = (n, pos);
-        }
-    }
-    best.1
-}
-
 /// The legend of a curve drawn once for several identical ones:
 /// `a = b` for two, `a and 3 identical (b, c, d)` for more (the first three
 /// named, then "...").
@@ -598,27 +699,6 @@ fn identical_label(first: &str, twins: &[String]) -> String {
         twins.len(),
         names.join(", ")
     )
-}
-
-/// Tick label: plain numbers for 0.01..10000, otherwise `1e-7` style.
-pub(crate) fn tick(v: f64) -> String {
-    if v == 0.0 {
-        return "0".into();
-    }
-    let a = v.abs();
-    if (1e-2..1e4).contains(&a) {
-        let s = format!("{v:.3}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        s.to_string()
-    } else {
-        let e = a.log10().floor() as i32;
-        let m = v / 10f64.powi(e);
-        if (m - 1.0).abs() < 1e-9 {
-            format!("1e{e}")
-        } else {
-            format!("{m:.1}e{e}")
-        }
-    }
 }
 
 #[cfg(test)]
@@ -808,13 +888,5 @@ mod tests {
             "axis stretched"
         );
         std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    #[test]
-    fn tick_labels() {
-        assert_eq!(tick(100.0), "100");
-        assert_eq!(tick(0.5), "0.5");
-        assert_eq!(tick(1e-7), "1e-7");
-        assert_eq!(tick(3e5), "3.0e5");
     }
 }
