@@ -81,18 +81,19 @@ mod tests {
     }
 }
 
-/// The model arguments shared by the commands on an assembly model
-/// (`gwsus tf`, `gwsus noise`, `gwsus statespace`): the model file (the
-/// embedded AIGO model without it), `--set` overrides and `--json`. Each
-/// command `#[command(flatten)]`s it and keeps its own help order with
-/// `mut_arg("json", ..)` (display order) where `--json` comes later.
+/// The model arguments of the commands whose model file is optional
+/// (`gwsus tf`, `gwsus noise`, `gwsus statespace`, `gwsus report`): the
+/// model file (the embedded AIGO model without it), `--set` overrides and
+/// `--json`. Each command `#[command(flatten)]`s it and words its help
+/// with `mut_arg(..)`; the commands whose model file is required flatten
+/// [`ModelFileArgs`], and the files a command writes go to [`OutArgs`]'s
+/// `--out DIR` (or the command's own `--out`, e.g. `report`'s with its
+/// default folder).
 ///
-/// Not flattened into `gwsus report` (its `MODEL` also takes chapter-2
-/// files, its `--set` says `KEY=VALUE` and names chapter-2 paths, and its
-/// `--out` has a default, `gwsus-report`), nor into the commands whose
-/// model file is required (`modes`, `sweep`, `montecarlo`, `optimize`) or
-/// another kind of file (`loop`, `damping`, `field`, `esd`, `pin`,
-/// `simulate`, `chain`): their help texts would change.
+/// Not flattened into the study commands (`sweep`, `montecarlo`,
+/// `optimize`): their `--json` lives in the shared `RunArgs` beside
+/// `--out`, `--resume` and `--shard`, so a flattened `--json` would be
+/// declared twice.
 #[derive(clap::Args, Debug, Clone)]
 pub struct ModelArgs {
     /// Model file (TOML). Without it, the embedded AIGO model.
@@ -114,4 +115,22 @@ pub struct OutArgs {
     /// Write the files (CSV, plots as SVG and PNG) into this folder.
     #[arg(long, value_name = "DIR")]
     pub out: Option<std::path::PathBuf>,
+}
+
+/// The model arguments of a command whose model file is required (`modes`,
+/// `violin-noise`, `loop`, `damping`, `field`, `esd`, `pin`, `simulate`,
+/// `chain`): the file, `--set` overrides and `--json`. Each command
+/// flattens it and names its kind of file with `mut_arg("file", ..)`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct ModelFileArgs {
+    /// Model file (TOML).
+    #[arg(value_name = "FILE")]
+    pub file: std::path::PathBuf,
+    /// Override a value of the file: `--set PATH=VALUE` (repeatable;
+    /// docs/conventions.md).
+    #[arg(long = "set", value_name = "PATH=VALUE")]
+    pub set: Vec<String>,
+    /// Print JSON instead of the tables.
+    #[arg(long)]
+    pub json: bool,
 }

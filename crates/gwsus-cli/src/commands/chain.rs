@@ -15,25 +15,18 @@ use gwsus::isolation::chain1d::ChainResponse;
 use gwsus::model::chain::ChainFile;
 use num_complex::Complex64;
 use serde::Serialize;
-use std::path::PathBuf;
 
 /// Arguments of `gwsus chain`.
 #[derive(clap::Args, Debug)]
+#[command(mut_arg("file", |a| a.help("1-D chain file (TOML with a `[chain]` table, e.g. examples/assembly/quad-1d.toml).")), mut_arg("set", |a| a.help(r#"Override a value of the file: `--set chain.temperature="120 K"` (repeatable; docs/conventions.md)."#)), mut_arg("json", |a| a.help("Print JSON instead of the table.")))]
 pub struct Args {
-    /// 1-D chain file (TOML with a `[chain]` table, e.g.
-    /// examples/assembly/quad-1d.toml).
-    pub file: PathBuf,
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub model: crate::args::ModelFileArgs,
     /// Frequencies (docs/conventions.md): a value, a list, FLO:FHI or
     /// gwinc's FLO:NPOINTS:FHI (log-spaced).
     #[arg(long, default_value = "1:200:1000")]
     pub freq: String,
-    /// Print JSON instead of the table.
-    #[arg(long)]
-    pub json: bool,
-    /// Override a value of the file: `--set chain.temperature="120 K"`
-    /// (repeatable; docs/conventions.md).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
 }
 
 #[derive(Serialize)]
@@ -86,8 +79,8 @@ struct Out {
 
 /// Run `gwsus chain`.
 pub fn run(args: Args) -> Result<()> {
-    let path = &args.file;
-    let text = super::read_with_sets::<ChainFile>(path, &args.set)?;
+    let path = &args.model.file;
+    let text = super::read_with_sets::<ChainFile>(path, &args.model.set)?;
     let chain = ChainFile::parse(&text)
         .and_then(|f| f.build())
         .with_context(|| format!("{}", path.display()))?;
@@ -126,7 +119,7 @@ pub fn run(args: Args) -> Result<()> {
     };
     // no exit 0 with a non-finite number (docs/reliability.md)
     crate::output::check_finite(&out)?;
-    if args.json {
+    if args.model.json {
         println!("{}", crate::output::json_pretty(&out)?);
         return Ok(());
     }

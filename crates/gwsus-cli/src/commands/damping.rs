@@ -29,20 +29,16 @@ use std::path::{Path, PathBuf};
 
 /// Arguments of `gwsus damping`.
 #[derive(clap::Args, Debug)]
+#[command(mut_arg("file", |a| a.help("Damping file (TOML), e.g. examples/electrostatic/aigo_damping.toml.")), mut_arg("set", |a| a.help("Override a value of the damping file: `--set loop.L.kd=2` (repeatable; see docs/model.md).")), mut_arg("json", |a| a.help("Print machine-readable JSON instead of a table.")))]
 pub struct Args {
-    /// Damping file (TOML), e.g. examples/electrostatic/aigo_damping.toml.
-    pub file: PathBuf,
-    /// Print machine-readable JSON instead of a table.
-    #[arg(long)]
-    pub json: bool,
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub model: crate::args::ModelFileArgs,
     /// Write spectra and time-response plots (SVG and PNG) and CSV files
     /// into this folder.
-    #[arg(long, visible_alias = "out", value_name = "DIR")]
+    /// (`--plot DIR` is the older spelling of `--out DIR`.)
+    #[arg(long = "out", visible_alias = "plot", value_name = "DIR")]
     pub plot: Option<PathBuf>,
-    /// Override a value of the damping file: `--set loop.L.kd=2` (repeatable;
-    /// see docs/model.md).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
 }
 
 #[derive(Serialize)]
@@ -77,8 +73,8 @@ struct StepSummary<'a> {
 
 /// Run the command.
 pub fn run(args: Args) -> Result<()> {
-    let path = &args.file;
-    let text = super::read_with_sets::<DampingFile>(path, &args.set)?;
+    let path = &args.model.file;
+    let text = super::read_with_sets::<DampingFile>(path, &args.model.set)?;
     let spec =
         gwsus::model::damping::parse(&text).with_context(|| format!("{}", path.display()))?;
     let model_path = path
@@ -137,7 +133,7 @@ pub fn run(args: Args) -> Result<()> {
         };
         // checked for the table too (issue 15 item 4)
         crate::output::check_finite(&j)?;
-        if args.json {
+        if args.model.json {
             println!("{}", crate::output::json_pretty(&j)?);
         } else {
             print!("{}", table(&report));
@@ -358,24 +354,35 @@ fn write_outputs(out: &mut crate::output::OutDir, r: &DampingReport) -> Result<(
         let pts = |v: &[f64]| -> Vec<(f64, f64)> {
             d.t_s.iter().copied().zip(v.iter().copied()).collect()
         };
-        let mut p = LogLogPlot::new(
-            format!("decay of an initial {} offset", name[j]),
-            "time (s)",
-            unit[j].to_string(),
-        )
-        .x_scale(Scale::Linear)
-        .y_scale(Scale::Linear)
-        .series("undamped", pts(&d.open[j]))
-        .series("damped", pts(&d.closed[j]));
+        // one quantity (one unit) per panel: the offset degree of
+        // freedom, then each cross-coupled one
+        let mut panels = vec![
+            LogLogPlot::new("", "time", format!("{} ({})", DOFS[j], unit[j]))
+                .time_axis()
+                .y_scale(Scale::Linear)
+                .series("undamped", pts(&d.open[j]))
+                .series("damped", pts(&d.closed[j])),
+        ];
         for (k, other) in DOFS.iter().enumerate() {
             if k != j {
-                p = p.series(
-                    format!("damped, {other} (cross-coupling, {})", unit[k]),
-                    pts(&d.closed[k]),
+                panels.push(
+                    LogLogPlot::new("", "time", format!("{other} ({})", unit[k]))
+                        .time_axis()
+                        .y_scale(Scale::Linear)
+                        .series(
+                            format!("damped, {other} (cross-coupling)"),
+                            pts(&d.closed[k]),
+                        ),
                 );
             }
         }
-        p.write_all(out, &format!("damping_decay_{}", d.dof))?;
+        let mut batch = crate::plot::PlotBatch::default();
+        batch.queue(
+            crate::plot::Panels::new(format!("decay of an initial {} offset", name[j]), panels),
+            out,
+            &format!("damping_decay_{}", d.dof),
+        )?;
+        batch.draw()?;
     }
     for d in &r.steps {
         let j = DOFS.iter().position(|x| *x == d.dof).unwrap_or(0);
@@ -397,10 +404,10 @@ fn write_outputs(out: &mut crate::output::OutDir, r: &DampingReport) -> Result<(
                 name[j],
                 super::num(d.setpoint)
             ),
-            "time (s)",
-            unit[j].to_string(),
+            "time",
+            format!("{} ({})", DOFS[j], unit[j]),
         )
-        .x_scale(Scale::Linear)
+        .time_axis()
         .y_scale(Scale::Linear)
         .series(
             "set point",

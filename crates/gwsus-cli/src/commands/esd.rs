@@ -14,31 +14,26 @@
 
 use anyhow::{Context, Result};
 use gwsus::model::esd::EsdFile;
-use std::path::PathBuf;
 
 /// Arguments of `gwsus esd`.
 #[derive(clap::Args, Debug)]
+#[command(mut_arg("file", |a| a.help("Actuator file (TOML), e.g. examples/electrostatic/aigo_actuator.toml.")), mut_arg("set", |a| a.help("Override a value of the file: `--set PATH=VALUE` (repeatable; see docs/model.md).")), mut_arg("json", |a| a.help("Print machine-readable JSON instead of a table.")))]
 pub struct Args {
-    /// Actuator file (TOML), e.g. examples/electrostatic/aigo_actuator.toml.
-    pub file: PathBuf,
-    /// Print machine-readable JSON instead of a table.
-    #[arg(long)]
-    pub json: bool,
-    /// Override a value of the file: `--set PATH=VALUE` (repeatable; see
-    /// docs/model.md).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub model: crate::args::ModelFileArgs,
 }
 
 /// Run `gwsus esd`.
 pub fn run(args: Args) -> Result<()> {
-    let text = super::read_with_sets::<EsdFile>(&args.file, &args.set)?;
-    let ctx = || format!("in {}", args.file.display());
+    let text = super::read_with_sets::<EsdFile>(&args.model.file, &args.model.set)?;
+    let ctx = || format!("in {}", args.model.file.display());
     let f = EsdFile::parse(&text).with_context(ctx)?;
     // A `[capacitance.field]` file is read relative to this one.
     let field_text = match f.field_file() {
         Some(rel) => {
             let path = args
+                .model
                 .file
                 .parent()
                 .map(|p| p.join(rel))
@@ -46,7 +41,7 @@ pub fn run(args: Args) -> Result<()> {
             Some(std::fs::read_to_string(&path).with_context(|| {
                 format!(
                     "in {}: capacitance.field.file = {:?}: reading {}",
-                    args.file.display(),
+                    args.model.file.display(),
                     rel,
                     path.display()
                 )
@@ -57,7 +52,7 @@ pub fn run(args: Args) -> Result<()> {
     let bar = super::field::SlowBar::new("field", f.solve_count());
     let r = f
         .evaluate(
-            &args.file.display().to_string(),
+            &args.model.file.display().to_string(),
             field_text.as_deref(),
             &|n| bar.add(n),
         )
@@ -71,7 +66,7 @@ pub fn run(args: Args) -> Result<()> {
     let bias = f.drive.bias.si;
     // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
     crate::output::check_finite(&r)?;
-    if args.json {
+    if args.model.json {
         println!("{}", crate::output::json_pretty(&r)?);
         return Ok(());
     }

@@ -15,21 +15,16 @@ use std::path::{Path, PathBuf};
 
 /// Arguments of `gwsus field`.
 #[derive(clap::Args, Debug)]
+#[command(mut_arg("file", |a| a.help("Field problem file (TOML), e.g. examples/electrostatic/thesis_comb.toml.")), mut_arg("set", |a| a.help("Override a value of the file: `--set PATH=VALUE` (repeatable; see docs/model.md).")), mut_arg("json", |a| a.help("Print machine-readable JSON instead of a table.")))]
 pub struct Args {
-    /// Field problem file (TOML), e.g. examples/electrostatic/thesis_comb.toml.
-    pub file: PathBuf,
-    /// Print machine-readable JSON instead of a table.
-    #[arg(long)]
-    pub json: bool,
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub model: crate::args::ModelFileArgs,
     /// Write the plots (potential map with its colour bar and outlines,
     /// studies), each as SVG and PNG, into this folder (`--plot DIR` is
     /// the older spelling).
     #[arg(long = "out", visible_alias = "plot", value_name = "DIR")]
     pub plot: Option<PathBuf>,
-    /// Override a value of the file: `--set PATH=VALUE` (repeatable; see
-    /// docs/model.md).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
 }
 
 /// Read and parse a field file, with `--set` overrides and the file name in
@@ -86,14 +81,14 @@ impl SlowBar {
 
 /// Run `gwsus field`.
 pub fn run(args: Args) -> Result<()> {
-    let file = read(&args.file, &args.set)?;
-    let ctx = || format!("in {}", args.file.display());
+    let file = read(&args.model.file, &args.model.set)?;
+    let ctx = || format!("in {}", args.model.file.display());
     // `evaluate` checks the whole file (every mesh size, issue 15 item 2)
     // before its first solve.
     let problem = file.problem();
     let bar = SlowBar::new("field", file.solve_count());
     let run = file
-        .evaluate(&args.file.display().to_string(), &|n| bar.add(n))
+        .evaluate(&args.model.file.display().to_string(), &|n| bar.add(n))
         .with_context(ctx)?;
     bar.finish();
     let (report, res) = (run.report, run.base);
@@ -164,7 +159,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
     crate::output::check_finite(&report)?;
-    if args.json {
+    if args.model.json {
         println!("{}", crate::output::json_pretty(&report)?);
         return Ok(());
     }

@@ -11,19 +11,15 @@ use std::path::PathBuf;
 
 /// Arguments of `gwsus loop`.
 #[derive(clap::Args, Debug)]
+#[command(mut_arg("file", |a| a.help("Loop file (TOML).")), mut_arg("set", |a| a.help("Override a value of the loop file: `--set plant.dc_gain=0.01` (repeatable; docs/conventions.md).")), mut_arg("json", |a| a.help("Print machine-readable JSON instead of tables.")))]
 pub struct Args {
-    /// Loop file (TOML).
-    pub file: PathBuf,
-    /// Print machine-readable JSON instead of tables.
-    #[arg(long)]
-    pub json: bool,
-    /// Write Bode, Nyquist and noise/RMS plots (SVG and PNG) into this folder.
-    #[arg(long, visible_alias = "out", value_name = "DIR")]
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub model: crate::args::ModelFileArgs,
+    /// Write Bode, Nyquist and noise/RMS plots (SVG and PNG) into this
+    /// folder (`--plot DIR` is the older spelling).
+    #[arg(long = "out", visible_alias = "plot", value_name = "DIR")]
     pub plot: Option<PathBuf>,
-    /// Override a value of the loop file: `--set plant.dc_gain=0.01`
-    /// (repeatable; docs/conventions.md).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
     /// Evaluate the closed-loop transfers (sensitivity S = 1/(1+L),
     /// complementary T = L/(1+L), closed-loop plant P/(1+L) and controller
     /// H/(1+L)) at these frequencies, from the loop's own plant and
@@ -88,10 +84,15 @@ pub fn run(args: Args) -> Result<()> {
         Some(t) => Some(gwsus::freq::parse_freq_spec(t).context("--freq")?),
         None => None,
     };
-    let text = super::read_with_sets::<LoopSpec>(&args.file, &args.set)?;
-    let spec =
-        LoopSpec::from_toml(&text).with_context(|| format!("loop file {}", args.file.display()))?;
-    let dir = args.file.parent().map(PathBuf::from).unwrap_or_default();
+    let text = super::read_with_sets::<LoopSpec>(&args.model.file, &args.model.set)?;
+    let spec = LoopSpec::from_toml(&text)
+        .with_context(|| format!("loop file {}", args.model.file.display()))?;
+    let dir = args
+        .model
+        .file
+        .parent()
+        .map(PathBuf::from)
+        .unwrap_or_default();
     let read = |rel: &str| -> Result<String, ControlError> {
         let p = dir.join(rel);
         std::fs::read_to_string(&p).map_err(|e| ControlError::Data {
@@ -100,19 +101,19 @@ pub fn run(args: Args) -> Result<()> {
     };
     let r = spec
         .run(&read)
-        .with_context(|| format!("loop file {}", args.file.display()))?;
+        .with_context(|| format!("loop file {}", args.model.file.display()))?;
     let a = &r.analysis;
     if let Stability::Undetermined { reason } = &a.stability {
         bail!(
             "loop file {}: stability undetermined: {reason}",
-            args.file.display()
+            args.model.file.display()
         );
     }
     let stable = a.stability.is_stable().unwrap_or(false);
     let at = match &freq {
         Some(f) => Some(
             spec.closed_loop_at(&read, f)
-                .with_context(|| format!("loop file {}: --freq", args.file.display()))?,
+                .with_context(|| format!("loop file {}: --freq", args.model.file.display()))?,
         ),
         None => None,
     };
@@ -151,11 +152,11 @@ pub fn run(args: Args) -> Result<()> {
         }
         .value();
         crate::output::check_finite(&out)?;
-        if args.json {
+        if args.model.json {
             println!("{}", crate::output::json_pretty(&out)?);
         }
     }
-    if !args.json {
+    if !args.model.json {
         println!("loop: {}", spec.name);
         if let Some(d) = &spec.description {
             println!("      {d}");
@@ -249,7 +250,7 @@ pub fn run(args: Args) -> Result<()> {
             );
         }
     }
-    if let (Some(p), false) = (&at, args.json) {
+    if let (Some(p), false) = (&at, args.model.json) {
         println!("closed-loop transfers (S = 1/(1+L), T = L/(1+L), L = P H):");
         if spec.plant.csv.is_some() {
             println!("  the CSV plant is interpolated between its samples (ln |P| and phase linear in ln f)");
@@ -341,7 +342,7 @@ pub fn run(args: Args) -> Result<()> {
             )?;
         }
         out.commit()?;
-        if !args.json {
+        if !args.model.json {
             println!("plots written to {}", d.display());
         }
     }

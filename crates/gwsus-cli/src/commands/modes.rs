@@ -24,25 +24,17 @@ use std::path::{Path, PathBuf};
 
 /// Arguments of `gwsus modes`.
 #[derive(clap::Args, Debug)]
+#[command(mut_arg("file", |a| a.help("Element-problem file (TOML, see docs/elements.md), or an assembly model file with `[[body]]` (docs/model.md).")), mut_arg("set", |a| a.help(r#"Override a value of the file: `--set section[1].fibre.radius="250 um"` on an element problem, `--set model.elements=massless` on an assembly (repeatable; docs/conventions.md)."#)), mut_arg("json", |a| a.help(r#"Print JSON: { "modes": [ { index, frequency_hz, motion, direction, dilution, loss_angle, q, end_amplitude_sq: [top, bottom] } ] }."#)))]
 pub struct Args {
-    /// Element-problem file (TOML, see docs/elements.md), or an assembly
-    /// model file with `[[body]]` (docs/model.md).
-    pub file: PathBuf,
-    /// Override a value of the file: `--set section[1].fibre.radius="250 um"`
-    /// on an element problem, `--set model.elements=massless` on an
-    /// assembly (repeatable; docs/conventions.md).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub model: crate::args::ModelFileArgs,
     /// Upper frequency limit: modes strictly below it ("5 kHz" or Hz).
     #[arg(long, default_value = "5000")]
     pub fmax: String,
     /// Only this motion.
     #[arg(long, value_enum)]
     pub motion: Option<MotionArg>,
-    /// Print JSON: { "modes": [ { index, frequency_hz, motion, direction,
-    /// dilution, loss_angle, q, end_amplitude_sq: [top, bottom] } ] }.
-    #[arg(long)]
-    pub json: bool,
     /// Write each mode's mass-normalised shape (CSV) and a plot of the
     /// first ones (shapes.svg and shapes.png) into this folder (`--shapes
     /// DIR` is the older spelling of the same flag).
@@ -140,11 +132,11 @@ fn run_assembly(a: &Args) -> Result<()> {
     if a.shapes.is_some() {
         anyhow::bail!("--shapes applies to element problems only");
     }
-    let asm = super::assembly_cmds::load(&Some(a.file.clone()), &a.set)?;
+    let asm = super::assembly_cmds::load(&Some(a.model.file.clone()), &a.model.set)?;
     let fmax = parse_freq("--fmax", &a.fmax)?;
     let modes = asm
         .modes(fmax)
-        .with_context(|| format!("{} (--fmax {})", a.file.display(), a.fmax))?;
+        .with_context(|| format!("{} (--fmax {})", a.model.file.display(), a.fmax))?;
     let modes: Vec<_> = modes
         .into_iter()
         .filter(|m| match a.motion {
@@ -156,7 +148,7 @@ fn run_assembly(a: &Args) -> Result<()> {
         .collect();
     let rows: Vec<ModeRow> = modes.iter().map(mode_row).collect();
     let groups = mode_groups(&rows);
-    if a.json {
+    if a.model.json {
         #[derive(Serialize)]
         struct Doc<'a> {
             model: &'a str,
@@ -222,12 +214,12 @@ fn run_assembly(a: &Args) -> Result<()> {
 
 /// Run `gwsus modes`.
 pub fn run(a: Args) -> Result<()> {
-    let text = std::fs::read_to_string(&a.file)
-        .with_context(|| format!("reading {}", a.file.display()))?;
+    let text = std::fs::read_to_string(&a.model.file)
+        .with_context(|| format!("reading {}", a.model.file.display()))?;
     if is_assembly(&text) {
         return run_assembly(&a);
     }
-    let p = load(&a.file, &a.set)?;
+    let p = load(&a.model.file, &a.model.set)?;
     let fmax = parse_freq("--fmax", &a.fmax)?;
     let motions = a.motion.map(|m| {
         vec![match m {
@@ -244,10 +236,10 @@ pub fn run(a: Args) -> Result<()> {
     };
     let modes = p
         .modes(&opts)
-        .with_context(|| format!("{} (--fmax {})", a.file.display(), a.fmax))?;
+        .with_context(|| format!("{} (--fmax {})", a.model.file.display(), a.fmax))?;
     // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
     crate::output::check_finite(&to_json(&modes))?;
-    if a.json {
+    if a.model.json {
         println!("{}", crate::output::json_pretty(&to_json(&modes))?);
     } else {
         println!(
@@ -333,7 +325,7 @@ pub fn run(a: Args) -> Result<()> {
                 .write_all(&mut out, "shapes")?;
         }
         out.commit()?;
-        if !a.json {
+        if !a.model.json {
             println!("shapes written to {}", dir.display());
         }
     }

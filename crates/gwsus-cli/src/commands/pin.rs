@@ -24,20 +24,15 @@ use std::path::PathBuf;
 
 /// Arguments of `gwsus pin`.
 #[derive(clap::Args, Debug)]
+#[command(mut_arg("file", |a| a.help("Pin file (TOML, docs/pin.md).")), mut_arg("set", |a| a.help(r#"Override a value of the file: `--set pin.exposed_length="4 mm"` (repeatable; docs/conventions.md)."#)), mut_arg("json", |a| a.help("Print JSON instead of the table.")))]
 pub struct Args {
-    /// Pin file (TOML, docs/pin.md).
-    pub file: PathBuf,
-    /// Print JSON instead of the table.
-    #[arg(long)]
-    pub json: bool,
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub model: crate::args::ModelFileArgs,
     /// Write pin.json, deflection.csv and the deflection plot
     /// (deflection.svg, .png) into this folder.
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Override a value of the file: `--set pin.exposed_length="4 mm"`
-    /// (repeatable; docs/conventions.md).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
 }
 
 /// One contact.
@@ -119,8 +114,8 @@ pub struct PinOutput {
 
 /// Run `gwsus pin`.
 pub fn run(args: Args) -> Result<()> {
-    let path = args.file.display().to_string();
-    let text = super::read_with_sets::<PinFile>(&args.file, &args.set)?;
+    let path = args.model.file.display().to_string();
+    let text = super::read_with_sets::<PinFile>(&args.model.file, &args.model.set)?;
     let model = PinFile::from_toml(&text)
         .and_then(|f| f.to_model())
         .with_context(|| path.clone())?;
@@ -198,7 +193,7 @@ pub fn run(args: Args) -> Result<()> {
             eprintln!("wrote {}", p.display());
         }
     }
-    if args.json {
+    if args.model.json {
         println!("{}", json_pretty(&out)?);
         return Ok(());
     }

@@ -26,23 +26,27 @@ use std::path::PathBuf;
 
 /// Arguments of `gwsus report`.
 #[derive(clap::Args, Debug)]
+#[command(
+    mut_arg("model", |a| a.help(
+        "Model file (TOML): an assembly model (docs/model.md), or a chapter-2 \
+         `[suspension]` file. Without it, the embedded AIGO assembly model."
+    )),
+    mut_arg("set", |a| a.help(
+        "Override a model value without editing the file, e.g. \
+         `--set element.ribbon.thickness=\"50 um\"` (assembly models; the report \
+         uses exact elements unless `model.elements` is set) or \
+         `--set suspension.profile.ribbon.thickness=\"50 um\"` (chapter-2 files) \
+         (repeatable)."
+    )),
+    mut_arg("json", |a| a.help("Print machine-readable JSON instead of tables."))
+)]
 pub struct Args {
-    /// Model file (TOML): an assembly model (docs/model.md), or a chapter-2
-    /// `[suspension]` file. Without it, the embedded AIGO assembly model.
-    pub model: Option<PathBuf>,
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub common: crate::args::ModelArgs,
     /// Output folder for tables and plots.
-    #[arg(long, default_value = "gwsus-report")]
+    #[arg(long, value_name = "DIR", default_value = "gwsus-report")]
     pub out: PathBuf,
-    /// Print machine-readable JSON instead of tables.
-    #[arg(long)]
-    pub json: bool,
-    /// Override a model value without editing the file, e.g.
-    /// `--set element.ribbon.thickness="50 um"` (assembly models; the report
-    /// uses exact elements unless `model.elements` is set) or
-    /// `--set suspension.profile.ribbon.thickness="50 um"` (chapter-2 files)
-    /// (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub sets: Vec<String>,
 }
 
 use gwsus::freq::log_per_decade;
@@ -304,21 +308,27 @@ pub fn is_chapter2(text: &str) -> bool {
 /// Run `gwsus report`: the assembly report (the embedded AIGO assembly
 /// model without MODEL), or the chapter-2 report for a `[suspension]` file.
 pub fn run(args: Args) -> Result<()> {
-    let text = match &args.model {
+    let text = match &args.common.model {
         Some(p) => std::fs::read_to_string(p)
             .with_context(|| format!("cannot read model file {}", p.display()))?,
         None => super::report_assembly::embedded().to_string(),
     };
     if !is_chapter2(&text) {
-        let source = match &args.model {
+        let source = match &args.common.model {
             Some(p) => p.display().to_string(),
             None => "embedded AIGO model".to_string(),
         };
-        return super::report_assembly::run(&text, &source, &args.sets, &args.out, args.json);
+        return super::report_assembly::run(
+            &text,
+            &source,
+            &args.common.set,
+            &args.out,
+            args.common.json,
+        );
     }
-    let model = match &args.model {
-        Some(p) => crate::model::from_path(p, &args.sets)?,
-        None => crate::model::embedded(&args.sets)?,
+    let model = match &args.common.model {
+        Some(p) => crate::model::from_path(p, &args.common.set)?,
+        None => crate::model::embedded(&args.common.set)?,
     };
     for w in &model.warnings {
         warn(w);
@@ -344,7 +354,7 @@ pub fn run(args: Args) -> Result<()> {
     let json = crate::output::json_pretty(&report)?;
     out.write("report.json", &json)?;
     out.commit()?;
-    if args.json {
+    if args.common.json {
         println!("{json}");
     } else {
         print_table(&report);

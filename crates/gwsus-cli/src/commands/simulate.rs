@@ -44,11 +44,11 @@ pub enum Response {
 
 /// Arguments of `gwsus simulate`.
 #[derive(clap::Args, Debug)]
+#[command(mut_arg("file", |a| a.help("A mirror-stop file (with a `[mirror_stop]` table, e.g. examples/control/mirror_stop.toml) or a loop file (with `--response`).")), mut_arg("set", |a| a.help(r#"Override a value of the file: `--set mirror_stop.tau="0.3 ms"` (repeatable; docs/conventions.md)."#)), mut_arg("json", |a| a.help("Print machine-readable JSON instead of the summary.")))]
 pub struct Args {
-    /// A mirror-stop file (with a `[mirror_stop]` table, e.g.
-    /// examples/control/mirror_stop.toml) or a loop file (with
-    /// `--response`).
-    pub file: PathBuf,
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub model: crate::args::ModelFileArgs,
     /// Loop files: the closed-loop response to simulate.
     #[arg(long, value_enum)]
     pub response: Option<Response>,
@@ -65,13 +65,6 @@ pub struct Args {
     /// End time ("5 ms"). Default: from the time constants.
     #[arg(long = "t-end", value_name = "T", allow_hyphen_values = true)]
     pub t_end: Option<String>,
-    /// Override a value of the file: `--set mirror_stop.tau="0.3 ms"`
-    /// (repeatable; docs/conventions.md).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
-    /// Print machine-readable JSON instead of the summary.
-    #[arg(long)]
-    pub json: bool,
     /// Write the time series as CSV into this folder (`trajectory.csv`
     /// for a mirror stop, `response.csv` for a loop) with its plot as SVG
     /// and PNG (`trajectory.*`: position, velocity and force in three
@@ -103,7 +96,7 @@ pub fn run(args: Args) -> Result<()> {
         dt_s: time_flag("--dt", &args.dt)?,
         t_end_s: time_flag("--t-end", &args.t_end)?,
     };
-    let file = &args.file;
+    let file = &args.model.file;
     let text =
         std::fs::read_to_string(file).with_context(|| format!("reading {}", file.display()))?;
     let ctx = || format!("simulation file {}", file.display());
@@ -124,7 +117,7 @@ pub fn run(args: Args) -> Result<()> {
                 file.display()
             );
         }
-        let text = super::apply_sets::<SimulationFile>(&text, &args.set)
+        let text = super::apply_sets::<SimulationFile>(&text, &args.model.set)
             .with_context(|| file.display().to_string())?;
         let r = SimulationFile::from_toml(&text)
             .and_then(|f| f.run(times))
@@ -143,7 +136,7 @@ pub fn run(args: Args) -> Result<()> {
             Some(t) => Transfer::parse(t).context("--transfer")?,
             None => Transfer::default(),
         };
-        let text = super::apply_sets::<LoopSpec>(&text, &args.set)
+        let text = super::apply_sets::<LoopSpec>(&text, &args.model.set)
             .with_context(|| file.display().to_string())?;
         let spec =
             LoopSpec::from_toml(&text).with_context(|| format!("loop file {}", file.display()))?;
@@ -213,7 +206,7 @@ fn mirror_stop_output(args: &Args, r: &MirrorStopReport) -> Result<()> {
     for w in &r.warnings {
         super::warn(w);
     }
-    if args.json {
+    if args.model.json {
         println!("{}", crate::output::json_pretty(&doc)?);
     } else {
         println!("simulate: {}", r.name);
@@ -288,7 +281,7 @@ fn mirror_stop_output(args: &Args, r: &MirrorStopReport) -> Result<()> {
         plots.queue(plot.clone(), &mut out, "trajectory")?;
         plots.draw()?;
         out.commit()?;
-        if !args.json {
+        if !args.model.json {
             println!(
                 "trajectory written to {} (plots trajectory.svg, trajectory.png)",
                 d.join("trajectory.csv").display()
@@ -297,7 +290,7 @@ fn mirror_stop_output(args: &Args, r: &MirrorStopReport) -> Result<()> {
     }
     if let Some(p) = &args.plot {
         write_plot(p, &plot)?;
-        if !args.json {
+        if !args.model.json {
             println!("plot written to {}", p.display());
         }
     }
@@ -355,7 +348,7 @@ fn loop_output(args: &Args, r: &LoopResponseReport) -> Result<()> {
         Transfer::ClosedLoopPlant => "P/(1+L)",
         Transfer::ClosedLoopController => "H/(1+L)",
     };
-    if args.json {
+    if args.model.json {
         println!("{}", crate::output::json_pretty(&doc)?);
     } else {
         println!("simulate: {}", r.name);
@@ -421,7 +414,7 @@ fn loop_output(args: &Args, r: &LoopResponseReport) -> Result<()> {
         out.write("response.csv", csv)?;
         plot.write_all(&mut out, "response")?;
         out.commit()?;
-        if !args.json {
+        if !args.model.json {
             println!(
                 "response written to {} (plots response.svg, response.png)",
                 d.join("response.csv").display()
@@ -430,7 +423,7 @@ fn loop_output(args: &Args, r: &LoopResponseReport) -> Result<()> {
     }
     if let Some(p) = &args.plot {
         write_plot(p, &plot)?;
-        if !args.json {
+        if !args.model.json {
             println!("plot written to {}", p.display());
         }
     }

@@ -13,9 +13,11 @@ use std::path::PathBuf;
 
 /// Arguments of `gwsus violin-noise`.
 #[derive(clap::Args, Debug)]
+#[command(mut_arg("file", |a| a.help("Element-problem file (TOML).")), mut_arg("set", |a| a.help(r#"Override a value of the file: `--set element.section.1.ribbon.thickness="50 um"` (repeatable; see docs/model.md)."#)), mut_arg("json", |a| a.help("Print JSON.")))]
 pub struct Args {
-    /// Element-problem file (TOML).
-    pub file: PathBuf,
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub model: crate::args::ModelFileArgs,
     /// Frequencies (docs/conventions.md): a value, a comma list
     /// ("100, 1 kHz"), FLO:FHI or gwinc's FLO:NPOINTS:FHI ("10:2000:5000",
     /// log-spaced).
@@ -32,9 +34,6 @@ pub struct Args {
     /// (`--fmax-modes` is the older spelling.)
     #[arg(long = "fmax", alias = "fmax-modes", value_name = "F")]
     pub fmax_modes: Option<String>,
-    /// Print JSON.
-    #[arg(long)]
-    pub json: bool,
     /// Write the plot of both spectra as violin_noise.svg and
     /// violin_noise.png into this folder.
     #[arg(long, value_name = "DIR")]
@@ -43,10 +42,6 @@ pub struct Args {
     /// .png, else SVG (prefer `--out DIR`).
     #[arg(long, value_name = "FILE")]
     pub plot: Option<PathBuf>,
-    /// Override a value of the file: `--set element.section.1.ribbon.thickness="50 um"`
-    /// (repeatable; see docs/model.md).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
 }
 
 /// End on the command line.
@@ -105,7 +100,7 @@ fn freqs(s: &str) -> Result<Vec<f64>> {
 
 /// Run `gwsus violin-noise`.
 pub fn run(a: Args) -> Result<()> {
-    let p = load(&a.file, &a.set)?;
+    let p = load(&a.model.file, &a.model.set)?;
     let f = freqs(&a.freq)?;
     let (end, end_s) = match a.end {
         EndArg::Top => (End::Top, "top"),
@@ -148,7 +143,7 @@ pub fn run(a: Args) -> Result<()> {
     };
     // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
     crate::output::check_finite(&out)?;
-    if a.json {
+    if a.model.json {
         println!("{}", crate::output::json_pretty(&out)?);
     } else {
         println!(
@@ -195,7 +190,7 @@ pub fn run(a: Args) -> Result<()> {
             let mut out = crate::output::OutDir::create(dir, "violin-noise")?;
             plot.write_all(&mut out, "violin_noise")?;
             out.commit()?;
-            if !a.json {
+            if !a.model.json {
                 println!("plots written to {}", dir.display());
             }
         }

@@ -422,8 +422,9 @@ impl LogLogPlot {
                 .draw_series(LineSeries::new(t.pts, color.stroke_width(width)))
                 .map_err(&err)?;
         }
+        // presented by the writer ([`style::write_svg`]), so that panels
+        // can draw several plots on one canvas
         legend.draw(&strip)?;
-        root.present().map_err(&err)?;
         Ok(())
     }
 }
@@ -851,7 +852,11 @@ mod tests {
         );
         assert_eq!(t[2].label, "clamp");
         // the parts take the palette in order, the total none
-        assert!(t[0].total && !t[1].total && (t[1].colour, t[2].colour) == (0, 1));
+        assert!(
+            t[0].total
+                && !t[1].total
+                && (t[1].colour, t[2].colour) == (style::colour(0), style::colour(1))
+        );
         // two identical: a = b; a curve differing by 1e-9 stays its own
         let q = LogLogPlot::new("t", "x", "y")
             .series("a", pts(1.0))
@@ -868,8 +873,8 @@ mod tests {
         let last = svg.rfind("<polyline").unwrap();
         let tail = &svg[last..];
         assert!(
-            tail.contains("stroke=\"#000000\"") && tail.contains("stroke-width=\"4\""),
-            "the last polyline is the total's legend mark: {}",
+            tail.contains("stroke=\"#000000\"") && tail.contains("stroke-width=\"3\""),
+            "the last polyline is the total, black and 3 px: {}",
             &tail[..tail.len().min(200)]
         );
         // a negligible part does not stretch a log axis under a total: the
@@ -886,6 +891,149 @@ mod tests {
         assert!(
             !svg.contains("\n1e-30\n") && !svg.contains("\n1e-32\n"),
             "axis stretched"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// `(x, y, w, h)` of each `<rect>` of an SVG with the given stroke.
+    fn rects_with_stroke(svg: &str, stroke: &str) -> Vec<(f64, f64, f64, f64)> {
+        let attr = |tag: &str, name: &str| -> f64 {
+            let k = format!(" {name}=\"");
+            let i = tag.find(&k).unwrap() + k.len();
+            tag[i..i + tag[i..].find('"').unwrap()].parse().unwrap()
+        };
+        svg.split("<rect")
+            .skip(1)
+            .map(|t| &t[..t.find("/>").unwrap()])
+            .filter(|t| t.contains(&format!("stroke=\"{stroke}\"")))
+            .map(|t| {
+                (
+                    attr(t, "x"),
+                    attr(t, "y"),
+                    attr(t, "width"),
+                    attr(t, "height"),
+                )
+            })
+            .collect()
+    }
+
+    /// Every point of every `<polyline>` of an SVG (the curves: legend
+    /// marks are bars, not polylines).
+    fn polyline_points(svg: &str) -> Vec<(f64, f64)> {
+        svg.split("<polyline")
+            .skip(1)
+            .flat_map(|t| {
+                let i = t.find("points=\"").unwrap() + 8;
+                let pts = &t[i..i + t[i..].find('"').unwrap()];
+                pts.split_whitespace()
+                    .map(|p| {
+                        let (x, y) = p.split_once(',').unwrap();
+                        (x.parse().unwrap(), y.parse().unwrap())
+                    })
+                    .collect::<Vec<(f64, f64)>>()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn the_legend_covers_no_data() {
+        // curves filling every corner of the axes, and a long legend
+        let dir = std::env::temp_dir().join(format!("gwsus-legend-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut p = LogLogPlot::new("legend", "x", "y")
+            .x_scale(Scale::Linear)
+            .y_scale(Scale::Linear);
+        for k in 0..9 {
+            let pts = (0..=100)
+                .map(|i| {
+                    let x = i as f64 / 100.0;
+                    (x, (x * (k as f64 + 1.0) * 3.0).sin() * (1.0 + k as f64))
+                })
+                .collect();
+            p = p.series(format!("a curve with a long name, number {k}"), pts);
+        }
+        let path = dir.join("l.svg");
+        p.write_svg(&path).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        let boxes = rects_with_stroke(&svg, "#505050");
+        assert_eq!(boxes.len(), 1, "one legend box");
+        let (bx, by, bw, bh) = boxes[0];
+        let pts = polyline_points(&svg);
+        assert!(pts.len() > 900, "{} points", pts.len());
+        let under: Vec<_> = pts
+            .iter()
+            .filter(|&&(x, y)| x >= bx && x <= bx + bw && y >= by && y <= by + bh)
+            .collect();
+        assert!(under.is_empty(), "data under the legend: {:?}", &under[..1]);
+        // every label is in the legend
+        for k in 0..9 {
+            assert!(svg.contains(&format!("number {k}\n")), "label {k}");
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_material_keeps_its_colour_across_figures() {
+        let pts =
+            |k: f64| -> Vec<(f64, f64)> { (1..50).map(|i| (i as f64, k * i as f64)).collect() };
+        // sapphire is the first curve of one plot and the third of another
+        let a = LogLogPlot::new("a", "x", "y")
+            .material("sapphire", "sapphire", pts(1.0))
+            .material("silicon", "silicon", pts(2.0));
+        let b = LogLogPlot::new("b", "x", "y")
+            .series("something else", pts(3.0))
+            .material("niobium", "niobium", pts(4.0))
+            .material("sapphire", "sapphire fibre 20 K", pts(5.0))
+            .material("sapphire", "sapphire ribbon 300 K", pts(6.0));
+        let col = |p: &LogLogPlot, label: &str| {
+            p.clean()
+                .into_iter()
+                .find(|t| t.label == label)
+                .unwrap()
+                .colour
+        };
+        let sapphire = style::material_colour("sapphire");
+        assert_eq!(col(&a, "sapphire"), sapphire);
+        assert_eq!(col(&b, "sapphire fibre 20 K"), sapphire);
+        // a second curve of the same material: the colour faded
+        assert_eq!(col(&b, "sapphire ribbon 300 K"), style::faded(sapphire));
+        assert_ne!(col(&a, "silicon"), sapphire);
+    }
+
+    #[test]
+    fn time_axes_take_the_unit_of_the_span() {
+        let dir = std::env::temp_dir().join(format!("gwsus-time-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        // a 2 ms response: the axis reads ms, the ticks 0 .. 2
+        let pts: Vec<(f64, f64)> = (0..=200)
+            .map(|i| (i as f64 * 1e-5, (i as f64).sqrt()))
+            .collect();
+        let p = LogLogPlot::new("t", "time", "x (m)")
+            .time_axis()
+            .y_scale(Scale::Linear)
+            .series("x", pts.clone());
+        let panels = Panels::new(
+            "two quantities",
+            vec![
+                p.clone(),
+                LogLogPlot::new("", "time", "force (N)")
+                    .time_axis()
+                    .y_scale(Scale::Linear)
+                    .series("force", pts.iter().map(|&(t, y)| (t, -y)).collect()),
+            ],
+        );
+        let path = dir.join("p.svg");
+        panels.write_svg(&path).unwrap();
+        let svg = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(
+            svg.matches("\ntime (ms)\n").count(),
+            2,
+            "a time axis in ms per panel"
+        );
+        assert!(svg.contains("\nx (m)\n") && svg.contains("\nforce (N)\n"));
+        assert!(
+            svg.contains("\n2\n") && !svg.contains("\n0.002\n"),
+            "ticks in ms"
         );
         std::fs::remove_dir_all(&dir).unwrap();
     }

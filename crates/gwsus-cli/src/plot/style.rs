@@ -377,7 +377,11 @@ where
     use image::ImageEncoder;
     register_font();
     let mut pixels = vec![0u8; size.0 as usize * size.1 as usize * 3];
-    draw(BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area())?;
+    {
+        let root = BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area();
+        draw(root.clone())?;
+        root.present().map_err(err("PNG"))?;
+    }
     let file =
         std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
     PngEncoder::new_with_quality(
@@ -395,8 +399,11 @@ where
     F: FnOnce(DrawingArea<SVGBackend<'_>, Shift>) -> Result<()>,
 {
     register_font();
-    draw(SVGBackend::new(path, size).into_drawing_area())
-        .with_context(|| format!("drawing {}", path.display()))
+    let root = SVGBackend::new(path, size).into_drawing_area();
+    draw(root.clone()).with_context(|| format!("drawing {}", path.display()))?;
+    root.present()
+        .map_err(err("SVG"))
+        .with_context(|| format!("writing {}", path.display()))
 }
 
 /// A figure that can be written as SVG and as PNG (the same drawing on
