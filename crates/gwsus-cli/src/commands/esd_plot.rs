@@ -60,8 +60,21 @@ pub fn potential_map(sol: &FieldSolution, p: &ElectrodeProblem) -> Result<FieldM
         )
         .map(|(label, r)| Outline { label, rect: mm(r) })
         .collect();
+    let mut bodies: Vec<&str> = Vec::new();
+    for (present, name) in [
+        (!layout.conductors.is_empty(), "electrodes"),
+        (p.substrate.is_some(), "substrate"),
+        (p.test_mass.is_some(), "test mass"),
+    ] {
+        if present {
+            bodies.push(name);
+        }
+    }
     Ok(FieldMap {
-        title: "Potential, half cross-section".into(),
+        title: format!(
+            "Potential, half cross-section (outlined: {})",
+            bodies.join(", ")
+        ),
         x_label: "y or r (mm)".into(),
         y_label: "x (mm)".into(),
         x: (ya * 1e3, yb * 1e3),

@@ -103,13 +103,29 @@ impl FieldMap {
             }
         }
         chart.draw_series(cells).map_err(&err)?;
-        // the outlines, clipped to the view, each named inside
+        // the outlines, clipped to the view, each named inside; a body
+        // thinner than MIN_PX (an electrode of microns) is drawn MIN_PX
+        // thick about its centre so that it shows
+        const MIN_PX: f64 = 4.0;
+        let (pw, ph) = chart.plotting_area().dim_in_pixel();
+        let min_dx = MIN_PX * (self.x.1 - self.x.0) / pw.max(1) as f64;
+        let min_dy = MIN_PX * (self.y.1 - self.y.0) / ph.max(1) as f64;
+        let widen = |a: f64, b: f64, min: f64| {
+            if b - a < min {
+                let c = 0.5 * (a + b);
+                (c - 0.5 * min, c + 0.5 * min)
+            } else {
+                (a, b)
+            }
+        };
         for o in &self.outlines {
             let (x0, x1) = (o.rect.0.max(self.x.0), o.rect.1.min(self.x.1));
             let (y0, y1) = (o.rect.2.max(self.y.0), o.rect.3.min(self.y.1));
-            if x1 <= x0 || y1 <= y0 {
+            if x1 < x0 || y1 < y0 {
                 continue;
             }
+            let (x0, x1) = widen(x0, x1, min_dx);
+            let (y0, y1) = widen(y0, y1, min_dy);
             chart
                 .draw_series([PathElement::new(
                     vec![(x0, y0), (x1, y0), (x1, y1), (x0, y1), (x0, y0)],
