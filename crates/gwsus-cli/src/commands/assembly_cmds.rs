@@ -202,8 +202,8 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
             write!(csv, ",{kind}_{}_m_per_rthz", t.name)?;
         }
         csv.push('\n');
-        for i in 0..freqs.len() {
-            write!(csv, "{:.9e},{:.9e}", freqs[i], s.total[i])?;
+        for (i, f) in freqs.iter().enumerate() {
+            write!(csv, "{f:.9e},{:.9e}", s.total[i])?;
             for (_, t) in &terms {
                 write!(csv, ",{:.9e}", t.asd[i])?;
             }

@@ -256,6 +256,7 @@ fn mirror_stop_output(args: &Args, r: &MirrorStopReport) -> Result<()> {
                 name,
                 tr.t_s.iter().copied().zip(v.iter().copied()).collect(),
             )
+            .without_legend()
     };
     let plot = Panels::new(
         format!("{}: mirror stop", r.name),

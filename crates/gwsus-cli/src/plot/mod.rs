@@ -72,6 +72,8 @@ pub struct LogLogPlot {
     /// The x values are times in seconds, drawn in the unit their span
     /// calls for ([`style::time_unit`]) and labelled `x_label (unit)`.
     pub x_time: bool,
+    /// Draw the legend (off for a panel of one curve named by its axis).
+    pub legend: bool,
 }
 
 impl LogLogPlot {
@@ -90,7 +92,14 @@ impl LogLogPlot {
             y_scale: Scale::Log,
             points: false,
             x_time: false,
+            legend: true,
         }
+    }
+
+    /// No legend: a panel of one curve that its y label names.
+    pub fn without_legend(mut self) -> Self {
+        self.legend = false;
+        self
     }
 
     /// Mark each data point with a dot.
@@ -176,6 +185,9 @@ impl LogLogPlot {
     /// The legend of the curves (in drawing order: parts, then totals).
     fn legend(&self, series: &[Trace]) -> Legend {
         let mut l = Legend::default();
+        if !self.legend {
+            return l;
+        }
         for t in series
             .iter()
             .filter(|t| !t.total)

@@ -263,21 +263,24 @@ impl Legend {
             .unwrap_or(label.chars().count() as i32 * LEGEND_PX as i32 * 6 / 10)
     }
 
-    /// Columns and rows for a figure `width` px wide.
-    fn grid(&self, width: u32) -> (usize, usize) {
-        if self.entries.is_empty() {
-            return (0, 0);
-        }
-        let widest = self
-            .entries
+    /// Width of the widest entry, px.
+    fn widest(&self) -> i32 {
+        self.entries
             .iter()
             .map(|e| Self::text_width(&e.label))
             .max()
             .unwrap_or(0)
             + LEGEND_MARK
-            + 3 * LEGEND_PAD;
+            + 3 * LEGEND_PAD
+    }
+
+    /// Columns and rows for a figure `width` px wide.
+    fn grid(&self, width: u32) -> (usize, usize) {
+        if self.entries.is_empty() {
+            return (0, 0);
+        }
         let room = width as i32 - 2 * MARGIN as i32 - 2 * LEGEND_PAD;
-        let cols = ((room / widest.max(1)).max(1) as usize).min(self.entries.len());
+        let cols = ((room / self.widest().max(1)).max(1) as usize).min(self.entries.len());
         (cols, self.entries.len().div_ceil(cols))
     }
 
@@ -303,17 +306,25 @@ impl Legend {
         let e = err("legend");
         let (w, _) = area.dim_in_pixel();
         let (cols, rows) = self.grid(w);
-        let col_w = (w as i32 - 2 * MARGIN as i32) / cols as i32;
+        // columns as wide as the widest entry, spread over the width when
+        // the entries fill a row, else the box just fits them
+        let full = w as i32 - 2 * MARGIN as i32;
+        let col_w = if rows > 1 {
+            full / cols as i32
+        } else {
+            self.widest().min(full / cols as i32)
+        };
         let x0 = MARGIN as i32;
+        let x1 = (x0 + cols as i32 * col_w + LEGEND_PAD).min(w as i32 - MARGIN as i32);
         let y0 = 0;
         let box_h = rows as i32 * LEGEND_ROW as i32 + 2 * LEGEND_PAD;
         area.draw(&Rectangle::new(
-            [(x0, y0), (w as i32 - MARGIN as i32, y0 + box_h)],
+            [(x0, y0), (x1, y0 + box_h)],
             ShapeStyle::from(&WHITE).filled(),
         ))
         .map_err(&e)?;
         area.draw(&Rectangle::new(
-            [(x0, y0), (w as i32 - MARGIN as i32, y0 + box_h)],
+            [(x0, y0), (x1, y0 + box_h)],
             LEGEND_BORDER.stroke_width(THIN),
         ))
         .map_err(&e)?;
