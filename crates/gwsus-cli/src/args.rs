@@ -88,12 +88,8 @@ mod tests {
 /// with `mut_arg(..)`; the commands whose model file is required flatten
 /// [`ModelFileArgs`], and the files a command writes go to [`OutArgs`]'s
 /// `--out DIR` (or the command's own `--out`, e.g. `report`'s with its
-/// default folder).
-///
-/// Not flattened into the study commands (`sweep`, `montecarlo`,
-/// `optimize`): their `--json` lives in the shared `RunArgs` beside
-/// `--out`, `--resume` and `--shard`, so a flattened `--json` would be
-/// declared twice.
+/// default folder). `sweep` flattens it too (its model file required
+/// unless `sweep merge` is run).
 #[derive(clap::Args, Debug, Clone)]
 pub struct ModelArgs {
     /// Model file (TOML). Without it, the embedded AIGO model.
@@ -119,7 +115,7 @@ pub struct OutArgs {
 
 /// The model arguments of a command whose model file is required (`modes`,
 /// `violin-noise`, `loop`, `damping`, `field`, `esd`, `pin`, `simulate`,
-/// `chain`): the file, `--set` overrides and `--json`. Each command
+/// `chain`, `montecarlo`, `optimize`): the file, `--set` overrides and `--json`. Each command
 /// flattens it and names its kind of file with `mut_arg("file", ..)`.
 #[derive(clap::Args, Debug, Clone)]
 pub struct ModelFileArgs {

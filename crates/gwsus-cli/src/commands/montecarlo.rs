@@ -8,13 +8,18 @@
 use super::sweep::{execute, model_text, parse_shard, report, Header, RunArgs};
 use anyhow::{Context, Result};
 use gwsus::study::{MonteCarlo, Statistics};
-use std::path::PathBuf;
 
 /// Arguments of `gwsus montecarlo`.
 #[derive(clap::Args, Debug)]
+#[command(
+    mut_arg("file", |a| a.value_name("MODEL").help("Model file (element problem or assembly).")),
+    mut_arg("set", |a| a.help("Override a value of the model for every sample (repeatable).")),
+    mut_arg("json", |a| a.help("Print the samples as one JSON document on stdout."))
+)]
 pub struct Args {
-    /// Model file (element problem or assembly).
-    pub model: PathBuf,
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub common: crate::args::ModelFileArgs,
     /// A perturbation PATH=DIST: normal(MEAN, SD), uniform(LO, HI) or
     /// truncnormal(MEAN, SD, LO, HI), added to the file's value; with `%`
     /// on every number, relative (repeatable).
@@ -36,9 +41,6 @@ pub struct Args {
     /// A constraint METRIC>=X (the feasible column; repeatable).
     #[arg(long = "constraint", value_name = "METRIC>=X")]
     pub constraint: Vec<String>,
-    /// Override a value of the model for every sample (repeatable).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
     /// Mode-search limit of the mode metrics.
     #[arg(long, default_value = "5 kHz")]
     pub fmax: String,
@@ -85,7 +87,7 @@ pub fn stats_markdown(stats: &[Statistics]) -> String {
 
 /// Run `gwsus montecarlo`.
 pub fn run(a: Args) -> Result<()> {
-    let text = model_text(&a.model, &a.set)?;
+    let text = model_text(&a.common.file, &a.common.set)?;
     let fmax = super::modes::parse_freq("--fmax", &a.fmax)?;
     let mut b = MonteCarlo::builder(&text)
         .samples(a.samples)
@@ -111,10 +113,10 @@ pub fn run(a: Args) -> Result<()> {
     }
     let mc = b
         .build()
-        .with_context(|| format!("{}", a.model.display()))?;
+        .with_context(|| format!("{}", a.common.file.display()))?;
     let mut h = Header {
         command: "montecarlo".into(),
-        model: a.model.display().to_string(),
+        model: a.common.file.display().to_string(),
         params: mc.param_names(),
         metrics: a.metric.iter().map(|m| m.trim().to_string()).collect(),
         constraints: a.constraint.clone(),
@@ -123,7 +125,7 @@ pub fn run(a: Args) -> Result<()> {
             "perturb": a.perturb,
             "derive": a.derive,
             "seed": a.seed,
-            "set": a.set,
+            "set": a.common.set,
             "fmax_hz": fmax,
         }),
         shard: None,
@@ -134,7 +136,7 @@ pub fn run(a: Args) -> Result<()> {
         h.shard = Some(format!("{k}/{n}"));
     }
     let stats = super::sweep::mc_statistics(&h, &recs)?;
-    if a.run.json {
+    if a.common.json {
         let doc = serde_json::json!({ "study": h, "statistics": stats, "points": recs });
         println!("{}", crate::output::json_pretty(&doc)?);
         return Ok(());

@@ -10,9 +10,15 @@ use std::path::PathBuf;
 
 /// Arguments of `gwsus optimize`.
 #[derive(clap::Args, Debug)]
+#[command(
+    mut_arg("file", |a| a.value_name("MODEL").help("Model file (element problem or assembly).")),
+    mut_arg("set", |a| a.help("Override a value of the model (repeatable).")),
+    mut_arg("json", |a| a.help("Print JSON: { \"best\", \"feasible\", \"history\" }."))
+)]
 pub struct Args {
-    /// Model file (element problem or assembly).
-    pub model: PathBuf,
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub common: crate::args::ModelFileArgs,
     /// A variable PATH=LO:HI (units allowed; repeatable: one variable uses
     /// Brent's method, several Nelder-Mead).
     #[arg(long = "vary", value_name = "PATH=LO:HI", required = true)]
@@ -30,9 +36,6 @@ pub struct Args {
     /// A constraint METRIC>=X (also <=, >, <; repeatable).
     #[arg(long = "subject-to", value_name = "METRIC>=X")]
     pub subject_to: Vec<String>,
-    /// Override a value of the model (repeatable).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
     /// Mode-search limit of the mode metrics.
     #[arg(long, default_value = "5 kHz")]
     pub fmax: String,
@@ -46,14 +49,11 @@ pub struct Args {
     /// summary.md).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Print JSON: { "best", "feasible", "history" }.
-    #[arg(long)]
-    pub json: bool,
 }
 
 /// Run `gwsus optimize`.
 pub fn run(a: Args) -> Result<()> {
-    let text = model_text(&a.model, &a.set)?;
+    let text = model_text(&a.common.file, &a.common.set)?;
     let fmax = super::modes::parse_freq("--fmax", &a.fmax)?;
     let mut b = Optimize::builder(&text)
         .fmax_hz(fmax)
@@ -87,14 +87,14 @@ pub fn run(a: Args) -> Result<()> {
     }
     let opt = b
         .build()
-        .with_context(|| format!("{}", a.model.display()))?;
+        .with_context(|| format!("{}", a.common.file.display()))?;
     let res = opt.run()?;
     let metric_names: Vec<String> = std::iter::once(objective.trim().to_string())
         .chain(opt.core().constraints.iter().map(|c| c.metric.name.clone()))
         .collect();
     let h = Header {
         command: "optimize".into(),
-        model: a.model.display().to_string(),
+        model: a.common.file.display().to_string(),
         params: res.history.first().map_or_else(
             || opt.variables().iter().map(|v| v.0.clone()).collect(),
             |r| r.params.iter().map(|p| p.0.clone()).collect(),
@@ -107,7 +107,7 @@ pub fn run(a: Args) -> Result<()> {
             "derive": a.derive,
             "minimize": a.minimize,
             "maximize": a.maximize,
-            "set": a.set,
+            "set": a.common.set,
             "fmax_hz": fmax,
         }),
         shard: None,
@@ -126,7 +126,7 @@ pub fn run(a: Args) -> Result<()> {
     }
     let best: serde_json::Value =
         serde_json::from_str(&super::sweep::record(&res.best, &metric_names)?)?;
-    if a.json {
+    if a.common.json {
         let doc = serde_json::json!({ "study": h, "best": best, "feasible": res.feasible, "history": recs });
         println!("{}", crate::output::json_pretty(&doc)?);
         return Ok(());

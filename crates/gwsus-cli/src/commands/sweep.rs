@@ -25,14 +25,21 @@ use std::sync::Mutex;
 
 /// Arguments of `gwsus sweep`.
 #[derive(clap::Args, Debug)]
-#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+#[command(
+    args_conflicts_with_subcommands = true,
+    subcommand_negates_reqs = true,
+    mut_arg("model", |a| a.required(true).value_name("MODEL").help(
+        "Model file (element problem or assembly), or a study file with a `[study]` table."
+    )),
+    mut_arg("set", |a| a.help("Override a value of the model at every point (repeatable).")),
+    mut_arg("json", |a| a.help("Print the points as one JSON document on stdout."))
+)]
 pub struct Args {
     #[command(subcommand)]
     pub sub: Option<Sub>,
-    /// Model file (element problem or assembly), or a study file with a
-    /// `[study]` table.
-    #[arg(required = true)]
-    pub model: Option<PathBuf>,
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub common: crate::args::ModelArgs,
     /// A varied parameter PATH=SPEC: a list ("1 mm, 2 mm"), LO:HI:N
     /// (linear) or log:LO:HI:N (repeatable; PATH as --set spells it).
     #[arg(long = "vary", value_name = "PATH=SPEC")]
@@ -52,9 +59,6 @@ pub struct Args {
     /// column (repeatable).
     #[arg(long = "constraint", value_name = "METRIC>=X")]
     pub constraint: Vec<String>,
-    /// Override a value of the model at every point (repeatable).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
     /// Mode-search limit of the mode metrics.
     #[arg(long, default_value = "5 kHz")]
     pub fmax: String,
@@ -77,9 +81,6 @@ pub struct RunArgs {
     /// `gwsus sweep merge`.
     #[arg(long, value_name = "K/N")]
     pub shard: Option<String>,
-    /// Print the points as one JSON document on stdout.
-    #[arg(long)]
-    pub json: bool,
 }
 
 /// Subcommands of `gwsus sweep`.
@@ -690,7 +691,7 @@ pub fn run(mut a: Args) -> Result<()> {
     if let Some(Sub::Merge(m)) = a.sub {
         return merge(m);
     }
-    let file = a.model.clone().context("give a model file")?;
+    let file = a.common.model.clone().context("give a model file")?;
     let head =
         std::fs::read_to_string(&file).with_context(|| format!("reading {}", file.display()))?;
     let mut model_path = file.clone();
@@ -723,8 +724,8 @@ pub fn run(mut a: Args) -> Result<()> {
         c.append(&mut a.constraint);
         a.constraint = c;
         let mut st = s.set;
-        st.append(&mut a.set);
-        a.set = st;
+        st.append(&mut a.common.set);
+        a.common.set = st;
         if let Some(g) = s.grid {
             if !a.zip {
                 grid = g;
@@ -734,7 +735,7 @@ pub fn run(mut a: Args) -> Result<()> {
             a.fmax = f;
         }
     }
-    let text = model_text(&model_path, &a.set)?;
+    let text = model_text(&model_path, &a.common.set)?;
     let fmax = super::modes::parse_freq("--fmax", &a.fmax)?;
     let mut b = Sweep::builder(&text).grid(grid).fmax_hz(fmax);
     for v in &a.vary {
@@ -765,7 +766,7 @@ pub fn run(mut a: Args) -> Result<()> {
             "varied": a.vary,
             "derived": a.derive,
             "grid": grid,
-            "set": a.set,
+            "set": a.common.set,
             "fmax_hz": fmax,
         }),
         shard: None,
@@ -776,7 +777,7 @@ pub fn run(mut a: Args) -> Result<()> {
         let (k, n) = parse_shard(s)?;
         h.shard = Some(format!("{k}/{n}"));
     }
-    report(&h, &recs, a.run.json)
+    report(&h, &recs, a.common.json)
 }
 
 /// Run `gwsus sweep merge`.
