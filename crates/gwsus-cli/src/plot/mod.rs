@@ -205,8 +205,8 @@ impl LogLogPlot {
 
     /// Pixel size of the figure `width` px wide with `height` px for the
     /// axes (the legend strip added under them).
-    fn size_for(&self, (width, height): (u32, u32)) -> (u32, u32) {
-        (width, height + self.legend(&self.clean()).height(width))
+    fn size_for(&self, series: &[Trace], (width, height): (u32, u32)) -> (u32, u32) {
+        (width, height + self.legend(series).height(width))
     }
 
     /// The x label as drawn (with the time unit of a time axis).
@@ -297,11 +297,14 @@ impl LogLogPlot {
 
     /// Draw the plot on `root`: the axes, then the legend in a strip
     /// under them.
-    fn draw<DB: DrawingBackend>(&self, root: DrawingArea<DB, Shift>) -> Result<()>
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: DrawingArea<DB, Shift>,
+        series: Vec<Trace>,
+    ) -> Result<()>
     where
         DB::ErrorType: 'static,
     {
-        let series = self.clean();
         let all = series.iter().flat_map(|t| t.pts.iter().copied());
         let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         for (x, y) in all {
@@ -443,11 +446,17 @@ impl LogLogPlot {
 
 impl Figure for LogLogPlot {
     fn write_svg(&self, path: &Path) -> Result<()> {
-        style::write_svg(path, self.size_for(SIZE), |root| self.draw(root))
+        let series = self.clean();
+        style::write_svg(path, self.size_for(&series, SIZE), |root| {
+            self.draw(root, series)
+        })
     }
 
     fn write_png(&self, path: &Path) -> Result<()> {
-        style::write_png(path, self.size_for(SIZE), |root| self.draw(root))
+        let series = self.clean();
+        style::write_png(path, self.size_for(&series, SIZE), |root| {
+            self.draw(root, series)
+        })
     }
 }
 
@@ -479,7 +488,7 @@ impl Panels {
     fn heights(&self) -> Vec<u32> {
         self.panels
             .iter()
-            .map(|p| p.size_for((SIZE.0, PANEL_HEIGHT)).1)
+            .map(|p| p.size_for(&p.clean(), (SIZE.0, PANEL_HEIGHT)).1)
             .collect()
     }
 
@@ -507,7 +516,7 @@ impl Panels {
         .map_err(&err)?;
         for (p, h) in self.panels.iter().zip(self.heights()) {
             let (this, below) = rest.split_vertically(h);
-            p.draw(this)?;
+            p.draw(this, p.clean())?;
             rest = below;
         }
         Ok(())
