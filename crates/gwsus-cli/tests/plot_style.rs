@@ -283,3 +283,99 @@ fn noise_violin_noise_and_tf_write_svg_and_png_into_out() {
     assert!(v.join("violin_noise.png").exists());
     assert!(has_y_numbers(&svg));
 }
+
+/// `(x, y, w, h)` of the legend box (the `#505050` frame) of an SVG.
+fn legend_box(svg: &str) -> (f64, f64, f64, f64) {
+    let tag = svg
+        .split("<rect")
+        .skip(1)
+        .map(|t| &t[..t.find("/>").unwrap()])
+        .find(|t| t.contains("stroke=\"#505050\""))
+        .expect("a legend box");
+    let attr = |name: &str| -> f64 {
+        let k = format!(" {name}=\"");
+        let i = tag.find(&k).unwrap() + k.len();
+        tag[i..i + tag[i..].find('"').unwrap()].parse().unwrap()
+    };
+    (attr("x"), attr("y"), attr("width"), attr("height"))
+}
+
+#[test]
+fn the_report_legends_cover_no_data() {
+    let dir = temp_dir("plot-style-report");
+    let d = dir.display().to_string();
+    ok(&["report", "--out", &d]);
+    for stem in ["noise", "noise_by_element", "transfer", "spot_spectra"] {
+        let svg = std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap();
+        let (bx, by, bw, bh) = legend_box(&svg);
+        let mut n = 0;
+        for p in svg.split("<polyline").skip(1) {
+            let pts = p
+                .split("points=\"")
+                .nth(1)
+                .unwrap()
+                .split('"')
+                .next()
+                .unwrap();
+            for xy in pts.split_whitespace() {
+                let (x, y) = xy.split_once(',').unwrap();
+                let (x, y): (f64, f64) = (x.parse().unwrap(), y.parse().unwrap());
+                n += 1;
+                assert!(
+                    !(x >= bx && x <= bx + bw && y >= by && y <= by + bh),
+                    "{stem}: point ({x}, {y}) under the legend"
+                );
+            }
+        }
+        assert!(n > 100, "{stem}: {n} points");
+        assert!(has_y_numbers(&svg), "{stem}");
+    }
+}
+
+#[test]
+fn old_and_new_spellings_write_the_same_files() {
+    let el = root().join("examples/elements/fused-silica-fibre-thick-ends.toml");
+    let el = el.display().to_string();
+    let (a, b) = (
+        temp_dir("plot-style-shapes"),
+        temp_dir("plot-style-modes-out"),
+    );
+    let (ad, bd) = (a.display().to_string(), b.display().to_string());
+    ok(&["modes", &el, "--fmax", "600", "--shapes", &ad]);
+    ok(&["modes", &el, "--fmax", "600", "--out", &bd]);
+    let names = |d: &Path| {
+        let mut v: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(names(&a), names(&b));
+    assert!(names(&b).contains(&"shapes.png".to_string()));
+    assert_eq!(
+        std::fs::read_to_string(a.join("mode-001.csv")).unwrap(),
+        std::fs::read_to_string(b.join("mode-001.csv")).unwrap()
+    );
+    let (c, e) = (temp_dir("plot-style-csv"), temp_dir("plot-style-ss-out"));
+    ok(&["statespace", "--csv", &c.display().to_string()]);
+    ok(&["statespace", "--out", &e.display().to_string()]);
+    assert_eq!(names(&c), names(&e));
+    assert_eq!(
+        std::fs::read_to_string(c.join("A.csv")).unwrap(),
+        std::fs::read_to_string(e.join("A.csv")).unwrap()
+    );
+    // --fmax and the older --fmax-modes of violin-noise: the same numbers
+    let run = |flag: &str| {
+        ok(&[
+            "violin-noise",
+            &el,
+            "--freq",
+            "100,500",
+            flag,
+            "3000",
+            "--json",
+        ])
+    };
+    assert_eq!(run("--fmax"), run("--fmax-modes"));
+}
