@@ -27,6 +27,8 @@ fn command_files_hold_no_plot_styling() {
         "GREEN",
         "MAGENTA",
         "CYAN",
+        "WHITE",
+        ".mix(",
     ];
     let dir = root().join("crates/gwsus-cli/src/commands");
     let mut files = Vec::new();

@@ -135,7 +135,7 @@ fn bode_on<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    root.fill(&WHITE).map_err(e)?;
+    root.fill(&style::BACKGROUND).map_err(e)?;
     let (axes, strip) = style::with_legend(&root, legend);
     let (up, down) = axes.split_vertically(400);
     let (f0, f1) = (freq_hz[0], freq_hz[freq_hz.len() - 1]);
@@ -182,8 +182,8 @@ where
         let f = m.frequency_hz;
         c.draw_series(DashedLineSeries::new(
             [(f, m0), (f, m1)],
-            6,
-            4,
+            style::DASH.0,
+            style::DASH.1,
             style::INK.stroke_width(style::THIN),
         ))
         .map_err(e)?;
@@ -227,8 +227,8 @@ where
         let f = m.frequency_hz;
         p.draw_series(DashedLineSeries::new(
             [(f, p0), (f, p1)],
-            6,
-            4,
+            style::DASH.0,
+            style::DASH.1,
             style::INK.stroke_width(style::THIN),
         ))
         .map_err(e)?;
@@ -278,7 +278,7 @@ fn nyquist_on<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    root.fill(&WHITE).map_err(e)?;
+    root.fill(&style::BACKGROUND).map_err(e)?;
     let (axes, strip) = style::with_legend(&root, legend);
     let squash = |z: C64| {
         let m = z.norm();
@@ -322,8 +322,12 @@ where
     ))
     .map_err(e)?;
     let m1 = squash(C64::new(-1.0, 0.0));
-    c.draw_series([Cross::new(m1, 6, style::ALERT.stroke_width(style::LINE))])
-        .map_err(e)?;
+    c.draw_series([Cross::new(
+        m1,
+        style::CROSS_PX,
+        style::ALERT.stroke_width(style::LINE),
+    )])
+    .map_err(e)?;
     legend.draw(&strip)?;
     root.present().map_err(e)?;
     Ok(())
@@ -364,7 +368,7 @@ fn spectra_on<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    root.fill(&WHITE).map_err(e)?;
+    root.fill(&style::BACKGROUND).map_err(e)?;
     let (axes, strip) = style::with_legend(&root, legend);
     let (f0, f1) = (freq_hz[0], freq_hz[freq_hz.len() - 1]);
     let (y0, y1) = range_log(traces.iter().flat_map(|(_, v)| v.iter().copied()));

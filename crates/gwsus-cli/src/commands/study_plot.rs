@@ -32,7 +32,7 @@ impl Grid2 {
         DB::ErrorType: 'static,
     {
         let e = |x: &dyn std::fmt::Display| anyhow!("heat map: {x}");
-        root.fill(&WHITE).map_err(|x| e(&x))?;
+        root.fill(&style::BACKGROUND).map_err(|x| e(&x))?;
         let vals: Vec<f64> = self.z.iter().flatten().flatten().copied().collect();
         if vals.is_empty() {
             return Err(anyhow!("heat map {:?}: no values", self.title));

@@ -58,6 +58,12 @@ pub const TOTAL_LINE: u32 = 3;
 pub const THIN: u32 = 1;
 /// Radius of a data-point marker, px.
 pub const POINT_RADIUS: u32 = 3;
+/// Background of every figure.
+pub const BACKGROUND: RGBColor = WHITE;
+/// Dash and gap of a dashed marker line (a UGF), px.
+pub const DASH: (u32, u32) = (6, 4);
+/// Size of a cross marker (the -1 point), px.
+pub const CROSS_PX: u32 = 6;
 /// Colour of a total.
 pub const TOTAL_COLOUR: RGBColor = BLACK;
 /// Colour of reference lines and markers (unity gain, UGF, outlines).
