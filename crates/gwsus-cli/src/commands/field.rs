@@ -15,19 +15,16 @@ use std::path::{Path, PathBuf};
 
 /// Arguments of `gwsus field`.
 #[derive(clap::Args, Debug)]
+#[command(mut_arg("file", |a| a.help("Field problem file (TOML), e.g. examples/electrostatic/thesis_comb.toml.")), mut_arg("set", |a| a.help("Override a value of the file: `--set PATH=VALUE` (repeatable; see docs/model.md).")), mut_arg("json", |a| a.help("Print machine-readable JSON instead of a table.")))]
 pub struct Args {
-    /// Field problem file (TOML), e.g. examples/electrostatic/thesis_comb.toml.
-    pub file: PathBuf,
-    /// Print machine-readable JSON instead of a table.
-    #[arg(long)]
-    pub json: bool,
-    /// Write plots (potential map, studies) into this folder.
-    #[arg(long, visible_alias = "out", value_name = "DIR")]
+    /// The model file, `--set` and `--json`.
+    #[command(flatten)]
+    pub model: crate::args::ModelFileArgs,
+    /// Write the plots (potential map with its colour bar and outlines,
+    /// studies), each as SVG and PNG, into this folder (`--plot DIR` is
+    /// the older spelling).
+    #[arg(long = "out", visible_alias = "plot", value_name = "DIR")]
     pub plot: Option<PathBuf>,
-    /// Override a value of the file: `--set PATH=VALUE` (repeatable; see
-    /// docs/model.md).
-    #[arg(long = "set", value_name = "PATH=VALUE")]
-    pub set: Vec<String>,
 }
 
 /// Read and parse a field file, with `--set` overrides and the file name in
@@ -84,14 +81,14 @@ impl SlowBar {
 
 /// Run `gwsus field`.
 pub fn run(args: Args) -> Result<()> {
-    let file = read(&args.file, &args.set)?;
-    let ctx = || format!("in {}", args.file.display());
+    let file = read(&args.model.file, &args.model.set)?;
+    let ctx = || format!("in {}", args.model.file.display());
     // `evaluate` checks the whole file (every mesh size, issue 15 item 2)
     // before its first solve.
     let problem = file.problem();
     let bar = SlowBar::new("field", file.solve_count());
     let run = file
-        .evaluate(&args.file.display().to_string(), &|n| bar.add(n))
+        .evaluate(&args.model.file.display().to_string(), &|n| bar.add(n))
         .with_context(ctx)?;
     bar.finish();
     let (report, res) = (run.report, run.base);
@@ -102,15 +99,23 @@ pub fn run(args: Args) -> Result<()> {
     );
     if let Some(dir) = &args.plot {
         let mut out = crate::output::OutDir::create(dir, "field")?;
-        super::esd_plot::potential_map(&res.solution, &problem, &out.path("potential.png")?)?;
+        let mut plots = crate::plot::PlotBatch::default();
+        plots.queue(
+            super::esd_plot::potential_map(&res.solution, &problem)?,
+            &mut out,
+            "potential",
+        )?;
         if let Some(b) = &report.box_study {
             let pts: Vec<(f64, f64)> = b.iter().map(|p| (p.size, p.capacitance_f * 1e12)).collect();
-            super::esd_plot::line_plot(
-                &out.path("box_study.svg")?,
-                "Box-size study (fig. A.4)",
-                "box size / actuator widths",
-                "capacitance (pF)",
-                &[("C".into(), pts)],
+            plots.queue(
+                super::esd_plot::line_plot(
+                    "Box-size study (fig. A.4)",
+                    "box size / actuator widths",
+                    "capacitance (pF)",
+                    vec![("C".into(), pts)],
+                ),
+                &mut out,
+                "box_study",
             )?;
         }
         if let Some(d) = &report.distance_sweep {
@@ -118,12 +123,15 @@ pub fn run(args: Args) -> Result<()> {
                 .iter()
                 .map(|p| (p.distance_m * 1e3, p.capacitance_f * 1e12))
                 .collect();
-            super::esd_plot::line_plot(
-                &out.path("capacitance_vs_distance.svg")?,
-                "Capacitance vs distance (fig. A.5)",
-                "distance (mm)",
-                "capacitance (pF)",
-                &[("C".into(), pts)],
+            plots.queue(
+                super::esd_plot::line_plot(
+                    "Capacitance vs distance (fig. A.5)",
+                    "distance (mm)",
+                    "capacitance (pF)",
+                    vec![("C".into(), pts)],
+                ),
+                &mut out,
+                "capacitance_vs_distance",
             )?;
         }
         if let Some(w) = &report.width_sweep {
@@ -135,19 +143,23 @@ pub fn run(args: Args) -> Result<()> {
                     None => series.push((label, vec![(p.width_m * 1e3, -p.force_n * 1e6)])),
                 }
             }
-            super::esd_plot::line_plot(
-                &out.path("width_sweep.svg")?,
-                "Attractive force vs electrode width (fig. A.8)",
-                "electrode width a = b (mm)",
-                "force (uN)",
-                &series,
+            plots.queue(
+                super::esd_plot::line_plot(
+                    "Attractive force vs electrode width (fig. A.8)",
+                    "electrode width a = b (mm)",
+                    "force (uN)",
+                    series,
+                ),
+                &mut out,
+                "width_sweep",
             )?;
         }
+        plots.draw()?;
         out.commit()?;
     }
     // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
     crate::output::check_finite(&report)?;
-    if args.json {
+    if args.model.json {
         println!("{}", crate::output::json_pretty(&report)?);
         return Ok(());
     }
