@@ -17,6 +17,10 @@ use gwsus::assembly::builder::{
 };
 use gwsus::assembly::spring_loss::SpringLoss as RustSpringLoss;
 use gwsus::assembly::{Assembly, AssemblyError};
+use gwsus::control::feedback::{
+    Asd, FeedbackLoop as RustFeedbackLoop, NoisePath, NoiseSource as RustNoiseSource, Plant,
+};
+use gwsus::control::filters;
 use gwsus::control::foton::{self, Plane};
 use gwsus::control::zpk::Zpk as RustZpk;
 use gwsus::control::ControlError;
@@ -63,6 +67,8 @@ create_exception!(
 enum Fail {
     Assembly(AssemblyError),
     Control(ControlError),
+    /// A loop that cannot be analysed (a ModelError, not a Foton one).
+    Loop(ControlError),
     /// An invalid argument: (field, message).
     Arg(String, String),
     /// A message with a prefix (the file a model came from), then the error.
@@ -103,6 +109,7 @@ impl Fail {
                 }
             }
             Fail::Control(e) => (FotonError::new_err(format!("{prefix}{e}")), None),
+            Fail::Loop(e) => (ModelError::new_err(format!("{prefix}{e}")), None),
             Fail::Arg(f, r) => (ModelError::new_err(format!("{prefix}{f}: {r}")), Some(f)),
         };
         // Setting an attribute on a fresh exception cannot fail in practice;
@@ -1012,6 +1019,14 @@ impl Zpk {
         let p = self::plane(py, plane)?;
         run(py, || Ok(foton::format(&self.0, p)))
     }
+    /// This system in series with `other` (the product of the transfer
+    /// functions); also `a * b`.
+    fn series(&self, other: &Zpk) -> Zpk {
+        Zpk(self.0.series(&other.0))
+    }
+    fn __mul__(&self, other: &Zpk) -> Zpk {
+        self.series(other)
+    }
     /// This system as a python-control `TransferFunction` (needs
     /// `pip install control`): the same zeros, poles and leading gain.
     fn to_control<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
@@ -1029,6 +1044,269 @@ impl Zpk {
             foton::format(&self.0, Plane::S)
         )
     }
+}
+
+// ------------------------------------------------------------ filters
+
+fn filt(py: Python<'_>, f: impl FnOnce() -> Result<RustZpk, ControlError> + Send) -> PyResult<Zpk> {
+    run(py, move || Ok(Zpk(f()?)))
+}
+
+/// A constant gain `k`.
+#[pyfunction]
+fn filter_gain(k: f64) -> Zpk {
+    Zpk(filters::gain(k))
+}
+/// An integrator `2 pi f_unity / s`, unity gain at `f_unity_hz`.
+#[pyfunction]
+fn filter_integrator(py: Python<'_>, f_unity_hz: f64) -> PyResult<Zpk> {
+    filt(py, || filters::integrator(f_unity_hz))
+}
+/// Lead/lag `(1 + a T s) / (1 + T s)`, `t_s` = T in s (thesis Table 5.3).
+#[pyfunction]
+fn filter_lead_lag(py: Python<'_>, a: f64, t_s: f64) -> PyResult<Zpk> {
+    filt(py, || filters::lead_lag(a, t_s))
+}
+/// The thesis notch at `f0_hz` with quality factor `q` (Table 5.3).
+#[pyfunction]
+fn filter_thesis_notch(py: Python<'_>, f0_hz: f64, q: f64) -> PyResult<Zpk> {
+    filt(py, || filters::thesis_notch(f0_hz, q))
+}
+/// A notch at `f0_hz`, quality factor `q`, depth `depth_db`.
+#[pyfunction]
+fn filter_notch(py: Python<'_>, f0_hz: f64, q: f64, depth_db: f64) -> PyResult<Zpk> {
+    filt(py, || filters::notch(f0_hz, q, depth_db))
+}
+/// A resonant gain at `f0_hz`, quality factor `q`, height `gain_db`.
+#[pyfunction]
+fn filter_resonant_gain(py: Python<'_>, f0_hz: f64, q: f64, gain_db: f64) -> PyResult<Zpk> {
+    filt(py, || filters::resonant_gain(f0_hz, q, gain_db))
+}
+/// A resonance (a pole pair) at `f0_hz` with quality factor `q`, unit DC gain.
+#[pyfunction]
+fn filter_resonance(py: Python<'_>, f0_hz: f64, q: f64) -> PyResult<Zpk> {
+    filt(py, || filters::resonance(f0_hz, q))
+}
+/// `order` real poles at `f_hz`, unit DC gain.
+#[pyfunction]
+fn filter_lowpass(py: Python<'_>, f_hz: f64, order: usize) -> PyResult<Zpk> {
+    filt(py, || filters::lowpass_poles(f_hz, order))
+}
+/// `order` real zeros at `f_hz`, unit DC gain.
+#[pyfunction]
+fn filter_zeros_term(py: Python<'_>, f_hz: f64, order: usize) -> PyResult<Zpk> {
+    filt(py, || filters::zeros_term(f_hz, order))
+}
+/// A Butterworth low-pass of `order` with corner `f_hz`.
+#[pyfunction]
+fn filter_butterworth(py: Python<'_>, order: usize, f_hz: f64) -> PyResult<Zpk> {
+    filt(py, || filters::butterworth_lowpass(order, f_hz))
+}
+/// An elliptic low-pass of `order`: pass-band ripple `rp_db`, stop-band
+/// attenuation `rs_db`, pass-band edge `f_hz`.
+#[pyfunction]
+fn filter_elliptic(
+    py: Python<'_>,
+    order: usize,
+    rp_db: f64,
+    rs_db: f64,
+    f_hz: f64,
+) -> PyResult<Zpk> {
+    filt(py, || filters::elliptic_lowpass(order, rp_db, rs_db, f_hz))
+}
+/// A de-emphasis from `corner_hz` flattening at `flat_hz`, `order` pairs.
+#[pyfunction]
+fn filter_deemphasis(py: Python<'_>, corner_hz: f64, flat_hz: f64, order: usize) -> PyResult<Zpk> {
+    filt(py, || filters::deemphasis(corner_hz, flat_hz, order))
+}
+
+// ------------------------------------------------------------- loops
+
+fn noise_path(py: Python<'_>, s: &str) -> PyResult<NoisePath> {
+    Ok(match s {
+        "plant" => NoisePath::Plant,
+        "sensitivity" => NoisePath::Sensitivity,
+        "closed_loop" => NoisePath::ClosedLoop,
+        "force" => NoisePath::Force,
+        "thesis_compensated" => NoisePath::ThesisCompensated,
+        other => {
+            return Err(arg(
+                "path",
+                format!(
+                    "{other:?}: use \"plant\", \"sensitivity\", \"closed_loop\", \"force\" or \"thesis_compensated\""
+                ),
+            )
+            .into_pyerr(py))
+        }
+    })
+}
+
+/// A noise source of a loop: `asd` is "urban" (the thesis's worst-case
+/// urban seismic spectrum, m/sqrt(Hz)) or `(frequency_hz, asd)` arrays
+/// (interpolated log-log); `path` the transfer it passes through
+/// ("plant", "sensitivity", "closed_loop", "force",
+/// "thesis_compensated"); `shaping` a Zpk in series.
+#[pyclass(frozen, module = "gwsus")]
+struct NoiseSource(RustNoiseSource);
+
+#[pymethods]
+impl NoiseSource {
+    #[new]
+    #[pyo3(signature = (name, asd, path="plant", shaping=None))]
+    fn new(
+        py: Python<'_>,
+        name: &str,
+        asd: &Bound<'_, PyAny>,
+        path: &str,
+        shaping: Option<PyRef<'_, Zpk>>,
+    ) -> PyResult<Self> {
+        let asd = if let Ok(s) = asd.extract::<String>() {
+            if s != "urban" {
+                return Err(arg(
+                    "asd",
+                    format!("{s:?}: use \"urban\" or (frequency_hz, asd) arrays"),
+                )
+                .into_pyerr(py));
+            }
+            Asd::Urban
+        } else {
+            let (f, a): (Vec<f64>, Vec<f64>) = asd.extract().map_err(|_| {
+                arg(
+                    "asd",
+                    "give \"urban\" or a pair (frequency_hz, asd) of 1-D arrays",
+                )
+                .into_pyerr(py)
+            })?;
+            Asd::Table(f, a)
+        };
+        let mut n = RustNoiseSource::new(name, asd, noise_path(py, path)?);
+        if let Some(z) = shaping {
+            n = n.shaped(z.0.clone());
+        }
+        Ok(NoiseSource(n))
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "gwsus.NoiseSource({:?}, path={:?})",
+            self.0.name, self.0.path
+        )
+    }
+}
+
+/// A negative-feedback loop (thesis sec. 5.5), as `gwsus loop` analyses
+/// it: `plant` a Zpk (rational) or a pair `(frequency_hz, response)`
+/// (sampled, complex), `controller` a Zpk (default 1; build it from
+/// `gwsus.filters`), `grid_hz` the frequencies of the spectra (rational
+/// plants only), `open_loop_unstable_poles` and `origin_poles` for a
+/// sampled plant's Nyquist criterion, `noises` a list of NoiseSource.
+/// Checked when built (a ModelError naming what is wrong).
+#[pyclass(frozen, module = "gwsus")]
+struct FeedbackLoop(RustFeedbackLoop);
+
+#[pymethods]
+impl FeedbackLoop {
+    #[new]
+    #[pyo3(signature = (name, plant, controller=None, *, grid_hz=None, open_loop_unstable_poles=None, origin_poles=0, noises=Vec::new()))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        name: &str,
+        plant: &Bound<'_, PyAny>,
+        controller: Option<PyRef<'_, Zpk>>,
+        grid_hz: Option<Vec<f64>>,
+        open_loop_unstable_poles: Option<usize>,
+        origin_poles: usize,
+        noises: Vec<PyRef<'_, NoiseSource>>,
+    ) -> PyResult<Self> {
+        let plant = if let Ok(z) = plant.cast::<Zpk>() {
+            Plant::Rational(z.get().0.clone())
+        } else {
+            let (f, v): (Vec<f64>, Vec<Complex64>) = plant.extract().map_err(|_| {
+                arg(
+                    "plant",
+                    "give a gwsus.Zpk or a pair (frequency_hz, response) of 1-D arrays",
+                )
+                .into_pyerr(py)
+            })?;
+            Plant::Sampled(
+                gwsus::control::Response::new(f, v).map_err(|e| Fail::Loop(e).into_pyerr(py))?,
+            )
+        };
+        let mut b = RustFeedbackLoop::builder(name)
+            .plant(plant)
+            .origin_poles(origin_poles);
+        if let Some(c) = controller {
+            b = b.controller(c.0.clone());
+        }
+        if let Some(g) = grid_hz {
+            b = b.grid_hz(g);
+        }
+        if let Some(n) = open_loop_unstable_poles {
+            b = b.open_loop_unstable_poles(n);
+        }
+        for n in noises {
+            b = b.noise(n.0.clone());
+        }
+        run(py, move || b.build().map_err(Fail::Loop)).map(FeedbackLoop)
+    }
+
+    /// The loop's name.
+    #[getter]
+    fn name(&self) -> &str {
+        self.0.name()
+    }
+
+    /// The controller (every filter in series), a Zpk.
+    #[getter]
+    fn controller(&self) -> Zpk {
+        Zpk(self.0.controller().clone())
+    }
+
+    /// Analyse the loop (as `gwsus loop`): a dict with `analysis` (the
+    /// crossings with their phase margins, gain margins, stability verdict
+    /// and method, as `gwsus loop --json`), `frequency_hz`, `plant`,
+    /// `controller`, `open_loop` (complex arrays on the grid) and `noises`
+    /// (one dict per source: the RMS totals with their integration error
+    /// estimates, and the arrays `open_asd`, `closed_asd`, `open_rms`,
+    /// `closed_rms` on the grid).
+    fn analyse<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let r = run(py, || self.0.analyse().map_err(Fail::Loop))?;
+        let d = PyDict::new(py);
+        d.set_item("name", self.0.name())?;
+        d.set_item("analysis", to_python(py, &r.analysis)?)?;
+        d.set_item("frequency_hz", r.freq_hz.clone().into_pyarray(py))?;
+        d.set_item("plant", r.plant.clone().into_pyarray(py))?;
+        d.set_item("controller", r.controller.clone().into_pyarray(py))?;
+        d.set_item("open_loop", r.open_loop.clone().into_pyarray(py))?;
+        let noises = PyList::empty(py);
+        for n in &r.noises {
+            let nd = to_python(py, n)?;
+            nd.set_item("open_asd", n.open_asd.clone().into_pyarray(py))?;
+            nd.set_item("closed_asd", n.closed_asd.clone().into_pyarray(py))?;
+            nd.set_item("open_rms", n.open_rms.clone().into_pyarray(py))?;
+            nd.set_item("closed_rms", n.closed_rms.clone().into_pyarray(py))?;
+            noises.append(nd)?;
+        }
+        d.set_item("noises", noises)?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("<gwsus.FeedbackLoop {:?}>", self.0.name())
+    }
+}
+
+/// The margins and stability of the open loop `open_loop` (a Zpk): every
+/// unity-gain crossing with its phase margin, every phase crossing with
+/// its gain margin, the stability verdict from the closed-loop poles (as
+/// `analysis` of `gwsus loop --json`).
+#[pyfunction]
+fn margins<'py>(py: Python<'py>, open_loop: &Zpk) -> PyResult<Bound<'py, PyAny>> {
+    let l = open_loop.0.clone();
+    let a = run(py, move || {
+        gwsus::control::margins::analyse_rational(&l).map_err(Fail::Loop)
+    })?;
+    to_python(py, &a)
 }
 
 /// Parse a Foton design string into a Zpk.
@@ -1083,6 +1361,21 @@ fn _gwsus(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyAssembly>()?;
     m.add_class::<Zpk>()?;
     m.add_function(wrap_pyfunction!(foton_parse, m)?)?;
+    m.add_class::<NoiseSource>()?;
+    m.add_class::<FeedbackLoop>()?;
+    m.add_function(wrap_pyfunction!(margins, m)?)?;
+    m.add_function(wrap_pyfunction!(filter_gain, m)?)?;
+    m.add_function(wrap_pyfunction!(filter_integrator, m)?)?;
+    m.add_function(wrap_pyfunction!(filter_lead_lag, m)?)?;
+    m.add_function(wrap_pyfunction!(filter_thesis_notch, m)?)?;
+    m.add_function(wrap_pyfunction!(filter_notch, m)?)?;
+    m.add_function(wrap_pyfunction!(filter_resonant_gain, m)?)?;
+    m.add_function(wrap_pyfunction!(filter_resonance, m)?)?;
+    m.add_function(wrap_pyfunction!(filter_lowpass, m)?)?;
+    m.add_function(wrap_pyfunction!(filter_zeros_term, m)?)?;
+    m.add_function(wrap_pyfunction!(filter_butterworth, m)?)?;
+    m.add_function(wrap_pyfunction!(filter_elliptic, m)?)?;
+    m.add_function(wrap_pyfunction!(filter_deemphasis, m)?)?;
     m.add_function(wrap_pyfunction!(materials, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     Ok(())

@@ -14,10 +14,12 @@ from ._gwsus import (
     Cylinder,
     Element,
     End,
+    FeedbackLoop,
     FotonError,
     InternalError,
     ModelError,
     ModelParseError,
+    NoiseSource,
     Readout,
     Section,
     Spring,
@@ -25,8 +27,10 @@ from ._gwsus import (
     Zpk,
     __version__,
     foton_parse,
+    margins,
     materials,
 )
+from . import filters
 from ._types import Mode, NoiseSpectrum, StateSpace
 
 __all__ = [
@@ -38,11 +42,13 @@ __all__ = [
     "Cylinder",
     "Element",
     "End",
+    "FeedbackLoop",
     "FotonError",
     "InternalError",
     "Mode",
     "ModelError",
     "ModelParseError",
+    "NoiseSource",
     "NoiseSpectrum",
     "Readout",
     "Section",
@@ -51,6 +57,8 @@ __all__ = [
     "StateSpace",
     "Zpk",
     "__version__",
+    "filters",
     "foton_parse",
+    "margins",
     "materials",
 ]
