@@ -160,14 +160,31 @@ fn a_material_has_one_colour_in_every_figure() {
     }
 }
 
+/// Run `gwsus COMMAND examples/EXAMPLE --out DIR` and read `DIR/STEM.svg`
+/// (checking its PNG twin is there).
+fn plot_of(
+    command: &str,
+    example: &str,
+    dir_name: &str,
+    stem: &str,
+) -> (std::path::PathBuf, String) {
+    let dir = temp_dir(dir_name);
+    let d = dir.display().to_string();
+    let file = root().join("examples").join(example);
+    ok(&[command, &file.display().to_string(), "--out", &d]);
+    let svg = std::fs::read_to_string(dir.join(format!("{stem}.svg"))).unwrap();
+    assert!(dir.join(format!("{stem}.png")).exists());
+    (dir, svg)
+}
+
 #[test]
 fn field_map_has_a_colour_bar_and_outlines() {
-    let dir = temp_dir("plot-style-field");
-    let d = dir.display().to_string();
-    let file = root().join("examples/electrostatic/thesis_comb.toml");
-    ok(&["field", &file.display().to_string(), "--out", &d]);
-    let svg = std::fs::read_to_string(dir.join("potential.svg")).unwrap();
-    assert!(dir.join("potential.png").exists());
+    let (dir, svg) = plot_of(
+        "field",
+        "electrostatic/thesis_comb.toml",
+        "plot-style-field",
+        "potential",
+    );
     let t = texts(&svg);
     // the colour bar: its label with the unit, and numbers from -V/2 to
     // +V/2 (the file's 100 V across the comb)
@@ -209,12 +226,12 @@ fn field_map_has_a_colour_bar_and_outlines() {
 
 #[test]
 fn simulate_draws_one_quantity_per_panel_on_a_scaled_time_axis() {
-    let dir = temp_dir("plot-style-simulate");
-    let d = dir.display().to_string();
-    let file = root().join("examples/control/mirror_stop.toml");
-    ok(&["simulate", &file.display().to_string(), "--out", &d]);
-    let svg = std::fs::read_to_string(dir.join("trajectory.svg")).unwrap();
-    assert!(dir.join("trajectory.png").exists());
+    let (dir, svg) = plot_of(
+        "simulate",
+        "control/mirror_stop.toml",
+        "plot-style-simulate",
+        "trajectory",
+    );
     let t = texts(&svg);
     let has = |s: &str| t.iter().filter(|(_, b)| b == s).count();
     assert_eq!(has("position (m)"), 1);
