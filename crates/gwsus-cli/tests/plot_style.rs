@@ -179,7 +179,7 @@ fn plot_of(
 
 #[test]
 fn field_map_has_a_colour_bar_and_outlines() {
-    let (dir, svg) = plot_of(
+    let (_, svg) = plot_of(
         "field",
         "electrostatic/thesis_comb.toml",
         "plot-style-field",
