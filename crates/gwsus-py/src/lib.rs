@@ -69,6 +69,8 @@ enum Fail {
     Control(ControlError),
     /// A loop that cannot be analysed (a ModelError, not a Foton one).
     Loop(ControlError),
+    /// A study that cannot be built.
+    Study(gwsus::study::StudyError),
     /// An invalid argument: (field, message).
     Arg(String, String),
     /// A message with a prefix (the file a model came from), then the error.
@@ -110,6 +112,7 @@ impl Fail {
             }
             Fail::Control(e) => (FotonError::new_err(format!("{prefix}{e}")), None),
             Fail::Loop(e) => (ModelError::new_err(format!("{prefix}{e}")), None),
+            Fail::Study(e) => (ModelError::new_err(format!("{prefix}{e}")), None),
             Fail::Arg(f, r) => (ModelError::new_err(format!("{prefix}{f}: {r}")), Some(f)),
         };
         // Setting an attribute on a fresh exception cannot fail in practice;
@@ -1309,6 +1312,139 @@ fn margins<'py>(py: Python<'py>, open_loop: &Zpk) -> PyResult<Bound<'py, PyAny>>
     to_python(py, &a)
 }
 
+// ------------------------------------------------------------- studies
+
+/// A parameter sweep (the Rust `study::Sweep`, as `gwsus sweep`): the
+/// model text (an element-problem file or an assembly model), `vary` a
+/// dict PATH -> SPEC (`"1 mm:4 mm:4"`, `"log:0.5 mm:20 mm:7"`, `"a, b"`,
+/// docs/studies.md), `metrics` the metric names, `derive` PATH -> EXPR,
+/// `constraints`, `grid` "product" (default) or "zip", `fmax_hz` the mode
+/// metrics' search limit (default 5 kHz). `run(indices)` evaluates points
+/// (in parallel, in order); the Python `gwsus.sweep` builds tables and
+/// distributes the points over a Dask cluster.
+#[pyclass(frozen, module = "gwsus")]
+struct Sweep(gwsus::study::Sweep);
+
+#[pymethods]
+impl Sweep {
+    #[new]
+    #[pyo3(signature = (text, vary, metrics, *, derive=Vec::new(), constraints=Vec::new(), grid="product", fmax_hz=None, reference=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        text: &str,
+        vary: Vec<(String, String)>,
+        metrics: Vec<String>,
+        derive: Vec<(String, String)>,
+        constraints: Vec<String>,
+        grid: &str,
+        fmax_hz: Option<f64>,
+        reference: Option<String>,
+    ) -> PyResult<Self> {
+        let g = match grid {
+            "product" => gwsus::study::spec::Grid::Product,
+            "zip" => gwsus::study::spec::Grid::Zip,
+            other => {
+                return Err(
+                    arg("grid", format!("{other:?}: use \"product\" or \"zip\"")).into_pyerr(py),
+                )
+            }
+        };
+        let mut b = gwsus::study::Sweep::builder(text).grid(g);
+        for (p, v) in &vary {
+            b = b.vary(p, v);
+        }
+        for (p, e) in &derive {
+            b = b.derive(p, e);
+        }
+        for m in &metrics {
+            b = b.metric(m);
+        }
+        for c in &constraints {
+            b = b.constraint(c);
+        }
+        if let Some(f) = fmax_hz {
+            b = b.fmax_hz(f);
+        }
+        if let Some(r) = &reference {
+            b = b.reference(r);
+        }
+        run(py, move || b.build().map_err(Fail::Study)).map(Sweep)
+    }
+
+    /// Number of points.
+    fn __len__(&self) -> usize {
+        self.0.len()
+    }
+
+    /// Parameter names (varied, then derived), as paths.
+    #[getter]
+    fn param_names(&self) -> Vec<String> {
+        self.0.param_names()
+    }
+
+    /// Metric names, in order.
+    #[getter]
+    fn metric_names(&self) -> Vec<String> {
+        self.0
+            .core()
+            .metrics
+            .iter()
+            .map(|m| m.name.clone())
+            .collect()
+    }
+
+    /// Evaluate the points `indices` (default: all), in parallel (the GIL
+    /// released); a list of dicts in the order of `indices` with `index`,
+    /// `params` (path -> value, SI), `metrics` (name -> value or None),
+    /// `feasible` and `errors`, as `gwsus sweep --json`'s `points`.
+    #[pyo3(signature = (indices=None))]
+    fn run<'py>(
+        &self,
+        py: Python<'py>,
+        indices: Option<Vec<usize>>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let n = self.0.len();
+        let idx = indices.unwrap_or_else(|| (0..n).collect());
+        if let Some(&bad) = idx.iter().find(|&&i| i >= n) {
+            return Err(arg(
+                "indices",
+                format!(
+                    "{bad} is not a point of this sweep (0 to {})",
+                    n.saturating_sub(1)
+                ),
+            )
+            .into_pyerr(py));
+        }
+        let names = self.metric_names();
+        let points = run(py, || Ok(self.0.run(&idx, &|_| {})))?;
+        let out = PyList::empty(py);
+        for p in points {
+            let d = PyDict::new(py);
+            d.set_item("index", p.index)?;
+            let params = PyDict::new(py);
+            for (k, v) in &p.params {
+                params.set_item(k, to_python(py, v)?)?;
+            }
+            d.set_item("params", params)?;
+            let metrics = PyDict::new(py);
+            for (k, v) in names.iter().zip(&p.metrics) {
+                metrics.set_item(k, *v)?;
+            }
+            d.set_item("metrics", metrics)?;
+            d.set_item("feasible", p.feasible)?;
+            d.set_item("errors", p.errors.clone())?;
+            out.append(d)?;
+        }
+        Ok(out.into_any())
+    }
+
+    /// The indices of shard `k` of `n` (every n-th point from k).
+    fn shard(&self, py: Python<'_>, k: usize, n: usize) -> PyResult<Vec<usize>> {
+        run(py, || self.0.shard(k, n).map_err(Fail::Study))
+    }
+}
+
 /// Parse a Foton design string into a Zpk.
 #[pyfunction]
 fn foton_parse(py: Python<'_>, text: &str) -> PyResult<Zpk> {
@@ -1362,6 +1498,7 @@ fn _gwsus(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Zpk>()?;
     m.add_function(wrap_pyfunction!(foton_parse, m)?)?;
     m.add_class::<NoiseSource>()?;
+    m.add_class::<Sweep>()?;
     m.add_class::<FeedbackLoop>()?;
     m.add_function(wrap_pyfunction!(margins, m)?)?;
     m.add_function(wrap_pyfunction!(filter_gain, m)?)?;

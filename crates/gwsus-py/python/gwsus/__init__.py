@@ -24,6 +24,7 @@ from ._gwsus import (
     Section,
     Spring,
     SpringLoss,
+    Sweep,
     Zpk,
     __version__,
     foton_parse,
@@ -31,6 +32,7 @@ from ._gwsus import (
     materials,
 )
 from . import filters
+from .studies import sweep
 from ._types import Mode, NoiseSpectrum, StateSpace
 
 __all__ = [
@@ -54,6 +56,7 @@ __all__ = [
     "Section",
     "Spring",
     "SpringLoss",
+    "Sweep",
     "StateSpace",
     "Zpk",
     "__version__",
@@ -61,4 +64,5 @@ __all__ = [
     "foton_parse",
     "margins",
     "materials",
+    "sweep",
 ]

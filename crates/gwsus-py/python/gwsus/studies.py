@@ -1,0 +1,123 @@
+"""Design studies from Python: :func:`sweep` runs a parameter sweep of a
+model (the CLI's ``gwsus sweep``; docs/studies.md for the PATH, SPEC and
+metric syntax) locally in parallel, or over a Dask cluster (``client=``),
+and returns a table: a pandas DataFrame when pandas is installed, else a
+dict of numpy arrays. Every point is evaluated by the same library code
+wherever it runs, so a distributed sweep equals the local one bit for bit.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from ._gwsus import Sweep
+
+ModelLike = Union[str, "os.PathLike[str]"]
+
+
+def _model_text(model: ModelLike) -> str:
+    """A path (str without a newline, or os.PathLike) is read; a str with
+    a newline is the model text itself (as ``Assembly.from_toml``)."""
+    if isinstance(model, str) and "\n" in model:
+        return model
+    return Path(model).read_text()
+
+
+def _spec(
+    text: str,
+    vary: Mapping[str, str],
+    metrics: Sequence[str],
+    derive: Optional[Mapping[str, str]],
+    constraints: Sequence[str],
+    grid: str,
+    fmax_hz: Optional[float],
+    reference: Optional[str],
+) -> Dict[str, Any]:
+    return {
+        "text": text,
+        "vary": list(vary.items()),
+        "metrics": list(metrics),
+        "derive": list((derive or {}).items()),
+        "constraints": list(constraints),
+        "grid": grid,
+        "fmax_hz": fmax_hz,
+        "reference": reference,
+    }
+
+
+def _build(spec: Dict[str, Any]) -> Sweep:
+    s = dict(spec)
+    return Sweep(s.pop("text"), s.pop("vary"), s.pop("metrics"), **s)
+
+
+def _run_shard(spec: Dict[str, Any], indices: List[int]) -> List[Dict[str, Any]]:
+    """Evaluate the points ``indices`` of the sweep ``spec`` (on a Dask
+    worker: it rebuilds the sweep from its description)."""
+    return list(_build(spec).run(indices))
+
+
+def table(points: Sequence[Dict[str, Any]], params: Sequence[str], metrics: Sequence[str]) -> Any:
+    """Points (``Sweep.run``'s dicts) as columns: ``index``, one column per
+    parameter and metric (NaN where a metric is not available), ``feasible``
+    and ``errors`` (``"; "``-joined). A pandas DataFrame when pandas is
+    installed, else a dict of numpy arrays."""
+    cols: Dict[str, Any] = {"index": np.array([p["index"] for p in points], dtype=np.int64)}
+    for name in params:
+        vals = [p["params"].get(name) for p in points]
+        if all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in vals):
+            cols[name] = np.array(vals, dtype=float)
+        else:
+            cols[name] = np.array(vals, dtype=object)
+    for name in metrics:
+        cols[name] = np.array(
+            [np.nan if p["metrics"][name] is None else p["metrics"][name] for p in points],
+            dtype=float,
+        )
+    cols["feasible"] = np.array([p["feasible"] for p in points], dtype=bool)
+    cols["errors"] = np.array(["; ".join(p["errors"]) for p in points], dtype=object)
+    try:
+        import pandas  # type: ignore[import-untyped]  # optional
+    except ImportError:
+        return cols
+    return pandas.DataFrame(cols)
+
+
+def sweep(
+    model: ModelLike,
+    vary: Mapping[str, str],
+    metrics: Sequence[str],
+    *,
+    derive: Optional[Mapping[str, str]] = None,
+    constraints: Sequence[str] = (),
+    grid: str = "product",
+    fmax_hz: Optional[float] = None,
+    reference: Optional[str] = None,
+    client: Any = None,
+    shards: Optional[int] = None,
+) -> Any:
+    """Sweep ``model`` (a path or model text) over ``vary`` (PATH -> SPEC)
+    and evaluate ``metrics`` at every point, as ``gwsus sweep MODEL --vary
+    PATH=SPEC ... --metric NAME ...``.
+
+    With ``client`` (a ``dask.distributed.Client``) the points are split
+    into ``shards`` (default 4 per worker; shard k holds every n-th point
+    from k, as ``gwsus sweep --shard``), evaluated on the workers and put
+    back in order. Returns :func:`table` of the points.
+    """
+    spec = _spec(_model_text(model), vary, metrics, derive, constraints, grid, fmax_hz, reference)
+    sw = _build(spec)
+    if client is None:
+        points = list(sw.run())
+    else:
+        n = shards or max(1, 4 * len(client.scheduler_info().get("workers", {})))
+        parts = [sw.shard(k, n) for k in range(n)]
+        parts = [p for p in parts if p]
+        futures = client.map(_run_shard, [spec] * len(parts), parts, pure=False)
+        points = sorted(
+            (p for part in client.gather(futures) for p in part), key=lambda p: p["index"]
+        )
+    return table(points, sw.param_names, sw.metric_names)
