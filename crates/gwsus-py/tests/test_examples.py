@@ -26,13 +26,15 @@ def load(path: Path) -> Any:
 
 
 def test_there_are_examples() -> None:
-    assert len(SCRIPTS) >= 2
+    assert len(SCRIPTS) >= 3
 
 
 @pytest.mark.parametrize("script", SCRIPTS, ids=[p.name for p in SCRIPTS])
 def test_example_runs(script: Path) -> None:
     if "pycontrol" in script.name:
         optional("control")
+    if "dask" in script.name:
+        optional("distributed")
     p = subprocess.run([sys.executable, str(script)], cwd=ROOT, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     assert p.stdout.strip(), f"{script.name} printed nothing"
