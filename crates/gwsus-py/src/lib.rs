@@ -849,10 +849,14 @@ impl PyAssembly {
         breakdown: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         let f = freqs(py, freq_hz)?;
-        let s = run(py, || Ok(self.asm.thermal_noise(&f)?))?;
         if !breakdown {
-            return Ok(s.total.into_pyarray(py).into_any());
+            // the total alone: no per-element, per-mechanism evaluations
+            // (`Assembly::thermal_noise_total`, 6x less work than the
+            // breakdown)
+            let total = run(py, || Ok(self.asm.thermal_noise_total(&f)?))?;
+            return Ok(total.into_pyarray(py).into_any());
         }
+        let s = run(py, || Ok(self.asm.thermal_noise(&f)?))?;
         let terms = |ts: Vec<gwsus::assembly::NoiseTerm>| -> PyResult<Bound<'py, PyDict>> {
             let d = PyDict::new(py);
             for t in ts {
