@@ -88,6 +88,9 @@ enum Command {
     /// Contact pin of a removable modular suspension element (thesis sec.
     /// 4.5): contact forces and areas, bending stress and deflection.
     Pin(commands::pin::Args),
+    /// The JSON Schema of a command's `--json` output (docs/schema/); the
+    /// list of schemas without NAME.
+    Schema(commands::schema::Args),
 }
 
 /// Die quietly on a closed pipe (`gwsus materials | head`), as Unix tools
@@ -123,6 +126,7 @@ fn main() {
         Command::Statespace(a) => commands::assembly_cmds::run_statespace(a),
         Command::Chain(a) => commands::chain::run(a),
         Command::Pin(a) => commands::pin::run(a),
+        Command::Schema(a) => commands::schema::run(a),
         Command::Sweep(a) => commands::sweep::run(a),
         Command::Montecarlo(a) => commands::montecarlo::run(a),
         Command::Optimize(a) => commands::optimize::run(a),

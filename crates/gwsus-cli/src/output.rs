@@ -321,31 +321,6 @@ pub fn check_finite<T: Serialize + ?Sized>(v: &T) -> Result<()> {
     check_finite_at(None, v)
 }
 
-/// A JSON object built field by field, each checked to be finite before
-/// it becomes a `serde_json::Value` (where a non-finite float would turn
-/// into `null` unseen). Use this instead of `serde_json::json!` when a
-/// field holds computed numbers.
-#[derive(Default)]
-pub struct Doc(serde_json::Map<String, serde_json::Value>);
-
-impl Doc {
-    /// An empty object.
-    pub fn new() -> Self {
-        Self::default()
-    }
-    /// Add `key: v`, or fail naming `key` and the path below it of the
-    /// first non-finite number.
-    pub fn field<T: Serialize + ?Sized>(mut self, key: &str, v: &T) -> Result<Self> {
-        check_finite_at(Some(key), v)?;
-        self.0.insert(key.to_string(), serde_json::to_value(v)?);
-        Ok(self)
-    }
-    /// The object.
-    pub fn value(self) -> serde_json::Value {
-        serde_json::Value::Object(self.0)
-    }
-}
-
 fn check_finite_at<T: Serialize + ?Sized>(key: Option<&str>, v: &T) -> Result<()> {
     let mut f = Finder {
         path: key.map(|k| Seg::Key(k.to_string())).into_iter().collect(),
@@ -379,6 +354,20 @@ impl Serialize for NumberOrInf {
         } else {
             s.serialize_f64(self.0)
         }
+    }
+}
+
+/// A number, or the string `"inf"` or `"-inf"` (see [`NumberOrInf`]'s
+/// `Serialize`).
+impl schemars::JsonSchema for NumberOrInf {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "NumberOrInf".into()
+    }
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({
+            "description": "a number, or \"inf\" / \"-inf\" where the value is infinite",
+            "anyOf": [{ "type": "number" }, { "enum": ["inf", "-inf"] }]
+        })
     }
 }
 
@@ -709,7 +698,7 @@ pub fn print_warnings(source: &str, warnings: &[String]) {
 mod tests {
     use super::*;
 
-    #[derive(serde::Serialize)]
+    #[derive(serde::Serialize, schemars::JsonSchema)]
     struct Row {
         f: f64,
         v: Vec<f64>,
@@ -732,22 +721,24 @@ mod tests {
         let e = json_pretty(&bad).unwrap_err().to_string();
         assert!(e.contains("[1].v[1]") && e.contains("NaN"), "{e}");
         // serde_json's own Value turns a non-finite float into null at
-        // construction, so the check has to run on the typed values: Doc
+        // construction, so the check has to run on the typed values (the
+        // commands' output structs)
         let m = serde_json::json!({"outer": {"x": f64::INFINITY}});
         assert!(json_compact(&m).is_ok());
-        let e = Doc::new()
-            .field("a", &1.0)
-            .unwrap()
-            .field(
-                "outer",
-                &Row {
-                    f: f64::INFINITY,
-                    v: vec![],
-                },
-            )
-            .err()
-            .unwrap()
-            .to_string();
+        #[derive(serde::Serialize)]
+        struct Outer {
+            a: f64,
+            outer: Row,
+        }
+        let e = json_pretty(&Outer {
+            a: 1.0,
+            outer: Row {
+                f: f64::INFINITY,
+                v: vec![],
+            },
+        })
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("at outer.f") && e.contains("inf"), "{e}");
         let mut map = std::collections::BTreeMap::new();
         map.insert("gain", f64::NEG_INFINITY);
@@ -758,11 +749,9 @@ mod tests {
         assert_eq!(v(-f64::INFINITY), serde_json::json!("-inf"));
         assert_eq!(v(2.5), serde_json::json!(2.5));
         assert!(check_finite(&NumberOrInf(f64::INFINITY)).is_ok());
-        let e = Doc::new()
-            .field("g", &NumberOrInf(f64::NAN))
-            .err()
-            .unwrap()
-            .to_string();
+        let mut g = std::collections::BTreeMap::new();
+        g.insert("g", NumberOrInf(f64::NAN));
+        let e = json_pretty(&g).unwrap_err().to_string();
         assert!(e.contains("NaN") && e.contains("at g"), "{e}");
     }
 

@@ -52,6 +52,7 @@ use std::f64::consts::PI;
 /// [`ModeMotion::as_str`], `Display` and the serde form are the strings of
 /// the JSON and CSV outputs: `body`, `bending`, `axial`, `torsion`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum ModeMotion {
     /// a rigid-body mode of an assembly (the members' stiffness and the
@@ -97,6 +98,7 @@ impl std::fmt::Display for ModeMotion {
 /// vertical up (V). [`Axis::as_str`], `Display` and the serde form are `x`,
 /// `y`, `z`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum Axis {
     /// x, along the laser beam
@@ -135,6 +137,7 @@ impl std::fmt::Display for Axis {
 /// z (Y). [`Direction::as_str`], `Display` and the serde form are `x`, `y`,
 /// `z`, `rx`, `ry`, `rz`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum Direction {
     /// translation along x, the laser beam
@@ -210,6 +213,7 @@ impl std::fmt::Display for Direction {
 /// `P`, `Y`; the order of [`Dof::ALL`] is that of the body coordinates
 /// (`body.L` ... `body.Y`, [`crate::assembly::DOF_NAMES`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Dof {
     /// longitudinal: along x, the laser beam
     L,
@@ -306,6 +310,7 @@ impl Default for ModeOptions {
 
 /// Energies of a mass-normalised mode (J per unit modal amplitude^2).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ModeEnergies {
     /// sum of int rho X^2 plus end masses and inertias (1 after normalisation)
     pub kinetic_norm: f64,
@@ -322,6 +327,7 @@ pub struct ModeEnergies {
 
 /// A point of a mode shape.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ShapePoint {
     /// height above the bottom end, m
     pub z: f64,

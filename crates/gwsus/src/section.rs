@@ -12,6 +12,7 @@ use std::f64::consts::PI;
 
 /// Shape of a uniform cross-section, SI units.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum Profile {
     /// Solid round fibre or wire.
@@ -37,6 +38,7 @@ pub enum Profile {
 
 /// Direction of bending of a cross-section, in its local axes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum BendDir {
     /// Displacement along the local `a` axis: strain varies across the
@@ -48,6 +50,7 @@ pub enum BendDir {
 
 /// A motion of an element, for loss purposes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Motion {
     /// Transverse bending (pendulum and violin modes).

@@ -748,6 +748,20 @@ impl<D: Dimension> Serialize for Quantity<D> {
     }
 }
 
+/// Serialised as its SI value: a JSON number.
+#[cfg(feature = "schema")]
+impl<D: Dimension> schemars::JsonSchema for Quantity<D> {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "double".into()
+    }
+    fn inline_schema() -> bool {
+        true
+    }
+    fn json_schema(g: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        f64::json_schema(g)
+    }
+}
+
 impl<'de, D: Dimension> Deserialize<'de> for Quantity<D> {
     fn deserialize<De: Deserializer<'de>>(de: De) -> Result<Self, De::Error> {
         struct V<D>(std::marker::PhantomData<D>);

@@ -60,8 +60,9 @@ pub struct TfArgs {
     pub freq: String,
 }
 
-#[derive(Serialize)]
-struct TfOut<'a> {
+/// `tf --json`.
+#[derive(Serialize, schemars::JsonSchema)]
+pub struct TfOut<'a> {
     model: &'a str,
     from: &'a str,
     to: &'a str,
@@ -130,6 +131,19 @@ pub struct NoiseArgs {
     pub modal: Option<String>,
 }
 
+/// `noise --json`.
+#[derive(Serialize, schemars::JsonSchema)]
+pub struct NoiseOut<'a> {
+    /// The model's name.
+    pub model: &'a str,
+    /// The spectrum and its breakdowns.
+    #[serde(flatten)]
+    pub spectrum: &'a gwsus::assembly::NoiseSpectrum,
+    /// The modal estimate (with `--modal FMAX` only), m/sqrt(Hz).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub modal: Option<&'a Vec<f64>>,
+}
+
 /// Run `gwsus noise`.
 pub fn run_noise(a: NoiseArgs) -> Result<()> {
     if let Some(p) = &a.plot {
@@ -165,17 +179,9 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
         })?;
     }
     if a.common.json {
-        #[derive(Serialize)]
-        struct Out<'a> {
-            model: &'a str,
-            #[serde(flatten)]
-            spectrum: &'a gwsus::assembly::NoiseSpectrum,
-            #[serde(skip_serializing_if = "Option::is_none")]
-            modal: Option<&'a Vec<f64>>,
-        }
         println!(
             "{}",
-            crate::output::json_pretty(&Out {
+            crate::output::json_pretty(&NoiseOut {
                 model: asm.name(),
                 spectrum: &s,
                 modal: modal.as_ref(),
@@ -248,6 +254,20 @@ fn write_csv(
     out.write(name, s).map(|_| ())
 }
 
+/// `statespace --json`.
+#[derive(Serialize, schemars::JsonSchema)]
+pub struct StateSpaceOut<'a> {
+    /// The model's name.
+    pub model: &'a str,
+    /// Matrices and their row and column names.
+    #[serde(flatten)]
+    pub ss: &'a gwsus::assembly::StateSpace,
+    /// The modes with losses.
+    pub modes: Vec<ModeRow>,
+    /// The static equilibrium.
+    pub equilibrium: &'a gwsus::assembly::Equilibrium,
+}
+
 /// Run `gwsus statespace`.
 pub fn run_statespace(a: StateSpaceArgs) -> Result<()> {
     // the lumped model is the massless-wire model: K and M of
@@ -282,17 +302,9 @@ pub fn run_statespace(a: StateSpaceArgs) -> Result<()> {
         out.commit()?;
     }
     if a.common.json {
-        #[derive(Serialize)]
-        struct Out<'a> {
-            model: &'a str,
-            #[serde(flatten)]
-            ss: &'a gwsus::assembly::StateSpace,
-            modes: Vec<ModeRow>,
-            equilibrium: &'a gwsus::assembly::Equilibrium,
-        }
         println!(
             "{}",
-            crate::output::json_pretty(&Out {
+            crate::output::json_pretty(&StateSpaceOut {
                 model: asm.name(),
                 ss: &ss,
                 modes: modes.iter().map(mode_row).collect(),

@@ -36,22 +36,22 @@ pub struct Args {
     pub set: Vec<String>,
 }
 
-#[derive(Serialize)]
-struct StageOut {
+#[derive(Serialize, schemars::JsonSchema)]
+pub(crate) struct StageOut {
     name: String,
     mass_kg: f64,
     temperature_k: f64,
 }
 
-#[derive(Serialize)]
-struct ModelOut {
+#[derive(Serialize, schemars::JsonSchema)]
+pub(crate) struct ModelOut {
     name: String,
     vh_coupling_rad: f64,
     stages: Vec<StageOut>,
 }
 
-#[derive(Serialize)]
-struct Tf {
+#[derive(Serialize, schemars::JsonSchema)]
+pub(crate) struct Tf {
     re: Vec<f64>,
     im: Vec<f64>,
     magnitude_m_per_n: Vec<f64>,
@@ -67,15 +67,15 @@ impl Tf {
     }
 }
 
-#[derive(Serialize)]
-struct StageNoise {
+#[derive(Serialize, schemars::JsonSchema)]
+pub(crate) struct StageNoise {
     name: String,
     horizontal_psd_m2_per_hz: Vec<f64>,
     vertical_psd_m2_per_hz: Vec<f64>,
 }
 
-#[derive(Serialize)]
-struct Out {
+#[derive(Serialize, schemars::JsonSchema)]
+pub(crate) struct Out {
     model: ModelOut,
     frequency_hz: Vec<f64>,
     longitudinal_tf: Tf,

@@ -51,7 +51,7 @@ pub struct Args {
 }
 
 /// The JSON output of `gwsus cryo`.
-#[derive(Serialize, Deserialize, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, Debug, PartialEq, schemars::JsonSchema)]
 pub struct CryoOutput {
     /// Radius of each round fibre, m.
     pub fibre_radius_m: f64,

@@ -45,15 +45,15 @@ pub struct Args {
     pub set: Vec<String>,
 }
 
-#[derive(Serialize)]
-struct DecaySummary<'a> {
+#[derive(Serialize, schemars::JsonSchema)]
+pub(crate) struct DecaySummary<'a> {
     dof: &'a str,
     t_1e_open_s: f64,
     t_1e_closed_s: f64,
 }
 
-#[derive(Serialize)]
-struct Json<'a> {
+#[derive(Serialize, schemars::JsonSchema)]
+pub(crate) struct Json<'a> {
     name: &'a str,
     stable: bool,
     max_real_part: f64,
@@ -67,8 +67,8 @@ struct Json<'a> {
     steps: Vec<StepSummary<'a>>,
 }
 
-#[derive(Serialize)]
-struct StepSummary<'a> {
+#[derive(Serialize, schemars::JsonSchema)]
+pub(crate) struct StepSummary<'a> {
     dof: &'a str,
     setpoint: f64,
     final_value: f64,

@@ -1,6 +1,6 @@
 //! `gwsus filter 'zpk(...)' --freq SPEC`: evaluate and convert a filter.
 
-use crate::output::{Doc, NumberOrInf};
+use crate::output::NumberOrInf;
 use anyhow::{Context, Result};
 use gwsus::control::foton::{self, Plane};
 
@@ -25,26 +25,51 @@ pub fn parse_freq_spec(spec: &str) -> Result<Vec<f64>> {
     gwsus::freq::parse_freq_spec(spec).context("--freq")
 }
 
+/// One row of `filter --json`'s `response`.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct FilterRow {
+    frequency_hz: f64,
+    re: f64,
+    im: f64,
+    mag: f64,
+    // -inf dB at an exact zero on the axis: "-inf" (docs/reliability.md)
+    mag_db: NumberOrInf,
+    phase_deg: f64,
+}
+
+/// The filter in Foton's three planes.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct FotonStrings {
+    /// Hz roots.
+    f: String,
+    /// Hz roots, unit-DC factors.
+    n: String,
+    /// rad/s s-plane roots.
+    s: String,
+}
+
+/// The document `filter --json` prints (keys in alphabetical order, as the
+/// map it replaced kept them).
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct FilterOut {
+    dc_gain: NumberOrInf,
+    foton: FotonStrings,
+    gain: f64,
+    poles_rad_s: Vec<[f64; 2]>,
+    response: Vec<FilterRow>,
+    zeros_rad_s: Vec<[f64; 2]>,
+}
+
 /// Run `gwsus filter`.
 pub fn run(args: Args) -> Result<()> {
     let z = foton::parse(&args.zpk)?;
     let f = parse_freq_spec(&args.freq)?;
     let h = z.response_hz(&f);
     if args.json {
-        #[derive(serde::Serialize)]
-        struct Row {
-            frequency_hz: f64,
-            re: f64,
-            im: f64,
-            mag: f64,
-            // -inf dB at an exact zero on the axis: "-inf" (docs/reliability.md)
-            mag_db: NumberOrInf,
-            phase_deg: f64,
-        }
-        let rows: Vec<Row> = f
+        let rows: Vec<FilterRow> = f
             .iter()
             .zip(&h)
-            .map(|(fi, v)| Row {
+            .map(|(fi, v)| FilterRow {
                 frequency_hz: *fi,
                 re: v.re,
                 im: v.im,
@@ -54,18 +79,18 @@ pub fn run(args: Args) -> Result<()> {
             })
             .collect();
         let roots = |r: &[gwsus::control::C64]| r.iter().map(|r| [r.re, r.im]).collect::<Vec<_>>();
-        // keys in the order serde_json's map keeps them (sorted), as before
-        let out = Doc::new()
-            .field("dc_gain", &NumberOrInf(z.dc_gain()))?
-            .field(
-                "foton",
-                &serde_json::json!({ "s": foton::format(&z, Plane::S), "f": foton::format(&z, Plane::F), "n": foton::format(&z, Plane::N) }),
-            )?
-            .field("gain", &z.gain)?
-            .field("poles_rad_s", &roots(&z.poles))?
-            .field("response", &rows)?
-            .field("zeros_rad_s", &roots(&z.zeros))?
-            .value();
+        let out = FilterOut {
+            dc_gain: NumberOrInf(z.dc_gain()),
+            foton: FotonStrings {
+                f: foton::format(&z, Plane::F),
+                n: foton::format(&z, Plane::N),
+                s: foton::format(&z, Plane::S),
+            },
+            gain: z.gain,
+            poles_rad_s: roots(&z.poles),
+            response: rows,
+            zeros_rad_s: roots(&z.zeros),
+        };
         println!("{}", crate::output::json_pretty(&out)?);
         return Ok(());
     }

@@ -37,7 +37,7 @@ pub struct Args {
 /// The JSON rows (and CSV columns) of closed-loop transfers: `frequency_hz`
 /// then, for each transfer X of [`ClosedLoopPoint::named`], `X_re`, `X_im`,
 /// `X_abs`, `X_phase_deg` (the library has checked them finite).
-fn closed_loop_rows(points: &[ClosedLoopPoint]) -> Vec<serde_json::Value> {
+fn closed_loop_rows(points: &[ClosedLoopPoint]) -> Vec<ClosedLoopRow> {
     points
         .iter()
         .map(|p| {
@@ -49,9 +49,64 @@ fn closed_loop_rows(points: &[ClosedLoopPoint]) -> Vec<serde_json::Value> {
                 m.insert(format!("{k}_abs"), v.norm().into());
                 m.insert(format!("{k}_phase_deg"), v.arg().to_degrees().into());
             }
-            serde_json::Value::Object(m)
+            ClosedLoopRow(m)
         })
         .collect()
+}
+
+/// One row of `loop --json --freq`'s `closed_loop`: the keys of
+/// [`closed_loop_rows`].
+#[derive(serde::Serialize)]
+#[serde(transparent)]
+pub struct ClosedLoopRow(serde_json::Map<String, serde_json::Value>);
+
+impl schemars::JsonSchema for ClosedLoopRow {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "ClosedLoopRow".into()
+    }
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        // the names from the same list the rows are built from
+        let zero = gwsus::control::C64::new(1.0, 0.0);
+        let p = ClosedLoopPoint::new(1.0, zero, zero);
+        let mut props = serde_json::Map::new();
+        let num = || serde_json::json!({ "type": "number" });
+        props.insert("frequency_hz".into(), num());
+        for (k, _) in p.named() {
+            for s in ["re", "im", "abs", "phase_deg"] {
+                props.insert(format!("{k}_{s}"), num());
+            }
+        }
+        let required: Vec<String> = props.keys().cloned().collect();
+        schemars::json_schema!({
+            "type": "object",
+            "properties": props,
+            "required": required,
+            "additionalProperties": false,
+        })
+    }
+}
+
+/// The document `loop --json` prints (keys in alphabetical order, as the
+/// map it replaced kept them).
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct LoopOut<'a> {
+    /// With `--freq` only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    closed_loop: Option<Vec<ClosedLoopRow>>,
+    closed_loop_poles_hz: Vec<[f64; 2]>,
+    controller_foton_n: String,
+    crossings: &'a Vec<gwsus::control::margins::PhaseCrossing>,
+    crossings_certified: bool,
+    gain_margins: &'a Vec<gwsus::control::margins::GainMargin>,
+    method: &'a str,
+    name: &'a str,
+    noise: &'a Vec<gwsus::model::loopfile::NoiseResult>,
+    nyquist: &'a Option<gwsus::control::margins::Nyquist>,
+    stability: &'a Stability,
+    stable: bool,
+    /// Only a loop with a `violin_notches` filter has the key.
+    #[serde(skip_serializing_if = "<[_]>::is_empty")]
+    violin_notches: &'a Vec<gwsus::control::notches::GroupNotch>,
 }
 
 /// The closed-loop CSV: the same columns as [`closed_loop_rows`].
@@ -124,32 +179,21 @@ pub fn run(args: Args) -> Result<()> {
             .iter()
             .map(|p| [p.re / TWO_PI, p.im / TWO_PI])
             .collect();
-        let out = crate::output::Doc::new()
-            .field("name", &spec.name)?
-            .field("stable", &stable)?
-            .field("stability", &a.stability)?
-            .field("method", &a.method)?
-            .field("crossings_certified", &a.crossings_certified)?
-            .field("crossings", &a.crossings)?
-            .field("gain_margins", &a.gain_margins)?
-            .field("nyquist", &a.nyquist)?
-            .field("closed_loop_poles_hz", &cl_hz)?
-            .field(
-                "controller_foton_n",
-                &foton::format(&r.controller_zpk, foton::Plane::N),
-            )?
-            .field("noise", &r.noises)?;
-        // only a loop with a violin_notches filter has the key
-        let out = if r.violin_notches.is_empty() {
-            out
-        } else {
-            out.field("violin_notches", &r.violin_notches)?
+        let out = LoopOut {
+            closed_loop: at.as_deref().map(closed_loop_rows),
+            closed_loop_poles_hz: cl_hz,
+            controller_foton_n: foton::format(&r.controller_zpk, foton::Plane::N),
+            crossings: &a.crossings,
+            crossings_certified: a.crossings_certified,
+            gain_margins: &a.gain_margins,
+            method: &a.method,
+            name: &spec.name,
+            noise: &r.noises,
+            nyquist: &a.nyquist,
+            stability: &a.stability,
+            stable,
+            violin_notches: &r.violin_notches,
         };
-        let out = match &at {
-            Some(p) => out.field("closed_loop", &closed_loop_rows(p))?,
-            None => out,
-        }
-        .value();
         crate::output::check_finite(&out)?;
         if args.json {
             println!("{}", crate::output::json_pretty(&out)?);

@@ -94,7 +94,7 @@ pub struct Args {
 }
 
 /// The JSON output of `gwsus loss`.
-#[derive(Serialize, Deserialize, Debug, PartialEq)]
+#[derive(Serialize, Deserialize, Debug, PartialEq, schemars::JsonSchema)]
 pub struct LossOutput {
     /// Material name.
     pub material: String,

@@ -21,6 +21,7 @@ pub mod optimize;
 pub mod pin;
 pub mod report;
 pub mod report_assembly;
+pub mod schema;
 pub mod simulate;
 pub mod study;
 pub mod study_plot;

@@ -61,7 +61,7 @@ pub enum MotionArg {
 }
 
 /// One mode in the JSON output (stable schema).
-#[derive(Serialize)]
+#[derive(Serialize, schemars::JsonSchema)]
 pub struct ModeJson {
     /// 1-based index in frequency order
     pub index: usize,
@@ -82,7 +82,7 @@ pub struct ModeJson {
 }
 
 /// The JSON document.
-#[derive(Serialize)]
+#[derive(Serialize, schemars::JsonSchema)]
 pub struct ModesJson {
     /// modes sorted by frequency
     pub modes: Vec<ModeJson>,
@@ -135,6 +135,19 @@ pub fn is_assembly(text: &str) -> bool {
         .unwrap_or(false)
 }
 
+/// `modes --json` on an assembly model.
+#[derive(Serialize, schemars::JsonSchema)]
+pub struct AssemblyModesOut<'a> {
+    /// The model's name.
+    pub model: &'a str,
+    /// The search limit, Hz.
+    pub fmax_hz: f64,
+    /// The modes below it.
+    pub modes: &'a [ModeRow],
+    /// Groups of near-degenerate modes.
+    pub groups: &'a [ModeGroup],
+}
+
 fn run_assembly(a: &Args) -> Result<()> {
     if a.shapes.is_some() {
         anyhow::bail!("--shapes applies to element problems only");
@@ -156,14 +169,7 @@ fn run_assembly(a: &Args) -> Result<()> {
     let rows: Vec<ModeRow> = modes.iter().map(mode_row).collect();
     let groups = mode_groups(&rows);
     if a.json {
-        #[derive(Serialize)]
-        struct Doc<'a> {
-            model: &'a str,
-            fmax_hz: f64,
-            modes: &'a [ModeRow],
-            groups: &'a [ModeGroup],
-        }
-        let doc = Doc {
+        let doc = AssemblyModesOut {
             model: asm.name(),
             fmax_hz: fmax,
             modes: &rows,

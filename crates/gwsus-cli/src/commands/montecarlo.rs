@@ -83,6 +83,18 @@ pub fn stats_markdown(stats: &[Statistics]) -> String {
     s
 }
 
+/// `montecarlo --json`: the study, its points and the statistics.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct MonteCarloOut<'a> {
+    /// The records of [`super::sweep::record`], read back.
+    #[schemars(with = "Vec<super::sweep::PointRecord>")]
+    pub points: &'a [serde_json::Value],
+    /// Statistics of each metric.
+    pub statistics: &'a [gwsus::study::Statistics],
+    /// The study's header.
+    pub study: &'a super::sweep::Header,
+}
+
 /// Run `gwsus montecarlo`.
 pub fn run(a: Args) -> Result<()> {
     let text = model_text(&a.model, &a.set)?;
@@ -135,7 +147,11 @@ pub fn run(a: Args) -> Result<()> {
     }
     let stats = super::sweep::mc_statistics(&h, &recs)?;
     if a.run.json {
-        let doc = serde_json::json!({ "study": h, "statistics": stats, "points": recs });
+        let doc = MonteCarloOut {
+            points: &recs,
+            statistics: &stats,
+            study: &h,
+        };
         println!("{}", crate::output::json_pretty(&doc)?);
         return Ok(());
     }

@@ -51,6 +51,21 @@ pub struct Args {
     pub json: bool,
 }
 
+/// `optimize --json`: the study, the best point and the history.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct OptimizeOut<'a> {
+    /// The best evaluated point (a [`super::sweep::record`]).
+    #[schemars(with = "super::sweep::PointRecord")]
+    pub best: &'a serde_json::Value,
+    /// Whether the best point satisfies every constraint.
+    pub feasible: bool,
+    /// Every evaluated point, in order.
+    #[schemars(with = "Vec<super::sweep::PointRecord>")]
+    pub history: &'a [serde_json::Value],
+    /// The study's header.
+    pub study: &'a super::sweep::Header,
+}
+
 /// Run `gwsus optimize`.
 pub fn run(a: Args) -> Result<()> {
     let text = model_text(&a.model, &a.set)?;
@@ -127,7 +142,12 @@ pub fn run(a: Args) -> Result<()> {
     let best: serde_json::Value =
         serde_json::from_str(&super::sweep::record(&res.best, &metric_names)?)?;
     if a.json {
-        let doc = serde_json::json!({ "study": h, "best": best, "feasible": res.feasible, "history": recs });
+        let doc = OptimizeOut {
+            best: &best,
+            feasible: res.feasible,
+            history: &recs,
+            study: &h,
+        };
         println!("{}", crate::output::json_pretty(&doc)?);
         return Ok(());
     }

@@ -41,7 +41,7 @@ pub struct Args {
 }
 
 /// One contact.
-#[derive(Serialize, Debug)]
+#[derive(Serialize, Debug, schemars::JsonSchema)]
 pub struct Contact {
     /// `inner`, `outer` (peg) or `hook`.
     pub name: &'static str,
@@ -54,7 +54,7 @@ pub struct Contact {
 }
 
 /// The thesis's figures for the AIGO niobium peg, printed beside ours.
-#[derive(Serialize, Debug)]
+#[derive(Serialize, Debug, schemars::JsonSchema)]
 pub struct Thesis {
     /// Inner and outer contact areas, m^2 (sec. 4.5).
     pub contact_areas_m2: [f64; 2],
@@ -63,7 +63,7 @@ pub struct Thesis {
 }
 
 /// The JSON output of `gwsus pin`.
-#[derive(Serialize, Debug)]
+#[derive(Serialize, Debug, schemars::JsonSchema)]
 pub struct PinOutput {
     /// Design name.
     pub name: String,

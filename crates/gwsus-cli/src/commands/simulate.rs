@@ -174,48 +174,130 @@ pub fn run(args: Args) -> Result<()> {
     }
 }
 
+/// One sample of the mirror-stop trajectory (`series` of `simulate --json`).
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct StopRow {
+    force_n: f64,
+    position_m: f64,
+    time_s: f64,
+    velocity_m_s: f64,
+}
+
+/// `kind` of a mirror-stop document.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub enum MirrorStopKind {
+    /// A `[mirror_stop]` file.
+    #[serde(rename = "mirror_stop")]
+    MirrorStop,
+}
+
+/// `simulate --json` on a `[mirror_stop]` file (keys in alphabetical order,
+/// as the map it replaced kept them).
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct MirrorStopOut<'a> {
+    dt_s: f64,
+    final_travel_m: Option<f64>,
+    /// The bang-bang law's force.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    force_n: Option<f64>,
+    /// The velocity-feedback law's gain.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    gain_n_s_per_m: Option<f64>,
+    kind: MirrorStopKind,
+    law: &'a gwsus::model::simulate::LawName,
+    mass_kg: f64,
+    name: &'a str,
+    peak_force_n: f64,
+    peak_force_time_s: f64,
+    series: Vec<StopRow>,
+    steps: usize,
+    stop_time_s: Option<f64>,
+    t_end_s: f64,
+    tau_s: f64,
+    travel_m: f64,
+    v0_m_s: f64,
+    warnings: &'a Vec<String>,
+}
+
+/// One sample of a closed-loop time response.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct ResponseRow {
+    response: f64,
+    time_s: f64,
+}
+
+/// `kind` of a closed-loop time response.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum ResponseKindName {
+    /// The impulse response.
+    Impulse,
+    /// The step response.
+    Step,
+}
+
+/// `simulate --json --response` on a loop file (keys in alphabetical
+/// order, as the map it replaced kept them).
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct LoopResponseOut<'a> {
+    closed_loop_poles_hz: Vec<[f64; 2]>,
+    dt_s: f64,
+    final_value: Option<f64>,
+    impulse_feedthrough: f64,
+    kind: ResponseKindName,
+    name: &'a str,
+    overshoot_percent: Option<f64>,
+    peak: f64,
+    peak_time_s: f64,
+    series: Vec<ResponseRow>,
+    settling_time_s: Option<f64>,
+    stability: &'a gwsus::control::sim::PoleVerdict,
+    steps: usize,
+    t_end_s: f64,
+    transfer: &'a gwsus::model::simulate::Transfer,
+    warnings: &'a Vec<String>,
+}
+
 fn mirror_stop_output(args: &Args, r: &MirrorStopReport) -> Result<()> {
     let tr = &r.trajectory;
     let s = &r.stop;
     let steps = tr.t_s.len() - 1;
-    let series: Vec<serde_json::Value> = (0..tr.t_s.len())
-        .map(|k| {
-            serde_json::json!({
-                "time_s": tr.t_s[k],
-                "position_m": tr.x_m[k],
-                "velocity_m_s": tr.v_m_s[k],
-                "force_n": tr.force_n[k],
-            })
+    let series: Vec<StopRow> = (0..tr.t_s.len())
+        .map(|k| StopRow {
+            force_n: tr.force_n[k],
+            position_m: tr.x_m[k],
+            time_s: tr.t_s[k],
+            velocity_m_s: tr.v_m_s[k],
         })
         .collect();
-    // no exit 0 with a NaN or an infinity (docs/reliability.md): the
-    // series is checked before it becomes JSON values
-    crate::output::check_finite(&(&tr.t_s, &tr.x_m, &tr.v_m_s, &tr.force_n))?;
-    let mut doc = crate::output::Doc::new()
-        .field("name", &r.name)?
-        .field("kind", "mirror_stop")?
-        .field("law", &r.law)?
-        .field("mass_kg", &s.mass_kg)?
-        .field("v0_m_s", &s.v0_m_s)?
-        .field("tau_s", &s.tau_s)?;
-    doc = match s.law {
-        gwsus::control::sim::ForceLaw::Bang { force_n } => doc.field("force_n", &force_n)?,
+    let (force_n, gain_n_s_per_m) = match s.law {
+        gwsus::control::sim::ForceLaw::Bang { force_n } => (Some(force_n), None),
         gwsus::control::sim::ForceLaw::VelocityFeedback { gain_n_s_per_m } => {
-            doc.field("gain_n_s_per_m", &gain_n_s_per_m)?
+            (None, Some(gain_n_s_per_m))
         }
     };
-    let doc = doc
-        .field("dt_s", &r.dt_s)?
-        .field("t_end_s", &r.t_end_s)?
-        .field("steps", &steps)?
-        .field("stop_time_s", &tr.stop_time_s)?
-        .field("travel_m", &tr.travel_m)?
-        .field("peak_force_n", &tr.peak_force_n)?
-        .field("peak_force_time_s", &tr.peak_force_time_s)?
-        .field("final_travel_m", &r.final_travel_m)?
-        .field("warnings", &r.warnings)?
-        .field("series", &series)?
-        .value();
+    let doc = MirrorStopOut {
+        dt_s: r.dt_s,
+        final_travel_m: r.final_travel_m,
+        force_n,
+        gain_n_s_per_m,
+        kind: MirrorStopKind::MirrorStop,
+        law: &r.law,
+        mass_kg: s.mass_kg,
+        name: &r.name,
+        peak_force_n: tr.peak_force_n,
+        peak_force_time_s: tr.peak_force_time_s,
+        series,
+        steps,
+        stop_time_s: tr.stop_time_s,
+        t_end_s: r.t_end_s,
+        tau_s: s.tau_s,
+        travel_m: tr.travel_m,
+        v0_m_s: s.v0_m_s,
+        warnings: &r.warnings,
+    };
+    // no exit 0 with a NaN or an infinity (docs/reliability.md)
+    crate::output::check_finite(&doc)?;
     for w in &r.warnings {
         super::warn(w);
     }
@@ -324,11 +406,11 @@ fn loop_output(args: &Args, r: &LoopResponseReport) -> Result<()> {
     let t = &r.response;
     let steps = t.t_s.len() - 1;
     crate::output::check_finite(&(&t.t_s, &t.y))?;
-    let series: Vec<serde_json::Value> = t
+    let series: Vec<ResponseRow> = t
         .t_s
         .iter()
         .zip(&t.y)
-        .map(|(&ts, &y)| serde_json::json!({ "time_s": ts, "response": y }))
+        .map(|(&time_s, &response)| ResponseRow { response, time_s })
         .collect();
     let poles_hz: Vec<[f64; 2]> = t
         .poles
@@ -336,27 +418,32 @@ fn loop_output(args: &Args, r: &LoopResponseReport) -> Result<()> {
         .map(|p| [p.re / TWO_PI, p.im / TWO_PI])
         .collect();
     let kind = match t.kind {
+        ResponseKind::Impulse => ResponseKindName::Impulse,
+        ResponseKind::Step => ResponseKindName::Step,
+    };
+    let doc = LoopResponseOut {
+        closed_loop_poles_hz: poles_hz,
+        dt_s: t.dt_s,
+        final_value: t.final_value,
+        impulse_feedthrough: t.impulse_feedthrough,
+        kind,
+        name: &r.name,
+        overshoot_percent: t.overshoot_percent,
+        peak: t.peak,
+        peak_time_s: t.peak_time_s,
+        series,
+        settling_time_s: t.settling_time_s,
+        stability: &t.verdict,
+        steps,
+        t_end_s: r.t_end_s,
+        transfer: &r.transfer,
+        warnings: &r.warnings,
+    };
+    crate::output::check_finite(&doc)?;
+    let kind = match t.kind {
         ResponseKind::Impulse => "impulse",
         ResponseKind::Step => "step",
     };
-    let doc = crate::output::Doc::new()
-        .field("name", &r.name)?
-        .field("kind", kind)?
-        .field("transfer", &r.transfer)?
-        .field("dt_s", &t.dt_s)?
-        .field("t_end_s", &r.t_end_s)?
-        .field("steps", &steps)?
-        .field("stability", &t.verdict)?
-        .field("closed_loop_poles_hz", &poles_hz)?
-        .field("peak", &t.peak)?
-        .field("peak_time_s", &t.peak_time_s)?
-        .field("final_value", &t.final_value)?
-        .field("overshoot_percent", &t.overshoot_percent)?
-        .field("settling_time_s", &t.settling_time_s)?
-        .field("impulse_feedthrough", &t.impulse_feedthrough)?
-        .field("warnings", &r.warnings)?
-        .field("series", &series)?
-        .value();
     for w in &r.warnings {
         super::warn(w);
     }

@@ -101,7 +101,7 @@ pub struct MergeArgs {
 }
 
 /// What a study is: written as study.json, checked on --resume and merge.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Deserialize, Debug, Clone, PartialEq, schemars::JsonSchema)]
 pub struct Header {
     /// `sweep`, `montecarlo` or `optimize`.
     pub command: String,
@@ -140,30 +140,56 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize)> {
     Ok((k, n))
 }
 
-/// The JSON record of a point.
+/// The JSON record of a point (a line of points.jsonl, an element of
+/// `points` in `--json`; keys in alphabetical order, as the map it replaced
+/// kept them).
+#[derive(Serialize, schemars::JsonSchema)]
+pub struct PointRecord<'a> {
+    /// Why the model or a metric could not be evaluated.
+    pub errors: &'a Vec<String>,
+    /// Whether every constraint holds.
+    pub feasible: bool,
+    /// Index of the point in the study (0-based).
+    pub index: usize,
+    /// Metric values by name (`null`: not available, see `errors`).
+    pub metrics: BTreeMap<String, Option<f64>>,
+    /// Parameter values by model path, SI.
+    pub params: BTreeMap<String, &'a gwsus::study::spec::Value>,
+}
+
+/// The JSON record of a point ([`PointRecord`]) on one line.
 pub fn record(r: &PointResult, metrics: &[String]) -> Result<String> {
-    let mut params = serde_json::Map::new();
-    for (p, v) in &r.params {
-        params.insert(p.clone(), serde_json::to_value(v)?);
-    }
-    let mut m = serde_json::Map::new();
-    for (k, name) in metrics.iter().enumerate() {
-        m.insert(
-            name.clone(),
-            match r.metrics.get(k).copied().flatten() {
-                Some(v) => serde_json::Value::from(v),
-                None => serde_json::Value::Null,
-            },
-        );
-    }
-    let doc = serde_json::json!({
-        "index": r.index,
-        "params": params,
-        "metrics": m,
-        "feasible": r.feasible,
-        "errors": r.errors,
-    });
+    let doc = PointRecord {
+        errors: &r.errors,
+        feasible: r.feasible,
+        index: r.index,
+        metrics: metrics
+            .iter()
+            .enumerate()
+            .map(|(k, name)| {
+                // a non-finite metric is `null`, as serde_json's Value made it
+                let v = r
+                    .metrics
+                    .get(k)
+                    .copied()
+                    .flatten()
+                    .filter(|v| v.is_finite());
+                (name.clone(), v)
+            })
+            .collect(),
+        params: r.params.iter().map(|(p, v)| (p.clone(), v)).collect(),
+    };
     json_compact(&doc)
+}
+
+/// `sweep --json` (and `sweep merge --json`): the study and its points.
+#[derive(Serialize, schemars::JsonSchema)]
+pub struct SweepOut<'a> {
+    /// The records of [`record`], read back from points.jsonl.
+    #[schemars(with = "Vec<PointRecord>")]
+    pub points: &'a [serde_json::Value],
+    /// The study's header.
+    pub study: &'a Header,
 }
 
 fn csv_field(s: &str) -> String {
@@ -584,7 +610,10 @@ fn heat_maps(out: &mut OutDir, h: &Header, recs: &[serde_json::Value]) -> Result
 /// Print the points as JSON, or a short table.
 pub fn report(h: &Header, recs: &[serde_json::Value], json: bool) -> Result<()> {
     if json {
-        let doc = serde_json::json!({ "study": h, "points": recs });
+        let doc = SweepOut {
+            points: recs,
+            study: h,
+        };
         println!("{}", json_pretty(&doc)?);
         return Ok(());
     }

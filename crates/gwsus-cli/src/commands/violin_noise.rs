@@ -62,8 +62,8 @@ pub enum DirArg {
     Z,
 }
 
-#[derive(Serialize)]
-struct Point {
+#[derive(Serialize, schemars::JsonSchema)]
+pub(crate) struct Point {
     frequency_hz: f64,
     /// exact PSD, m^2/Hz
     exact_m2_per_hz: f64,
@@ -71,8 +71,8 @@ struct Point {
     modal_m2_per_hz: f64,
 }
 
-#[derive(Serialize)]
-struct Out {
+#[derive(Serialize, schemars::JsonSchema)]
+pub(crate) struct Out {
     end: &'static str,
     direction: &'static str,
     temperature_k: f64,

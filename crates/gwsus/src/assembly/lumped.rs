@@ -25,6 +25,7 @@ use std::f64::consts::PI;
 
 /// K and M of the lumped model.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct LumpedModel {
     /// Number of body coordinates.
     pub n: usize,
@@ -227,6 +228,7 @@ fn group(mut modes: Vec<Mode>) -> Vec<Mode> {
 
 /// A linear state-space model with named signals.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct StateSpace {
     /// State names.
     pub states: Vec<String>,

@@ -90,6 +90,7 @@ pub const DOF_AXES: [&str; 6] = {
 
 /// What an attachment point is fixed to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Anchor {
     /// The (fixed or driven) ground, whose origin is the global origin.
     Ground,
@@ -99,6 +100,7 @@ pub enum Anchor {
 
 /// A point fixed to ground or a body.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Attachment {
     /// What the point is on.
     pub anchor: Anchor,
@@ -109,6 +111,7 @@ pub struct Attachment {
 
 /// A rigid body.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Body {
     /// Name (unique).
     pub name: String,
@@ -122,6 +125,7 @@ pub struct Body {
 
 /// Strength data of one section of a member, for stresses.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SectionRating {
     /// Material name.
     pub material: String,
@@ -171,6 +175,7 @@ impl std::fmt::Debug for Member {
 
 /// A 6 x 6 spring between two points (a blade, a lumped stage, a flexure).
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Spring {
     /// Name (unique).
     pub name: String,
@@ -193,6 +198,7 @@ pub struct Spring {
 
 /// The interferometer readout: the laser spot on a body.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Readout {
     /// Body index.
     pub body: usize,
@@ -206,6 +212,7 @@ pub struct Readout {
 /// The thermoelastic strength of an assembly's members (`[model]
 /// thermoelastic` in a model file).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum Thermoelastic {
     /// E alpha^2 T / (rho C), no stress term (thesis eq. 2.9): the
@@ -223,6 +230,7 @@ pub enum Thermoelastic {
 /// Where an assembly's dynamics is linearised (`[model] linearise` in a
 /// model file).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum Linearise {
     /// At the model geometry (the file's positions, unstretched members)
@@ -333,6 +341,7 @@ pub(crate) fn invalid(field: impl Into<String>, reason: impl Into<String>) -> As
 
 /// Static load of one section of a member.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SectionStress {
     /// Material name.
     pub material: String,
@@ -346,6 +355,7 @@ pub struct SectionStress {
 
 /// Static load of one member.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct MemberLoad {
     /// Member name.
     pub name: String,
@@ -366,6 +376,7 @@ pub struct MemberLoad {
 
 /// Static force in one spring.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SpringLoad {
     /// Spring name.
     pub name: String,
@@ -380,6 +391,7 @@ pub struct SpringLoad {
 /// the model geometry (the sag changes the geometry by the members' strain,
 /// below 1e-2, and by blade deflections along the blade tips' lines).
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Equilibrium {
     /// Member tensions and stresses.
     pub members: Vec<MemberLoad>,

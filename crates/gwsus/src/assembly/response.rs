@@ -33,6 +33,7 @@ type C = Complex64;
 
 /// An excitation.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Drive {
     /// Unit force (N) or torque (N m) on a body coordinate (0..6 = L..Y).
     Force {
@@ -59,6 +60,7 @@ pub enum Drive {
 
 /// A response.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum Probe {
     /// Displacement (m) or angle (rad) of a body coordinate.
     Dof {
@@ -87,6 +89,7 @@ type NoiseRow = (Vec<f64>, [f64; 3], [f64; 4]);
 
 /// One trace of a noise breakdown.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct NoiseTerm {
     /// What the trace is (element name, mechanism or motion).
     pub name: String,
@@ -96,6 +99,7 @@ pub struct NoiseTerm {
 
 /// Suspension thermal noise at the readout.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct NoiseSpectrum {
     /// Frequencies, Hz.
     pub frequency_hz: Vec<f64>,

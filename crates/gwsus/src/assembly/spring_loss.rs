@@ -18,6 +18,7 @@ use serde::Serialize;
 
 /// The loss angle of a spring as a function of frequency.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub enum SpringLoss {
     /// phi constant.
     Structural(f64),

@@ -30,6 +30,7 @@ pub struct HierarchicalSplit {
 
 /// Departure of the combined split from unity at one frequency.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Departure {
     /// Frequency, Hz (JSON `frequency_hz`).
     #[serde(rename = "frequency_hz")]

@@ -16,6 +16,7 @@ use std::f64::consts::PI;
 
 /// A unity-gain crossing of the open-loop gain.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PhaseCrossing {
     /// Unity-gain frequency, Hz.
     pub ugf_hz: f64,
@@ -25,6 +26,7 @@ pub struct PhaseCrossing {
 
 /// A phase crossing (L on the negative real axis).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct GainMargin {
     /// Frequency of the phase crossing, Hz (JSON `frequency_hz`).
     #[serde(rename = "frequency_hz")]
@@ -35,6 +37,7 @@ pub struct GainMargin {
 
 /// Stability verdict of the closed loop.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(tag = "verdict", rename_all = "snake_case")]
 pub enum Stability {
     /// All closed-loop poles in the open left half-plane.
@@ -67,6 +70,7 @@ impl Stability {
 
 /// Result of the Nyquist criterion.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Nyquist {
     /// Counter-clockwise encirclements of -1 by L over the full contour.
     pub ccw_encirclements: i64,
@@ -80,6 +84,7 @@ pub struct Nyquist {
 
 /// The result of analysing a loop.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct LoopAnalysis {
     /// Every unity-gain crossing, in increasing frequency.
     pub crossings: Vec<PhaseCrossing>,

@@ -52,6 +52,7 @@ type Designed = Option<(f64, f64, Zpk)>;
 
 /// A lightly damped mode of the plant: frequency and quality factor.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ResonantMode {
     /// Frequency, Hz.
     pub frequency_hz: f64,
@@ -62,6 +63,7 @@ pub struct ResonantMode {
 /// A group of near-degenerate modes (e.g. one violin harmonic of the four
 /// ribbons of a suspension), to be covered by one notch.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ModeGroup {
     /// A label for reports (e.g. `"group 1 (bending x)"`).
     pub label: String,
@@ -71,6 +73,7 @@ pub struct ModeGroup {
 
 /// The notch designed for one group (or why none was needed).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct GroupNotch {
     /// The group's label.
     pub label: String,

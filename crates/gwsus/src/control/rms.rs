@@ -7,6 +7,7 @@ use super::TWO_PI;
 
 /// An integral (or an RMS) with an estimate of its integration error.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Estimate {
     /// The value.
     pub value: f64,

@@ -408,6 +408,7 @@ fn golden_max(
 /// Which input response of a linear system is simulated (the closed loops
 /// of thesis ch. 5).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum ResponseKind {
     /// Unit impulse `u = delta(t)`: the state starts at `B` with no input,
@@ -421,6 +422,7 @@ pub enum ResponseKind {
 /// Where the poles of a simulated system lie (thesis ch. 5: the
 /// closed-loop poles decide stability).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum PoleVerdict {
     /// Every pole in the open left half-plane.

@@ -217,6 +217,7 @@ pub fn shifted_frequency(f0: f64, mass: f64, k_extra: f64) -> Option<f64> {
 /// A DC bias plus a signal of amplitude `signal` (thesis: 500 V and
 /// +-220 V from the PA85 amplifier).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BiasDrive {
     /// Bias voltage, V.
     pub bias: f64,
@@ -254,6 +255,7 @@ impl BiasDrive {
 /// Four quadrant actuators at positions `(y, z)` on the test-mass face,
 /// each pushing along x.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Quadrants {
     /// `(y, z)` of each quadrant's force centre, m.
     pub positions: [[f64; 2]; 4],
@@ -330,6 +332,7 @@ impl Quadrants {
 /// `2 m M w d^3 / (C^2 R U^2)`, carries an extra factor with units of
 /// kg m and is not dimensionless.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ResistiveDamping {
     /// Test mass, kg.
     pub mass: f64,
@@ -410,6 +413,7 @@ impl ResistiveDamping {
 /// control-mass suspension point tilts it against the pitch stiffness
 /// `kappa = (2 pi f0)^2 I_y`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PitchCoupling {
     /// Control-mass moment of inertia about y, kg m^2.
     pub inertia: f64,

@@ -91,6 +91,7 @@ const DOF_INDEX: [usize; 3] = [0, 4, 5];
 /// Units: for L, `kp` N/m, `kd` N s/m, `ki` N/(m s); for P and Y, N m/rad,
 /// N m s/rad, N m/(rad s).
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Pid {
     /// Proportional gain.
     pub kp: f64,
@@ -185,6 +186,7 @@ fn quadratic_roots(a: f64, b: f64, c: f64) -> Vec<C64> {
 
 /// The mechanical plant around the loops.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PlantSpec {
     /// Quality factor of every mode without control (viscous modal
     /// damping). An assumption: the thesis tested in air and gives no Q.
@@ -193,6 +195,7 @@ pub struct PlantSpec {
 
 /// Quadrant layout and per-quadrant gain errors.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct QuadrantSpec {
     /// Radius of the quadrant force and sensing centres, on the diagonals
     /// ([`Quadrants::diagonal`]).
@@ -208,6 +211,7 @@ pub struct QuadrantSpec {
 /// `sensitivity` (a calibration) and `lrc` (the circuit, from which the
 /// sensitivity is computed).
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SensorSpec {
     /// Nominal sensitivity, V/m (the thesis calibrates 8000-20000 V/m).
     pub sensitivity: Option<VoltPerMetre>,
@@ -247,6 +251,7 @@ impl SensorSpec {
 /// maximum sensitivity would occur" at the nominal gap) unless
 /// `pump_frequency` is given. The circuit is [`LrcSensor`].
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct LrcSpec {
     /// Inductance (3, 2, 1 or 0.5 mH in the thesis, sec. 6.4.1).
     pub inductance: Inductance,
@@ -348,6 +353,7 @@ impl LrcSpec {
 
 /// The electrostatic actuator chain.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ActuatorSpec {
     /// Bandwidth of the high-voltage drive (first-order lag): 50 Hz for
     /// the EMCO G25 converters of sec. 6.4.1, 3 kHz for the PA85 amplifier.
@@ -356,6 +362,7 @@ pub struct ActuatorSpec {
 
 /// The disturbance driving the spectra.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct NoiseSpec {
     /// Ground translation in x, y and z (the cage's, with the plate on the
     /// ground) as a multiple of the urban seismic spectrum of thesis
@@ -374,6 +381,7 @@ pub struct NoiseSpec {
 
 /// Frequency grid of the spectra.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct GridSpec {
     /// Lowest frequency.
     pub fmin: Frequency,
@@ -386,6 +394,7 @@ pub struct GridSpec {
 
 /// Initial-offset decays.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TimeSpec {
     /// Time step (exact zero-order-hold discretisation).
     pub step: Time,
@@ -408,6 +417,7 @@ pub struct TimeSpec {
 
 /// The PID loops; an absent loop stays open.
 #[derive(Clone, Debug, PartialEq, Serialize, Default)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Loops {
     /// x (longitudinal).
     #[serde(rename = "L")]
@@ -425,6 +435,7 @@ pub struct Loops {
 /// `model::damping::DampingFile`, which builds this; the values are
 /// checked when the [`DampingSystem`] is built.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct DampingSpec {
     /// Name.
     pub name: String,
@@ -682,6 +693,7 @@ pub struct Cage {
 
 /// One open-loop mode followed into the closed loop.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ModeQ {
     /// Dominant body coordinate of the open-loop mode (L, T, V, R, P, Y).
     pub dof: String,
@@ -701,6 +713,7 @@ pub struct ModeQ {
 
 /// Margins of one loop (others open, nominal gains).
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct LoopMargins {
     /// DOF.
     pub dof: String,
@@ -718,6 +731,7 @@ pub struct LoopMargins {
 
 /// Cross-couplings from unequal quadrant gains.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Coupling {
     /// Sensor gains used.
     pub sensor_gain: [f64; 4],
@@ -757,6 +771,7 @@ pub struct Coupling {
 
 /// Spectra of the body motion relative to the cage.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Spectra {
     /// Frequencies, Hz.
     pub freq_hz: Vec<f64>,
@@ -779,6 +794,7 @@ pub struct Spectra {
 
 /// One decay from an initial offset.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Decay {
     /// The offset DOF.
     pub dof: String,
@@ -797,6 +813,7 @@ pub struct Decay {
 /// A step of the position set point (thesis figs. 6.18, 6.21, 6.24: the
 /// actuator moves the mirror to a new DC position, yaw or pitch angle).
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PositionStep {
     /// The stepped DOF (L, P or Y).
     pub dof: String,
@@ -815,6 +832,7 @@ pub struct PositionStep {
 
 /// Everything `gwsus damping` reports.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct DampingReport {
     /// Name.
     pub name: String,

@@ -28,6 +28,7 @@ use serde::Serialize;
 
 /// A comb of parallel strip electrodes (thesis fig. A.1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct CombSpec {
     /// Number of electrodes (alternating polarity), 2 to 10^5 (the mesh
     /// estimate bounds it further).
@@ -44,6 +45,7 @@ pub struct CombSpec {
 
 /// Concentric ring electrodes of equal width and spacing (thesis fig. 6.6).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct RingSpec {
     /// Inner diameter of the innermost ring, m.
     pub inner_diameter: Length,
@@ -63,6 +65,7 @@ pub struct RingSpec {
 /// The electrode layout (field-file table `[electrodes.comb]` or
 /// `[electrodes.rings]`, read by `model::field`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Electrodes {
     /// A 2-D comb.
@@ -73,6 +76,7 @@ pub enum Electrodes {
 
 /// The substrate (PCB) under the electrodes.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Substrate {
     /// Thickness, m.
     pub thickness: Length,
@@ -82,6 +86,7 @@ pub struct Substrate {
 
 /// The test mass facing the electrodes.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TestMass {
     /// Gap d from the electrode surface to the test-mass face, m.
     pub distance: Length,
@@ -98,6 +103,7 @@ pub struct TestMass {
 
 /// The outer box (thesis fig. A.3).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BoxSpec {
     /// The box is `size` actuator widths wide and high (comb: width
     /// `n a + (n - 1) b`; rings: the outer diameter), centred on the
@@ -118,6 +124,7 @@ impl Default for BoxSpec {
 
 /// A complete electrode field problem.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ElectrodeProblem {
     /// Potential difference between the two electrode sets, V.
     pub voltage: Voltage,
@@ -551,6 +558,7 @@ pub fn error_bound(est: f64) -> f64 {
 
 /// One point of the box-size study (thesis figs. A.3-A.4).
 #[derive(Debug, Clone, Copy, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BoxPoint {
     /// Box size in actuator widths.
     pub size: f64,
@@ -626,6 +634,7 @@ pub fn distance_sweep(
 
 /// One point of the electrode-width sweep (thesis fig. A.8).
 #[derive(Debug, Clone, Copy, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct WidthPoint {
     /// Electrode width a = gap b, m.
     pub width_m: f64,

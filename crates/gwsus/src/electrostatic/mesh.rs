@@ -20,6 +20,7 @@ use serde::Serialize;
 
 /// Mesh controls (field-file table `[mesh]`, read by `model::field`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct MeshControls {
     /// Element size at electrode edges, m.
     pub min_size: crate::units::Length,

@@ -19,6 +19,7 @@ use std::f64::consts::PI;
 
 /// The LRC sensor circuit.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct LrcSensor {
     /// Inductance, H.
     pub inductance: f64,

@@ -468,12 +468,15 @@ impl Chain1dBuilder {
 
 /// The chain's outputs on a frequency vector.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ChainResponse {
     /// Frequencies, Hz.
     pub freq_hz: Vec<f64>,
     /// Longitudinal force on the test mass -> its longitudinal displacement, m/N.
+    #[cfg_attr(feature = "schema", schemars(with = "Vec<[f64; 2]>"))]
     pub h_tf: Vec<C>,
     /// Vertical force on the test mass -> its vertical displacement, m/N.
+    #[cfg_attr(feature = "schema", schemars(with = "Vec<[f64; 2]>"))]
     pub v_tf: Vec<C>,
     /// Thermal noise PSD at the test mass along the beam, m^2/Hz.
     pub noise: Vec<f64>,

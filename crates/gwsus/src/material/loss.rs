@@ -20,6 +20,7 @@ use std::f64::consts::PI;
 
 /// Options for the loss of an element.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct LossOptions {
     /// Number of identical elements sharing the load. Used only by the
@@ -45,6 +46,7 @@ impl Default for LossOptions {
 
 /// The loss of one element split by mechanism.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct LossBreakdown {
     /// Frequency, Hz.
     pub frequency_hz: f64,
@@ -185,6 +187,7 @@ pub fn thermoelastic_loss(
 /// and mode searches evaluate it at thousands of frequencies; `at` costs a
 /// few floating-point operations.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct LossLaw {
     /// Bulk loss angle.

@@ -35,6 +35,7 @@ use std::collections::BTreeMap;
 
 /// How the surface of an element adds loss (thesis sec. 2.3.2).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum SurfaceModel {
     /// No separate surface loss: the bulk loss is that of element-size samples.
@@ -48,6 +49,7 @@ pub enum SurfaceModel {
 
 /// A material with all properties resolved, in SI units.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Material {
     /// Database name, e.g. `"fused-silica"`.
@@ -225,6 +227,7 @@ impl Material {
 /// A material as written in a file: every property optional, with an
 /// optional `base` material to start from.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct MaterialSpec {
     /// Name of the new (or overridden) material.

@@ -404,6 +404,7 @@ pub struct EsdFile {
 
 /// A force at a frequency.
 #[derive(Debug, Clone, Copy, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct FreqForce {
     /// Frequency, Hz.
     pub frequency_hz: f64,
@@ -413,6 +414,7 @@ pub struct FreqForce {
 
 /// The sensor's sensitivity at one gap and pump frequency.
 #[derive(Debug, Clone, Copy, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Sensitivity {
     /// Gap, m.
     pub gap_m: f64,
@@ -424,6 +426,7 @@ pub struct Sensitivity {
 
 /// The pendulum shifted by the electrostatic stiffness.
 #[derive(Debug, Clone, Copy, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PendulumReport {
     /// The mechanical pendulum frequency, Hz.
     pub frequency_hz: f64,
@@ -436,6 +439,7 @@ pub struct PendulumReport {
 
 /// Resistive damping of the pendulum (thesis eq. 6.1).
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct DampingReport {
     /// Q from the real dC/dx.
     pub q: f64,
@@ -451,6 +455,7 @@ pub struct DampingReport {
 
 /// The force limit from the pitch budget.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PitchReport {
     /// Pitch stiffness, N m/rad.
     pub stiffness_n_m_per_rad: f64,
@@ -462,6 +467,7 @@ pub struct PitchReport {
 
 /// The capacitive sensor.
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SensorReport {
     /// LRC resonance at the operating gap, Hz.
     pub resonance_hz: f64,
@@ -477,6 +483,7 @@ pub struct SensorReport {
 
 /// What `gwsus esd` reports (JSON keys stable, docs/conventions.md).
 #[derive(Debug, Clone, Serialize, Default)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct EsdReport {
     /// The design's name.
     pub name: String,

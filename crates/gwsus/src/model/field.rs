@@ -321,6 +321,7 @@ pub const CAPACITANCE_DEFINITION: &str = "C = 2W/V^2 between the two alternating
 
 /// One point of the distance study (fig. A.5).
 #[derive(Debug, Clone, Copy, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct DistancePoint {
     /// Test-mass distance, m.
     pub distance_m: f64,
@@ -336,6 +337,7 @@ pub struct DistancePoint {
 /// estimate and the studies the file asked for. The JSON of `gwsus field`
 /// is this struct (keys stable, docs/conventions.md).
 #[derive(Debug, Clone, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct FieldReport {
     /// The file's name (or the caller's fallback).
     pub name: String,

@@ -626,6 +626,7 @@ pub struct AnalysisSpec {
 
 /// Which closed-loop transfer a noise passes through.
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum NoisePath {
     /// Through the plant without control (`P`); closed: `P S`.
@@ -692,6 +693,7 @@ pub enum Plant {
 
 /// Propagated noise: spectra and cumulative RMS (thesis eq. 5.4).
 #[derive(Clone, Debug, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct NoiseResult {
     /// Name.
     pub name: String,
@@ -737,6 +739,7 @@ pub struct NoiseResult {
 
 /// How a noise's RMS totals were integrated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Integration {
     /// Adaptive Gauss-Kronrod on the rational model, with an error estimate.

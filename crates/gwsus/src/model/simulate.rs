@@ -66,6 +66,7 @@ pub fn is_mirror_stop(text: &str) -> Result<bool, ControlError> {
 /// The force law's name in a file (thesis sec. 5.4.1 gives none; both are
 /// ours).
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum LawName {
     /// A constant command of size `force` opposing the velocity, held
@@ -363,6 +364,7 @@ impl SimulationFile {
 /// figs. 5.22 and 5.27; the names of
 /// [`crate::model::loopfile::ClosedLoopPoint::named`], as in `gwsus loop`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case")]
 pub enum Transfer {
     /// `T = L/(1 + L)`: a reference (or sensor signal) to the output.

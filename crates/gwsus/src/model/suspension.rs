@@ -72,6 +72,7 @@ fn chained(context: &str, e: &dyn std::error::Error) -> SuspensionFileError {
 /// The file as written (`[model]`, `[suspension]`, `[test_mass]`,
 /// `[report]`, `[[material]]`).
 #[derive(Deserialize, Serialize, Debug, Clone)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct SuspensionFile {
     /// `[model]`
@@ -91,6 +92,7 @@ pub struct SuspensionFile {
 
 /// `[model]`: names.
 #[derive(Deserialize, Serialize, Debug, Clone)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ModelInfo {
     /// Model name.
@@ -102,6 +104,7 @@ pub struct ModelInfo {
 
 /// `[suspension]`: the mass and its elements.
 #[derive(Deserialize, Serialize, Debug, Clone)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct SuspensionSpec {
     /// Suspended mass.
@@ -127,6 +130,7 @@ fn room() -> Temperature {
 
 /// Cross-section as written.
 #[derive(Deserialize, Serialize, Debug, Clone, Copy)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum ProfileSpec {
     /// Round fibre.
@@ -170,6 +174,7 @@ impl ProfileSpec {
 /// `[test_mass]`: a cylindrical mirror (informational; its mass is checked
 /// against `suspension.mass`).
 #[derive(Deserialize, Serialize, Debug, Clone)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct TestMassSpec {
     /// Mirror material.
@@ -182,6 +187,7 @@ pub struct TestMassSpec {
 
 /// `[report]`: what to tabulate.
 #[derive(Deserialize, Serialize, Debug, Clone)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ReportSpec {
     /// Frequencies of the loss table.

@@ -21,6 +21,7 @@ use serde::Serialize;
 ///
 /// [`Assembly::modes`]: crate::assembly::Assembly::modes
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Mode {
     /// Index, from 1, in order of frequency.
     pub index: usize,

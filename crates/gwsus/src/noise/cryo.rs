@@ -33,6 +33,7 @@ use std::f64::consts::PI;
 
 /// Inputs of eq. 2.11.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct CryoInputs {
     /// Laser power absorbed by the mirror, W.

@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 
 /// Tension, stress and margins of one element.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ElementLoad {
     /// Tension in each element, N.
     pub tension_n: f64,

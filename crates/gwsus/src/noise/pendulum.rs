@@ -106,6 +106,7 @@ pub fn dilution_eq_2_13(
 /// The coupling of transverse (y) and vertical (z) motion into the beam
 /// direction (x), as an amplitude ratio (thesis sec. 2.5: "1 in 1000").
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct Coupling {
     /// Amplitude coupling from y to x.
@@ -160,6 +161,7 @@ impl Coupling {
 /// Thermal noise along the beam at one frequency, split by direction of
 /// origin. Power spectral densities in m^2/Hz.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct CoupledNoise {
     /// Frequency, Hz.
     pub frequency_hz: f64,
@@ -184,6 +186,7 @@ pub const MAX_ELEMENTS: usize = 10_000;
 
 /// A mass on N identical uniform elements: the thesis chapter-2 model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(deny_unknown_fields)]
 pub struct SimpleSuspension {
     /// The element material (at the temperature of interest).
@@ -478,6 +481,7 @@ fn combine(frequency_hz: f64, x: f64, y: f64, z: f64, c: Coupling) -> CoupledNoi
 
 /// Direction of motion of the suspended mass.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum Direction {
     /// Along the beam (longitudinal, L): bends a ribbon across its thickness.

@@ -88,6 +88,7 @@ pub enum ReportError {
 
 /// The model, as the report saw it.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ModelInfo {
     /// The assembly's name (`[model] name`).
     pub name: String,
@@ -107,6 +108,7 @@ pub struct ModelInfo {
 
 /// A body.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BodyInfo {
     /// Name.
     pub name: String,
@@ -116,6 +118,7 @@ pub struct BodyInfo {
 
 /// The laser spot.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ReadoutInfo {
     /// Body the spot is on.
     pub body: String,
@@ -127,6 +130,7 @@ pub struct ReadoutInfo {
 
 /// One section of one element at equilibrium (thesis sec. 2.3.1).
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SectionLoad {
     /// Element name (`ribbon-1` ... for mirrored elements).
     pub element: String,
@@ -153,6 +157,7 @@ pub struct SectionLoad {
 /// The named low modes: the first body mode along each coordinate, the
 /// first violin (bending) and torsion modes of the members.
 #[derive(Serialize, Deserialize, Debug, Clone, Default, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct KeyModes {
     /// Longitudinal pendulum (x), Hz.
     pub pendulum_x_hz: Option<f64>,
@@ -178,6 +183,7 @@ pub struct KeyModes {
 
 /// The modes.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ModesSection {
     /// Upper frequency of the search, Hz.
     pub fmax_hz: f64,
@@ -195,6 +201,7 @@ pub struct ModesSection {
 /// vertical elements (thesis sec. 2.3), where they apply
 /// ([`simple_suspension`]).
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ClosedForms {
     /// Number of elements.
     pub n_elements: usize,
@@ -216,6 +223,7 @@ pub struct ClosedForms {
 
 /// One term of a noise breakdown at one frequency.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Term {
     /// Element, mechanism or motion.
     pub name: String,
@@ -225,6 +233,7 @@ pub struct Term {
 
 /// Thermal noise at the readout at one frequency, ASD in m/sqrt(Hz).
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct NoiseRow {
     /// Frequency, Hz.
     pub frequency_hz: f64,
@@ -254,6 +263,7 @@ pub struct NoiseRow {
 
 /// One point of the spot-offset study.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SpotPoint {
     /// Offset of the spot from the model's spot, m.
     pub offset_m: f64,
@@ -263,6 +273,7 @@ pub struct SpotPoint {
 
 /// The spot-offset study of thesis figs. 6.4-6.5.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SpotStudy {
     /// Frequency, Hz.
     pub frequency_hz: f64,
@@ -280,6 +291,7 @@ pub struct SpotStudy {
 
 /// Transfer functions at the noise-table frequencies (magnitudes).
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TransferRow {
     /// Frequency, Hz.
     pub frequency_hz: f64,
@@ -292,6 +304,7 @@ pub struct TransferRow {
 
 /// Everything the assembly report shows.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct AssemblyReport {
     /// Always `"assembly"` (the chapter-2 report has no `kind`).
     pub kind: String,

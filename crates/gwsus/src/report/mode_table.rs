@@ -13,6 +13,7 @@ use serde::{Deserialize, Serialize};
 
 /// One row of the mode table.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ModeRow {
     /// Index from 1.
     pub index: usize,
@@ -46,6 +47,7 @@ pub struct ModeRow {
 
 /// A near-degenerate set of modes.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ModeGroup {
     /// Group number (as in [`ModeRow::group`]).
     pub group: usize,

@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 
 /// Names of the model.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ModelId {
     /// Name.
     pub name: String,
@@ -38,6 +39,7 @@ pub struct ModelId {
 
 /// The suspension in SI.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SuspensionSummary {
     /// Element material.
     pub material: String,
@@ -55,6 +57,7 @@ pub struct SuspensionSummary {
 
 /// Mode frequencies of the simple model, Hz.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Modes {
     /// Pendulum along x.
     pub pendulum_hz: f64,
@@ -66,6 +69,7 @@ pub struct Modes {
 
 /// Dilution factors k_el / k_grav.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Dilution {
     /// x pendulum (eq. 2.13, per-element tension).
     pub x: f64,
@@ -77,6 +81,7 @@ pub struct Dilution {
 
 /// Loss angles of the three motions at one frequency.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct LossRow {
     /// Frequency, Hz.
     pub frequency_hz: f64,
@@ -91,6 +96,7 @@ pub struct LossRow {
 /// Thermal noise along x at one frequency, amplitude spectral densities in
 /// m/sqrt(Hz).
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct NoiseRow {
     /// Frequency, Hz.
     pub frequency_hz: f64,
@@ -112,6 +118,7 @@ pub struct NoiseRow {
 
 /// Everything the report shows.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Report {
     /// The model.
     pub model: ModelId,

@@ -158,6 +158,7 @@ impl Distribution {
 
 /// Statistics of one metric over the samples where it is defined.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Statistics {
     /// The metric.
     pub metric: String,

@@ -17,6 +17,7 @@ use serde::{Deserialize, Serialize};
 
 /// A parameter value.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(untagged)]
 pub enum Value {
     /// An integer (written as a TOML integer).
@@ -74,6 +75,7 @@ impl std::fmt::Display for Value {
 
 /// How the value lists of several varied parameters combine.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 #[serde(rename_all = "lowercase")]
 pub enum Grid {
     /// Every combination (the first parameter varies slowest, as nested

@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 /// The result of one study point.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct PointResult {
     /// Index of the point in the study (0-based).
     pub index: usize,

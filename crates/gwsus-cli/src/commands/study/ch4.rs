@@ -38,8 +38,8 @@ pub struct Args {
     pub json: bool,
 }
 
-#[derive(Serialize)]
-struct ClaimOut<'a> {
+#[derive(Serialize, schemars::JsonSchema)]
+pub(crate) struct ClaimOut<'a> {
     id: &'a str,
     section: &'a str,
     thesis: &'a str,
@@ -53,8 +53,8 @@ struct ClaimOut<'a> {
     note: &'a str,
 }
 
-#[derive(Serialize)]
-struct StudyOut<'a> {
+#[derive(Serialize, schemars::JsonSchema)]
+pub(crate) struct StudyOut<'a> {
     out_dir: String,
     files: Vec<String>,
     claims: Vec<ClaimOut<'a>>,

@@ -54,15 +54,15 @@ pub struct Args {
 
 /// The JSON output: `{out_dir, files: [...], crossovers: [{material,
 /// frequency_hz, thickness_m}]}`.
-#[derive(Serialize)]
-struct StudyOutput {
+#[derive(Serialize, schemars::JsonSchema)]
+pub(crate) struct StudyOutput {
     out_dir: String,
     files: Vec<String>,
     crossovers: Vec<Crossover>,
 }
 
-#[derive(Serialize, Clone)]
-struct Crossover {
+#[derive(Serialize, Clone, schemars::JsonSchema)]
+pub(crate) struct Crossover {
     material: String,
     frequency_hz: f64,
     /// Thickness below which the coupled z noise exceeds the x noise, m
@@ -85,7 +85,7 @@ const RIBBONS: [&str; 4] = ["fused-silica", "silicon", "sapphire", "niobium"];
 use gwsus::freq::log_per_decade;
 
 /// One curve of a loss-vs-frequency figure.
-struct Case {
+pub(crate) struct Case {
     /// CSV column name (no commas or spaces).
     column: String,
     /// Legend label.
