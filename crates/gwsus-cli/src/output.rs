@@ -309,6 +309,15 @@ pub fn json_pretty<T: Serialize + ?Sized>(v: &T) -> Result<String> {
     Ok(serde_json::to_string_pretty(v)?)
 }
 
+/// JSON, pretty-printed with the keys of every object in alphabetical
+/// order (through `serde_json::Value`), after the same finite check as
+/// [`json_pretty`]: the form of the commands whose documents were built as
+/// `serde_json` maps (`filter`, `loop`, `sweep`, `montecarlo`, `optimize`).
+pub fn json_pretty_sorted<T: Serialize + ?Sized>(v: &T) -> Result<String> {
+    check_finite(v)?;
+    Ok(serde_json::to_string_pretty(&serde_json::to_value(v)?)?)
+}
+
 /// JSON on one line, with the same check as [`json_pretty`].
 pub fn json_compact<T: Serialize + ?Sized>(v: &T) -> Result<String> {
     check_finite(v)?;

@@ -91,7 +91,7 @@ pub fn run(args: Args) -> Result<()> {
             response: rows,
             zeros_rad_s: roots(&z.zeros),
         };
-        println!("{}", crate::output::json_pretty(&out)?);
+        println!("{}", crate::output::json_pretty_sorted(&out)?);
         return Ok(());
     }
     println!("zeros (rad/s):  {}", fmt_roots(&z.zeros));

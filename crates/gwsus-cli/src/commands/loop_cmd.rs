@@ -196,7 +196,7 @@ pub fn run(args: Args) -> Result<()> {
         };
         crate::output::check_finite(&out)?;
         if args.json {
-            println!("{}", crate::output::json_pretty(&out)?);
+            println!("{}", crate::output::json_pretty_sorted(&out)?);
         }
     }
     if !args.json {

@@ -152,7 +152,7 @@ pub fn run(a: Args) -> Result<()> {
             statistics: &stats,
             study: &h,
         };
-        println!("{}", crate::output::json_pretty(&doc)?);
+        println!("{}", crate::output::json_pretty_sorted(&doc)?);
         return Ok(());
     }
     if recs.len() <= 20 {

@@ -148,7 +148,7 @@ pub fn run(a: Args) -> Result<()> {
             history: &recs,
             study: &h,
         };
-        println!("{}", crate::output::json_pretty(&doc)?);
+        println!("{}", crate::output::json_pretty_sorted(&doc)?);
         return Ok(());
     }
     println!(

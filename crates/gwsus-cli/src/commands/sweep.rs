@@ -13,7 +13,7 @@
 //! - `summary.md`, and for a 1-D sweep `plot-K.svg` / `.png` of each metric,
 //!   for a 2-D product sweep heat maps with contours `map-K.svg` / `.png`.
 
-use crate::output::{json_compact, json_pretty, OutDir};
+use crate::output::{json_compact, json_pretty, json_pretty_sorted, OutDir};
 use anyhow::{bail, Context, Result};
 use gwsus::study::{Grid, PointResult, Sweep, Value};
 use serde::{Deserialize, Serialize};
@@ -614,7 +614,7 @@ pub fn report(h: &Header, recs: &[serde_json::Value], json: bool) -> Result<()> 
             points: recs,
             study: h,
         };
-        println!("{}", json_pretty(&doc)?);
+        println!("{}", json_pretty_sorted(&doc)?);
         return Ok(());
     }
     let cols: Vec<&String> = h.params.iter().chain(h.metrics.iter()).collect();

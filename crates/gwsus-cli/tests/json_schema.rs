@@ -1,0 +1,675 @@
+//! The JSON Schemas of the `--json` outputs (docs/schema/, issue 11 item 6):
+//!
+//! - docs/schema/NAME.json is what `gwsus schema NAME` prints (generated
+//!   from the Rust types); rewrite them with the bless step
+//!   `GWSUS_BLESS=1 cargo test -p gwsus-cli --test json_schema`;
+//! - every command's `--json` output on the example files validates
+//!   against its schema (the `boon` validator, draft 2020-12), and a
+//!   mutated document (a key renamed, a number turned into a string, an
+//!   extra key) does not;
+//! - the same quantity has the same key on every command: a walk over every
+//!   property name of every schema (docs/conventions.md, "JSON keys").
+
+mod common;
+
+use serde_json::Value;
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::PathBuf;
+
+fn schema_dir() -> PathBuf {
+    common::root().join("docs/schema")
+}
+
+fn blessing() -> bool {
+    std::env::var("GWSUS_BLESS").is_ok_and(|v| v == "1")
+}
+
+/// The schema names `gwsus schema` lists.
+fn names() -> Vec<String> {
+    common::ok(&["schema"])
+        .lines()
+        .filter_map(|l| l.split_whitespace().next().map(str::to_string))
+        .collect()
+}
+
+/// Every schema in docs/schema/, by name.
+fn schemas() -> BTreeMap<String, Value> {
+    names()
+        .into_iter()
+        .map(|n| {
+            let p = schema_dir().join(format!("{n}.json"));
+            let t = std::fs::read_to_string(&p)
+                .unwrap_or_else(|e| panic!("{}: {e} (bless to write it)", p.display()));
+            (n, serde_json::from_str(&t).unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn docs_schemas_are_what_the_code_generates() {
+    let names = names();
+    assert!(names.len() >= 20, "{names:?}");
+    let mut stale = Vec::new();
+    for n in &names {
+        let text = common::ok(&["schema", n]);
+        let p = schema_dir().join(format!("{n}.json"));
+        if std::fs::read_to_string(&p).ok().as_deref() != Some(text.as_str()) {
+            if blessing() {
+                std::fs::create_dir_all(schema_dir()).unwrap();
+                std::fs::write(&p, &text).unwrap();
+            } else {
+                stale.push(n.clone());
+            }
+        }
+    }
+    // no file left over from a schema that no longer exists
+    for e in std::fs::read_dir(schema_dir()).unwrap() {
+        let f = e.unwrap().file_name().to_string_lossy().into_owned();
+        let known = f
+            .strip_suffix(".json")
+            .is_some_and(|n| names.iter().any(|m| m == n));
+        if !known {
+            if blessing() {
+                std::fs::remove_file(schema_dir().join(&f)).unwrap();
+            } else {
+                stale.push(f);
+            }
+        }
+    }
+    assert!(
+        stale.is_empty(),
+        "docs/schema/ differs from `gwsus schema NAME` for {stale:?}; regenerate with \
+         GWSUS_BLESS=1 cargo test -p gwsus-cli --test json_schema"
+    );
+    assert!(common::fails(&["schema", "no-such-output"]).contains("the schemas are: report"));
+}
+
+/// (schema name, arguments; `@OUT` is a fresh folder). At least one run
+/// per command, more where a command has outputs of another shape.
+const CASES: &[(&str, &[&str])] = &[
+    ("report", &["report", "--json", "--out", "@OUT"]),
+    (
+        "report",
+        &[
+            "report",
+            "examples/assembly/aigo-chain.toml",
+            "--json",
+            "--out",
+            "@OUT",
+        ],
+    ),
+    (
+        "report-ch2",
+        &["report", "examples/aigo.toml", "--json", "--out", "@OUT"],
+    ),
+    ("materials", &["materials", "--json"]),
+    (
+        "loss",
+        &[
+            "loss",
+            "--material",
+            "fused-silica",
+            "--ribbon-thickness",
+            "50 um",
+            "--ribbon-width",
+            "1.47 mm",
+            "--freq",
+            "1,10,100",
+            "--json",
+        ],
+    ),
+    (
+        "loss",
+        &[
+            "loss",
+            "--material",
+            "niobium",
+            "--tube-outer-radius",
+            "1 mm",
+            "--tube-wall",
+            "0.5 mm",
+            "--motion",
+            "axial",
+            "--freq",
+            "10",
+            "--json",
+        ],
+    ),
+    (
+        "cryo",
+        &[
+            "cryo",
+            "--material",
+            "sapphire",
+            "--absorbed-power",
+            "0.5 W",
+            "--mirror-temperature",
+            "20 K",
+            "--bath-temperature",
+            "4 K",
+            "--length",
+            "250 mm",
+            "--mirror-radius",
+            "140 mm",
+            "--mirror-thickness",
+            "120 mm",
+            "--json",
+        ],
+    ),
+    (
+        "study-materials",
+        &["study", "materials", "--out", "@OUT", "--json"],
+    ),
+    ("study-ch4", &["study", "ch4", "--out", "@OUT", "--json"]),
+    (
+        "field",
+        &["field", "examples/electrostatic/aigo_rings.toml", "--json"],
+    ),
+    (
+        "esd",
+        &["esd", "examples/electrostatic/aigo_actuator.toml", "--json"],
+    ),
+    (
+        "damping",
+        &[
+            "damping",
+            "examples/electrostatic/aigo_damping.toml",
+            "--json",
+        ],
+    ),
+    (
+        "modes",
+        &[
+            "modes",
+            "examples/elements/table-4.3-niobium-ribbon.toml",
+            "--json",
+        ],
+    ),
+    (
+        "modes-assembly",
+        &["modes", "examples/assembly/aigo.toml", "--json"],
+    ),
+    (
+        "violin-noise",
+        &[
+            "violin-noise",
+            "examples/elements/table-4.3-niobium-ribbon.toml",
+            "--freq",
+            "10,100,1000",
+            "--json",
+        ],
+    ),
+    (
+        "loop",
+        &["loop", "examples/control/initial_lock.toml", "--json"],
+    ),
+    (
+        "loop",
+        &[
+            "loop",
+            "examples/control/aigo-suspension-loop-notched.toml",
+            "--freq",
+            "1:5:100",
+            "--json",
+        ],
+    ),
+    ("loop", &["loop", "examples/control/yaw.toml", "--json"]),
+    (
+        "simulate",
+        &["simulate", "examples/control/mirror_stop.toml", "--json"],
+    ),
+    (
+        "simulate",
+        &[
+            "simulate",
+            "examples/control/mirror_stop_velocity.toml",
+            "--json",
+        ],
+    ),
+    (
+        "simulate-response",
+        &[
+            "simulate",
+            "examples/control/pendulum_pd.toml",
+            "--response",
+            "step",
+            "--json",
+        ],
+    ),
+    (
+        "filter",
+        &["filter", "zpk([1;10],[0.1;0.1;300],3,\"n\")", "--json"],
+    ),
+    (
+        "tf",
+        &[
+            "tf",
+            "examples/assembly/aigo.toml",
+            "--from",
+            "ground.L",
+            "--to",
+            "readout",
+            "--freq",
+            "0.1:20:100",
+            "--json",
+        ],
+    ),
+    (
+        "noise",
+        &[
+            "noise",
+            "examples/assembly/aigo.toml",
+            "--freq",
+            "5:20:3000",
+            "--modal",
+            "5 kHz",
+            "--json",
+        ],
+    ),
+    (
+        "statespace",
+        &["statespace", "examples/assembly/aigo.toml", "--json"],
+    ),
+    (
+        "sweep",
+        &[
+            "sweep",
+            "examples/elements/pendulum-with-test-mass.toml",
+            "--vary",
+            "element.section[1].ribbon.thickness=90 um:110 um:2",
+            "--metric",
+            "freq:violin-x-1",
+            "--metric",
+            "dilution:pendulum-x",
+            "--out",
+            "@OUT",
+            "--json",
+        ],
+    ),
+    (
+        "montecarlo",
+        &[
+            "montecarlo",
+            "examples/elements/pendulum-with-test-mass.toml",
+            "--perturb",
+            "element.section[1].length=uniform(-1%, 1%)",
+            "--samples",
+            "3",
+            "--seed",
+            "3",
+            "--metric",
+            "freq:violin-x-1",
+            "--out",
+            "@OUT",
+            "--json",
+        ],
+    ),
+    (
+        "optimize",
+        &[
+            "optimize",
+            "examples/elements/pendulum-with-test-mass.toml",
+            "--vary",
+            "element.section[1].ribbon.thickness=50 um:200 um",
+            "--maximize",
+            "safety_factor",
+            "--subject-to",
+            "freq:violin-x-1>=100",
+            "--json",
+        ],
+    ),
+    (
+        "chain",
+        &[
+            "chain",
+            "examples/assembly/quad-1d.toml",
+            "--freq",
+            "1:5:100",
+            "--json",
+        ],
+    ),
+    (
+        "pin",
+        &["pin", "examples/pin/aigo_niobium_hook.toml", "--json"],
+    ),
+    (
+        "pin",
+        &["pin", "examples/pin/aigo_niobium_peg.toml", "--json"],
+    ),
+];
+
+/// A compiled schema set with every docs/schema/ file.
+struct Validator {
+    schemas: boon::Schemas,
+    index: BTreeMap<String, boon::SchemaIndex>,
+}
+
+impl Validator {
+    fn new() -> Self {
+        let mut schemas = boon::Schemas::new();
+        let mut c = boon::Compiler::new();
+        let mut index = BTreeMap::new();
+        for (n, s) in self::schemas() {
+            let url = format!("file:///docs/schema/{n}.json");
+            c.add_resource(&url, s).unwrap();
+            let i = c
+                .compile(&url, &mut schemas)
+                .unwrap_or_else(|e| panic!("{n}: {e}"));
+            index.insert(n, i);
+        }
+        Self { schemas, index }
+    }
+    /// `Err` with the validator's message if `doc` does not validate.
+    fn check(&self, name: &str, doc: &Value) -> Result<(), String> {
+        let i = self.index[name];
+        self.schemas.validate(doc, i).map_err(|e| format!("{e:#}"))
+    }
+}
+
+fn run_case(args: &[&str]) -> Value {
+    static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let k = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let out = common::temp_dir(&format!("schema-{k}"));
+    let args: Vec<String> = args
+        .iter()
+        .map(|a| a.replace("@OUT", out.join("o").to_str().unwrap()))
+        .collect();
+    let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+    let (ok, stdout, stderr) = common::run(&refs);
+    let _ = std::fs::remove_dir_all(&out);
+    assert!(ok, "gwsus {args:?} failed: {stderr}");
+    serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("gwsus {args:?}: not JSON: {e}"))
+}
+
+#[test]
+fn every_json_output_validates_against_its_schema() {
+    let v = Validator::new();
+    // every schema is exercised by at least one case
+    let used: BTreeSet<&str> = CASES.iter().map(|c| c.0).collect();
+    let unused: Vec<&String> = v
+        .index
+        .keys()
+        .filter(|n| !used.contains(n.as_str()))
+        .collect();
+    assert!(unused.is_empty(), "no case runs {unused:?}");
+    let failures: Vec<String> = std::thread::scope(|s| {
+        let handles: Vec<_> = CASES
+            .chunks(CASES.len().div_ceil(2))
+            .map(|chunk| {
+                s.spawn(|| {
+                    chunk
+                        .iter()
+                        .filter_map(|(name, args)| {
+                            let doc = run_case(args);
+                            v.check(name, &doc)
+                                .err()
+                                .map(|e| format!("gwsus {args:?} against {name}.json: {e}"))
+                        })
+                        .collect::<Vec<_>>()
+                })
+            })
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().unwrap())
+            .collect()
+    });
+    assert!(failures.is_empty(), "{}", failures.join("\n\n"));
+}
+
+/// A schema must reject what its command does not print: the check above
+/// would pass with schemas that accept anything.
+#[test]
+fn mutated_documents_are_rejected() {
+    let v = Validator::new();
+    let doc = run_case(&[
+        "noise",
+        "examples/assembly/aigo.toml",
+        "--freq",
+        "5:4:3000",
+        "--json",
+    ]);
+    v.check("noise", &doc).unwrap();
+    // a top-level key renamed
+    let mut d = doc.clone();
+    let o = d.as_object_mut().unwrap();
+    let f = o.remove("frequency_hz").unwrap();
+    o.insert("freq".into(), f);
+    assert!(v.check("noise", &d).is_err(), "a renamed key validated");
+    // a nested key renamed
+    let mut d = doc.clone();
+    let t = d["by_motion"][0].as_object_mut().unwrap();
+    let a = t.remove("name").unwrap();
+    t.insert("label".into(), a);
+    assert!(
+        v.check("noise", &d).is_err(),
+        "a renamed nested key validated"
+    );
+    // a number turned into a string
+    let mut d = doc.clone();
+    d["frequency_hz"][1] = Value::String("10".into());
+    assert!(
+        v.check("noise", &d).is_err(),
+        "a string for a number validated"
+    );
+    // an extra key
+    let mut d = doc.clone();
+    d.as_object_mut()
+        .unwrap()
+        .insert("extra".into(), Value::Bool(true));
+    assert!(v.check("noise", &d).is_err(), "an extra key validated");
+    // a motion name outside the vocabulary
+    let mut d = doc;
+    d["by_motion"][1]["name"] = Value::String("stretch".into());
+    assert!(
+        v.check("noise", &d).is_err(),
+        "motion \"stretch\" validated"
+    );
+}
+
+/// Every property name in every schema, with the schema of its value, as
+/// (schema name, JSON pointer, key, value schema).
+fn properties(name: &str, s: &Value, at: &str, out: &mut Vec<(String, String, String, Value)>) {
+    match s {
+        Value::Object(o) => {
+            if let Some(Value::Object(p)) = o.get("properties") {
+                for (k, v) in p {
+                    out.push((name.into(), at.into(), k.clone(), v.clone()));
+                }
+            }
+            for (k, v) in o {
+                properties(name, v, &format!("{at}/{k}"), out);
+            }
+        }
+        Value::Array(a) => {
+            for (i, v) in a.iter().enumerate() {
+                properties(name, v, &format!("{at}/{i}"), out);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// Whether a value schema holds numbers (a number, an array of them, an
+/// array of arrays, or a `$ref` to none of these: references are followed
+/// by the caller's resolve).
+fn numeric(v: &Value, defs: &serde_json::Map<String, Value>) -> bool {
+    let types = |v: &Value| -> Vec<String> {
+        match v.get("type") {
+            Some(Value::String(t)) => vec![t.clone()],
+            Some(Value::Array(a)) => a
+                .iter()
+                .filter_map(|t| t.as_str().map(String::from))
+                .collect(),
+            _ => vec![],
+        }
+    };
+    if let Some(r) = v.get("$ref").and_then(Value::as_str) {
+        let d = r.trim_start_matches("#/$defs/");
+        return defs.get(d).is_some_and(|x| numeric(x, defs));
+    }
+    let t = types(v);
+    if t.iter().any(|t| t == "number") {
+        return true;
+    }
+    if t.iter().any(|t| t == "array") {
+        if let Some(i) = v.get("items") {
+            return numeric(i, defs);
+        }
+        if let Some(Value::Array(p)) = v.get("prefixItems") {
+            return p.iter().all(|x| numeric(x, defs));
+        }
+    }
+    v.get("anyOf")
+        .and_then(Value::as_array)
+        .is_some_and(|a| a.iter().any(|x| numeric(x, defs)))
+}
+
+/// Unit suffixes of dimensional quantities (docs/conventions.md).
+const UNIT_SUFFIXES: &[&str] = &[
+    "_hz",
+    "_s",
+    "_m",
+    "_kg",
+    "_n",
+    "_pa",
+    "_deg",
+    "_rad",
+    "_k",
+    "_w",
+    "_v",
+    "_f",
+    "_db",
+    "_m2",
+    "_m3",
+    "_j",
+    "_percent",
+    "_m_per_rthz",
+    "_m2_per_hz",
+    "_m_per_n",
+    "_rad_s",
+    "_m_s",
+    "_n_m",
+    "_n_per_m",
+    "_n_per_v",
+    "_v_per_m",
+    "_f_per_m",
+    "_f_per_m2",
+    "_n_s_per_m",
+    "_n_m_per_rad",
+    "_rad_per_m",
+    "_w_per_k",
+    "_w_per_m_k",
+    "_kg_m3",
+    "_kg_m2",
+    "_per_k",
+    "_j_per_kg_k",
+    "_pa_per_m",
+    "_rad_per_rthz",
+];
+
+/// Keys of numbers without a unit suffix, each with the reason it has none:
+/// a dimensionless quantity (a ratio, a loss angle, a count, an index) or a
+/// value whose unit the output names beside it.
+const DIMENSIONLESS: &[(&str, &str)] = &[
+    ("index", "a count"),
+    ("count", "a count"),
+    ("n_elements", "a count"),
+    ("steps", "a count"),
+    ("points", "a count (of a study's points)"),
+    ("q", "quality factor"),
+    ("dilution", "dilution factor"),
+    ("loss_angle", "loss angle"),
+    ("bulk", "loss angle"),
+    ("surface", "loss angle"),
+    ("thermoelastic", "loss angle"),
+    ("energy_fraction", "a fraction"),
+];
+
+#[test]
+fn the_same_quantity_has_the_same_key_on_every_command() {
+    let all = schemas();
+    let mut props = Vec::new();
+    for (n, s) in &all {
+        properties(n, s, "", &mut props);
+    }
+    let mut bad = Vec::new();
+    for (n, at, k, v) in &props {
+        let defs = all[n]
+            .get("$defs")
+            .and_then(Value::as_object)
+            .cloned()
+            .unwrap_or_default();
+        // (a) frequencies are `frequency_hz`, times `time_s`
+        let lk = k.to_ascii_lowercase();
+        if numeric(v, &defs)
+            && matches!(
+                lk.as_str(),
+                "freq"
+                    | "f"
+                    | "frequency"
+                    | "hz"
+                    | "f_hz"
+                    | "freq_hz"
+                    | "frequencies"
+                    | "t"
+                    | "time"
+                    | "t_s"
+            )
+        {
+            bad.push(format!(
+                "{n}.json {at}: key {k:?}: use frequency_hz / time_s"
+            ));
+        }
+        // (b) numbers carry a unit suffix or are listed as dimensionless
+        if numeric(v, &defs)
+            && !UNIT_SUFFIXES.iter().any(|s| k.ends_with(s))
+            && !DIMENSIONLESS.iter().any(|(d, _)| d == k)
+        {
+            bad.push(format!("{n}.json {at}: key {k:?}: no unit suffix"));
+        }
+    }
+    // (c) one motion vocabulary: every enum that names motions uses the
+    // names of gwsus::modes::ModeMotion (`axial`, never `stretch`)
+    let mut motion_names = BTreeSet::new();
+    fn enums(s: &Value, out: &mut Vec<Vec<String>>) {
+        match s {
+            Value::Object(o) => {
+                if let Some(Value::Array(e)) = o.get("enum") {
+                    out.push(
+                        e.iter()
+                            .filter_map(|x| x.as_str().map(String::from))
+                            .collect(),
+                    );
+                }
+                if let Some(Value::String(c)) = o.get("const") {
+                    out.push(vec![c.clone()]);
+                }
+                o.values().for_each(|v| enums(v, out));
+            }
+            Value::Array(a) => a.iter().for_each(|v| enums(v, out)),
+            _ => {}
+        }
+    }
+    let mut found = Vec::new();
+    for s in all.values() {
+        enums(s, &mut found);
+    }
+    for e in &found {
+        if e.iter()
+            .any(|x| matches!(x.as_str(), "bending" | "torsion" | "axial" | "stretch"))
+        {
+            motion_names.extend(e.iter().cloned());
+        }
+    }
+    assert!(
+        motion_names.contains("axial") && motion_names.contains("bending"),
+        "no motion enum found: {motion_names:?}"
+    );
+    if motion_names.contains("stretch") {
+        bad.push(format!(
+            "motion names {motion_names:?}: `stretch` beside `axial`"
+        ));
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
