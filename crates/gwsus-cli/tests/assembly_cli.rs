@@ -44,7 +44,7 @@ fn tf_and_noise_json() {
     ]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v["total"].as_array().unwrap().len(), 4);
+    assert_eq!(v["total_m_per_rthz"].as_array().unwrap().len(), 4);
     assert_eq!(v["by_mechanism"].as_array().unwrap().len(), 3);
     assert!(std::fs::metadata(&plot).unwrap().len() > 1000);
     let _ = std::fs::remove_dir_all(&dir);
@@ -133,8 +133,8 @@ fn noise_with_the_modal_cross_check() {
     ]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let total = v["total"].as_array().unwrap();
-    let modal = v["modal"].as_array().unwrap();
+    let total = v["total_m_per_rthz"].as_array().unwrap();
+    let modal = v["modal_m_per_rthz"].as_array().unwrap();
     assert_eq!(total.len(), 3);
     for (t, m) in total.iter().zip(modal) {
         let r = m.as_f64().unwrap() / t.as_f64().unwrap();

@@ -153,6 +153,8 @@ const CASES: &[(&str, &[&str])] = &[
             "140 mm",
             "--mirror-thickness",
             "120 mm",
+            "--elements",
+            "4",
             "--json",
         ],
     ),
@@ -366,7 +368,7 @@ impl Validator {
     }
 }
 
-fn run_case(args: &[&str]) -> Value {
+fn run_case(args: &[&str]) -> Result<Value, String> {
     static N: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
     let k = N.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     let out = common::temp_dir(&format!("schema-{k}"));
@@ -377,8 +379,10 @@ fn run_case(args: &[&str]) -> Value {
     let refs: Vec<&str> = args.iter().map(String::as_str).collect();
     let (ok, stdout, stderr) = common::run(&refs);
     let _ = std::fs::remove_dir_all(&out);
-    assert!(ok, "gwsus {args:?} failed: {stderr}");
-    serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("gwsus {args:?}: not JSON: {e}"))
+    if !ok {
+        return Err(format!("gwsus {args:?} failed: {stderr}"));
+    }
+    serde_json::from_str(&stdout).map_err(|e| format!("gwsus {args:?}: not JSON: {e}"))
 }
 
 #[test]
@@ -400,8 +404,8 @@ fn every_json_output_validates_against_its_schema() {
                     chunk
                         .iter()
                         .filter_map(|(name, args)| {
-                            let doc = run_case(args);
-                            v.check(name, &doc)
+                            run_case(args)
+                                .and_then(|doc| v.check(name, &doc))
                                 .err()
                                 .map(|e| format!("gwsus {args:?} against {name}.json: {e}"))
                         })
@@ -428,7 +432,8 @@ fn mutated_documents_are_rejected() {
         "--freq",
         "5:4:3000",
         "--json",
-    ]);
+    ])
+    .unwrap();
     v.check("noise", &doc).unwrap();
     // a top-level key renamed
     let mut d = doc.clone();
@@ -568,23 +573,145 @@ const UNIT_SUFFIXES: &[&str] = &[
     "_rad_per_rthz",
 ];
 
-/// Keys of numbers without a unit suffix, each with the reason it has none:
-/// a dimensionless quantity (a ratio, a loss angle, a count, an index) or a
-/// value whose unit the output names beside it.
-const DIMENSIONLESS: &[(&str, &str)] = &[
-    ("index", "a count"),
-    ("count", "a count"),
-    ("n_elements", "a count"),
-    ("steps", "a count"),
-    ("points", "a count (of a study's points)"),
-    ("q", "quality factor"),
-    ("dilution", "dilution factor"),
-    ("loss_angle", "loss angle"),
-    ("bulk", "loss angle"),
-    ("surface", "loss angle"),
-    ("thermoelastic", "loss angle"),
-    ("energy_fraction", "a fraction"),
+/// Keys of numbers without a unit suffix, each with where it may appear
+/// (`schema` or `schema/Definition`; empty: everywhere) and the reason it
+/// has none: a dimensionless quantity (a ratio, a loss angle, a Q, a count)
+/// or a number whose unit the output states another way.
+const DIMENSIONLESS: &[(&str, &[&str], &str)] = &[
+    ("index", &[], "a count"),
+    ("count", &[], "a count"),
+    ("n_elements", &[], "a count"),
+    ("steps", &[], "a count"),
+    ("points", &[], "a count of a study's points"),
+    ("q", &[], "a quality factor"),
+    ("quality_factor", &[], "a quality factor"),
+    ("q_open", &[], "a quality factor"),
+    ("q_closed", &[], "a quality factor"),
+    ("q_parallel_plate", &[], "a quality factor"),
+    ("notch_q", &[], "a quality factor"),
+    ("q_eq61_as_printed", &[], "thesis eq. 6.1 as printed (a Q whose printed form has no consistent unit)"),
+    ("dilution", &[], "a dilution factor"),
+    ("loss_angle", &[], "a loss angle"),
+    ("loss_bulk", &[], "a loss angle"),
+    ("bulk", &[], "a loss angle"),
+    ("surface", &[], "a loss angle"),
+    ("thermoelastic", &[], "a loss angle"),
+    ("hole_loss", &[], "a loss angle"),
+    ("hole_loss_budget", &[], "a loss angle"),
+    ("total", &["loss/LossBreakdown", "report-ch2/LossBreakdown"], "a loss angle (the sum of bulk, surface, thermoelastic)"),
+    ("energy_fraction", &[], "a fraction"),
+    ("working_stress_fraction", &[], "a fraction"),
+    ("fraction_of_breaking", &[], "a fraction"),
+    ("safety_factor", &[], "a ratio of strength to stress"),
+    ("element_safety_factor", &[], "a ratio of strength to stress"),
+    ("element_stress_factor", &[], "a ratio of stresses"),
+    ("bending_stress_over_yield", &[], "a ratio of stresses"),
+    ("bending_length_over_l", &[], "a ratio of lengths"),
+    ("poisson_ratio", &[], "a ratio"),
+    ("ratio_vertical_5mm", &[], "a ratio of noises"),
+    ("ratio_horizontal_5mm", &[], "a ratio of noises"),
+    ("ground_x", &["report/TransferRow"], "a ratio of displacements (m/m)"),
+    ("y_to_x", &[], "an amplitude coupling"),
+    ("z_to_x", &[], "an amplitude coupling"),
+    ("x", &["report-ch2/Dilution"], "a dilution factor"),
+    ("y", &["report-ch2/Dilution"], "a dilution factor"),
+    ("x_eq_2_15_as_printed", &["report-ch2/Dilution"], "a dilution factor"),
+    ("estimated_rel_error", &[], "a relative error"),
+    ("rel_error_bound", &[], "a relative error"),
+    ("tolerance", &[], "a relative tolerance"),
+    ("min_return_difference", &[], "|1 + L|, dimensionless"),
+    ("size", &["field/BoxPoint"], "in actuator widths"),
+    ("beam", &[], "a unit vector"),
+    ("direction", &["statespace/MemberLoad"], "a unit vector"),
+    ("gain", &["filter"], "a filter's gain (dimensionless)"),
+    ("dc_gain", &["filter"], "a filter's gain (dimensionless)"),
+    ("mag", &["filter"], "a filter's gain (dimensionless)"),
+    ("re", &["filter", "tf", "chain"], "a transfer function in the unit `from`/`to` name (tf), the object's `magnitude_m_per_n` (chain) or none (filter)"),
+    ("im", &["filter", "tf", "chain"], "as `re`"),
+    ("magnitude", &["tf"], "as `re`"),
+    ("a", &["statespace"], "a matrix of mixed units, rows and columns named by `states`, `inputs`, `outputs`"),
+    ("b", &["statespace"], "as `a`"),
+    ("c", &["statespace"], "as `a`"),
+    ("d", &["statespace"], "as `a`"),
+    ("sag", &["statespace"], "[x, y, z, rx, ry, rz] per body: m and rad"),
+    ("force", &["statespace/SpringLoad"], "[force, moment]: N and N m"),
+    ("actuation_matrix", &[], "a matrix of mixed units, rows and columns named in its description"),
+    ("sensing_matrix", &[], "as `actuation_matrix`"),
+    ("drive_matrix", &[], "as `actuation_matrix`"),
+    ("actuator_gain", &["damping/Coupling"], "the file's actuator gains, as given"),
+    ("sensor_gain", &["damping/Coupling"], "the file's sensor gains, as given"),
+    ("rms_open", &["damping/Coupling"], "per DOF L, P, Y: m, rad, rad"),
+    ("rms_ideal", &["damping/Coupling"], "as `rms_open`"),
+    ("rms_mismatched", &["damping/Coupling"], "as `rms_open`"),
+    ("setpoint", &["damping/StepSummary"], "in the DOF's unit (m or rad), named by `dof`"),
+    ("final_value", &["damping/StepSummary", "simulate-response"], "in the unit of the signal (the DOF's, or the loop file's)"),
+    ("peak", &["simulate-response"], "in the loop file's signal unit (docs/control.md)"),
+    ("response", &["simulate-response/ResponseRow"], "in the loop file's signal unit"),
+    ("impulse_feedthrough", &["simulate-response"], "in the loop file's signal unit"),
+    ("rms_open", &["loop/NoiseResult"], "in the loop file's signal unit"),
+    ("rms_closed", &["loop/NoiseResult"], "in the loop file's signal unit"),
+    ("rms_error_open", &["loop/NoiseResult"], "in the loop file's signal unit"),
+    ("rms_error_closed", &["loop/NoiseResult"], "in the loop file's signal unit"),
+    ("rms_velocity_open", &["loop/NoiseResult"], "in the loop file's signal unit per second"),
+    ("rms_velocity_closed", &["loop/NoiseResult"], "in the loop file's signal unit per second"),
+    ("rms_velocity_error_open", &["loop/NoiseResult"], "in the loop file's signal unit per second"),
+    ("rms_velocity_error_closed", &["loop/NoiseResult"], "in the loop file's signal unit per second"),
+    ("mean", &["montecarlo/Statistics"], "in the metric's unit"),
+    ("std", &["montecarlo/Statistics"], "in the metric's unit"),
+    ("min", &["montecarlo/Statistics"], "in the metric's unit"),
+    ("max", &["montecarlo/Statistics"], "in the metric's unit"),
+    ("percentiles", &["montecarlo/Statistics"], "in the metric's unit"),
+    ("thesis_value", &["study-ch4/ClaimOut"], "in the unit of the claim's `unit`"),
+    ("gwsus_value", &["study-ch4/ClaimOut"], "in the unit of the claim's `unit`"),
 ];
+
+/// Dimensional keys still without a unit suffix: (where, key, unit). Listed
+/// in docs/conventions.md ("Where the commands still differ"); an entry
+/// that no longer occurs fails the test, so the list only shrinks.
+const KNOWN_GAPS: &[(&str, &str, &str)] = &[
+    (
+        "loss/Profile",
+        "thickness",
+        "m; the profile echoes the model file's keys",
+    ),
+    ("loss/Profile", "width", "m"),
+    ("loss/Profile", "radius", "m"),
+    ("loss/Profile", "outer_radius", "m"),
+    ("loss/Profile", "wall", "m"),
+    ("report-ch2/Profile", "thickness", "m"),
+    ("report-ch2/Profile", "width", "m"),
+    ("report-ch2/Profile", "radius", "m"),
+    ("report-ch2/Profile", "outer_radius", "m"),
+    ("report-ch2/Profile", "wall", "m"),
+    ("report-ch2/NoiseRow", "x", "m/sqrt(Hz)"),
+    ("report-ch2/NoiseRow", "y", "m/sqrt(Hz)"),
+    ("report-ch2/NoiseRow", "z", "m/sqrt(Hz)"),
+    ("report-ch2/NoiseRow", "y_coupled", "m/sqrt(Hz)"),
+    ("report-ch2/NoiseRow", "z_coupled", "m/sqrt(Hz)"),
+    ("report-ch2/NoiseRow", "x_eq_2_18", "m/sqrt(Hz)"),
+    ("report-ch2/NoiseRow", "total", "m/sqrt(Hz)"),
+    ("modes/ModeJson", "end_amplitude_sq", "1/kg"),
+    ("damping/Coupling", "leak_from_x_ideal", "rad"),
+    ("damping/Coupling", "leak_from_x_mismatched", "rad"),
+    ("damping", "max_real_part", "1/s"),
+    ("loop/ClosedLoopRow", "*", "the loop file's units"),
+];
+
+/// Whether `(schema, at)` is in a list of `schema` or `schema/Definition`
+/// (anywhere inside that definition).
+fn within(places: &[&str], schema: &str, at: &str) -> bool {
+    places.is_empty()
+        || places.iter().any(|p| match p.split_once('/') {
+            Some((s, d)) => {
+                let def = format!("/$defs/{d}");
+                s == schema
+                    && at
+                        .strip_prefix(&def)
+                        .is_some_and(|r| r.is_empty() || r.starts_with('/'))
+            }
+            None => *p == schema,
+        })
+}
 
 #[test]
 fn the_same_quantity_has_the_same_key_on_every_command() {
@@ -594,6 +721,7 @@ fn the_same_quantity_has_the_same_key_on_every_command() {
         properties(n, s, "", &mut props);
     }
     let mut bad = Vec::new();
+    let mut gaps_seen = BTreeSet::new();
     for (n, at, k, v) in &props {
         let defs = all[n]
             .get("$defs")
@@ -624,9 +752,26 @@ fn the_same_quantity_has_the_same_key_on_every_command() {
         // (b) numbers carry a unit suffix or are listed as dimensionless
         if numeric(v, &defs)
             && !UNIT_SUFFIXES.iter().any(|s| k.ends_with(s))
-            && !DIMENSIONLESS.iter().any(|(d, _)| d == k)
+            && !DIMENSIONLESS
+                .iter()
+                .any(|(d, w, _)| d == k && within(w, n, at))
         {
-            bad.push(format!("{n}.json {at}: key {k:?}: no unit suffix"));
+            match KNOWN_GAPS
+                .iter()
+                .position(|(w, g, _)| (g == k || *g == "*") && within(&[w], n, at))
+            {
+                Some(i) => {
+                    gaps_seen.insert(i);
+                }
+                None => bad.push(format!("{n}.json {at}: key {k:?}: no unit suffix")),
+            }
+        }
+    }
+    for (i, g) in KNOWN_GAPS.iter().enumerate() {
+        if !gaps_seen.contains(&i) {
+            bad.push(format!(
+                "known gap {g:?} no longer occurs: remove it here and in docs/conventions.md"
+            ));
         }
     }
     // (c) one motion vocabulary: every enum that names motions uses the

@@ -145,36 +145,36 @@ fn default_report_writes_every_file_and_the_schema() {
     }
     for k in [
         "frequency_hz",
-        "total",
+        "total_m_per_rthz",
         "by_element",
         "by_mechanism",
         "by_motion",
-        "total_beam_tilt_1mrad",
-        "eq_2_18",
-        "eq_2_18_both_ends",
-        "eq_2_18_with_wire_mass",
+        "total_beam_tilt_1mrad_m_per_rthz",
+        "eq_2_18_m_per_rthz",
+        "eq_2_18_both_ends_m_per_rthz",
+        "eq_2_18_with_wire_mass_m_per_rthz",
     ] {
         assert!(v["noise"][0].get(k).is_some(), "noise[].{k}");
     }
-    // breakdown terms are {name, asd}: four ribbons, bulk/surface/thermoelastic,
-    // bending/stretch/torsion; the parts of each add up to the total in power
+    // breakdown terms are {name, asd_m_per_rthz}: four ribbons,
+    // bulk/surface/thermoelastic, bending/axial/torsion; the parts of each add up to the total in power
     // (to first order in the loss angles)
     let row = &v["noise"][1];
-    let total = row["total"].as_f64().unwrap();
+    let total = row["total_m_per_rthz"].as_f64().unwrap();
     for (k, names) in [
         (
             "by_element",
             vec!["ribbon-1", "ribbon-2", "ribbon-3", "ribbon-4"],
         ),
         ("by_mechanism", vec!["bulk", "surface", "thermoelastic"]),
-        ("by_motion", vec!["bending", "stretch", "torsion"]),
+        ("by_motion", vec!["bending", "axial", "torsion"]),
     ] {
         let terms = row[k].as_array().unwrap();
         let got: Vec<&str> = terms.iter().map(|t| t["name"].as_str().unwrap()).collect();
         assert_eq!(got, names, "{k}");
         let power: f64 = terms
             .iter()
-            .map(|t| t["asd"].as_f64().unwrap().powi(2))
+            .map(|t| t["asd_m_per_rthz"].as_f64().unwrap().powi(2))
             .sum();
         assert!(
             (power / (total * total) - 1.0).abs() < 1e-3,
@@ -186,7 +186,7 @@ fn default_report_writes_every_file_and_the_schema() {
     }
     for k in [
         "frequency_hz",
-        "centred_asd",
+        "centred_asd_m_per_rthz",
         "vertical",
         "horizontal",
         "ratio_vertical_5mm",
@@ -306,7 +306,7 @@ fn default_report_physics_against_closed_forms() {
         let k_el = N * (t * E_NB * i_thin).sqrt() / (L * L);
         (4.0 * KB * TEMP * k_el * phi / (M * M * w.powi(5))).sqrt()
     };
-    let total = noise_at(&v, 100.0)["total"].as_f64().unwrap();
+    let total = noise_at(&v, 100.0)["total_m_per_rthz"].as_f64().unwrap();
     let ratio = total / closed(100.0);
     // Exact elements: 5-7 % above, the ribbons' own mass (100 Hz is half way
     // to the 211 Hz violin mode). A string driven at its lower end has end
@@ -322,7 +322,7 @@ fn default_report_physics_against_closed_forms() {
         ratio / string.sqrt()
     );
     // and the report's own cross-check column says the same
-    let col = noise_at(&v, 100.0)["eq_2_18_with_wire_mass"]
+    let col = noise_at(&v, 100.0)["eq_2_18_with_wire_mass_m_per_rthz"]
         .as_f64()
         .unwrap();
     assert!((total / col - 1.0).abs() < 0.01);
@@ -339,7 +339,7 @@ fn default_report_physics_against_closed_forms() {
     let w = 2.0 * PI * 100.0;
     let s_z = 4.0 * KB * TEMP * w0 * w0 * phiz
         / (M * w * ((w0 * w0 - w * w).powi(2) + w0.powi(4) * phiz * phiz));
-    let tilted = noise_at(&v, 100.0)["total_beam_tilt_1mrad"]
+    let tilted = noise_at(&v, 100.0)["total_beam_tilt_1mrad_m_per_rthz"]
         .as_f64()
         .unwrap();
     let expect = (total * total + 1e-6 * s_z).sqrt();
@@ -351,13 +351,18 @@ fn default_report_physics_against_closed_forms() {
     // Spot offset (thesis figs. 6.4-6.5): the noise rises with |offset| both
     // ways; a vertical offset couples the pitch mode and dominates.
     let s = &v["spot_study"];
-    let centred = s["centred_asd"].as_f64().unwrap();
+    let centred = s["centred_asd_m_per_rthz"].as_f64().unwrap();
     assert!((centred / total - 1.0).abs() < 1e-9);
     let pts = |k: &str| -> Vec<(f64, f64)> {
         s[k].as_array()
             .unwrap()
             .iter()
-            .map(|p| (p["offset_m"].as_f64().unwrap(), p["asd"].as_f64().unwrap()))
+            .map(|p| {
+                (
+                    p["offset_m"].as_f64().unwrap(),
+                    p["asd_m_per_rthz"].as_f64().unwrap(),
+                )
+            })
             .collect()
     };
     let (vert, hor) = (pts("vertical"), pts("horizontal"));
@@ -444,11 +449,11 @@ fn massless_elements_match_eq_2_18_and_have_no_violin_modes() {
         .iter()
         .all(|m| m["motion"] == "body"));
     let row = noise_at(&v, 100.0);
-    let both = row["eq_2_18_both_ends"].as_f64().unwrap();
-    let total = row["total"].as_f64().unwrap();
+    let both = row["eq_2_18_both_ends_m_per_rthz"].as_f64().unwrap();
+    let total = row["total_m_per_rthz"].as_f64().unwrap();
     assert!((total / both - 1.0).abs() < 0.01, "{total} vs {both}");
     // eq. 2.13's single bending end is sqrt(2) too low for this geometry
-    let one = row["eq_2_18"].as_f64().unwrap();
+    let one = row["eq_2_18_m_per_rthz"].as_f64().unwrap();
     assert!((total / one / 2f64.sqrt() - 1.0).abs() < 0.01);
     let _ = std::fs::remove_dir_all(&out);
 }
@@ -472,9 +477,9 @@ fn a_model_file_and_set_overrides() {
     // the wire-mass string factor is large (~3.8 in power); the exact noise
     // follows it, not the massless eq. 2.18
     let row = noise_at(&c, 100.0);
-    let total = row["total"].as_f64().unwrap();
-    let both = row["eq_2_18_both_ends"].as_f64().unwrap();
-    let corrected = row["eq_2_18_with_wire_mass"].as_f64().unwrap();
+    let total = row["total_m_per_rthz"].as_f64().unwrap();
+    let both = row["eq_2_18_both_ends_m_per_rthz"].as_f64().unwrap();
+    let corrected = row["eq_2_18_with_wire_mass_m_per_rthz"].as_f64().unwrap();
     assert!(total / both > 1.5, "{total} vs {both}");
     assert!(
         (total / corrected - 1.0).abs() < 0.02,
@@ -485,7 +490,7 @@ fn a_model_file_and_set_overrides() {
         &["--set", "readout.spot=[\"-30 mm\", \"0 mm\", \"2 mm\"]"],
         "asm-report-offaxis",
     );
-    assert!(noise_at(&e, 100.0)["eq_2_18_both_ends"].is_null());
+    assert!(noise_at(&e, 100.0)["eq_2_18_both_ends_m_per_rthz"].is_null());
     let _ = std::fs::remove_dir_all(&out5);
     // a chapter-2 file still gives the chapter-2 report
     let (d, out4) = report(&[CH2_AIGO], "asm-report-ch2");

@@ -142,7 +142,7 @@ fn noise_minimum_against_a_dense_scan() {
     let n: Value = serde_json::from_str(&stdout).unwrap();
     let (fr, asd) = (
         n["frequency_hz"].as_array().unwrap(),
-        n["total"].as_array().unwrap(),
+        n["total_m_per_rthz"].as_array().unwrap(),
     );
     let (mut best_f, mut best) = (0.0, f64::INFINITY);
     for (f, a) in fr.iter().zip(asd) {

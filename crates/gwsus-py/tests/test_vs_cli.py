@@ -63,16 +63,16 @@ def test_noise_matches_cli(model: str) -> None:
     cli = cli_json(["noise", model, "--freq", FREQ])
     asm = gwsus.Assembly.from_toml(model)
     total = asm.thermal_noise(FREQ)
-    assert_close_seq(total, cli["total"], "total")
+    assert_close_seq(total, cli["total_m_per_rthz"], "total")
     s = asm.thermal_noise(FREQ, breakdown=True)
     assert isinstance(s, gwsus.NoiseSpectrum)
     assert_close_seq(s.frequency_hz, cli["frequency_hz"], "frequency_hz")
-    assert_close_seq(s.total, cli["total"], "total")
+    assert_close_seq(s.total, cli["total_m_per_rthz"], "total")
     for key in ["by_element", "by_mechanism", "by_motion"]:
         got = getattr(s, key)
         assert list(got) == [t["name"] for t in cli[key]], key
         for t in cli[key]:
-            assert_close_seq(got[t["name"]], t["asd"], f"{key}.{t['name']}")
+            assert_close_seq(got[t["name"]], t["asd_m_per_rthz"], f"{key}.{t['name']}")
 
 
 def test_statespace_matches_cli(model: str) -> None:

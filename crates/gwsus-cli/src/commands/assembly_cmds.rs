@@ -5,10 +5,11 @@
 //! JSON schemas (stable):
 //! - `tf --json`: `{ "model", "from", "to", "frequency_hz": [..], "re": [..],
 //!   "im": [..], "magnitude": [..], "phase_deg": [..] }`
-//! - `noise --json`: `{ "model", "frequency_hz": [..], "total": [..],
-//!   "by_element": [{ "name", "asd": [..] }], "by_mechanism": [..],
-//!   "by_motion": [..], "modal": [..] (with `--modal FMAX` only) }`, ASD in
-//!   m/sqrt(Hz)
+//! - `noise --json`: `{ "model", "frequency_hz": [..], "total_m_per_rthz":
+//!   [..], "by_element": [{ "name", "asd_m_per_rthz": [..] }],
+//!   "by_mechanism": [..], "by_motion": [..] (names `bending`, `axial`,
+//!   `torsion`, `spring`), "modal_m_per_rthz": [..] (with `--modal FMAX`
+//!   only) }` (docs/schema/noise.json)
 //! - `statespace --json`: `{ "model", "states", "inputs", "outputs", "a",
 //!   "b", "c", "d", "modes": [{ "index", "frequency_hz", "body", "dof",
 //!   "direction", "energy_fraction", "group", "loss_angle", "q",
@@ -125,7 +126,7 @@ pub struct NoiseArgs {
     pub plot: Option<PathBuf>,
     /// Add the modal estimate (thesis eqs. 2.1 and 3.9: a sum of damped
     /// oscillators over the modes below this frequency, e.g. "5 kHz") as a
-    /// cross-check column (`modal` in JSON); see docs/model.md for where it
+    /// cross-check column (`modal_m_per_rthz` in JSON); see docs/model.md for where it
     /// fails.
     #[arg(long, value_name = "FMAX")]
     pub modal: Option<String>,
@@ -140,7 +141,7 @@ pub struct NoiseOut<'a> {
     #[serde(flatten)]
     pub spectrum: &'a gwsus::assembly::NoiseSpectrum,
     /// The modal estimate (with `--modal FMAX` only), m/sqrt(Hz).
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(rename = "modal_m_per_rthz", skip_serializing_if = "Option::is_none")]
     pub modal: Option<&'a Vec<f64>>,
 }
 

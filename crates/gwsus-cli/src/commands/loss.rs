@@ -16,15 +16,21 @@ use gwsus::material::MaterialDb;
 use gwsus::section::{BendDir, Motion, Profile};
 use serde::{Deserialize, Serialize};
 
-/// Element motion whose loss is wanted.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+/// Element motion whose loss is wanted (the names of the JSON `motion`:
+/// those of `gwsus::modes::ModeMotion`, plus `bending-width`).
+#[derive(
+    clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema,
+)]
+#[serde(rename_all = "kebab-case")]
 pub enum MotionArg {
     /// Bending across the thickness (pendulum along x, violin modes).
     Bending,
     /// Bending across the width of a ribbon (motion along y).
     BendingWidth,
-    /// Axial stretch (bounce, motion along z).
-    Stretch,
+    /// Axial stretch (bounce, motion along z); `stretch` is the name it
+    /// had before 0.2.
+    #[value(alias = "stretch")]
+    Axial,
     /// Torsion about the element axis.
     Torsion,
 }
@@ -34,7 +40,7 @@ impl MotionArg {
         match self {
             MotionArg::Bending => Motion::Bending(BendDir::AcrossThickness),
             MotionArg::BendingWidth => Motion::Bending(BendDir::AcrossWidth),
-            MotionArg::Stretch => Motion::Stretch,
+            MotionArg::Axial => Motion::Stretch,
             MotionArg::Torsion => Motion::Torsion,
         }
     }
@@ -42,7 +48,7 @@ impl MotionArg {
         match self {
             MotionArg::Bending => "bending",
             MotionArg::BendingWidth => "bending-width",
-            MotionArg::Stretch => "stretch",
+            MotionArg::Axial => "axial",
             MotionArg::Torsion => "torsion",
         }
     }
@@ -101,7 +107,7 @@ pub struct LossOutput {
     /// Temperature of the material entry, K.
     pub temperature_k: f64,
     /// Motion.
-    pub motion: String,
+    pub motion: MotionArg,
     /// Cross-section.
     pub profile: Profile,
     /// Number of elements.
@@ -178,7 +184,7 @@ pub fn run(args: Args) -> Result<()> {
     let out = LossOutput {
         material: m.name.clone(),
         temperature_k: m.temperature_k,
-        motion: args.motion.name().to_string(),
+        motion: args.motion,
         profile,
         n_elements: args.elements,
         stress_pa: stress,
@@ -195,7 +201,7 @@ pub fn run(args: Args) -> Result<()> {
         "{} at {} K, {} of {}, N = {}",
         out.material,
         out.temperature_k,
-        out.motion,
+        out.motion.name(),
         describe(&profile),
         out.n_elements
     );

@@ -64,7 +64,7 @@ class NoiseSpectrum:
     by_mechanism: Dict[str, FloatArray] = field(repr=False)
     """Per loss mechanism: bulk, surface, thermoelastic."""
     by_motion: Dict[str, FloatArray] = field(repr=False)
-    """Per motion: bending, stretch, torsion (and spring, with springs)."""
+    """Per motion: bending, axial, torsion (and spring, with springs)."""
 
 
 @dataclass(frozen=True)

@@ -13,7 +13,7 @@
 //! u_e the end motions of member (or spring) e. The second form allows a
 //! temperature per element, and evaluating Im(D_e) with one loss mechanism
 //! or one motion switched on at a time splits the noise by element,
-//! mechanism (bulk, surface, thermoelastic) and motion (bending, stretch,
+//! mechanism (bulk, surface, thermoelastic) and motion (bending, axial,
 //! torsion); the parts add to the total to first order in the loss angles.
 
 use super::symmetry::Subspace;
@@ -83,7 +83,7 @@ pub enum Probe {
 }
 
 /// One spectrum point of a breakdown: PSD per part, per mechanism (bulk,
-/// surface, thermoelastic), per motion (bending, stretch, torsion) and of
+/// surface, thermoelastic), per motion (bending, axial, torsion) and of
 /// the springs.
 type NoiseRow = (Vec<f64>, [f64; 3], [f64; 4]);
 
@@ -93,8 +93,43 @@ type NoiseRow = (Vec<f64>, [f64; 3], [f64; 4]);
 pub struct NoiseTerm {
     /// What the trace is (element name, mechanism or motion).
     pub name: String,
-    /// Amplitude spectral density, m/sqrt(Hz).
+    /// Amplitude spectral density, m/sqrt(Hz) (JSON `asd_m_per_rthz`).
+    #[serde(rename = "asd_m_per_rthz")]
     pub asd: Vec<f64>,
+}
+
+/// The schema of a `by_motion` trace: a [`NoiseTerm`] whose name is a
+/// [`crate::modes::ModeMotion`] or `spring`.
+#[cfg(feature = "schema")]
+#[derive(schemars::JsonSchema)]
+#[allow(dead_code)]
+struct MotionTerm {
+    /// The motion.
+    name: MotionName,
+    /// Amplitude spectral density, m/sqrt(Hz).
+    asd_m_per_rthz: Vec<f64>,
+}
+
+/// A motion of the noise breakdown.
+#[cfg(feature = "schema")]
+#[derive(schemars::JsonSchema)]
+#[allow(dead_code)]
+#[serde(untagged)]
+enum MotionName {
+    /// An element motion (`bending`, `axial`, `torsion`).
+    Motion(crate::modes::ModeMotion),
+    /// The springs' loss.
+    Spring(SpringName),
+}
+
+/// The `spring` trace.
+#[cfg(feature = "schema")]
+#[derive(schemars::JsonSchema)]
+#[allow(dead_code)]
+#[serde(rename_all = "lowercase")]
+enum SpringName {
+    /// The springs' loss.
+    Spring,
 }
 
 /// Suspension thermal noise at the readout.
@@ -103,14 +138,18 @@ pub struct NoiseTerm {
 pub struct NoiseSpectrum {
     /// Frequencies, Hz.
     pub frequency_hz: Vec<f64>,
-    /// Total amplitude spectral density, m/sqrt(Hz).
+    /// Total amplitude spectral density, m/sqrt(Hz) (JSON
+    /// `total_m_per_rthz`).
+    #[serde(rename = "total_m_per_rthz")]
     pub total: Vec<f64>,
     /// Per element and spring.
     pub by_element: Vec<NoiseTerm>,
     /// Per loss mechanism: bulk, surface, thermoelastic.
     pub by_mechanism: Vec<NoiseTerm>,
-    /// Per motion: bending, stretch, torsion of the elements, and `spring`
-    /// (the springs' loss) if the model has springs.
+    /// Per motion: bending, axial, torsion of the elements (the names of
+    /// [`crate::modes::ModeMotion`]), and `spring` (the springs' loss) if
+    /// the model has springs.
+    #[cfg_attr(feature = "schema", schemars(with = "Vec<MotionTerm>"))]
     pub by_motion: Vec<NoiseTerm>,
 }
 
@@ -687,7 +726,9 @@ impl Assembly {
                 },
             ),
             (
-                "stretch",
+                // the name of gwsus::modes::ModeMotion::Axial (one motion
+                // vocabulary in every output, docs/conventions.md)
+                "axial",
                 LossSelect {
                     bending: false,
                     torsion: false,

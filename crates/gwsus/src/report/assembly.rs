@@ -228,6 +228,7 @@ pub struct Term {
     /// Element, mechanism or motion.
     pub name: String,
     /// ASD, m/sqrt(Hz).
+    #[serde(rename = "asd_m_per_rthz")]
     pub asd: f64,
 }
 
@@ -239,25 +240,30 @@ pub struct NoiseRow {
     pub frequency_hz: f64,
     /// Total (fluctuation-dissipation theorem on D(w), thesis eq. 2.1
     /// generalised).
+    #[serde(rename = "total_m_per_rthz")]
     pub total: f64,
     /// By element and spring: (name, ASD).
     pub by_element: Vec<Term>,
     /// By mechanism: bulk, surface, thermoelastic.
     pub by_mechanism: Vec<Term>,
-    /// By motion: bending, stretch, torsion (and spring).
+    /// By motion: bending, axial, torsion (and spring).
     pub by_motion: Vec<Term>,
     /// Total with the beam tilted by [`BEAM_TILT_RAD`] towards +z (0.1 %
     /// vertical coupling, thesis fig. 6.3).
+    #[serde(rename = "total_beam_tilt_1mrad_m_per_rthz")]
     pub total_beam_tilt_1mrad: Option<f64>,
     /// Chapter-2 eq. 2.18 as in the simple report (eq. 2.13 dilution).
+    #[serde(rename = "eq_2_18_m_per_rthz")]
     pub eq_2_18: Option<f64>,
     /// Eq. 2.18 with both ends of each element bending: the elements are
     /// clamped to a body that does not turn at this frequency, which doubles
     /// the dilution (sqrt(2) in amplitude).
+    #[serde(rename = "eq_2_18_both_ends_m_per_rthz")]
     pub eq_2_18_both_ends: Option<f64>,
     /// `eq_2_18_both_ends` times the string factor of the elements' own mass
     /// ([`wire_mass_factor`]: approach to the first violin mode, see
     /// docs/report.md).
+    #[serde(rename = "eq_2_18_with_wire_mass_m_per_rthz")]
     pub eq_2_18_with_wire_mass: Option<f64>,
 }
 
@@ -268,6 +274,7 @@ pub struct SpotPoint {
     /// Offset of the spot from the model's spot, m.
     pub offset_m: f64,
     /// Thermal-noise ASD at the study frequency, m/sqrt(Hz).
+    #[serde(rename = "asd_m_per_rthz")]
     pub asd: f64,
 }
 
@@ -277,7 +284,8 @@ pub struct SpotPoint {
 pub struct SpotStudy {
     /// Frequency, Hz.
     pub frequency_hz: f64,
-    /// Noise with the model's spot.
+    /// Noise with the model's spot, m/sqrt(Hz).
+    #[serde(rename = "centred_asd_m_per_rthz")]
     pub centred_asd: f64,
     /// Spot moved vertically (along z): couples pitch.
     pub vertical: Vec<SpotPoint>,
