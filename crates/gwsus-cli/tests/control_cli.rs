@@ -109,9 +109,9 @@ fn filter_command_evaluates_and_converts() {
         .output()
         .unwrap();
     let v = json_of(&out);
-    let r = v["response"].as_array().unwrap();
-    assert!((r[0]["mag"].as_f64().unwrap() - 3.0).abs() < 1e-5);
-    assert!((r[1]["mag"].as_f64().unwrap() - 30.0).abs() < 0.01);
+    let r = v["response"]["magnitude"].as_array().unwrap();
+    assert!((r[0].as_f64().unwrap() - 3.0).abs() < 1e-5);
+    assert!((r[1].as_f64().unwrap() - 30.0).abs() < 0.01);
     assert!(v["foton"]["s"].as_str().unwrap().starts_with("zpk(["));
 }
 

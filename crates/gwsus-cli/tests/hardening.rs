@@ -134,8 +134,8 @@ fn filter_dc_gain_with_a_pole_at_the_origin_is_infinite() {
     ]);
     assert!(ok, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
-    assert_eq!(v["response"][0]["mag"], 0.0);
-    assert_eq!(v["response"][0]["mag_db"], "-inf");
+    assert_eq!(v["response"]["magnitude"][0], 0.0);
+    assert_eq!(v["response"]["magnitude_db"][0], "-inf");
 }
 
 /// Every entry of `dir` (names), sorted.

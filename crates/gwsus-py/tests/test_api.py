@@ -215,8 +215,8 @@ def test_zpk_eval_is_the_closed_form_and_matches_cli() -> None:
     np.testing.assert_allclose(z.eval(f), closed, rtol=1e-13)
     cli = cli_json(["filter", text, "--freq", "1,10,100"])
     h = z.eval(f)
-    assert_close_seq(h.real, [r["re"] for r in cli["response"]], "re")
-    assert_close_seq(h.imag, [r["im"] for r in cli["response"]], "im")
+    assert_close_seq(h.real, cli["response"]["re"], "re")
+    assert_close_seq(h.imag, cli["response"]["im"], "im")
     assert z.to_foton() == cli["foton"]["n"] and z.to_foton("s") == cli["foton"]["s"]
     assert z.gain == pytest.approx(cli["gain"], rel=1e-15)
     assert z.dc_gain() == pytest.approx(10.0, rel=1e-14)

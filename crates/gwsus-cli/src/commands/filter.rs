@@ -25,16 +25,18 @@ pub fn parse_freq_spec(spec: &str) -> Result<Vec<f64>> {
     gwsus::freq::parse_freq_spec(spec).context("--freq")
 }
 
-/// One row of `filter --json`'s `response`.
+/// `filter --json`'s `response`: the spectrum as column arrays, one entry
+/// per frequency (the keys of `tf --json`).
 #[derive(serde::Serialize, schemars::JsonSchema)]
-pub struct FilterRow {
-    frequency_hz: f64,
-    re: f64,
-    im: f64,
-    mag: f64,
-    // -inf dB at an exact zero on the axis: "-inf" (docs/reliability.md)
-    mag_db: NumberOrInf,
-    phase_deg: f64,
+pub struct FilterResponse {
+    frequency_hz: Vec<f64>,
+    im: Vec<f64>,
+    magnitude: Vec<f64>,
+    /// 20 log10 |H|; `"-inf"` at an exact zero on the axis
+    /// (docs/reliability.md).
+    magnitude_db: Vec<NumberOrInf>,
+    phase_deg: Vec<f64>,
+    re: Vec<f64>,
 }
 
 /// The filter in Foton's three planes.
@@ -56,7 +58,7 @@ pub struct FilterOut {
     foton: FotonStrings,
     gain: f64,
     poles_rad_s: Vec<[f64; 2]>,
-    response: Vec<FilterRow>,
+    response: FilterResponse,
     zeros_rad_s: Vec<[f64; 2]>,
 }
 
@@ -66,18 +68,17 @@ pub fn run(args: Args) -> Result<()> {
     let f = parse_freq_spec(&args.freq)?;
     let h = z.response_hz(&f);
     if args.json {
-        let rows: Vec<FilterRow> = f
-            .iter()
-            .zip(&h)
-            .map(|(fi, v)| FilterRow {
-                frequency_hz: *fi,
-                re: v.re,
-                im: v.im,
-                mag: v.norm(),
-                mag_db: NumberOrInf(20.0 * v.norm().log10()),
-                phase_deg: v.arg().to_degrees(),
-            })
-            .collect();
+        let rows = FilterResponse {
+            frequency_hz: f.clone(),
+            im: h.iter().map(|v| v.im).collect(),
+            magnitude: h.iter().map(|v| v.norm()).collect(),
+            magnitude_db: h
+                .iter()
+                .map(|v| NumberOrInf(20.0 * v.norm().log10()))
+                .collect(),
+            phase_deg: h.iter().map(|v| v.arg().to_degrees()).collect(),
+            re: h.iter().map(|v| v.re).collect(),
+        };
         let roots = |r: &[gwsus::control::C64]| r.iter().map(|r| [r.re, r.im]).collect::<Vec<_>>();
         let out = FilterOut {
             dc_gain: NumberOrInf(z.dc_gain()),
