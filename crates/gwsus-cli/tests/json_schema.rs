@@ -645,7 +645,7 @@ const DIMENSIONLESS: &[(&str, &[&str], &str)] = &[
     ("setpoint", &["damping/StepSummary"], "in the DOF's unit (m or rad), named by `dof`"),
     ("final_value", &["damping/StepSummary", "simulate-response"], "in the unit of the signal (the DOF's, or the loop file's)"),
     ("peak", &["simulate-response"], "in the loop file's signal unit (docs/control.md)"),
-    ("response", &["simulate-response/ResponseRow"], "in the loop file's signal unit"),
+    ("response", &["simulate-response/ResponseSeries"], "in the loop file's signal unit"),
     ("impulse_feedthrough", &["simulate-response"], "in the loop file's signal unit"),
     ("rms_open", &["loop/NoiseResult"], "in the loop file's signal unit"),
     ("rms_closed", &["loop/NoiseResult"], "in the loop file's signal unit"),

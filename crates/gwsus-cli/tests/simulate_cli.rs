@@ -71,18 +71,15 @@ fn mirror_stop_example_prints_the_closed_form_stop() {
     assert_eq!(v["kind"], "mirror_stop");
     assert_eq!(v["law"], "bang");
     assert_eq!(v["steps"], 1000);
-    assert_eq!(v["series"].as_array().unwrap().len(), 1001);
-    let row = &v["series"][1000];
-    close(row["time_s"].as_f64().unwrap(), 5e-3, 1e-12, "last time");
+    for k in ["time_s", "position_m", "velocity_m_s", "force_n"] {
+        assert_eq!(v["series"][k].as_array().unwrap().len(), 1001, "{k}");
+    }
+    let at = |k: &str| v["series"][k][1000].as_f64().unwrap();
+    close(at("time_s"), 5e-3, 1e-12, "last time");
     // after the release the lagged force keeps pushing for about tau: the
     // mirror recoils at F_s tau / m
     let recoil = -fp * tau / m * (1.0 - (-(5e-3 - ts) / tau).exp());
-    close(
-        row["velocity_m_s"].as_f64().unwrap(),
-        recoil,
-        1e-8,
-        "recoil",
-    );
+    close(at("velocity_m_s"), recoil, 1e-8, "recoil");
     for k in [
         "mass_kg", "v0_m_s", "tau_s", "force_n", "dt_s", "t_end_s", "travel_m",
     ] {
@@ -204,9 +201,18 @@ fn pendulum_pd_step_and_impulse_match_the_closed_form() {
             "pole re",
         );
     }
-    for r in v["series"].as_array().unwrap() {
-        let t = r["time_s"].as_f64().unwrap();
-        let y = r["response"].as_f64().unwrap();
+    let s = &v["series"];
+    assert_eq!(
+        s["time_s"].as_array().unwrap().len(),
+        s["response"].as_array().unwrap().len()
+    );
+    for (t, y) in s["time_s"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(s["response"].as_array().unwrap())
+    {
+        let (t, y) = (t.as_f64().unwrap(), y.as_f64().unwrap());
         assert!(
             (y - step(t)).abs() < 1e-9,
             "step at {t}: {y} vs {}",
@@ -218,9 +224,14 @@ fn pendulum_pd_step_and_impulse_match_the_closed_form() {
     assert!(v["final_value"].is_null());
     let peak = v["peak"].as_f64().unwrap();
     close(peak, b1, 1e-9, "impulse peak at 0+ is b1");
-    for r in v["series"].as_array().unwrap() {
-        let t = r["time_s"].as_f64().unwrap();
-        let y = r["response"].as_f64().unwrap();
+    let s = &v["series"];
+    for (t, y) in s["time_s"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(s["response"].as_array().unwrap())
+    {
+        let (t, y) = (t.as_f64().unwrap(), y.as_f64().unwrap());
         assert!((y - imp(t)).abs() < 1e-9 * b1, "impulse at {t}");
     }
 }

@@ -174,13 +174,14 @@ pub fn run(args: Args) -> Result<()> {
     }
 }
 
-/// One sample of the mirror-stop trajectory (`series` of `simulate --json`).
+/// The mirror-stop trajectory (`series` of `simulate --json`), as column
+/// arrays: one entry per time step.
 #[derive(serde::Serialize, schemars::JsonSchema)]
-pub struct StopRow {
-    force_n: f64,
-    position_m: f64,
-    time_s: f64,
-    velocity_m_s: f64,
+pub struct StopSeries<'a> {
+    force_n: &'a [f64],
+    position_m: &'a [f64],
+    time_s: &'a [f64],
+    velocity_m_s: &'a [f64],
 }
 
 /// `kind` of a mirror-stop document.
@@ -209,7 +210,7 @@ pub struct MirrorStopOut<'a> {
     name: &'a str,
     peak_force_n: f64,
     peak_force_time_s: f64,
-    series: Vec<StopRow>,
+    series: StopSeries<'a>,
     steps: usize,
     stop_time_s: Option<f64>,
     t_end_s: f64,
@@ -219,11 +220,12 @@ pub struct MirrorStopOut<'a> {
     warnings: &'a Vec<String>,
 }
 
-/// One sample of a closed-loop time response.
+/// A closed-loop time response as column arrays, one entry per time step.
 #[derive(serde::Serialize, schemars::JsonSchema)]
-pub struct ResponseRow {
-    response: f64,
-    time_s: f64,
+pub struct ResponseSeries<'a> {
+    /// In the transfer's unit (per second for an impulse).
+    response: &'a [f64],
+    time_s: &'a [f64],
 }
 
 /// `kind` of a closed-loop time response.
@@ -249,7 +251,7 @@ pub struct LoopResponseOut<'a> {
     overshoot_percent: Option<f64>,
     peak: f64,
     peak_time_s: f64,
-    series: Vec<ResponseRow>,
+    series: ResponseSeries<'a>,
     settling_time_s: Option<f64>,
     stability: &'a gwsus::control::sim::PoleVerdict,
     steps: usize,
@@ -262,14 +264,12 @@ fn mirror_stop_output(args: &Args, r: &MirrorStopReport) -> Result<()> {
     let tr = &r.trajectory;
     let s = &r.stop;
     let steps = tr.t_s.len() - 1;
-    let series: Vec<StopRow> = (0..tr.t_s.len())
-        .map(|k| StopRow {
-            force_n: tr.force_n[k],
-            position_m: tr.x_m[k],
-            time_s: tr.t_s[k],
-            velocity_m_s: tr.v_m_s[k],
-        })
-        .collect();
+    let series = StopSeries {
+        force_n: &tr.force_n,
+        position_m: &tr.x_m,
+        time_s: &tr.t_s,
+        velocity_m_s: &tr.v_m_s,
+    };
     let (force_n, gain_n_s_per_m) = match s.law {
         gwsus::control::sim::ForceLaw::Bang { force_n } => (Some(force_n), None),
         gwsus::control::sim::ForceLaw::VelocityFeedback { gain_n_s_per_m } => {
@@ -406,12 +406,10 @@ fn loop_output(args: &Args, r: &LoopResponseReport) -> Result<()> {
     let t = &r.response;
     let steps = t.t_s.len() - 1;
     crate::output::check_finite(&(&t.t_s, &t.y))?;
-    let series: Vec<ResponseRow> = t
-        .t_s
-        .iter()
-        .zip(&t.y)
-        .map(|(&time_s, &response)| ResponseRow { response, time_s })
-        .collect();
+    let series = ResponseSeries {
+        response: &t.y,
+        time_s: &t.t_s,
+    };
     let poles_hz: Vec<[f64; 2]> = t
         .poles
         .iter()
