@@ -29,6 +29,21 @@ fn json_of(out: &std::process::Output) -> serde_json::Value {
     serde_json::from_slice(&out.stdout).unwrap()
 }
 
+/// The rows of `closed_loop`'s columns: one object per frequency with every
+/// key (`frequency_hz`, `X_re`, ...).
+fn rows_of(c: &serde_json::Value) -> Vec<serde_json::Value> {
+    let o = c.as_object().expect("closed_loop is an object of columns");
+    let n = o["frequency_hz"].as_array().unwrap().len();
+    for (k, v) in o {
+        assert_eq!(v.as_array().unwrap().len(), n, "column {k}");
+    }
+    (0..n)
+        .map(|i| {
+            serde_json::Value::Object(o.iter().map(|(k, v)| (k.clone(), v[i].clone())).collect())
+        })
+        .collect()
+}
+
 #[test]
 fn local_horizontal_example_json() {
     let out = gwsus()
@@ -211,7 +226,7 @@ fn suspension_model_loop_matches_the_pendulum_loop() {
             .clone()
     };
     let (s, p) = (at("aigo-suspension-loop.toml"), at("initial_lock.toml"));
-    for (a, b) in s.as_array().unwrap().iter().zip(p.as_array().unwrap()) {
+    for (a, b) in rows_of(&s).iter().zip(&rows_of(&p)) {
         let (x, y) = (f(a, "sensitivity_abs"), f(b, "sensitivity_abs"));
         assert!(
             (x - y).abs() < 1e-2 * y,
@@ -322,7 +337,7 @@ fn loop_freq_gives_closed_loop_transfers() {
             .output()
             .unwrap(),
     );
-    let rows = v["closed_loop"].as_array().unwrap();
+    let rows = &rows_of(&v["closed_loop"]);
     assert_eq!(rows.len(), 5);
     let stems = [
         "plant",
@@ -419,7 +434,7 @@ fn loop_freq_bad_specs_name_the_flag() {
             .output()
             .unwrap(),
     );
-    let rows = v["closed_loop"].as_array().unwrap();
+    let rows = &rows_of(&v["closed_loop"]);
     // at a sample: the sample itself, S = 1/(1 + P) (no filter: H = 1)
     let s = 1.0 / num_complex::Complex64::new(1.2, -0.2);
     assert!((rows[1]["sensitivity_re"].as_f64().unwrap() - s.re).abs() < 1e-15);

@@ -693,7 +693,11 @@ const KNOWN_GAPS: &[(&str, &str, &str)] = &[
     ("damping/Coupling", "leak_from_x_ideal", "rad"),
     ("damping/Coupling", "leak_from_x_mismatched", "rad"),
     ("damping", "max_real_part", "1/s"),
-    ("loop/ClosedLoopRow", "*", "the loop file's units"),
+    (
+        "loop/ClosedLoopColumns",
+        "*",
+        "the transfer's own units (docs/control.md)",
+    ),
 ];
 
 /// Whether `(schema, at)` is in a list of `schema` or `schema/Definition`

@@ -34,42 +34,48 @@ pub struct Args {
     pub freq: Option<String>,
 }
 
-/// The JSON rows (and CSV columns) of closed-loop transfers: `frequency_hz`
-/// then, for each transfer X of [`ClosedLoopPoint::named`], `X_re`, `X_im`,
-/// `X_abs`, `X_phase_deg` (the library has checked them finite).
-fn closed_loop_rows(points: &[ClosedLoopPoint]) -> Vec<ClosedLoopRow> {
-    points
-        .iter()
-        .map(|p| {
-            let mut m = serde_json::Map::new();
-            m.insert("frequency_hz".into(), p.frequency_hz.into());
-            for (k, v) in p.named() {
-                m.insert(format!("{k}_re"), v.re.into());
-                m.insert(format!("{k}_im"), v.im.into());
-                m.insert(format!("{k}_abs"), v.norm().into());
-                m.insert(format!("{k}_phase_deg"), v.arg().to_degrees().into());
-            }
-            ClosedLoopRow(m)
-        })
-        .collect()
+/// The JSON columns (and CSV columns) of closed-loop transfers:
+/// `frequency_hz` then, for each transfer X of [`ClosedLoopPoint::named`],
+/// `X_re`, `X_im`, `X_abs`, `X_phase_deg`, each an array with one entry per
+/// frequency (the library has checked them finite).
+fn closed_loop_columns(points: &[ClosedLoopPoint]) -> ClosedLoopColumns {
+    let mut m = serde_json::Map::new();
+    let mut push = |k: String, x: f64| {
+        if let serde_json::Value::Array(a) = m
+            .entry(k)
+            .or_insert_with(|| serde_json::Value::Array(Vec::new()))
+        {
+            a.push(x.into());
+        }
+    };
+    for p in points {
+        push("frequency_hz".into(), p.frequency_hz);
+        for (k, v) in p.named() {
+            push(format!("{k}_re"), v.re);
+            push(format!("{k}_im"), v.im);
+            push(format!("{k}_abs"), v.norm());
+            push(format!("{k}_phase_deg"), v.arg().to_degrees());
+        }
+    }
+    ClosedLoopColumns(m)
 }
 
-/// One row of `loop --json --freq`'s `closed_loop`: the keys of
-/// [`closed_loop_rows`].
+/// `loop --json --freq`'s `closed_loop`: the columns of
+/// [`closed_loop_columns`].
 #[derive(serde::Serialize)]
 #[serde(transparent)]
-pub struct ClosedLoopRow(serde_json::Map<String, serde_json::Value>);
+pub struct ClosedLoopColumns(serde_json::Map<String, serde_json::Value>);
 
-impl schemars::JsonSchema for ClosedLoopRow {
+impl schemars::JsonSchema for ClosedLoopColumns {
     fn schema_name() -> std::borrow::Cow<'static, str> {
-        "ClosedLoopRow".into()
+        "ClosedLoopColumns".into()
     }
     fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
         // the names from the same list the rows are built from
         let zero = gwsus::control::C64::new(1.0, 0.0);
         let p = ClosedLoopPoint::new(1.0, zero, zero);
         let mut props = serde_json::Map::new();
-        let num = || serde_json::json!({ "type": "number" });
+        let num = || serde_json::json!({ "type": "array", "items": { "type": "number" } });
         props.insert("frequency_hz".into(), num());
         for (k, _) in p.named() {
             for s in ["re", "im", "abs", "phase_deg"] {
@@ -92,7 +98,7 @@ impl schemars::JsonSchema for ClosedLoopRow {
 pub struct LoopOut<'a> {
     /// With `--freq` only.
     #[serde(skip_serializing_if = "Option::is_none")]
-    closed_loop: Option<Vec<ClosedLoopRow>>,
+    closed_loop: Option<ClosedLoopColumns>,
     closed_loop_poles_hz: Vec<[f64; 2]>,
     controller_foton_n: String,
     crossings: &'a Vec<gwsus::control::margins::PhaseCrossing>,
@@ -180,7 +186,7 @@ pub fn run(args: Args) -> Result<()> {
             .map(|p| [p.re / TWO_PI, p.im / TWO_PI])
             .collect();
         let out = LoopOut {
-            closed_loop: at.as_deref().map(closed_loop_rows),
+            closed_loop: at.as_deref().map(closed_loop_columns),
             closed_loop_poles_hz: cl_hz,
             controller_foton_n: foton::format(&r.controller_zpk, foton::Plane::N),
             crossings: &a.crossings,
