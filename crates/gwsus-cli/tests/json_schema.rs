@@ -99,6 +99,16 @@ const CASES: &[(&str, &[&str])] = &[
         ],
     ),
     (
+        "report",
+        &[
+            "report",
+            "examples/assembly/quad-like.toml",
+            "--json",
+            "--out",
+            "@OUT",
+        ],
+    ),
+    (
         "report-ch2",
         &["report", "examples/aigo.toml", "--json", "--out", "@OUT"],
     ),
@@ -176,6 +186,14 @@ const CASES: &[(&str, &[&str])] = &[
         &[
             "damping",
             "examples/electrostatic/aigo_damping.toml",
+            "--json",
+        ],
+    ),
+    (
+        "damping",
+        &[
+            "damping",
+            "examples/electrostatic/aigo_damping_control_mass.toml",
             "--json",
         ],
     ),
