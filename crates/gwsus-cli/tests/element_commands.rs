@@ -45,7 +45,7 @@ fn modes_json_schema() {
         assert!((0.0..=1.0).contains(&d));
         assert!(m["loss_angle"].as_f64().unwrap() > 0.0);
         assert!(m["q"].as_f64().unwrap() > 0.0);
-        assert_eq!(m["end_amplitude_sq"].as_array().unwrap().len(), 2);
+        assert_eq!(m["end_amplitude_sq_per_kg"].as_array().unwrap().len(), 2);
     }
     assert!((modes[0]["frequency_hz"].as_f64().unwrap() / 547.0 - 1.0).abs() < 0.003);
 }

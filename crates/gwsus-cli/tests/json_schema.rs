@@ -589,6 +589,8 @@ const UNIT_SUFFIXES: &[&str] = &[
     "_j_per_kg_k",
     "_pa_per_m",
     "_rad_per_rthz",
+    "_per_s",
+    "_per_kg",
 ];
 
 /// Keys of numbers without a unit suffix, each with where it may appear
@@ -707,10 +709,6 @@ const KNOWN_GAPS: &[(&str, &str, &str)] = &[
     ("report-ch2/NoiseRow", "z_coupled", "m/sqrt(Hz)"),
     ("report-ch2/NoiseRow", "x_eq_2_18", "m/sqrt(Hz)"),
     ("report-ch2/NoiseRow", "total", "m/sqrt(Hz)"),
-    ("modes/ModeJson", "end_amplitude_sq", "1/kg"),
-    ("damping/Coupling", "leak_from_x_ideal", "rad"),
-    ("damping/Coupling", "leak_from_x_mismatched", "rad"),
-    ("damping", "max_real_part", "1/s"),
     (
         "loop/ClosedLoopColumns",
         "*",

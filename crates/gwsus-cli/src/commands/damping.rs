@@ -3,14 +3,14 @@
 //! actuators (thesis sec. 6.4, figs. 6.16-6.24).
 //!
 //! JSON schema (stable): the library's `DampingReport` without the long
-//! arrays: `name`, `stable`, `max_real_part`, `modes` `[{dof,
+//! arrays: `name`, `stable`, `max_real_part_per_s`, `modes` `[{dof,
 //! frequency_open_hz, q_open, frequency_closed_hz, q_closed,
 //! decay_time_open_s, decay_time_closed_s}]`, `margins` `[{dof,
 //! unity_gain_hz, phase_margin_deg, gain_margin_db, stable}]`, `coupling`
 //! `{sensor_gain, actuator_gain, sensing_matrix, pitch_per_x_first_order_rad_per_m,
 //! yaw_per_x_first_order_rad_per_m, actuation_matrix, rms_ideal,
-//! rms_open, rms_mismatched, quadrant_force_rms_n, leak_from_x_ideal,
-//! leak_from_x_mismatched, leak_ratio_at_x_mode_rad_per_m}`, `sensor_noise_m_per_rthz`,
+//! rms_open, rms_mismatched, quadrant_force_rms_n, leak_from_x_ideal_rad,
+//! leak_from_x_mismatched_rad, leak_ratio_at_x_mode_rad_per_m}`, `sensor_noise_m_per_rthz`,
 //! `sensor_sensitivity_v_per_m` (given, or from `[sensor.lrc]`), `cage`
 //! (the body carrying the quadrant plate, `"ground"` by default), `decays` `[{dof,
 //! t_1e_open_s, t_1e_closed_s}]`, `steps` `[{dof, setpoint, final_value,
@@ -56,6 +56,8 @@ pub(crate) struct DecaySummary<'a> {
 pub(crate) struct Json<'a> {
     name: &'a str,
     stable: bool,
+    /// Largest closed-loop real part, 1/s.
+    #[serde(rename = "max_real_part_per_s")]
     max_real_part: f64,
     modes: &'a [gwsus::electrostatic::damping::ModeQ],
     margins: &'a [gwsus::electrostatic::damping::LoopMargins],

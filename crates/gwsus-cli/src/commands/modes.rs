@@ -40,7 +40,7 @@ pub struct Args {
     #[arg(long, value_enum)]
     pub motion: Option<MotionArg>,
     /// Print JSON: { "modes": [ { index, frequency_hz, motion, direction,
-    /// dilution, loss_angle, q, end_amplitude_sq: [top, bottom] } ] }.
+    /// dilution, loss_angle, q, end_amplitude_sq_per_kg: [top, bottom] } ] }.
     #[arg(long)]
     pub json: bool,
     /// Write each mode's mass-normalised shape (CSV) and a plot of the
@@ -78,6 +78,7 @@ pub struct ModeJson {
     /// quality factor (null without loss)
     pub q: Option<f64>,
     /// mass-normalised squared end amplitudes [top, bottom], 1/kg
+    #[serde(rename = "end_amplitude_sq_per_kg")]
     pub end_amplitude_sq: [f64; 2],
 }
 

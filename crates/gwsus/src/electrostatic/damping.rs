@@ -755,10 +755,13 @@ pub struct Coupling {
     /// The same with the given gains.
     pub rms_mismatched: [f64; 3],
     /// RMS pitch and yaw (rad) driven by cage x motion alone, closed loop,
-    /// ideal gains: the leak of x into pitch and yaw through the plant.
+    /// ideal gains: the leak of x into pitch and yaw through the plant
+    /// (JSON `leak_from_x_ideal_rad`).
+    #[serde(rename = "leak_from_x_ideal_rad")]
     pub leak_from_x_ideal: [f64; 2],
     /// The same with the given gains: the sensing and drive mismatch adds
-    /// the leak through the loops.
+    /// the leak through the loops (JSON `leak_from_x_mismatched_rad`).
+    #[serde(rename = "leak_from_x_mismatched_rad")]
     pub leak_from_x_mismatched: [f64; 2],
     /// RMS force of each quadrant actuator over the spectrum band, N
     /// (compare with the actuator range: about 250 uN per quadrant for
