@@ -732,11 +732,13 @@ fn within(places: &[&str], schema: &str, at: &str) -> bool {
         })
 }
 
-#[test]
-fn the_same_quantity_has_the_same_key_on_every_command() {
-    let all = schemas();
+/// The key rules over a set of schemas: (violations, the [`KNOWN_GAPS`]
+/// seen, every name of the enums that name motions).
+fn key_violations(
+    all: &BTreeMap<String, Value>,
+) -> (Vec<String>, BTreeSet<usize>, BTreeSet<String>) {
     let mut props = Vec::new();
-    for (n, s) in &all {
+    for (n, s) in all.iter() {
         properties(n, s, "", &mut props);
     }
     let mut bad = Vec::new();
@@ -786,13 +788,6 @@ fn the_same_quantity_has_the_same_key_on_every_command() {
             }
         }
     }
-    for (i, g) in KNOWN_GAPS.iter().enumerate() {
-        if !gaps_seen.contains(&i) {
-            bad.push(format!(
-                "known gap {g:?} no longer occurs: remove it here and in docs/conventions.md"
-            ));
-        }
-    }
     // (c) one motion vocabulary: every enum that names motions uses the
     // names of gwsus::modes::ModeMotion (`axial`, never `stretch`)
     let mut motion_names = BTreeSet::new();
@@ -826,14 +821,64 @@ fn the_same_quantity_has_the_same_key_on_every_command() {
             motion_names.extend(e.iter().cloned());
         }
     }
-    assert!(
-        motion_names.contains("axial") && motion_names.contains("bending"),
-        "no motion enum found: {motion_names:?}"
-    );
     if motion_names.contains("stretch") {
         bad.push(format!(
             "motion names {motion_names:?}: `stretch` beside `axial`"
         ));
     }
+    (bad, gaps_seen, motion_names)
+}
+
+#[test]
+fn the_same_quantity_has_the_same_key_on_every_command() {
+    let (mut bad, gaps_seen, motion_names) = key_violations(&schemas());
+    for (i, g) in KNOWN_GAPS.iter().enumerate() {
+        if !gaps_seen.contains(&i) {
+            bad.push(format!(
+                "known gap {g:?} no longer occurs: remove it here and in docs/conventions.md"
+            ));
+        }
+    }
+    assert!(
+        motion_names.contains("axial") && motion_names.contains("bending"),
+        "no motion enum found: {motion_names:?}"
+    );
     assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+/// The key rules reject what they are for: a frequency not called
+/// `frequency_hz`, a length without a unit, `stretch` beside `axial`; and
+/// pass a dimensionless key of the allow-list.
+#[test]
+fn the_key_rules_catch_a_bad_schema() {
+    let mut all = BTreeMap::new();
+    all.insert(
+        "a".to_string(),
+        serde_json::json!({
+            "type": "object",
+            "properties": {
+                "freq": { "type": "array", "items": { "type": "number" } },
+                "length": { "type": "number" },
+                "q": { "type": "number" },
+                "name": { "type": "string" },
+                "motion": { "enum": ["bending", "stretch", "torsion"] }
+            }
+        }),
+    );
+    all.insert(
+        "b".to_string(),
+        serde_json::json!({
+            "$defs": { "M": { "enum": ["axial", "bending"] } },
+            "properties": { "t": { "$ref": "#/$defs/T" }, "motion": { "$ref": "#/$defs/M" } },
+        }),
+    );
+    let (bad, _, names) = key_violations(&all);
+    let has = |s: &str| bad.iter().any(|b| b.contains(s));
+    assert!(has("key \"freq\": use frequency_hz"), "{bad:?}");
+    assert!(has("key \"length\": no unit suffix"), "{bad:?}");
+    assert!(has("`stretch` beside `axial`"), "{bad:?}");
+    assert!(!has("\"q\"") && !has("\"name\""), "{bad:?}");
+    assert!(names.contains("axial") && names.contains("stretch"));
+    // `freq` breaks both rules (a) and (b)
+    assert_eq!(bad.len(), 4, "{bad:?}");
 }
