@@ -309,6 +309,15 @@ pub fn json_pretty<T: Serialize + ?Sized>(v: &T) -> Result<String> {
     Ok(serde_json::to_string_pretty(v)?)
 }
 
+/// JSON, pretty-printed with the keys of every object in alphabetical
+/// order (through `serde_json::Value`), after the same finite check as
+/// [`json_pretty`]: the form of the commands whose documents were built as
+/// `serde_json` maps (`filter`, `loop`, `sweep`, `montecarlo`, `optimize`).
+pub fn json_pretty_sorted<T: Serialize + ?Sized>(v: &T) -> Result<String> {
+    check_finite(v)?;
+    Ok(serde_json::to_string_pretty(&serde_json::to_value(v)?)?)
+}
+
 /// JSON on one line, with the same check as [`json_pretty`].
 pub fn json_compact<T: Serialize + ?Sized>(v: &T) -> Result<String> {
     check_finite(v)?;
@@ -319,31 +328,6 @@ pub fn json_compact<T: Serialize + ?Sized>(v: &T) -> Result<String> {
 /// (`response[3].mag`).
 pub fn check_finite<T: Serialize + ?Sized>(v: &T) -> Result<()> {
     check_finite_at(None, v)
-}
-
-/// A JSON object built field by field, each checked to be finite before
-/// it becomes a `serde_json::Value` (where a non-finite float would turn
-/// into `null` unseen). Use this instead of `serde_json::json!` when a
-/// field holds computed numbers.
-#[derive(Default)]
-pub struct Doc(serde_json::Map<String, serde_json::Value>);
-
-impl Doc {
-    /// An empty object.
-    pub fn new() -> Self {
-        Self::default()
-    }
-    /// Add `key: v`, or fail naming `key` and the path below it of the
-    /// first non-finite number.
-    pub fn field<T: Serialize + ?Sized>(mut self, key: &str, v: &T) -> Result<Self> {
-        check_finite_at(Some(key), v)?;
-        self.0.insert(key.to_string(), serde_json::to_value(v)?);
-        Ok(self)
-    }
-    /// The object.
-    pub fn value(self) -> serde_json::Value {
-        serde_json::Value::Object(self.0)
-    }
 }
 
 fn check_finite_at<T: Serialize + ?Sized>(key: Option<&str>, v: &T) -> Result<()> {
@@ -379,6 +363,20 @@ impl Serialize for NumberOrInf {
         } else {
             s.serialize_f64(self.0)
         }
+    }
+}
+
+/// A number, or the string `"inf"` or `"-inf"` (see [`NumberOrInf`]'s
+/// `Serialize`).
+impl schemars::JsonSchema for NumberOrInf {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "NumberOrInf".into()
+    }
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({
+            "description": "a number, or \"inf\" / \"-inf\" where the value is infinite",
+            "anyOf": [{ "type": "number" }, { "enum": ["inf", "-inf"] }]
+        })
     }
 }
 
@@ -709,7 +707,7 @@ pub fn print_warnings(source: &str, warnings: &[String]) {
 mod tests {
     use super::*;
 
-    #[derive(serde::Serialize)]
+    #[derive(serde::Serialize, schemars::JsonSchema)]
     struct Row {
         f: f64,
         v: Vec<f64>,
@@ -732,22 +730,24 @@ mod tests {
         let e = json_pretty(&bad).unwrap_err().to_string();
         assert!(e.contains("[1].v[1]") && e.contains("NaN"), "{e}");
         // serde_json's own Value turns a non-finite float into null at
-        // construction, so the check has to run on the typed values: Doc
+        // construction, so the check has to run on the typed values (the
+        // commands' output structs)
         let m = serde_json::json!({"outer": {"x": f64::INFINITY}});
         assert!(json_compact(&m).is_ok());
-        let e = Doc::new()
-            .field("a", &1.0)
-            .unwrap()
-            .field(
-                "outer",
-                &Row {
-                    f: f64::INFINITY,
-                    v: vec![],
-                },
-            )
-            .err()
-            .unwrap()
-            .to_string();
+        #[derive(serde::Serialize)]
+        struct Outer {
+            a: f64,
+            outer: Row,
+        }
+        let e = json_pretty(&Outer {
+            a: 1.0,
+            outer: Row {
+                f: f64::INFINITY,
+                v: vec![],
+            },
+        })
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("at outer.f") && e.contains("inf"), "{e}");
         let mut map = std::collections::BTreeMap::new();
         map.insert("gain", f64::NEG_INFINITY);
@@ -758,11 +758,9 @@ mod tests {
         assert_eq!(v(-f64::INFINITY), serde_json::json!("-inf"));
         assert_eq!(v(2.5), serde_json::json!(2.5));
         assert!(check_finite(&NumberOrInf(f64::INFINITY)).is_ok());
-        let e = Doc::new()
-            .field("g", &NumberOrInf(f64::NAN))
-            .err()
-            .unwrap()
-            .to_string();
+        let mut g = std::collections::BTreeMap::new();
+        g.insert("g", NumberOrInf(f64::NAN));
+        let e = json_pretty(&g).unwrap_err().to_string();
         assert!(e.contains("NaN") && e.contains("at g"), "{e}");
     }
 

@@ -5,10 +5,11 @@
 //! JSON schemas (stable):
 //! - `tf --json`: `{ "model", "from", "to", "frequency_hz": [..], "re": [..],
 //!   "im": [..], "magnitude": [..], "phase_deg": [..] }`
-//! - `noise --json`: `{ "model", "frequency_hz": [..], "total": [..],
-//!   "by_element": [{ "name", "asd": [..] }], "by_mechanism": [..],
-//!   "by_motion": [..], "modal": [..] (with `--modal FMAX` only) }`, ASD in
-//!   m/sqrt(Hz)
+//! - `noise --json`: `{ "model", "frequency_hz": [..], "total_m_per_rthz":
+//!   [..], "by_element": [{ "name", "asd_m_per_rthz": [..] }],
+//!   "by_mechanism": [..], "by_motion": [..] (names `bending`, `axial`,
+//!   `torsion`, `spring`), "modal_m_per_rthz": [..] (with `--modal FMAX`
+//!   only) }` (docs/schema/noise.json)
 //! - `statespace --json`: `{ "model", "states", "inputs", "outputs", "a",
 //!   "b", "c", "d", "modes": [{ "index", "frequency_hz", "body", "dof",
 //!   "direction", "energy_fraction", "group", "loss_angle", "q",
@@ -64,8 +65,9 @@ pub struct TfArgs {
     pub out: OutArgs,
 }
 
-#[derive(Serialize)]
-struct TfOut<'a> {
+/// `tf --json`.
+#[derive(Serialize, schemars::JsonSchema)]
+pub struct TfOut<'a> {
     model: &'a str,
     from: &'a str,
     to: &'a str,
@@ -159,10 +161,23 @@ pub struct NoiseArgs {
     pub out: OutArgs,
     /// Add the modal estimate (thesis eqs. 2.1 and 3.9: a sum of damped
     /// oscillators over the modes below this frequency, e.g. "5 kHz") as a
-    /// cross-check column (`modal` in JSON); see docs/model.md for where it
+    /// cross-check column (`modal_m_per_rthz` in JSON); see docs/model.md for where it
     /// fails.
     #[arg(long, value_name = "FMAX")]
     pub modal: Option<String>,
+}
+
+/// `noise --json`.
+#[derive(Serialize, schemars::JsonSchema)]
+pub struct NoiseOut<'a> {
+    /// The model's name.
+    pub model: &'a str,
+    /// The spectrum and its breakdowns.
+    #[serde(flatten)]
+    pub spectrum: &'a gwsus::assembly::NoiseSpectrum,
+    /// The modal estimate (with `--modal FMAX` only), m/sqrt(Hz).
+    #[serde(rename = "modal_m_per_rthz", skip_serializing_if = "Option::is_none")]
+    pub modal: Option<&'a Vec<f64>>,
 }
 
 /// Run `gwsus noise`.
@@ -215,17 +230,9 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
         o.commit()?;
     }
     if a.common.json {
-        #[derive(Serialize)]
-        struct Out<'a> {
-            model: &'a str,
-            #[serde(flatten)]
-            spectrum: &'a gwsus::assembly::NoiseSpectrum,
-            #[serde(skip_serializing_if = "Option::is_none")]
-            modal: Option<&'a Vec<f64>>,
-        }
         println!(
             "{}",
-            crate::output::json_pretty(&Out {
+            crate::output::json_pretty(&NoiseOut {
                 model: asm.name(),
                 spectrum: &s,
                 modal: modal.as_ref(),
@@ -304,6 +311,20 @@ fn write_csv(
     out.write(name, s).map(|_| ())
 }
 
+/// `statespace --json`.
+#[derive(Serialize, schemars::JsonSchema)]
+pub struct StateSpaceOut<'a> {
+    /// The model's name.
+    pub model: &'a str,
+    /// Matrices and their row and column names.
+    #[serde(flatten)]
+    pub ss: &'a gwsus::assembly::StateSpace,
+    /// The modes with losses.
+    pub modes: Vec<ModeRow>,
+    /// The static equilibrium.
+    pub equilibrium: &'a gwsus::assembly::Equilibrium,
+}
+
 /// Run `gwsus statespace`.
 pub fn run_statespace(a: StateSpaceArgs) -> Result<()> {
     // the lumped model is the massless-wire model: K and M of
@@ -338,17 +359,9 @@ pub fn run_statespace(a: StateSpaceArgs) -> Result<()> {
         out.commit()?;
     }
     if a.common.json {
-        #[derive(Serialize)]
-        struct Out<'a> {
-            model: &'a str,
-            #[serde(flatten)]
-            ss: &'a gwsus::assembly::StateSpace,
-            modes: Vec<ModeRow>,
-            equilibrium: &'a gwsus::assembly::Equilibrium,
-        }
         println!(
             "{}",
-            crate::output::json_pretty(&Out {
+            crate::output::json_pretty(&StateSpaceOut {
                 model: asm.name(),
                 ss: &ss,
                 modes: modes.iter().map(mode_row).collect(),

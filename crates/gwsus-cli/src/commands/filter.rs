@@ -1,6 +1,6 @@
 //! `gwsus filter 'zpk(...)' --freq SPEC`: evaluate and convert a filter.
 
-use crate::output::{Doc, NumberOrInf};
+use crate::output::NumberOrInf;
 use anyhow::{Context, Result};
 use gwsus::control::foton::{self, Plane};
 
@@ -25,48 +25,74 @@ pub fn parse_freq_spec(spec: &str) -> Result<Vec<f64>> {
     gwsus::freq::parse_freq_spec(spec).context("--freq")
 }
 
+/// `filter --json`'s `response`: the spectrum as column arrays, one entry
+/// per frequency (the keys of `tf --json`).
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct FilterResponse {
+    frequency_hz: Vec<f64>,
+    im: Vec<f64>,
+    magnitude: Vec<f64>,
+    /// 20 log10 |H|; `"-inf"` at an exact zero on the axis
+    /// (docs/reliability.md).
+    magnitude_db: Vec<NumberOrInf>,
+    phase_deg: Vec<f64>,
+    re: Vec<f64>,
+}
+
+/// The filter in Foton's three planes.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct FotonStrings {
+    /// Hz roots.
+    f: String,
+    /// Hz roots, unit-DC factors.
+    n: String,
+    /// rad/s s-plane roots.
+    s: String,
+}
+
+/// The document `filter --json` prints (keys in alphabetical order, as the
+/// map it replaced kept them).
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct FilterOut {
+    dc_gain: NumberOrInf,
+    foton: FotonStrings,
+    gain: f64,
+    poles_rad_s: Vec<[f64; 2]>,
+    response: FilterResponse,
+    zeros_rad_s: Vec<[f64; 2]>,
+}
+
 /// Run `gwsus filter`.
 pub fn run(args: Args) -> Result<()> {
     let z = foton::parse(&args.zpk)?;
     let f = parse_freq_spec(&args.freq)?;
     let h = z.response_hz(&f);
     if args.json {
-        #[derive(serde::Serialize)]
-        struct Row {
-            frequency_hz: f64,
-            re: f64,
-            im: f64,
-            mag: f64,
-            // -inf dB at an exact zero on the axis: "-inf" (docs/reliability.md)
-            mag_db: NumberOrInf,
-            phase_deg: f64,
-        }
-        let rows: Vec<Row> = f
-            .iter()
-            .zip(&h)
-            .map(|(fi, v)| Row {
-                frequency_hz: *fi,
-                re: v.re,
-                im: v.im,
-                mag: v.norm(),
-                mag_db: NumberOrInf(20.0 * v.norm().log10()),
-                phase_deg: v.arg().to_degrees(),
-            })
-            .collect();
+        let rows = FilterResponse {
+            frequency_hz: f.clone(),
+            im: h.iter().map(|v| v.im).collect(),
+            magnitude: h.iter().map(|v| v.norm()).collect(),
+            magnitude_db: h
+                .iter()
+                .map(|v| NumberOrInf(20.0 * v.norm().log10()))
+                .collect(),
+            phase_deg: h.iter().map(|v| v.arg().to_degrees()).collect(),
+            re: h.iter().map(|v| v.re).collect(),
+        };
         let roots = |r: &[gwsus::control::C64]| r.iter().map(|r| [r.re, r.im]).collect::<Vec<_>>();
-        // keys in the order serde_json's map keeps them (sorted), as before
-        let out = Doc::new()
-            .field("dc_gain", &NumberOrInf(z.dc_gain()))?
-            .field(
-                "foton",
-                &serde_json::json!({ "s": foton::format(&z, Plane::S), "f": foton::format(&z, Plane::F), "n": foton::format(&z, Plane::N) }),
-            )?
-            .field("gain", &z.gain)?
-            .field("poles_rad_s", &roots(&z.poles))?
-            .field("response", &rows)?
-            .field("zeros_rad_s", &roots(&z.zeros))?
-            .value();
-        println!("{}", crate::output::json_pretty(&out)?);
+        let out = FilterOut {
+            dc_gain: NumberOrInf(z.dc_gain()),
+            foton: FotonStrings {
+                f: foton::format(&z, Plane::F),
+                n: foton::format(&z, Plane::N),
+                s: foton::format(&z, Plane::S),
+            },
+            gain: z.gain,
+            poles_rad_s: roots(&z.poles),
+            response: rows,
+            zeros_rad_s: roots(&z.zeros),
+        };
+        println!("{}", crate::output::json_pretty_sorted(&out)?);
         return Ok(());
     }
     println!("zeros (rad/s):  {}", fmt_roots(&z.zeros));

@@ -30,24 +30,85 @@ pub struct Args {
     pub freq: Option<String>,
 }
 
-/// The JSON rows (and CSV columns) of closed-loop transfers: `frequency_hz`
-/// then, for each transfer X of [`ClosedLoopPoint::named`], `X_re`, `X_im`,
-/// `X_abs`, `X_phase_deg` (the library has checked them finite).
-fn closed_loop_rows(points: &[ClosedLoopPoint]) -> Vec<serde_json::Value> {
-    points
-        .iter()
-        .map(|p| {
-            let mut m = serde_json::Map::new();
-            m.insert("frequency_hz".into(), p.frequency_hz.into());
-            for (k, v) in p.named() {
-                m.insert(format!("{k}_re"), v.re.into());
-                m.insert(format!("{k}_im"), v.im.into());
-                m.insert(format!("{k}_abs"), v.norm().into());
-                m.insert(format!("{k}_phase_deg"), v.arg().to_degrees().into());
+/// The JSON columns (and CSV columns) of closed-loop transfers:
+/// `frequency_hz` then, for each transfer X of [`ClosedLoopPoint::named`],
+/// `X_re`, `X_im`, `X_abs`, `X_phase_deg`, each an array with one entry per
+/// frequency (the library has checked them finite).
+fn closed_loop_columns(points: &[ClosedLoopPoint]) -> ClosedLoopColumns {
+    let mut m = serde_json::Map::new();
+    let mut push = |k: String, x: f64| {
+        if let serde_json::Value::Array(a) = m
+            .entry(k)
+            .or_insert_with(|| serde_json::Value::Array(Vec::new()))
+        {
+            a.push(x.into());
+        }
+    };
+    for p in points {
+        push("frequency_hz".into(), p.frequency_hz);
+        for (k, v) in p.named() {
+            push(format!("{k}_re"), v.re);
+            push(format!("{k}_im"), v.im);
+            push(format!("{k}_abs"), v.norm());
+            push(format!("{k}_phase_deg"), v.arg().to_degrees());
+        }
+    }
+    ClosedLoopColumns(m)
+}
+
+/// `loop --json --freq`'s `closed_loop`: the columns of
+/// [`closed_loop_columns`].
+#[derive(serde::Serialize)]
+#[serde(transparent)]
+pub struct ClosedLoopColumns(serde_json::Map<String, serde_json::Value>);
+
+impl schemars::JsonSchema for ClosedLoopColumns {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "ClosedLoopColumns".into()
+    }
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        // the names from the same list the rows are built from
+        let zero = gwsus::control::C64::new(1.0, 0.0);
+        let p = ClosedLoopPoint::new(1.0, zero, zero);
+        let mut props = serde_json::Map::new();
+        let num = || serde_json::json!({ "type": "array", "items": { "type": "number" } });
+        props.insert("frequency_hz".into(), num());
+        for (k, _) in p.named() {
+            for s in ["re", "im", "abs", "phase_deg"] {
+                props.insert(format!("{k}_{s}"), num());
             }
-            serde_json::Value::Object(m)
+        }
+        let required: Vec<String> = props.keys().cloned().collect();
+        schemars::json_schema!({
+            "type": "object",
+            "properties": props,
+            "required": required,
+            "additionalProperties": false,
         })
-        .collect()
+    }
+}
+
+/// The document `loop --json` prints (keys in alphabetical order, as the
+/// map it replaced kept them).
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct LoopOut<'a> {
+    /// With `--freq` only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    closed_loop: Option<ClosedLoopColumns>,
+    closed_loop_poles_hz: Vec<[f64; 2]>,
+    controller_foton_n: String,
+    crossings: &'a Vec<gwsus::control::margins::PhaseCrossing>,
+    crossings_certified: bool,
+    gain_margins: &'a Vec<gwsus::control::margins::GainMargin>,
+    method: &'a str,
+    name: &'a str,
+    noise: &'a Vec<gwsus::model::loopfile::NoiseResult>,
+    nyquist: &'a Option<gwsus::control::margins::Nyquist>,
+    stability: &'a Stability,
+    stable: bool,
+    /// Only a loop with a `violin_notches` filter has the key.
+    #[serde(skip_serializing_if = "<[_]>::is_empty")]
+    violin_notches: &'a Vec<gwsus::control::notches::GroupNotch>,
 }
 
 /// The closed-loop CSV: the same columns as [`closed_loop_rows`].
@@ -125,35 +186,24 @@ pub fn run(args: Args) -> Result<()> {
             .iter()
             .map(|p| [p.re / TWO_PI, p.im / TWO_PI])
             .collect();
-        let out = crate::output::Doc::new()
-            .field("name", &spec.name)?
-            .field("stable", &stable)?
-            .field("stability", &a.stability)?
-            .field("method", &a.method)?
-            .field("crossings_certified", &a.crossings_certified)?
-            .field("crossings", &a.crossings)?
-            .field("gain_margins", &a.gain_margins)?
-            .field("nyquist", &a.nyquist)?
-            .field("closed_loop_poles_hz", &cl_hz)?
-            .field(
-                "controller_foton_n",
-                &foton::format(&r.controller_zpk, foton::Plane::N),
-            )?
-            .field("noise", &r.noises)?;
-        // only a loop with a violin_notches filter has the key
-        let out = if r.violin_notches.is_empty() {
-            out
-        } else {
-            out.field("violin_notches", &r.violin_notches)?
+        let out = LoopOut {
+            closed_loop: at.as_deref().map(closed_loop_columns),
+            closed_loop_poles_hz: cl_hz,
+            controller_foton_n: foton::format(&r.controller_zpk, foton::Plane::N),
+            crossings: &a.crossings,
+            crossings_certified: a.crossings_certified,
+            gain_margins: &a.gain_margins,
+            method: &a.method,
+            name: &spec.name,
+            noise: &r.noises,
+            nyquist: &a.nyquist,
+            stability: &a.stability,
+            stable,
+            violin_notches: &r.violin_notches,
         };
-        let out = match &at {
-            Some(p) => out.field("closed_loop", &closed_loop_rows(p))?,
-            None => out,
-        }
-        .value();
         crate::output::check_finite(&out)?;
         if args.model.json {
-            println!("{}", crate::output::json_pretty(&out)?);
+            println!("{}", crate::output::json_pretty_sorted(&out)?);
         }
     }
     if !args.model.json {

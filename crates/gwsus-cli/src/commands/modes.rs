@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 
 /// Arguments of `gwsus modes`.
 #[derive(clap::Args, Debug)]
-#[command(mut_arg("file", |a| a.help("Element-problem file (TOML, see docs/elements.md), or an assembly model file with `[[body]]` (docs/model.md).")), mut_arg("set", |a| a.help(r#"Override a value of the file: `--set section[1].fibre.radius="250 um"` on an element problem, `--set model.elements=massless` on an assembly (repeatable; docs/conventions.md)."#)), mut_arg("json", |a| a.help(r#"Print JSON: { "modes": [ { index, frequency_hz, motion, direction, dilution, loss_angle, q, end_amplitude_sq: [top, bottom] } ] }."#)))]
+#[command(mut_arg("file", |a| a.help("Element-problem file (TOML, see docs/elements.md), or an assembly model file with `[[body]]` (docs/model.md).")), mut_arg("set", |a| a.help(r#"Override a value of the file: `--set section[1].fibre.radius="250 um"` on an element problem, `--set model.elements=massless` on an assembly (repeatable; docs/conventions.md)."#)), mut_arg("json", |a| a.help(r#"Print JSON: { "modes": [ { index, frequency_hz, motion, direction, dilution, loss_angle, q, end_amplitude_sq_per_kg: [top, bottom] } ] }."#)))]
 pub struct Args {
     /// The model file, `--set` and `--json`.
     #[command(flatten)]
@@ -54,7 +54,7 @@ pub enum MotionArg {
 }
 
 /// One mode in the JSON output (stable schema).
-#[derive(Serialize)]
+#[derive(Serialize, schemars::JsonSchema)]
 pub struct ModeJson {
     /// 1-based index in frequency order
     pub index: usize,
@@ -71,11 +71,12 @@ pub struct ModeJson {
     /// quality factor (null without loss)
     pub q: Option<f64>,
     /// mass-normalised squared end amplitudes [top, bottom], 1/kg
+    #[serde(rename = "end_amplitude_sq_per_kg")]
     pub end_amplitude_sq: [f64; 2],
 }
 
 /// The JSON document.
-#[derive(Serialize)]
+#[derive(Serialize, schemars::JsonSchema)]
 pub struct ModesJson {
     /// modes sorted by frequency
     pub modes: Vec<ModeJson>,
@@ -128,6 +129,19 @@ pub fn is_assembly(text: &str) -> bool {
         .unwrap_or(false)
 }
 
+/// `modes --json` on an assembly model.
+#[derive(Serialize, schemars::JsonSchema)]
+pub struct AssemblyModesOut<'a> {
+    /// The model's name.
+    pub model: &'a str,
+    /// The search limit, Hz.
+    pub fmax_hz: f64,
+    /// The modes below it.
+    pub modes: &'a [ModeRow],
+    /// Groups of near-degenerate modes.
+    pub groups: &'a [ModeGroup],
+}
+
 fn run_assembly(a: &Args) -> Result<()> {
     if a.shapes.is_some() {
         anyhow::bail!("--shapes applies to element problems only");
@@ -149,14 +163,7 @@ fn run_assembly(a: &Args) -> Result<()> {
     let rows: Vec<ModeRow> = modes.iter().map(mode_row).collect();
     let groups = mode_groups(&rows);
     if a.model.json {
-        #[derive(Serialize)]
-        struct Doc<'a> {
-            model: &'a str,
-            fmax_hz: f64,
-            modes: &'a [ModeRow],
-            groups: &'a [ModeGroup],
-        }
-        let doc = Doc {
+        let doc = AssemblyModesOut {
             model: asm.name(),
             fmax_hz: fmax,
             modes: &rows,

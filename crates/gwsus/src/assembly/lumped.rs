@@ -17,6 +17,7 @@ use serde::Serialize;
 
 /// K and M of the lumped model.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct LumpedModel {
     /// Number of body coordinates.
     pub n: usize,
@@ -174,6 +175,7 @@ impl LumpedModel {
 
 /// A linear state-space model with named signals.
 #[derive(Clone, Debug, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct StateSpace {
     /// State names.
     pub states: Vec<String>,

@@ -127,6 +127,7 @@ impl std::fmt::Display for BrokenSection {
 
 /// The model, as the report saw it.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ModelInfo {
     /// The assembly's name (`[model] name`).
     pub name: String,
@@ -146,6 +147,7 @@ pub struct ModelInfo {
 
 /// A body.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct BodyInfo {
     /// Name.
     pub name: String,
@@ -155,6 +157,7 @@ pub struct BodyInfo {
 
 /// The laser spot.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ReadoutInfo {
     /// Body the spot is on.
     pub body: String,
@@ -166,6 +169,7 @@ pub struct ReadoutInfo {
 
 /// One section of one element at equilibrium (thesis sec. 2.3.1).
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SectionLoad {
     /// Element name (`ribbon-1` ... for mirrored elements).
     pub element: String,
@@ -192,6 +196,7 @@ pub struct SectionLoad {
 /// The named low modes: the first body mode along each coordinate, the
 /// first violin (bending) and torsion modes of the members.
 #[derive(Serialize, Deserialize, Debug, Clone, Default, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct KeyModes {
     /// Longitudinal pendulum (x), Hz.
     pub pendulum_x_hz: Option<f64>,
@@ -217,6 +222,7 @@ pub struct KeyModes {
 
 /// The modes.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ModesSection {
     /// Upper frequency of the search, Hz.
     pub fmax_hz: f64,
@@ -234,6 +240,7 @@ pub struct ModesSection {
 /// vertical elements (thesis sec. 2.3), where they apply
 /// ([`simple_suspension`]).
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ClosedForms {
     /// Number of elements.
     pub n_elements: usize,
@@ -255,57 +262,69 @@ pub struct ClosedForms {
 
 /// One term of a noise breakdown at one frequency.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Term {
     /// Element, mechanism or motion.
     pub name: String,
     /// ASD, m/sqrt(Hz).
+    #[serde(rename = "asd_m_per_rthz")]
     pub asd: f64,
 }
 
 /// Thermal noise at the readout at one frequency, ASD in m/sqrt(Hz).
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct NoiseRow {
     /// Frequency, Hz.
     pub frequency_hz: f64,
     /// Total (fluctuation-dissipation theorem on D(w), thesis eq. 2.1
     /// generalised).
+    #[serde(rename = "total_m_per_rthz")]
     pub total: f64,
     /// By element and spring: (name, ASD).
     pub by_element: Vec<Term>,
     /// By mechanism: bulk, surface, thermoelastic.
     pub by_mechanism: Vec<Term>,
-    /// By motion: bending, stretch, torsion (and spring).
+    /// By motion: bending, axial, torsion (and spring).
     pub by_motion: Vec<Term>,
     /// Total with the beam tilted by [`BEAM_TILT_RAD`] towards +z (0.1 %
     /// vertical coupling, thesis fig. 6.3).
+    #[serde(rename = "total_beam_tilt_1mrad_m_per_rthz")]
     pub total_beam_tilt_1mrad: Option<f64>,
     /// Chapter-2 eq. 2.18 as in the simple report (eq. 2.13 dilution).
+    #[serde(rename = "eq_2_18_m_per_rthz")]
     pub eq_2_18: Option<f64>,
     /// Eq. 2.18 with both ends of each element bending: the elements are
     /// clamped to a body that does not turn at this frequency, which doubles
     /// the dilution (sqrt(2) in amplitude).
+    #[serde(rename = "eq_2_18_both_ends_m_per_rthz")]
     pub eq_2_18_both_ends: Option<f64>,
     /// `eq_2_18_both_ends` times the string factor of the elements' own mass
     /// ([`wire_mass_factor`]: approach to the first violin mode, see
     /// docs/report.md).
+    #[serde(rename = "eq_2_18_with_wire_mass_m_per_rthz")]
     pub eq_2_18_with_wire_mass: Option<f64>,
 }
 
 /// One point of the spot-offset study.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SpotPoint {
     /// Offset of the spot from the model's spot, m.
     pub offset_m: f64,
     /// Thermal-noise ASD at the study frequency, m/sqrt(Hz).
+    #[serde(rename = "asd_m_per_rthz")]
     pub asd: f64,
 }
 
 /// The spot-offset study of thesis figs. 6.4-6.5.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct SpotStudy {
     /// Frequency, Hz.
     pub frequency_hz: f64,
-    /// Noise with the model's spot.
+    /// Noise with the model's spot, m/sqrt(Hz).
+    #[serde(rename = "centred_asd_m_per_rthz")]
     pub centred_asd: f64,
     /// Spot moved vertically (along z): couples pitch.
     pub vertical: Vec<SpotPoint>,
@@ -319,6 +338,7 @@ pub struct SpotStudy {
 
 /// Transfer functions at the noise-table frequencies (magnitudes).
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct TransferRow {
     /// Frequency, Hz.
     pub frequency_hz: f64,
@@ -331,6 +351,7 @@ pub struct TransferRow {
 
 /// Everything the assembly report shows.
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct AssemblyReport {
     /// Always `"assembly"` (the chapter-2 report has no `kind`).
     pub kind: String,
