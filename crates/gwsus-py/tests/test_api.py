@@ -56,9 +56,9 @@ def test_builder_aigo_equals_file_and_cli() -> None:
     f = "1:30:3000"
     noise = cli_json(["noise", AIGO, "--freq", f])
     s = built.thermal_noise(f, breakdown=True)
-    assert_close_seq(s.total, noise["total"], "noise total")
+    assert_close_seq(s.total, noise["total_m_per_rthz"], "noise total")
     for t in noise["by_element"]:
-        assert_close_seq(s.by_element[t["name"]], t["asd"], t["name"])
+        assert_close_seq(s.by_element[t["name"]], t["asd_m_per_rthz"], t["name"])
     tf = cli_json(["tf", AIGO, "--from", "ground.L", "--to", "readout", "--freq", f])
     h = built.transfer("ground.L", "readout", f)
     assert_close_seq(h.real, tf["re"], "re")
