@@ -76,10 +76,15 @@ struct LoadJson {
 #[derive(Deserialize, Serialize, PartialEq, Debug)]
 struct NoiseJson {
     frequency_hz: f64,
+    #[serde(rename = "x_m_per_rthz")]
     x: f64,
+    #[serde(rename = "y_coupled_m_per_rthz")]
     y_coupled: f64,
+    #[serde(rename = "z_coupled_m_per_rthz")]
     z_coupled: f64,
+    #[serde(rename = "total_m_per_rthz")]
     total: f64,
+    #[serde(rename = "x_eq_2_18_m_per_rthz")]
     x_eq_2_18: f64,
 }
 

@@ -702,13 +702,6 @@ const KNOWN_GAPS: &[(&str, &str, &str)] = &[
     ("report-ch2/Profile", "radius", "m"),
     ("report-ch2/Profile", "outer_radius", "m"),
     ("report-ch2/Profile", "wall", "m"),
-    ("report-ch2/NoiseRow", "x", "m/sqrt(Hz)"),
-    ("report-ch2/NoiseRow", "y", "m/sqrt(Hz)"),
-    ("report-ch2/NoiseRow", "z", "m/sqrt(Hz)"),
-    ("report-ch2/NoiseRow", "y_coupled", "m/sqrt(Hz)"),
-    ("report-ch2/NoiseRow", "z_coupled", "m/sqrt(Hz)"),
-    ("report-ch2/NoiseRow", "x_eq_2_18", "m/sqrt(Hz)"),
-    ("report-ch2/NoiseRow", "total", "m/sqrt(Hz)"),
     (
         "loop/ClosedLoopColumns",
         "*",

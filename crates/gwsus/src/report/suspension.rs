@@ -98,21 +98,29 @@ pub struct LossRow {
 #[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct NoiseRow {
+    // JSON keys carry the unit, m/sqrt(Hz), as the CSV columns do
     /// Frequency, Hz.
     pub frequency_hz: f64,
     /// x pendulum noise (eq. 2.1 oscillator).
+    #[serde(rename = "x_m_per_rthz")]
     pub x: f64,
     /// y pendulum noise, uncoupled.
+    #[serde(rename = "y_m_per_rthz")]
     pub y: f64,
     /// z bounce noise, uncoupled.
+    #[serde(rename = "z_m_per_rthz")]
     pub z: f64,
     /// c y.
+    #[serde(rename = "y_coupled_m_per_rthz")]
     pub y_coupled: f64,
     /// c z.
+    #[serde(rename = "z_coupled_m_per_rthz")]
     pub z_coupled: f64,
     /// sqrt(x^2 + (c y)^2 + (c z)^2).
+    #[serde(rename = "total_m_per_rthz")]
     pub total: f64,
     /// x from the high-frequency form, eq. 2.18.
+    #[serde(rename = "x_eq_2_18_m_per_rthz")]
     pub x_eq_2_18: f64,
 }
 
