@@ -206,13 +206,7 @@ fn pendulum_pd_step_and_impulse_match_the_closed_form() {
         s["time_s"].as_array().unwrap().len(),
         s["response"].as_array().unwrap().len()
     );
-    for (t, y) in s["time_s"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .zip(s["response"].as_array().unwrap())
-    {
-        let (t, y) = (t.as_f64().unwrap(), y.as_f64().unwrap());
+    for (t, y) in response_series(s) {
         assert!(
             (y - step(t)).abs() < 1e-9,
             "step at {t}: {y} vs {}",
@@ -225,13 +219,7 @@ fn pendulum_pd_step_and_impulse_match_the_closed_form() {
     let peak = v["peak"].as_f64().unwrap();
     close(peak, b1, 1e-9, "impulse peak at 0+ is b1");
     let s = &v["series"];
-    for (t, y) in s["time_s"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .zip(s["response"].as_array().unwrap())
-    {
-        let (t, y) = (t.as_f64().unwrap(), y.as_f64().unwrap());
+    for (t, y) in response_series(s) {
         assert!((y - imp(t)).abs() < 1e-9 * b1, "impulse at {t}");
     }
 }
@@ -332,4 +320,16 @@ fn simulate_bad_input_names_the_field_or_flag() {
         "closed_loop_controller",
     ]);
     assert!(e.contains("[[filter]]") && e.contains("proper"), "{e}");
+}
+
+/// The `(time_s, response)` pairs of a `simulate --response` series (column
+/// arrays).
+fn response_series(s: &serde_json::Value) -> Vec<(f64, f64)> {
+    s["time_s"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(s["response"].as_array().unwrap())
+        .map(|(t, y)| (t.as_f64().unwrap(), y.as_f64().unwrap()))
+        .collect()
 }
