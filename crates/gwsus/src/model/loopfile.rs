@@ -1087,12 +1087,15 @@ impl LoopSpec {
         &self,
         read: &dyn Fn(&str) -> Result<String, ControlError>,
     ) -> Result<FeedbackLoop, ControlError> {
-        let plant = self.plant(read)?;
-        let (h, notches) = self.controller_with(read)?;
+        // the analysis grid once: it samples a chain or suspension plant
+        // and is the spectra's grid of a rational one
         let grid = match &self.analysis.freq {
             Some(gs) => Some(gs.grid()?),
             None => None,
         };
+        let plant =
+            build_plant(&self.plant, read, grid.as_deref()).map_err(|e| within("plant", e))?;
+        let (h, notches) = self.controller_with(read)?;
         let mut b = FeedbackLoop::builder(&self.name)
             .controller(h)
             .violin_notches(notches)
