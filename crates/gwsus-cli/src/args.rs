@@ -130,3 +130,27 @@ pub struct ModelFileArgs {
     #[arg(long)]
     pub json: bool,
 }
+
+impl ModelArgs {
+    /// The `model` object of this command's JSON: the file (or the
+    /// embedded AIGO model) and the `--set` overrides.
+    pub fn model_ref(&self, kind: gwsus::model::ModelKind, name: &str) -> gwsus::model::ModelRef {
+        let source = match &self.model {
+            Some(p) => p.display().to_string(),
+            None => "embedded AIGO model".to_string(),
+        };
+        gwsus::model::ModelRef::new(kind, Some(name), &source, &self.set)
+    }
+}
+
+impl ModelFileArgs {
+    /// The `model` object of this command's JSON: the file and the `--set`
+    /// overrides; `name` (the file's own) falls back to the file stem.
+    pub fn model_ref(
+        &self,
+        kind: gwsus::model::ModelKind,
+        name: Option<&str>,
+    ) -> gwsus::model::ModelRef {
+        gwsus::model::ModelRef::new(kind, name, &self.file.display().to_string(), &self.set)
+    }
+}

@@ -812,3 +812,25 @@ mod tests {
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
+
+/// A model's source for people: the file (or `embedded AIGO model`) and
+/// its `--set` overrides, `FILE with --set A=1 B=2`.
+pub fn source_with_sets(source: &str, set: &[String]) -> String {
+    if set.is_empty() {
+        source.to_string()
+    } else {
+        format!("{source} with --set {}", set.join(" "))
+    }
+}
+
+/// A command's JSON document with the one `model` object first
+/// (docs/conventions.md, "JSON"): for the documents that are library
+/// types (`field`, `esd`), whose own keys follow it.
+#[derive(serde::Serialize, schemars::JsonSchema)]
+pub struct WithModel<'a, T: serde::Serialize + schemars::JsonSchema> {
+    /// The model file, its kind and its `--set` overrides.
+    pub model: gwsus::model::ModelRef,
+    /// The command's own keys.
+    #[serde(flatten)]
+    pub doc: &'a T,
+}

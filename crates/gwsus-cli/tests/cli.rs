@@ -40,7 +40,6 @@ struct MaterialJson {
     sources: std::collections::BTreeMap<String, String>,
 }
 
-#[derive(Deserialize, Serialize, PartialEq, Debug)]
 struct LossPoint {
     frequency_hz: f64,
     bulk: f64,
@@ -49,13 +48,37 @@ struct LossPoint {
     total: f64,
 }
 
+/// `loss --json`: the loss angles as column arrays.
 #[derive(Deserialize, Serialize, PartialEq, Debug)]
 struct LossJson {
     material: String,
     temperature_k: f64,
     stress_pa: Option<f64>,
     thermoelastic_peak_hz: Option<f64>,
-    points: Vec<LossPoint>,
+    frequency_hz: Vec<f64>,
+    bulk: Vec<f64>,
+    surface: Vec<f64>,
+    thermoelastic: Vec<f64>,
+    total: Vec<f64>,
+}
+
+impl LossJson {
+    /// One point per frequency; the columns must have one entry each.
+    fn points(&self) -> Vec<LossPoint> {
+        let n = self.frequency_hz.len();
+        for c in [&self.bulk, &self.surface, &self.thermoelastic, &self.total] {
+            assert_eq!(c.len(), n, "ragged columns");
+        }
+        (0..n)
+            .map(|i| LossPoint {
+                frequency_hz: self.frequency_hz[i],
+                bulk: self.bulk[i],
+                surface: self.surface[i],
+                thermoelastic: self.thermoelastic[i],
+                total: self.total[i],
+            })
+            .collect()
+    }
 }
 
 #[derive(Deserialize, Serialize, PartialEq, Debug)]
@@ -75,17 +98,17 @@ struct LoadJson {
 
 #[derive(Deserialize, Serialize, PartialEq, Debug)]
 struct NoiseJson {
-    frequency_hz: f64,
+    frequency_hz: Vec<f64>,
     #[serde(rename = "x_m_per_rthz")]
-    x: f64,
+    x: Vec<f64>,
     #[serde(rename = "y_coupled_m_per_rthz")]
-    y_coupled: f64,
+    y_coupled: Vec<f64>,
     #[serde(rename = "z_coupled_m_per_rthz")]
-    z_coupled: f64,
+    z_coupled: Vec<f64>,
     #[serde(rename = "total_m_per_rthz")]
-    total: f64,
+    total: Vec<f64>,
     #[serde(rename = "x_eq_2_18_m_per_rthz")]
-    x_eq_2_18: f64,
+    x_eq_2_18: Vec<f64>,
 }
 
 #[derive(Deserialize, Serialize, PartialEq, Debug)]
@@ -107,7 +130,7 @@ struct ReportJson {
     load: LoadJson,
     modes: ModesJson,
     dilution: DilutionJson,
-    noise: Vec<NoiseJson>,
+    noise: NoiseJson,
     files: Vec<String>,
 }
 
@@ -151,12 +174,13 @@ fn loss_json_and_table() {
         "1,10 Hz,1 kHz",
         "--json",
     ]));
-    assert_eq!(out.points.len(), 3);
-    assert_eq!(out.points[2].frequency_hz, 1000.0);
+    let points = out.points();
+    assert_eq!(points.len(), 3);
+    assert_eq!(points[2].frequency_hz, 1000.0);
     // Table 2.2: fused silica 50 um ribbon peaks near 511 Hz.
     let peak = out.thermoelastic_peak_hz.unwrap();
     assert!((peak / 511.0 - 1.0).abs() < 0.005, "{peak}");
-    for p in &out.points {
+    for p in &points {
         assert_eq!(p.total, p.bulk + p.surface + p.thermoelastic);
     }
     let cold: LossJson = round_trip(&ok(&[
@@ -378,7 +402,17 @@ fn report_chapter2_file_json_and_files() {
         (d / r.dilution.x - 2.0).abs() < 1e-9,
         "printed eq. 2.15 is sqrt(4) too large"
     );
-    assert_eq!(r.noise.len(), 2);
+    assert_eq!(r.noise.frequency_hz.len(), 2);
+    // total = sqrt(x^2 + (c y)^2 + (c z)^2) at every frequency
+    for i in 0..2 {
+        let n = &r.noise;
+        let t = (n.x[i].powi(2) + n.y_coupled[i].powi(2) + n.z_coupled[i].powi(2)).sqrt();
+        assert!(
+            (n.total[i] / t - 1.0).abs() < 1e-12,
+            "{} vs {t}",
+            n.total[i]
+        );
+    }
     for f in [
         "loss.csv",
         "noise.csv",
@@ -574,7 +608,7 @@ proptest! {
             args.extend(["--fibre-radius", &t]);
         }
         let out: LossJson = round_trip(&ok(&args));
-        for p in &out.points {
+        for p in &out.points() {
             prop_assert!(p.total.is_finite() && p.total > 0.0);
             prop_assert!(p.bulk >= 0.0 && p.surface >= 0.0 && p.thermoelastic > 0.0);
         }

@@ -357,9 +357,20 @@ fn loop_freq_gives_closed_loop_transfers() {
         let want_f = 10f64.powf(i as f64 / 2.0);
         assert!((f - want_f).abs() <= 1e-14 * want_f, "{f}");
         for k in stems {
-            for suffix in ["re", "im", "abs", "phase_deg"] {
-                assert!(keys.contains_key(&format!("{k}_{suffix}")), "{k}_{suffix}");
+            // the plant's units y/u, the controller's u/y; L, S, T none
+            let u = match k {
+                "plant" | "closed_loop_plant" => "_y_per_u",
+                "controller" | "closed_loop_controller" => "_u_per_y",
+                _ => "",
+            };
+            for suffix in ["re", "im", "abs"] {
+                let key = format!("{k}_{suffix}{u}");
+                assert!(keys.contains_key(&key), "{key}");
             }
+            assert!(
+                keys.contains_key(&format!("{k}_phase_deg")),
+                "{k}_phase_deg"
+            );
         }
         // against the loop by hand, 1e-9 relative
         let (p, h) = initial_lock_by_hand(f);
@@ -370,13 +381,22 @@ fn loop_freq_gives_closed_loop_transfers() {
             ("closed_loop_plant", p / (1.0 + l)),
             ("closed_loop_controller", h / (1.0 + l)),
         ] {
-            let got =
-                num_complex::Complex64::new(num(r, &format!("{k}_re")), num(r, &format!("{k}_im")));
+            // the units of P/(1+L) are the plant's (y/u), of H/(1+L) the
+            // controller's (u/y); S and T are dimensionless
+            let u = match k {
+                "closed_loop_plant" => "_y_per_u",
+                "closed_loop_controller" => "_u_per_y",
+                _ => "",
+            };
+            let got = num_complex::Complex64::new(
+                num(r, &format!("{k}_re{u}")),
+                num(r, &format!("{k}_im{u}")),
+            );
             assert!(
                 (got - w).norm() <= 1e-9 * w.norm(),
                 "{k} at {f} Hz: {got} vs {w}"
             );
-            assert!((num(r, &format!("{k}_abs")) - w.norm()).abs() <= 1e-9 * w.norm());
+            assert!((num(r, &format!("{k}_abs{u}")) - w.norm()).abs() <= 1e-9 * w.norm());
             let dphi = (num(r, &format!("{k}_phase_deg")) - w.arg().to_degrees() + 180.0)
                 .rem_euclid(360.0)
                 - 180.0;
@@ -471,8 +491,12 @@ fn loop_plot_writes_closed_loop_csv_and_plant_plot() {
     let csv = std::fs::read_to_string(dir.join("closed_loop.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 4, "{csv}");
-    assert!(lines[0].starts_with("frequency_hz,plant_re,plant_im,plant_abs,plant_phase_deg,"));
-    assert!(lines[0].ends_with("closed_loop_controller_abs,closed_loop_controller_phase_deg"));
+    assert!(lines[0].starts_with(
+        "frequency_hz,plant_re_y_per_u,plant_im_y_per_u,plant_abs_y_per_u,plant_phase_deg,"
+    ));
+    assert!(
+        lines[0].ends_with("closed_loop_controller_abs_u_per_y,closed_loop_controller_phase_deg")
+    );
     assert_eq!(lines[0].split(',').count(), 29);
     let row: Vec<f64> = lines[2].split(',').map(|x| x.parse().unwrap()).collect();
     assert_eq!(row[0], 20.0);

@@ -110,7 +110,7 @@ fn esd_thesis_numbers() {
     assert!((f + 75e-6).abs() < 1e-12, "{f}");
     assert_eq!(v["voltage_range_v"], serde_json::json!([280.0, 720.0]));
     let pc = &v["pitch_coupling"];
-    let f0 = pc["max_force_n"][0]["force_n"].as_f64().unwrap();
+    let f0 = pc["max_force_n"][0].as_f64().unwrap();
     assert!((f0 / 9.5e-6 - 1.0).abs() < 0.01, "{f0}");
     let d = &v["drive_matrix"];
     assert_eq!(d.as_array().unwrap().len(), 4);

@@ -68,12 +68,18 @@ fn violin_noise_and_bad_files() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let pts = v["points"].as_array().unwrap();
-    assert_eq!(pts.len(), 3);
-    for p in pts {
-        assert!(p["exact_m2_per_hz"].as_f64().unwrap() > 0.0);
-        assert!(p["modal_m2_per_hz"].as_f64().unwrap() > 0.0);
-    }
+    let col = |k: &str| -> Vec<f64> {
+        v[k].as_array()
+            .unwrap_or_else(|| panic!("{k}"))
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    assert_eq!(col("frequency_hz"), [10.0, 100.0, 1000.0]);
+    let (exact, modal) = (col("exact_m2_per_hz"), col("modal_m2_per_hz"));
+    assert_eq!((exact.len(), modal.len()), (3, 3));
+    assert!(exact.iter().chain(&modal).all(|&p| p > 0.0));
+    assert_eq!(v["model"]["kind"], "element");
     // a bad file: a clear message naming the field, no panic
     let dir = std::env::temp_dir().join(format!("gwsus-element-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -569,6 +569,10 @@ const UNIT_SUFFIXES: &[&str] = &[
     "_percent",
     "_m_per_rthz",
     "_m2_per_hz",
+    // a loop's plant carries the actuator command u to the sensed output y,
+    // in the loop's own units (docs/control.md)
+    "_y_per_u",
+    "_u_per_y",
     "_m_per_n",
     "_rad_s",
     "_m_s",
@@ -618,7 +622,7 @@ const DIMENSIONLESS: &[(&str, &[&str], &str)] = &[
     ("thermoelastic", &[], "a loss angle"),
     ("hole_loss", &[], "a loss angle"),
     ("hole_loss_budget", &[], "a loss angle"),
-    ("total", &["loss/LossBreakdown", "report-ch2/LossBreakdown"], "a loss angle (the sum of bulk, surface, thermoelastic)"),
+    ("total", &["loss", "report-ch2/LossColumns"], "a loss angle (the sum of bulk, surface, thermoelastic)"),
     ("energy_fraction", &[], "a fraction"),
     ("working_stress_fraction", &[], "a fraction"),
     ("fraction_of_breaking", &[], "a fraction"),
@@ -630,7 +634,16 @@ const DIMENSIONLESS: &[(&str, &[&str], &str)] = &[
     ("poisson_ratio", &[], "a ratio"),
     ("ratio_vertical_5mm", &[], "a ratio of noises"),
     ("ratio_horizontal_5mm", &[], "a ratio of noises"),
-    ("ground_x", &["report/TransferRow"], "a ratio of displacements (m/m)"),
+    ("ground_x", &["report/TransferColumns"], "a ratio of displacements (m/m)"),
+    ("open_loop_re", &["loop/ClosedLoopColumns"], "L = P H, dimensionless"),
+    ("open_loop_im", &["loop/ClosedLoopColumns"], "L = P H, dimensionless"),
+    ("open_loop_abs", &["loop/ClosedLoopColumns"], "L = P H, dimensionless"),
+    ("sensitivity_re", &["loop/ClosedLoopColumns"], "S = 1/(1+L), dimensionless"),
+    ("sensitivity_im", &["loop/ClosedLoopColumns"], "S = 1/(1+L), dimensionless"),
+    ("sensitivity_abs", &["loop/ClosedLoopColumns"], "S = 1/(1+L), dimensionless"),
+    ("complementary_sensitivity_re", &["loop/ClosedLoopColumns"], "T = L/(1+L), dimensionless"),
+    ("complementary_sensitivity_im", &["loop/ClosedLoopColumns"], "T = L/(1+L), dimensionless"),
+    ("complementary_sensitivity_abs", &["loop/ClosedLoopColumns"], "T = L/(1+L), dimensionless"),
     ("y_to_x", &[], "an amplitude coupling"),
     ("z_to_x", &[], "an amplitude coupling"),
     ("x", &["report-ch2/Dilution"], "a dilution factor"),
@@ -687,27 +700,7 @@ const DIMENSIONLESS: &[(&str, &[&str], &str)] = &[
 /// Dimensional keys still without a unit suffix: (where, key, unit). Listed
 /// in docs/conventions.md ("Where the commands still differ"); an entry
 /// that no longer occurs fails the test, so the list only shrinks.
-const KNOWN_GAPS: &[(&str, &str, &str)] = &[
-    (
-        "loss/Profile",
-        "thickness",
-        "m; the profile echoes the model file's keys",
-    ),
-    ("loss/Profile", "width", "m"),
-    ("loss/Profile", "radius", "m"),
-    ("loss/Profile", "outer_radius", "m"),
-    ("loss/Profile", "wall", "m"),
-    ("report-ch2/Profile", "thickness", "m"),
-    ("report-ch2/Profile", "width", "m"),
-    ("report-ch2/Profile", "radius", "m"),
-    ("report-ch2/Profile", "outer_radius", "m"),
-    ("report-ch2/Profile", "wall", "m"),
-    (
-        "loop/ClosedLoopColumns",
-        "*",
-        "the transfer's own units (docs/control.md)",
-    ),
-];
+const KNOWN_GAPS: &[(&str, &str, &str)] = &[];
 
 /// Whether `(schema, at)` is in a list of `schema` or `schema/Definition`
 /// (anywhere inside that definition).
@@ -874,4 +867,127 @@ fn the_key_rules_catch_a_bad_schema() {
     assert!(names.contains("axial") && names.contains("stretch"));
     // `freq` breaks both rules (a) and (b)
     assert_eq!(bad.len(), 4, "{bad:?}");
+}
+
+/// `$ref` resolved within schema `s` (one level: the generators only refer
+/// to `#/$defs/NAME`).
+fn resolved<'a>(s: &'a Value, v: &'a Value) -> &'a Value {
+    match v.get("$ref").and_then(Value::as_str) {
+        Some(r) => s
+            .pointer(r.trim_start_matches('#'))
+            .unwrap_or_else(|| panic!("dangling {r}")),
+        None => v,
+    }
+}
+
+/// Spectra are column arrays (docs/conventions.md "JSON"): no array whose
+/// items are objects with one scalar `frequency_hz` each, except lists of
+/// things that each have their own frequency (modes, margin crossings,
+/// material crossovers), which are not spectra.
+#[test]
+fn spectra_are_column_arrays_not_rows() {
+    const NOT_SPECTRA: &[&str] = &["ModeRow", "ModeJson", "GainMargin", "Crossover"];
+    let mut bad = Vec::new();
+    let mut lists = 0;
+    for (n, s) in &schemas() {
+        let mut objects: Vec<(String, &Value)> = vec![("<root>".into(), s)];
+        if let Some(Value::Object(d)) = s.get("$defs") {
+            objects.extend(d.iter().map(|(k, v)| (k.clone(), v)));
+        }
+        for (at, o) in objects {
+            let Some(Value::Object(props)) = o.get("properties") else {
+                continue;
+            };
+            for (k, p) in props {
+                let Some(items) = p.get("items") else {
+                    continue;
+                };
+                let item = resolved(s, items);
+                let scalar_f = item
+                    .pointer("/properties/frequency_hz/type")
+                    .is_some_and(|t| t == "number");
+                if !scalar_f {
+                    continue;
+                }
+                lists += 1;
+                let name = items
+                    .get("$ref")
+                    .and_then(Value::as_str)
+                    .map(|r| r.trim_start_matches("#/$defs/"))
+                    .unwrap_or("");
+                if !NOT_SPECTRA.contains(&name) {
+                    bad.push(format!(
+                        "{n}.json {at}.{k}: rows of {name:?} with a frequency_hz each"
+                    ));
+                }
+            }
+        }
+    }
+    // the mode lists are found, so the walk sees arrays of rows at all
+    assert!(lists >= 4, "{lists}");
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+/// Every command that reads a model file prints the same `model` object:
+/// `name`, `kind` (one of gwsus::model::ModelKind), `source` and `set`
+/// (docs/conventions.md "JSON"); the others print none.
+#[test]
+fn every_command_with_a_model_prints_the_same_model_object() {
+    const NO_MODEL: &[&str] = &[
+        "materials",
+        "loss",
+        "cryo",
+        "study-materials",
+        "study-ch4",
+        "filter",
+    ];
+    let all = schemas();
+    let mut kinds = BTreeSet::new();
+    for (n, s) in &all {
+        let m = s.pointer("/properties/model");
+        if NO_MODEL.contains(&n.as_str()) {
+            assert!(m.is_none(), "{n}: a model key without a model file");
+            continue;
+        }
+        let m = resolved(s, m.unwrap_or_else(|| panic!("{n}: no model key")));
+        let req: Vec<&str> = m
+            .get("required")
+            .and_then(Value::as_array)
+            .map(|a| a.iter().filter_map(Value::as_str).collect())
+            .unwrap_or_default();
+        for k in ["name", "kind", "source", "set"] {
+            assert!(req.contains(&k), "{n}: model.{k} not required: {m}");
+        }
+        let ty = |k: &str| {
+            let v = resolved(s, m.pointer(&format!("/properties/{k}")).unwrap());
+            v.get("type").cloned().unwrap_or(Value::Null)
+        };
+        assert_eq!(ty("name"), "string", "{n}");
+        assert_eq!(ty("source"), "string", "{n}");
+        assert_eq!(ty("set"), "array", "{n}");
+        let kind = resolved(s, m.pointer("/properties/kind").unwrap());
+        let names: BTreeSet<String> = kind
+            .get("enum")
+            .and_then(Value::as_array)
+            .map(|a| {
+                a.iter()
+                    .filter_map(|x| x.as_str().map(String::from))
+                    .collect()
+            })
+            .or_else(|| {
+                kind.get("oneOf").and_then(Value::as_array).map(|a| {
+                    a.iter()
+                        .filter_map(|x| x.get("const").and_then(Value::as_str).map(String::from))
+                        .collect()
+                })
+            })
+            .unwrap_or_default();
+        assert!(
+            names.contains("assembly") && names.contains("pin"),
+            "{n}: kind {kind}"
+        );
+        kinds.insert(names);
+    }
+    // one enum everywhere
+    assert_eq!(kinds.len(), 1, "{kinds:?}");
 }

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{fails, gwsus, ok, temp_dir};
+use common::{fails, gwsus, ok, rows, temp_dir};
 use serde_json::Value;
 use std::f64::consts::PI;
 
@@ -47,11 +47,9 @@ fn f(v: &Value, path: &str) -> f64 {
         .unwrap_or_else(|| panic!("{path} is not a number: {x}"))
 }
 
-fn noise_at(v: &Value, hz: f64) -> &Value {
-    v["noise"]
-        .as_array()
-        .unwrap()
-        .iter()
+fn noise_at(v: &Value, hz: f64) -> Value {
+    rows(&v["noise"])
+        .into_iter()
         .find(|r| (r["frequency_hz"].as_f64().unwrap() - hz).abs() < 1e-9)
         .unwrap_or_else(|| panic!("no noise row at {hz} Hz"))
 }
@@ -154,12 +152,12 @@ fn default_report_writes_every_file_and_the_schema() {
         "eq_2_18_both_ends_m_per_rthz",
         "eq_2_18_with_wire_mass_m_per_rthz",
     ] {
-        assert!(v["noise"][0].get(k).is_some(), "noise[].{k}");
+        assert!(v["noise"].get(k).is_some(), "noise.{k}");
     }
     // breakdown terms are {name, asd_m_per_rthz}: four ribbons,
     // bulk/surface/thermoelastic, bending/axial/torsion; the parts of each add up to the total in power
     // (to first order in the loss angles)
-    let row = &v["noise"][1];
+    let row = &rows(&v["noise"])[1];
     let total = row["total_m_per_rthz"].as_f64().unwrap();
     for (k, names) in [
         (
@@ -182,7 +180,7 @@ fn default_report_writes_every_file_and_the_schema() {
         );
     }
     for k in ["frequency_hz", "force_x_m_per_n", "ground_x"] {
-        assert!(!v["transfer"][0][k].is_null(), "transfer[].{k}");
+        assert!(!rows(&v["transfer"])[0][k].is_null(), "transfer.{k}");
     }
     for k in [
         "frequency_hz",
@@ -293,10 +291,8 @@ fn default_report_physics_against_closed_forms() {
         "--json",
     ]))
     .unwrap();
-    let phi = ch2["loss"]
-        .as_array()
-        .unwrap()
-        .iter()
+    let phi = rows(&ch2["loss"])
+        .into_iter()
         .find(|r| r["frequency_hz"] == 100.0)
         .unwrap()["x"]["total"]
         .as_f64()
@@ -418,7 +414,7 @@ fn default_report_physics_against_closed_forms() {
     // Transfer function: force along x on the test mass, well above the
     // pendulum mode and below the violin modes, is the free mass
     // -1 / (m w^2).
-    let tf = v["transfer"].as_array().unwrap();
+    let tf = rows(&v["transfer"]);
     let h10 = tf[0]["force_x_m_per_n"].as_f64().unwrap();
     let w10 = 2.0 * PI * tf[0]["frequency_hz"].as_f64().unwrap();
     assert!(
@@ -472,7 +468,13 @@ fn a_model_file_and_set_overrides() {
     );
     let s = |v: &Value| v["equilibrium"][0]["stress_pa"].as_f64().unwrap();
     assert!((s(&c) / s(&a) - 0.5).abs() < 1e-3);
-    assert!(c["model"]["source"].as_str().unwrap().contains("--set"));
+    // the model object: the file as given, the overrides apart
+    assert_eq!(c["model"]["source"], "embedded AIGO model");
+    assert_eq!(c["model"]["kind"], "assembly");
+    assert_eq!(
+        c["model"]["set"],
+        serde_json::json!(["element.ribbon.thickness=50 um"])
+    );
     // 50 um ribbons: the first violin mode drops to ~150 Hz, so at 100 Hz
     // the wire-mass string factor is large (~3.8 in power); the exact noise
     // follows it, not the massless eq. 2.18

@@ -18,20 +18,25 @@ pub enum Profile {
     /// Solid round fibre or wire.
     Round {
         /// radius, m
+        #[serde(rename(serialize = "radius_m"))]
         radius: f64,
     },
     /// Solid rectangle: a ribbon (thickness << width) or a bar.
     Rectangle {
         /// dimension along the local `a` axis (the thin one of a ribbon), m
+        #[serde(rename(serialize = "thickness_m"))]
         thickness: f64,
         /// dimension along the local `b` axis, m
+        #[serde(rename(serialize = "width_m"))]
         width: f64,
     },
     /// Hollow round tube.
     Tube {
         /// outer radius, m
+        #[serde(rename(serialize = "outer_radius_m"))]
         outer_radius: f64,
         /// wall thickness, m (less than the outer radius)
+        #[serde(rename(serialize = "wall_m"))]
         wall: f64,
     },
 }

@@ -204,9 +204,9 @@ fn the_noise_cross_checks_follow_the_string_factor() {
     let r = report();
     let p = inputs();
     let f1 = (p.tension / p.mu).sqrt() / (2.0 * LENGTH_M);
-    let noise = r.noise.as_ref().unwrap();
+    let noise = r.noise.as_ref().unwrap().rows();
     assert_eq!(noise.len(), 3);
-    for row in noise {
+    for row in &noise {
         let f = row.frequency_hz;
         if f >= 0.9 * f1 {
             assert!(row.eq_2_18.is_none() && row.eq_2_18_with_wire_mass.is_none());

@@ -68,7 +68,8 @@ pub struct TfArgs {
 /// `tf --json`.
 #[derive(Serialize, schemars::JsonSchema)]
 pub struct TfOut<'a> {
-    model: &'a str,
+    /// The model (docs/conventions.md).
+    model: gwsus::model::ModelRef,
     from: &'a str,
     to: &'a str,
     frequency_hz: Vec<f64>,
@@ -86,7 +87,9 @@ pub fn run_tf(a: TfArgs) -> Result<()> {
     let probe = asm.parse_probe(&a.to)?;
     let h = asm.transfer(&drive, &probe, &freqs)?;
     let out = TfOut {
-        model: asm.name(),
+        model: a
+            .common
+            .model_ref(gwsus::model::ModelKind::Assembly, asm.name()),
         from: &a.from,
         to: &a.to,
         re: h.iter().map(|z| z.re).collect(),
@@ -170,8 +173,8 @@ pub struct NoiseArgs {
 /// `noise --json`.
 #[derive(Serialize, schemars::JsonSchema)]
 pub struct NoiseOut<'a> {
-    /// The model's name.
-    pub model: &'a str,
+    /// The model (docs/conventions.md).
+    pub model: gwsus::model::ModelRef,
     /// The spectrum and its breakdowns.
     #[serde(flatten)]
     pub spectrum: &'a gwsus::assembly::NoiseSpectrum,
@@ -233,7 +236,9 @@ pub fn run_noise(a: NoiseArgs) -> Result<()> {
         println!(
             "{}",
             crate::output::json_pretty(&NoiseOut {
-                model: asm.name(),
+                model: a
+                    .common
+                    .model_ref(gwsus::model::ModelKind::Assembly, asm.name()),
                 spectrum: &s,
                 modal: modal.as_ref(),
             })?
@@ -314,8 +319,8 @@ fn write_csv(
 /// `statespace --json`.
 #[derive(Serialize, schemars::JsonSchema)]
 pub struct StateSpaceOut<'a> {
-    /// The model's name.
-    pub model: &'a str,
+    /// The model (docs/conventions.md).
+    pub model: gwsus::model::ModelRef,
     /// Matrices and their row and column names.
     #[serde(flatten)]
     pub ss: &'a gwsus::assembly::StateSpace,
@@ -362,7 +367,9 @@ pub fn run_statespace(a: StateSpaceArgs) -> Result<()> {
         println!(
             "{}",
             crate::output::json_pretty(&StateSpaceOut {
-                model: asm.name(),
+                model: a
+                    .common
+                    .model_ref(gwsus::model::ModelKind::Assembly, asm.name()),
                 ss: &ss,
                 modes: modes.iter().map(mode_row).collect(),
                 equilibrium: asm.equilibrium(),

@@ -38,7 +38,9 @@ pub(crate) struct StageOut {
 
 #[derive(Serialize, schemars::JsonSchema)]
 pub(crate) struct ModelOut {
-    name: String,
+    /// The keys of every command's model object (docs/conventions.md).
+    #[serde(flatten)]
+    id: gwsus::model::ModelRef,
     vh_coupling_rad: f64,
     stages: Vec<StageOut>,
 }
@@ -90,7 +92,7 @@ pub fn run(args: Args) -> Result<()> {
         .with_context(|| format!("{}", path.display()))?;
     let out = Out {
         model: ModelOut {
-            name: chain.name.clone(),
+            id: (args.model).model_ref(gwsus::model::ModelKind::Chain, Some(&chain.name)),
             vh_coupling_rad: chain.theta,
             stages: chain
                 .stages
@@ -125,7 +127,7 @@ pub fn run(args: Args) -> Result<()> {
     }
     println!(
         "{}: {} stages, vertical-to-beam coupling {} rad",
-        out.model.name,
+        out.model.id.name,
         out.model.stages.len(),
         num(out.model.vh_coupling_rad)
     );

@@ -136,6 +136,10 @@ pub fn run(args: Args) -> Result<()> {
         // checked for the table too (issue 15 item 4)
         crate::output::check_finite(&j)?;
         if args.model.json {
+            let j = crate::output::WithModel {
+                model: (args.model).model_ref(gwsus::model::ModelKind::Damping, Some(&report.name)),
+                doc: &j,
+            };
             println!("{}", crate::output::json_pretty(&j)?);
         } else {
             print!("{}", table(&report));

@@ -8,7 +8,7 @@
 //! `drive_matrix` (4 x 3), and when given `pendulum` (`frequency_hz`,
 //! `shifted_frequency_hz`), `damping` (`q`, `q_parallel_plate`,
 //! `q_eq61_as_printed`, `damping_coefficient_n_s_per_m`), `pitch_coupling`
-//! (`stiffness_n_m_per_rad`, `max_force_n` `[{frequency_hz, force_n}]`),
+//! (`stiffness_n_m_per_rad`, `frequency_hz` and `max_force_n`: column arrays),
 //! `sensor` (`resonance_hz`, `quality_factor`, `sensitivity_v_per_m`
 //! `[{gap_m, pump_hz, v_per_m}]`, `displacement_noise_m_per_rthz`).
 
@@ -67,7 +67,11 @@ pub fn run(args: Args) -> Result<()> {
     // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
     crate::output::check_finite(&r)?;
     if args.model.json {
-        println!("{}", crate::output::json_pretty(&r)?);
+        let doc = crate::output::WithModel {
+            model: (args.model).model_ref(gwsus::model::ModelKind::Esd, Some(&r.name)),
+            doc: &r,
+        };
+        println!("{}", crate::output::json_pretty(&doc)?);
         return Ok(());
     }
     println!("{}", r.name);
@@ -143,8 +147,8 @@ pub fn run(args: Args) -> Result<()> {
             "  pitch coupling: kappa = {:.4} N m/rad; largest force within {:.3e} rad:",
             pc.stiffness_n_m_per_rad, pc.budget_rad
         );
-        for ff in &pc.max_force_n {
-            println!("    {:>10.3} Hz  {:.4e} N", ff.frequency_hz, ff.force_n);
+        for (f, n) in pc.frequency_hz.iter().zip(&pc.max_force_n) {
+            println!("    {f:>10.3} Hz  {n:.4e} N");
         }
     }
     if let Some(se) = &r.sensor {

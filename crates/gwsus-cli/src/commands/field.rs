@@ -160,7 +160,11 @@ pub fn run(args: Args) -> Result<()> {
     // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
     crate::output::check_finite(&report)?;
     if args.model.json {
-        println!("{}", crate::output::json_pretty(&report)?);
+        let doc = crate::output::WithModel {
+            model: (args.model).model_ref(gwsus::model::ModelKind::Field, Some(&report.name)),
+            doc: &report,
+        };
+        println!("{}", crate::output::json_pretty(&doc)?);
         return Ok(());
     }
     println!("{}", report.name);

@@ -30,10 +30,35 @@ pub struct Args {
     pub freq: Option<String>,
 }
 
+/// The unit suffix of a closed-loop transfer's `re`, `im` and `abs` keys:
+/// the plant carries the actuator command `u` to the sensed output `y`
+/// (in the loop's own units, e.g. N and m), so `P` and `P/(1+L)` are in
+/// `y/u`, `H` and `H/(1+L)` in `u/y`, and `L`, `S`, `T` are dimensionless
+/// (no suffix).
+fn unit_suffix(stem: &str) -> &'static str {
+    match stem {
+        "plant" | "closed_loop_plant" => "_y_per_u",
+        "controller" | "closed_loop_controller" => "_u_per_y",
+        _ => "",
+    }
+}
+
+/// The column names of transfer `stem`: `STEM_re`, `STEM_im`, `STEM_abs`
+/// (each with [`unit_suffix`]) and `STEM_phase_deg`.
+fn column_names(stem: &str) -> [String; 4] {
+    let u = unit_suffix(stem);
+    [
+        format!("{stem}_re{u}"),
+        format!("{stem}_im{u}"),
+        format!("{stem}_abs{u}"),
+        format!("{stem}_phase_deg"),
+    ]
+}
+
 /// The JSON columns (and CSV columns) of closed-loop transfers:
-/// `frequency_hz` then, for each transfer X of [`ClosedLoopPoint::named`],
-/// `X_re`, `X_im`, `X_abs`, `X_phase_deg`, each an array with one entry per
-/// frequency (the library has checked them finite).
+/// `frequency_hz` then, for each transfer of [`ClosedLoopPoint::named`],
+/// the four [`column_names`], each an array with one entry per frequency
+/// (the library has checked them finite).
 fn closed_loop_columns(points: &[ClosedLoopPoint]) -> ClosedLoopColumns {
     let mut m = serde_json::Map::new();
     let mut push = |k: String, x: f64| {
@@ -47,10 +72,11 @@ fn closed_loop_columns(points: &[ClosedLoopPoint]) -> ClosedLoopColumns {
     for p in points {
         push("frequency_hz".into(), p.frequency_hz);
         for (k, v) in p.named() {
-            push(format!("{k}_re"), v.re);
-            push(format!("{k}_im"), v.im);
-            push(format!("{k}_abs"), v.norm());
-            push(format!("{k}_phase_deg"), v.arg().to_degrees());
+            let [re, im, abs, phase] = column_names(k);
+            push(re, v.re);
+            push(im, v.im);
+            push(abs, v.norm());
+            push(phase, v.arg().to_degrees());
         }
     }
     ClosedLoopColumns(m)
@@ -74,8 +100,8 @@ impl schemars::JsonSchema for ClosedLoopColumns {
         let num = || serde_json::json!({ "type": "array", "items": { "type": "number" } });
         props.insert("frequency_hz".into(), num());
         for (k, _) in p.named() {
-            for s in ["re", "im", "abs", "phase_deg"] {
-                props.insert(format!("{k}_{s}"), num());
+            for c in column_names(k) {
+                props.insert(c, num());
             }
         }
         let required: Vec<String> = props.keys().cloned().collect();
@@ -111,13 +137,13 @@ pub struct LoopOut<'a> {
     violin_notches: &'a Vec<gwsus::control::notches::GroupNotch>,
 }
 
-/// The closed-loop CSV: the same columns as [`closed_loop_rows`].
+/// The closed-loop CSV: the same columns as [`closed_loop_columns`].
 fn closed_loop_csv(points: &[ClosedLoopPoint]) -> String {
     use std::fmt::Write;
     let mut s = String::from("frequency_hz");
     if let Some(p) = points.first() {
         for (k, _) in p.named() {
-            let _ = write!(s, ",{k}_re,{k}_im,{k}_abs,{k}_phase_deg");
+            let _ = write!(s, ",{}", column_names(k).join(","));
         }
     }
     s.push('\n');
@@ -203,7 +229,11 @@ pub fn run(args: Args) -> Result<()> {
         };
         crate::output::check_finite(&out)?;
         if args.model.json {
-            println!("{}", crate::output::json_pretty_sorted(&out)?);
+            let doc = crate::output::WithModel {
+                model: (args.model).model_ref(gwsus::model::ModelKind::Loop, Some(&spec.name)),
+                doc: &out,
+            };
+            println!("{}", crate::output::json_pretty_sorted(&doc)?);
         }
     }
     if !args.model.json {

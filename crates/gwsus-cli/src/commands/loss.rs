@@ -3,15 +3,20 @@
 //! law, thermoelastic eqs. 2.8-2.10, and their sum).
 //!
 //! JSON schema:
-//! `{material, temperature_k, motion, profile, n_elements, stress_pa,
-//!   thermoelastic_peak_hz, points: [{frequency_hz, bulk, surface,
-//!   thermoelastic, total}]}`; `thermoelastic_peak_hz` is null for motions
+//! `{material, temperature_k, motion, profile: {round: {radius_m}} |
+//!   {rectangle: {thickness_m, width_m}} | {tube: {outer_radius_m, wall_m}},
+//!   n_elements, stress_pa, thermoelastic_peak_hz, frequency_hz: [..],
+//!   bulk: [..], surface: [..], thermoelastic: [..], total: [..]}` (loss
+//!   angles as column arrays, one entry per frequency);
+//!   `thermoelastic_peak_hz` is null for motions
 //! without thermoelastic loss (stretch, torsion), `stress_pa` null without
 //! `--tension`.
 
 use super::{num, warn};
 use anyhow::{bail, Context, Result};
-use gwsus::material::loss::{loss_breakdown, thermoelastic_peak_hz, LossBreakdown, LossOptions};
+use gwsus::material::loss::{
+    loss_breakdown, thermoelastic_peak_hz, LossBreakdown, LossColumns, LossOptions,
+};
 use gwsus::material::MaterialDb;
 use gwsus::section::{BendDir, Motion, Profile};
 use serde::{Deserialize, Serialize};
@@ -100,7 +105,7 @@ pub struct Args {
 }
 
 /// The JSON output of `gwsus loss`.
-#[derive(Serialize, Deserialize, Debug, PartialEq, schemars::JsonSchema)]
+#[derive(Serialize, Debug, PartialEq, schemars::JsonSchema)]
 pub struct LossOutput {
     /// Material name.
     pub material: String,
@@ -116,8 +121,10 @@ pub struct LossOutput {
     pub stress_pa: Option<f64>,
     /// Thermoelastic peak frequency 1/(2 pi tau), Hz.
     pub thermoelastic_peak_hz: Option<f64>,
-    /// Loss by mechanism at each frequency.
-    pub points: Vec<LossBreakdown>,
+    /// Loss by mechanism at each frequency: `frequency_hz`, `bulk`,
+    /// `surface`, `thermoelastic`, `total`, column arrays.
+    #[serde(flatten)]
+    pub loss: LossColumns,
 }
 
 /// Run `gwsus loss`.
@@ -189,7 +196,7 @@ pub fn run(args: Args) -> Result<()> {
         n_elements: args.elements,
         stress_pa: stress,
         thermoelastic_peak_hz: thermoelastic_peak_hz(m, &profile, motion),
-        points,
+        loss: LossColumns::from_rows(&points),
     };
     // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
     crate::output::check_finite(&out)?;
@@ -219,7 +226,7 @@ pub fn run(args: Args) -> Result<()> {
         "{:>12} {:>12} {:>12} {:>14} {:>12}",
         "f (Hz)", "bulk", "surface", "thermoelastic", "total"
     );
-    for p in &out.points {
+    for p in &points {
         println!(
             "{:>12} {:>12.4e} {:>12.4e} {:>14.4e} {:>12.4e}",
             num(p.frequency_hz),

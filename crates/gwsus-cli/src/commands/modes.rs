@@ -132,8 +132,8 @@ pub fn is_assembly(text: &str) -> bool {
 /// `modes --json` on an assembly model.
 #[derive(Serialize, schemars::JsonSchema)]
 pub struct AssemblyModesOut<'a> {
-    /// The model's name.
-    pub model: &'a str,
+    /// The model (docs/conventions.md).
+    pub model: gwsus::model::ModelRef,
     /// The search limit, Hz.
     pub fmax_hz: f64,
     /// The modes below it.
@@ -164,7 +164,9 @@ fn run_assembly(a: &Args) -> Result<()> {
     let groups = mode_groups(&rows);
     if a.model.json {
         let doc = AssemblyModesOut {
-            model: asm.name(),
+            model: a
+                .model
+                .model_ref(gwsus::model::ModelKind::Assembly, Some(asm.name())),
             fmax_hz: fmax,
             modes: &rows,
             groups: &groups,
@@ -247,7 +249,11 @@ pub fn run(a: Args) -> Result<()> {
     // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
     crate::output::check_finite(&to_json(&modes))?;
     if a.model.json {
-        println!("{}", crate::output::json_pretty(&to_json(&modes))?);
+        let doc = crate::output::WithModel {
+            model: (a.model).model_ref(gwsus::model::ModelKind::Element, Some(&p.element.name)),
+            doc: &to_json(&modes),
+        };
+        println!("{}", crate::output::json_pretty(&doc)?);
     } else {
         println!(
             "{}: {} sections, {:.4} m, tension {:.4} N; {} modes below {} Hz",

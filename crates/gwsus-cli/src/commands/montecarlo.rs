@@ -88,6 +88,8 @@ pub fn stats_markdown(stats: &[Statistics]) -> String {
 /// `montecarlo --json`: the study, its points and the statistics.
 #[derive(serde::Serialize, schemars::JsonSchema)]
 pub struct MonteCarloOut<'a> {
+    /// The model (docs/conventions.md).
+    pub model: gwsus::model::ModelRef,
     /// The records of [`super::sweep::record`], read back.
     #[schemars(with = "Vec<super::sweep::PointRecord>")]
     pub points: &'a [serde_json::Value],
@@ -129,6 +131,7 @@ pub fn run(a: Args) -> Result<()> {
     let mut h = Header {
         command: "montecarlo".into(),
         model: a.common.file.display().to_string(),
+        model_kind: super::sweep::model_kind(&a.common.file),
         params: mc.param_names(),
         metrics: a.metric.iter().map(|m| m.trim().to_string()).collect(),
         constraints: a.constraint.clone(),
@@ -150,6 +153,7 @@ pub fn run(a: Args) -> Result<()> {
     let stats = super::sweep::mc_statistics(&h, &recs)?;
     if a.common.json {
         let doc = MonteCarloOut {
+            model: h.model_ref(),
             points: &recs,
             statistics: &stats,
             study: &h,

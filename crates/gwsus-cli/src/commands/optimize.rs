@@ -54,6 +54,8 @@ pub struct Args {
 /// `optimize --json`: the study, the best point and the history.
 #[derive(serde::Serialize, schemars::JsonSchema)]
 pub struct OptimizeOut<'a> {
+    /// The model (docs/conventions.md).
+    pub model: gwsus::model::ModelRef,
     /// The best evaluated point (a [`super::sweep::record`]).
     #[schemars(with = "super::sweep::PointRecord")]
     pub best: &'a serde_json::Value,
@@ -110,6 +112,7 @@ pub fn run(a: Args) -> Result<()> {
     let h = Header {
         command: "optimize".into(),
         model: a.common.file.display().to_string(),
+        model_kind: super::sweep::model_kind(&a.common.file),
         params: res.history.first().map_or_else(
             || opt.variables().iter().map(|v| v.0.clone()).collect(),
             |r| r.params.iter().map(|p| p.0.clone()).collect(),
@@ -143,6 +146,7 @@ pub fn run(a: Args) -> Result<()> {
         serde_json::from_str(&super::sweep::record(&res.best, &metric_names)?)?;
     if a.common.json {
         let doc = OptimizeOut {
+            model: h.model_ref(),
             best: &best,
             feasible: res.feasible,
             history: &recs,

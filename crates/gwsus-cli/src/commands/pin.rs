@@ -168,9 +168,13 @@ pub fn run(args: Args) -> Result<()> {
         },
     };
     check_finite(&out).with_context(|| path.clone())?;
+    let doc = crate::output::WithModel {
+        model: (args.model).model_ref(gwsus::model::ModelKind::Pin, Some(&model.name)),
+        doc: &out,
+    };
     if let Some(dir) = &args.out {
         let mut o = OutDir::create(dir, "pin")?;
-        o.write("pin.json", json_pretty(&out)? + "\n")?;
+        o.write("pin.json", json_pretty(&doc)? + "\n")?;
         if model.design.variant == Variant::Peg {
             let curve = deflection_curve(g, r.vertical_load_n, 201);
             let mut csv = String::from("s_m,deflection_m\n");
@@ -194,7 +198,7 @@ pub fn run(args: Args) -> Result<()> {
         }
     }
     if args.model.json {
-        println!("{}", json_pretty(&out)?);
+        println!("{}", json_pretty(&doc)?);
         return Ok(());
     }
     println!(

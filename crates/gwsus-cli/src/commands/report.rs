@@ -59,7 +59,11 @@ use gwsus::freq::log_per_decade;
 /// Print the human tables.
 pub fn print_table(r: &Report) {
     let s = &r.suspension;
-    println!("gwsus report: {} ({})", r.model.name, r.model.source);
+    println!(
+        "gwsus report: {} ({})",
+        r.model.name,
+        crate::output::source_with_sets(&r.model.source, &r.model.set)
+    );
     println!(
         "  {} {} elements, each {}, {} mm long, carrying {} kg at {} K",
         s.n_elements,
@@ -107,7 +111,7 @@ pub fn print_table(r: &Report) {
         "  {:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}",
         "f (Hz)", "x bulk", "x surface", "x thermo", "x total", "x pend", "y total", "z total"
     );
-    for row in &r.loss {
+    for row in &r.loss.rows() {
         println!(
             "  {:>8} {:>10.3e} {:>10.3e} {:>10.3e} {:>10.3e} {:>10.3e} {:>10.3e} {:>10.3e}",
             num(row.frequency_hz),
@@ -128,7 +132,7 @@ pub fn print_table(r: &Report) {
         "  {:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>10}",
         "f (Hz)", "x", "x eq.2.18", "c y", "c z", "total", "z alone"
     );
-    for n in &r.noise {
+    for n in &r.noise.rows() {
         println!(
             "  {:>8} {:>10.3e} {:>10.3e} {:>10.3e} {:>10.3e} {:>10.3e} {:>10.3e}",
             num(n.frequency_hz),
@@ -232,7 +236,12 @@ pub fn write_files(r: &Report, model: &Model, out: &mut OutDir) -> Result<Vec<Pa
     // Summary.
     let mut md = String::new();
     writeln!(md, "# gwsus report: {}\n", r.model.name)?;
-    writeln!(md, "Model: {} ({}).\n", r.model.description, r.model.source)?;
+    writeln!(
+        md,
+        "Model: {} ({}).\n",
+        r.model.description,
+        crate::output::source_with_sets(&r.model.source, &r.model.set)
+    )?;
     let s = &r.suspension;
     writeln!(
         md,
@@ -277,7 +286,7 @@ pub fn write_files(r: &Report, model: &Model, out: &mut OutDir) -> Result<Vec<Pa
         md,
         "| f (Hz) | x | x (eq. 2.18) | c y | c z | total |\n| --- | --- | --- | --- | --- | --- |"
     )?;
-    for n in &r.noise {
+    for n in &r.noise.rows() {
         writeln!(
             md,
             "| {} | {:.3e} | {:.3e} | {:.3e} | {:.3e} | {:.3e} |",

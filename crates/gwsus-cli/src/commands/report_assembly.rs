@@ -93,7 +93,11 @@ fn key_rows(r: &AssemblyReport) -> Vec<(String, Option<f64>, Option<f64>)> {
 
 /// Print the short terminal table.
 pub fn print_table(r: &AssemblyReport) {
-    println!("gwsus report: {} ({})", r.model.name, r.model.source);
+    println!(
+        "gwsus report: {} ({})",
+        r.model.name,
+        crate::output::source_with_sets(&r.model.source, &r.model.set)
+    );
     let bodies: Vec<String> = r
         .model
         .bodies
@@ -140,13 +144,13 @@ pub fn print_table(r: &AssemblyReport) {
     for (name, f, c) in key_rows(r) {
         println!("  {:<30} {:>12} {:>12}", name, opt(f), opt(c));
     }
-    if let Some(noise) = &r.noise {
+    if let Some(noise) = r.noise.as_ref().map(|n| n.rows()) {
         println!("\nThermal noise at the readout, m/sqrt(Hz) (FDT on D(w); eq. 2.18 cross-check)");
         println!(
             "  {:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>12}",
             "f (Hz)", "total", "bulk", "surface", "thermoel.", "eq. 2.18", "+wire mass"
         );
-        for n in noise {
+        for n in &noise {
             let m = |k: usize| n.by_mechanism.get(k).map(|x| x.asd);
             println!(
                 "  {:>8} {:>10} {:>10} {:>10} {:>10} {:>10} {:>12}",
@@ -268,7 +272,8 @@ pub fn write_files(
             .chain(&s.by_mechanism)
             .chain(&s.by_motion)
             .collect();
-        let mut csv = String::from("frequency_hz,total");
+        // the columns of `noise --out`'s noise.csv (KIND_NAME_m_per_rthz)
+        let mut csv = String::from("frequency_hz,total_m_per_rthz");
         for (k, t) in terms.iter().enumerate() {
             let kind = if k < s.by_element.len() {
                 "element"
@@ -277,9 +282,9 @@ pub fn write_files(
             } else {
                 "motion"
             };
-            write!(csv, ",{kind}_{}", t.name)?;
+            write!(csv, ",{kind}_{}_m_per_rthz", t.name)?;
         }
-        csv.push_str(",total_beam_tilt_1mrad,eq_2_18_both_ends\n");
+        csv.push_str(",total_beam_tilt_1mrad_m_per_rthz,eq_2_18_both_ends_m_per_rthz\n");
         for i in 0..s.frequency_hz.len() {
             write!(csv, "{:.9e},{:.9e}", s.frequency_hz[i], s.total[i])?;
             for t in &terms {
@@ -472,7 +477,9 @@ fn summary(r: &AssemblyReport) -> Result<String> {
     writeln!(
         md,
         "Model: {} ({} elements, {} K). Frame: x along the beam (L), y transverse (T), z vertical up (V); roll about x (R), pitch about y (P), yaw about z (Y).\n",
-        r.model.source, r.model.elements, r.model.temperature_k
+        crate::output::source_with_sets(&r.model.source, &r.model.set),
+        r.model.elements,
+        r.model.temperature_k
     )?;
     for b in &r.model.bodies {
         writeln!(md, "- body `{}`: {} kg", b.name, num(b.mass_kg))?;
@@ -572,7 +579,7 @@ fn summary(r: &AssemblyReport) -> Result<String> {
     if r.modes.list.len() > 30 {
         writeln!(md, "\n({} more in `modes.csv`.)", r.modes.list.len() - 30)?;
     }
-    if let Some(noise) = &r.noise {
+    if let Some(noise) = r.noise.as_ref().map(|n| n.rows()) {
         writeln!(
             md,
             "\n## Thermal noise at the readout (`noise.csv`, `noise.svg`, `noise_by_element.svg`)\n"
@@ -590,7 +597,7 @@ fn summary(r: &AssemblyReport) -> Result<String> {
             head.join(" | ")
         )?;
         writeln!(md, "|{}", " --- |".repeat(head.len() + 6))?;
-        for n in noise {
+        for n in &noise {
             let terms: Vec<String> = n
                 .by_mechanism
                 .iter()
@@ -610,7 +617,7 @@ fn summary(r: &AssemblyReport) -> Result<String> {
             )?;
         }
     }
-    if let Some(t) = &r.transfer {
+    if let Some(t) = r.transfer.as_ref().map(|t| t.rows()) {
         writeln!(
             md,
             "\n## Transfer functions (`transfer.csv`, `transfer.svg`)\n"
@@ -619,7 +626,7 @@ fn summary(r: &AssemblyReport) -> Result<String> {
             md,
             "| f (Hz) | force x -> readout (m/N) | ground x -> readout (m/m) |\n| --- | --- | --- |"
         )?;
-        for row in t {
+        for row in &t {
             writeln!(
                 md,
                 "| {} | {:.3e} | {} |",
@@ -670,6 +677,7 @@ pub fn run(
     json: bool,
     overstress: gwsus::report::Overstress,
 ) -> Result<()> {
+    let plain = source;
     let (asm, source) = load(text, source, sets)?;
     let mut report =
         gwsus::report::assembly::compute_with(&asm, &source, overstress).map_err(|e| match e {
@@ -678,6 +686,9 @@ pub fn run(
             }
             e => e.into(),
         })?;
+    // the model object of every command: the file as given, the overrides apart
+    report.model.source = plain.to_string();
+    report.model.set = sets.to_vec();
     let curves = gwsus::report::assembly::curves(&asm, &source)?;
     for w in &report.warnings {
         warn(w);

@@ -54,14 +54,22 @@ pub const SCHEMAS: &[Entry] = &[
     (
         "field",
         "field --json",
-        of::<gwsus::model::field::FieldReport>,
+        of::<crate::output::WithModel<gwsus::model::field::FieldReport>>,
     ),
-    ("esd", "esd --json", of::<gwsus::model::esd::EsdReport>),
-    ("damping", "damping --json", of::<super::damping::Json>),
+    (
+        "esd",
+        "esd --json",
+        of::<crate::output::WithModel<gwsus::model::esd::EsdReport>>,
+    ),
+    (
+        "damping",
+        "damping --json",
+        of::<crate::output::WithModel<super::damping::Json>>,
+    ),
     (
         "modes",
         "modes --json on an element problem",
-        of::<super::modes::ModesJson>,
+        of::<crate::output::WithModel<super::modes::ModesJson>>,
     ),
     (
         "modes-assembly",
@@ -71,18 +79,22 @@ pub const SCHEMAS: &[Entry] = &[
     (
         "violin-noise",
         "violin-noise --json",
-        of::<super::violin_noise::Out>,
+        of::<crate::output::WithModel<super::violin_noise::Out>>,
     ),
-    ("loop", "loop --json", of::<super::loop_cmd::LoopOut>),
+    (
+        "loop",
+        "loop --json",
+        of::<crate::output::WithModel<super::loop_cmd::LoopOut>>,
+    ),
     (
         "simulate",
         "simulate --json on a [mirror_stop] file",
-        of::<super::simulate::MirrorStopOut>,
+        of::<crate::output::WithModel<super::simulate::MirrorStopOut>>,
     ),
     (
         "simulate-response",
         "simulate --json --response on a loop file",
-        of::<super::simulate::LoopResponseOut>,
+        of::<crate::output::WithModel<super::simulate::LoopResponseOut>>,
     ),
     ("filter", "filter --json", of::<super::filter::FilterOut>),
     ("tf", "tf --json", of::<super::assembly_cmds::TfOut>),
@@ -115,7 +127,7 @@ pub const SCHEMAS: &[Entry] = &[
     (
         "pin",
         "pin --json (and its pin.json)",
-        of::<super::pin::PinOutput>,
+        of::<crate::output::WithModel<super::pin::PinOutput>>,
     ),
 ];
 

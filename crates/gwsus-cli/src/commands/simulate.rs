@@ -289,6 +289,10 @@ fn mirror_stop_output(args: &Args, r: &MirrorStopReport) -> Result<()> {
         super::warn(w);
     }
     if args.model.json {
+        let doc = crate::output::WithModel {
+            model: (args.model).model_ref(gwsus::model::ModelKind::Simulation, Some(&r.name)),
+            doc: &doc,
+        };
         println!("{}", crate::output::json_pretty(&doc)?);
     } else {
         println!("simulate: {}", r.name);
@@ -435,6 +439,10 @@ fn loop_output(args: &Args, r: &LoopResponseReport) -> Result<()> {
         Transfer::ClosedLoopController => "H/(1+L)",
     };
     if args.model.json {
+        let doc = crate::output::WithModel {
+            model: (args.model).model_ref(gwsus::model::ModelKind::Loop, Some(&r.name)),
+            doc: &doc,
+        };
         println!("{}", crate::output::json_pretty(&doc)?);
     } else {
         println!("simulate: {}", r.name);

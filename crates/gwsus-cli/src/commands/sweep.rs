@@ -109,6 +109,8 @@ pub struct Header {
     pub command: String,
     /// The model file as given.
     pub model: String,
+    /// What the model file is (an assembly model or an element problem).
+    pub model_kind: gwsus::model::ModelKind,
     /// Parameter paths (canonical), in column order.
     pub params: Vec<String>,
     /// Metric names, in column order.
@@ -184,9 +186,36 @@ pub fn record(r: &PointResult, metrics: &[String]) -> Result<String> {
     json_compact(&doc)
 }
 
+impl Header {
+    /// The `model` object of the study's JSON (docs/conventions.md): the
+    /// model file, its kind and the `--set` overrides of every point.
+    pub fn model_ref(&self) -> gwsus::model::ModelRef {
+        let sets: Vec<String> = (self.definition.get("set"))
+            .and_then(|v| v.as_array())
+            .map(|a| {
+                a.iter()
+                    .filter_map(|s| s.as_str().map(String::from))
+                    .collect()
+            })
+            .unwrap_or_default();
+        gwsus::model::ModelRef::new(self.model_kind, None, &self.model, &sets)
+    }
+}
+
+/// The kind of the model file at `path` (read before, so readable): an
+/// assembly model or an element problem, as [`model_text`] reads it.
+pub fn model_kind(path: &Path) -> gwsus::model::ModelKind {
+    match std::fs::read_to_string(path) {
+        Ok(t) if !super::modes::is_assembly(&t) => gwsus::model::ModelKind::Element,
+        _ => gwsus::model::ModelKind::Assembly,
+    }
+}
+
 /// `sweep --json` (and `sweep merge --json`): the study and its points.
 #[derive(Serialize, schemars::JsonSchema)]
 pub struct SweepOut<'a> {
+    /// The model (docs/conventions.md).
+    pub model: gwsus::model::ModelRef,
     /// The records of [`record`], read back from points.jsonl.
     #[schemars(with = "Vec<PointRecord>")]
     pub points: &'a [serde_json::Value],
@@ -613,6 +642,7 @@ fn heat_maps(out: &mut OutDir, h: &Header, recs: &[serde_json::Value]) -> Result
 pub fn report(h: &Header, recs: &[serde_json::Value], json: bool) -> Result<()> {
     if json {
         let doc = SweepOut {
+            model: h.model_ref(),
             points: recs,
             study: h,
         };
@@ -787,6 +817,7 @@ pub fn run(mut a: Args) -> Result<()> {
     let h = Header {
         command: "sweep".into(),
         model: model_path.display().to_string(),
+        model_kind: model_kind(&model_path),
         params: sweep.param_names(),
         metrics: a.metric.iter().map(|m| m.trim().to_string()).collect(),
         constraints: a.constraint.clone(),

@@ -64,21 +64,18 @@ pub enum DirArg {
     Z,
 }
 
-#[derive(Serialize, schemars::JsonSchema)]
-pub(crate) struct Point {
-    frequency_hz: f64,
-    /// exact PSD, m^2/Hz
-    exact_m2_per_hz: f64,
-    /// modal (eq. 3.9) PSD, m^2/Hz
-    modal_m2_per_hz: f64,
-}
-
+/// `violin-noise --json`: the PSDs as column arrays, one entry per
+/// frequency (docs/conventions.md).
 #[derive(Serialize, schemars::JsonSchema)]
 pub(crate) struct Out {
     end: &'static str,
     direction: &'static str,
     temperature_k: f64,
-    points: Vec<Point>,
+    frequency_hz: Vec<f64>,
+    /// exact PSD (fluctuation-dissipation on the end compliance), m^2/Hz
+    exact_m2_per_hz: Vec<f64>,
+    /// modal (eq. 3.9) PSD, m^2/Hz
+    modal_m2_per_hz: Vec<f64>,
 }
 
 fn freqs(s: &str) -> Result<Vec<f64>> {
@@ -130,21 +127,18 @@ pub fn run(a: Args) -> Result<()> {
         end: end_s,
         direction: dir_s,
         temperature_k: p.temperature_k(),
-        points: f
-            .iter()
-            .zip(&exact)
-            .zip(&modal)
-            .map(|((&frequency_hz, &e), &m)| Point {
-                frequency_hz,
-                exact_m2_per_hz: e,
-                modal_m2_per_hz: m,
-            })
-            .collect(),
+        frequency_hz: f.clone(),
+        exact_m2_per_hz: exact.clone(),
+        modal_m2_per_hz: modal.clone(),
     };
     // no exit 0 with a NaN or an infinity, tables included (docs/reliability.md)
     crate::output::check_finite(&out)?;
     if a.model.json {
-        println!("{}", crate::output::json_pretty(&out)?);
+        let doc = crate::output::WithModel {
+            model: (a.model).model_ref(gwsus::model::ModelKind::Element, Some(&p.element.name)),
+            doc: &out,
+        };
+        println!("{}", crate::output::json_pretty(&doc)?);
     } else {
         println!(
             "{}: thermal noise at the {end_s} end in {dir_s}, T = {} K (amplitude spectral densities)",
@@ -155,13 +149,8 @@ pub fn run(a: Args) -> Result<()> {
             "{:>12} {:>16} {:>16}",
             "freq (Hz)", "exact (m/rtHz)", "eq. 3.9 (m/rtHz)"
         );
-        for pt in &out.points {
-            println!(
-                "{:>12.4} {:>16.4e} {:>16.4e}",
-                pt.frequency_hz,
-                pt.exact_m2_per_hz.sqrt(),
-                pt.modal_m2_per_hz.sqrt()
-            );
+        for ((f, e), m) in f.iter().zip(&exact).zip(&modal) {
+            println!("{:>12.4} {:>16.4e} {:>16.4e}", f, e.sqrt(), m.sqrt());
         }
     }
     if a.plot.is_some() || a.out.is_some() {

@@ -56,3 +56,30 @@ pub fn temp_dir(name: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+/// The rows of a table of column arrays (the report's `noise` and
+/// `transfer`): row `i` takes entry `i` of every column, and of the
+/// `asd_m_per_rthz` column of every breakdown term `{name, asd_m_per_rthz}`.
+/// Every column must have one entry per frequency.
+pub fn rows(table: &serde_json::Value) -> Vec<serde_json::Value> {
+    let n = table["frequency_hz"]
+        .as_array()
+        .expect("frequency_hz column")
+        .len();
+    fn at(v: &serde_json::Value, i: usize, n: usize) -> serde_json::Value {
+        match v {
+            serde_json::Value::Array(a) if a.iter().all(|x| x.is_number() || x.is_null()) => {
+                assert_eq!(a.len(), n, "ragged column {v}");
+                a[i].clone()
+            }
+            serde_json::Value::Array(a) => {
+                serde_json::Value::Array(a.iter().map(|x| at(x, i, n)).collect())
+            }
+            serde_json::Value::Object(o) => {
+                serde_json::Value::Object(o.iter().map(|(k, x)| (k.clone(), at(x, i, n))).collect())
+            }
+            other => other.clone(),
+        }
+    }
+    (0..n).map(|i| at(table, i, n)).collect()
+}

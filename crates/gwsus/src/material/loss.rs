@@ -60,6 +60,39 @@ pub struct LossBreakdown {
     pub total: f64,
 }
 
+/// Loss angles by mechanism over frequencies, as column arrays (one entry
+/// per frequency): the JSON form of a list of [`LossBreakdown`]s
+/// (docs/conventions.md, "spectra as column arrays").
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct LossColumns {
+    /// Frequencies, Hz.
+    pub frequency_hz: Vec<f64>,
+    /// Bulk loss angles.
+    pub bulk: Vec<f64>,
+    /// Surface loss angles (the excess over bulk).
+    pub surface: Vec<f64>,
+    /// Thermoelastic loss angles.
+    pub thermoelastic: Vec<f64>,
+    /// Sums of the three.
+    pub total: Vec<f64>,
+}
+
+impl LossColumns {
+    /// The columns of `rows`, in their order.
+    pub fn from_rows<'a>(rows: impl IntoIterator<Item = &'a LossBreakdown>) -> Self {
+        let mut c = LossColumns::default();
+        for r in rows {
+            c.frequency_hz.push(r.frequency_hz);
+            c.bulk.push(r.bulk);
+            c.surface.push(r.surface);
+            c.thermoelastic.push(r.thermoelastic);
+            c.total.push(r.total);
+        }
+        c
+    }
+}
+
 /// Bulk loss angle: the material's structural loss.
 pub fn bulk_loss(m: &Material) -> f64 {
     m.loss_bulk

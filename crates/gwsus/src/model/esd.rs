@@ -402,16 +402,6 @@ pub struct EsdFile {
     pub sensor: Option<LrcSensorSpec>,
 }
 
-/// A force at a frequency.
-#[derive(Debug, Clone, Copy, Serialize)]
-#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
-pub struct FreqForce {
-    /// Frequency, Hz.
-    pub frequency_hz: f64,
-    /// Force, N.
-    pub force_n: f64,
-}
-
 /// The sensor's sensitivity at one gap and pump frequency.
 #[derive(Debug, Clone, Copy, Serialize)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
@@ -461,8 +451,11 @@ pub struct PitchReport {
     pub stiffness_n_m_per_rad: f64,
     /// The budget, rad.
     pub budget_rad: f64,
-    /// Largest force at each frequency.
-    pub max_force_n: Vec<FreqForce>,
+    /// The frequencies of `max_force_n`, Hz.
+    pub frequency_hz: Vec<f64>,
+    /// Largest force at each frequency, N (a column array, one entry per
+    /// frequency).
+    pub max_force_n: Vec<f64>,
 }
 
 /// The capacitive sensor.
@@ -796,13 +789,9 @@ impl EsdFile {
             r.pitch_coupling = Some(PitchReport {
                 stiffness_n_m_per_rad: p.stiffness(),
                 budget_rad: pc.budget.si,
-                max_force_n: pc
-                    .frequencies
-                    .iter()
-                    .map(|fr| FreqForce {
-                        frequency_hz: fr.si,
-                        force_n: p.max_force(pc.budget.si, fr.si),
-                    })
+                frequency_hz: pc.frequencies.iter().map(|fr| fr.si).collect(),
+                max_force_n: (pc.frequencies.iter())
+                    .map(|fr| p.max_force(pc.budget.si, fr.si))
                     .collect(),
             });
         }

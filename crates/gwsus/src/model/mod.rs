@@ -41,3 +41,72 @@ pub mod overrides;
 pub mod pin;
 pub mod simulate;
 pub mod suspension;
+
+/// The kind of a model file: what `gwsus` read it as.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum ModelKind {
+    /// A 6-DOF assembly model ([`assembly`]).
+    Assembly,
+    /// A chapter-2 suspension: one mass on N identical elements
+    /// ([`suspension`]).
+    Suspension,
+    /// A 1-D isolation chain ([`chain`]).
+    Chain,
+    /// An element problem ([`element`]).
+    Element,
+    /// A control-loop file ([`loopfile`]).
+    Loop,
+    /// A simulation file ([`simulate`]).
+    Simulation,
+    /// A local-damping file ([`damping`]).
+    Damping,
+    /// A field problem ([`field`]).
+    Field,
+    /// An electrostatic actuator and sensor file ([`esd`]).
+    Esd,
+    /// A contact-pin file ([`pin`]).
+    Pin,
+}
+
+/// The model a command's output describes: the one `model` object of every
+/// command that reads a model file (docs/conventions.md, "JSON"). Commands
+/// add their own keys beside these four (the report its bodies and
+/// readout, `chain` its stages).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct ModelRef {
+    /// The model's own name (the file's `name`), or the file's stem if it
+    /// has none.
+    pub name: String,
+    /// What the file was read as.
+    pub kind: ModelKind,
+    /// The file as given on the command line, or `embedded AIGO model`.
+    pub source: String,
+    /// The `--set PATH=VALUE` overrides applied, as given, in order.
+    pub set: Vec<String>,
+}
+
+impl ModelRef {
+    /// The reference of a model read from `source` (a path as given, or a
+    /// description such as `embedded AIGO model`) with the overrides
+    /// `set`; `name` falls back to the file stem of `source`.
+    pub fn new(kind: ModelKind, name: Option<&str>, source: &str, set: &[String]) -> Self {
+        let stem = || {
+            std::path::Path::new(source)
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| source.to_string())
+        };
+        ModelRef {
+            name: name
+                .filter(|n| !n.trim().is_empty())
+                .map(String::from)
+                .unwrap_or_else(stem),
+            kind,
+            source: source.to_string(),
+            set: set.to_vec(),
+        }
+    }
+}

@@ -224,8 +224,13 @@ impl Default for ReportSpec {
 /// A model resolved against the material database.
 #[derive(Debug, Clone)]
 pub struct SuspensionModel {
-    /// Where it came from ("embedded AIGO model" or the path).
+    /// Where it came from ("embedded AIGO model" or the path), with the
+    /// `--set` overrides (the name messages use).
     pub source: String,
+    /// Where it came from, without the overrides.
+    pub file: String,
+    /// The `--set` overrides applied, as given.
+    pub sets: Vec<String>,
     /// Name.
     pub name: String,
     /// Description.
@@ -263,13 +268,17 @@ impl SuspensionModel {
         let parse = |text: &str, source: &str| -> Result<SuspensionFile, SuspensionFileError> {
             toml::from_str(text).map_err(|e| chained(&format!("model file {source}"), &e))
         };
-        if sets.is_empty() {
-            return parse(text, source)?.resolve(source);
-        }
-        let text = crate::model::overrides::apply_checked::<SuspensionFile>(text, sets)
-            .map_err(|e| chained(&format!("model file {source}"), &e))?;
-        let source = format!("{source} with --set {}", sets.join(" "));
-        parse(&text, &source)?.resolve(&source)
+        let mut m = if sets.is_empty() {
+            parse(text, source)?.resolve(source)?
+        } else {
+            let text = crate::model::overrides::apply_checked::<SuspensionFile>(text, sets)
+                .map_err(|e| chained(&format!("model file {source}"), &e))?;
+            let named = format!("{source} with --set {}", sets.join(" "));
+            parse(&text, &named)?.resolve(&named)?
+        };
+        m.file = source.to_string();
+        m.sets = sets.to_vec();
+        Ok(m)
     }
 }
 
@@ -377,6 +386,8 @@ impl SuspensionFile {
         };
         Ok(SuspensionModel {
             source: source.to_string(),
+            file: source.to_string(),
+            sets: Vec::new(),
             name: self.model.name.clone(),
             description: self.model.description.clone(),
             suspension: SimpleSuspension {

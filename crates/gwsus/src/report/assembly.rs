@@ -22,8 +22,11 @@
 //! temperature_k, bodies: [{name, mass_kg}], readout: {body, spot_m, beam}},
 //! equilibrium: [SectionLoad], warnings, modes: {fmax_hz, count, key:
 //! KeyModes, groups, list}, closed_form: ClosedForms | null, noise:
-//! [NoiseRow] | null, transfer: [TransferRow] | null, spot_study: SpotStudy
-//! | null, files}`.
+//! NoiseColumns | null, transfer: TransferColumns | null, spot_study:
+//! SpotStudy | null, files}`. The spectra are column arrays, one entry per
+//! frequency (docs/conventions.md): [`NoiseColumns`] has the shape of
+//! `gwsus noise --json`; [`NoiseColumns::rows`] and
+//! [`TransferColumns::rows`] give the table rows the CLI prints.
 
 use crate::assembly::response::log_space;
 use crate::assembly::{Anchor, Assembly, AssemblyError, Attachment, Mode, NoiseSpectrum, Readout};
@@ -126,14 +129,20 @@ impl std::fmt::Display for BrokenSection {
 }
 
 /// The model, as the report saw it.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ModelInfo {
     /// The assembly's name (`[model] name`).
     pub name: String,
+    /// Always [`crate::model::ModelKind::Assembly`] (the keys `name`, `kind`, `source`,
+    /// `set` are those of every command's [`crate::model::ModelRef`]).
+    pub kind: crate::model::ModelKind,
     /// Where the model came from (the file path, or "embedded AIGO
-    /// model", with any `--set`), as given to [`compute`].
+    /// model"), as given to [`compute`].
     pub source: String,
+    /// The `--set` overrides applied (empty from [`compute`]; the caller
+    /// that applied them fills them in).
+    pub set: Vec<String>,
     /// `"exact"` (distributed-mass elements) or `"massless"`
     /// ([`element_kind`]).
     pub elements: String,
@@ -349,8 +358,113 @@ pub struct TransferRow {
     pub ground_x: Option<f64>,
 }
 
+/// The report's thermal noise at the readout as column arrays (one entry
+/// per frequency of [`NOISE_TABLE_HZ`]): the spectrum and its breakdowns
+/// as `gwsus noise --json` prints them, then the beam-tilt total and the
+/// eq. 2.18 cross-checks, `null` at the frequencies where a closed form
+/// does not hold (above 0.9 x the first violin mode, or an off-axis spot).
+/// ASDs in m/sqrt(Hz).
+#[derive(Serialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct NoiseColumns {
+    /// The spectrum: `frequency_hz`, `total_m_per_rthz`, `by_element`,
+    /// `by_mechanism`, `by_motion` (each term `{name, asd_m_per_rthz}`).
+    #[serde(flatten)]
+    pub spectrum: NoiseSpectrum,
+    /// Total with the beam tilted by [`BEAM_TILT_RAD`] towards +z.
+    #[serde(rename = "total_beam_tilt_1mrad_m_per_rthz")]
+    pub total_beam_tilt_1mrad: Vec<f64>,
+    /// Chapter-2 eq. 2.18 ([`NoiseRow::eq_2_18`]).
+    #[serde(rename = "eq_2_18_m_per_rthz")]
+    pub eq_2_18: Vec<Option<f64>>,
+    /// Eq. 2.18 with both ends bending ([`NoiseRow::eq_2_18_both_ends`]).
+    #[serde(rename = "eq_2_18_both_ends_m_per_rthz")]
+    pub eq_2_18_both_ends: Vec<Option<f64>>,
+    /// The same with the wire-mass factor
+    /// ([`NoiseRow::eq_2_18_with_wire_mass`]).
+    #[serde(rename = "eq_2_18_with_wire_mass_m_per_rthz")]
+    pub eq_2_18_with_wire_mass: Vec<Option<f64>>,
+}
+
+impl NoiseColumns {
+    /// The columns of `spectrum`, with the tilted total and the eq. 2.18
+    /// cross-checks of [`noise_at`].
+    pub fn new(
+        spectrum: NoiseSpectrum,
+        tilted: Vec<f64>,
+        simple: Option<&SimpleSuspension>,
+        violin_hz: Option<f64>,
+    ) -> Self {
+        let rows: Vec<NoiseRow> = (0..spectrum.frequency_hz.len())
+            .map(|i| noise_at(&spectrum, i, simple, violin_hz))
+            .collect();
+        NoiseColumns {
+            total_beam_tilt_1mrad: tilted,
+            eq_2_18: rows.iter().map(|r| r.eq_2_18).collect(),
+            eq_2_18_both_ends: rows.iter().map(|r| r.eq_2_18_both_ends).collect(),
+            eq_2_18_with_wire_mass: rows.iter().map(|r| r.eq_2_18_with_wire_mass).collect(),
+            spectrum,
+        }
+    }
+
+    /// One row per frequency (the tables of the text output and
+    /// `summary.md`).
+    pub fn rows(&self) -> Vec<NoiseRow> {
+        let s = &self.spectrum;
+        let pick = |v: &[crate::assembly::NoiseTerm], i: usize| -> Vec<Term> {
+            v.iter()
+                .map(|t| Term {
+                    name: t.name.clone(),
+                    asd: t.asd[i],
+                })
+                .collect()
+        };
+        (0..s.frequency_hz.len())
+            .map(|i| NoiseRow {
+                frequency_hz: s.frequency_hz[i],
+                total: s.total[i],
+                by_element: pick(&s.by_element, i),
+                by_mechanism: pick(&s.by_mechanism, i),
+                by_motion: pick(&s.by_motion, i),
+                total_beam_tilt_1mrad: self.total_beam_tilt_1mrad.get(i).copied(),
+                eq_2_18: self.eq_2_18[i],
+                eq_2_18_both_ends: self.eq_2_18_both_ends[i],
+                eq_2_18_with_wire_mass: self.eq_2_18_with_wire_mass[i],
+            })
+            .collect()
+    }
+}
+
+/// The report's transfer functions at the noise-table frequencies, as
+/// column arrays (magnitudes).
+#[derive(Serialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct TransferColumns {
+    /// Frequencies, Hz.
+    pub frequency_hz: Vec<f64>,
+    /// |readout / force along x at the readout body's centre of mass|, m/N.
+    pub force_x_m_per_n: Vec<f64>,
+    /// |readout / ground displacement along x|, m/m (None if nothing
+    /// touches ground).
+    pub ground_x: Option<Vec<f64>>,
+}
+
+impl TransferColumns {
+    /// One row per frequency.
+    pub fn rows(&self) -> Vec<TransferRow> {
+        (self.frequency_hz.iter().zip(&self.force_x_m_per_n))
+            .enumerate()
+            .map(|(i, (&f, &h))| TransferRow {
+                frequency_hz: f,
+                force_x_m_per_n: h,
+                ground_x: self.ground_x.as_ref().and_then(|g| g.get(i)).copied(),
+            })
+            .collect()
+    }
+}
+
 /// Everything the assembly report shows.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct AssemblyReport {
     /// Always `"assembly"` (the chapter-2 report has no `kind`).
@@ -366,10 +480,11 @@ pub struct AssemblyReport {
     /// Chapter-2 closed forms (a single body on identical vertical
     /// uniform elements), or None.
     pub closed_form: Option<ClosedForms>,
-    /// Thermal noise at [`NOISE_TABLE_HZ`] (None without a readout).
-    pub noise: Option<Vec<NoiseRow>>,
-    /// Transfer functions at the same frequencies.
-    pub transfer: Option<Vec<TransferRow>>,
+    /// Thermal noise at [`NOISE_TABLE_HZ`], column arrays (None without a
+    /// readout).
+    pub noise: Option<NoiseColumns>,
+    /// Transfer functions at the same frequencies, column arrays.
+    pub transfer: Option<TransferColumns>,
     /// Spot-offset study.
     pub spot_study: Option<SpotStudy>,
     /// Files written (empty from [`compute`]; the caller that writes them
@@ -816,7 +931,9 @@ pub fn compute_with(
     });
     let model = ModelInfo {
         name: asm.name().to_string(),
+        kind: crate::model::ModelKind::Assembly,
         source: source.to_string(),
+        set: Vec::new(),
         elements: element_kind(asm).to_string(),
         temperature_k: asm.temperature_k(),
         bodies: asm
@@ -837,14 +954,7 @@ pub fn compute_with(
             .map_err(step("thermal noise"))?;
         let simple = simple.as_ref().filter(|_| on_axis(r));
         let tilted = noise_with_tilt(asm, r, BEAM_TILT_RAD, &NOISE_TABLE_HZ)?;
-        noise = Some(
-            (0..NOISE_TABLE_HZ.len())
-                .map(|i| NoiseRow {
-                    total_beam_tilt_1mrad: tilted.get(i).copied(),
-                    ..noise_at(&table, i, simple, violin)
-                })
-                .collect(),
-        );
+        noise = Some(NoiseColumns::new(table, tilted, simple, violin));
         // the force and the ground drive from one factorisation per frequency
         let (drives, probe) = drives(asm, r)?;
         let mut on_table = asm
@@ -852,18 +962,11 @@ pub fn compute_with(
             .into_iter();
         let tf_f = on_table.next().unwrap_or_default();
         let tf_g = on_table.next();
-        transfer = Some(
-            NOISE_TABLE_HZ
-                .iter()
-                .zip(&tf_f)
-                .enumerate()
-                .map(|(i, (&f, h))| TransferRow {
-                    frequency_hz: f,
-                    force_x_m_per_n: h.norm(),
-                    ground_x: tf_g.as_ref().and_then(|g| g.get(i)).map(|g| g.norm()),
-                })
-                .collect(),
-        );
+        transfer = Some(TransferColumns {
+            frequency_hz: NOISE_TABLE_HZ.to_vec(),
+            force_x_m_per_n: tf_f.iter().map(|h| h.norm()).collect(),
+            ground_x: tf_g.map(|g| g.iter().map(|h| h.norm()).collect()),
+        });
         spot = Some(spot_study(asm, r)?);
     } else {
         warnings.push(

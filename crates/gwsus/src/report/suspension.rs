@@ -12,12 +12,16 @@
 //! stress_pa, breaking_strength_pa, working_stress_pa, safety_factor,
 //! fraction_of_breaking, above_working_stress}, modes: {pendulum_hz,
 //! bounce_hz, first_violin_hz}, dilution: {x, y, x_eq_2_15_as_printed},
-//! coupling: {y_to_x, z_to_x}, loss: [{frequency_hz, x, y, z}] (each a
-//! `{frequency_hz, bulk, surface, thermoelastic, total}` loss breakdown),
-//! noise: [{frequency_hz, x, y, z, y_coupled, z_coupled, total, x_eq_2_18}]
-//! (amplitude spectral densities in m/sqrt(Hz)), files}`.
+//! coupling: {y_to_x, z_to_x}, loss: {frequency_hz, x, y, z} (each of x,
+//! y, z a `{frequency_hz, bulk, surface, thermoelastic, total}` of column
+//! arrays), noise: {frequency_hz, x_m_per_rthz, y_m_per_rthz, z_m_per_rthz,
+//! y_coupled_m_per_rthz, z_coupled_m_per_rthz, total_m_per_rthz,
+//! x_eq_2_18_m_per_rthz} (column arrays, one entry per frequency;
+//! amplitude spectral densities in m/sqrt(Hz)), files}`. The profile's
+//! keys carry their unit (`thickness_m`, ...). [`LossTable::rows`] and
+//! [`NoiseTable::rows`] give the rows the CLI prints.
 
-use crate::material::loss::LossBreakdown;
+use crate::material::loss::{LossBreakdown, LossColumns};
 use crate::model::suspension::SuspensionModel;
 use crate::noise::load::ElementLoad;
 use crate::noise::pendulum::{dilution_eq_2_15_as_printed, Coupling, Direction};
@@ -26,15 +30,21 @@ use crate::section::{BendDir, Profile};
 use serde::{Deserialize, Serialize};
 
 /// Names of the model.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct ModelId {
     /// Name.
     pub name: String,
+    /// Always [`crate::model::ModelKind::Suspension`] (the keys `name`,
+    /// `kind`, `source`, `set` are those of every command's
+    /// [`crate::model::ModelRef`]).
+    pub kind: crate::model::ModelKind,
     /// Description.
     pub description: String,
     /// Embedded or the file path.
     pub source: String,
+    /// The `--set` overrides applied, as given.
+    pub set: Vec<String>,
 }
 
 /// The suspension in SI.
@@ -124,8 +134,118 @@ pub struct NoiseRow {
     pub x_eq_2_18: f64,
 }
 
+/// The loss table as column arrays, one entry per frequency
+/// (docs/conventions.md).
+#[derive(Serialize, Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct LossTable {
+    /// Frequencies, Hz.
+    pub frequency_hz: Vec<f64>,
+    /// Bending across the thickness (x pendulum).
+    pub x: LossColumns,
+    /// Bending across the width (y pendulum).
+    pub y: LossColumns,
+    /// Stretch (z bounce).
+    pub z: LossColumns,
+}
+
+impl LossTable {
+    /// The columns of `rows`.
+    pub fn from_rows(rows: &[LossRow]) -> Self {
+        LossTable {
+            frequency_hz: rows.iter().map(|r| r.frequency_hz).collect(),
+            x: LossColumns::from_rows(rows.iter().map(|r| &r.x)),
+            y: LossColumns::from_rows(rows.iter().map(|r| &r.y)),
+            z: LossColumns::from_rows(rows.iter().map(|r| &r.z)),
+        }
+    }
+
+    /// One row per frequency.
+    pub fn rows(&self) -> Vec<LossRow> {
+        let at = |c: &LossColumns, i: usize| LossBreakdown {
+            frequency_hz: c.frequency_hz[i],
+            bulk: c.bulk[i],
+            surface: c.surface[i],
+            thermoelastic: c.thermoelastic[i],
+            total: c.total[i],
+        };
+        (0..self.frequency_hz.len())
+            .map(|i| LossRow {
+                frequency_hz: self.frequency_hz[i],
+                x: at(&self.x, i),
+                y: at(&self.y, i),
+                z: at(&self.z, i),
+            })
+            .collect()
+    }
+}
+
+/// The noise table as column arrays, one entry per frequency; amplitude
+/// spectral densities in m/sqrt(Hz) (the fields of [`NoiseRow`]).
+#[derive(Serialize, Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
+pub struct NoiseTable {
+    /// Frequencies, Hz.
+    pub frequency_hz: Vec<f64>,
+    /// x pendulum noise (eq. 2.1 oscillator).
+    #[serde(rename = "x_m_per_rthz")]
+    pub x: Vec<f64>,
+    /// y pendulum noise, uncoupled.
+    #[serde(rename = "y_m_per_rthz")]
+    pub y: Vec<f64>,
+    /// z bounce noise, uncoupled.
+    #[serde(rename = "z_m_per_rthz")]
+    pub z: Vec<f64>,
+    /// c y.
+    #[serde(rename = "y_coupled_m_per_rthz")]
+    pub y_coupled: Vec<f64>,
+    /// c z.
+    #[serde(rename = "z_coupled_m_per_rthz")]
+    pub z_coupled: Vec<f64>,
+    /// sqrt(x^2 + (c y)^2 + (c z)^2).
+    #[serde(rename = "total_m_per_rthz")]
+    pub total: Vec<f64>,
+    /// x from the high-frequency form, eq. 2.18.
+    #[serde(rename = "x_eq_2_18_m_per_rthz")]
+    pub x_eq_2_18: Vec<f64>,
+}
+
+impl NoiseTable {
+    /// The columns of `rows`.
+    pub fn from_rows(rows: &[NoiseRow]) -> Self {
+        let mut t = NoiseTable::default();
+        for r in rows {
+            t.frequency_hz.push(r.frequency_hz);
+            t.x.push(r.x);
+            t.y.push(r.y);
+            t.z.push(r.z);
+            t.y_coupled.push(r.y_coupled);
+            t.z_coupled.push(r.z_coupled);
+            t.total.push(r.total);
+            t.x_eq_2_18.push(r.x_eq_2_18);
+        }
+        t
+    }
+
+    /// One row per frequency.
+    pub fn rows(&self) -> Vec<NoiseRow> {
+        (0..self.frequency_hz.len())
+            .map(|i| NoiseRow {
+                frequency_hz: self.frequency_hz[i],
+                x: self.x[i],
+                y: self.y[i],
+                z: self.z[i],
+                y_coupled: self.y_coupled[i],
+                z_coupled: self.z_coupled[i],
+                total: self.total[i],
+                x_eq_2_18: self.x_eq_2_18[i],
+            })
+            .collect()
+    }
+}
+
 /// Everything the report shows.
-#[derive(Serialize, Deserialize, Debug, Clone, PartialEq)]
+#[derive(Serialize, Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "schema", derive(schemars::JsonSchema))]
 pub struct Report {
     /// The model.
@@ -142,10 +262,10 @@ pub struct Report {
     pub dilution: Dilution,
     /// Coupling (amplitude).
     pub coupling: Coupling,
-    /// Loss table.
-    pub loss: Vec<LossRow>,
-    /// Noise table.
-    pub noise: Vec<NoiseRow>,
+    /// Loss table, column arrays.
+    pub loss: LossTable,
+    /// Noise table, column arrays.
+    pub noise: NoiseTable,
     /// Files written.
     pub files: Vec<String>,
 }
@@ -210,8 +330,10 @@ pub fn compute_with(
     Ok(Report {
         model: ModelId {
             name: model.name.clone(),
+            kind: crate::model::ModelKind::Suspension,
             description: model.description.clone(),
-            source: model.source.clone(),
+            source: model.file.clone(),
+            set: model.sets.clone(),
         },
         suspension: SuspensionSummary {
             material: s.material.name.clone(),
@@ -234,16 +356,16 @@ pub fn compute_with(
             x_eq_2_15_as_printed: printed,
         },
         coupling: model.coupling,
-        loss: model
-            .loss_frequencies
-            .iter()
-            .map(|&f| loss_row(model, f))
-            .collect(),
-        noise: model
-            .noise_frequencies
-            .iter()
-            .map(|&f| noise_row(model, f))
-            .collect(),
+        loss: LossTable::from_rows(
+            &(model.loss_frequencies.iter())
+                .map(|&f| loss_row(model, f))
+                .collect::<Vec<_>>(),
+        ),
+        noise: NoiseTable::from_rows(
+            &(model.noise_frequencies.iter())
+                .map(|&f| noise_row(model, f))
+                .collect::<Vec<_>>(),
+        ),
         files: Vec::new(),
     })
 }
@@ -271,7 +393,7 @@ mod tests {
         let rho = m.suspension.material.density_kg_m3;
         let f_violin = (t / (rho * area)).sqrt() / (2.0 * 0.3);
         assert!((r.modes.first_violin_hz / f_violin - 1.0).abs() < 1e-2);
-        assert_eq!(r.loss.len(), 4);
-        assert_eq!(r.noise.len(), 2);
+        assert_eq!(r.loss.frequency_hz.len(), 4);
+        assert_eq!(r.noise.frequency_hz.len(), 2);
     }
 }
