@@ -37,6 +37,12 @@ use pyo3::types::{PyDict, PyList, PyString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
+mod common;
+mod electrostatic;
+mod element;
+mod loss;
+mod study;
+
 create_exception!(
     gwsus,
     ModelError,
@@ -1519,5 +1525,9 @@ fn _gwsus(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(filter_deemphasis, m)?)?;
     m.add_function(wrap_pyfunction!(materials, m)?)?;
     m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
+    element::register(m)?;
+    loss::register(m)?;
+    electrostatic::register(m)?;
+    study::register(m)?;
     Ok(())
 }

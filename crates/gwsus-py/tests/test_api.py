@@ -76,7 +76,7 @@ def test_builder_spring_blade_and_points() -> None:
     # f = sqrt(k_series / m) / 2 pi with k_series = (k_blade^-1 + k_fibre^-1)^-1
     # plus the spring's z stiffness, for a massless fibre.
     m, L, r = 1.0, 0.5, 2e-4
-    e_si = next(x["youngs_modulus_pa"] for x in gwsus.materials() if x["name"] == "fused-silica")
+    e_si = gwsus.materials()["fused-silica"].youngs_modulus_pa
     k_fibre = e_si * np.pi * r**2 / L
     k_blade, k_z = 2000.0, 50.0
     asm = (
@@ -244,7 +244,7 @@ def test_equilibrium_of_builder_is_plain_data() -> None:
     # four vertical ribbons carry the mirror and their own weight; the
     # tension reported is the ribbon's mean (mid-length) tension, so
     # sum T = (m + 4 m_ribbon / 2) g
-    rho = next(x["density_kg_m3"] for x in gwsus.materials() if x["name"] == "niobium")
+    rho = gwsus.materials()["niobium"].density_kg_m3
     m_ribbon = rho * 0.3 * 25e-6 * 3e-3
     t = [m["tension_n"] for m in eq["members"]]
     assert len(t) == 4

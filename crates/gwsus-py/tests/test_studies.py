@@ -53,8 +53,7 @@ def test_ribbon_dilution_follows_the_bending_length() -> None:
     pure t^1.5 scaling)."""
     t = columns(gwsus.sweep(RIBBON, {"element.thickness": "200 um, 400 um"}, ["dilution:pendulum-x"]))
     d = t["dilution:pendulum-x"]
-    fs = next(m for m in gwsus.materials() if m["name"] == "fused-silica")
-    e = fs["youngs_modulus_pa"]
+    e = gwsus.materials()["fused-silica"].youngs_modulus_pa
     tension = 7.5 * 9.80665 / 4
     length, width = 0.3, 5.5e-3
 

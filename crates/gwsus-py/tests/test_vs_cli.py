@@ -121,8 +121,10 @@ def test_text_and_path_load_the_same_model() -> None:
 
 
 def test_materials_match_cli() -> None:
-    assert_close_tree(gwsus.materials(), cli_json(["materials"]), "materials")
-    cold = gwsus.materials(temperature=20.0)
+    # the native list (every entry); gwsus.materials() is the table by name
+    # (tests/test_problems.py)
+    assert_close_tree(gwsus._gwsus.materials(), cli_json(["materials"]), "materials")
+    cold = gwsus._gwsus.materials(temperature=20.0)
     assert cold and all(m["temperature_k"] == 20.0 for m in cold)
 
 

@@ -29,11 +29,16 @@ from ._gwsus import (
     __version__,
     foton_parse,
     margins,
-    materials,
 )
 from . import filters
 from .studies import sweep
 from ._types import Mode, NoiseSpectrum, StateSpace
+
+# element problems, loss, cryo, materials, electrostatics, Monte Carlo and
+# optimisation (issue 13 item 2)
+from ._gwsus import ElementProblem, MonteCarlo, Optimize, cryo, esd, field, loss
+from .problems import ElementMode, ElementNoise, Material, materials
+from .tolerance import MonteCarloResult, OptimizeResult, montecarlo, optimize
 
 __all__ = [
     "Assembly",
@@ -65,4 +70,18 @@ __all__ = [
     "margins",
     "materials",
     "sweep",
+    "ElementProblem",
+    "ElementMode",
+    "ElementNoise",
+    "Material",
+    "MonteCarlo",
+    "MonteCarloResult",
+    "Optimize",
+    "OptimizeResult",
+    "cryo",
+    "esd",
+    "field",
+    "loss",
+    "montecarlo",
+    "optimize",
 ]

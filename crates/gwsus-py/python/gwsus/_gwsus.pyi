@@ -259,3 +259,141 @@ def filter_deemphasis(corner_hz: float, flat_hz: float, order: int) -> Zpk: ...
 def foton_parse(text: str) -> Zpk: ...
 def materials(temperature: Optional[float] = None) -> List[Dict[str, Any]]: ...
 def _panic_for_test() -> None: ...
+
+# ---------------------------------------------------------------------------
+# Element problems (src/element.rs)
+
+from .problems import ElementMode, ElementNoise
+
+_EndLike = Union[str, Mapping[str, float]]
+
+@final
+class ElementProblem:
+    def __new__(
+        cls,
+        name: str,
+        sections: Sequence[Section],
+        *,
+        tension: Optional[float] = None,
+        load: Optional[float] = None,
+        top: Optional[_EndLike] = None,
+        bottom: Optional[_EndLike] = None,
+        temperature: Optional[float] = None,
+        n_elements: int = 1,
+        poisson: bool = False,
+        allow_thin_sections: bool = False,
+        nonlinear_thermoelastic: bool = False,
+    ) -> ElementProblem: ...
+    @staticmethod
+    def from_toml(
+        path_or_text: Union[str, os.PathLike[str]],
+        set: Optional[Mapping[str, _SetValue]] = None,
+    ) -> ElementProblem: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def n_sections(self) -> int: ...
+    @property
+    def length_m(self) -> float: ...
+    @property
+    def tension_n(self) -> float: ...
+    @property
+    def temperature_k(self) -> float: ...
+    def modes(self, fmax_hz: float = 5000.0, motion: Optional[str] = None) -> List[ElementMode]: ...
+    def thermal_noise(
+        self,
+        freq_hz: _FreqLike,
+        end: str = "bottom",
+        direction: str = "x",
+        fmax_hz: Optional[float] = None,
+    ) -> ElementNoise: ...
+
+# ---------------------------------------------------------------------------
+# Loss, cryo and the material table (src/loss.rs)
+
+def loss(
+    material: str,
+    freq_hz: _FreqLike,
+    *,
+    fibre_radius: Optional[float] = None,
+    ribbon_thickness: Optional[float] = None,
+    ribbon_width: Optional[float] = None,
+    tube_outer_radius: Optional[float] = None,
+    tube_wall: Optional[float] = None,
+    elements: int = 1,
+    tension: Optional[float] = None,
+    temperature: Optional[float] = None,
+    motion: str = "bending",
+) -> Dict[str, Any]: ...
+def cryo(
+    material: str,
+    *,
+    absorbed_power: float,
+    mirror_temperature: float,
+    bath_temperature: float,
+    length: float,
+    mirror_radius: float,
+    mirror_thickness: float,
+    elements: int,
+    conductivity_temperature: Optional[float] = None,
+) -> Dict[str, Any]: ...
+def material_table(temperature: Optional[float] = None) -> Dict[str, Dict[str, Any]]: ...
+
+# ---------------------------------------------------------------------------
+# Electrostatics (src/electrostatic.rs)
+
+def field(
+    path_or_text: Union[str, os.PathLike[str]],
+    set: Optional[Mapping[str, _SetValue]] = None,
+) -> Dict[str, Any]: ...
+def esd(
+    path_or_text: Union[str, os.PathLike[str]],
+    set: Optional[Mapping[str, _SetValue]] = None,
+) -> Dict[str, Any]: ...
+
+# ---------------------------------------------------------------------------
+# Monte Carlo and optimisation (src/study.rs)
+
+@final
+class MonteCarlo:
+    def __new__(
+        cls,
+        text: str,
+        perturb: Sequence[Tuple[str, str]],
+        metrics: Sequence[str],
+        *,
+        derive: Sequence[Tuple[str, str]] = ...,
+        constraints: Sequence[str] = ...,
+        samples: int = 100,
+        seed: int = 0,
+        fmax_hz: Optional[float] = None,
+    ) -> MonteCarlo: ...
+    def __len__(self) -> int: ...
+    @property
+    def param_names(self) -> List[str]: ...
+    @property
+    def metric_names(self) -> List[str]: ...
+    def run(self, indices: Optional[Sequence[int]] = None) -> List[Dict[str, Any]]: ...
+    def shard(self, k: int, n: int) -> List[int]: ...
+    def statistics(self, points: Sequence[Mapping[str, Any]]) -> List[Dict[str, Any]]: ...
+
+@final
+class Optimize:
+    def __new__(
+        cls,
+        text: str,
+        vary: Sequence[Tuple[str, str]],
+        *,
+        minimize: Optional[str] = None,
+        maximize: Optional[str] = None,
+        subject_to: Sequence[str] = ...,
+        derive: Sequence[Tuple[str, str]] = ...,
+        fmax_hz: Optional[float] = None,
+        x_tol: float = 1e-10,
+        max_evals: int = 500,
+    ) -> Optimize: ...
+    @property
+    def metric_names(self) -> List[str]: ...
+    @property
+    def variables(self) -> List[Tuple[str, float, float]]: ...
+    def run(self) -> Dict[str, Any]: ...

@@ -391,6 +391,26 @@ impl SectionDesc {
         self.angle_rad = rad;
         self
     }
+
+    /// The section's length, m.
+    pub fn length_m(&self) -> f64 {
+        self.length_m
+    }
+
+    /// The material's name.
+    pub fn material_name(&self) -> &str {
+        &self.material
+    }
+
+    /// The cross-section.
+    pub fn profile(&self) -> Profile {
+        self.profile
+    }
+
+    /// The angle of the profile's local `a` axis from global x, rad.
+    pub fn angle_rad(&self) -> f64 {
+        self.angle_rad
+    }
 }
 
 /// A blade spring between an element's top attachment point and its top

@@ -1,0 +1,141 @@
+"""Electrostatics from Python (issue 13 item 2): ``gwsus.field`` on every
+example field file against ``gwsus field FILE --json`` and ``gwsus.esd``
+on every actuator file against ``gwsus esd FILE --json`` (1e-12; the
+meshes coarsened by the same ``set`` on both sides, so each solve takes
+well under a second in a dev build), the parallel-plate limit of a comb
+close to a conducting mass, the electrostatic force law F = V^2/2 dC/dx,
+and errors that name the field."""
+
+from __future__ import annotations
+
+import math
+import shutil
+from pathlib import Path
+from typing import Any, Dict, List
+
+import pytest
+
+import gwsus
+from conftest import ROOT, assert_close_tree, cli_json, close
+
+EPS0 = 8.8541878128e-12
+
+# coarse meshes and short studies for the test (the same on both sides)
+COARSE = {"mesh.min_size": "100 um", "mesh.growth": "3.0"}
+FIELD_FILES = {
+    "thesis_comb.toml": {"study.box_sizes": "[2, 20]", "study.distances": '["1 mm", "2 mm"]'},
+    "thesis_comb_8_per_polarity.toml": {"study.distances": '["2 mm"]'},
+    "aigo_rings.toml": {"study.distances": '["2 mm"]'},
+    "width_sweep.toml": {
+        "study.width_sweep.widths": '["2 mm", "4 mm"]',
+        "study.width_sweep.distances": '["2 mm"]',
+    },
+}
+
+
+def cli_sets(sets: Dict[str, str]) -> List[str]:
+    out: List[str] = []
+    for k, v in sets.items():
+        out += ["--set", f"{k}={v}"]
+    return out
+
+
+def py_sets(sets: Dict[str, str]) -> Dict[str, str]:
+    return dict(sets)
+
+
+def test_every_field_example_is_tested() -> None:
+    files = {p.name for p in (ROOT / "examples" / "electrostatic").glob("*.toml")}
+    field_files = {f for f in files if "[electrodes." in (ROOT / "examples" / "electrostatic" / f).read_text()}
+    assert field_files - {"bad_touching.toml"} == set(FIELD_FILES)
+
+
+@pytest.mark.parametrize("name", sorted(FIELD_FILES))
+def test_field_equals_the_cli(name: str) -> None:
+    f = f"examples/electrostatic/{name}"
+    sets = {**COARSE, **FIELD_FILES[name]}
+    py = gwsus.field(f, set=py_sets(sets))
+    cli = cli_json(["field", f, *cli_sets(sets)])
+    dcdx = py.pop("dcdx_f_per_m")
+    assert_close_tree(py, cli, name)
+    if cli["force_n"] is not None:
+        assert close(dcdx, 2 * cli["force_n"] / cli["voltage_v"] ** 2)
+    assert py["estimated_rel_error"] > 0 and py["rel_error_bound"] >= py["estimated_rel_error"]
+
+
+def test_esd_gradient_file_equals_the_cli() -> None:
+    f = "examples/electrostatic/aigo_actuator.toml"
+    assert_close_tree(gwsus.esd(f), cli_json(["esd", f]), f)
+
+
+def test_esd_solver_file_equals_the_cli(tmp_path: Path) -> None:
+    """The actuator whose C(x) comes from the field solver on
+    aigo_rings.toml: both files copied with a coarse mesh, three gaps."""
+    src = ROOT / "examples" / "electrostatic"
+    shutil.copy(src / "aigo_actuator_solver.toml", tmp_path)
+    rings = (src / "aigo_rings.toml").read_text()
+    rings = rings.replace('min_size = "5 um"', 'min_size = "100 um"').replace("growth = 2.0", "growth = 3.0")
+    assert 'min_size = "100 um"' in rings
+    (tmp_path / "aigo_rings.toml").write_text(rings)
+    f = tmp_path / "aigo_actuator_solver.toml"
+    sets = {"capacitance.field.gaps": '["2 mm", "3 mm", "4 mm"]'}
+    py = gwsus.esd(f, set=sets)
+    cli = cli_json(["esd", str(f), *cli_sets(sets)])
+    assert_close_tree(py, cli, "esd solver")
+    assert py["capacitance_f"] > 0 and py["dcdx_f_per_m"] < 0
+
+
+def parallel_plate_comb(distance: str) -> str:
+    return f"""
+name = "plates"
+voltage = "10 V"
+[electrodes.comb]
+count = 2
+width = "20 mm"
+gap = "2 mm"
+length = "50 mm"
+[test_mass]
+distance = "{distance}"
+conductor = true
+[box]
+size = 4
+[mesh]
+min_size = "20 um"
+max_size = "20 mm"
+growth = 3.0
+"""
+
+
+def test_comb_close_to_a_conductor_is_two_plates_in_series() -> None:
+    """Two electrodes of width w and length l a distance d from a floating
+    conductor: two parallel-plate capacitors eps0 w l / d in series, C =
+    eps0 w l / (2 d), as d / w -> 0 (fringe fields add a few d/w); the
+    force on the mass F = V^2/2 dC/dx = -V^2 C / (2 d)."""
+    w, l, d = 20e-3, 50e-3, 0.2e-3
+    r = gwsus.field(parallel_plate_comb("0.2 mm"))
+    plate = EPS0 * w * l / (2 * d)
+    assert 0 < r["capacitance_f"] / plate - 1 < 5 * d / w, (r["capacitance_f"], plate)
+    assert r["force_n"] is not None and r["force_n"] < 0
+    f_plate = -(10.0**2) * plate / (2 * d)
+    assert abs(r["force_n"] / f_plate - 1) < 5 * d / w, (r["force_n"], f_plate)
+    assert math.isclose(r["dcdx_f_per_m"], 2 * r["force_n"] / 100.0)
+
+
+def test_field_errors_name_the_field() -> None:
+    with pytest.raises(gwsus.ModelError, match="test_mass.distance") as e:
+        gwsus.field("examples/electrostatic/bad_touching.toml")
+    assert "bad_touching.toml" in str(e.value)
+    cli = cli_json_error(["field", "examples/electrostatic/bad_touching.toml"])
+    assert str(e.value) in cli
+    with pytest.raises(gwsus.ModelError, match="electrodes"):
+        gwsus.field('name = "x"\nvoltage = "1 V"\n[electrodes.spiral]\ncount = 2\n')
+    with pytest.raises(gwsus.ModelError, match="operating.gap"):
+        gwsus.esd("examples/electrostatic/aigo_actuator.toml", set={"operating.gap": "0 mm"})
+
+
+def cli_json_error(args: List[str]) -> str:
+    from conftest import run_cli
+
+    p = run_cli(args, check=False)
+    assert p.returncode != 0
+    return p.stderr
