@@ -90,7 +90,7 @@ def parallel_plate_comb(distance: str) -> str:
 name = "plates"
 voltage = "10 V"
 [electrodes.comb]
-count = 2
+count = 4
 width = "20 mm"
 gap = "2 mm"
 length = "50 mm"
@@ -106,19 +106,25 @@ growth = 3.0
 """
 
 
-def test_comb_close_to_a_conductor_is_two_plates_in_series() -> None:
-    """Two electrodes of width w and length l a distance d from a floating
-    conductor: two parallel-plate capacitors eps0 w l / d in series, C =
-    eps0 w l / (2 d), as d / w -> 0 (fringe fields add a few d/w); the
-    force on the mass F = V^2/2 dC/dx = -V^2 C / (2 d)."""
-    w, l, d = 20e-3, 50e-3, 0.2e-3
-    r = gwsus.field(parallel_plate_comb("0.2 mm"))
-    plate = EPS0 * w * l / (2 * d)
-    assert 0 < r["capacitance_f"] / plate - 1 < 5 * d / w, (r["capacitance_f"], plate)
-    assert r["force_n"] is not None and r["force_n"] < 0
-    f_plate = -(10.0**2) * plate / (2 * d)
-    assert abs(r["force_n"] / f_plate - 1) < 5 * d / w, (r["force_n"], f_plate)
-    assert math.isclose(r["dcdx_f_per_m"], 2 * r["force_n"] / 100.0)
+def test_comb_close_to_a_conductor_is_parallel_plates() -> None:
+    """Four electrodes (+ - + -) of width w and length l a distance d from
+    a floating conductor: each polarity is a parallel-plate capacitor
+    eps0 2 w l / d to the mass, the two in series, C = eps0 w l / d, as
+    d / w -> 0; the fringe fields add a fraction of order d / w, so halving
+    d halves the excess. The force on the mass is F = V^2/2 dC/dx =
+    -V^2 C / (2 d) (thesis app. A)."""
+    w, l = 20e-3, 50e-3
+    excess = []
+    for d in (0.2e-3, 0.1e-3):
+        r = gwsus.field(parallel_plate_comb(f"{d * 1e3} mm"))
+        assert r["converged"], r
+        plate = EPS0 * w * l / d
+        excess.append(r["capacitance_f"] / plate - 1)
+        assert 0 < excess[-1] < 8 * d / w, (d, r["capacitance_f"], plate)
+        f_plate = -(10.0**2) * plate / (2 * d)
+        assert abs(r["force_n"] / f_plate - 1) < 0.01, (d, r["force_n"], f_plate)
+        assert math.isclose(r["dcdx_f_per_m"], 2 * r["force_n"] / 100.0)
+    assert 1.6 < excess[0] / excess[1] < 2.2, excess
 
 
 def test_field_errors_name_the_field() -> None:
