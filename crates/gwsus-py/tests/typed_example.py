@@ -43,3 +43,43 @@ def errors() -> str:
     except gwsus.ModelError as e:
         return str(e.field)
     return ""
+
+
+def element_problem() -> float:
+    p: gwsus.ElementProblem = gwsus.ElementProblem(
+        "f", [gwsus.Section.fibre(0.4, "fused-silica", 236e-6)], load=7.4, top="clamped",
+        bottom={"mass": 7.4},
+    )
+    modes: List[gwsus.ElementMode] = p.modes(1000.0, motion="bending")
+    n: gwsus.ElementNoise = gwsus.ElementProblem.from_toml(
+        "examples/elements/table-3.2-fused-silica-fibre.toml"
+    ).thermal_noise([100.0, 600.0], end="bottom", direction="x")
+    return modes[0].frequency_hz + float(n.exact_asd[0]) + p.tension_n
+
+
+def losses_and_materials() -> float:
+    fs: gwsus.Material = gwsus.materials()["fused-silica"]
+    loss = gwsus.loss("fused-silica", "1:10:1000", fibre_radius=2e-4, motion="bending")
+    total: npt.NDArray[np.float64] = loss["total"]
+    r = gwsus.cryo("sapphire", absorbed_power=0.5, mirror_temperature=20.0, bath_temperature=4.0,
+                   length=0.25, mirror_radius=0.14, mirror_thickness=0.12, elements=4)
+    return float(total[0]) * fs.youngs_modulus_pa + float(r["fibre_radius_m"])
+
+
+def electrostatics() -> float:
+    c = gwsus.field("examples/electrostatic/thesis_comb.toml", set={"mesh.min_size": "100 um"})
+    a = gwsus.esd("examples/electrostatic/aigo_actuator.toml")
+    return float(c["capacitance_f"]) + float(a["force_at_bias_n"])
+
+
+def studies() -> float:
+    mc: gwsus.MonteCarloResult = gwsus.montecarlo(
+        "examples/elements/table-3.2-fused-silica-fibre.toml",
+        {"element.section[1].fibre.radius": "normal(0, 2 um)"}, ["freq:violin-x-1"],
+        samples=4, seed=1,
+    )
+    opt: gwsus.OptimizeResult = gwsus.optimize(
+        "examples/elements/table-3.2-fused-silica-fibre.toml",
+        {"element.section[1].fibre.radius": "150 um:300 um"}, maximize="freq:violin-x-1",
+    )
+    return float(mc.stats("freq:violin-x-1")["mean"]) + float(opt.best["metrics"]["freq:violin-x-1"])
