@@ -214,3 +214,29 @@ def test_material_table_equals_the_cli() -> None:
     cold = gwsus.materials(temperature=20.0)
     assert cold and all(m.temperature_k == 20.0 for m in cold.values())
     assert set(cold) == {m["name"] for m in cli if m["temperature_k"] == 20.0}
+
+
+# ---------------------------------------------------------------- docs
+
+DOC_SECTIONS = ["Element problems", "Loss, cryo and materials", "Electrostatics",
+                "Monte Carlo and optimisation"]
+
+
+def doc_blocks(section: str) -> List[str]:
+    text = (ROOT / "docs" / "python.md").read_text()
+    body = text.split(f"\n## {section}\n", 1)[1].split("\n## ", 1)[0]
+    return [b.split("```", 1)[0] for b in body.split("```python\n")[1:]]
+
+
+@pytest.mark.parametrize("section", DOC_SECTIONS)
+def test_docs_worked_examples_print_what_they_say(section: str, capsys: Any) -> None:
+    """Each worked example of docs/python.md's sections on these bindings
+    prints exactly its `# ` comment lines."""
+    blocks = doc_blocks(section)
+    assert blocks, section
+    for code in blocks:
+        want = [ln[2:] for ln in code.splitlines() if ln.startswith("# ")]
+        assert want, code
+        exec(compile(code, f"docs/python.md ({section})", "exec"), {})
+        got = capsys.readouterr().out.splitlines()
+        assert got == want, (section, got, want)
