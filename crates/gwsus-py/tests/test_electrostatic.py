@@ -85,25 +85,13 @@ def test_esd_solver_file_equals_the_cli(tmp_path: Path) -> None:
     assert py["capacitance_f"] > 0 and py["dcdx_f_per_m"] < 0
 
 
-def parallel_plate_comb(distance: str) -> str:
-    return f"""
-name = "plates"
-voltage = "10 V"
-[electrodes.comb]
-count = 4
-width = "20 mm"
-gap = "2 mm"
-length = "50 mm"
-[test_mass]
-distance = "{distance}"
-conductor = true
-[box]
-size = 4
-[mesh]
-min_size = "20 um"
-max_size = "20 mm"
-growth = 3.0
-"""
+def parallel_plates(distance: float) -> gwsus.ElectrodeLayout:
+    """Four 20 mm strips, 50 mm long, 2 mm apart, a floating conductor
+    `distance` away (a typed layout, no file)."""
+    return gwsus.ElectrodeLayout(
+        gwsus.Comb(4, 20e-3, 2e-3, 50e-3), voltage=10.0, name="plates",
+        test_mass=gwsus.TestMass(distance, conductor=True), box_size=4, mesh=(20e-6, 20e-3, 3.0),
+    )
 
 
 def test_comb_close_to_a_conductor_is_parallel_plates() -> None:
@@ -116,7 +104,7 @@ def test_comb_close_to_a_conductor_is_parallel_plates() -> None:
     w, l = 20e-3, 50e-3
     excess = []
     for d in (0.2e-3, 0.1e-3):
-        r = gwsus.field(parallel_plate_comb(f"{d * 1e3} mm"))
+        r = gwsus.field(parallel_plates(d))
         assert r["converged"], r
         plate = EPS0 * w * l / d
         excess.append(r["capacitance_f"] / plate - 1)
@@ -127,7 +115,27 @@ def test_comb_close_to_a_conductor_is_parallel_plates() -> None:
     assert 1.6 < excess[0] / excess[1] < 2.2, excess
 
 
+def test_typed_layout_equals_the_file() -> None:
+    """thesis_comb.toml as a gwsus.ElectrodeLayout: the same numbers."""
+    f = "examples/electrostatic/thesis_comb.toml"
+    sets = {**COARSE, "mesh.max_size": "100 mm", **FIELD_FILES["thesis_comb.toml"]}
+    from_file = gwsus.field(f, set=sets)
+    layout = gwsus.ElectrodeLayout(
+        gwsus.Comb(8, 3e-3, 3e-3, 80e-3), voltage=100.0, name=from_file["name"],
+        substrate=(1e-3, 4.5), test_mass=gwsus.TestMass(1e-3, eps_r=9.4), box_size=20,
+        mesh=(100e-6, 0.1, 3.0), box_sizes=[2, 20], distances=[1e-3, 2e-3],
+    )
+    assert_close_tree(gwsus.field(layout), from_file, "layout")
+    with pytest.raises(gwsus.ModelError, match="set"):
+        gwsus.field(layout, set={"voltage": "1 V"})
+
+
 def test_field_errors_name_the_field() -> None:
+    with pytest.raises(gwsus.ModelError, match="distance"):
+        gwsus.field(gwsus.ElectrodeLayout(gwsus.Comb(4, 3e-3, 3e-3, 80e-3), voltage=100.0,
+                                          test_mass=gwsus.TestMass(0.0, conductor=True)))
+    with pytest.raises(gwsus.ModelError, match="count"):
+        gwsus.field(gwsus.ElectrodeLayout(gwsus.Comb(1, 3e-3, 3e-3, 80e-3), voltage=100.0))
     with pytest.raises(gwsus.ModelError, match="test_mass.distance") as e:
         gwsus.field("examples/electrostatic/bad_touching.toml")
     assert "bad_touching.toml" in str(e.value)

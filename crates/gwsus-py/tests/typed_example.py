@@ -83,3 +83,12 @@ def studies() -> float:
         {"element.section[1].fibre.radius": "150 um:300 um"}, maximize="freq:violin-x-1",
     )
     return float(mc.stats("freq:violin-x-1")["mean"]) + float(opt.best["metrics"]["freq:violin-x-1"])
+
+
+def typed_layout() -> float:
+    layout = gwsus.ElectrodeLayout(
+        gwsus.Comb(4, 20e-3, 2e-3, 50e-3), voltage=10.0,
+        test_mass=gwsus.TestMass(0.2e-3, conductor=True), box_size=4, mesh=(20e-6, 20e-3, 3.0),
+    )
+    rings = gwsus.Rings(60e-3, 3e-3, 3e-3, 9, quadrants=4)
+    return float(gwsus.field(layout)["capacitance_f"]) + float(repr(rings) != "")

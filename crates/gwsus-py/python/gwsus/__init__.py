@@ -36,7 +36,8 @@ from ._types import Mode, NoiseSpectrum, StateSpace
 
 # element problems, loss, cryo, materials, electrostatics, Monte Carlo and
 # optimisation (issue 13 item 2)
-from ._gwsus import ElementProblem, MonteCarlo, Optimize, cryo, esd, field, loss
+from ._gwsus import Comb, ElectrodeLayout, ElementProblem, MonteCarlo, Optimize, Rings, TestMass
+from ._gwsus import cryo, esd, field, loss
 from .problems import ElementMode, ElementNoise, Material, materials
 from .tolerance import MonteCarloResult, OptimizeResult, montecarlo, optimize
 
@@ -84,4 +85,8 @@ __all__ = [
     "loss",
     "montecarlo",
     "optimize",
+    "Comb",
+    "Rings",
+    "TestMass",
+    "ElectrodeLayout",
 ]

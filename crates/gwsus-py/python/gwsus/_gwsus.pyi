@@ -342,8 +342,57 @@ def material_table(temperature: Optional[float] = None) -> Dict[str, Dict[str, A
 # ---------------------------------------------------------------------------
 # Electrostatics (src/electrostatic.rs)
 
+@final
+class Comb:
+    def __new__(
+        cls, count: int, width: float, gap: float, length: float, *, thickness: float = 0.0
+    ) -> Comb: ...
+
+@final
+class Rings:
+    def __new__(
+        cls,
+        inner_diameter: float,
+        width: float,
+        gap: float,
+        count: int,
+        *,
+        quadrants: int = 1,
+        thickness: float = 0.0,
+    ) -> Rings: ...
+
+@final
+class TestMass:
+    def __new__(
+        cls,
+        distance: float,
+        *,
+        eps_r: Optional[float] = None,
+        conductor: bool = False,
+        thickness: Optional[float] = None,
+        width: Optional[float] = None,
+    ) -> TestMass: ...
+
+@final
+class ElectrodeLayout:
+    def __new__(
+        cls,
+        electrodes: Union[Comb, Rings],
+        *,
+        voltage: float,
+        name: Optional[str] = None,
+        substrate: Optional[Tuple[float, float]] = None,
+        test_mass: Optional[TestMass] = None,
+        box_size: Optional[float] = None,
+        box_grounded: bool = False,
+        mesh: Optional[Tuple[float, float, float]] = None,
+        tolerance: Optional[float] = None,
+        distances: Optional[Sequence[float]] = None,
+        box_sizes: Optional[Sequence[float]] = None,
+    ) -> ElectrodeLayout: ...
+
 def field(
-    path_or_text: Union[str, os.PathLike[str]],
+    path_or_text: Union[str, os.PathLike[str], ElectrodeLayout],
     set: Optional[Mapping[str, _SetValue]] = None,
 ) -> Dict[str, Any]: ...
 def esd(
