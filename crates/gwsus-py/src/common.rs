@@ -3,7 +3,7 @@
 //! are messages (the CLI's text), model files with `set` overrides, and
 //! study points as Python dicts.
 
-use crate::{run, InternalError, ModelError};
+use crate::{run, ModelError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
 use std::path::PathBuf;
@@ -72,10 +72,8 @@ pub(crate) fn model_source(
     }
     let path: PathBuf = path_or_text.extract()?;
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        let py = path_or_text.py();
-        Msg::new(format!("reading {name}: {e}")).into_pyerr(py)
-    })?;
+    // a missing file is FileNotFoundError, as for Assembly.from_toml
+    let text = std::fs::read_to_string(&path)?;
     let dir = path
         .parent()
         .map(|p| p.to_path_buf())
@@ -190,10 +188,4 @@ pub(crate) fn points_from_py(
         });
     }
     Ok(out)
-}
-
-/// An internal failure (a value that cannot be converted).
-#[allow(dead_code)]
-pub(crate) fn internal(e: impl std::fmt::Display) -> PyErr {
-    InternalError::new_err(format!("internal error in gwsus: {e}"))
 }

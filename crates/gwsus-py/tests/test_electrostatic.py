@@ -85,6 +85,44 @@ def test_esd_solver_file_equals_the_cli(tmp_path: Path) -> None:
     assert py["capacitance_f"] > 0 and py["dcdx_f_per_m"] < 0
 
 
+def aigo_actuator() -> gwsus.Actuator:
+    """examples/electrostatic/aigo_actuator.toml, typed."""
+    return gwsus.Actuator(
+        gwsus.Capacitance.gradient(3e-3, 25e-12, -6e-10),
+        gap=3e-3, bias=500.0, signal=220.0, name="AIGO quadrant actuator at 3 mm (quoted dC/dx)",
+        quadrant_radius=55e-3, pendulum_mass=4.2, pendulum_frequency=0.91, actuator_mass=30.0,
+        damping_resistance=10.8e6, damping_actuators=4, pitch_inertia=1.2, pitch_frequency=0.2,
+        pitch_arm=0.3, pitch_budget=1.5e-6, pitch_frequencies=[0.0, 1.0, 20.0],
+        sensor=gwsus.LrcSensor(3e-3, 250.0, 2.5, load_resistance=5.4e6, stray_capacitance=0.0,
+                               mixer_scale=0.1, gain=1, voltage_noise=16e-6,
+                               gaps=[2.5e-3, 3e-3, 3.5e-3]),
+    )
+
+
+def test_typed_actuator_equals_the_file() -> None:
+    assert_close_tree(gwsus.esd(aigo_actuator()), gwsus.esd("examples/electrostatic/aigo_actuator.toml"),
+                      "typed actuator")
+
+
+def test_parallel_plate_actuator_and_sensor_closed_forms() -> None:
+    """C = eps0 A / x: the force at the bias F = V^2/2 dC/dx = -eps0 A V^2
+    / (2 x^2), the stiffness k = -V^2/2 d2C/dx2 = -eps0 A V^2 / x^3
+    (an anti-spring, thesis ch. 6), and the LRC sensor's resonance at the
+    gap 1 / (2 pi sqrt(L C)) (thesis sec. 6.3.1; open load, no stray, a
+    small coil resistance)."""
+    area, x, v = 2e-3, 2e-3, 300.0
+    a = gwsus.esd(gwsus.Actuator(
+        gwsus.Capacitance.parallel_plate(area), gap=x, bias=v, signal=10.0,
+        sensor=gwsus.LrcSensor(2e-3, 1.0, 2.5, gaps=[x]),
+    ))
+    c = EPS0 * area / x
+    assert math.isclose(a["capacitance_f"], c, rel_tol=1e-12)
+    assert math.isclose(a["force_at_bias_n"], -EPS0 * area * v**2 / (2 * x**2), rel_tol=1e-9)
+    assert math.isclose(abs(a["stiffness_n_per_m"]), EPS0 * area * v**2 / x**3, rel_tol=1e-9)
+    f0 = 1 / (2 * math.pi * math.sqrt(2e-3 * c))
+    assert abs(a["sensor"]["resonance_hz"] / f0 - 1) < 1e-6, (a["sensor"]["resonance_hz"], f0)
+
+
 def parallel_plates(distance: float) -> gwsus.ElectrodeLayout:
     """Four 20 mm strips, 50 mm long, 2 mm apart, a floating conductor
     `distance` away (a typed layout, no file)."""
@@ -134,6 +172,12 @@ def test_field_errors_name_the_field() -> None:
     with pytest.raises(gwsus.ModelError, match="distance"):
         gwsus.field(gwsus.ElectrodeLayout(gwsus.Comb(4, 3e-3, 3e-3, 80e-3), voltage=100.0,
                                           test_mass=gwsus.TestMass(0.0, conductor=True)))
+    with pytest.raises(gwsus.ModelError, match="pendulum_frequency"):
+        gwsus.Actuator(gwsus.Capacitance.gradient(3e-3, 25e-12, -6e-10), gap=3e-3, bias=500.0,
+                       signal=220.0, pendulum_mass=4.2)
+    with pytest.raises(gwsus.ModelError, match="operating.gap"):
+        gwsus.esd(gwsus.Actuator(gwsus.Capacitance.gradient(3e-3, 25e-12, -6e-10), gap=0.0,
+                                 bias=500.0, signal=220.0))
     with pytest.raises(gwsus.ModelError, match="count"):
         gwsus.field(gwsus.ElectrodeLayout(gwsus.Comb(1, 3e-3, 3e-3, 80e-3), voltage=100.0))
     with pytest.raises(gwsus.ModelError, match="test_mass.distance") as e:

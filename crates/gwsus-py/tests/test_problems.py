@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 import gwsus
-from conftest import ROOT, assert_close_seq, assert_close_tree, cli_json, close
+from conftest import ROOT, assert_close_seq, assert_close_tree, cli_json, close, run_cli
 
 ELEMENT_FILES = sorted(p.name for p in (ROOT / "examples" / "elements").glob("*.toml"))
 FIBRE = "examples/elements/table-3.2-fused-silica-fibre.toml"
@@ -99,11 +99,19 @@ def test_clamped_fibre_violin_modes_follow_the_stiff_string() -> None:
         assert m.q is not None and math.isclose(m.q, 1 / m.loss_angle)
 
 
-def test_element_errors_name_the_field() -> None:
+def test_element_errors_name_the_field(tmp_path: Path) -> None:
     bad = '[element]\nload = "7 kg"\n[[element.section]]\nlength = "-0.4 m"\nmaterial = "fused-silica"\nfibre = { radius = "236 um" }\n'
     with pytest.raises(gwsus.ModelError, match="length") as e:
         gwsus.ElementProblem.from_toml(bad)
     assert e.value.field is not None and "length" in e.value.field
+    f = tmp_path / "bad.toml"
+    f.write_text(bad)
+    with pytest.raises(gwsus.ModelError) as e:
+        gwsus.ElementProblem.from_toml(f)
+    cli = run_cli(["modes", str(f)], check=False)
+    assert cli.returncode != 0 and cli.stderr.strip() == f"error: {e.value}"
+    with pytest.raises(FileNotFoundError):
+        gwsus.ElementProblem.from_toml(tmp_path / "missing.toml")
     with pytest.raises(gwsus.ModelError, match="nosuch"):
         gwsus.ElementProblem("f", [gwsus.Section.fibre(0.4, "nosuch", 1e-4)], load=1.0)
     with pytest.raises(gwsus.ModelError, match="top"):

@@ -92,3 +92,11 @@ def typed_layout() -> float:
     )
     rings = gwsus.Rings(60e-3, 3e-3, 3e-3, 9, quadrants=4)
     return float(gwsus.field(layout)["capacitance_f"]) + float(repr(rings) != "")
+
+
+def typed_actuator() -> float:
+    act = gwsus.Actuator(
+        gwsus.Capacitance.parallel_plate(2e-3), gap=2e-3, bias=300.0, signal=10.0,
+        quadrant_radius=55e-3, sensor=gwsus.LrcSensor(2e-3, 1.0, 2.5, gaps=[2e-3]),
+    )
+    return float(gwsus.esd(act)["force_at_bias_n"])

@@ -37,7 +37,7 @@ from ._types import Mode, NoiseSpectrum, StateSpace
 # element problems, loss, cryo, materials, electrostatics, Monte Carlo and
 # optimisation (issue 13 item 2)
 from ._gwsus import Comb, ElectrodeLayout, ElementProblem, MonteCarlo, Optimize, Rings, TestMass
-from ._gwsus import cryo, esd, field, loss
+from ._gwsus import Actuator, Capacitance, LrcSensor, cryo, esd, field, loss
 from .problems import ElementMode, ElementNoise, Material, materials
 from .tolerance import MonteCarloResult, OptimizeResult, montecarlo, optimize
 
@@ -89,4 +89,7 @@ __all__ = [
     "Rings",
     "TestMass",
     "ElectrodeLayout",
+    "Actuator",
+    "Capacitance",
+    "LrcSensor",
 ]

@@ -395,8 +395,61 @@ def field(
     path_or_text: Union[str, os.PathLike[str], ElectrodeLayout],
     set: Optional[Mapping[str, _SetValue]] = None,
 ) -> Dict[str, Any]: ...
+@final
+class Capacitance:
+    @staticmethod
+    def parallel_plate(
+        area: float, *, offset: Optional[float] = None, stray: Optional[float] = None
+    ) -> Capacitance: ...
+    @staticmethod
+    def gradient(x0: float, c0: float, dcdx: float) -> Capacitance: ...
+    @staticmethod
+    def table(gap: Sequence[float], capacitance: Sequence[float]) -> Capacitance: ...
+
+@final
+class LrcSensor:
+    def __new__(
+        cls,
+        inductance: float,
+        series_resistance: float,
+        pump_amplitude: float,
+        *,
+        load_resistance: Optional[float] = None,
+        stray_capacitance: Optional[float] = None,
+        mixer_scale: float = 0.1,
+        gain: float = 1.0,
+        gaps: Optional[Sequence[float]] = None,
+        pump_frequencies: Optional[Sequence[float]] = None,
+        voltage_noise: Optional[float] = None,
+    ) -> LrcSensor: ...
+
+@final
+class Actuator:
+    def __new__(
+        cls,
+        capacitance: Capacitance,
+        *,
+        gap: float,
+        bias: float,
+        signal: float,
+        name: Optional[str] = None,
+        quadrant_radius: Optional[float] = None,
+        quadrant_positions: Optional[Sequence[Tuple[float, float]]] = None,
+        pendulum_mass: Optional[float] = None,
+        pendulum_frequency: Optional[float] = None,
+        actuator_mass: Optional[float] = None,
+        damping_resistance: Optional[float] = None,
+        damping_actuators: float = 4.0,
+        pitch_inertia: Optional[float] = None,
+        pitch_frequency: Optional[float] = None,
+        pitch_arm: Optional[float] = None,
+        pitch_budget: Optional[float] = None,
+        pitch_frequencies: Optional[Sequence[float]] = None,
+        sensor: Optional[LrcSensor] = None,
+    ) -> Actuator: ...
+
 def esd(
-    path_or_text: Union[str, os.PathLike[str]],
+    path_or_text: Union[str, os.PathLike[str], Actuator],
     set: Optional[Mapping[str, _SetValue]] = None,
 ) -> Dict[str, Any]: ...
 
