@@ -81,6 +81,12 @@ pub(crate) fn model_source(
     Ok((text, Some(name), dir))
 }
 
+/// The CLI's refusal of a result with a non-finite number (JSON would
+/// write it as null): the same message, naming its key path.
+pub(crate) fn finite<T: serde::Serialize + ?Sized>(v: &T) -> Result<(), Msg> {
+    gwsus::report::finite::check_finite(v).map_err(Msg::new)
+}
+
 /// `set` overrides {PATH: VALUE} as the CLI's `--set PATH=VALUE` strings.
 pub(crate) fn set_args(set: Option<&Bound<'_, PyDict>>) -> PyResult<Vec<String>> {
     let mut out = Vec::new();

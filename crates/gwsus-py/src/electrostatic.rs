@@ -3,7 +3,7 @@
 //! estimate) and the actuator and capacitive-sensor models of thesis ch. 6
 //! on an actuator file (`gwsus esd`).
 
-use crate::common::{apply_sets, model_source, run_msg, set_args, to_py, Msg};
+use crate::common::{apply_sets, finite, model_source, run_msg, set_args, to_py, Msg};
 use gwsus::model::esd::{
     CapacitanceSpec, DampingSpec, DriveSpec, EsdFile, EsdFileError, LrcSensorSpec, Operating,
     PendulumSpec, PitchSpec, QuadrantSpec,
@@ -448,9 +448,9 @@ fn field<'py>(
         let f = layout.get().0.clone();
         let name = f.name.clone().unwrap_or_else(|| "electrode layout".into());
         run_msg(py, move || {
-            f.evaluate(&name, &|_| ())
-                .map(|r| r.report)
-                .map_err(Msg::new)
+            let r = f.evaluate(&name, &|_| ()).map_err(Msg::new)?.report;
+            finite(&r)?;
+            Ok(r)
         })?
     } else {
         field_file(py, path_or_text, set)?
@@ -478,6 +478,7 @@ fn field_file(
         let run = f
             .evaluate(&label(&name), &|_| ())
             .map_err(|e| ctx(Msg::new(e)))?;
+        finite(&run.report)?;
         Ok(run.report)
     })
 }
@@ -519,7 +520,9 @@ fn esd<'py>(
         let f = act.get().0.clone();
         let name = f.name.clone().unwrap_or_else(|| "actuator".into());
         let report = run_msg(py, move || {
-            f.evaluate(&name, None, &|_| ()).map_err(esd_msg)
+            let r = f.evaluate(&name, None, &|_| ()).map_err(esd_msg)?;
+            finite(&r)?;
+            Ok(r)
         })?;
         return to_py(py, &report);
     }
@@ -548,8 +551,11 @@ fn esd<'py>(
             }
             None => None,
         };
-        f.evaluate(&label(&name), field_text.as_deref(), &|_| ())
-            .map_err(|e| ctx(esd_msg(e)))
+        let r = f
+            .evaluate(&label(&name), field_text.as_deref(), &|_| ())
+            .map_err(|e| ctx(esd_msg(e)))?;
+        finite(&r)?;
+        Ok(r)
     })?;
     to_py(py, &report)
 }

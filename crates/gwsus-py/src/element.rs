@@ -4,7 +4,7 @@
 //! dilution, loss and Q (thesis ch. 3), and the thermal noise at an end,
 //! exact (fluctuation-dissipation) and as the modal sum of thesis eq. 3.9.
 
-use crate::common::{apply_sets, model_source, run_msg, set_args, Msg};
+use crate::common::{apply_sets, finite, model_source, run_msg, set_args, Msg};
 use crate::{axis, freqs, Section};
 use gwsus::element::noise::End;
 use gwsus::element::{ElementError, ElementProblem as RustProblem, EndCondition};
@@ -242,7 +242,24 @@ impl ElementProblem {
             motions,
             ..Default::default()
         };
-        let modes = run_msg(py, || self.0.modes(&opts).map_err(element_msg))?;
+        let modes = run_msg(py, || {
+            let m = self.0.modes(&opts).map_err(element_msg)?;
+            finite(&ModesCheck {
+                modes: m
+                    .modes
+                    .iter()
+                    .map(|m| ModeCheck {
+                        index: m.index,
+                        frequency_hz: m.frequency_hz,
+                        dilution: m.dilution,
+                        loss_angle: m.loss_angle,
+                        q: m.q,
+                        end_amplitude_sq_per_kg: m.end_amplitude_sq,
+                    })
+                    .collect(),
+            })?;
+            Ok(m)
+        })?;
         let cls = py.import("gwsus.problems")?.getattr("ElementMode")?;
         let out = PyList::empty(py);
         for m in &modes.modes {
@@ -303,6 +320,19 @@ impl ElementProblem {
                 .thermal_noise_exact(end, dir, &f)
                 .map_err(element_msg)?;
             let modal = self.0.thermal_noise_modal(&modes, end, dir, &f);
+            finite(&NoiseCheck {
+                temperature_k: self.0.temperature_k(),
+                points: f
+                    .iter()
+                    .zip(&exact)
+                    .zip(&modal)
+                    .map(|((&frequency_hz, &e), &m)| NoisePoint {
+                        frequency_hz,
+                        exact_m2_per_hz: e,
+                        modal_m2_per_hz: m,
+                    })
+                    .collect(),
+            })?;
             Ok((exact, modal))
         })?;
         let kw = PyDict::new(py);
@@ -324,6 +354,37 @@ impl ElementProblem {
             self.0.tension
         )
     }
+}
+
+/// `gwsus modes FILE --json`'s numbers, for the finite check (the same key
+/// paths in its message).
+#[derive(serde::Serialize)]
+struct ModesCheck {
+    modes: Vec<ModeCheck>,
+}
+
+#[derive(serde::Serialize)]
+struct ModeCheck {
+    index: usize,
+    frequency_hz: f64,
+    dilution: f64,
+    loss_angle: f64,
+    q: Option<f64>,
+    end_amplitude_sq_per_kg: [f64; 2],
+}
+
+/// `gwsus violin-noise FILE --json`'s numbers, for the finite check.
+#[derive(serde::Serialize)]
+struct NoiseCheck {
+    temperature_k: f64,
+    points: Vec<NoisePoint>,
+}
+
+#[derive(serde::Serialize)]
+struct NoisePoint {
+    frequency_hz: f64,
+    exact_m2_per_hz: f64,
+    modal_m2_per_hz: f64,
 }
 
 /// Register the element-problem bindings.

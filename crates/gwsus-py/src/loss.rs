@@ -1,7 +1,7 @@
 //! The loss models of thesis ch. 2 (`gwsus loss`), the cryogenic fibre
 //! sizing of eq. 2.11 (`gwsus cryo`) and the material table from Python.
 
-use crate::common::{run_msg, to_py, Msg};
+use crate::common::{finite, run_msg, to_py, Msg};
 use crate::freqs;
 use gwsus::material::loss::{loss_breakdown, thermoelastic_peak_hz, LossBreakdown, LossOptions};
 use gwsus::material::MaterialDb;
@@ -131,6 +131,10 @@ fn loss<'py>(
             stress_pa: stress,
             thermoelastic_peak_hz: thermoelastic_peak_hz(m, &profile, mot),
         };
+        finite(&LossCheck {
+            head: &head,
+            points: &points,
+        })?;
         Ok((head, points, warning))
     })?;
     if let Some(w) = warning {
@@ -161,6 +165,14 @@ struct LossHead {
     n_elements: usize,
     stress_pa: Option<f64>,
     thermoelastic_peak_hz: Option<f64>,
+}
+
+/// The whole `gwsus loss --json` document, for the finite check.
+#[derive(serde::Serialize)]
+struct LossCheck<'a> {
+    #[serde(flatten)]
+    head: &'a LossHead,
+    points: &'a [LossBreakdown],
 }
 
 /// `gwsus cryo --json`.
@@ -231,7 +243,7 @@ fn cryo<'py>(
             conductivity_w_per_m_k: m.thermal_conductivity_w_per_m_k,
         };
         let area = inputs.element_area_m2().map_err(Msg::new)?;
-        Ok(CryoOut {
+        let out = CryoOut {
             fibre_radius_m: inputs.fibre_radius_m().map_err(Msg::new)?,
             element_area_m2: area,
             material: m.name.clone(),
@@ -241,7 +253,9 @@ fn cryo<'py>(
                 / inputs.length_m,
             radiation_w_per_k: inputs.radiative_conductance_w_per_k(),
             inputs,
-        })
+        };
+        finite(&out)?;
+        Ok(out)
     })?;
     to_py(py, &out)
 }

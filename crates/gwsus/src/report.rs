@@ -5,6 +5,7 @@
 //! assembly model), with its mode table in [`mode_table`].
 
 pub mod assembly;
+pub mod finite;
 pub mod mode_table;
 pub mod suspension;
 
