@@ -259,3 +259,243 @@ def filter_deemphasis(corner_hz: float, flat_hz: float, order: int) -> Zpk: ...
 def foton_parse(text: str) -> Zpk: ...
 def materials(temperature: Optional[float] = None) -> List[Dict[str, Any]]: ...
 def _panic_for_test() -> None: ...
+
+# ---------------------------------------------------------------------------
+# Element problems (src/element.rs)
+
+from .problems import ElementMode, ElementNoise
+
+_EndLike = Union[str, Mapping[str, float]]
+
+@final
+class ElementProblem:
+    def __new__(
+        cls,
+        name: str,
+        sections: Sequence[Section],
+        *,
+        tension: Optional[float] = None,
+        load: Optional[float] = None,
+        top: Optional[_EndLike] = None,
+        bottom: Optional[_EndLike] = None,
+        temperature: Optional[float] = None,
+        n_elements: int = 1,
+        poisson: bool = False,
+        allow_thin_sections: bool = False,
+        nonlinear_thermoelastic: bool = False,
+    ) -> ElementProblem: ...
+    @staticmethod
+    def from_toml(
+        path_or_text: Union[str, os.PathLike[str]],
+        set: Optional[Mapping[str, _SetValue]] = None,
+    ) -> ElementProblem: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def n_sections(self) -> int: ...
+    @property
+    def length_m(self) -> float: ...
+    @property
+    def tension_n(self) -> float: ...
+    @property
+    def temperature_k(self) -> float: ...
+    def modes(self, fmax_hz: float = 5000.0, motion: Optional[str] = None) -> List[ElementMode]: ...
+    def thermal_noise(
+        self,
+        freq_hz: _FreqLike,
+        end: str = "bottom",
+        direction: str = "x",
+        fmax_hz: Optional[float] = None,
+    ) -> ElementNoise: ...
+
+# ---------------------------------------------------------------------------
+# Loss, cryo and the material table (src/loss.rs)
+
+def loss(
+    material: str,
+    freq_hz: _FreqLike,
+    *,
+    fibre_radius: Optional[float] = None,
+    ribbon_thickness: Optional[float] = None,
+    ribbon_width: Optional[float] = None,
+    tube_outer_radius: Optional[float] = None,
+    tube_wall: Optional[float] = None,
+    elements: int = 1,
+    tension: Optional[float] = None,
+    temperature: Optional[float] = None,
+    motion: str = "bending",
+) -> Dict[str, Any]: ...
+def cryo(
+    material: str,
+    *,
+    absorbed_power: float,
+    mirror_temperature: float,
+    bath_temperature: float,
+    length: float,
+    mirror_radius: float,
+    mirror_thickness: float,
+    elements: int,
+    conductivity_temperature: Optional[float] = None,
+) -> Dict[str, Any]: ...
+def material_table(temperature: Optional[float] = None) -> Dict[str, Dict[str, Any]]: ...
+
+# ---------------------------------------------------------------------------
+# Electrostatics (src/electrostatic.rs)
+
+@final
+class Comb:
+    def __new__(
+        cls, count: int, width: float, gap: float, length: float, *, thickness: float = 0.0
+    ) -> Comb: ...
+
+@final
+class Rings:
+    def __new__(
+        cls,
+        inner_diameter: float,
+        width: float,
+        gap: float,
+        count: int,
+        *,
+        quadrants: int = 1,
+        thickness: float = 0.0,
+    ) -> Rings: ...
+
+@final
+class TestMass:
+    def __new__(
+        cls,
+        distance: float,
+        *,
+        eps_r: Optional[float] = None,
+        conductor: bool = False,
+        thickness: Optional[float] = None,
+        width: Optional[float] = None,
+    ) -> TestMass: ...
+
+@final
+class ElectrodeLayout:
+    def __new__(
+        cls,
+        electrodes: Union[Comb, Rings],
+        *,
+        voltage: float,
+        name: Optional[str] = None,
+        substrate: Optional[Tuple[float, float]] = None,
+        test_mass: Optional[TestMass] = None,
+        box_size: Optional[float] = None,
+        box_grounded: bool = False,
+        mesh: Optional[Tuple[float, float, float]] = None,
+        tolerance: Optional[float] = None,
+        distances: Optional[Sequence[float]] = None,
+        box_sizes: Optional[Sequence[float]] = None,
+    ) -> ElectrodeLayout: ...
+
+def field(
+    path_or_text: Union[str, os.PathLike[str], ElectrodeLayout],
+    set: Optional[Mapping[str, _SetValue]] = None,
+) -> Dict[str, Any]: ...
+@final
+class Capacitance:
+    @staticmethod
+    def parallel_plate(
+        area: float, *, offset: Optional[float] = None, stray: Optional[float] = None
+    ) -> Capacitance: ...
+    @staticmethod
+    def gradient(x0: float, c0: float, dcdx: float) -> Capacitance: ...
+    @staticmethod
+    def table(gap: Sequence[float], capacitance: Sequence[float]) -> Capacitance: ...
+
+@final
+class LrcSensor:
+    def __new__(
+        cls,
+        inductance: float,
+        series_resistance: float,
+        pump_amplitude: float,
+        *,
+        load_resistance: Optional[float] = None,
+        stray_capacitance: Optional[float] = None,
+        mixer_scale: float = 0.1,
+        gain: float = 1.0,
+        gaps: Optional[Sequence[float]] = None,
+        pump_frequencies: Optional[Sequence[float]] = None,
+        voltage_noise: Optional[float] = None,
+    ) -> LrcSensor: ...
+
+@final
+class Actuator:
+    def __new__(
+        cls,
+        capacitance: Capacitance,
+        *,
+        gap: float,
+        bias: float,
+        signal: float,
+        name: Optional[str] = None,
+        quadrant_radius: Optional[float] = None,
+        quadrant_positions: Optional[Sequence[Tuple[float, float]]] = None,
+        pendulum_mass: Optional[float] = None,
+        pendulum_frequency: Optional[float] = None,
+        actuator_mass: Optional[float] = None,
+        damping_resistance: Optional[float] = None,
+        damping_actuators: float = 4.0,
+        pitch_inertia: Optional[float] = None,
+        pitch_frequency: Optional[float] = None,
+        pitch_arm: Optional[float] = None,
+        pitch_budget: Optional[float] = None,
+        pitch_frequencies: Optional[Sequence[float]] = None,
+        sensor: Optional[LrcSensor] = None,
+    ) -> Actuator: ...
+
+def esd(
+    path_or_text: Union[str, os.PathLike[str], Actuator],
+    set: Optional[Mapping[str, _SetValue]] = None,
+) -> Dict[str, Any]: ...
+
+# ---------------------------------------------------------------------------
+# Monte Carlo and optimisation (src/study.rs)
+
+@final
+class MonteCarlo:
+    def __new__(
+        cls,
+        text: str,
+        perturb: Sequence[Tuple[str, str]],
+        metrics: Sequence[str],
+        *,
+        derive: Sequence[Tuple[str, str]] = ...,
+        constraints: Sequence[str] = ...,
+        samples: int = 100,
+        seed: int = 0,
+        fmax_hz: Optional[float] = None,
+    ) -> MonteCarlo: ...
+    def __len__(self) -> int: ...
+    @property
+    def param_names(self) -> List[str]: ...
+    @property
+    def metric_names(self) -> List[str]: ...
+    def run(self, indices: Optional[Sequence[int]] = None) -> List[Dict[str, Any]]: ...
+    def shard(self, k: int, n: int) -> List[int]: ...
+    def statistics(self, points: Sequence[Mapping[str, Any]]) -> List[Dict[str, Any]]: ...
+
+@final
+class Optimize:
+    def __new__(
+        cls,
+        text: str,
+        vary: Sequence[Tuple[str, str]],
+        *,
+        minimize: Optional[str] = None,
+        maximize: Optional[str] = None,
+        subject_to: Sequence[str] = ...,
+        derive: Sequence[Tuple[str, str]] = ...,
+        fmax_hz: Optional[float] = None,
+        x_tol: float = 1e-10,
+        max_evals: int = 500,
+    ) -> Optimize: ...
+    @property
+    def metric_names(self) -> List[str]: ...
+    @property
+    def variables(self) -> List[Tuple[str, float, float]]: ...
+    def run(self) -> Dict[str, Any]: ...
