@@ -34,8 +34,21 @@ def run_cli(args: List[str], check: bool = True) -> "subprocess.CompletedProcess
     return p
 
 
+MODEL_KEYS = ["kind", "name", "set", "source"]
+
+
 def cli_json(args: List[str]) -> Any:
-    return json.loads(run_cli([*args, "--json"]).stdout)
+    """The CLI's ``--json`` document, without the ``model`` object every
+    command that reads a model file puts first (docs/conventions.md): it
+    names the file, which the Python results do not repeat. Its shape is
+    checked here."""
+    doc = json.loads(run_cli([*args, "--json"]).stdout)
+    m = doc.get("model") if isinstance(doc, dict) else None
+    if isinstance(m, dict) and sorted(m) == MODEL_KEYS:
+        assert isinstance(m["name"], str) and isinstance(m["source"], str), m
+        assert isinstance(m["set"], list) and isinstance(m["kind"], str), m
+        del doc["model"]
+    return doc
 
 
 # Both sides run the same library code on the same inputs; the CLI's JSON

@@ -46,9 +46,9 @@ def test_element_noise_equals_the_cli(element_file: str) -> None:
     n = p.thermal_noise("20, 300, 2000", end="bottom", direction="x")
     cli = cli_json(["violin-noise", element_file, "--freq", "20, 300, 2000"])
     assert close(n.temperature_k, cli["temperature_k"])
-    assert_close_seq(n.frequency_hz, [q["frequency_hz"] for q in cli["points"]], "f")
-    assert_close_seq(n.exact_m2_per_hz, [q["exact_m2_per_hz"] for q in cli["points"]], "exact")
-    assert_close_seq(n.modal_m2_per_hz, [q["modal_m2_per_hz"] for q in cli["points"]], "modal")
+    assert_close_seq(n.frequency_hz, cli["frequency_hz"], "f")
+    assert_close_seq(n.exact_m2_per_hz, cli["exact_m2_per_hz"], "exact")
+    assert_close_seq(n.modal_m2_per_hz, cli["modal_m2_per_hz"], "modal")
 
 
 def test_element_options_equal_the_cli() -> None:
@@ -61,8 +61,8 @@ def test_element_options_equal_the_cli() -> None:
     n = p.thermal_noise([100.0, 700.0], end="top", direction="y", fmax_hz=3000.0)
     cli = cli_json(["violin-noise", f, "--set", 'element.section[1].ribbon.thickness="60 um"',
                     "--freq", "100,700", "--end", "top", "--direction", "y", "--fmax", "3000"])
-    assert_close_seq(n.exact_m2_per_hz, [q["exact_m2_per_hz"] for q in cli["points"]], "exact")
-    assert_close_seq(n.modal_m2_per_hz, [q["modal_m2_per_hz"] for q in cli["points"]], "modal")
+    assert_close_seq(n.exact_m2_per_hz, cli["exact_m2_per_hz"], "exact")
+    assert_close_seq(n.modal_m2_per_hz, cli["modal_m2_per_hz"], "modal")
 
 
 def test_element_builder_equals_the_file() -> None:
@@ -148,10 +148,11 @@ def test_loss_equals_the_cli(py: Dict[str, Any], cli: List[str]) -> None:
     freq = "1:40:3000"
     r = gwsus.loss(freq_hz=freq, **py)
     c = cli_json(["loss", *cli, "--freq", freq])
-    pts = c.pop("points")
-    assert_close_tree({k: r[k] for k in c}, c, "loss")
-    for k in ("frequency_hz", "bulk", "surface", "thermoelastic", "total"):
-        assert_close_seq(r[k], [p[k] for p in pts], k)
+    cols = ("frequency_hz", "bulk", "surface", "thermoelastic", "total")
+    rest = {k: v for k, v in c.items() if k not in cols}
+    assert_close_tree({k: r[k] for k in rest}, rest, "loss")
+    for k in cols:
+        assert_close_seq(r[k], c[k], k)
 
 
 def test_fibre_thermoelastic_peak_and_bulk_loss() -> None:
