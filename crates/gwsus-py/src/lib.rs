@@ -37,6 +37,8 @@ use pyo3::types::{PyDict, PyList, PyString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
+mod chain;
+
 create_exception!(
     gwsus,
     ModelError,
@@ -1500,6 +1502,7 @@ fn _gwsus(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<AssemblyBuilder>()?;
     m.add_class::<PyAssembly>()?;
     m.add_class::<Zpk>()?;
+    chain::register(m)?;
     m.add_function(wrap_pyfunction!(foton_parse, m)?)?;
     m.add_class::<NoiseSource>()?;
     m.add_class::<Sweep>()?;

@@ -35,6 +35,8 @@ def test_example_runs(script: Path) -> None:
         optional("control")
     if "dask" in script.name:
         optional("distributed")
+    if "aligo_budget" in script.name:
+        optional("gwinc")
     p = subprocess.run([sys.executable, str(script)], cwd=ROOT, capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     assert p.stdout.strip(), f"{script.name} printed nothing"
@@ -66,3 +68,19 @@ def test_velocity_damping_example_physics() -> None:
     assert abs(fx / (r["pendulum_hz"] * (0.05 + math.sqrt(1 + 0.05**2))) - 1.0) < 1e-3
     want = 90.0 - 2 * math.degrees(math.atan(fx / 10.0))
     assert abs(r["phase_margin_deg"] - want) < 0.5, (r["phase_margin_deg"], want)
+
+
+def test_aligo_budget_example_physics(tmp_path: Path) -> None:
+    """examples/python/aligo_budget.py: the aLIGO budget with gwsus's
+    suspension thermal noise equals pygwinc's total to 0.1 % everywhere and
+    its suspension term to 0.1 % from 10 to 100 Hz (test_gwinc.py has the
+    full comparison); the plot is written into the directory given."""
+    optional("gwinc")
+    r = load(ROOT / "examples" / "python" / "aligo_budget.py").main(str(tmp_path))
+    assert r["total_max_dev"] < 1e-3
+    assert r["suspension_max_dev_10_100"] < 1e-3
+    # pygwinc's aLIGO suspension thermal strain ASD at 20 Hz, 5.016e-24
+    # (gwinc 0.6.2, 3000-point grid), to 0.1 %
+    assert abs(r["suspension_asd_20hz"] / 5.0158e-24 - 1.0) < 1e-3
+    if r["plot"] is not None:
+        assert Path(r["plot"]).parent == tmp_path and Path(r["plot"]).stat().st_size > 0

@@ -43,3 +43,15 @@ def errors() -> str:
     except gwsus.ModelError as e:
         return str(e.field)
     return ""
+
+
+# ---- 1-D chain and user materials (src/chain.rs)
+
+
+def chain_noise() -> float:
+    steel = gwsus.Material("my-steel", base="steel-c85", temperature=300.0, loss_bulk=2e-4)
+    stage = gwsus.StageDesc("tm", 40.0, 0.6, 4, "my-steel", 2e-4, blade=gwsus.Blade(3e3, loss=1e-4))
+    c: gwsus.Chain1d = gwsus.Chain1d("x", [stage], vh_coupling=1e-3, materials=[steel])
+    r: gwsus.ChainResponse = c.response(np.array([10.0, 100.0]))
+    h: npt.NDArray[np.complex128] = r.h_tf
+    return float(r.noise[0] + r.noise_h[0, 0] + abs(h[0]))

@@ -259,3 +259,97 @@ def filter_deemphasis(corner_hz: float, flat_hz: float, order: int) -> Zpk: ...
 def foton_parse(text: str) -> Zpk: ...
 def materials(temperature: Optional[float] = None) -> List[Dict[str, Any]]: ...
 def _panic_for_test() -> None: ...
+
+# ---------------------------------------------------------------- 1-D chain and user materials
+# (crates/gwsus-py/src/chain.rs)
+
+@final
+class Material:
+    def __new__(
+        cls,
+        name: str,
+        *,
+        base: Optional[str] = None,
+        description: Optional[str] = None,
+        temperature: Optional[float] = None,
+        density: Optional[float] = None,
+        youngs_modulus: Optional[float] = None,
+        poisson_ratio: Optional[float] = None,
+        breaking_strength: Optional[float] = None,
+        loss_bulk: Optional[float] = None,
+        surface_model: Optional[Literal["none", "depth", "niobium"]] = None,
+        dissipation_depth: Optional[float] = None,
+        thermal_expansion: Optional[float] = None,
+        thermal_conductivity: Optional[float] = None,
+        specific_heat: Optional[float] = None,
+        dlne_dt: Optional[float] = None,
+        working_stress: Optional[float] = None,
+        source: Optional[Mapping[str, str]] = None,
+    ) -> Material: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def temperature(self) -> float: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+
+def with_materials(builder: AssemblyBuilder, materials: Sequence[Material]) -> AssemblyBuilder: ...
+def with_thermoelastic(builder: AssemblyBuilder, kind: Literal["linear", "stress"]) -> AssemblyBuilder: ...
+
+@final
+class StageDesc:
+    def __new__(
+        cls,
+        name: str,
+        mass: float,
+        length: float,
+        wires: int,
+        material: str,
+        radius: Optional[float] = None,
+        *,
+        taper: Optional[Tuple[float, float]] = None,
+        ribbon: Optional[Tuple[float, float]] = None,
+        dilution: Optional[float] = None,
+        blade: Optional[Blade] = None,
+        temperature: Optional[float] = None,
+        continuum: bool = False,
+        wire_vertical: bool = True,
+    ) -> StageDesc: ...
+    @property
+    def name(self) -> str: ...
+
+@final
+class ChainResponse:
+    @property
+    def freq_hz(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def h_tf(self) -> npt.NDArray[np.complex128]: ...
+    @property
+    def v_tf(self) -> npt.NDArray[np.complex128]: ...
+    @property
+    def noise(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def noise_h(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def noise_v(self) -> npt.NDArray[np.float64]: ...
+
+@final
+class Chain1d:
+    def __new__(
+        cls,
+        name: str,
+        stages: Sequence[StageDesc],
+        *,
+        temperature: float = 300.0,
+        gravity: Optional[float] = None,
+        vh_coupling: float = 0.0,
+        stress_thermoelastic: bool = True,
+        materials: Optional[Sequence[Material]] = None,
+    ) -> Chain1d: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def theta(self) -> float: ...
+    @property
+    def stage_names(self) -> List[str]: ...
+    def stages(self) -> List[Dict[str, Any]]: ...
+    def response(self, freq_hz: _FreqLike) -> ChainResponse: ...

@@ -113,6 +113,9 @@ pub struct Stage {
     pub radius_m: f64,
     /// Taper: (end radius, end length), m.
     pub taper: Option<(f64, f64)>,
+    /// Ribbons instead of round wires: (width, thickness), m; they bend
+    /// across their thickness.
+    pub ribbon: Option<(f64, f64)>,
     /// Dilution factor override.
     pub dilution: Option<f64>,
     /// Blade.
@@ -158,6 +161,9 @@ pub struct StageDesc {
     pub radius_m: f64,
     /// Tapered fibre ends: (end radius, length of each end), m.
     pub taper: Option<(f64, f64)>,
+    /// Ribbons of (width, thickness), m, bending across their thickness,
+    /// instead of round wires (`radius_m` is then not used).
+    pub ribbon: Option<(f64, f64)>,
     /// Dilution factor of the horizontal loss (`None`: `L / d_bend`).
     pub dilution: Option<f64>,
     /// Blade spring at the top of the wires (vertical, in series; a 1-D
@@ -194,6 +200,7 @@ impl StageDesc {
             material: material.to_string(),
             radius_m,
             taper: None,
+            ribbon: None,
             dilution: None,
             blade: None,
             temperature_k: None,
@@ -206,6 +213,16 @@ impl StageDesc {
     #[must_use]
     pub fn taper(mut self, radius_m: f64, length_m: f64) -> StageDesc {
         self.taper = Some((radius_m, length_m));
+        self
+    }
+
+    /// Ribbons of `width_m` by `thickness_m` instead of round wires
+    /// (pygwinc's `FiberType: Ribbon`): area `w t`, second moment `w t^3 /
+    /// 12`, the ribbon's surface factor and thermoelastic time (thesis eqs.
+    /// 2.6-2.7 and 2.10, as pygwinc's `wireGeometry` and `wireTELoss`).
+    #[must_use]
+    pub fn ribbon(mut self, width_m: f64, thickness_m: f64) -> StageDesc {
+        self.ribbon = Some((width_m, thickness_m));
         self
     }
 
@@ -383,10 +400,16 @@ impl Chain1dBuilder {
         for (i, s) in self.stages.iter().enumerate() {
             let f = |x: &str| format!("stage.{}.{x}", s.name);
             let temperature_k = s.temperature_k.unwrap_or(t0);
+            let radius = match s.ribbon {
+                // a ribbon's size is its width and thickness
+                Some((w, _)) => ("ribbon.width", w),
+                None => ("radius", s.radius_m),
+            };
             let positive = [
                 ("mass", s.mass_kg),
                 ("length", s.length_m),
-                ("radius", s.radius_m),
+                radius,
+                ("ribbon.thickness", s.ribbon.map_or(1.0, |r| r.1)),
                 ("temperature", temperature_k),
             ];
             for (k, v) in positive {
@@ -400,6 +423,12 @@ impl Chain1dBuilder {
             let material =
                 lookup(&s.material, temperature_k).map_err(|e| invalid(f("material"), e))?;
             if let Some((radius, length)) = s.taper {
+                if s.ribbon.is_some() {
+                    return Err(invalid(
+                        f("taper"),
+                        "a stage has either ribbons or tapered round fibres, not both",
+                    ));
+                }
                 if !(radius > 0.0) {
                     return Err(invalid(f("taper.radius"), "must be positive"));
                 }
@@ -449,6 +478,7 @@ impl Chain1dBuilder {
                 material,
                 radius_m: s.radius_m,
                 taper: s.taper,
+                ribbon: s.ribbon,
                 dilution: s.dilution,
                 blade,
                 temperature_k,
@@ -508,9 +538,23 @@ impl LossCurve {
 }
 
 impl Stage {
-    /// Radius at the wire ends (bending and its loss happen there), m.
-    fn end_radius(&self) -> f64 {
-        self.taper.map(|t| t.0).unwrap_or(self.radius_m)
+    /// Cross-section of the middle of the wire.
+    fn mid_profile(&self) -> Profile {
+        match self.ribbon {
+            Some((width, thickness)) => Profile::Rectangle { thickness, width },
+            None => Profile::Round {
+                radius: self.radius_m,
+            },
+        }
+    }
+
+    /// Cross-section at the wire ends (bending and its loss happen there):
+    /// a tapered fibre's end radius.
+    fn end_profile(&self) -> Profile {
+        match self.taper {
+            Some((radius, _)) => Profile::Round { radius },
+            None => self.mid_profile(),
+        }
     }
 
     /// Horizontal (bending) loss of the wires with the selected mechanisms:
@@ -519,16 +563,16 @@ impl Stage {
         if !sel.bending {
             return LossCurve::default();
         }
-        let end = Profile::Round {
-            radius: self.end_radius(),
-        };
+        let end = self.end_profile();
         let motion = Motion::Bending(BendDir::AcrossThickness);
         let mut c = LossCurve::default();
         if sel.bulk {
             c.constant += self.material.loss_bulk;
         }
         if sel.surface {
-            c.constant += surface_loss(&self.material, &end, motion, 1);
+            // the ribbon factor depends on the number of ribbons (thesis eq.
+            // 2.7, pygwinc's mu_h); a round wire's is 2 whatever their number
+            c.constant += surface_loss(&self.material, &end, motion, self.n_wires);
         }
         if sel.thermoelastic {
             let stress = self.te_stress.then(|| self.tension_n / end.area());
@@ -549,9 +593,7 @@ impl Stage {
         if !sel.stretch {
             return 0.0;
         }
-        let mid = Profile::Round {
-            radius: self.radius_m,
-        };
+        let mid = self.mid_profile();
         let mut phi = 0.0;
         if sel.bulk {
             phi += self.material.loss_bulk;
@@ -564,8 +606,7 @@ impl Stage {
 
     /// Bending length `d = sqrt(E I / T)` at the wire end, m.
     pub fn bending_length(&self) -> f64 {
-        let r = self.end_radius();
-        let i = PI * r.powi(4) / 4.0;
+        let i = self.end_profile().second_moment(BendDir::AcrossThickness);
         (self.material.youngs_modulus_pa * i / self.tension_n).sqrt()
     }
 
@@ -584,7 +625,11 @@ impl Stage {
         let horizontal = if self.continuum {
             HorizontalSpring::Continuum {
                 nt: n * t,
-                slowness: (m.density_kg_m3 * PI * self.radius_m.powi(2) / t).sqrt(),
+                slowness: match self.ribbon {
+                    // the round form as written before ribbons (same rounding)
+                    None => (m.density_kg_m3 * PI * self.radius_m.powi(2) / t).sqrt(),
+                    Some((w, th)) => (m.density_kg_m3 * w * th / t).sqrt(),
+                },
                 bending_length: self.bending_length(),
                 length: self.length_m,
             }
@@ -598,13 +643,11 @@ impl Stage {
         let e = m.youngs_modulus_pa;
         let y = C::new(e, e * self.stretch_loss(sel));
         let area = |r: f64| PI * r * r;
+        let a_mid = self.mid_profile().area();
         // a tapered fibre: middle piece and two end pieces in series
         let (mid, ends) = match self.taper {
-            None => ((area(self.radius_m), self.length_m), None),
-            Some((re, le)) => (
-                (area(self.radius_m), self.length_m - 2.0 * le),
-                Some((area(re), le)),
-            ),
+            None => ((a_mid, self.length_m), None),
+            Some((re, le)) => ((a_mid, self.length_m - 2.0 * le), Some((area(re), le))),
         };
         let blade = self
             .blade

@@ -144,6 +144,7 @@ impl ChainFile {
                 material: s.material.clone(),
                 radius_m: s.radius.si,
                 taper: s.taper.as_ref().map(|t| (t.radius.si, t.length.si)),
+                ribbon: None,
                 dilution: s.dilution,
                 blade: s.blade.as_ref().map(BladeSpec::desc),
                 temperature_k: s.temperature.map(|t| t.si),
