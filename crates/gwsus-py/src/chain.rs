@@ -39,6 +39,13 @@ fn material_fail(e: MaterialError) -> Fail {
     Fail::Arg(field, e.to_string())
 }
 
+/// The embedded database, parsed once per process (a clone of it: parsing
+/// its TOML took most of a small chain's build).
+fn embedded() -> MaterialDb {
+    static DB: std::sync::OnceLock<MaterialDb> = std::sync::OnceLock::new();
+    DB.get_or_init(MaterialDb::embedded).clone()
+}
+
 /// A database with `materials` added in order (later ones may use earlier
 /// ones as `base`), starting from `db`.
 fn with_specs(db: MaterialDb, materials: &[MaterialSpec]) -> Result<MaterialDb, Fail> {
@@ -127,9 +134,7 @@ impl Material {
             source: source.unwrap_or_default(),
         };
         let s = spec.clone();
-        let resolved = run(py, move || {
-            MaterialDb::embedded().resolve(&s).map_err(material_fail)
-        })?;
+        let resolved = run(py, move || embedded().resolve(&s).map_err(material_fail))?;
         Ok(Material { spec, resolved })
     }
 
@@ -319,7 +324,7 @@ impl PyChain {
             b = b.stage(st.0.clone());
         }
         run(py, move || {
-            let db = with_specs(MaterialDb::embedded(), &s)?;
+            let db = with_specs(embedded(), &s)?;
             Ok(PyChain(b.materials(db).build()?))
         })
     }

@@ -205,12 +205,13 @@ def test_voyager_cryogenic_stages() -> None:
     assert up[2]["material"] == "pygwinc-C70Steel"
 
 
-def test_six_dof_quad_agrees_with_chain_longitudinally() -> None:
-    """The 6-DOF aLIGO quad from quad_from_ifo: its longitudinal test-mass
-    response 10-100 Hz (above the pendulum modes, below the violin modes:
-    the free-mass line of the whole quad) against pygwinc's tst_suscept to
-    1 %, and its lowest longitudinal mode near pygwinc's."""
-    ifo = load_ifo("aLIGO")
+@pytest.mark.parametrize("name", IFOS)
+def test_six_dof_quad_agrees_with_pygwinc_longitudinally(name: str) -> None:
+    """The 6-DOF quad from quad_from_ifo: its longitudinal test-mass
+    response 10-100 Hz (above the pendulum modes, below the violin modes)
+    against pygwinc's tst_suscept to 1 % (measured 3.5e-6 aLIGO, 9.6e-7
+    Voyager, 4.5e-6 CE1, 2.8e-7 CE2silicon)."""
+    ifo = load_ifo(name)
     model = gg.quad_from_ifo(ifo)
     asm = model.assembly
     assert asm is not None
@@ -218,7 +219,7 @@ def test_six_dof_quad_agrees_with_chain_longitudinally() -> None:
     ours = np.abs(asm.transfer("tm.L", "tm.L", f))
     ref = np.abs(precomp_suspension(f, ifo).tst_suscept)
     d = np.max(np.abs(ours / ref - 1.0))
-    print(f"6-DOF |x/F| 10-100 Hz against pygwinc: {d:.3e}")
+    print(f"{name} 6-DOF |x/F| 10-100 Hz against pygwinc: {d:.3e}")
     assert d < 1e-2
 
 

@@ -326,3 +326,59 @@ temperature = "300 K"
     let e = Chain1d::builder("x").build().unwrap_err().to_string();
     assert!(e.contains("at least one stage"), "{e}");
 }
+
+#[test]
+fn ribbon_stage_geometry_and_loss_closed_form() {
+    // Four fused-silica ribbons, w = 1 mm, t = 100 um, as pygwinc's
+    // wireGeometry / wireTELoss write them out: area w t, I = w t^3 / 12,
+    // d_bend = sqrt(E I / T); horizontal loss phi (1 + mu_h d_s) + TE with
+    // mu_h = 2 (w + t) / (w t) (3 N w + t) / (N w + t) and tau = rho C
+    // t^2 / (pi^2 K) (Gretarsson et al. 2000 eq. 6; thesis eqs. 2.6-2.10).
+    let (w, t, n) = (1e-3, 100e-6, 4.0);
+    let c = Chain1d::builder("ribbons")
+        .temperature(300.0)
+        .stage(StageDesc::new("tm", 10.0, 0.4, 4, "fused-silica", 1.0).ribbon(w, t))
+        .build()
+        .unwrap();
+    let s = &c.stages[0];
+    let m = &s.material;
+    let tension = 10.0 * G_N / n;
+    assert!((s.tension_n / tension - 1.0).abs() < 1e-15);
+    let d = (m.youngs_modulus_pa * w * t.powi(3) / 12.0 / tension).sqrt();
+    assert!((s.bending_length() / d - 1.0).abs() < 1e-14);
+    assert!((s.dilution_factor() / (0.4 / d) - 1.0).abs() < 1e-14);
+    let mu_h = 2.0 * (w + t) / (w * t) * (3.0 * n * w + t) / (n * w + t);
+    let ds = m.dissipation_depth_m.unwrap_or(0.0);
+    let curve = s.bending_loss_curve(LossSelect::ALL);
+    let want = m.loss_bulk * (1.0 + mu_h * ds);
+    assert!(
+        (curve.constant / want - 1.0).abs() < 1e-12,
+        "{} vs {want}",
+        curve.constant
+    );
+    let tau = m.density_kg_m3 * m.specific_heat_j_per_kg_k * t * t
+        / (PI * PI * m.thermal_conductivity_w_per_m_k);
+    assert!((curve.tau / tau - 1.0).abs() < 1e-12);
+    // above the pendulum mode, below the violin modes: the free mass
+    let r = c.response(&[30.0]).unwrap();
+    let om = 2.0 * PI * 30.0;
+    assert!((r.h_tf[0].re * 10.0 * om * om + 1.0).abs() < 1e-2);
+    // a ribbon stage cannot also be tapered
+    let e = Chain1d::builder("bad")
+        .stage(
+            StageDesc::new("tm", 10.0, 0.4, 4, "fused-silica", 1.0)
+                .ribbon(w, t)
+                .taper(2e-4, 0.01),
+        )
+        .build()
+        .unwrap_err();
+    assert!(e.to_string().starts_with("stage.tm.taper:"), "{e}");
+    let e = Chain1d::builder("bad")
+        .stage(StageDesc::new("tm", 10.0, 0.4, 4, "fused-silica", 1.0).ribbon(w, -t))
+        .build()
+        .unwrap_err();
+    assert!(
+        e.to_string().starts_with("stage.tm.ribbon.thickness:"),
+        "{e}"
+    );
+}
