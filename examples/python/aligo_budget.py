@@ -53,10 +53,10 @@ def main(outdir: Optional[str] = None) -> Dict[str, Any]:
         "plot": None,
     }
     try:
-        import matplotlib  # type: ignore[import-untyped]
+        import matplotlib
 
         matplotlib.use("Agg")
-        import matplotlib.pyplot as plt  # type: ignore[import-untyped]
+        import matplotlib.pyplot as plt
     except ImportError:
         print("matplotlib not installed: no plot")
         return out
