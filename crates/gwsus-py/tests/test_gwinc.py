@@ -271,3 +271,43 @@ def test_chain_binding_single_pendulum_closed_form() -> None:
                        poisson_ratio=0.3, breaking_strength=1e9, loss_bulk=1e-4,
                        thermal_expansion=1e-5, thermal_conductivity=10.0,
                        specific_heat=500.0)
+
+
+def test_in_a_budget_class_as_pygwinc_term() -> None:
+    """gwsus.gwinc.SuspensionThermal listed in a budget class in place of
+    pygwinc's (the way a pygwinc user writes a budget) gives the same
+    traces as use_gwsus_suspension on a loaded budget, and pygwinc's
+    total to 0.1 %."""
+    from gwinc.ifo.aLIGO import aLIGO
+    from gwinc.noise.suspensionthermal import SuspensionThermal as Theirs
+
+    noises = [gg.SuspensionThermal if n is Theirs else n for n in aLIGO.noises]
+    assert noises != list(aLIGO.noises)
+
+    class ALIGOgwsus(aLIGO):
+        pass
+
+    ALIGOgwsus.noises = noises
+    ifo = load_ifo("aLIGO")
+    ours = ALIGOgwsus(freq=F, ifo=ifo).run()
+    swapped = gg.use_gwsus_suspension(gwinc.load_budget("aLIGO", freq=F)).run()
+    theirs = gwinc.load_budget("aLIGO", freq=F).run()
+    assert np.array_equal(ours["SuspensionThermal"].psd, swapped["SuspensionThermal"].psd)
+    assert np.max(np.abs(ours.psd / theirs.psd - 1.0)) < TOL
+
+
+def test_six_dof_needs_four_stages() -> None:
+    """A three-stage block: the chain builds (stages top, pum, tm) and runs;
+    the 6-DOF quad (the aLIGO quad's geometry) raises ModelError naming
+    Suspension.Stage; a budget without a SuspensionThermal term is refused."""
+    ifo = load_ifo("aLIGO")
+    del ifo.Suspension.Stage[3]
+    model = gg.quad_from_ifo(ifo, six_dof=False)
+    assert model.stage_names == ["top", "pum", "tm"]
+    assert np.all(model.thermal_noise(F)["total"] > 0)
+    with pytest.raises(gwsus.ModelError, match=r"Suspension\.Stage: 3 stages"):
+        gg.quad_from_ifo(ifo)
+    b = gwinc.load_budget("aLIGO", freq=F)
+    del b._noise_objs["SuspensionThermal"]
+    with pytest.raises(gwsus.ModelError, match="no SuspensionThermal term"):
+        gg.use_gwsus_suspension(b)
