@@ -289,7 +289,9 @@ pub struct Chain1dBuilder {
     gravity: f64,
     vh_coupling: f64,
     te_stress: bool,
-    materials: MaterialDb,
+    /// `None`: the embedded database, parsed only when the chain is built
+    /// without another (parsing it took most of a small chain's build).
+    materials: Option<MaterialDb>,
     stages: Vec<StageDesc>,
 }
 
@@ -304,7 +306,7 @@ impl Chain1d {
             gravity: G_N,
             vh_coupling: 0.0,
             te_stress: true,
-            materials: MaterialDb::embedded(),
+            materials: None,
             stages: Vec::new(),
         }
     }
@@ -343,7 +345,7 @@ impl Chain1dBuilder {
     /// The material database the stages' names are looked up in.
     #[must_use]
     pub fn materials(mut self, db: MaterialDb) -> Self {
-        self.materials = db;
+        self.materials = Some(db);
         self
     }
 
@@ -357,7 +359,14 @@ impl Chain1dBuilder {
     /// Check every value, resolve the materials at each stage's temperature
     /// and the tensions from the loads below.
     pub fn build(self) -> Result<Chain1d, ChainError> {
-        let db = &self.materials;
+        let embedded;
+        let db = match &self.materials {
+            Some(db) => db,
+            None => {
+                embedded = MaterialDb::embedded();
+                &embedded
+            }
+        };
         let t0 = self.temperature_k;
         let g = self.gravity;
         let theta = self.vh_coupling;
