@@ -37,6 +37,7 @@ use pyo3::types::{PyDict, PyList, PyString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::PathBuf;
 
+mod chain;
 mod common;
 mod electrostatic;
 mod element;
@@ -1506,6 +1507,7 @@ fn _gwsus(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<AssemblyBuilder>()?;
     m.add_class::<PyAssembly>()?;
     m.add_class::<Zpk>()?;
+    chain::register(m)?;
     m.add_function(wrap_pyfunction!(foton_parse, m)?)?;
     m.add_class::<NoiseSource>()?;
     m.add_class::<Sweep>()?;

@@ -100,3 +100,13 @@ def typed_actuator() -> float:
         quadrant_radius=55e-3, sensor=gwsus.LrcSensor(2e-3, 1.0, 2.5, gaps=[2e-3]),
     )
     return float(gwsus.esd(act)["force_at_bias_n"])
+# ---- 1-D chain and user materials (src/chain.rs)
+
+
+def chain_noise() -> float:
+    steel = gwsus.MaterialSpec("my-steel", base="steel-c85", temperature=300.0, loss_bulk=2e-4)
+    stage = gwsus.StageDesc("tm", 40.0, 0.6, 4, "my-steel", 2e-4, blade=gwsus.Blade(3e3, loss=1e-4))
+    c: gwsus.Chain1d = gwsus.Chain1d("x", [stage], vh_coupling=1e-3, materials=[steel])
+    r: gwsus.ChainResponse = c.response(np.array([10.0, 100.0]))
+    h: npt.NDArray[np.complex128] = r.h_tf
+    return float(r.noise[0] + r.noise_h[0, 0] + abs(h[0]))
