@@ -669,3 +669,22 @@ fn bad_input_is_a_clear_error() {
     assert!(e.contains("model.elements"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `report` on a file of another kind says what it is and which command
+/// reads it (it was a TOML error about an unknown field `chain`).
+#[test]
+fn report_on_another_kind_of_file_names_the_command() {
+    for (file, what, cmd) in [
+        ("examples/assembly/quad-1d.toml", "1-D isolation chain", "gwsus chain"),
+        (
+            "examples/elements/table-3.2-fused-silica-fibre.toml",
+            "element problem",
+            "gwsus modes",
+        ),
+        ("examples/control/yaw.toml", "control-loop file", "gwsus loop"),
+    ] {
+        let path = common::root().join(file);
+        let e = fails(&["report", path.to_str().unwrap()]);
+        assert!(e.contains(what) && e.contains(cmd) && e.contains(file), "{e}");
+    }
+}

@@ -319,6 +319,26 @@ pub fn is_chapter2(text: &str) -> bool {
     }
 }
 
+/// The command for a model file that `report` does not read: a 1-D chain
+/// (`[chain]`), an element problem (an `[element]` table, not the
+/// assembly's `[[element]]` list) or a loop file (`[plant]`); `None` for an
+/// assembly or chapter-2 file (whose own errors then name the field).
+fn other_kind(text: &str) -> Option<(&'static str, &'static str)> {
+    let t = text.parse::<toml::Table>().ok()?;
+    if t.contains_key("chain") {
+        Some(("a 1-D isolation chain", "gwsus chain FILE"))
+    } else if t.get("element").is_some_and(|e| e.is_table()) && !t.contains_key("body") {
+        Some((
+            "an element problem",
+            "gwsus modes FILE or gwsus violin-noise FILE",
+        ))
+    } else if t.contains_key("plant") {
+        Some(("a control-loop file", "gwsus loop FILE"))
+    } else {
+        None
+    }
+}
+
 /// Run `gwsus report`: the assembly report (the embedded AIGO assembly
 /// model without MODEL), or the chapter-2 report for a `[suspension]` file.
 pub fn run(args: Args) -> Result<()> {
@@ -332,6 +352,13 @@ pub fn run(args: Args) -> Result<()> {
             .with_context(|| format!("cannot read model file {}", p.display()))?,
         None => super::report_assembly::embedded().to_string(),
     };
+    if let (Some(p), Some((what, cmd))) = (&args.common.model, other_kind(&text)) {
+        anyhow::bail!(
+            "{} is {what}, not a model `gwsus report` reads (an assembly model or a \
+             `[suspension]` file): use {cmd}",
+            p.display()
+        );
+    }
     if !is_chapter2(&text) {
         let source = match &args.common.model {
             Some(p) => p.display().to_string(),
