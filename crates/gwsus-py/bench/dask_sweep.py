@@ -12,9 +12,11 @@ mode, the pendulum dilution factor and the safety factor at every point.
 This is the map a designer draws to choose a monolithic stage's fibres
 (violin mode above the detection band's busy region, dilution as small as
 the breaking strength allows), and it is a realistic load for Dask: each
-point is a short Wittrick-Williams mode search (about 0.1 ms), so the
-distributed run's cost is dominated by what Dask adds (task scheduling,
-shipping the spec and the 10^4 results), not hidden behind long tasks.
+point is a short Wittrick-Williams mode search plus the static pendulum
+shape (0.3-0.5 ms on one core of this machine), so the whole sweep takes
+seconds, not minutes, and what Dask adds (task scheduling, shipping the
+spec and the 10^4 results back, merging them) is not hidden behind long
+tasks.
 
 Each side has a warm-up run first (the workers import gwsus then); the
 cluster's start-up is not timed. The runs alternate (a, b, a, b, ...);
@@ -25,7 +27,12 @@ compared as their 64-bit patterns). Build the extension in release first
 --release` and put the wheel's contents on PYTHONPATH), then from the
 repository root:
 
-    python crates/gwsus-py/bench/dask_sweep.py [REPEATS]
+    python crates/gwsus-py/bench/dask_sweep.py [REPEATS [WORKER_THREADS]]
+
+WORKER_THREADS, when given, is the workers' RAYON_NUM_THREADS (through the
+nannies' `env`): by default each worker's rayon pool has a thread per core,
+so the 2 workers run 4 compute threads on the 2 cores where the local run
+has 2; `1` gives both sides the same thread count.
 """
 
 from __future__ import annotations
@@ -81,13 +88,16 @@ def main() -> None:
     repeats = int(sys.argv[1]) if len(sys.argv) > 1 else 7
     print(f"load average before: {load()}; RAYON_NUM_THREADS="
           f"{os.environ.get('RAYON_NUM_THREADS', '(unset)')}; cores {os.cpu_count()}")
+    env = {"RAYON_NUM_THREADS": sys.argv[2]} if len(sys.argv) > 2 else {}
     with LocalCluster(
-        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None, env=env
     ) as cluster, Client(cluster) as client:
         jobs: Dict[str, Callable[[], Any]] = {
             "local (rayon)": lambda: gwsus.sweep(MODEL, VARY, METRICS),
             "dask (2 workers)": lambda: gwsus.sweep(MODEL, VARY, METRICS, client=client),
         }
+        rayon = client.run(lambda: os.environ.get("RAYON_NUM_THREADS", "(unset)"))
+        print(f"workers' RAYON_NUM_THREADS: {sorted(rayon.values())}")
         local = jobs["local (rayon)"]()  # warm-up, and the tables compared
         remote = jobs["dask (2 workers)"]()
         assert len(local) == 10_000, len(local)
