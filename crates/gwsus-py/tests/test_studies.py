@@ -15,6 +15,7 @@ from conftest import cli_json, close, optional
 
 FLEXURE = "examples/elements/fig-4.3-fused-silica-bar-flexure.toml"
 RIBBON = "examples/elements/fig-4.7-fused-silica-ribbon.toml"
+FIBRE = "examples/elements/table-3.2-fused-silica-fibre.toml"
 
 
 def columns(t: Any) -> Dict[str, Any]:
@@ -88,10 +89,32 @@ def test_dask_local_cluster_equals_the_local_sweep_bit_for_bit() -> None:
         n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
     ) as cluster, distributed.Client(cluster) as client:
         remote = columns(gwsus.sweep(RIBBON, vary, metrics, client=client))
-    assert list(local) == list(remote)
-    for k in local:
-        if local[k].dtype == float:
-            assert np.array_equal(local[k], remote[k], equal_nan=True), k
-        else:
-            assert list(local[k]) == list(remote[k]), k
+        # A parameter of names (an object column), points that fail the
+        # constraint, and shard counts that do not divide the points or
+        # exceed them: the workers' columns merged in index order.
+        mvary = {
+            "element.section[1].material": "fused-silica, niobium, c70-steel",
+            "element.section[1].fibre.radius": "100 um:300 um:5",
+        }
+        mmetrics = ["freq:violin-x-1", "safety_factor"]
+        mlocal = columns(gwsus.sweep(FIBRE, mvary, mmetrics, constraints=["safety_factor>=3"]))
+        mremote = [
+            columns(
+                gwsus.sweep(
+                    FIBRE, mvary, mmetrics, constraints=["safety_factor>=3"], client=client,
+                    shards=n,
+                )
+            )
+            for n in (1, 4, 40)
+        ]
+    for a, b in [(local, remote)] + [(mlocal, r) for r in mremote]:
+        assert list(a) == list(b)
+        for k in a:
+            assert a[k].dtype == b[k].dtype, k
+            if a[k].dtype == float:
+                assert np.array_equal(a[k].view(np.uint64), b[k].view(np.uint64)), k
+            else:
+                assert list(a[k]) == list(b[k]), k
     assert len(local["index"]) == 10 and not math.isnan(local["safety_factor"][0])
+    assert list(mlocal["element.section.1.material"][:6]) == ["fused-silica"] * 5 + ["niobium"]
+    assert 0 < int(np.sum(mlocal["feasible"])) < 15
