@@ -450,6 +450,9 @@ pub struct Assembly {
     k_geo: Vec<[[f64; 3]; 3]>,
     thermoelastic: Thermoelastic,
     linearise: Linearise,
+    /// Work shared between calls: the first-order loss form and the last
+    /// lumped spectrum's solves (`sweep` module).
+    cache: sweep::Cache,
 }
 
 /// The end stiffnesses of the members then the springs, in global axes,
@@ -723,6 +726,7 @@ impl Assembly {
             k_geo: vec![],
             thermoelastic,
             linearise,
+            cache: Default::default(),
         };
         a.solve_equilibrium()?;
         a.apply_thermoelastic();

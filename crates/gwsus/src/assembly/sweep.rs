@@ -54,6 +54,7 @@ use crate::linalg::{solve_augmented, CMat};
 use num_complex::Complex64;
 use rayon::prelude::*;
 use std::f64::consts::PI;
+use std::sync::{Arc, Mutex, OnceLock};
 
 type C = Complex64;
 
@@ -63,6 +64,72 @@ const STEP: f64 = 1e-20;
 /// Relative size of an off-diagonal entry below which two coordinates are
 /// taken as uncoupled (module documentation).
 const COUPLING_TOL: f64 = 1e-12;
+
+/// Longest frequency grid whose merged channels and solves
+/// [`Cache`] keeps (about 0.4 kB a point for the quad's readout subsystem).
+const CACHE_MAX_POINTS: usize = 1 << 16;
+
+/// Work shared between calls on one assembly (an [`Assembly`] does not
+/// change once built, so nothing here goes stale): the first-order loss
+/// form, built on first use, and the last lumped spectrum, that is the
+/// frequencies, the subsystem, its merged channels ([`Reduced::merge`])
+/// and the solutions for one right-hand side. A transfer function then
+/// the thermal noise on the same frequencies (the force at the readout,
+/// pygwinc's suspension job in two calls) solve once per frequency, as
+/// [`Assembly::transfer_and_noise`] does. A hit repeats nothing but the
+/// lookup: the reused numbers are the ones the call would compute, bit for
+/// bit (the same operations on the same inputs).
+#[derive(Default)]
+pub(crate) struct Cache {
+    /// the first-order form ([`LinearModel::new`])
+    linear: OnceLock<Result<Option<LinearModel>, AssemblyError>>,
+    /// the last spectrum on a subsystem without a ground column
+    last: Mutex<Option<Arc<Spectrum>>>,
+}
+
+impl std::fmt::Debug for Cache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Cache")
+            .field("linear", &self.linear.get().is_some())
+            .finish_non_exhaustive()
+    }
+}
+
+/// One spectrum's frequency-dependent work on a subsystem ([`Cache`]).
+struct Spectrum {
+    /// the frequencies, Hz
+    freqs: Vec<f64>,
+    /// the subsystem's coordinates
+    idx: Vec<usize>,
+    /// its merged channels at `freqs`
+    merged: Arc<Merged>,
+    /// a right-hand side on `idx` and the solution at every frequency
+    /// (frequency-major, `idx.len()` values each), once one was solved
+    solves: Option<(Vec<C>, Arc<Vec<C>>)>,
+}
+
+/// Bitwise equality of two grids (no tolerance: a hit must repeat the
+/// call exactly).
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+impl Cache {
+    /// The last spectrum if it was on `freqs` and the coordinates `idx`.
+    fn lookup(&self, freqs: &[f64], idx: &[usize]) -> Option<Arc<Spectrum>> {
+        let last = self.last.lock().unwrap_or_else(|e| e.into_inner());
+        last.as_ref()
+            .filter(|s| s.idx == idx && same_bits(&s.freqs, freqs))
+            .cloned()
+    }
+
+    /// Keep a spectrum (replacing the last one), if the grid is not too long.
+    fn store(&self, s: Spectrum) {
+        if s.freqs.len() <= CACHE_MAX_POINTS {
+            *self.last.lock().unwrap_or_else(|e| e.into_inner()) = Some(Arc::new(s));
+        }
+    }
+}
 
 /// Where a group of channels gets its loss angles.
 #[derive(Clone, Copy, Debug)]
@@ -74,6 +141,7 @@ enum Source {
 }
 
 /// One part's channel matrices over bodies and ground (nf x nf, row-major).
+#[derive(Debug)]
 struct PartChannels {
     /// the group whose loss angles the part uses
     group: usize,
@@ -82,6 +150,7 @@ struct PartChannels {
 }
 
 /// The first-order loss form of a lumped assembly over all coordinates.
+#[derive(Debug)]
 pub(crate) struct LinearModel {
     /// body coordinates
     n: usize,
@@ -248,15 +317,43 @@ impl LinearModel {
     }
 
     /// The loss angles with all losses at every frequency (a row per
-    /// frequency).
-    fn angle_table(&self, a: &Assembly, freqs_hz: &[f64]) -> Vec<f64> {
+    /// frequency) of the groups that own a channel of `red` (the others
+    /// are left zero: [`Reduced::merge`] does not read them).
+    fn angle_table(&self, a: &Assembly, red: &Reduced, freqs_hz: &[f64]) -> Vec<f64> {
+        let mut need = vec![false; self.groups.len()];
+        for (c, _, _) in &red.chans {
+            need[self.groups.partition_point(|g| g.1 <= *c) - 1] = true;
+        }
         let mut t = vec![0.0; freqs_hz.len() * self.n_channels];
         if self.n_channels > 0 {
             t.par_chunks_mut(self.n_channels)
                 .zip(freqs_hz)
-                .for_each(|(row, f)| self.angles(a, 2.0 * PI * f, LossSelect::ALL, row));
+                .for_each(|(row, f)| {
+                    let omega = 2.0 * PI * f;
+                    for (g, &(src, off)) in self.groups.iter().enumerate() {
+                        if !need[g] {
+                            continue;
+                        }
+                        let end = self.groups.get(g + 1).map_or(self.n_channels, |x| x.1);
+                        match src {
+                            Source::Member(e) => a.members[e].element.channel_loss_angles(
+                                omega,
+                                LossSelect::ALL,
+                                &mut row[off..end],
+                            ),
+                            Source::Spring(s) => {
+                                row[off] = a.spring_loss_angle(s, omega, LossSelect::ALL)
+                            }
+                        }
+                    }
+                });
         }
         t
+    }
+
+    /// The merged channels of `red` at `freqs_hz` ([`Reduced::merge`]).
+    fn merged(&self, a: &Assembly, red: &Reduced, freqs_hz: &[f64]) -> Merged {
+        red.merge(&self.angle_table(a, red, freqs_hz), self.n_channels)
     }
 
     /// The body coordinates reached from `seeds` through the couplings,
@@ -423,7 +520,6 @@ impl Reduced {
             t0: vec![0.0; nt],
             chans: Vec::new(),
         };
-        let mut seen: std::collections::HashMap<Vec<u64>, usize> = Default::default();
         // the merged matrices, dense while they are summed
         let mut dense: Vec<Vec<f64>> = Vec::new();
         let add = |acc: &mut [f64], x: &[f64], scale: f64| {
@@ -439,12 +535,15 @@ impl Reduced {
                 add(&mut m.t0, t, first);
                 continue;
             }
-            let key: Vec<u64> = col.iter().map(|v| v.to_bits()).collect();
-            let k = *seen.entry(key).or_insert_with(|| {
-                m.chans.push((col, Vec::new(), vec![0.0; nt]));
-                dense.push(vec![0.0; ns * nc]);
-                m.chans.len() - 1
-            });
+            // the first merged channel with bitwise the same angles
+            let k = match m.chans.iter().position(|ch| same_bits(&ch.0, &col)) {
+                Some(k) => k,
+                None => {
+                    m.chans.push((col, Vec::new(), vec![0.0; nt]));
+                    dense.push(vec![0.0; ns * nc]);
+                    m.chans.len() - 1
+                }
+            };
             add(&mut dense[k], g, 1.0);
             add(&mut m.chans[k].2, t, 1.0);
         }
@@ -466,6 +565,19 @@ impl Reduced {
     fn fill(&self, m: &Merged, k: usize, omega: f64, rhs: &[C], im: &mut [f64], z: &mut [C]) {
         let (ns, nc) = (self.ns(), self.nc());
         let w2 = omega * omega;
+        Self::fill_im(m, k, im);
+        for i in 0..ns {
+            let row = &mut z[i * (ns + 1)..(i + 1) * (ns + 1)];
+            for j in 0..nc {
+                let e = i * nc + j;
+                row[j] = C::new(self.k0[e] - w2 * self.mass[e], im[e]);
+            }
+            row[ns] = if self.ground { -row[ns] } else { rhs[i] };
+        }
+    }
+
+    /// Im D(w) (ns x nc) at frequency `k` of the merged channels.
+    fn fill_im(m: &Merged, k: usize, im: &mut [f64]) {
         im.copy_from_slice(&m.im0);
         for (angle, g, _) in &m.chans {
             let p = angle[k];
@@ -474,14 +586,6 @@ impl Reduced {
                     im[e] += p * gv;
                 }
             }
-        }
-        for i in 0..ns {
-            let row = &mut z[i * (ns + 1)..(i + 1) * (ns + 1)];
-            for j in 0..nc {
-                let e = i * nc + j;
-                row[j] = C::new(self.k0[e] - w2 * self.mass[e], im[e]);
-            }
-            row[ns] = if self.ground { -row[ns] } else { rhs[i] };
         }
     }
 
@@ -573,9 +677,50 @@ fn quad_form(a: &[f64], ns: usize, stride: usize, u: &[C]) -> f64 {
 }
 
 impl Assembly {
-    /// The first-order loss form, if every member is massless.
-    pub(crate) fn linear_model(&self) -> Result<Option<LinearModel>, AssemblyError> {
-        LinearModel::new(self)
+    /// The first-order loss form, if every member is massless; built on
+    /// first use and kept ([`Cache`]).
+    pub(crate) fn linear_model(&self) -> Result<Option<&LinearModel>, AssemblyError> {
+        self.cache
+            .linear
+            .get_or_init(|| LinearModel::new(self))
+            .as_ref()
+            .map(Option::as_ref)
+            .map_err(Clone::clone)
+    }
+
+    /// The merged channels of `red` at `freqs_hz` and, when the last
+    /// spectrum solved the right-hand side `b` on them, its solutions
+    /// ([`Cache`]); subsystems with a ground column are not kept.
+    fn spectrum(
+        &self,
+        lm: &LinearModel,
+        red: &Reduced,
+        freqs_hz: &[f64],
+        b: &[C],
+    ) -> (Arc<Merged>, Option<Arc<Vec<C>>>) {
+        if !red.ground {
+            if let Some(s) = self.cache.lookup(freqs_hz, &red.idx) {
+                let x = s
+                    .solves
+                    .as_ref()
+                    .filter(|(rhs, _)| rhs.as_slice() == b)
+                    .map(|(_, x)| x.clone());
+                return (s.merged.clone(), x);
+            }
+        }
+        (Arc::new(lm.merged(self, red, freqs_hz)), None)
+    }
+
+    /// Keep the solutions `x` of `b` on `red` ([`Cache`]).
+    fn remember(&self, red: &Reduced, freqs_hz: &[f64], merged: Arc<Merged>, b: &[C], x: Vec<C>) {
+        if !red.ground {
+            self.cache.store(Spectrum {
+                freqs: freqs_hz.to_vec(),
+                idx: red.idx.clone(),
+                merged,
+                solves: Some((b.to_vec(), Arc::new(x))),
+            });
+        }
     }
 
     /// [`Assembly::transfer`] on the first-order form: `rhs` is the drive
@@ -603,25 +748,33 @@ impl Assembly {
         freqs_hz: &[f64],
     ) -> Result<Vec<C>, AssemblyError> {
         let b: Vec<C> = red.idx.iter().map(|&i| C::new(rhs[i], 0.0)).collect();
-        let m = red.merge(&lm.angle_table(self, freqs_hz), lm.n_channels);
-        freqs_hz
-            .par_iter()
+        let ns = red.ns();
+        // solutions are stored `stride` apart (one slot at least, so that
+        // there is a chunk per frequency)
+        let stride = ns.max(1);
+        let (m, cached) = self.spectrum(lm, red, freqs_hz, &b);
+        let response = |x: &[C]| -> C { red.idx.iter().zip(x).map(|(&i, x)| x * c[i]).sum() };
+        if let Some(x) = cached {
+            return Ok(x.chunks_exact(stride).map(response).collect());
+        }
+        // the solutions, kept for a following call on the same spectrum
+        let mut x = vec![C::new(0.0, 0.0); freqs_hz.len() * stride];
+        x.par_chunks_mut(stride)
+            .zip(freqs_hz)
             .enumerate()
-            .map_init(
+            .try_for_each_init(
                 || red.work(0),
-                |work, (k, &f)| {
-                    let w = 2.0 * PI * f;
-                    red.solve(&m, k, w, &b, work)?;
-                    let ns = red.ns();
-                    Ok(red
-                        .idx
-                        .iter()
-                        .enumerate()
-                        .map(|(k, &i)| work.z[k * (ns + 1) + ns] * c[i])
-                        .sum())
+                |work, (k, (xk, &f))| {
+                    red.solve(&m, k, 2.0 * PI * f, &b, work)?;
+                    for (j, v) in xk[..ns].iter_mut().enumerate() {
+                        *v = work.z[j * (ns + 1) + ns];
+                    }
+                    Ok::<(), AssemblyError>(())
                 },
-            )
-            .collect()
+            )?;
+        let tf = x.chunks_exact(stride).map(response).collect();
+        self.remember(red, freqs_hz, m, &b, x);
+        Ok(tf)
     }
 
     /// [`Assembly::transfer_and_noise`] on the first-order form: the
@@ -641,7 +794,7 @@ impl Assembly {
         let b: Vec<C> = red.idx.iter().map(|&i| C::new(rhs[i], 0.0)).collect();
         let nr: Vec<C> = red.idx.iter().map(|&i| C::new(n[i], 0.0)).collect();
         let same = b == nr;
-        let m = red.merge(&lm.angle_table(self, freqs_hz), lm.n_channels);
+        let m = lm.merged(self, &red, freqs_hz);
         freqs_hz
             .par_iter()
             .enumerate()
@@ -676,50 +829,74 @@ impl Assembly {
     ) -> Result<Vec<NoisePoint>, AssemblyError> {
         let red = lm.reduce(self, &[n], None, !sels.is_empty());
         let nr: Vec<C> = red.idx.iter().map(|&i| C::new(n[i], 0.0)).collect();
-        let m = red.merge(&lm.angle_table(self, freqs_hz), lm.n_channels);
+        let ns = red.ns();
+        let stride = ns.max(1);
+        let (m, cached) = self.spectrum(lm, &red, freqs_hz, &nr);
         let nph = if sels.is_empty() { 0 } else { lm.n_channels };
-        freqs_hz
-            .par_iter()
+        // the point at frequency k from the solution u and Im D in `im`
+        let point = |phi: &mut [f64], im: &[f64], k: usize, w: f64, u: &[C]| -> NoisePoint {
+            let total = 4.0 * K_B / w * red.dissipation(&m, k, im, u);
+            if sels.is_empty() {
+                return (total, Vec::new());
+            }
+            // u^H G_pc u once; each selection is then a sum of them
+            let q: Vec<Vec<(usize, f64)>> = red
+                .parts
+                .iter()
+                .map(|mine| {
+                    mine.iter()
+                        .map(|(c, g)| (*c, quad_form(g, ns, ns, u)))
+                        .collect()
+                })
+                .collect();
+            let per_sel = sels
+                .iter()
+                .map(|sel| {
+                    lm.angles(self, w, *sel, phi);
+                    q.iter()
+                        .zip(&red.temps)
+                        .map(|(qp, t)| {
+                            4.0 * K_B * t / w * qp.iter().map(|(c, v)| phi[*c] * v).sum::<f64>()
+                        })
+                        .collect()
+                })
+                .collect();
+            (total, per_sel)
+        };
+        if let Some(x) = cached {
+            return Ok(freqs_hz
+                .par_iter()
+                .zip(x.par_chunks(stride))
+                .enumerate()
+                .map_init(
+                    || red.work(nph),
+                    |work, (k, (&f, u))| {
+                        Reduced::fill_im(&m, k, &mut work.im);
+                        point(&mut work.phi, &work.im, k, 2.0 * PI * f, &u[..ns])
+                    },
+                )
+                .collect());
+        }
+        let mut x = vec![C::new(0.0, 0.0); freqs_hz.len() * stride];
+        let rows = x
+            .par_chunks_mut(stride)
+            .zip(freqs_hz)
             .enumerate()
             .map_init(
                 || red.work(nph),
-                |work, (k, &f)| {
+                |work, (k, (u, &f))| {
                     let w = 2.0 * PI * f;
                     red.solve(&m, k, w, &nr, work)?;
-                    let u = red.solution(work);
-                    let total = 4.0 * K_B / w * red.dissipation(&m, k, &work.im, &u);
-                    let phi = &mut work.phi;
-                    if sels.is_empty() {
-                        return Ok((total, Vec::new()));
+                    let u = &mut u[..ns];
+                    for (j, v) in u.iter_mut().enumerate() {
+                        *v = work.z[j * (ns + 1) + ns];
                     }
-                    // u^H G_pc u once; each selection is then a sum of them
-                    let ns = red.ns();
-                    let q: Vec<Vec<(usize, f64)>> = red
-                        .parts
-                        .iter()
-                        .map(|mine| {
-                            mine.iter()
-                                .map(|(c, g)| (*c, quad_form(g, ns, ns, &u)))
-                                .collect()
-                        })
-                        .collect();
-                    let per_sel = sels
-                        .iter()
-                        .map(|sel| {
-                            lm.angles(self, w, *sel, phi);
-                            q.iter()
-                                .zip(&red.temps)
-                                .map(|(qp, t)| {
-                                    4.0 * K_B * t / w
-                                        * qp.iter().map(|(c, v)| phi[*c] * v).sum::<f64>()
-                                })
-                                .collect()
-                        })
-                        .collect();
-                    Ok((total, per_sel))
+                    Ok(point(&mut work.phi, &work.im, k, w, u))
                 },
             )
-            .collect()
+            .collect::<Result<Vec<_>, AssemblyError>>()?;
+        self.remember(&red, freqs_hz, m, &nr, x);
+        Ok(rows)
     }
 }
 
@@ -808,6 +985,71 @@ mod tests {
                     (x - y).abs() <= 1e-5 * y.max(1e-3 * scale),
                     "{name}: {x:e} vs {y:e}"
                 );
+            }
+        }
+    }
+
+    const AIGO: &str = include_str!("../../../../examples/assembly/aigo.toml");
+
+    fn massless(model: &str) -> Assembly {
+        let text = apply_overrides(model, &[("model.elements".into(), "massless".into())]).unwrap();
+        load_model(&text).unwrap().assembly
+    }
+
+    /// Largest relative difference between two real traces.
+    fn rel_real(a: &[f64], b: &[f64]) -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs() / y.abs())
+            .fold(0.0, f64::max)
+    }
+
+    #[test]
+    fn two_calls_equal_one_call_and_the_direct_evaluation() {
+        // the transfer function then the noise on one assembly (the second
+        // call reuses the first's solves when the drive is the force at the
+        // readout, `Cache`), in the other order, each call alone on a fresh
+        // assembly, the one-call `transfer_and_noise`, and the direct
+        // evaluation with complex moduli at every frequency (the
+        // first-order form differs from it at order phi^2, 1e-5 as in
+        // `linear_form_matches_the_direct_evaluation`)
+        let f = crate::assembly::response::log_space(5.0, 3000.0, 500);
+        for (model, drives) in [
+            (QUAD, &["tm.L", "tm.P", "pum.L", "ground.x"][..]),
+            (AIGO, &["tm.L", "tm.Y", "ground.x"][..]),
+        ] {
+            let probe = massless(model).parse_probe("readout").unwrap();
+            for drive in drives {
+                let d = massless(model).parse_drive(drive).unwrap();
+                let alone_tf = massless(model).transfer(&d, &probe, &f).unwrap();
+                let alone_noise = massless(model).thermal_noise_total(&f).unwrap();
+                let a = massless(model);
+                let tf = a.transfer(&d, &probe, &f).unwrap();
+                let noise = a.thermal_noise_total(&f).unwrap();
+                let b = massless(model);
+                let noise_first = b.thermal_noise_total(&f).unwrap();
+                let tf_second = b.transfer(&d, &probe, &f).unwrap();
+                // a kept spectrum repeats the same operations: bit for bit
+                assert_eq!(tf, alone_tf, "{drive}");
+                assert_eq!(tf_second, alone_tf, "{drive}");
+                assert_eq!(noise, alone_noise, "{drive}");
+                assert_eq!(noise_first, alone_noise, "{drive}");
+                // a call on another grid after them
+                let g = crate::assembly::response::log_space(7.0, 2000.0, 200);
+                let other = a.thermal_noise_total(&g).unwrap();
+                assert_eq!(other, massless(model).thermal_noise_total(&g).unwrap());
+                let (one_tf, one_noise) =
+                    massless(model).transfer_and_noise(&d, &probe, &f).unwrap();
+                let e = rel(&tf, &one_tf);
+                assert!(e <= 1e-12, "{drive}: two calls vs one: {e:e}");
+                let e = rel_real(&noise, &one_noise);
+                assert!(e <= 1e-12, "{drive}: noise, two calls vs one: {e:e}");
+                let direct = a.transfer_direct(&d, &probe, &f).unwrap();
+                let e = rel(&tf, &direct);
+                assert!(e < 1e-5, "{drive}: two calls vs direct: {e:e}");
+                let direct = a.thermal_noise_total_direct(&f).unwrap();
+                let e = rel_real(&noise, &direct);
+                assert!(e < 1e-5, "{drive}: noise vs direct: {e:e}");
             }
         }
     }
