@@ -33,13 +33,23 @@ fn six_dof(b: divan::Bencher, elements: &str) {
     six_dof_text(b, QUAD6, elements);
 }
 
-fn six_dof_text(b: divan::Bencher, model: &str, elements: &str) {
+/// The assembly of `model` with `elements`, built (statics included) before
+/// each iteration and not timed: an assembly keeps the first-order loss form
+/// and its last lumped spectrum (the solves a following call on the same
+/// frequencies reuses), so an iteration on a used assembly would time only
+/// lookups.
+fn fresh(model: &str, elements: &str) -> impl Fn() -> gwsus::assembly::Assembly {
     let text = apply_overrides(model, &[("model.elements".into(), elements.into())]).unwrap();
-    let a = load_model(&text).unwrap().assembly;
+    move || load_model(&text).unwrap().assembly
+}
+
+fn six_dof_text(b: divan::Bencher, model: &str, elements: &str) {
+    let make = fresh(model, elements);
+    let a = make();
     let f = freqs();
     let d = a.parse_drive("tm.L").unwrap();
     let p = a.parse_probe("readout").unwrap();
-    b.bench(|| {
+    b.with_inputs(&make).bench_refs(|a| {
         (
             a.transfer(&d, &p, &f).unwrap(),
             a.thermal_noise_total(&f).unwrap(),
@@ -58,12 +68,26 @@ fn six_dof_massless_tf_noise_3000(b: divan::Bencher) {
 /// frequency, as pygwinc does it).
 #[divan::bench(sample_count = 40)]
 fn six_dof_massless_transfer_and_noise_3000(b: divan::Bencher) {
-    let text = apply_overrides(QUAD6, &[("model.elements".into(), "massless".into())]).unwrap();
-    let a = load_model(&text).unwrap().assembly;
+    let make = fresh(QUAD6, "massless");
+    let a = make();
     let f = freqs();
     let d = a.parse_drive("tm.L").unwrap();
     let p = a.parse_probe("readout").unwrap();
-    b.bench(|| a.transfer_and_noise(&d, &p, &f).unwrap());
+    b.with_inputs(&make)
+        .bench_refs(|a| a.transfer_and_noise(&d, &p, &f).unwrap());
+}
+
+/// The transfer function alone (tm.L -> readout) on a fresh assembly: what
+/// the first of the two calls costs.
+#[divan::bench(sample_count = 40)]
+fn six_dof_massless_transfer_3000(b: divan::Bencher) {
+    let make = fresh(QUAD6, "massless");
+    let a = make();
+    let f = freqs();
+    let d = a.parse_drive("tm.L").unwrap();
+    let p = a.parse_probe("readout").unwrap();
+    b.with_inputs(&make)
+        .bench_refs(|a| a.transfer(&d, &p, &f).unwrap());
 }
 
 /// 6-DOF, exact elements (violin, bounce, torsion modes) with blades.

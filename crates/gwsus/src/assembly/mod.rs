@@ -452,7 +452,7 @@ pub struct Assembly {
     linearise: Linearise,
     /// Work shared between calls: the first-order loss form and the last
     /// lumped spectrum's solves (`sweep` module).
-    cache: sweep::Cache,
+    cache: Box<sweep::Cache>,
 }
 
 /// The end stiffnesses of the members then the springs, in global axes,

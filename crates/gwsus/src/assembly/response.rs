@@ -321,7 +321,7 @@ impl Assembly {
             Some(lm) => {
                 let c = self.probe_vector(probe)?;
                 let (rhs, ground) = self.drive_vector(drive);
-                self.transfer_linear(&lm, &rhs, ground, &c, freqs_hz)
+                self.transfer_linear(lm, &rhs, ground, &c, freqs_hz)
             }
             None => self.transfer_direct(drive, probe, freqs_hz),
         }
@@ -530,7 +530,7 @@ impl Assembly {
         let n = self.readout_vector()?;
         let c = self.probe_vector(probe)?;
         let rows: Vec<(C, f64)> = match lm {
-            Some(lm) => self.transfer_and_noise_linear(&lm, &rhs, &c, &n, freqs_hz)?,
+            Some(lm) => self.transfer_and_noise_linear(lm, &rhs, &c, &n, freqs_hz)?,
             None if ground.is_none() => {
                 let sub = self.subspace(&[&rhs, &n]);
                 let b: Vec<C> = sub.idx.iter().map(|&i| C::new(rhs[i], 0.0)).collect();
@@ -564,7 +564,7 @@ impl Assembly {
         self.check_freqs(freqs_hz)?;
         match self.linear_model()? {
             Some(lm) => Ok(self
-                .noise_linear(&lm, &self.readout_vector()?, freqs_hz, &[])?
+                .noise_linear(lm, &self.readout_vector()?, freqs_hz, &[])?
                 .into_iter()
                 .map(|(psd, _)| psd.max(0.0).sqrt())
                 .collect()),
@@ -608,7 +608,7 @@ impl Assembly {
                 .iter()
                 .map(|n| {
                     Ok(self
-                        .noise_linear(&lm, n, freqs_hz, &[])?
+                        .noise_linear(lm, n, freqs_hz, &[])?
                         .into_iter()
                         .map(|(psd, _)| asd(psd))
                         .collect())
@@ -751,7 +751,7 @@ impl Assembly {
             let mut sels = vec![LossSelect::ALL];
             sels.extend(mech.iter().chain(&motion).map(|m| m.1));
             let rows: Vec<Row> = self
-                .noise_linear(&lm, &n, freqs_hz, &sels)?
+                .noise_linear(lm, &n, freqs_hz, &sels)?
                 .into_iter()
                 .map(|(_, per)| {
                     let sum = |v: &[f64]| v.iter().sum::<f64>();

@@ -1099,10 +1099,10 @@ mod tests {
             if let crate::assembly::response::Drive::Force { body, dof } = d {
                 rhs[6 * body + dof] = 1.0;
             }
-            let small = a.transfer_linear(&lm, &rhs, None, &c, &f).unwrap();
+            let small = a.transfer_linear(lm, &rhs, None, &c, &f).unwrap();
             let big = lm.reduce(&a, &[&all], None, false);
             assert_eq!(big.idx.len(), n);
-            let full = a.transfer_linear_on(&lm, &big, &rhs, &c, &f).unwrap();
+            let full = a.transfer_linear_on(lm, &big, &rhs, &c, &f).unwrap();
             let scale = full.iter().fold(0.0f64, |m, z| m.max(z.norm()));
             for (s, b) in small.iter().zip(&full) {
                 assert!((s - b).norm() <= 1e-12 * scale, "{drive}: {s} vs {b}");
