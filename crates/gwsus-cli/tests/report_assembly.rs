@@ -675,16 +675,27 @@ fn bad_input_is_a_clear_error() {
 #[test]
 fn report_on_another_kind_of_file_names_the_command() {
     for (file, what, cmd) in [
-        ("examples/assembly/quad-1d.toml", "1-D isolation chain", "gwsus chain"),
+        (
+            "examples/assembly/quad-1d.toml",
+            "1-D isolation chain",
+            "gwsus chain",
+        ),
         (
             "examples/elements/table-3.2-fused-silica-fibre.toml",
             "element problem",
             "gwsus modes",
         ),
-        ("examples/control/yaw.toml", "control-loop file", "gwsus loop"),
+        (
+            "examples/control/yaw.toml",
+            "control-loop file",
+            "gwsus loop",
+        ),
     ] {
         let path = common::root().join(file);
         let e = fails(&["report", path.to_str().unwrap()]);
-        assert!(e.contains(what) && e.contains(cmd) && e.contains(file), "{e}");
+        assert!(
+            e.contains(what) && e.contains(cmd) && e.contains(file),
+            "{e}"
+        );
     }
 }
