@@ -1407,7 +1407,8 @@ impl Sweep {
 
     /// Evaluate the points `indices` (default: all), in parallel (the GIL
     /// released); a list of dicts in the order of `indices` with `index`,
-    /// `params` (path -> value, SI), `metrics` (name -> value or None),
+    /// `params` (path -> value, SI), `metrics` (name -> value, None where
+    /// it is not finite or could not be computed),
     /// `feasible` and `errors`, as `gwsus sweep --json`'s `points`.
     #[pyo3(signature = (indices=None))]
     fn run<'py>(
@@ -1429,25 +1430,9 @@ impl Sweep {
         }
         let names = self.metric_names();
         let points = run(py, || Ok(self.0.run(&idx, &|_| {})))?;
-        let out = PyList::empty(py);
-        for p in points {
-            let d = PyDict::new(py);
-            d.set_item("index", p.index)?;
-            let params = PyDict::new(py);
-            for (k, v) in &p.params {
-                params.set_item(k, to_python(py, v)?)?;
-            }
-            d.set_item("params", params)?;
-            let metrics = PyDict::new(py);
-            for (k, v) in names.iter().zip(&p.metrics) {
-                metrics.set_item(k, *v)?;
-            }
-            d.set_item("metrics", metrics)?;
-            d.set_item("feasible", p.feasible)?;
-            d.set_item("errors", p.errors.clone())?;
-            out.append(d)?;
-        }
-        Ok(out.into_any())
+        // one conversion for sweeps and Monte Carlo (a non-finite metric is
+        // None, as in the CLI's records)
+        Ok(common::points_to_py(py, &points, &names)?.into_any())
     }
 
     /// The indices of shard `k` of `n` (every n-th point from k).
