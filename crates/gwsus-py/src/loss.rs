@@ -61,26 +61,16 @@ fn loss<'py>(
             None => db.get(&material),
         }
         .map_err(|e| Msg::field("material", format!("material: {e}")))?;
-        let profile = match (
+        let profile = Profile::one_of(
             fibre_radius,
             ribbon_thickness.zip(ribbon_width),
             tube_outer_radius.zip(tube_wall),
-        ) {
-            (Some(r), None, None) => Profile::Round { radius: r },
-            (None, Some((t, w)), None) => Profile::Rectangle {
-                thickness: t,
-                width: w,
-            },
-            (None, None, Some((r, w))) => Profile::Tube {
-                outer_radius: r,
-                wall: w,
-            },
-            _ => {
-                return Err(Msg::new(
-                    "give one shape: fibre_radius, ribbon_thickness with ribbon_width, or tube_outer_radius with tube_wall",
-                ))
-            }
-        };
+        )
+        .ok_or_else(|| {
+            Msg::new(
+                "give one shape: fibre_radius, ribbon_thickness with ribbon_width, or tube_outer_radius with tube_wall",
+            )
+        })?;
         profile.validate().map_err(Msg::new)?;
         if f.is_empty() {
             return Err(Msg::field(
@@ -249,8 +239,7 @@ fn cryo<'py>(
             material: m.name.clone(),
             material_temperature_k: m.temperature_k,
             conductivity_w_per_m_k: m.thermal_conductivity_w_per_m_k,
-            conduction_w_per_k: inputs.n_elements as f64 * inputs.conductivity_w_per_m_k * area
-                / inputs.length_m,
+            conduction_w_per_k: inputs.conduction_w_per_k(area),
             radiation_w_per_k: inputs.radiative_conductance_w_per_k(),
             inputs,
         };

@@ -79,6 +79,23 @@ pub struct ProfileError {
 }
 
 impl Profile {
+    /// The one shape given among a round fibre's radius, a rectangle's
+    /// (thickness, width) and a tube's (outer radius, wall), SI; `None`
+    /// when none or more than one is given (the caller names its own
+    /// arguments in the message). Not validated: see [`Profile::validate`].
+    pub fn one_of(
+        radius: Option<f64>,
+        rectangle: Option<(f64, f64)>,
+        tube: Option<(f64, f64)>,
+    ) -> Option<Profile> {
+        match (radius, rectangle, tube) {
+            (Some(radius), None, None) => Some(Profile::Round { radius }),
+            (None, Some((thickness, width)), None) => Some(Profile::Rectangle { thickness, width }),
+            (None, None, Some((outer_radius, wall))) => Some(Profile::Tube { outer_radius, wall }),
+            _ => None,
+        }
+    }
+
     /// Check that all dimensions are positive and finite (and the wall thinner
     /// than the radius).
     pub fn validate(&self) -> Result<(), ProfileError> {
@@ -207,6 +224,27 @@ impl Profile {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn one_of_takes_exactly_one_shape() {
+        use super::Profile;
+        assert_eq!(
+            Profile::one_of(None, Some((25e-6, 3e-3)), None),
+            Some(Profile::Rectangle {
+                thickness: 25e-6,
+                width: 3e-3
+            })
+        );
+        assert_eq!(
+            Profile::one_of(None, None, Some((1e-3, 1e-4))),
+            Some(Profile::Tube {
+                outer_radius: 1e-3,
+                wall: 1e-4
+            })
+        );
+        assert_eq!(Profile::one_of(None, None, None), None);
+        assert_eq!(Profile::one_of(Some(2e-4), Some((25e-6, 3e-3)), None), None);
+    }
+
     use super::*;
     use approx::assert_relative_eq;
 

@@ -107,8 +107,7 @@ pub fn run(args: Args) -> Result<()> {
         material: m.name.clone(),
         material_temperature_k: m.temperature_k,
         conductivity_w_per_m_k: m.thermal_conductivity_w_per_m_k,
-        conduction_w_per_k: inputs.n_elements as f64 * inputs.conductivity_w_per_m_k * area
-            / inputs.length_m,
+        conduction_w_per_k: inputs.conduction_w_per_k(area),
         radiation_w_per_k: inputs.radiative_conductance_w_per_k(),
         inputs,
     };

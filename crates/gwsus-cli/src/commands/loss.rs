@@ -135,23 +135,14 @@ pub fn run(args: Args) -> Result<()> {
         None => db.get(&args.material),
     }
     .context("--material")?;
-    let profile = match (
+    let Some(profile) = Profile::one_of(
         args.fibre_radius,
         args.ribbon_thickness.zip(args.ribbon_width),
         args.tube_outer_radius.zip(args.tube_wall),
-    ) {
-        (Some(r), None, None) => Profile::Round { radius: r },
-        (None, Some((t, w)), None) => Profile::Rectangle {
-            thickness: t,
-            width: w,
-        },
-        (None, None, Some((r, w))) => Profile::Tube {
-            outer_radius: r,
-            wall: w,
-        },
-        _ => bail!(
+    ) else {
+        bail!(
             "give one shape: --fibre-radius, --ribbon-thickness with --ribbon-width, or --tube-outer-radius with --tube-wall"
-        ),
+        )
     };
     profile.validate()?;
     let freqs: Vec<f64> = args.freq.0.clone();

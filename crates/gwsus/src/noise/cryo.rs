@@ -124,12 +124,16 @@ impl CryoInputs {
         Ok((self.element_area_m2()? / PI).sqrt())
     }
 
+    /// Conductance of the elements, `N kappa A / L`, with elements of area
+    /// `element_area_m2` each, W/K (the conduction term of eq. 2.11).
+    pub fn conduction_w_per_k(&self, element_area_m2: f64) -> f64 {
+        self.n_elements as f64 * self.conductivity_w_per_m_k * element_area_m2 / self.length_m
+    }
+
     /// Eq. 2.11 forward: the mirror temperature with elements of area
     /// `element_area_m2` each, K.
     pub fn mirror_temperature_with_area(&self, element_area_m2: f64) -> f64 {
-        let g = self.n_elements as f64 * self.conductivity_w_per_m_k * element_area_m2
-            / self.length_m
-            + self.radiative_conductance_w_per_k();
+        let g = self.conduction_w_per_k(element_area_m2) + self.radiative_conductance_w_per_k();
         self.bath_temperature_k + self.absorbed_power_w / g
     }
 }
